@@ -1,0 +1,95 @@
+//! Every buffer the algorithms write, sized once from a [`Model`].
+
+use faer::Mat;
+use nalgebra::{Matrix6, Vector6};
+
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Motion, Pose};
+
+/// Work and result buffers for one [`Model`]. Create once with [`Data::new`]; the algorithms
+/// then write into it and never allocate. Per-body vectors are indexed by body (entry 0 is the
+/// fixed base), joint-space vectors by DOF.
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// `parent_M_body` at the current q: placement of each body in its parent's frame.
+    pub joint_poses: Vec<Pose>,
+    /// `world_M_body`: placement of each body in the world frame.
+    pub placements: Vec<Pose>,
+    /// Spatial velocity of each body, in its own frame (m/s, rad/s).
+    pub velocities: Vec<Motion>,
+    /// Spatial acceleration of each body in its own frame, without gravity (m/s², rad/s²).
+    /// Written by [`crate::forward_kinematics_acceleration`].
+    pub accelerations: Vec<Motion>,
+    /// Spatial acceleration of each body with the gravity offset (base accelerating at −g),
+    /// as RNEA and ABA use it.
+    pub accelerations_gravity: Vec<Motion>,
+    /// Net spatial force transmitted to each body through its joint, body frame (N, N·m).
+    pub forces: Vec<Force>,
+    /// Joint torques/forces from [`crate::rnea`], N·m or N.
+    pub tau: Vec<f64>,
+    /// Nonlinear effects C(q, q̇) q̇ + g(q) from [`crate::nonlinear_effects`].
+    pub nle: Vec<f64>,
+    /// Gravity torques g(q) from [`crate::gravity_torque`].
+    pub gravity_torque: Vec<f64>,
+    /// Joint-space inertia matrix M(q) from [`crate::crba`] (full and symmetric), kg·m².
+    pub mass_matrix: Mat<f64>,
+    /// Composite rigid-body inertias (subtree inertia in each body frame).
+    pub composite_inertias: Vec<Inertia>,
+    /// Joint accelerations from [`crate::aba`] or [`crate::forward_dynamics_cholesky`].
+    pub ddq: Vec<f64>,
+    /// Articulated-body inertias, 6×6 in `[linear; angular]` order, body frames.
+    pub articulated_inertias: Vec<Matrix6<f64>>,
+    /// Articulated bias forces, `[linear; angular]`, body frames.
+    pub bias_forces: Vec<Vector6<f64>>,
+    /// ABA: `U = IA S` per body.
+    pub aba_u: Vec<Vector6<f64>>,
+    /// ABA: `D = Sᵀ IA S` per body.
+    pub aba_d: Vec<f64>,
+    /// ABA: `u = τ − Sᵀ pA` per body.
+    pub aba_torque: Vec<f64>,
+    /// ABA: velocity-product acceleration `v × S q̇` per body.
+    pub aba_bias_accelerations: Vec<Motion>,
+    /// Lower Cholesky factor of M from [`crate::forward_dynamics_cholesky`].
+    pub mass_cholesky: Mat<f64>,
+    /// Coriolis matrix C(q, q̇) from [`crate::coriolis_matrix`], with Ṁ − 2C skew-symmetric.
+    pub coriolis: Mat<f64>,
+    /// Joint motion axis of each body in world coordinates (scratch of `coriolis_matrix`).
+    pub world_subspaces: Vec<Motion>,
+    /// Spatial velocity of each body in world coordinates (scratch of `coriolis_matrix`).
+    pub world_velocities: Vec<Motion>,
+    /// Per-body force scratch.
+    pub scratch_forces: Vec<Force>,
+}
+
+impl Data {
+    /// Buffers sized for `model`.
+    pub fn new(model: &Model) -> Data {
+        let nb = model.nbodies();
+        let nv = model.nv();
+        Data {
+            joint_poses: vec![Pose::IDENTITY; nb],
+            placements: vec![Pose::IDENTITY; nb],
+            velocities: vec![Motion::ZERO; nb],
+            accelerations: vec![Motion::ZERO; nb],
+            accelerations_gravity: vec![Motion::ZERO; nb],
+            forces: vec![Force::ZERO; nb],
+            tau: vec![0.0; nv],
+            nle: vec![0.0; nv],
+            gravity_torque: vec![0.0; nv],
+            mass_matrix: Mat::zeros(nv, nv),
+            composite_inertias: vec![Inertia::ZERO; nb],
+            ddq: vec![0.0; nv],
+            articulated_inertias: vec![Matrix6::zeros(); nb],
+            bias_forces: vec![Vector6::zeros(); nb],
+            aba_u: vec![Vector6::zeros(); nb],
+            aba_d: vec![0.0; nb],
+            aba_torque: vec![0.0; nb],
+            aba_bias_accelerations: vec![Motion::ZERO; nb],
+            mass_cholesky: Mat::zeros(nv, nv),
+            coriolis: Mat::zeros(nv, nv),
+            world_subspaces: vec![Motion::ZERO; nb],
+            world_velocities: vec![Motion::ZERO; nb],
+            scratch_forces: vec![Force::ZERO; nb],
+        }
+    }
+}

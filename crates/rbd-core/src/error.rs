@@ -1,0 +1,211 @@
+//! Errors and warnings of model loading and state checking.
+
+use std::fmt;
+
+/// A URDF that could not be turned into a [`crate::Model`]: the file (or `<string>`) and what
+/// is wrong with which element.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {kind}")]
+pub struct UrdfError {
+    /// Path of the URDF file, or `<string>` for [`crate::Model::from_urdf_str`].
+    pub file: String,
+    /// What is wrong, naming the link, joint or attribute at fault.
+    pub kind: UrdfErrorKind,
+}
+
+/// What is wrong with a URDF. Every variant names the element at fault.
+#[derive(Debug, thiserror::Error)]
+pub enum UrdfErrorKind {
+    /// The file could not be read.
+    #[error("cannot read file: {0}")]
+    Io(#[source] std::io::Error),
+    /// The text is not a well-formed URDF document (XML syntax, a missing required attribute,
+    /// an unparsable number, an unknown joint type word).
+    #[error("invalid URDF: {0}")]
+    Parse(String),
+    /// XML nested deeper than the loader accepts.
+    #[error("XML nested deeper than {limit} elements")]
+    TooDeep {
+        /// Maximum accepted depth.
+        limit: usize,
+    },
+    /// More links than the loader accepts.
+    #[error("{found} links, more than the limit of {limit}")]
+    TooManyLinks {
+        /// Links in the file.
+        found: usize,
+        /// Maximum accepted.
+        limit: usize,
+    },
+    /// The robot has no `<link>`.
+    #[error("the robot has no <link>")]
+    NoLinks,
+    /// Two links share a name.
+    #[error("duplicate link name '{0}'")]
+    DuplicateLink(String),
+    /// Two joints share a name.
+    #[error("duplicate joint name '{0}'")]
+    DuplicateJoint(String),
+    /// A joint names a parent or child link that does not exist.
+    #[error("joint '{joint}': {role} link '{link}' does not exist")]
+    UnknownLink {
+        /// Joint name.
+        joint: String,
+        /// `parent` or `child`.
+        role: &'static str,
+        /// The missing link name.
+        link: String,
+    },
+    /// A link is the child of two joints.
+    #[error("link '{link}' has two parent joints, '{first}' and '{second}'")]
+    TwoParents {
+        /// Link name.
+        link: String,
+        /// First joint naming it as child.
+        first: String,
+        /// Second joint naming it as child.
+        second: String,
+    },
+    /// More than one link has no parent joint.
+    #[error("more than one root link: {}", .0.join(", "))]
+    MultipleRoots(Vec<String>),
+    /// The joints form a cycle (no root, or links not reachable from the root).
+    #[error("kinematic cycle through link '{0}'")]
+    Cycle(String),
+    /// A joint type the engine does not support.
+    #[error(
+        "joint '{joint}': type '{kind}' is not supported (fixed, revolute, continuous and prismatic are)"
+    )]
+    UnsupportedJoint {
+        /// Joint name.
+        joint: String,
+        /// URDF type word.
+        kind: String,
+    },
+    /// A joint axis of zero length.
+    #[error("joint '{0}': <axis xyz> has zero length")]
+    ZeroAxis(String),
+    /// A number that is NaN or infinite where a finite value is required.
+    #[error("{element}: value {value} is not finite")]
+    NonFinite {
+        /// The element and attribute, e.g. `joint 'elbow' <origin xyz>`.
+        element: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// A negative mass.
+    #[error("link '{link}': negative mass {mass} kg")]
+    NegativeMass {
+        /// Link name.
+        link: String,
+        /// The mass found.
+        mass: f64,
+    },
+    /// A rotational inertia with a negative principal moment.
+    #[error(
+        "link '{link}': <inertia> is not positive semi-definite (smallest principal moment {min_eigenvalue} kg·m²)"
+    )]
+    InertiaNotPsd {
+        /// Link name.
+        link: String,
+        /// Smallest eigenvalue found.
+        min_eigenvalue: f64,
+    },
+    /// A revolute or prismatic joint without `<limit>` (required by the URDF specification).
+    #[error("joint '{0}': a {1} joint needs a <limit> tag")]
+    MissingLimit(String, &'static str),
+    /// Limits that contradict themselves.
+    #[error("joint '{joint}': {message}")]
+    InvalidLimit {
+        /// Joint name.
+        joint: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `<mimic>` tag naming a joint that does not exist.
+    #[error("joint '{joint}': <mimic joint='{target}'> names no joint")]
+    MimicUnknownJoint {
+        /// Joint carrying the tag.
+        joint: String,
+        /// The missing joint name.
+        target: String,
+    },
+}
+
+/// Something odd in a URDF that still loads. Read them with [`crate::Model::warnings`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Warning {
+    /// Principal moments that break `a + b ≥ c`: physically impossible, common in vendor files.
+    TriangleInequality {
+        /// Link name.
+        link: String,
+        /// Principal moments found, kg·m².
+        moments: [f64; 3],
+    },
+    /// A moving body (with everything welded to it) carries no mass: M can be singular.
+    MasslessBody {
+        /// Name of the joint that moves the body.
+        joint: String,
+    },
+    /// A `<mimic>` tag: the joint is kept as an independent DOF.
+    MimicIgnored {
+        /// Joint carrying the tag.
+        joint: String,
+        /// Joint it mimics.
+        mimicked: String,
+    },
+    /// A joint axis that was not of unit length and was normalised.
+    AxisNormalized {
+        /// Joint name.
+        joint: String,
+        /// Length found.
+        norm: f64,
+    },
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Warning::TriangleInequality { link, moments } => write!(
+                f,
+                "link '{link}': principal moments {moments:?} break the triangle inequality"
+            ),
+            Warning::MasslessBody { joint } => {
+                write!(
+                    f,
+                    "joint '{joint}' moves a body without mass: M may be singular"
+                )
+            }
+            Warning::MimicIgnored { joint, mimicked } => write!(
+                f,
+                "joint '{joint}': <mimic joint='{mimicked}'> read; the joint stays an independent DOF"
+            ),
+            Warning::AxisNormalized { joint, norm } => {
+                write!(f, "joint '{joint}': axis of length {norm} normalised")
+            }
+        }
+    }
+}
+
+/// A joint-space vector handed to the engine that does not fit the model.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum StateError {
+    /// Wrong number of entries.
+    #[error("{what}: expected {expected} values (one per joint), found {found}")]
+    Length {
+        /// Which vector (`q`, `v`, `a`, `tau`, …).
+        what: String,
+        /// `model.nv()`.
+        expected: usize,
+        /// Length given.
+        found: usize,
+    },
+    /// A NaN or infinite entry.
+    #[error("{what}: value for joint '{joint}' is not finite")]
+    NonFinite {
+        /// Which vector.
+        what: String,
+        /// Joint at fault.
+        joint: String,
+    },
+}

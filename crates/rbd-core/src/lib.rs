@@ -1,0 +1,53 @@
+//! # rbd-core
+//!
+//! Rigid-body dynamics of fixed-base robot arms and trees loaded from URDF: forward kinematics,
+//! inverse dynamics (RNEA), the joint-space inertia matrix (CRBA), forward dynamics (ABA, and
+//! CRBA + Cholesky as a cross-check), nonlinear effects, gravity torques, energies and the
+//! Coriolis matrix.
+//!
+//! A [`Model`] is immutable after loading; a [`Data`] holds every buffer the algorithms write.
+//! Algorithms are free functions `f(&model, &mut data, q, v, …)` that allocate nothing.
+//!
+//! Units are SI; joint-space vectors are in [`Model::joint_names`] order (depth-first over the
+//! URDF tree, children in file order). Spatial vectors are `[linear; angular]`.
+//! Internally the names follow Featherstone's RBDA: `S` motion subspace, `ⁱX_λ` the transform
+//! from parent λ to body i (here [`Pose::inv_act_motion`] of `data.joint_poses[i]`).
+//!
+//! ```
+//! let model = rbd_core::Model::from_urdf_str(include_str!("../../../robots/planar3.urdf")).unwrap();
+//! let mut data = rbd_core::Data::new(&model);
+//! let m = rbd_core::crba(&model, &mut data, &[std::f64::consts::PI, -std::f64::consts::FRAC_PI_2, 0.0]);
+//! assert!((m[(2, 2)] - 10.0 / 3.0).abs() < 1e-12); // a 10 kg, 1 m rod about its end
+//! ```
+
+pub mod aba;
+pub mod cholesky;
+pub mod coriolis;
+pub mod crba;
+pub mod data;
+pub mod energy;
+pub mod error;
+pub mod forward_dynamics;
+pub mod kinematics;
+pub mod model;
+pub mod rnea;
+pub mod spatial;
+pub mod urdf;
+
+pub use aba::aba;
+pub use coriolis::coriolis_matrix;
+pub use crba::crba;
+pub use data::Data;
+pub use energy::{kinetic_energy, potential_energy};
+pub use error::{StateError, UrdfError, UrdfErrorKind, Warning};
+pub use forward_dynamics::forward_dynamics_cholesky;
+pub use kinematics::{
+    forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
+    frame_placement, motion_subspace,
+};
+pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, JointLimits, Mimic, Model};
+pub use rnea::{gravity_torque, nonlinear_effects, rnea};
+pub use spatial::{Force, Inertia, Motion, Pose};
+
+pub use faer;
+pub use nalgebra;

@@ -1,0 +1,250 @@
+//! The kinematic tree of a fixed-base robot: immutable after loading.
+//!
+//! Bodies are numbered in topological order: body 0 is the fixed base (the URDF root link and
+//! every link welded to it), bodies `1..=nv` each carry one joint, and `parent(i) < i`. Joint
+//! (DOF) `j` moves body `j + 1`; every joint-space vector is in that order, which is the
+//! depth-first order of the URDF tree with children in file order.
+
+use nalgebra::Vector3;
+
+use crate::error::Warning;
+use crate::spatial::{Inertia, Pose};
+
+/// Kind of a joint that carries a degree of freedom.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about the joint axis, with position limits (rad).
+    Revolute,
+    /// Rotation about the joint axis without position limits (rad).
+    Continuous,
+    /// Translation along the joint axis (m).
+    Prismatic,
+}
+
+impl JointKind {
+    /// The URDF `type` attribute of this kind.
+    pub fn urdf_name(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Continuous => "continuous",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+
+    /// Whether the joint rotates (revolute or continuous).
+    #[inline]
+    pub fn is_rotational(self) -> bool {
+        !matches!(self, JointKind::Prismatic)
+    }
+}
+
+/// Joint limits from the URDF `<limit>` tag. Position in rad (revolute) or m (prismatic);
+/// velocity in rad/s or m/s; effort in N·m or N. A continuous joint has ±∞ position limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointLimits {
+    /// Lower position limit.
+    pub lower: f64,
+    /// Upper position limit.
+    pub upper: f64,
+    /// Maximum speed (absolute value); ∞ when unspecified.
+    pub velocity: f64,
+    /// Maximum effort (absolute value); ∞ when unspecified.
+    pub effort: f64,
+}
+
+impl JointLimits {
+    /// No limits at all.
+    pub const NONE: JointLimits = JointLimits {
+        lower: f64::NEG_INFINITY,
+        upper: f64::INFINITY,
+        velocity: f64::INFINITY,
+        effort: f64::INFINITY,
+    };
+
+    /// Whether position `q` lies within `[lower, upper]`.
+    pub fn contains(&self, q: f64) -> bool {
+        q >= self.lower && q <= self.upper
+    }
+}
+
+/// A `<mimic>` tag read from the URDF. The engine keeps the joint an independent DOF (as
+/// Pinocchio does); the tag is kept so that callers can enforce the coupling themselves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mimic {
+    /// Name of the joint this one copies.
+    pub joint: String,
+    /// `q = multiplier * q_mimicked + offset`.
+    pub multiplier: f64,
+    /// Offset, rad or m.
+    pub offset: f64,
+}
+
+/// A joint that carries one degree of freedom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// URDF joint name.
+    pub name: String,
+    /// Revolute, continuous or prismatic.
+    pub kind: JointKind,
+    /// URDF name of the link this joint moves (the child link).
+    pub child_link: String,
+    /// Unit joint axis in the joint (= child body) frame.
+    pub axis: Vector3<f64>,
+    /// Limits from `<limit>`.
+    pub limits: JointLimits,
+    /// The `<mimic>` tag, if any (informational: the joint stays independent).
+    pub mimic: Option<Mimic>,
+}
+
+/// A named frame: every URDF link is one, attached to the body it was merged into.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// URDF link name.
+    pub name: String,
+    /// Body the frame is rigidly attached to (0 = fixed base).
+    pub body: usize,
+    /// Placement of the frame in the body frame.
+    pub placement: Pose,
+}
+
+/// Immutable kinematic and inertial description of a fixed-base robot.
+///
+/// Per-body arrays are indexed by body (`0..nbodies()`); index 0 is the fixed base, whose
+/// entries are placeholders. Per-joint data is indexed by DOF (`0..nv()`), DOF `j` moving body
+/// `j + 1`.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub(crate) name: String,
+    pub(crate) parents: Vec<usize>,
+    pub(crate) joint_placements: Vec<Pose>,
+    pub(crate) kinds: Vec<JointKind>,
+    pub(crate) axes: Vec<Vector3<f64>>,
+    pub(crate) inertias: Vec<Inertia>,
+    pub(crate) joints: Vec<Joint>,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) gravity: Vector3<f64>,
+    pub(crate) warnings: Vec<Warning>,
+}
+
+/// Standard gravity along −z, m/s².
+pub const DEFAULT_GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+impl Model {
+    /// Robot name from the URDF `<robot name>`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Number of degrees of freedom (= length of q, v, a and τ).
+    #[inline]
+    pub fn nv(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Number of bodies including the fixed base (`nv() + 1`).
+    #[inline]
+    pub fn nbodies(&self) -> usize {
+        self.parents.len()
+    }
+
+    /// The moving bodies `1..nbodies()`, in topological order (parents first).
+    #[inline]
+    pub fn bodies(&self) -> std::ops::Range<usize> {
+        1..self.parents.len()
+    }
+
+    /// Parent body of body `i` (body 0 is its own parent).
+    #[inline]
+    pub fn parent(&self, body: usize) -> usize {
+        self.parents[body]
+    }
+
+    /// Placement of body `i`'s joint frame in its parent body's frame at zero joint position.
+    #[inline]
+    pub fn joint_placement(&self, body: usize) -> &Pose {
+        &self.joint_placements[body]
+    }
+
+    /// Spatial inertia of body `i` (links merged through fixed joints included), in its frame.
+    #[inline]
+    pub fn inertia(&self, body: usize) -> &Inertia {
+        &self.inertias[body]
+    }
+
+    /// The joints in DOF order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Joint names in DOF order (the order of every joint-space vector).
+    pub fn joint_names(&self) -> impl ExactSizeIterator<Item = &str> {
+        self.joints.iter().map(|j| j.name.as_str())
+    }
+
+    /// DOF index of the joint called `name`.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Every named frame (one per URDF link).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// Index into [`Model::frames`] of the frame called `name`.
+    pub fn frame_index(&self, name: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == name)
+    }
+
+    /// The frame called `name`.
+    pub fn frame(&self, name: &str) -> Option<&Frame> {
+        self.frames.iter().find(|f| f.name == name)
+    }
+
+    /// Gravity acceleration in world coordinates, m/s². Defaults to (0, 0, −9.81).
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// Sets gravity (world coordinates, m/s²).
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) {
+        self.gravity = gravity;
+    }
+
+    /// Total mass of the moving bodies, kg (the fixed base is not counted).
+    pub fn total_mass(&self) -> f64 {
+        self.bodies().map(|i| self.inertias[i].mass).sum()
+    }
+
+    /// Problems found while loading that did not stop the load (see [`Warning`]).
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// Whether body `ancestor` lies on the path from body `body` to the base (a body is its own
+    /// ancestor).
+    pub fn is_ancestor(&self, ancestor: usize, mut body: usize) -> bool {
+        while body > ancestor {
+            body = self.parents[body];
+        }
+        body == ancestor
+    }
+
+    /// Checks that a joint-space vector has `nv()` finite entries; `what` names it in the error.
+    pub fn check_vector(&self, what: &str, x: &[f64]) -> Result<(), crate::StateError> {
+        if x.len() != self.nv() {
+            return Err(crate::StateError::Length {
+                what: what.to_owned(),
+                expected: self.nv(),
+                found: x.len(),
+            });
+        }
+        if let Some(j) = x.iter().position(|x| !x.is_finite()) {
+            return Err(crate::StateError::NonFinite {
+                what: what.to_owned(),
+                joint: self.joints[j].name.clone(),
+            });
+        }
+        Ok(())
+    }
+}

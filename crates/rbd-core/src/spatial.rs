@@ -1,0 +1,509 @@
+//! Spatial algebra on fixed-size nalgebra types: rigid transforms, motion and force vectors,
+//! spatial inertias.
+//!
+//! Conventions (Featherstone's RBDA, Pinocchio's storage):
+//! - A [`Pose`] `a_M_b` is the placement of frame *b* in frame *a*: `rotation` maps *b*
+//!   coordinates to *a* coordinates and `translation` is *b*'s origin in *a* coordinates.
+//!   [`Pose::act_motion`] maps a motion vector from *b* to *a* coordinates, the inverse maps back.
+//! - A [`Motion`] (twist, spatial velocity or acceleration) has a `linear` part, the velocity of
+//!   the body point at the frame origin, and an `angular` part. A [`Force`] (wrench) has a
+//!   `linear` part (force) and an `angular` part (moment about the frame origin).
+//! - A [`Inertia`] stores mass `m`, first moment `h = m c` (c: centre of mass) and the
+//!   rotational inertia about the frame origin, so that summing two inertias in the same frame
+//!   is a plain sum of fields.
+//!
+//! Every operation is written out on 3-vectors and 3×3 blocks: no general 6×6 products.
+
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// Skew-symmetric cross-product matrix: `skew(a) * b = a × b`.
+#[inline]
+pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// Rigid transform `a_M_b`: placement of frame *b* relative to frame *a* (rotation, then
+/// translation in metres).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Rotation matrix mapping *b* coordinates to *a* coordinates.
+    pub rotation: Matrix3<f64>,
+    /// Origin of *b* expressed in *a* coordinates, metres.
+    pub translation: Vector3<f64>,
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl Pose {
+    /// The identity transform.
+    pub const IDENTITY: Pose = Pose {
+        rotation: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        translation: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// A transform from its rotation matrix and translation (metres).
+    pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
+        Self {
+            rotation,
+            translation,
+        }
+    }
+
+    /// URDF `<origin xyz rpy>`: rotation `Rz(yaw) Ry(pitch) Rx(roll)` (fixed axes), then translation.
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
+        let rotation = *nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).matrix();
+        Self::new(rotation, Vector3::from(xyz))
+    }
+
+    /// Composition `a_M_c = a_M_b * b_M_c`.
+    #[inline]
+    pub fn compose(&self, b_m_c: &Pose) -> Pose {
+        Pose {
+            rotation: self.rotation * b_m_c.rotation,
+            translation: self.translation + self.rotation * b_m_c.translation,
+        }
+    }
+
+    /// The inverse transform `b_M_a`.
+    #[inline]
+    pub fn inverse(&self) -> Pose {
+        let rt = self.rotation.transpose();
+        Pose {
+            rotation: rt,
+            translation: -(rt * self.translation),
+        }
+    }
+
+    /// The 6×6 matrix mapping `[linear; angular]` force vectors from *b* to *a* coordinates;
+    /// its transpose maps motion vectors from *a* to *b*.
+    pub fn force_matrix(&self) -> Matrix6<f64> {
+        let mut x = Matrix6::zeros();
+        x.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
+        x.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotation);
+        x.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(skew(&self.translation) * self.rotation));
+        x
+    }
+
+    /// Maps a point from *b* coordinates to *a* coordinates.
+    #[inline]
+    pub fn act_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.rotation * p + self.translation
+    }
+
+    /// Maps a motion vector from *b* coordinates to *a* coordinates.
+    #[inline]
+    pub fn act_motion(&self, m: &Motion) -> Motion {
+        let angular = self.rotation * m.angular;
+        let linear = self.rotation * m.linear + self.translation.cross(&angular);
+        Motion { linear, angular }
+    }
+
+    /// Maps a motion vector from *a* coordinates to *b* coordinates.
+    #[inline]
+    pub fn inv_act_motion(&self, m: &Motion) -> Motion {
+        let rt = self.rotation.transpose();
+        Motion {
+            linear: rt * (m.linear - self.translation.cross(&m.angular)),
+            angular: rt * m.angular,
+        }
+    }
+
+    /// Maps a force vector from *b* coordinates to *a* coordinates.
+    #[inline]
+    pub fn act_force(&self, f: &Force) -> Force {
+        let linear = self.rotation * f.linear;
+        let angular = self.rotation * f.angular + self.translation.cross(&linear);
+        Force { linear, angular }
+    }
+
+    /// Maps a force vector from *a* coordinates to *b* coordinates.
+    #[inline]
+    pub fn inv_act_force(&self, f: &Force) -> Force {
+        let rt = self.rotation.transpose();
+        Force {
+            linear: rt * f.linear,
+            angular: rt * (f.angular - self.translation.cross(&f.linear)),
+        }
+    }
+}
+
+/// Spatial motion vector: `linear` (m/s or m/s², velocity of the point at the frame origin) and
+/// `angular` (rad/s or rad/s²).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motion {
+    /// Linear part.
+    pub linear: Vector3<f64>,
+    /// Angular part.
+    pub angular: Vector3<f64>,
+}
+
+impl Motion {
+    /// The zero motion.
+    pub const ZERO: Motion = Motion {
+        linear: Vector3::new(0.0, 0.0, 0.0),
+        angular: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// A motion from its linear and angular parts.
+    pub fn new(linear: Vector3<f64>, angular: Vector3<f64>) -> Self {
+        Self { linear, angular }
+    }
+
+    /// Motion cross product `self ×ₘ m` (the derivative of `m` moving with velocity `self`).
+    #[inline]
+    pub fn cross_motion(&self, m: &Motion) -> Motion {
+        Motion {
+            linear: self.angular.cross(&m.linear) + self.linear.cross(&m.angular),
+            angular: self.angular.cross(&m.angular),
+        }
+    }
+
+    /// Force cross product `self ×* f`.
+    #[inline]
+    pub fn cross_force(&self, f: &Force) -> Force {
+        Force {
+            linear: self.angular.cross(&f.linear),
+            angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
+        }
+    }
+
+    /// Power pairing `self · f` (W when `self` is a velocity and `f` a wrench).
+    #[inline]
+    pub fn dot(&self, f: &Force) -> f64 {
+        self.linear.dot(&f.linear) + self.angular.dot(&f.angular)
+    }
+
+    /// `self * s` for a scalar `s`.
+    #[inline]
+    pub fn scale(&self, s: f64) -> Motion {
+        Motion {
+            linear: self.linear * s,
+            angular: self.angular * s,
+        }
+    }
+
+    /// `[linear; angular]` as a 6-vector.
+    #[inline]
+    pub fn to_vector6(&self) -> Vector6<f64> {
+        Vector6::new(
+            self.linear.x,
+            self.linear.y,
+            self.linear.z,
+            self.angular.x,
+            self.angular.y,
+            self.angular.z,
+        )
+    }
+
+    /// From a `[linear; angular]` 6-vector.
+    #[inline]
+    pub fn from_vector6(v: &Vector6<f64>) -> Motion {
+        Motion {
+            linear: v.fixed_rows::<3>(0).into_owned(),
+            angular: v.fixed_rows::<3>(3).into_owned(),
+        }
+    }
+
+    /// `[linear; angular]` as an array.
+    pub fn to_array(&self) -> [f64; 6] {
+        [
+            self.linear.x,
+            self.linear.y,
+            self.linear.z,
+            self.angular.x,
+            self.angular.y,
+            self.angular.z,
+        ]
+    }
+}
+
+impl std::ops::Add for Motion {
+    type Output = Motion;
+    #[inline]
+    fn add(self, o: Motion) -> Motion {
+        Motion {
+            linear: self.linear + o.linear,
+            angular: self.angular + o.angular,
+        }
+    }
+}
+
+impl std::ops::Sub for Motion {
+    type Output = Motion;
+    #[inline]
+    fn sub(self, o: Motion) -> Motion {
+        Motion {
+            linear: self.linear - o.linear,
+            angular: self.angular - o.angular,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Motion {
+    #[inline]
+    fn add_assign(&mut self, o: Motion) {
+        self.linear += o.linear;
+        self.angular += o.angular;
+    }
+}
+
+/// Spatial force vector (wrench): `linear` force in N and `angular` moment about the frame
+/// origin in N·m.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Force {
+    /// Force, N.
+    pub linear: Vector3<f64>,
+    /// Moment about the frame origin, N·m.
+    pub angular: Vector3<f64>,
+}
+
+impl Force {
+    /// The zero force.
+    pub const ZERO: Force = Force {
+        linear: Vector3::new(0.0, 0.0, 0.0),
+        angular: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// A force from its linear and angular parts.
+    pub fn new(linear: Vector3<f64>, angular: Vector3<f64>) -> Self {
+        Self { linear, angular }
+    }
+
+    /// `[linear; angular]` as a 6-vector.
+    #[inline]
+    pub fn to_vector6(&self) -> Vector6<f64> {
+        Vector6::new(
+            self.linear.x,
+            self.linear.y,
+            self.linear.z,
+            self.angular.x,
+            self.angular.y,
+            self.angular.z,
+        )
+    }
+
+    /// From a `[linear; angular]` 6-vector.
+    #[inline]
+    pub fn from_vector6(v: &Vector6<f64>) -> Force {
+        Force {
+            linear: v.fixed_rows::<3>(0).into_owned(),
+            angular: v.fixed_rows::<3>(3).into_owned(),
+        }
+    }
+
+    /// `self * s` for a scalar `s`.
+    #[inline]
+    pub fn scale(&self, s: f64) -> Force {
+        Force {
+            linear: self.linear * s,
+            angular: self.angular * s,
+        }
+    }
+}
+
+impl std::ops::Add for Force {
+    type Output = Force;
+    #[inline]
+    fn add(self, o: Force) -> Force {
+        Force {
+            linear: self.linear + o.linear,
+            angular: self.angular + o.angular,
+        }
+    }
+}
+
+impl std::ops::Sub for Force {
+    type Output = Force;
+    #[inline]
+    fn sub(self, o: Force) -> Force {
+        Force {
+            linear: self.linear - o.linear,
+            angular: self.angular - o.angular,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Force {
+    #[inline]
+    fn add_assign(&mut self, o: Force) {
+        self.linear += o.linear;
+        self.angular += o.angular;
+    }
+}
+
+/// Spatial inertia of a rigid body in some frame: mass (kg), first moment `h = m c` (kg·m) and
+/// rotational inertia about the frame origin (kg·m²).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Mass, kg.
+    pub mass: f64,
+    /// First mass moment `m c`, kg·m, with `c` the centre of mass in this frame.
+    pub first_moment: Vector3<f64>,
+    /// Rotational inertia about the frame origin (not the centre of mass), kg·m².
+    pub rotational: Matrix3<f64>,
+}
+
+impl Default for Inertia {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
+
+impl Inertia {
+    /// A massless body.
+    pub const ZERO: Inertia = Inertia {
+        mass: 0.0,
+        first_moment: Vector3::new(0.0, 0.0, 0.0),
+        rotational: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// Inertia from mass `m`, centre of mass `com` and the rotational inertia `inertia_com` about
+    /// the centre of mass, all in this frame's axes.
+    pub fn from_com(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> Self {
+        let c = skew(&com);
+        Self {
+            mass,
+            first_moment: com * mass,
+            rotational: inertia_com - c * c * mass,
+        }
+    }
+
+    /// Centre of mass in this frame, metres (origin for a massless body).
+    pub fn com(&self) -> Vector3<f64> {
+        if self.mass > 0.0 {
+            self.first_moment / self.mass
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// Rotational inertia about the centre of mass, kg·m².
+    pub fn inertia_about_com(&self) -> Matrix3<f64> {
+        let c = skew(&self.com());
+        self.rotational + c * c * self.mass
+    }
+
+    /// Momentum `I v` of a body moving with spatial velocity `v` (or the force `I a`).
+    #[inline]
+    pub fn mul_motion(&self, v: &Motion) -> Force {
+        Force {
+            linear: v.linear * self.mass - self.first_moment.cross(&v.angular),
+            angular: self.rotational * v.angular + self.first_moment.cross(&v.linear),
+        }
+    }
+
+    /// This inertia expressed in frame *a*, given `a_M_b` with `self` in frame *b*.
+    #[inline]
+    pub fn transformed_by(&self, a_m_b: &Pose) -> Inertia {
+        let r = &a_m_b.rotation;
+        let p = &a_m_b.translation;
+        let rh = r * self.first_moment;
+        let sp = skew(p);
+        let srh = skew(&rh);
+        Inertia {
+            mass: self.mass,
+            first_moment: rh + p * self.mass,
+            rotational: r * self.rotational * r.transpose()
+                - srh * sp
+                - sp * srh
+                - sp * sp * self.mass,
+        }
+    }
+
+    /// The 6×6 matrix of this inertia in `[linear; angular]` order: `f = I v`.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        let h = skew(&self.first_moment);
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * self.mass));
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-h));
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&h);
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotational);
+        m
+    }
+}
+
+impl std::ops::Add for Inertia {
+    type Output = Inertia;
+    #[inline]
+    fn add(self, o: Inertia) -> Inertia {
+        Inertia {
+            mass: self.mass + o.mass,
+            first_moment: self.first_moment + o.first_moment,
+            rotational: self.rotational + o.rotational,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Inertia {
+    #[inline]
+    fn add_assign(&mut self, o: Inertia) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        self.rotational += o.rotational;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pose() -> Pose {
+        Pose::from_xyz_rpy([0.3, -0.2, 0.5], [0.4, -1.1, 2.0])
+    }
+
+    #[test]
+    fn inverse_undoes_compose() {
+        let p = pose();
+        let id = p.compose(&p.inverse());
+        assert!((id.rotation - Matrix3::identity()).norm() < 1e-14);
+        assert!(id.translation.norm() < 1e-14);
+    }
+
+    #[test]
+    fn power_is_frame_invariant() {
+        let p = pose();
+        let v = Motion::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.1, 0.7));
+        let f = Force::new(Vector3::new(0.2, -1.0, 0.4), Vector3::new(3.0, 0.0, -2.0));
+        let before = v.dot(&f);
+        let after = p.act_motion(&v).dot(&p.act_force(&f));
+        assert!((before - after).abs() < 1e-12);
+        let back = p.inv_act_motion(&p.act_motion(&v));
+        assert!((back - v).linear.norm() + (back - v).angular.norm() < 1e-14);
+        let back = p.inv_act_force(&p.act_force(&f));
+        assert!((back - f).linear.norm() + (back - f).angular.norm() < 1e-14);
+    }
+
+    #[test]
+    fn transformed_inertia_gives_transformed_momentum() {
+        let p = pose();
+        let i = Inertia::from_com(
+            2.5,
+            Vector3::new(0.1, 0.2, -0.3),
+            Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.4, 0.03, 0.02, 0.03, 0.5),
+        );
+        let v = Motion::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.1, 0.7));
+        let direct = p.act_force(&i.mul_motion(&v));
+        let via = i.transformed_by(&p).mul_motion(&p.act_motion(&v));
+        assert!((direct - via).linear.norm() + (direct - via).angular.norm() < 1e-12);
+        let back = i.transformed_by(&p).transformed_by(&p.inverse());
+        assert!((back.rotational - i.rotational).norm() < 1e-12);
+        assert!((back.inertia_about_com() - i.inertia_about_com()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn cross_products_are_dual() {
+        // (v ×ₘ m) · f = −m · (v ×* f)
+        let v = Motion::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.1, 0.7));
+        let m = Motion::new(Vector3::new(0.3, -0.2, 0.9), Vector3::new(1.5, -0.4, 0.2));
+        let f = Force::new(Vector3::new(0.2, -1.0, 0.4), Vector3::new(3.0, 0.0, -2.0));
+        let lhs = v.cross_motion(&m).dot(&f);
+        let rhs = -m.dot(&v.cross_force(&f));
+        assert!((lhs - rhs).abs() < 1e-12);
+    }
+}

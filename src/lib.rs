@@ -1,0 +1,1 @@
+pub use rbd_core as core;
