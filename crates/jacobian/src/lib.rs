@@ -1,0 +1,1 @@
+//! Frame Jacobians (work in progress).

@@ -1,0 +1,1 @@
+//! Redundancy resolution (work in progress).
