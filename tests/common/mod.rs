@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests: fixture loading and comparisons.
 #![allow(dead_code)]
 
+pub mod random_robot;
+
 use std::path::PathBuf;
 
 use serde::Deserialize;

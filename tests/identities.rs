@@ -1,0 +1,164 @@
+//! Physics identities on random chains and trees (not only the shipped URDFs):
+//! M symmetric positive definite, RNEA = M a + N, ABA ∘ RNEA = id, ABA = CRBA + Cholesky,
+//! Ṁ − 2C skew-symmetric, C q̇ + g = N, kinetic energy = ½ q̇ᵀ M q̇, g = ∂V/∂q.
+
+mod common;
+
+use common::random_robot::model_and_state;
+use common::{assert_close, mat_rows};
+use proptest::prelude::*;
+use rbd_core::{
+    Data, Model, aba, cholesky, coriolis_matrix, crba, forward_dynamics_cholesky, gravity_torque,
+    kinetic_energy, nonlinear_effects, potential_energy, rnea,
+};
+
+fn mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> faer::Mat<f64> {
+    crba(model, data, q).clone()
+}
+
+fn check_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
+    let n = model.nv();
+    let mut data = Data::new(model);
+    let m = mass_matrix(model, &mut data, q);
+
+    // M symmetric (exactly: the CRBA writes both triangles from one value) and positive definite
+    for i in 0..n {
+        for j in 0..n {
+            assert_eq!(m[(i, j)], m[(j, i)], "M symmetric at ({i}, {j})");
+        }
+    }
+    let mut l = faer::Mat::zeros(n, n);
+    cholesky::factor(m.as_ref(), &mut l).expect("M positive definite");
+
+    // RNEA = M a + N
+    let nle = nonlinear_effects(model, &mut data, q, v).to_vec();
+    let tau = rnea(model, &mut data, q, v, a).to_vec();
+    let ma_n: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|j| m[(i, j)] * a[j]).sum::<f64>() + nle[i])
+        .collect();
+    assert_close("rnea = M a + N", &tau, &ma_n, 1e-11);
+
+    // ABA ∘ RNEA = id, and ABA = CRBA + Cholesky
+    assert_close(
+        "aba(rnea(a)) = a",
+        aba(model, &mut data, q, v, &tau),
+        a,
+        1e-9,
+    );
+    let ddq = aba(model, &mut data, q, v, &tau).to_vec();
+    let chol = forward_dynamics_cholesky(model, &mut data, q, v, &tau).expect("M SPD");
+    assert_close("aba = crba + cholesky", &ddq, chol, 1e-9);
+
+    // C q̇ + g = N
+    let g = gravity_torque(model, &mut data, q).to_vec();
+    let c = coriolis_matrix(model, &mut data, q, v).clone();
+    let cv_g: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|j| c[(i, j)] * v[j]).sum::<f64>() + g[i])
+        .collect();
+    assert_close("C v + g = N", &cv_g, &nle, 1e-11);
+
+    // Ṁ − 2C skew-symmetric, Ṁ by a central difference along v
+    let h = 1e-6;
+    let shifted = |s: f64| -> Vec<f64> { q.iter().zip(v).map(|(q, v)| q + s * v).collect() };
+    let m_plus = mass_matrix(model, &mut data, &shifted(h));
+    let m_minus = mass_matrix(model, &mut data, &shifted(-h));
+    let mut skew_sum = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            let mdot = |i: usize, j: usize| (m_plus[(i, j)] - m_minus[(i, j)]) / (2.0 * h);
+            let s_ij = mdot(i, j) - 2.0 * c[(i, j)];
+            let s_ji = mdot(j, i) - 2.0 * c[(j, i)];
+            skew_sum.push(s_ij + s_ji);
+        }
+    }
+    let scale: Vec<f64> = mat_rows(c.as_ref());
+    let c_norm = scale.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+    let zeros = vec![0.0; n * n];
+    assert_close("Ṁ − 2C skew", &skew_sum, &zeros, 1e-6 * c_norm);
+
+    // kinetic energy = ½ q̇ᵀ M q̇
+    let vmv: f64 = (0..n)
+        .map(|i| (0..n).map(|j| v[i] * m[(i, j)] * v[j]).sum::<f64>())
+        .sum();
+    let ke = kinetic_energy(model, &mut data, q, v);
+    assert_close("kinetic energy", &[ke], &[0.5 * vmv], 1e-11);
+
+    // g(q) = ∂V/∂q by central differences
+    let grad: Vec<f64> = (0..n)
+        .map(|k| {
+            let mut qp = q.to_vec();
+            let mut qm = q.to_vec();
+            qp[k] += h;
+            qm[k] -= h;
+            (potential_energy(model, &mut data, &qp) - potential_energy(model, &mut data, &qm))
+                / (2.0 * h)
+        })
+        .collect();
+    assert_close("g = dV/dq", &g, &grad, 1e-6);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn identities_hold_on_random_chains((model, q, v, a) in model_and_state(1..9, false)) {
+        check_identities(&model, &q, &v, &a);
+    }
+
+    #[test]
+    fn identities_hold_on_random_trees((model, q, v, a) in model_and_state(2..12, true)) {
+        check_identities(&model, &q, &v, &a);
+    }
+}
+
+#[test]
+fn identities_hold_on_shipped_robots() {
+    for file in [
+        "planar3.urdf",
+        "panda_arm.urdf",
+        "panda.urdf",
+        "iiwa.urdf",
+        "ur5.urdf",
+    ] {
+        let model = Model::from_urdf_file(common::robot_path(file)).expect("robot loads");
+        let n = model.nv();
+        let q: Vec<f64> = (0..n).map(|i| 0.3 + 0.17 * i as f64).collect();
+        let v: Vec<f64> = (0..n).map(|i| 0.9 - 0.31 * i as f64).collect();
+        let a: Vec<f64> = (0..n).map(|i| -0.4 + 0.23 * i as f64).collect();
+        check_identities(&model, &q, &v, &a);
+    }
+}
+
+#[test]
+fn fixed_joints_lump_inertia_exactly() {
+    // A rod split into two halves welded by a fixed joint has the dynamics of the whole rod.
+    let whole = r#"<robot name="w"><link name="base"/>
+      <joint name="j" type="continuous"><parent link="base"/><child link="rod"/><axis xyz="0 0 1"/></joint>
+      <link name="rod"><inertial><origin xyz="0.5 0 0"/><mass value="2"/>
+        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.17666666666666667" iyz="0" izz="0.17666666666666667"/></inertial></link>
+    </robot>"#;
+    // Each half: 1 kg, 0.5 m long, I_com = m l²/12 + 0.005 about every axis; the whole rod then
+    // has 2 m l²/12 + 2 m (l/4)² + 0.01 = 2/12 + 0.01 about y and z.
+    let halves = r#"<robot name="h"><link name="base"/>
+      <joint name="j" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint>
+      <link name="a"><inertial><origin xyz="0.25 0 0"/><mass value="1"/>
+        <inertia ixx="0.005" ixy="0" ixz="0" iyy="0.025833333333333333" iyz="0" izz="0.025833333333333333"/></inertial></link>
+      <joint name="weld" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0.5 0 0" rpy="0 0 1.5707963267948966"/></joint>
+      <link name="b"><inertial><origin xyz="0 -0.25 0" rpy="0 0 -1.5707963267948966"/><mass value="1"/>
+        <inertia ixx="0.005" ixy="0" ixz="0" iyy="0.025833333333333333" iyz="0" izz="0.025833333333333333"/></inertial></link>
+    </robot>"#;
+    let whole = Model::from_urdf_str(whole).unwrap();
+    let halves = Model::from_urdf_str(halves).unwrap();
+    assert_eq!(halves.nv(), 1);
+    let (iw, ih) = (whole.inertia(1), halves.inertia(1));
+    assert!((iw.mass - ih.mass).abs() < 1e-14);
+    assert!((iw.first_moment - ih.first_moment).norm() < 1e-14);
+    assert!(
+        (iw.rotational - ih.rotational).norm() < 1e-12,
+        "{iw:?} vs {ih:?}"
+    );
+    // the welded link survives as a frame 0.5 m along the rod, rotated by 90° about z
+    let b = halves.frame("b").unwrap();
+    assert_eq!(b.body, 1);
+    assert!((b.placement.translation - nalgebra::Vector3::new(0.5, 0.0, 0.0)).norm() < 1e-15);
+}
