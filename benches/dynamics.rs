@@ -1,1 +1,142 @@
-fn main() {}
+//! Criterion benches of the dynamics core on planar3 and the 7-DOF arms, over 1000 random
+//! states prepared in advance (q within joint limits, v and a in [−2, 2]).
+//!
+//! `cargo bench --bench dynamics` (options after `--`, e.g. `-- rnea`).
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rbd_core::{Data, Model};
+
+const STATES: usize = 1000;
+
+/// Deterministic uniform numbers in [0, 1) (splitmix64), so every run times the same states.
+struct Uniform(u64);
+
+impl Uniform {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+struct States {
+    q: Vec<Vec<f64>>,
+    v: Vec<Vec<f64>>,
+    a: Vec<Vec<f64>>,
+}
+
+fn states(model: &Model) -> States {
+    let mut rng = Uniform(20241212);
+    let mut q = Vec::with_capacity(STATES);
+    let mut v = Vec::with_capacity(STATES);
+    let mut a = Vec::with_capacity(STATES);
+    for _ in 0..STATES {
+        q.push(
+            model
+                .joints()
+                .iter()
+                .map(|j| {
+                    let lo = j.limits.lower.max(-std::f64::consts::PI);
+                    let hi = j.limits.upper.min(std::f64::consts::PI);
+                    rng.range(lo, hi)
+                })
+                .collect(),
+        );
+        v.push((0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect());
+        a.push((0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect());
+    }
+    States { q, v, a }
+}
+
+fn robot(file: &str) -> Model {
+    let path = format!("{}/robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    Model::from_urdf_file(path).expect("shipped robot loads")
+}
+
+fn bench_robot(c: &mut Criterion, name: &str, file: &str) {
+    let model = robot(file);
+    let s = states(&model);
+    let mut data = Data::new(&model);
+    let mut group = c.benchmark_group(name);
+    let mut k = 0usize;
+    let mut next = || {
+        k = (k + 1) % STATES;
+        k
+    };
+    group.bench_function("fk", |b| {
+        b.iter(|| {
+            let i = next();
+            rbd_core::forward_kinematics(&model, &mut data, black_box(&s.q[i]));
+            black_box(&data.placements);
+        })
+    });
+    group.bench_function("rnea", |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(rbd_core::rnea(
+                &model,
+                &mut data,
+                black_box(&s.q[i]),
+                black_box(&s.v[i]),
+                black_box(&s.a[i]),
+            ));
+        })
+    });
+    group.bench_function("nle", |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(rbd_core::nonlinear_effects(
+                &model,
+                &mut data,
+                black_box(&s.q[i]),
+                black_box(&s.v[i]),
+            ));
+        })
+    });
+    group.bench_function("crba", |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(rbd_core::crba(&model, &mut data, black_box(&s.q[i])));
+        })
+    });
+    group.bench_function("aba", |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(rbd_core::aba(
+                &model,
+                &mut data,
+                black_box(&s.q[i]),
+                black_box(&s.v[i]),
+                black_box(&s.a[i]),
+            ));
+        })
+    });
+    group.bench_function("coriolis", |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(rbd_core::coriolis_matrix(
+                &model,
+                &mut data,
+                black_box(&s.q[i]),
+                black_box(&s.v[i]),
+            ));
+        })
+    });
+    group.finish();
+}
+
+fn dynamics(c: &mut Criterion) {
+    bench_robot(c, "planar3", "planar3.urdf");
+    bench_robot(c, "panda_arm", "panda_arm.urdf");
+    bench_robot(c, "iiwa", "iiwa.urdf");
+}
+
+criterion_group!(benches, dynamics);
+criterion_main!(benches);
