@@ -1,1 +1,12 @@
+//! # rbd
+//!
+//! Rigid-body dynamics for robot arms loaded from URDF, and acceleration-level redundancy
+//! resolution. This facade re-exports the workspace crates:
+//!
+//! - [`core`] (`rbd-core`): model from URDF, spatial algebra, FK, RNEA, CRBA, ABA, energies.
+//! - [`jacobian`] (`rbd-jacobian`): frame Jacobians, J̇q̇, tasks, full-row-rank minors, aspects.
+//! - [`resolve`] (`rbd-resolve`): SVD pseudoinverses and the redundancy-resolution strategies.
+
 pub use rbd_core as core;
+pub use rbd_jacobian as jacobian;
+pub use rbd_resolve as resolve;
