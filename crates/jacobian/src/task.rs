@@ -1,0 +1,302 @@
+//! A Cartesian task on one frame: a chosen subset of the six
+//! [`ReferenceFrame::LocalWorldAligned`] rows `[vx, vy, vz, ωx, ωy, ωz]` (world axes, frame
+//! origin). It gives the m×n task Jacobian J, the task bias acceleration J̇q̇, the task velocity
+//! and position — everything `ẍ = J q̈ + J̇ q̇` (paper Eq. 1) and a resolved-acceleration
+//! controller need. All buffers are sized by the constructor; the per-step methods allocate
+//! nothing.
+//!
+//! **Position of an orientation row.** An orientation has no coordinates that can be
+//! subtracted, so [`Task::position`] refuses a task with an angular row
+//! ([`JacobianError::OrientationHasNoPosition`]). For such tasks use [`Task::pose_error`]: its
+//! angular rows are the rotation vector `log(R_target Rᵀ)` (world axes, rad), which is zero
+//! exactly when the orientation is on target and whose rate is `ω_target − ω` to first order,
+//! so it can stand in for `e = x_d − x` in `K_p e` for the angular rows.
+
+use faer::{Mat, MatRef};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+use rbd_core::spatial::Pose;
+use rbd_core::{Data, Model, frame_placement};
+
+use crate::bias_acceleration::frame_bias_acceleration;
+use crate::error::JacobianError;
+use crate::jacobian::{ReferenceFrame, checked_frame, frame_id, frame_jacobian};
+use crate::jacobian_derivative::FrameTwist;
+
+/// One row of a 6D local-world-aligned quantity: the linear rows are the frame origin's
+/// x, y, z (m, m/s, m/s²), the angular rows the rotation about the world x, y, z axes (rad/s,
+/// rad/s²).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TaskRow {
+    /// Frame origin along world x.
+    LinearX,
+    /// Frame origin along world y.
+    LinearY,
+    /// Frame origin along world z.
+    LinearZ,
+    /// Rotation about world x.
+    AngularX,
+    /// Rotation about world y.
+    AngularY,
+    /// Rotation about world z.
+    AngularZ,
+}
+
+impl TaskRow {
+    /// The six rows in `[linear; angular]` order.
+    pub const ALL: [TaskRow; 6] = [
+        TaskRow::LinearX,
+        TaskRow::LinearY,
+        TaskRow::LinearZ,
+        TaskRow::AngularX,
+        TaskRow::AngularY,
+        TaskRow::AngularZ,
+    ];
+
+    /// Row index 0…5 in a `[linear; angular]` 6-vector or 6×n Jacobian.
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Whether this is one of the three angular rows.
+    pub const fn is_angular(self) -> bool {
+        self.index() >= 3
+    }
+}
+
+/// A task on one frame selecting m of the six local-world-aligned rows; owns its workspace.
+#[derive(Clone, Debug)]
+pub struct Task {
+    frame: usize,
+    frame_name: String,
+    rows: Vec<TaskRow>,
+    full_jacobian: Mat<f64>,
+    jacobian: Mat<f64>,
+    bias: Vec<f64>,
+    velocity: Vec<f64>,
+    position: Vec<f64>,
+    error: Vec<f64>,
+}
+
+impl Task {
+    /// A task on the frame (URDF link) `frame` selecting `rows`, in the given order
+    /// (m = `rows.len()`, 1…6, no repeats).
+    pub fn new(model: &Model, frame: &str, rows: &[TaskRow]) -> Result<Task, JacobianError> {
+        let index = frame_id(model, frame)?;
+        if rows.is_empty() {
+            return Err(JacobianError::EmptyTask {
+                frame: frame.to_owned(),
+            });
+        }
+        for (k, row) in rows.iter().enumerate() {
+            if rows[..k].contains(row) {
+                return Err(JacobianError::DuplicateTaskRow {
+                    frame: frame.to_owned(),
+                    row: *row,
+                });
+            }
+        }
+        let (m, n) = (rows.len(), model.nv());
+        Ok(Task {
+            frame: index,
+            frame_name: frame.to_owned(),
+            rows: rows.to_vec(),
+            full_jacobian: Mat::zeros(6, n),
+            jacobian: Mat::zeros(m, n),
+            bias: vec![0.0; m],
+            velocity: vec![0.0; m],
+            position: vec![0.0; m],
+            error: vec![0.0; m],
+        })
+    }
+
+    /// Planar position (x, y) of the frame origin, m = 2: the paper's task for the 3-link arm.
+    pub fn planar_position(model: &Model, frame: &str) -> Result<Task, JacobianError> {
+        Self::new(model, frame, &[TaskRow::LinearX, TaskRow::LinearY])
+    }
+
+    /// 3D position (x, y, z) of the frame origin, m = 3.
+    pub fn position_3d(model: &Model, frame: &str) -> Result<Task, JacobianError> {
+        Self::new(model, frame, &TaskRow::ALL[..3])
+    }
+
+    /// Full pose (position and orientation), m = 6, rows in `[linear; angular]` order.
+    pub fn full_pose(model: &Model, frame: &str) -> Result<Task, JacobianError> {
+        Self::new(model, frame, &TaskRow::ALL)
+    }
+
+    /// Task dimension m.
+    pub fn dim(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Number of joints n (columns of the task Jacobian).
+    pub fn nv(&self) -> usize {
+        self.jacobian.ncols()
+    }
+
+    /// The selected rows, in task order.
+    pub fn rows(&self) -> &[TaskRow] {
+        &self.rows
+    }
+
+    /// Index of the task frame in `model.frames()`.
+    pub fn frame(&self) -> usize {
+        self.frame
+    }
+
+    /// Name of the task frame (URDF link).
+    pub fn frame_name(&self) -> &str {
+        &self.frame_name
+    }
+
+    /// The m×n task Jacobian (selected rows of the local-world-aligned frame Jacobian; m/s or
+    /// rad/s per unit joint speed) at the placements of the last forward kinematics.
+    pub fn jacobian(
+        &mut self,
+        model: &Model,
+        data: &Data,
+    ) -> Result<MatRef<'_, f64>, JacobianError> {
+        frame_jacobian(
+            model,
+            data,
+            self.frame,
+            ReferenceFrame::LocalWorldAligned,
+            self.full_jacobian.as_mut(),
+        )?;
+        for (k, row) in self.rows.iter().enumerate() {
+            for c in 0..self.jacobian.ncols() {
+                self.jacobian[(k, c)] = self.full_jacobian[(row.index(), c)];
+            }
+        }
+        Ok(self.jacobian.as_ref())
+    }
+
+    /// Task bias acceleration J̇q̇ (length m; m/s² or rad/s²): the selected rows of
+    /// [`frame_bias_acceleration`]. Needs [`rbd_core::forward_kinematics_velocity`] first.
+    pub fn bias_acceleration(
+        &mut self,
+        model: &Model,
+        data: &Data,
+    ) -> Result<&[f64], JacobianError> {
+        let a = frame_bias_acceleration(model, data, self.frame)?.to_array();
+        for (out, row) in self.bias.iter_mut().zip(&self.rows) {
+            *out = a[row.index()];
+        }
+        Ok(&self.bias)
+    }
+
+    /// Task velocity ẋ = J q̇ (length m; m/s or rad/s, world axes), read from the body
+    /// velocities of the last [`rbd_core::forward_kinematics_velocity`].
+    pub fn velocity(&mut self, model: &Model, data: &Data) -> Result<&[f64], JacobianError> {
+        let f = checked_frame(model, self.frame)?;
+        let world_m_frame = frame_placement(model, data, self.frame);
+        let twist = FrameTwist::new(&world_m_frame, &f.placement, &data.velocities[f.body]);
+        let v = [
+            twist.origin_velocity.x,
+            twist.origin_velocity.y,
+            twist.origin_velocity.z,
+            twist.world.angular.x,
+            twist.world.angular.y,
+            twist.world.angular.z,
+        ];
+        for (out, row) in self.velocity.iter_mut().zip(&self.rows) {
+            *out = v[row.index()];
+        }
+        Ok(&self.velocity)
+    }
+
+    /// Task position x(q) (length m, metres, world axes): the selected coordinates of the frame
+    /// origin. Refused for a task with an angular row (see the [module documentation](self)).
+    pub fn position(&mut self, model: &Model, data: &Data) -> Result<&[f64], JacobianError> {
+        checked_frame(model, self.frame)?;
+        if let Some(row) = self.rows.iter().find(|r| r.is_angular()) {
+            return Err(JacobianError::OrientationHasNoPosition {
+                frame: self.frame_name.clone(),
+                row: *row,
+            });
+        }
+        let p = frame_placement(model, data, self.frame).translation;
+        for (out, row) in self.position.iter_mut().zip(&self.rows) {
+            *out = p[row.index()];
+        }
+        Ok(&self.position)
+    }
+
+    /// Task error towards the world pose `target` (length m): linear rows `p_target − p` (m),
+    /// angular rows the components of [`orientation_error`]`(R_target, R)` (rad, world axes).
+    /// Works for every task, including those with orientation rows.
+    pub fn pose_error(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        target: &Pose,
+    ) -> Result<&[f64], JacobianError> {
+        checked_frame(model, self.frame)?;
+        let pose = frame_placement(model, data, self.frame);
+        let dp = target.translation - pose.translation;
+        let needs_rotation = self.rows.iter().any(|r| r.is_angular());
+        let dr = if needs_rotation {
+            orientation_error(&target.rotation, &pose.rotation)
+        } else {
+            Vector3::zeros()
+        };
+        let e = [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z];
+        for (out, row) in self.error.iter_mut().zip(&self.rows) {
+            *out = e[row.index()];
+        }
+        Ok(&self.error)
+    }
+}
+
+/// Orientation error `log(R_target Rᵀ)` as a rotation vector in world axes (rad): the axis
+/// times the angle (0…π) of the rotation that carries `current` onto `target`. Both inputs are
+/// rotation matrices (frame axes in world coordinates). Accurate for tiny angles and
+/// well-defined at π (one of the two opposite axes is returned). Allocates nothing.
+pub fn orientation_error(target: &Matrix3<f64>, current: &Matrix3<f64>) -> Vector3<f64> {
+    let r = Rotation3::from_matrix_unchecked(target * current.transpose());
+    let q = UnitQuaternion::from_rotation_matrix(&r);
+    let (w, v) = (q.w, q.imag());
+    // q and −q are the same rotation: take w ≥ 0 so that the angle is in [0, π]
+    let (w, v) = if w < 0.0 { (-w, -v) } else { (w, v) };
+    let s = v.norm();
+    if s < 1e-300 {
+        return 2.0 * v;
+    }
+    let angle = 2.0 * s.atan2(w);
+    v * (angle / s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orientation_error_recovers_rotation_vectors() {
+        for rv in [
+            Vector3::new(0.3, -0.2, 0.9),
+            Vector3::new(1e-9, 2e-9, -3e-9),
+            Vector3::new(0.0, 0.0, std::f64::consts::PI - 1e-7),
+            Vector3::new(0.0, 0.0, 0.0),
+        ] {
+            let current = *Rotation3::from_euler_angles(0.4, -1.0, 2.2).matrix();
+            let target = Rotation3::new(rv).matrix() * current;
+            let e = orientation_error(&target, &current);
+            assert!((e - rv).norm() <= 1e-15 + 1e-9 * rv.norm(), "{e} vs {rv}");
+        }
+        // at exactly π the axis is determined up to sign
+        let current = Matrix3::identity();
+        let target = *Rotation3::new(Vector3::new(0.0, std::f64::consts::PI, 0.0)).matrix();
+        let e = orientation_error(&target, &current);
+        assert!(
+            (e.abs() - Vector3::new(0.0, std::f64::consts::PI, 0.0)).norm() < 1e-12,
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn task_rows() {
+        assert_eq!(TaskRow::ALL.map(TaskRow::index), [0, 1, 2, 3, 4, 5]);
+        assert!(!TaskRow::LinearZ.is_angular());
+        assert!(TaskRow::AngularX.is_angular());
+    }
+}
