@@ -7,6 +7,8 @@
 //! - [`jacobian`] (`rbd-jacobian`): frame Jacobians, J̇q̇, tasks, full-row-rank minors, aspects.
 //! - [`resolve`] (`rbd-resolve`): SVD pseudoinverses and the redundancy-resolution strategies.
 
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 pub use rbd_core as core;
-pub use rbd_jacobian as jacobian;
-pub use rbd_resolve as resolve;

@@ -1,6 +1,7 @@
 //! Physics identities on random chains and trees (not only the shipped URDFs):
 //! M symmetric positive definite, RNEA = M a + N, ABA ∘ RNEA = id, ABA = CRBA + Cholesky,
-//! Ṁ − 2C skew-symmetric, C q̇ + g = N, kinetic energy = ½ q̇ᵀ M q̇, g = ∂V/∂q.
+//! Ṁ − 2C skew-symmetric, C q̇ + g = N, kinetic energy = ½ q̇ᵀ M q̇, g = ∂V/∂q, and FK
+//! accelerations = d/dt of FK velocities.
 
 mod common;
 
@@ -8,8 +9,9 @@ use common::random_robot::model_and_state;
 use common::{assert_close, mat_rows};
 use proptest::prelude::*;
 use rbd_core::{
-    Data, Model, aba, cholesky, coriolis_matrix, crba, forward_dynamics_cholesky, gravity_torque,
-    kinetic_energy, nonlinear_effects, potential_energy, rnea,
+    Data, Model, aba, cholesky, coriolis_matrix, crba, forward_dynamics_cholesky,
+    forward_kinematics_acceleration, forward_kinematics_velocity, gravity_torque, kinetic_energy,
+    nonlinear_effects, potential_energy, rnea,
 };
 
 fn mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> faer::Mat<f64> {
@@ -95,6 +97,29 @@ fn check_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
         })
         .collect();
     assert_close("g = dV/dq", &g, &grad, 1e-6);
+
+    // FK accelerations are the time derivative of the body velocities (body frames) along
+    // q(t) = q + t v + ½ t² a, by a central difference
+    forward_kinematics_acceleration(model, &mut data, q, v, a);
+    let accelerations = data.accelerations.clone();
+    let mut velocities_at = |t: f64| {
+        let qt: Vec<f64> = (0..n)
+            .map(|i| q[i] + t * v[i] + 0.5 * t * t * a[i])
+            .collect();
+        let vt: Vec<f64> = (0..n).map(|i| v[i] + t * a[i]).collect();
+        forward_kinematics_velocity(model, &mut data, &qt, &vt);
+        data.velocities.clone()
+    };
+    let (plus, minus) = (velocities_at(h), velocities_at(-h));
+    for i in model.bodies() {
+        let fd = (plus[i] - minus[i]).scale(0.5 / h);
+        assert_close(
+            "FK acceleration",
+            &accelerations[i].to_array(),
+            &fd.to_array(),
+            1e-6,
+        );
+    }
 }
 
 proptest! {
