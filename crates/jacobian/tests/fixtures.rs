@@ -1,0 +1,191 @@
+//! Cross-validation against Pinocchio 4.1 (tests/fixtures/*.json at the workspace root): J in
+//! World, LocalWorldAligned and Local, J̇ (LWA) and J̇q̇ of each file's `ee_frame`, for every
+//! sample, to ‖err‖∞ ≤ 1e-9 · max(1, ‖ref‖∞).
+
+mod common;
+
+use common::json::Json;
+use common::{column, mat_from_rows, max_abs, max_abs_diff};
+use faer::Mat;
+use rbd_core::{Data, Model, forward_kinematics_velocity, frame_placement};
+use rbd_jacobian::{
+    ReferenceFrame, Task, frame_bias_acceleration, frame_id, frame_jacobian,
+    frame_jacobian_time_derivative,
+};
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures");
+const TOLERANCE: f64 = 1e-9;
+
+/// Largest relative error seen per quantity, reported with `--nocapture`.
+#[derive(Default)]
+struct Worst {
+    names: Vec<&'static str>,
+    errors: Vec<f64>,
+}
+
+impl Worst {
+    fn check(&mut self, robot: &str, sample: usize, what: &'static str, err: f64, scale: f64) {
+        let rel = err / scale.max(1.0);
+        assert!(
+            rel <= TOLERANCE,
+            "{robot} sample {sample} {what}: ‖err‖∞ = {err:e} (scale {scale:e}) exceeds {TOLERANCE:e}"
+        );
+        match self.names.iter().position(|n| *n == what) {
+            Some(k) => self.errors[k] = self.errors[k].max(rel),
+            None => {
+                self.names.push(what);
+                self.errors.push(rel);
+            }
+        }
+    }
+}
+
+fn check_robot(file: &str) {
+    let text = std::fs::read_to_string(format!("{FIXTURES}/{file}.json")).unwrap();
+    let fixture = Json::parse(&text).unwrap();
+    let urdf = fixture.get("urdf").as_str();
+    let model = Model::from_urdf_file(format!("{FIXTURES}/urdf/{urdf}")).unwrap();
+    let names: Vec<&str> = fixture
+        .get("joint_names")
+        .as_array()
+        .iter()
+        .map(Json::as_str)
+        .collect();
+    assert_eq!(
+        model.joint_names().collect::<Vec<_>>(),
+        names,
+        "{file}: joint order"
+    );
+    let frame_name = fixture.get("ee_frame").as_str();
+    let frame = frame_id(&model, frame_name).unwrap();
+    let n = model.nv();
+    let mut data = Data::new(&model);
+    let mut jacobian = Mat::<f64>::zeros(6, n);
+    let mut djacobian = Mat::<f64>::zeros(6, n);
+    let mut task = Task::position_3d(&model, frame_name).unwrap();
+    let mut worst = Worst::default();
+    let samples = fixture.get("samples").as_array();
+    assert_eq!(samples.len(), 20, "{file}: sample count");
+    for (k, s) in samples.iter().enumerate() {
+        let (q, v) = (s.get("q").as_vec(), s.get("v").as_vec());
+        forward_kinematics_velocity(&model, &mut data, &q, &v);
+
+        // the frame itself: placement of the end effector
+        let pose = frame_placement(&model, &data, frame);
+        let r_ref = mat_from_rows(&s.get("ee_rotation").as_rows());
+        let r = Mat::from_fn(3, 3, |i, j| pose.rotation[(i, j)]);
+        worst.check(
+            file,
+            k,
+            "ee_rotation",
+            max_abs_diff(r.as_ref(), r_ref.as_ref()),
+            1.0,
+        );
+        let p_ref = s.get("ee_translation").as_vec();
+        let p = task.position(&model, &data).unwrap();
+        let err = (0..3).map(|i| (p[i] - p_ref[i]).abs()).fold(0.0, f64::max);
+        worst.check(
+            file,
+            k,
+            "task position",
+            err,
+            p_ref.iter().fold(0.0, |m, x| m.max(x.abs())),
+        );
+
+        for (reference, key) in [
+            (ReferenceFrame::LocalWorldAligned, "J_lwa"),
+            (ReferenceFrame::World, "J_world"),
+            (ReferenceFrame::Local, "J_local"),
+        ] {
+            frame_jacobian(&model, &data, frame, reference, jacobian.as_mut()).unwrap();
+            let expected = mat_from_rows(&s.get(key).as_rows());
+            worst.check(
+                file,
+                k,
+                key,
+                max_abs_diff(jacobian.as_ref(), expected.as_ref()),
+                max_abs(expected.as_ref()),
+            );
+        }
+
+        frame_jacobian_time_derivative(
+            &model,
+            &data,
+            frame,
+            ReferenceFrame::LocalWorldAligned,
+            djacobian.as_mut(),
+        )
+        .unwrap();
+        let expected = mat_from_rows(&s.get("dJ_lwa").as_rows());
+        worst.check(
+            file,
+            k,
+            "dJ_lwa",
+            max_abs_diff(djacobian.as_ref(), expected.as_ref()),
+            max_abs(expected.as_ref()),
+        );
+
+        let expected = column(&s.get("dJv_lwa").as_vec());
+        let bias = column(
+            &frame_bias_acceleration(&model, &data, frame)
+                .unwrap()
+                .to_array(),
+        );
+        worst.check(
+            file,
+            k,
+            "dJv_lwa (bias acceleration)",
+            max_abs_diff(bias.as_ref(), expected.as_ref()),
+            max_abs(expected.as_ref()),
+        );
+        let product = &djacobian * column(&v);
+        worst.check(
+            file,
+            k,
+            "dJ_lwa · v",
+            max_abs_diff(product.as_ref(), expected.as_ref()),
+            max_abs(expected.as_ref()),
+        );
+    }
+    for (name, err) in worst.names.iter().zip(&worst.errors) {
+        println!("{file:>16} {name:<28} max relative error {err:.2e}");
+    }
+}
+
+#[test]
+fn planar3_matches_pinocchio() {
+    check_robot("planar3");
+}
+
+#[test]
+fn planar3_gravity_matches_pinocchio() {
+    check_robot("planar3_gravity");
+}
+
+#[test]
+fn panda_arm_matches_pinocchio() {
+    check_robot("panda_arm");
+}
+
+#[test]
+fn panda_tree_matches_pinocchio() {
+    check_robot("panda");
+}
+
+#[test]
+fn ur5_matches_pinocchio() {
+    check_robot("ur5");
+}
+
+#[test]
+fn parses_nested_documents() {
+    let v = Json::parse(r#"{"a": [1, -2.5e-3, [3]], "b": "x\"y\n", "c": {"d": true, "e": null}}"#)
+        .unwrap();
+    assert_eq!(v.get("a").as_array()[1].as_f64(), -2.5e-3);
+    assert_eq!(v.get("a").as_array()[2].as_vec(), vec![3.0]);
+    assert_eq!(v.get("b").as_str(), "x\"y\n");
+    assert_eq!(v.get("c").get("d"), &Json::Bool(true));
+    assert!(Json::parse("[1, 2").is_err());
+    assert!(Json::parse("[1] x").is_err());
+    assert!(Json::parse("[1.2.3]").is_err());
+}
