@@ -2,7 +2,7 @@
 //! RBDA Table 7.1, body-frame form. Writes `data.ddq`; allocates nothing.
 
 use crate::data::Data;
-use crate::kinematics::{joint_pose, motion_subspace};
+use crate::kinematics::{joint_motion, joint_pose, velocity_product};
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -17,10 +17,9 @@ pub fn aba<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], tau: &[f
     for i in model.bodies() {
         let parent = model.parents[i];
         let pose = joint_pose(model, i, q[i - 1]);
-        let vj = motion_subspace(model, i).scale(v[i - 1]);
-        let vi = pose.inv_act_motion(&data.velocities[parent]) + vj;
+        let vi = pose.inv_act_motion(&data.velocities[parent]) + joint_motion(model, i, v[i - 1]);
         let inertia = &model.inertias[i];
-        data.aba_bias_accelerations[i] = vi.cross_motion(&vj);
+        data.aba_bias_accelerations[i] = velocity_product(model, i, &vi, v[i - 1]);
         data.articulated_inertias[i] = inertia.to_matrix();
         data.bias_forces[i] = vi.cross_force(&inertia.mul_motion(&vi)).to_vector6();
         data.velocities[i] = vi;
@@ -29,10 +28,11 @@ pub fn aba<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], tau: &[f
 
     // backward pass: articulated inertias and bias forces, each handed to the parent
     for i in model.bodies().rev() {
-        let s = motion_subspace(model, i).to_vector6();
-        let u_vec = data.articulated_inertias[i] * s;
-        let d = s.dot(&u_vec);
-        let u = tau[i - 1] - s.dot(&data.bias_forces[i]);
+        // S selects one row/column: z of angular (revolute) or of linear (prismatic) motion
+        let k = if model.kinds[i].is_rotational() { 5 } else { 2 };
+        let u_vec = data.articulated_inertias[i].column(k).into_owned();
+        let d = u_vec[k];
+        let u = tau[i - 1] - data.bias_forces[i][k];
         data.aba_u[i] = u_vec;
         data.aba_d[i] = d;
         data.aba_torque[i] = u;
@@ -54,7 +54,7 @@ pub fn aba<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], tau: &[f
         let a_in = data.joint_poses[i].inv_act_motion(&data.accelerations_gravity[parent])
             + data.aba_bias_accelerations[i];
         let ddq = (data.aba_torque[i] - data.aba_u[i].dot(&a_in.to_vector6())) / data.aba_d[i];
-        data.accelerations_gravity[i] = a_in + motion_subspace(model, i).scale(ddq);
+        data.accelerations_gravity[i] = a_in + joint_motion(model, i, ddq);
         data.ddq[i - 1] = ddq;
     }
     &data.ddq

@@ -30,7 +30,8 @@ pub fn factor(m: MatRef<'_, f64>, l: &mut Mat<f64>) -> Result<(), NotPositiveDef
         for k in 0..j {
             pivot -= l[(j, k)] * l[(j, k)];
         }
-        if !(pivot > 0.0) {
+        // also refuses NaN
+        if pivot.is_nan() || pivot <= 0.0 {
             return Err(NotPositiveDefinite { column: j, pivot });
         }
         let d = pivot.sqrt();

@@ -3,9 +3,10 @@
 use std::fmt;
 
 /// A URDF that could not be turned into a [`crate::Model`]: the file (or `<string>`) and what
-/// is wrong with which element.
+/// is wrong with which element. Its `Display` is one line: control characters (a newline in a
+/// link name, say) are written escaped.
 #[derive(Debug, thiserror::Error)]
-#[error("{file}: {kind}")]
+#[error("{}", one_line(file, kind))]
 pub struct UrdfError {
     /// Path of the URDF file, or `<string>` for [`crate::Model::from_urdf_str`].
     pub file: String,
@@ -19,10 +20,39 @@ pub enum UrdfErrorKind {
     /// The file could not be read.
     #[error("cannot read file: {0}")]
     Io(#[source] std::io::Error),
-    /// The text is not a well-formed URDF document (XML syntax, a missing required attribute,
-    /// an unparsable number, an unknown joint type word).
+    /// The text is not a well-formed URDF document: not UTF-8, XML syntax, a root element other
+    /// than `<robot>`, content after `</robot>`, or a defect `urdf-rs` reports.
     #[error("invalid URDF: {0}")]
     Parse(String),
+    /// An attribute whose text is not what the URDF specification asks for (a number, three
+    /// numbers).
+    #[error("{element}: expected {expected}, found '{found}'")]
+    InvalidValue {
+        /// The element and attribute, e.g. `joint 'elbow' <origin xyz>`.
+        element: String,
+        /// What the attribute must hold, e.g. `three numbers`.
+        expected: &'static str,
+        /// The text found (shortened if long).
+        found: String,
+    },
+    /// A required attribute or child element is absent.
+    #[error("{element}: missing {missing}")]
+    Missing {
+        /// The element lacking it, e.g. `joint 'elbow'`.
+        element: String,
+        /// What is missing, e.g. `<parent>` or `attribute 'velocity'`.
+        missing: String,
+    },
+    /// A finite number so large that the dynamics would overflow.
+    #[error("{element}: value {value:e} is larger in magnitude than the limit of {limit:e}")]
+    OutOfRange {
+        /// The element and attribute, e.g. `link 'arm' <mass value>`.
+        element: String,
+        /// The offending value.
+        value: f64,
+        /// Largest magnitude accepted.
+        limit: f64,
+    },
     /// XML nested deeper than the loader accepts.
     #[error("XML nested deeper than {limit} elements")]
     TooDeep {
@@ -72,7 +102,8 @@ pub enum UrdfErrorKind {
     /// The joints form a cycle (no root, or links not reachable from the root).
     #[error("kinematic cycle through link '{0}'")]
     Cycle(String),
-    /// A joint type the engine does not support.
+    /// A joint type the engine does not support (floating, planar, spherical), or a type word
+    /// that URDF does not define.
     #[error(
         "joint '{joint}': type '{kind}' is not supported (fixed, revolute, continuous and prismatic are)"
     )]
@@ -130,6 +161,23 @@ pub enum UrdfErrorKind {
         /// The missing joint name.
         target: String,
     },
+}
+
+/// `file: kind` on one line, control characters escaped.
+fn one_line(file: &str, kind: &UrdfErrorKind) -> String {
+    let text = format!("{file}: {kind}");
+    if !text.chars().any(char::is_control) {
+        return text;
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// Something odd in a URDF that still loads. Read them with [`crate::Model::warnings`].

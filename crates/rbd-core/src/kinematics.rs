@@ -4,48 +4,74 @@
 
 use crate::data::Data;
 use crate::model::{JointKind, Model};
-use crate::spatial::{Motion, Pose};
+use nalgebra::Vector3;
 
-/// Joint frame motion of body `i` at position `q` (rad or m), composed with its placement:
-/// `parent_M_body`.
+use crate::spatial::{Force, Motion, Pose};
+
+/// Placement `parent_M_body` of body `i` at joint position `q` (rad or m): its placement at
+/// zero composed with the joint's turn about (or travel along) the body's z axis.
 #[inline]
 pub(crate) fn joint_pose(model: &Model, body: usize, q: f64) -> Pose {
     let tree = &model.joint_placements[body];
-    let axis = &model.axes[body];
+    let r = &tree.rotation;
     match model.kinds[body] {
         JointKind::Revolute | JointKind::Continuous => {
-            // Rodrigues: R = cos I + sin [a]× + (1 − cos) a aᵀ
+            // R Rz(q): the first two columns turn, the third (the axis) stays
             let (s, c) = q.sin_cos();
-            let t = 1.0 - c;
-            let (x, y, z) = (axis.x, axis.y, axis.z);
-            let r = nalgebra::Matrix3::new(
-                c + t * x * x,
-                t * x * y - s * z,
-                t * x * z + s * y,
-                t * x * y + s * z,
-                c + t * y * y,
-                t * y * z - s * x,
-                t * x * z - s * y,
-                t * y * z + s * x,
-                c + t * z * z,
-            );
-            Pose::new(tree.rotation * r, tree.translation)
+            let (x, y) = (r.column(0), r.column(1));
+            let rotation = nalgebra::Matrix3::from_columns(&[
+                x * c + y * s,
+                y * c - x * s,
+                r.column(2).into_owned(),
+            ]);
+            Pose::new(rotation, tree.translation)
         }
-        JointKind::Prismatic => {
-            Pose::new(tree.rotation, tree.translation + tree.rotation * (axis * q))
-        }
+        JointKind::Prismatic => Pose::new(*r, tree.translation + r.column(2) * q),
     }
 }
 
 /// Motion subspace of body `i`'s joint in the body frame: the spatial velocity of unit joint
-/// speed (`[0; axis]` for a revolute joint, `[axis; 0]` for a prismatic one).
+/// speed, `[0; e_z]` for a revolute joint and `[e_z; 0]` for a prismatic one (the body frame's
+/// z axis is the joint axis).
 #[inline]
 pub fn motion_subspace(model: &Model, body: usize) -> Motion {
-    let axis = model.axes[body];
     if model.kinds[body].is_rotational() {
-        Motion::new(nalgebra::Vector3::zeros(), axis)
+        Motion::new(Vector3::zeros(), Vector3::z())
     } else {
-        Motion::new(axis, nalgebra::Vector3::zeros())
+        Motion::new(Vector3::z(), Vector3::zeros())
+    }
+}
+
+/// Joint velocity `S q̇` of body `i` for joint speed `qd`, body frame.
+#[inline]
+pub(crate) fn joint_motion(model: &Model, body: usize, qd: f64) -> Motion {
+    if model.kinds[body].is_rotational() {
+        Motion::new(Vector3::zeros(), Vector3::new(0.0, 0.0, qd))
+    } else {
+        Motion::new(Vector3::new(0.0, 0.0, qd), Vector3::zeros())
+    }
+}
+
+/// `Sᵀ f`: the joint torque (or force) that wrench `f` (body frame) exerts on body `i`'s joint.
+#[inline]
+pub(crate) fn project(model: &Model, body: usize, f: &Force) -> f64 {
+    if model.kinds[body].is_rotational() {
+        f.angular.z
+    } else {
+        f.linear.z
+    }
+}
+
+/// `v × S q̇`: the velocity-product acceleration of body `i` moving with velocity `v` (body
+/// frame) while its joint turns at speed `qd`. Written out: S has a single unit entry.
+#[inline]
+pub(crate) fn velocity_product(model: &Model, body: usize, v: &Motion, qd: f64) -> Motion {
+    // a × (0, 0, w) = (a.y w, −a.x w, 0)
+    let cross_z = |a: &Vector3<f64>| Vector3::new(a.y * qd, -a.x * qd, 0.0);
+    if model.kinds[body].is_rotational() {
+        Motion::new(cross_z(&v.linear), cross_z(&v.angular))
+    } else {
+        Motion::new(cross_z(&v.angular), Vector3::zeros())
     }
 }
 
@@ -90,10 +116,9 @@ pub fn forward_kinematics_acceleration(
     // forward pass: a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i
     for i in model.bodies() {
         let parent = model.parents[i];
-        let s = motion_subspace(model, i);
         data.accelerations[i] = data.joint_poses[i].inv_act_motion(&data.accelerations[parent])
-            + s.scale(a[i - 1])
-            + data.velocities[i].cross_motion(&s.scale(v[i - 1]));
+            + joint_motion(model, i, a[i - 1])
+            + velocity_product(model, i, &data.velocities[i], v[i - 1]);
     }
 }
 

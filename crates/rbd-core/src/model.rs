@@ -88,7 +88,8 @@ pub struct Joint {
     pub kind: JointKind,
     /// URDF name of the link this joint moves (the child link).
     pub child_link: String,
-    /// Unit joint axis in the joint (= child body) frame.
+    /// Unit joint axis in the child link frame, as the URDF gives it (normalised). The body
+    /// frame the algorithms use has its z axis along it (see [`Model::joint_placement`]).
     pub axis: Vector3<f64>,
     /// Limits from `<limit>`.
     pub limits: JointLimits,
@@ -118,7 +119,6 @@ pub struct Model {
     pub(crate) parents: Vec<usize>,
     pub(crate) joint_placements: Vec<Pose>,
     pub(crate) kinds: Vec<JointKind>,
-    pub(crate) axes: Vec<Vector3<f64>>,
     pub(crate) inertias: Vec<Inertia>,
     pub(crate) joints: Vec<Joint>,
     pub(crate) frames: Vec<Frame>,
@@ -159,7 +159,9 @@ impl Model {
         self.parents[body]
     }
 
-    /// Placement of body `i`'s joint frame in its parent body's frame at zero joint position.
+    /// Placement of body `i`'s frame in its parent body's frame at zero joint position. The body
+    /// frame is the URDF joint frame turned so that its z axis is the joint axis (the identity
+    /// turn when the URDF axis is z); the child link's frame sits in it at a constant rotation.
     #[inline]
     pub fn joint_placement(&self, body: usize) -> &Pose {
         &self.joint_placements[body]

@@ -3,7 +3,7 @@
 //! allocates nothing.
 
 use crate::data::Data;
-use crate::kinematics::{joint_pose, motion_subspace};
+use crate::kinematics::{joint_motion, joint_pose, project, velocity_product};
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -38,16 +38,14 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     for i in model.bodies() {
         let parent = model.parents[i];
         let pose = joint_pose(model, i, q[i - 1]);
-        let s = motion_subspace(model, i);
         let mut vi = pose.inv_act_motion(&data.velocities[parent]);
         let mut ai = pose.inv_act_motion(&data.accelerations_gravity[parent]);
         if let Some(v) = v {
-            let vj = s.scale(v[i - 1]);
-            vi += vj;
-            ai += vi.cross_motion(&vj);
+            vi += joint_motion(model, i, v[i - 1]);
+            ai += velocity_product(model, i, &vi, v[i - 1]);
         }
         if let Some(a) = a {
-            ai += s.scale(a[i - 1]);
+            ai += joint_motion(model, i, a[i - 1]);
         }
         let inertia = &model.inertias[i];
         data.forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
@@ -59,7 +57,7 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     // backward pass: project forces onto joint axes, pass the rest to the parent
     for i in model.bodies().rev() {
         let parent = model.parents[i];
-        data.tau[i - 1] = motion_subspace(model, i).dot(&data.forces[i]);
+        data.tau[i - 1] = project(model, i, &data.forces[i]);
         if parent != 0 {
             let f = data.joint_poses[i].act_force(&data.forces[i]);
             data.forces[parent] += f;

@@ -398,20 +398,29 @@ impl Inertia {
     }
 
     /// This inertia expressed in frame *a*, given `a_M_b` with `self` in frame *b*.
+    ///
+    /// With `h' = R h` and `[a]×[b]× = b aᵀ − (a·b) I`, the rotational inertia about the new
+    /// origin is `R I Rᵀ − m [p]×² − [p]×[h']× − [h']×[p]×`
+    /// `= R I Rᵀ − m (p pᵀ − |p|² I) − (h' pᵀ + p h'ᵀ − 2 (p·h') I)`.
     #[inline]
     pub fn transformed_by(&self, a_m_b: &Pose) -> Inertia {
         let r = &a_m_b.rotation;
         let p = &a_m_b.translation;
-        let rh = r * self.first_moment;
-        let sp = skew(p);
-        let srh = skew(&rh);
+        let m = self.mass;
+        let h = r * self.first_moment;
+        let rotated = r * self.rotational * r.transpose();
+        let diagonal = m * p.norm_squared() + 2.0 * p.dot(&h);
+        let mut rotational = rotated;
+        for row in 0..3 {
+            for col in 0..3 {
+                rotational[(row, col)] -= m * p[row] * p[col] + h[row] * p[col] + p[row] * h[col];
+            }
+            rotational[(row, row)] += diagonal;
+        }
         Inertia {
-            mass: self.mass,
-            first_moment: rh + p * self.mass,
-            rotational: r * self.rotational * r.transpose()
-                - srh * sp
-                - sp * srh
-                - sp * sp * self.mass,
+            mass: m,
+            first_moment: h + p * m,
+            rotational,
         }
     }
 
