@@ -104,10 +104,10 @@ impl AspectTracker {
                 value: bad,
             });
         }
-        if let Some(previous) = self.last_time {
-            if time < previous {
-                return Err(JacobianError::TimeWentBack { time, previous });
-            }
+        if let Some(previous) = self.last_time
+            && time < previous
+        {
+            return Err(JacobianError::TimeWentBack { time, previous });
         }
         self.last_time = Some(time);
         self.samples += 1;
@@ -120,16 +120,16 @@ impl AspectTracker {
             } else {
                 continue; // on the boundary: no information about the aspect
             };
-            if let Some((previous, seen)) = *last {
-                if previous != sign {
-                    self.switches.push(AspectSwitch {
-                        minor: k,
-                        time,
-                        last_time_before: seen,
-                        to: sign,
-                    });
-                    found += 1;
-                }
+            if let Some((previous, seen)) = *last
+                && previous != sign
+            {
+                self.switches.push(AspectSwitch {
+                    minor: k,
+                    time,
+                    last_time_before: seen,
+                    to: sign,
+                });
+                found += 1;
             }
             *last = Some((sign, time));
         }

@@ -33,11 +33,13 @@ pub(crate) fn determinant_in_place(a: &mut SmallMatrix, m: usize) -> f64 {
             det = -det;
         }
         det *= pivot;
-        // eliminate below the pivot
-        for r in k + 1..m {
-            let factor = a[r][k] / pivot;
-            for c in k + 1..m {
-                a[r][c] -= factor * a[k][c];
+        // eliminate below the pivot: row_r −= (a_rk / pivot) row_k
+        let (upper, lower) = a.split_at_mut(k + 1);
+        let pivot_row = &upper[k];
+        for row in lower.iter_mut().take(m - k - 1) {
+            let factor = row[k] / pivot;
+            for (x, p) in row[k + 1..m].iter_mut().zip(&pivot_row[k + 1..m]) {
+                *x -= factor * p;
             }
         }
     }

@@ -10,7 +10,7 @@
 //!   (world axes) that `ẍ = J q̈ + J̇ q̇` (paper Eq. 1) needs, without forming J̇;
 //! - [`Task`]: a chosen subset of the six local-world-aligned rows (planar x-y, 3D position,
 //!   full pose, …) with its m×n Jacobian, J̇q̇, velocity, position and pose error;
-//! - [`FullRowRankMinors`], [`manipulability`], [`determinant`]: the minors δᵢ and
+//! - [`FullRowRankMinors`], [`manipulability`], [`determinant()`]: the minors δᵢ and
 //!   `w = √det(JJᵀ) = (Σ δᵢ²)^½` of paper Eq. 22, with a documented sign convention
 //!   (lexicographic, or the paper's cyclic `δ₃ = det[J³ J¹]`);
 //! - [`AspectTracker`]: sign changes of the minors along a motion (aspect switches).
@@ -37,6 +37,8 @@
 //! let d = minors.compute(j).unwrap();
 //! assert!((d[0] + 2.0).abs() < 1e-12 && d[1].abs() < 1e-12 && (d[2] - 1.0).abs() < 1e-12);
 //! ```
+
+#![warn(missing_docs)]
 
 pub mod aspect;
 pub mod bias_acceleration;

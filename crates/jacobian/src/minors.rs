@@ -216,6 +216,10 @@ fn check_size(m: usize, n: usize) -> Result<usize, JacobianError> {
 /// Manipulability `w = √det(J Jᵀ)` of an m×n matrix (m ≤ [`MAX_MINOR_SIZE`], any n), paper
 /// Eq. 22 (Yoshikawa). Zero at a singularity; a rounding-negative determinant is read as 0.
 /// Units: the product of the rows' units. Allocates nothing.
+///
+/// Forming J Jᵀ squares the condition number: near a singularity `w` is only accurate to
+/// about `√(ε) ‖J‖^m`. [`FullRowRankMinors::manipulability`] (Σ δᵢ² from the minors) does not
+/// have that loss and is the one to use close to aspect boundaries.
 pub fn manipulability(jacobian: MatRef<'_, f64>) -> Result<f64, JacobianError> {
     let m = jacobian.nrows();
     if m > MAX_MINOR_SIZE {

@@ -66,7 +66,7 @@ pub fn random_robot(seed: u64, movable: usize, tree: bool) -> RandomRobot {
         let child = k + 1;
         let parent = if tree { rng.below(child) } else { child - 1 };
         let xyz = vec3(&mut rng, -0.6, 0.6);
-        let rpy = vec3(&mut rng, -3.14, 3.14);
+        let rpy = vec3(&mut rng, -3.0, 3.0);
         let kind = if fixed_joint {
             "fixed"
         } else {
