@@ -145,12 +145,10 @@ impl FullRowRankMinors {
         &self.values
     }
 
-    /// Column set (0-based joint indices, in determinant order) of minor `k`.
-    ///
-    /// # Panics
-    /// If `k >= self.len()`.
-    pub fn columns(&self, k: usize) -> &[usize] {
-        &self.columns[k * self.rows..(k + 1) * self.rows]
+    /// Column set (0-based joint indices, in determinant order) of minor `k`; `None` if
+    /// `k >= self.len()`.
+    pub fn columns(&self, k: usize) -> Option<&[usize]> {
+        self.columns.get(k * self.rows..(k + 1) * self.rows)
     }
 
     /// `(column set, value)` of every minor, in order.
@@ -290,15 +288,16 @@ mod tests {
         );
         let full = FullRowRankMinors::lexicographic(3, 3).unwrap();
         assert_eq!(full.len(), 1);
-        assert_eq!(full.columns(0), &[0, 1, 2]);
+        assert_eq!(full.columns(0), Some(&[0, 1, 2][..]));
     }
 
     #[test]
     fn cyclic_column_sets() {
         let m = FullRowRankMinors::cyclic(2, 3).unwrap();
-        assert_eq!(m.columns(0), &[0, 1]);
-        assert_eq!(m.columns(1), &[1, 2]);
-        assert_eq!(m.columns(2), &[2, 0]);
+        assert_eq!(m.columns(0), Some(&[0, 1][..]));
+        assert_eq!(m.columns(1), Some(&[1, 2][..]));
+        assert_eq!(m.columns(2), Some(&[2, 0][..]));
+        assert_eq!(m.columns(3), None);
         assert!(matches!(
             FullRowRankMinors::cyclic(2, 4),
             Err(JacobianError::CyclicNeedsOneRedundantColumn { rows: 2, cols: 4 })

@@ -184,7 +184,11 @@ fn check_bias_acceleration(seed: u64, n: usize, tree: bool) {
             angular.y,
             angular.z,
         ];
-        let scale = bias.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        // rounding in a sum scales with the sum of the absolute terms
+        let dj_terms: f64 = (0..6)
+            .map(|r| (0..n).map(|c| (dj[(r, c)] * v[c]).abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let scale = bias.iter().fold(dj_terms, |m, x| m.max(x.abs()));
         for r in 0..6 {
             assert_close(
                 &format!("frame {frame} J̇q̇[{r}] vs J̇·q̇"),
@@ -215,11 +219,12 @@ fn check_bias_acceleration(seed: u64, n: usize, tree: bool) {
         let velocity = [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z];
         for r in 0..6 {
             let jv: f64 = (0..n).map(|c| jacobian[(r, c)] * v[c]).sum();
+            let terms: f64 = (0..n).map(|c| (jacobian[(r, c)] * v[c]).abs()).sum();
             assert_close(
                 &format!("frame {frame} (J q̇)[{r}]"),
                 jv,
                 velocity[r],
-                1.0,
+                terms,
                 EXACT_TOLERANCE,
             );
         }
@@ -259,4 +264,22 @@ fn generator_covers_trees_fixed_joints_and_every_kind() {
         }
     }
     assert!(branching && fixed && kinds.iter().all(|&k| k));
+}
+
+/// rbd-core folds each URDF axis into the joint placement with `rotation_z_to`, whose formula
+/// `I + [w]× + [w]×²/(1 + c)` loses orthonormality as ε/(1 + c) when the axis nears −z
+/// (here 1 + c ≈ 5e-5: RᵀR − I ≈ 2e-12). Placements and propagated velocities then disagree at
+/// that level, so `J q̇` differs from the body velocity by more than rounding. The random robot
+/// generator keeps axes away from −z for that reason; un-ignore once rbd-core is fixed.
+#[test]
+#[ignore = "rbd-core: joint placements lose orthonormality for axes near -z (rotation_z_to)"]
+fn axes_near_minus_z_keep_placements_orthonormal() {
+    let urdf = r#"<robot name="r"><link name="a"/><link name="b"><inertial><mass value="1"/>
+        <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+        <joint name="j" type="continuous"><parent link="a"/><child link="b"/>
+        <origin xyz="0.3 0.1 0.2"/><axis xyz="0.01 0.002 -1"/></joint></robot>"#;
+    let model = Model::from_urdf_str(urdf).unwrap();
+    let r = model.joint_placement(1).rotation;
+    let defect = (r.transpose() * r - Matrix3::identity()).norm();
+    assert!(defect < 1e-14, "‖RᵀR − I‖ = {defect:e}");
 }

@@ -25,16 +25,23 @@ proptest! {
         prop_assert_eq!(minors.len(), binomial(n, m).unwrap());
         let jjt = &j * j.transpose();
         let det = jjt.determinant();
-        let scale = 1.0 + sum;
+        // rounding scales with Hadamard's bound det(JJᵀ) ≤ Π ‖row_i‖², not with det itself
+        let hadamard: f64 = (0..m)
+            .map(|r| (0..n).map(|c| j[(r, c)] * j[(r, c)]).sum::<f64>())
+            .product();
+        let scale = 1.0 + hadamard;
         prop_assert!((det - sum).abs() <= 1e-12 * scale, "det(JJᵀ) = {det}, Σδ² = {sum}");
         let w = manipulability(j.as_ref()).unwrap();
         prop_assert!((w * w - sum).abs() <= 1e-12 * scale, "w² = {}, Σδ² = {sum}", w * w);
-        prop_assert!((minors.manipulability() - w).abs() <= 1e-12 * (1.0 + w));
+        prop_assert!((minors.manipulability().powi(2) - w * w).abs() <= 1e-12 * scale);
         // each minor is the determinant of its columns, as faer computes it
         for (cols, value) in minors.iter() {
             let block = Mat::from_fn(m, m, |r, c| j[(r, cols[c])]);
             let reference = block.determinant();
-            prop_assert!((value - reference).abs() <= 1e-12 * (1.0 + reference.abs()));
+            let hadamard: f64 = (0..m)
+                .map(|c| (0..m).map(|r| block[(r, c)] * block[(r, c)]).sum::<f64>().sqrt())
+                .product();
+            prop_assert!((value - reference).abs() <= 1e-12 * (1.0 + hadamard));
             prop_assert!((determinant(block.as_ref()).unwrap() - value).abs() == 0.0);
         }
     }

@@ -139,7 +139,7 @@ fn paper_minors_at_theta0_are_minus2_0_1() {
     for k in 0..3 {
         assert!((d[k] - expected[k]).abs() < 1e-14, "δ = {d:?}");
     }
-    assert_eq!(cyclic.columns(2), &[2, 0]);
+    assert_eq!(cyclic.columns(2), Some(&[2, 0][..]));
     let helper = planar3_paper_minors(j).unwrap();
     assert!(
         helper
