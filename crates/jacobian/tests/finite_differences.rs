@@ -266,13 +266,9 @@ fn generator_covers_trees_fixed_joints_and_every_kind() {
     assert!(branching && fixed && kinds.iter().all(|&k| k));
 }
 
-/// rbd-core folds each URDF axis into the joint placement with `rotation_z_to`, whose formula
-/// `I + [w]× + [w]×²/(1 + c)` loses orthonormality as ε/(1 + c) when the axis nears −z
-/// (here 1 + c ≈ 5e-5: RᵀR − I ≈ 2e-12). Placements and propagated velocities then disagree at
-/// that level, so `J q̇` differs from the body velocity by more than rounding. The random robot
-/// generator keeps axes away from −z for that reason; un-ignore once rbd-core is fixed.
+/// rbd-core folds each URDF axis into the joint placement; an axis near −z once lost
+/// orthonormality there (‖RᵀR − I‖ ≈ 2e-12), which made `J q̇` and the body velocities disagree.
 #[test]
-#[ignore = "rbd-core: joint placements lose orthonormality for axes near -z (rotation_z_to)"]
 fn axes_near_minus_z_keep_placements_orthonormal() {
     let urdf = r#"<robot name="r"><link name="a"/><link name="b"><inertial><mass value="1"/>
         <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>

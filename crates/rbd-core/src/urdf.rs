@@ -215,20 +215,46 @@ fn build(text: &str) -> Result<Model, UrdfErrorKind> {
     Ok(model)
 }
 
-/// The smallest rotation taking the z axis onto the unit vector `axis`.
+/// A rotation taking the z axis onto the unit vector `axis`, orthonormal to rounding.
 fn rotation_z_to(axis: &Vector3<f64>) -> Matrix3<f64> {
-    let c = axis.z;
-    if c > 1.0 - 1e-15 {
-        return Matrix3::identity();
+    // R = I + [w]× + [w]×² / (1 + c), w = z × axis, c = z · axis: the smallest turn, accurate
+    // while c ≥ 0. For an axis in the lower half, turn half a turn about x first (F z = −z)
+    // and take the smallest turn onto Fᵀ axis, whose z component is then −c > 0.
+    let smallest = |a: &Vector3<f64>| {
+        let k = crate::spatial::skew(&Vector3::z().cross(a));
+        Matrix3::identity() + k + k * k / (1.0 + a.z)
+    };
+    if axis.z >= 0.0 {
+        smallest(axis)
+    } else {
+        let flip = Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+        flip * smallest(&Vector3::new(axis.x, -axis.y, -axis.z))
     }
-    if c < -1.0 + 1e-15 {
-        // half a turn about x
-        return Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axis_alignment_is_orthonormal_and_exact() {
+        for axis in [
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [0.01, 0.002, -1.0],
+            [1e-9, 0.0, -1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.3, -0.4, 0.5],
+            [-0.3, 0.4, -0.5],
+        ] {
+            let a = Vector3::from(axis).normalize();
+            let r = rotation_z_to(&a);
+            assert!((r.transpose() * r - Matrix3::identity()).norm() < 4e-16, "{axis:?}");
+            assert!((r * Vector3::z() - a).norm() < 4e-16, "{axis:?}");
+            assert!((r.determinant() - 1.0).abs() < 4e-16, "{axis:?}");
+        }
     }
-    // R = I + [w]× + [w]×² / (1 + c), w = z × axis
-    let w = Vector3::z().cross(axis);
-    let k = crate::spatial::skew(&w);
-    Matrix3::identity() + k + k * k / (1.0 + c)
 }
 
 /// A joint that carries a DOF, or `None` for a fixed joint.

@@ -81,12 +81,6 @@ pub fn random_robot(seed: u64, movable: usize, tree: bool) -> RandomRobot {
             .sqrt()
             .max(1e-3);
         axis.iter_mut().for_each(|a| *a /= norm);
-        // keep axes out of the band around −z where rbd-core's axis folding loses
-        // orthonormality (see `axes_near_minus_z_keep_placements_orthonormal`): the joint then
-        // simply turns the other way about the same line
-        if axis[2] < -0.99 {
-            axis.iter_mut().for_each(|a| *a = -*a);
-        }
         let extra = match kind {
             "fixed" => String::new(),
             "prismatic" => format!(
