@@ -25,9 +25,13 @@ use crate::spatial::{Inertia, Pose};
 pub const MAX_XML_DEPTH: usize = 64;
 /// Links accepted in one URDF.
 pub const MAX_LINKS: usize = 100_000;
-/// Largest magnitude accepted for a length (m), a mass (kg) or an inertia component (kg·m²).
-/// Anything finite is representable, but far beyond this M, RNEA and ABA of a chain overflow to
-/// ∞ or NaN without an error; no machine comes near it.
+/// Largest magnitude accepted for an `<origin xyz>` coordinate, m. The spatial algebra carries
+/// terms of size m·d² for an offset d, so at d = 1e9 m the rounding of those terms swamps the
+/// inertia of a metre-sized arm and M comes out wrong without any error; at 1e4 m (no machine
+/// comes near it) the loss is about 1e-8 of such an arm's inertia.
+pub const MAX_LENGTH: f64 = 1e4;
+/// Largest magnitude accepted for a mass (kg) or an inertia component (kg·m²). Beyond it, M,
+/// RNEA and ABA of a long chain can overflow to ∞ or NaN.
 pub const MAX_MAGNITUDE: f64 = 1e9;
 
 impl Model {
@@ -250,7 +254,10 @@ mod tests {
         ] {
             let a = Vector3::from(axis).normalize();
             let r = rotation_z_to(&a);
-            assert!((r.transpose() * r - Matrix3::identity()).norm() < 4e-16, "{axis:?}");
+            assert!(
+                (r.transpose() * r - Matrix3::identity()).norm() < 4e-16,
+                "{axis:?}"
+            );
             assert!((r * Vector3::z() - a).norm() < 4e-16, "{axis:?}");
             assert!((r.determinant() - 1.0).abs() < 4e-16, "{axis:?}");
         }
@@ -387,7 +394,7 @@ fn link_inertia(
         &inertial.origin,
         &format!("link '{}' <inertial origin", link.name),
     )?;
-    let mass = bounded(inertial.mass.value, &what("mass value"))?;
+    let mass = bounded(inertial.mass.value, &what("mass value"), MAX_MAGNITUDE)?;
     if mass < 0.0 {
         return Err(UrdfErrorKind::NegativeMass {
             link: link.name.clone(),
@@ -400,7 +407,7 @@ fn link_inertia(
         .iter_mut()
         .zip(["ixx", "ixy", "ixz", "iyy", "iyz", "izz"])
     {
-        *value = bounded(*value, &what(&format!("inertia {name}")))?;
+        *value = bounded(*value, &what(&format!("inertia {name}")), MAX_MAGNITUDE)?;
     }
     let [ixx, ixy, ixz, iyy, iyz, izz] = components;
     let tensor = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
@@ -433,7 +440,7 @@ fn link_inertia(
 fn pose(origin: &urdf_rs::Pose, element: &str) -> Result<Pose, UrdfErrorKind> {
     let xyz = finite3(origin.xyz.0, &format!("{element} xyz>"))?;
     for x in origin.xyz.0 {
-        bounded(x, &format!("{element} xyz>"))?;
+        bounded(x, &format!("{element} xyz>"), MAX_LENGTH)?;
     }
     let rpy = finite3(origin.rpy.0, &format!("{element} rpy>"))?;
     Ok(Pose::from_xyz_rpy(xyz.into(), rpy.into()))
@@ -450,14 +457,14 @@ fn finite(value: f64, element: &str) -> Result<f64, UrdfErrorKind> {
     }
 }
 
-/// A finite value no larger in magnitude than [`MAX_MAGNITUDE`].
-fn bounded(value: f64, element: &str) -> Result<f64, UrdfErrorKind> {
+/// A finite value no larger in magnitude than `limit`.
+fn bounded(value: f64, element: &str, limit: f64) -> Result<f64, UrdfErrorKind> {
     let value = finite(value, element)?;
-    if value.abs() > MAX_MAGNITUDE {
+    if value.abs() > limit {
         return Err(UrdfErrorKind::OutOfRange {
             element: element.to_owned(),
             value,
-            limit: MAX_MAGNITUDE,
+            limit,
         });
     }
     Ok(value)
@@ -650,11 +657,18 @@ fn numbers_expected(path: &[&str], attr: &str, version_1_2: bool) -> Option<usiz
         )
         | (["link", "inertial", "mass"], "value")
         | (["link", "inertial", "inertia"], "ixx" | "ixy" | "ixz" | "iyy" | "iyz" | "izz")
-        | (["link", _, "geometry", "cylinder" | "capsule"], "radius" | "length")
-        | (["link", _, "geometry", "sphere"], "radius") => Some(1),
-        (["link", _, "geometry", "box"], "size") | (["link", _, "geometry", "mesh"], "scale") => {
-            Some(3)
-        }
+        | (
+            [
+                "link",
+                "visual" | "collision",
+                "geometry",
+                "cylinder" | "capsule",
+            ],
+            "radius" | "length",
+        )
+        | (["link", "visual" | "collision", "geometry", "sphere"], "radius") => Some(1),
+        (["link", "visual" | "collision", "geometry", "box"], "size")
+        | (["link", "visual" | "collision", "geometry", "mesh"], "scale") => Some(3),
         (["link", "visual", "material", "color"] | ["material", "color"], "rgba") => Some(4),
         _ => None,
     }

@@ -1,0 +1,4 @@
+<?xml version="1.0"?>
+<!-- a robot without any <link> -->
+<robot name="defect">
+</robot>
