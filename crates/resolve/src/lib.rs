@@ -1,1 +1,40 @@
-//! Redundancy resolution (work in progress).
+//! Acceleration-level redundancy resolution for redundant arms (Chung, Chung & Youm, "Dynamic
+//! control of redundant manipulators based on stability condition", and the methods it
+//! compares), on faer SVD pseudoinverses. Pure linear algebra: M, N, J, J̇q̇, ẍ_cmd and q̇ in,
+//! θ̈ and diagnostics out; no URDF, no time.
+//!
+//! Notation (n joints, m task rows, m < n for a redundant arm): M n×n SPD inertia, N = Cq̇ + g
+//! (n), J m×n, `r = ẍ_cmd − J̇q̇` (m), `P = I − J⁺J` (n×n, projector onto null J),
+//! `τ̃ = M J⁺ r + N` (Eq. 4), `J_W⁺ = W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹`.
+//!
+//! | [`Strategy`] | name | equation | θ̈ |
+//! |---|---|---|---|
+//! | `MinimumNorm` | `minimum-norm` | 18 | `J⁺ r` |
+//! | `HollerbachSuh` | `hollerbach-suh` | 7 | `J⁺ r − [M P]⁺ τ̃` |
+//! | `InertiaWeighted` | `inertia-weighted` | 9–10 | `J_B⁺ r − (I − J_B⁺J) M⁻¹N`, `B = MᵀM` |
+//! | `NormSwitching { alpha, fallback }` | `norm-switching` | 11 | Eq. 9 if `‖θ̈₉‖ < α`, else `J_B⁺ r` (or `J⁺ r`) |
+//! | `DampedTorque { beta }` | `damped-torque` | 12–14 | `J_W⁺ r − β(I − J_W⁺J) M⁻¹N`, `W = (1−β)I + βMᵀM` |
+//! | `DampedNullSpace { gamma }` | `damped-null-space` | 15 | `J⁺ r − γ[M P]⁺ τ̃` |
+//! | `UnweightedNullSpace` | `unweighted-null-space` | 17 | `J⁺ r − P M⁻¹N` |
+//! | `StabilitySwitching` | `stability-switching` | 16, 19–21 | `θ̈_m + θ̈_h` if `θ̇_h·θ̈_h ≤ 0`, else `θ̈_m` |
+//!
+//! with `θ̈_m = J⁺ r`, `θ̈_h = −P M⁻¹N`, `θ̇_h = P q̇`. The torque is `τ = Mθ̈ + N` (Eq. 3,
+//! [`torque_into`]). See `METHODS.md` for what each optimises, when it goes unstable, and the
+//! paper's ambiguities.
+//!
+//! Usage: size a [`Resolver`] once for (m, n), then call [`Resolver::resolve`] every step; it
+//! allocates nothing. [`Pinv`] (SVD pseudoinverse with a relative rank tolerance, default
+//! [`DEFAULT_RELATIVE_TOLERANCE`] = 1e-12, and optional damped least squares) and
+//! [`WeightedPinv`] are usable on their own.
+
+mod error;
+pub mod pinv;
+mod resolver;
+mod strategy;
+pub mod weighted;
+
+pub use error::{ParameterError, ResolveError};
+pub use pinv::{DEFAULT_RELATIVE_TOLERANCE, Pinv, PinvSettings};
+pub use resolver::{Diagnostics, Inputs, Resolver, torque_into};
+pub use strategy::{NormFallback, Strategy};
+pub use weighted::{Weight, WeightedPinv};

@@ -1,0 +1,367 @@
+//! The redundancy-resolution strategies: one enum, one place to add the next method.
+//!
+//! Every strategy maps `r = ẍ_cmd − J̇q̇` (m, m/s² or rad/s²) to a joint acceleration θ̈ (n,
+//! rad/s²). Names are stable kebab-case strings for the CLI; [`Strategy::from_str`] accepts
+//! `name` (default parameters) or `name:key=value,key=value`, and [`Display`](std::fmt::Display)
+//! writes that canonical form back.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::error::ParameterError;
+
+/// Fallback particular solution of [`Strategy::NormSwitching`] when `‖θ̈‖ ≥ α`.
+///
+/// The paper prints Eq. 11's second branch as `J_B⁺ r` but describes it as "the
+/// pseudoinverse-based particular solution", which elsewhere in the paper means `J⁺ r`. Both are
+/// offered; the default follows the printed equation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum NormFallback {
+    /// `θ̈ = J_B⁺ r` — Eq. 11 as printed (`weighted`). Default.
+    #[default]
+    WeightedParticular,
+    /// `θ̈ = J⁺ r` — the minimum-norm solution, as the text describes it (`pseudoinverse`).
+    Pseudoinverse,
+}
+
+impl NormFallback {
+    /// Stable name: `weighted` or `pseudoinverse`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            NormFallback::WeightedParticular => "weighted",
+            NormFallback::Pseudoinverse => "pseudoinverse",
+        }
+    }
+}
+
+impl FromStr for NormFallback {
+    type Err = ParameterError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "weighted" => Ok(NormFallback::WeightedParticular),
+            "pseudoinverse" => Ok(NormFallback::Pseudoinverse),
+            _ => Err(ParameterError::BadValue {
+                strategy: "norm-switching",
+                key: "fallback",
+                value: s.to_string(),
+                expected: "`weighted` or `pseudoinverse`",
+            }),
+        }
+    }
+}
+
+/// A redundancy-resolution method; see the crate docs for each equation.
+///
+/// Parameters are public fields; [`validate`](Self::validate) (called by every resolve) checks
+/// them, so an out-of-range value is an error, never a panic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Strategy {
+    /// `minimum-norm`, Eq. 18: `θ̈ = J⁺ r`.
+    MinimumNorm,
+    /// `hollerbach-suh`, Eq. 7: `θ̈ = J⁺ r − [M(I − J⁺J)]⁺ τ̃`, `τ̃ = M J⁺ r + N` (Eq. 4).
+    HollerbachSuh,
+    /// `inertia-weighted`, Eq. 9–10 (Kazerounian–Nedungadi):
+    /// `θ̈ = J_B⁺ r − (I − J_B⁺J) M⁻¹N`, `J_B⁺ = B⁻¹Jᵀ(JB⁻¹Jᵀ)⁻¹`, `B = MᵀM`.
+    InertiaWeighted,
+    /// `norm-switching`, Eq. 11: the Eq. 9 solution if its norm `‖θ̈‖₂ < α`, else `fallback`.
+    NormSwitching {
+        /// Threshold α > 0 on the Euclidean norm of the full Eq. 9 θ̈, rad/s².
+        /// Default [`Strategy::DEFAULT_ALPHA`].
+        alpha: f64,
+        /// Particular solution used when `‖θ̈‖ ≥ α`.
+        fallback: NormFallback,
+    },
+    /// `damped-torque`, Eq. 12–14 (Ma–Hirose–Nenchev damped squared-torque):
+    /// `θ̈ = J_W⁺ r − β(I − J_W⁺J) M⁻¹N`, `W = (1 − β)I + βMᵀM`.
+    DampedTorque {
+        /// β in [0, 1]. Default [`Strategy::DEFAULT_BETA`].
+        beta: f64,
+    },
+    /// `damped-null-space`, Eq. 15: `θ̈ = J⁺ r − γ[M(I − J⁺J)]⁺ τ̃`.
+    DampedNullSpace {
+        /// γ in [0, 1] (the paper's range). Default [`Strategy::DEFAULT_GAMMA`].
+        gamma: f64,
+    },
+    /// `unweighted-null-space`, Eq. 17: `θ̈ = J⁺ r − (I − J⁺J) M⁻¹N`, always applied.
+    UnweightedNullSpace,
+    /// `stability-switching`, Eq. 16, 19–21 (the paper's method): `θ̈_m + θ̈_h` when
+    /// `θ̇_h·θ̈_h ≤ 0`, else `θ̈_m`.
+    StabilitySwitching,
+}
+
+impl Default for Strategy {
+    /// The paper's method, [`Strategy::StabilitySwitching`].
+    fn default() -> Self {
+        Strategy::StabilitySwitching
+    }
+}
+
+/// Checks `value` is in [0, 1]; the error names the parameter.
+pub(crate) fn check_unit_interval(name: &'static str, value: f64) -> Result<(), ParameterError> {
+    if (0.0..=1.0).contains(&value) {
+        Ok(())
+    } else {
+        Err(ParameterError::OutOfRange {
+            name,
+            expected: "in [0, 1]",
+            found: value,
+        })
+    }
+}
+
+impl Strategy {
+    /// Every strategy name, in the order of the paper's presentation.
+    pub const NAMES: [&'static str; 8] = [
+        "minimum-norm",
+        "hollerbach-suh",
+        "inertia-weighted",
+        "norm-switching",
+        "damped-torque",
+        "damped-null-space",
+        "unweighted-null-space",
+        "stability-switching",
+    ];
+
+    /// Default α of [`Strategy::NormSwitching`]: 20 rad/s². The paper gives no value (it notes
+    /// the threshold "is often critical"); 20 rad/s² is about ten times the accelerations of
+    /// the paper's reference motion and well below the blow-ups it reports.
+    pub const DEFAULT_ALPHA: f64 = 20.0;
+    /// Default β of [`Strategy::DampedTorque`]: 0.5 (no value in the paper).
+    pub const DEFAULT_BETA: f64 = 0.5;
+    /// Default γ of [`Strategy::DampedNullSpace`]: 0.5 (no value in the paper).
+    pub const DEFAULT_GAMMA: f64 = 0.5;
+
+    /// Every strategy with its default parameters, in the order of [`Strategy::NAMES`].
+    pub fn all_default() -> [Strategy; 8] {
+        [
+            Strategy::MinimumNorm,
+            Strategy::HollerbachSuh,
+            Strategy::InertiaWeighted,
+            Strategy::NormSwitching {
+                alpha: Self::DEFAULT_ALPHA,
+                fallback: NormFallback::WeightedParticular,
+            },
+            Strategy::DampedTorque {
+                beta: Self::DEFAULT_BETA,
+            },
+            Strategy::DampedNullSpace {
+                gamma: Self::DEFAULT_GAMMA,
+            },
+            Strategy::UnweightedNullSpace,
+            Strategy::StabilitySwitching,
+        ]
+    }
+
+    /// [`Strategy::NormSwitching`], checking α > 0 (∞ allowed: never fall back).
+    pub fn norm_switching(alpha: f64, fallback: NormFallback) -> Result<Self, ParameterError> {
+        let s = Strategy::NormSwitching { alpha, fallback };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// [`Strategy::DampedTorque`], checking β in [0, 1].
+    pub fn damped_torque(beta: f64) -> Result<Self, ParameterError> {
+        let s = Strategy::DampedTorque { beta };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// [`Strategy::DampedNullSpace`], checking γ in [0, 1].
+    pub fn damped_null_space(gamma: f64) -> Result<Self, ParameterError> {
+        let s = Strategy::DampedNullSpace { gamma };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Stable kebab-case name (one of [`Strategy::NAMES`]).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Strategy::MinimumNorm => "minimum-norm",
+            Strategy::HollerbachSuh => "hollerbach-suh",
+            Strategy::InertiaWeighted => "inertia-weighted",
+            Strategy::NormSwitching { .. } => "norm-switching",
+            Strategy::DampedTorque { .. } => "damped-torque",
+            Strategy::DampedNullSpace { .. } => "damped-null-space",
+            Strategy::UnweightedNullSpace => "unweighted-null-space",
+            Strategy::StabilitySwitching => "stability-switching",
+        }
+    }
+
+    /// Checks the parameters: α > 0 (not NaN), β in [0, 1], γ in [0, 1].
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        match *self {
+            Strategy::NormSwitching { alpha, .. } if alpha.is_nan() || alpha <= 0.0 => {
+                Err(ParameterError::OutOfRange {
+                    name: "alpha",
+                    expected: "> 0",
+                    found: alpha,
+                })
+            }
+            Strategy::DampedTorque { beta } => check_unit_interval("beta", beta),
+            Strategy::DampedNullSpace { gamma } => check_unit_interval("gamma", gamma),
+            _ => Ok(()),
+        }
+    }
+
+    /// The strategy named `name` with default parameters, if the name is known.
+    pub fn from_name(name: &str) -> Option<Self> {
+        let i = Self::NAMES.iter().position(|n| *n == name)?;
+        Some(Self::all_default()[i])
+    }
+}
+
+impl fmt::Display for Strategy {
+    /// `name`, or `name:key=value,…` for strategies with parameters (parsable by `from_str`).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Strategy::NormSwitching { alpha, fallback } => {
+                write!(
+                    f,
+                    "{}:alpha={alpha},fallback={}",
+                    self.name(),
+                    fallback.name()
+                )
+            }
+            Strategy::DampedTorque { beta } => write!(f, "{}:beta={beta}", self.name()),
+            Strategy::DampedNullSpace { gamma } => write!(f, "{}:gamma={gamma}", self.name()),
+            _ => f.write_str(self.name()),
+        }
+    }
+}
+
+fn parse_number(strategy: &'static str, key: &'static str, v: &str) -> Result<f64, ParameterError> {
+    v.trim()
+        .parse::<f64>()
+        .map_err(|_| ParameterError::BadValue {
+            strategy,
+            key,
+            value: v.to_string(),
+            expected: "a number",
+        })
+}
+
+impl FromStr for Strategy {
+    type Err = ParameterError;
+
+    /// Parses `name` or `name:key=value[,key=value]`: keys `alpha`, `fallback`
+    /// (`weighted`|`pseudoinverse`) for `norm-switching`, `beta` for `damped-torque`, `gamma`
+    /// for `damped-null-space`. Missing keys keep their defaults; values are validated.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (name, params) = match s.split_once(':') {
+            Some((n, p)) => (n.trim(), Some(p)),
+            None => (s.trim(), None),
+        };
+        let mut strategy =
+            Strategy::from_name(name).ok_or_else(|| ParameterError::UnknownStrategy {
+                found: name.to_string(),
+            })?;
+        let sname = strategy.name();
+        for pair in params
+            .into_iter()
+            .flat_map(|p| p.split(','))
+            .filter(|p| !p.trim().is_empty())
+        {
+            let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
+            let key = key.trim();
+            match (&mut strategy, key) {
+                (Strategy::NormSwitching { alpha, .. }, "alpha") => {
+                    *alpha = parse_number(sname, "alpha", value)?
+                }
+                (Strategy::NormSwitching { fallback, .. }, "fallback") => {
+                    *fallback = value.trim().parse()?
+                }
+                (Strategy::DampedTorque { beta }, "beta") => {
+                    *beta = parse_number(sname, "beta", value)?
+                }
+                (Strategy::DampedNullSpace { gamma }, "gamma") => {
+                    *gamma = parse_number(sname, "gamma", value)?
+                }
+                _ => {
+                    let expected = match strategy {
+                        Strategy::NormSwitching { .. } => "`alpha`, `fallback`",
+                        Strategy::DampedTorque { .. } => "`beta`",
+                        Strategy::DampedNullSpace { .. } => "`gamma`",
+                        _ => "no parameters",
+                    };
+                    return Err(ParameterError::UnknownParameter {
+                        strategy: sname,
+                        key: key.to_string(),
+                        expected,
+                    });
+                }
+            }
+        }
+        strategy.validate()?;
+        Ok(strategy)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_with_defaults() {
+        for (s, name) in Strategy::all_default().iter().zip(Strategy::NAMES) {
+            assert_eq!(s.name(), name);
+            assert_eq!(name.parse::<Strategy>().unwrap(), *s);
+            assert_eq!(s.to_string().parse::<Strategy>().unwrap(), *s);
+        }
+    }
+
+    #[test]
+    fn parameters_parse_and_validate() {
+        let s: Strategy = "norm-switching:alpha=3.5,fallback=pseudoinverse"
+            .parse()
+            .unwrap();
+        assert_eq!(
+            s,
+            Strategy::NormSwitching {
+                alpha: 3.5,
+                fallback: NormFallback::Pseudoinverse
+            }
+        );
+        assert_eq!(
+            "damped-torque:beta=1".parse::<Strategy>().unwrap(),
+            Strategy::DampedTorque { beta: 1.0 }
+        );
+        let e = "damped-torque:beta=1.5".parse::<Strategy>().unwrap_err();
+        assert!(
+            matches!(e, ParameterError::OutOfRange { name: "beta", .. }),
+            "{e}"
+        );
+        let e = "damped-null-space:gamma=-0.1"
+            .parse::<Strategy>()
+            .unwrap_err();
+        assert!(
+            matches!(e, ParameterError::OutOfRange { name: "gamma", .. }),
+            "{e}"
+        );
+        let e = "norm-switching:alpha=0".parse::<Strategy>().unwrap_err();
+        assert!(
+            matches!(e, ParameterError::OutOfRange { name: "alpha", .. }),
+            "{e}"
+        );
+        let e = "norm-switching:alpha=NaN".parse::<Strategy>().unwrap_err();
+        assert!(
+            matches!(e, ParameterError::OutOfRange { name: "alpha", .. }),
+            "{e}"
+        );
+        let e = "norm-switching:alpha=x".parse::<Strategy>().unwrap_err();
+        assert!(
+            matches!(e, ParameterError::BadValue { key: "alpha", .. }),
+            "{e}"
+        );
+        let e = "minimum-norm:beta=1".parse::<Strategy>().unwrap_err();
+        assert!(matches!(e, ParameterError::UnknownParameter { .. }), "{e}");
+        let e = "least-squares".parse::<Strategy>().unwrap_err();
+        assert!(e.to_string().contains("stability-switching"), "{e}");
+        assert!(
+            Strategy::DampedNullSpace { gamma: f64::NAN }
+                .validate()
+                .is_err()
+        );
+        assert!(Strategy::damped_torque(0.0).is_ok() && Strategy::damped_torque(1.0).is_ok());
+        assert!(Strategy::norm_switching(f64::INFINITY, NormFallback::default()).is_ok());
+    }
+}
