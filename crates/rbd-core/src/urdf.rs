@@ -236,33 +236,6 @@ fn rotation_z_to(axis: &Vector3<f64>) -> Matrix3<f64> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn axis_alignment_is_orthonormal_and_exact() {
-        for axis in [
-            [0.0, 0.0, 1.0],
-            [0.0, 0.0, -1.0],
-            [0.01, 0.002, -1.0],
-            [1e-9, 0.0, -1.0],
-            [1.0, 0.0, 0.0],
-            [0.0, -1.0, 0.0],
-            [0.3, -0.4, 0.5],
-            [-0.3, 0.4, -0.5],
-        ] {
-            let a = Vector3::from(axis).normalize();
-            let r = rotation_z_to(&a);
-            assert!(
-                (r.transpose() * r - Matrix3::identity()).norm() < 4e-16,
-                "{axis:?}"
-            );
-            assert!((r * Vector3::z() - a).norm() < 4e-16, "{axis:?}");
-            assert!((r.determinant() - 1.0).abs() < 4e-16, "{axis:?}");
-        }
-    }
-}
 
 /// A joint that carries a DOF, or `None` for a fixed joint.
 fn movable_joint(
@@ -1019,6 +992,34 @@ impl<'a> Lexer<'a> {
                     i = value_end + 1;
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axis_alignment_is_orthonormal_and_exact() {
+        for axis in [
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [0.01, 0.002, -1.0],
+            [1e-9, 0.0, -1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.3, -0.4, 0.5],
+            [-0.3, 0.4, -0.5],
+        ] {
+            let a = Vector3::from(axis).normalize();
+            let r = rotation_z_to(&a);
+            assert!(
+                (r.transpose() * r - Matrix3::identity()).norm() < 4e-16,
+                "{axis:?}"
+            );
+            assert!((r * Vector3::z() - a).norm() < 4e-16, "{axis:?}");
+            assert!((r.determinant() - 1.0).abs() < 4e-16, "{axis:?}");
         }
     }
 }
