@@ -1,0 +1,277 @@
+//! `rbd-sim bench`: median time per call of every hot path on 1000 random states prepared in
+//! advance, and the heap allocations counted inside the timed loops.
+//!
+//! Each algorithm runs in batches of [`BATCH`] calls, cycling through the states; the reported
+//! figure is the median over [`REPEATS`] batches of (batch time / calls), after one warm-up
+//! batch. Inputs and outputs go through `black_box`.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use faer::Mat;
+use rbd_core::{
+    Data, Model, aba, crba, forward_kinematics, forward_kinematics_velocity, nonlinear_effects,
+    rnea,
+};
+use rbd_jacobian::{ReferenceFrame, Task, frame_bias_acceleration, frame_jacobian};
+use rbd_resolve::{Pinv, Strategy};
+use serde::Serialize;
+
+use crate::controller::ResolvedAcceleration;
+use crate::trajectory::QuinticLine;
+
+/// States prepared in advance.
+pub const STATES: usize = 1000;
+/// Calls per timed batch.
+pub const BATCH: usize = 2000;
+/// Timed batches; the median is reported.
+pub const REPEATS: usize = 21;
+
+/// The algorithms timed, in report order (the keys of `results`).
+pub const KEYS: [&str; 9] = [
+    "fk",
+    "rnea",
+    "crba",
+    "aba",
+    "nle",
+    "jacobian",
+    "jdot_qdot",
+    "pinv",
+    "resolve_step",
+];
+
+/// One robot's timings.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchReport {
+    /// Robot name.
+    pub robot: String,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Frame of the Jacobian, J̇q̇ and task.
+    pub frame: String,
+    /// Task rows of `pinv` and `resolve_step` (6, or 2 for a planar arm whose tip moves in a plane).
+    pub task_rows: usize,
+    /// Median ns per call, by key.
+    pub results: std::collections::BTreeMap<String, f64>,
+    /// Heap allocations counted inside each timed loop (must be 0).
+    pub allocations: std::collections::BTreeMap<String, usize>,
+}
+
+/// Deterministic uniform numbers in [0, 1) (splitmix64).
+struct Uniform(u64);
+
+impl Uniform {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// `STATES` states: q uniform within joint limits (±π for unlimited joints), v and a in [−2, 2].
+fn states(model: &Model) -> Vec<[Vec<f64>; 3]> {
+    let mut rng = Uniform(0x5EED);
+    (0..STATES)
+        .map(|_| {
+            let q = model
+                .joints()
+                .iter()
+                .map(|j| {
+                    let lo = j.limits.lower.max(-std::f64::consts::PI);
+                    let hi = j.limits.upper.min(std::f64::consts::PI);
+                    rng.range(lo, hi)
+                })
+                .collect();
+            let v = (0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect();
+            let a = (0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect();
+            [q, v, a]
+        })
+        .collect()
+}
+
+/// Times `f(state index)`; returns (median ns per call, allocations during the timed batches).
+fn time(allocations: &dyn Fn() -> usize, mut f: impl FnMut(usize)) -> (f64, usize) {
+    let mut k = 0;
+    let mut batch = |f: &mut dyn FnMut(usize)| {
+        let start = Instant::now();
+        for _ in 0..BATCH {
+            f(k);
+            k = (k + 1) % STATES;
+        }
+        start.elapsed().as_secs_f64() * 1e9 / BATCH as f64
+    };
+    batch(&mut f);
+    let mut samples: Vec<f64> = Vec::with_capacity(REPEATS);
+    let before = allocations();
+    for _ in 0..REPEATS {
+        samples.push(batch(&mut f));
+    }
+    let allocated = allocations() - before;
+    samples.sort_by(|a, b| a.total_cmp(b));
+    (samples[REPEATS / 2], allocated)
+}
+
+/// Runs every bench on `model` with `frame`. `allocations` reads the process's allocation
+/// counter (a counting global allocator in the binary); the sample vector is allocated before
+/// the count starts.
+pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> BenchReport {
+    let n = model.nv();
+    let states = states(model);
+    let mut data = Data::new(model);
+    let frame_name = model.frames()[frame].name.clone();
+    let mut results = std::collections::BTreeMap::new();
+    let mut counts = std::collections::BTreeMap::new();
+    let mut record = |key: &str, (ns, allocs): (f64, usize)| {
+        results.insert(key.to_owned(), ns);
+        counts.insert(key.to_owned(), allocs);
+    };
+
+    record(
+        "fk",
+        time(allocations, |k| {
+            forward_kinematics(model, &mut data, black_box(&states[k][0]));
+            black_box(&data.placements);
+        }),
+    );
+    record(
+        "rnea",
+        time(allocations, |k| {
+            let [q, v, a] = &states[k];
+            black_box(rnea(
+                model,
+                &mut data,
+                black_box(q),
+                black_box(v),
+                black_box(a),
+            ));
+        }),
+    );
+    record(
+        "crba",
+        time(allocations, |k| {
+            black_box(crba(model, &mut data, black_box(&states[k][0])));
+        }),
+    );
+    record(
+        "aba",
+        time(allocations, |k| {
+            let [q, v, a] = &states[k];
+            black_box(aba(
+                model,
+                &mut data,
+                black_box(q),
+                black_box(v),
+                black_box(a),
+            ));
+        }),
+    );
+    record(
+        "nle",
+        time(allocations, |k| {
+            let [q, v, _] = &states[k];
+            black_box(nonlinear_effects(
+                model,
+                &mut data,
+                black_box(q),
+                black_box(v),
+            ));
+        }),
+    );
+    let mut jacobian = Mat::<f64>::zeros(6, n);
+    record(
+        "jacobian",
+        time(allocations, |k| {
+            forward_kinematics(model, &mut data, black_box(&states[k][0]));
+            let _ = frame_jacobian(
+                model,
+                &data,
+                frame,
+                ReferenceFrame::LocalWorldAligned,
+                jacobian.as_mut(),
+            );
+            black_box(&jacobian);
+        }),
+    );
+    record(
+        "jdot_qdot",
+        time(allocations, |k| {
+            let [q, v, _] = &states[k];
+            forward_kinematics_velocity(model, &mut data, black_box(q), black_box(v));
+            let _ = black_box(frame_bias_acceleration(model, &data, frame));
+        }),
+    );
+
+    // the task: full pose, or planar position when every joint turns about world z (planar3)
+    let planar = n == 3 && model.name() == "planar3";
+    let make_task = || {
+        if planar {
+            Task::planar_position(model, &frame_name)
+        } else {
+            Task::full_pose(model, &frame_name)
+        }
+    };
+    let rows = if planar { 2 } else { 6 };
+    // J of every state, computed beforehand so that `pinv` times the pseudoinverse alone
+    let jacobians: Vec<Mat<f64>> = states
+        .iter()
+        .map(|[q, _, _]| {
+            forward_kinematics(model, &mut data, q);
+            let mut task = make_task().expect("frame exists");
+            task.jacobian(model, &data)
+                .map(|j| j.to_owned())
+                .unwrap_or_else(|_| Mat::zeros(rows, n))
+        })
+        .collect();
+    let mut pinv = Pinv::new(rows, n);
+    record(
+        "pinv",
+        time(allocations, |k| {
+            let _ = black_box(pinv.compute(black_box(jacobians[k].as_ref())));
+        }),
+    );
+
+    if let Ok(task) = make_task() {
+        forward_kinematics(model, &mut data, &states[0][0]);
+        let start = rbd_core::frame_placement(model, &data, frame);
+        let lin: Vec<f64> = (0..rows.min(3)).map(|i| start.translation[i]).collect();
+        let end: Vec<f64> = lin.iter().map(|x| x + 0.1).collect();
+        let trajectory = QuinticLine::new(lin, end, 1.0);
+        let mut controller = ResolvedAcceleration::new(
+            model,
+            task,
+            Strategy::StabilitySwitching,
+            vec![256.0; rows],
+            vec![32.0; rows],
+            start,
+        );
+        record(
+            "resolve_step",
+            time(allocations, |k| {
+                let [q, v, _] = &states[k];
+                let t = 0.5 * k as f64 / STATES as f64;
+                let _ = black_box(controller.torque(
+                    model,
+                    &mut data,
+                    &trajectory,
+                    t,
+                    black_box(q),
+                    black_box(v),
+                ));
+            }),
+        );
+    }
+
+    BenchReport {
+        robot: model.name().to_owned(),
+        dof: n,
+        frame: frame_name,
+        task_rows: rows,
+        results,
+        allocations: counts,
+    }
+}

@@ -1,0 +1,501 @@
+//! Scenario files: one JSON object describing a robot, a task, a motion, gains and the methods
+//! to compare. Unknown keys and bad values are refused with a message naming them.
+//!
+//! ```json
+//! {
+//!   "name": "paper",
+//!   "urdf": "../robots/planar3.urdf",        // relative to the scenario file
+//!   "tip_frame": "tip",
+//!   "task": "planar",                        // "planar" | "position" | "pose" | ["x","y","z","rx","ry","rz"] subset
+//!   "q0_deg": [180, -90, 0],                 // or "q0" in rad; "v0" (rad/s) defaults to rest
+//!   "trajectory": {"type": "bang-bang-line", "acceleration": [2, -1], "duration": 2.8},
+//!   "gains": {"kp": 256, "kv": 32},          // a number (all rows) or one per task row
+//!   "step": 0.002,                           // s, RK4 step; default 0.002
+//!   "duration": 2.8,                         // s; default the trajectory's duration
+//!   "methods": ["minimum-norm", "norm-switching:alpha=20", {"name": "damped-torque", "beta": 0.5}],
+//!   "gravity": [0, 0, -9.81],                // default the model's (0, 0, −9.81)
+//!   "controller_in_rk4_stages": false,       // default: torque held over each step
+//!   "divergence_torque": 1e9,                // N·m; |τ| beyond it stops the run as diverged
+//!   "joint_limits": "report"                 // "ignore" | "report" | "stop"
+//! }
+//! ```
+//!
+//! Trajectories run over the task's linear rows (their count is the trajectory's dimension);
+//! angular rows hold the start orientation. `bang-bang-line` takes `acceleration` (first half,
+//! m/s²) or `end` (m); `quintic-line` takes `end`. Both start where the tip frame is at q₀.
+
+use std::path::{Path, PathBuf};
+
+use rbd_jacobian::TaskRow;
+use rbd_resolve::Strategy;
+use serde::Deserialize;
+use serde_json::Value;
+
+/// A scenario that failed to load: the file and what is wrong.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {message}")]
+pub struct ScenarioError {
+    /// The scenario file.
+    pub file: String,
+    /// What is wrong, naming the key at fault.
+    pub message: String,
+}
+
+/// What a run does when it leaves the joint position or velocity limits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum JointLimitPolicy {
+    /// Do not check.
+    Ignore,
+    /// Count the steps outside the limits and report the first time (default).
+    Report,
+    /// Stop the run at the first step outside the limits (status `limit-reached`).
+    Stop,
+}
+
+/// A desired motion as the file gives it.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum TrajectorySpec {
+    /// Constant acceleration for half the duration, then its negative.
+    BangBangLine {
+        /// First-half acceleration, m/s², one per linear task row.
+        acceleration: Option<Vec<f64>>,
+        /// End point, m (alternative to `acceleration`).
+        end: Option<Vec<f64>>,
+        /// Duration, s.
+        duration: f64,
+    },
+    /// Minimum-jerk straight line to `end`.
+    QuinticLine {
+        /// End point, m.
+        end: Vec<f64>,
+        /// Duration, s.
+        duration: f64,
+    },
+}
+
+impl TrajectorySpec {
+    /// Duration of the motion, s.
+    pub fn duration(&self) -> f64 {
+        match self {
+            TrajectorySpec::BangBangLine { duration, .. }
+            | TrajectorySpec::QuinticLine { duration, .. } => *duration,
+        }
+    }
+}
+
+/// A gain given as one number for every task row or as one per row.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Gain {
+    /// Same gain on every row.
+    Scalar(f64),
+    /// One gain per task row.
+    PerRow(Vec<f64>),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Gains {
+    kp: Gain,
+    kv: Gain,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    name: Option<String>,
+    description: Option<String>,
+    urdf: String,
+    tip_frame: String,
+    task: Value,
+    q0: Option<Vec<f64>>,
+    q0_deg: Option<Vec<f64>>,
+    v0: Option<Vec<f64>>,
+    trajectory: TrajectorySpec,
+    gains: Gains,
+    step: Option<f64>,
+    duration: Option<f64>,
+    methods: Option<Vec<Value>>,
+    gravity: Option<[f64; 3]>,
+    #[serde(default)]
+    controller_in_rk4_stages: bool,
+    divergence_torque: Option<f64>,
+    joint_limits: Option<JointLimitPolicy>,
+}
+
+/// A validated scenario. The robot is referenced by path; [`crate::simulate`] loads it.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Short name (file stem when the file has none).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// URDF path, resolved against the scenario file's folder.
+    pub urdf: PathBuf,
+    /// Frame the task controls.
+    pub tip_frame: String,
+    /// Task rows.
+    pub task: Vec<TaskRow>,
+    /// Start position, rad (or m), joint order; `None`: all zeros.
+    pub q0: Option<Vec<f64>>,
+    /// Start velocity; `None`: at rest.
+    pub v0: Option<Vec<f64>>,
+    /// The desired motion.
+    pub trajectory: TrajectorySpec,
+    /// Position gains K_p, one per task row, 1/s².
+    pub kp: Gain,
+    /// Velocity gains K_v, one per task row, 1/s.
+    pub kv: Gain,
+    /// RK4 step, s.
+    pub step: f64,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Methods to run, in order.
+    pub methods: Vec<Strategy>,
+    /// Gravity override, m/s², world frame.
+    pub gravity: Option<[f64; 3]>,
+    /// Re-evaluate the controller in every RK4 stage instead of holding τ over the step.
+    pub controller_in_rk4_stages: bool,
+    /// |τ| (N·m or N) beyond which a run stops as diverged.
+    pub divergence_torque: f64,
+    /// Joint-limit handling.
+    pub joint_limits: JointLimitPolicy,
+}
+
+/// Default RK4 step, s (the paper's 2 ms).
+pub const DEFAULT_STEP: f64 = 0.002;
+/// Default divergence threshold on |τ|, N·m.
+pub const DEFAULT_DIVERGENCE_TORQUE: f64 = 1e9;
+/// Longest simulated time accepted, s.
+pub const MAX_DURATION: f64 = 3600.0;
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            file: file.clone(),
+            message: format!("cannot read file: {e}"),
+        })?;
+        let folder = path.parent().unwrap_or(Path::new("."));
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Self::from_json(&text, folder, &stem).map_err(|message| ScenarioError { file, message })
+    }
+
+    /// Parses scenario JSON; `folder` resolves a relative URDF path, `default_name` names an
+    /// unnamed scenario. The error names the key at fault.
+    pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Scenario, String> {
+        let f: File = serde_json::from_str(text).map_err(|e| format!("invalid scenario: {e}"))?;
+        let task = parse_task(&f.task)?;
+        let q0 = match (f.q0, f.q0_deg) {
+            (Some(_), Some(_)) => return Err("give either `q0` (rad) or `q0_deg`, not both".into()),
+            (Some(q), None) => Some(q),
+            (None, Some(q)) => Some(q.iter().map(|d| d.to_radians()).collect()),
+            (None, None) => None,
+        };
+        for (key, v) in [("q0", &q0), ("v0", &f.v0)] {
+            if let Some(v) = v
+                && v.iter().any(|x| !x.is_finite())
+            {
+                return Err(format!("`{key}`: every value must be finite"));
+            }
+        }
+        let linear_rows = task.iter().filter(|r| !r.is_angular()).count();
+        check_trajectory(&f.trajectory, linear_rows)?;
+        for (key, gain) in [("gains.kp", &f.gains.kp), ("gains.kv", &f.gains.kv)] {
+            let values: &[f64] = match gain {
+                Gain::Scalar(g) => std::slice::from_ref(g),
+                Gain::PerRow(v) => {
+                    if v.len() != task.len() {
+                        return Err(format!(
+                            "`{key}`: expected one gain per task row ({}), found {}",
+                            task.len(),
+                            v.len()
+                        ));
+                    }
+                    v
+                }
+            };
+            if values.iter().any(|g| !(g.is_finite() && *g >= 0.0)) {
+                return Err(format!("`{key}`: gains must be finite and ≥ 0"));
+            }
+        }
+        let step = f.step.unwrap_or(DEFAULT_STEP);
+        if !(step.is_finite() && step > 0.0) {
+            return Err(format!(
+                "`step`: must be a positive number of seconds, found {step}"
+            ));
+        }
+        let duration = f.duration.unwrap_or(f.trajectory.duration());
+        if !(duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION) {
+            return Err(format!(
+                "`duration`: must be in (0, {MAX_DURATION}] s, found {duration}"
+            ));
+        }
+        if step > duration {
+            return Err(format!(
+                "`step` ({step} s) is longer than `duration` ({duration} s)"
+            ));
+        }
+        let methods = match &f.methods {
+            None => Strategy::all_default().to_vec(),
+            Some(list) if list.is_empty() => return Err("`methods`: the list is empty".into()),
+            Some(list) => list
+                .iter()
+                .enumerate()
+                .map(|(k, v)| parse_method(v).map_err(|e| format!("`methods[{k}]`: {e}")))
+                .collect::<Result<_, _>>()?,
+        };
+        if let Some(g) = f.gravity
+            && g.iter().any(|x| !x.is_finite())
+        {
+            return Err("`gravity`: every value must be finite".into());
+        }
+        let divergence_torque = f.divergence_torque.unwrap_or(DEFAULT_DIVERGENCE_TORQUE);
+        if divergence_torque.is_nan() || divergence_torque <= 0.0 {
+            return Err(format!(
+                "`divergence_torque`: must be a positive torque, found {divergence_torque}"
+            ));
+        }
+        let urdf = PathBuf::from(&f.urdf);
+        let urdf = if urdf.is_absolute() {
+            urdf
+        } else {
+            folder.join(urdf)
+        };
+        Ok(Scenario {
+            name: f.name.unwrap_or_else(|| default_name.to_owned()),
+            description: f.description.unwrap_or_default(),
+            urdf,
+            tip_frame: f.tip_frame,
+            task,
+            q0,
+            v0: f.v0,
+            trajectory: f.trajectory,
+            kp: f.gains.kp,
+            kv: f.gains.kv,
+            step,
+            duration,
+            methods,
+            gravity: f.gravity,
+            controller_in_rk4_stages: f.controller_in_rk4_stages,
+            divergence_torque,
+            joint_limits: f.joint_limits.unwrap_or(JointLimitPolicy::Report),
+        })
+    }
+}
+
+impl Gain {
+    /// The gain of task row `k`.
+    pub fn row(&self, k: usize) -> f64 {
+        match self {
+            Gain::Scalar(g) => *g,
+            Gain::PerRow(v) => v[k],
+        }
+    }
+}
+
+/// Task rows from `"planar"`, `"position"`, `"pose"` or a list of `x y z rx ry rz`.
+pub fn parse_task(value: &Value) -> Result<Vec<TaskRow>, String> {
+    use TaskRow::*;
+    let row = |name: &str| -> Result<TaskRow, String> {
+        Ok(match name {
+            "x" => LinearX,
+            "y" => LinearY,
+            "z" => LinearZ,
+            "rx" => AngularX,
+            "ry" => AngularY,
+            "rz" => AngularZ,
+            _ => {
+                return Err(format!(
+                    "`task`: unknown row `{name}` (expected x, y, z, rx, ry, rz)"
+                ));
+            }
+        })
+    };
+    let rows = match value {
+        Value::String(s) => match s.as_str() {
+            "planar" => vec![LinearX, LinearY],
+            "position" => vec![LinearX, LinearY, LinearZ],
+            "pose" => TaskRow::ALL.to_vec(),
+            other => {
+                return Err(format!(
+                    "`task`: unknown task `{other}` (expected planar, position, pose or a list of rows)"
+                ));
+            }
+        },
+        Value::Array(items) => items
+            .iter()
+            .map(|v| {
+                v.as_str()
+                    .ok_or("`task`: rows must be strings".to_owned())
+                    .and_then(row)
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        _ => return Err("`task`: expected a string or a list of rows".into()),
+    };
+    if rows.is_empty() {
+        return Err("`task`: no rows".into());
+    }
+    for (k, r) in rows.iter().enumerate() {
+        if rows[..k].contains(r) {
+            return Err(format!("`task`: row {r:?} given twice"));
+        }
+    }
+    if rows.iter().all(|r| r.is_angular()) {
+        return Err("`task`: needs at least one position row (x, y or z)".into());
+    }
+    Ok(rows)
+}
+
+fn check_trajectory(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
+    let duration = t.duration();
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(format!(
+            "`trajectory.duration`: must be positive, found {duration}"
+        ));
+    }
+    let check = |key: &str, v: &Vec<f64>| {
+        if v.len() != dim {
+            return Err(format!(
+                "`trajectory.{key}`: expected {dim} values (one per position row of the task), found {}",
+                v.len()
+            ));
+        }
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(format!("`trajectory.{key}`: every value must be finite"));
+        }
+        Ok(())
+    };
+    match t {
+        TrajectorySpec::BangBangLine {
+            acceleration, end, ..
+        } => match (acceleration, end) {
+            (Some(a), None) => check("acceleration", a),
+            (None, Some(e)) => check("end", e),
+            _ => Err(
+                "`trajectory`: a bang-bang-line takes exactly one of `acceleration` or `end`"
+                    .into(),
+            ),
+        },
+        TrajectorySpec::QuinticLine { end, .. } => check("end", end),
+    }
+}
+
+/// A method as `"name"`, `"name:key=value,…"` or `{"name": …, key: value}`.
+pub fn parse_method(value: &Value) -> Result<Strategy, String> {
+    match value {
+        Value::String(s) => s.parse::<Strategy>().map_err(|e| e.to_string()),
+        Value::Object(map) => {
+            let name = map
+                .get("name")
+                .and_then(Value::as_str)
+                .ok_or("expected a `name` string")?;
+            let params: Vec<String> = map
+                .iter()
+                .filter(|(k, _)| k.as_str() != "name")
+                .map(|(k, v)| match v {
+                    Value::String(s) => Ok(format!("{k}={s}")),
+                    Value::Number(n) => Ok(format!("{k}={n}")),
+                    _ => Err(format!("parameter `{k}`: expected a number or a string")),
+                })
+                .collect::<Result<_, _>>()?;
+            let text = if params.is_empty() {
+                name.to_owned()
+            } else {
+                format!("{name}:{}", params.join(","))
+            };
+            text.parse::<Strategy>().map_err(|e| e.to_string())
+        }
+        _ => Err("expected a method name or an object with a `name`".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: &str = r#"{
+        "name": "paper", "urdf": "../robots/planar3.urdf", "tip_frame": "tip", "task": "planar",
+        "q0_deg": [180, -90, 0],
+        "trajectory": {"type": "bang-bang-line", "acceleration": [2, -1], "duration": 2.8},
+        "gains": {"kp": 256, "kv": 32}
+    }"#;
+
+    fn parse(text: &str) -> Result<Scenario, String> {
+        Scenario::from_json(text, Path::new("/s"), "x")
+    }
+
+    #[test]
+    fn paper_scenario_parses_with_defaults() {
+        let s = parse(PAPER).unwrap();
+        assert_eq!(s.urdf, PathBuf::from("/s/../robots/planar3.urdf"));
+        assert_eq!(s.task, vec![TaskRow::LinearX, TaskRow::LinearY]);
+        assert_eq!(s.methods.len(), 8);
+        assert_eq!((s.step, s.duration), (0.002, 2.8));
+        assert!((s.q0.unwrap()[0] - std::f64::consts::PI).abs() < 1e-15);
+        assert_eq!(s.joint_limits, JointLimitPolicy::Report);
+    }
+
+    fn error_of(patch: (&str, &str)) -> String {
+        parse(&PAPER.replace(patch.0, patch.1)).unwrap_err()
+    }
+
+    #[test]
+    fn bad_keys_and_values_are_named() {
+        let unknown = error_of((
+            "\"task\": \"planar\",",
+            "\"task\": \"planar\", \"stepp\": 1,",
+        ));
+        assert!(unknown.contains("stepp"), "{unknown}");
+        let nested = error_of(("\"duration\": 2.8}", "\"duration\": 2.8, \"speed\": 1}"));
+        assert!(nested.contains("speed"), "{nested}");
+        let task = error_of(("\"planar\"", "\"plane\""));
+        assert!(task.contains("plane"), "{task}");
+        let length = error_of(("[2, -1]", "[2, -1, 0]"));
+        assert!(length.contains("trajectory.acceleration"), "{length}");
+        let step = error_of(("\"gains\"", "\"step\": -0.1, \"gains\""));
+        assert!(step.contains("`step`"), "{step}");
+        let zero = error_of(("\"gains\"", "\"duration\": 0, \"gains\""));
+        assert!(zero.contains("`duration`"), "{zero}");
+        let method = error_of(("\"gains\"", "\"methods\": [\"fastest\"], \"gains\""));
+        assert!(
+            method.contains("methods[0]") && method.contains("fastest"),
+            "{method}"
+        );
+        let param = error_of((
+            "\"gains\"",
+            "\"methods\": [{\"name\": \"damped-torque\", \"beta\": 2}], \"gains\"",
+        ));
+        assert!(param.contains("beta"), "{param}");
+        let gains = error_of(("\"kp\": 256", "\"kp\": [1, 2, 3]"));
+        assert!(gains.contains("gains.kp"), "{gains}");
+        let both = error_of(("\"q0_deg\"", "\"q0\": [0, 0, 0], \"q0_deg\""));
+        assert!(both.contains("q0"), "{both}");
+    }
+
+    #[test]
+    fn methods_take_strings_and_objects() {
+        let s = parse(&PAPER.replace(
+            "\"gains\"",
+            "\"methods\": [\"norm-switching:alpha=5\", {\"name\": \"damped-null-space\", \"gamma\": 0.25}], \"gains\"",
+        ))
+        .unwrap();
+        assert_eq!(
+            s.methods,
+            vec![
+                Strategy::NormSwitching {
+                    alpha: 5.0,
+                    fallback: Default::default()
+                },
+                Strategy::DampedNullSpace { gamma: 0.25 }
+            ]
+        );
+    }
+}

@@ -1,0 +1,215 @@
+//! Desired task-space motions x_d(t), ẋ_d(t), ẍ_d(t).
+//!
+//! A [`Trajectory`] fills caller-owned slices (no allocation per sample). Two straight-line
+//! profiles ship: [`BangBangLine`] (the paper's constant acceleration, then its negative) and
+//! [`QuinticLine`] (minimum jerk). After its duration a trajectory holds its end point at rest.
+
+/// A desired motion in task space: `dim()` coordinates (m or rad) over `[0, duration()]` s.
+pub trait Trajectory {
+    /// Number of task coordinates.
+    fn dim(&self) -> usize;
+    /// Duration of the motion, s.
+    fn duration(&self) -> f64;
+    /// Desired position, velocity and acceleration at time `t` (s), each of length `dim()`.
+    fn sample(&self, t: f64, position: &mut [f64], velocity: &mut [f64], acceleration: &mut [f64]);
+}
+
+/// A straight line from `start`, accelerating at `acceleration` for the first half of
+/// `duration` and at its negative for the second half: zero start and end velocity, and
+/// `end = start + acceleration · duration² / 4`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BangBangLine {
+    start: Vec<f64>,
+    acceleration: Vec<f64>,
+    duration: f64,
+}
+
+impl BangBangLine {
+    /// From the start point and the first half's acceleration (m/s²), over `duration` s.
+    pub fn from_acceleration(start: Vec<f64>, acceleration: Vec<f64>, duration: f64) -> Self {
+        debug_assert_eq!(start.len(), acceleration.len());
+        Self {
+            start,
+            acceleration,
+            duration,
+        }
+    }
+
+    /// From the start and end points, over `duration` s.
+    pub fn from_end(start: Vec<f64>, end: &[f64], duration: f64) -> Self {
+        let acceleration = start
+            .iter()
+            .zip(end)
+            .map(|(s, e)| 4.0 * (e - s) / (duration * duration))
+            .collect();
+        Self::from_acceleration(start, acceleration, duration)
+    }
+
+    /// The end point.
+    pub fn end(&self) -> Vec<f64> {
+        let quarter = self.duration * self.duration / 4.0;
+        self.start
+            .iter()
+            .zip(&self.acceleration)
+            .map(|(s, a)| s + a * quarter)
+            .collect()
+    }
+}
+
+impl Trajectory for BangBangLine {
+    fn dim(&self) -> usize {
+        self.start.len()
+    }
+
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    fn sample(&self, t: f64, position: &mut [f64], velocity: &mut [f64], acceleration: &mut [f64]) {
+        let half = 0.5 * self.duration;
+        let t = t.clamp(0.0, self.duration);
+        for k in 0..self.start.len() {
+            let a = self.acceleration[k];
+            let (p, v, acc) = if t <= half {
+                (0.5 * a * t * t, a * t, a)
+            } else {
+                // second half: decelerate from the midpoint speed a·T/2
+                let s = t - half;
+                let v_mid = a * half;
+                (
+                    0.5 * a * half * half + v_mid * s - 0.5 * a * s * s,
+                    v_mid - a * s,
+                    -a,
+                )
+            };
+            position[k] = self.start[k] + p;
+            velocity[k] = v;
+            acceleration[k] = if t >= self.duration { 0.0 } else { acc };
+        }
+    }
+}
+
+/// A straight line from `start` to `end` along the minimum-jerk profile
+/// `s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`, τ = t / duration: zero velocity and acceleration at both ends.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QuinticLine {
+    start: Vec<f64>,
+    end: Vec<f64>,
+    duration: f64,
+}
+
+impl QuinticLine {
+    /// From the start and end points, over `duration` s.
+    pub fn new(start: Vec<f64>, end: Vec<f64>, duration: f64) -> Self {
+        debug_assert_eq!(start.len(), end.len());
+        Self {
+            start,
+            end,
+            duration,
+        }
+    }
+}
+
+impl Trajectory for QuinticLine {
+    fn dim(&self) -> usize {
+        self.start.len()
+    }
+
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    fn sample(&self, t: f64, position: &mut [f64], velocity: &mut [f64], acceleration: &mut [f64]) {
+        let d = self.duration;
+        let tau = (t / d).clamp(0.0, 1.0);
+        let (t2, t3) = (tau * tau, tau * tau * tau);
+        let s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
+        let ds = 30.0 * t2 * (1.0 - 2.0 * tau + t2) / d;
+        let dds = 60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2) / (d * d);
+        for k in 0..self.start.len() {
+            let delta = self.end[k] - self.start[k];
+            position[k] = self.start[k] + s * delta;
+            velocity[k] = ds * delta;
+            acceleration[k] = dds * delta;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(t: &dyn Trajectory, at: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let n = t.dim();
+        let (mut p, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        t.sample(at, &mut p, &mut v, &mut a);
+        (p, v, a)
+    }
+
+    /// Velocity is the derivative of position, acceleration that of velocity.
+    fn check_derivatives(t: &dyn Trajectory) {
+        let h = 1e-6;
+        for k in 1..50 {
+            let at = t.duration() * k as f64 / 50.0 + 1e-4;
+            let (p0, v0, a0) = sample(t, at);
+            let (pp, vp, _) = sample(t, at + h);
+            let (pm, vm, _) = sample(t, at - h);
+            for i in 0..t.dim() {
+                assert!(
+                    ((pp[i] - pm[i]) / (2.0 * h) - v0[i]).abs() < 1e-6,
+                    "velocity at {at}"
+                );
+                assert!(
+                    ((vp[i] - vm[i]) / (2.0 * h) - a0[i]).abs() < 1e-5,
+                    "acceleration at {at}"
+                );
+                let _ = p0[i];
+            }
+        }
+    }
+
+    #[test]
+    fn paper_bang_bang_line_covers_its_distance() {
+        // ẍ_d = (2, −1) for 1.4 s then (−2, 1) for 1.4 s: 1.96 m and 0.98 m per half.
+        let line = BangBangLine::from_acceleration(vec![-1.0, 2.0], vec![2.0, -1.0], 2.8);
+        let (p, v, a) = sample(&line, 1.4);
+        assert!((p[0] - (-1.0 + 1.96)).abs() < 1e-12 && (p[1] - (2.0 - 0.98)).abs() < 1e-12);
+        assert!((v[0] - 2.8).abs() < 1e-12 && (v[1] + 1.4).abs() < 1e-12);
+        assert_eq!(a, vec![2.0, -1.0]);
+        let (p, v, a) = sample(&line, 2.8);
+        assert!(
+            (p[0] - 2.92).abs() < 1e-12 && (p[1] - 0.04).abs() < 1e-12,
+            "{p:?}"
+        );
+        assert!(v.iter().all(|v| v.abs() < 1e-12));
+        assert_eq!(a, vec![0.0, 0.0]);
+        let (_, _, a) = sample(&line, 2.0);
+        assert_eq!(a, vec![-2.0, 1.0]);
+        let end = line.end();
+        assert!((end[0] - 2.92).abs() < 1e-12 && (end[1] - 0.04).abs() < 1e-12);
+        check_derivatives(&line);
+    }
+
+    #[test]
+    fn bang_bang_from_end_reaches_it() {
+        let line = BangBangLine::from_end(vec![0.1, 0.2, 0.3], &[0.5, -0.2, 0.3], 1.5);
+        let (p, _, _) = sample(&line, 1.5);
+        assert!(
+            (p[0] - 0.5).abs() < 1e-12 && (p[1] + 0.2).abs() < 1e-12 && (p[2] - 0.3).abs() < 1e-12
+        );
+    }
+
+    #[test]
+    fn quintic_line_starts_and_ends_at_rest() {
+        let line = QuinticLine::new(vec![0.0, 1.0], vec![1.0, -1.0], 2.0);
+        let (p, v, a) = sample(&line, 0.0);
+        assert_eq!(p, vec![0.0, 1.0]);
+        assert!(v.iter().chain(&a).all(|x| x.abs() < 1e-15));
+        let (p, v, a) = sample(&line, 2.0);
+        assert!((p[0] - 1.0).abs() < 1e-15 && (p[1] + 1.0).abs() < 1e-15);
+        assert!(v.iter().chain(&a).all(|x| x.abs() < 1e-12));
+        let (p, _, _) = sample(&line, 1.0);
+        assert!((p[0] - 0.5).abs() < 1e-15, "symmetric profile");
+        check_derivatives(&line);
+    }
+}
