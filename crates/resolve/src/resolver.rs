@@ -6,7 +6,7 @@
 //! `θ̈_h = −P M⁻¹N` (Eq. 19), `θ̇_h = P q̇` (Eq. 21) and the stability index `θ̇_h·θ̈_h` (Eq. 16),
 //! so runs of different strategies report comparable diagnostics. Hollerbach–Suh and the damped
 //! null-space method add the SVD of the n×n `M P`; the weighted methods add one Cholesky of the
-//! weight and one of an m×m Gram matrix (or an m×n SVD when J is rank-deficient).
+//! weight and a Householder QR of the n×m `F⁻ᵀJᵀ` (or an m×n SVD when J is rank-deficient).
 
 use faer::{Mat, MatRef};
 use rbd_core::cholesky;

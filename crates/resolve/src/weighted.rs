@@ -9,9 +9,10 @@
 //! - [`Weight::DampedTorque`]: `W = (1 − β)I + βMᵀM`, `W = LLᵀ` (Cholesky), F = Lᵀ,
 //!   `Aᵀ = L⁻¹Jᵀ` (Ma–Hirose–Nenchev).
 //!
-//! Two paths give A⁺: [`WeightedPinv::compute_full_rank`] uses `A⁺ = Aᵀ(AAᵀ)⁻¹` with a Cholesky
-//! of the m×m `AAᵀ` (cheap; for a J known to have full row rank, falls back to the SVD if that
-//! Cholesky fails); [`WeightedPinv::compute`] always uses the SVD pseudoinverse of A with the
+//! Two paths give A⁺: [`WeightedPinv::compute_full_rank`] uses `A⁺ = Aᵀ(AAᵀ)⁻¹ = Q R⁻ᵀ` from a
+//! Householder QR `Aᵀ = QR` (cheap, ~2nm² flops, and without the squared conditioning of a
+//! Cholesky of `AAᵀ`; for a J known to have full row rank, falls back to the SVD if a pivot is
+//! exactly zero); [`WeightedPinv::compute`] always uses the SVD pseudoinverse of A with the
 //! configured rank tolerance. Allocates nothing after [`WeightedPinv::new`].
 
 use faer::{Mat, MatRef};
@@ -60,9 +61,9 @@ pub struct WeightedPinv {
     w: Mat<f64>,
     chol: Mat<f64>,
     at: Mat<f64>,
-    gram: Mat<f64>,
-    gram_chol: Mat<f64>,
-    use_gram: bool,
+    qr: Mat<f64>,
+    beta: Vec<f64>,
+    use_qr: bool,
     pinv: Pinv,
     tmp_m: Vec<f64>,
     tmp_n: Vec<f64>,
@@ -81,9 +82,9 @@ impl WeightedPinv {
             w: Mat::zeros(n, n),
             chol: Mat::zeros(n, n),
             at: Mat::zeros(n, m),
-            gram: Mat::zeros(m, m),
-            gram_chol: Mat::zeros(m, m),
-            use_gram: false,
+            qr: Mat::zeros(n, m),
+            beta: vec![0.0; m],
+            use_qr: false,
             pinv: Pinv::new(m, n),
             tmp_m: vec![0.0; m],
             tmp_n: vec![0.0; n],
@@ -114,8 +115,8 @@ impl WeightedPinv {
     }
 
     /// As [`compute`](Self::compute) for a J the caller knows has full row rank: A⁺ from a
-    /// Cholesky of `AAᵀ` (m×m) instead of an SVD; if that Cholesky fails it falls back to the
-    /// SVD. Returns the rank (m on the Cholesky path).
+    /// Householder QR of Aᵀ (n×m) instead of an SVD; if a pivot is exactly zero it falls back
+    /// to the SVD. Returns the rank (m on the QR path).
     pub fn compute_full_rank(
         &mut self,
         weight: Weight,
@@ -188,25 +189,70 @@ impl WeightedPinv {
                 Factor::Lower => forward_in_place(&self.chol, col),
             }
         }
-        if full_rank {
-            // Gram matrix AAᵀ = (Aᵀ)ᵀAᵀ, lower triangle
-            for c in 0..m {
-                for l in c..m {
-                    let (a, b) = (self.at.col_as_slice(l), self.at.col_as_slice(c));
-                    self.gram[(l, c)] = a.iter().zip(b).map(|(x, y)| x * y).sum();
-                }
-            }
-            if cholesky::factor(self.gram.as_ref(), &mut self.gram_chol).is_ok() {
-                self.use_gram = true;
-                self.rank = m;
-                return Ok(m);
-            }
+        if full_rank && self.householder_qr() {
+            self.use_qr = true;
+            self.rank = m;
+            return Ok(m);
         }
-        self.use_gram = false;
+        self.use_qr = false;
         self.rank = self
             .pinv
             .factor_unchecked(self.at.as_ref().transpose(), "weighted jacobian")?;
         Ok(self.rank)
+    }
+
+    /// Householder QR of Aᵀ (n×m) in place in `qr`: R in the upper triangle, the reflector
+    /// vectors vₖ below it (with vₖ[k] = 1 implied) and βₖ in `beta`. False if some column is
+    /// exactly dependent (R has a zero or non-finite pivot).
+    fn householder_qr(&mut self) -> bool {
+        let (m, n) = (self.m, self.n);
+        self.qr.copy_from(self.at.as_ref());
+        for k in 0..m {
+            // reflector taking column k (rows k..n) to −sign(a_kk)‖·‖ e_k
+            let norm = (k..n)
+                .map(|i| self.qr[(i, k)] * self.qr[(i, k)])
+                .sum::<f64>()
+                .sqrt();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return false;
+            }
+            let akk = self.qr[(k, k)];
+            let alpha = if akk > 0.0 { -norm } else { norm };
+            let v0 = akk - alpha;
+            // v = (1, a_{k+1,k}/v0, …): βₖ = 2/‖v‖² = −v0/alpha
+            for i in k + 1..n {
+                self.qr[(i, k)] /= v0;
+            }
+            self.beta[k] = -v0 / alpha;
+            self.qr[(k, k)] = alpha;
+            // apply H = I − βvvᵀ to the remaining columns
+            for j in k + 1..m {
+                let mut s = self.qr[(k, j)];
+                for i in k + 1..n {
+                    s += self.qr[(i, k)] * self.qr[(i, j)];
+                }
+                s *= self.beta[k];
+                self.qr[(k, j)] -= s;
+                for i in k + 1..n {
+                    let vik = self.qr[(i, k)];
+                    self.qr[(i, j)] -= s * vik;
+                }
+            }
+        }
+        true
+    }
+
+    /// z ← Hₖ z with Hₖ = I − βₖvₖvₖᵀ from [`householder_qr`](Self::householder_qr).
+    fn reflect(&self, k: usize, z: &mut [f64]) {
+        let mut s = z[k];
+        for (i, zi) in z.iter().enumerate().skip(k + 1) {
+            s += self.qr[(i, k)] * zi;
+        }
+        s *= self.beta[k];
+        z[k] -= s;
+        for i in k + 1..self.n {
+            z[i] -= s * self.qr[(i, k)];
+        }
     }
 
     /// Rank found by the last computation.
@@ -219,15 +265,19 @@ impl WeightedPinv {
         debug_assert_eq!(b.len(), self.m);
         debug_assert_eq!(x.len(), self.n);
         // u = A⁺ b
-        if self.use_gram {
-            self.tmp_m.copy_from_slice(b);
-            cholesky::solve_in_place(&self.gram_chol, &mut self.tmp_m);
-            for (l, xl) in x.iter_mut().enumerate() {
-                let mut acc = 0.0;
-                for (i, yi) in self.tmp_m.iter().enumerate() {
-                    acc += self.at[(l, i)] * yi;
+        if self.use_qr {
+            // Aᵀ = QR  ⇒  A⁺ = Q R⁻ᵀ: solve Rᵀy = b, then x = Q [y; 0]
+            for i in 0..self.m {
+                let mut acc = b[i];
+                for k in 0..i {
+                    acc -= self.qr[(k, i)] * self.tmp_m[k];
                 }
-                *xl = acc;
+                self.tmp_m[i] = acc / self.qr[(i, i)];
+            }
+            x.iter_mut().for_each(|v| *v = 0.0);
+            x[..self.m].copy_from_slice(&self.tmp_m);
+            for k in (0..self.m).rev() {
+                self.reflect(k, x);
             }
         } else {
             self.pinv.apply(b, x);
