@@ -250,8 +250,8 @@ impl WeightedPinv {
         }
         s *= self.beta[k];
         z[k] -= s;
-        for i in k + 1..self.n {
-            z[i] -= s * self.qr[(i, k)];
+        for (i, zi) in z.iter_mut().enumerate().skip(k + 1) {
+            *zi -= s * self.qr[(i, k)];
         }
     }
 
@@ -267,8 +267,8 @@ impl WeightedPinv {
         // u = A⁺ b
         if self.use_qr {
             // Aᵀ = QR  ⇒  A⁺ = Q R⁻ᵀ: solve Rᵀy = b, then x = Q [y; 0]
-            for i in 0..self.m {
-                let mut acc = b[i];
+            for (i, bi) in b.iter().enumerate() {
+                let mut acc = *bi;
                 for k in 0..i {
                     acc -= self.qr[(k, i)] * self.tmp_m[k];
                 }
