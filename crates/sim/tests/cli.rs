@@ -512,3 +512,34 @@ fn errors_are_one_line_and_never_panic() {
         );
     }
 }
+
+/// Every file of the malformed-URDF corpus: `rbd-sim info` agrees with the library — a file the
+/// library refuses exits non-zero with one line naming the file; a file it loads succeeds.
+#[test]
+fn info_on_the_malformed_corpus() {
+    let folder = root().join("tests/urdf-malformed");
+    let mut refused = 0;
+    for entry in std::fs::read_dir(&folder).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("urdf") {
+            continue;
+        }
+        let rel = format!(
+            "tests/urdf-malformed/{}",
+            path.file_name().unwrap().to_string_lossy()
+        );
+        let out = rbd_sim(&["info", "--urdf", &rel]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{rel}: {stderr}");
+        match rbd_core::Model::from_urdf_file(&path) {
+            Ok(_) => assert!(out.status.success(), "{rel} loads in the library: {stderr}"),
+            Err(_) => {
+                refused += 1;
+                assert!(!out.status.success(), "{rel} should fail");
+                assert_eq!(stderr.trim_end().lines().count(), 1, "{rel}: {stderr}");
+                assert!(stderr.contains(&rel), "{rel} not named in: {stderr}");
+            }
+        }
+    }
+    assert!(refused >= 30, "only {refused} refused files");
+}
