@@ -148,6 +148,10 @@ proptest! {
         let blend: Vec<f64> = mn.iter().zip(&hs).map(|(a, b)| (1.0 - gamma) * a + gamma * b).collect();
         prop_assert!(rel_err(&q, &blend) < 1e-10);
         prop_assert_eq!(d.inner_rank, Some(c.n - c.m));
+        prop_assert_eq!(d.homogeneous_applied, gamma > 0.0);
+        // γ = 0 applies no homogeneous term: minimum-norm exactly
+        let (g0, d) = run(&c, Strategy::DampedNullSpace { gamma: 0.0 });
+        prop_assert!(!d.homogeneous_applied && rel_err(&g0, &mn) == 0.0);
         // β = 1 is Kazerounian–Nedungadi, β = 0 is minimum-norm
         let (kn, _) = run(&c, Strategy::InertiaWeighted);
         let (b1, _) = run(&c, Strategy::DampedTorque { beta: 1.0 });
