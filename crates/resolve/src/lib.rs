@@ -27,6 +27,8 @@
 //! [`DEFAULT_RELATIVE_TOLERANCE`] = 1e-12, and optional damped least squares) and
 //! [`WeightedPinv`] are usable on their own.
 
+#![warn(missing_docs)]
+
 mod error;
 pub mod pinv;
 mod resolver;
