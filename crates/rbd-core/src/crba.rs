@@ -33,13 +33,19 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     data.mass_matrix.fill(0.0);
 
     // backward pass: accumulate composite inertias; column j is Sᵢ · (Iᶜⱼ Sⱼ) up the chain
+    let n = model.nv();
     for j in model.bodies().rev() {
         let force = data.composite_inertias[j].mul_motion(&data.world_subspaces[j]);
         let mut i = j;
         while i != 0 {
             let m_ij = data.world_subspaces[i].dot(&force);
-            data.mass_matrix[(i - 1, j - 1)] = m_ij;
-            data.mass_matrix[(j - 1, i - 1)] = m_ij;
+            debug_assert!(i <= n && j <= n);
+            // SAFETY: 1 ≤ i ≤ j ≤ nv (bodies are numbered 1..=nv, ancestors first), and the
+            // matrix is nv × nv.
+            unsafe {
+                *data.mass_matrix.get_mut_unchecked(i - 1, j - 1) = m_ij;
+                *data.mass_matrix.get_mut_unchecked(j - 1, i - 1) = m_ij;
+            }
             i = model.parents[i];
         }
         let parent = model.parents[j];

@@ -18,12 +18,18 @@ pub(crate) fn joint_pose(model: &Model, body: usize, q: f64) -> Pose {
         JointKind::Revolute | JointKind::Continuous => {
             // R Rz(q): the first two columns turn, the third (the axis) stays
             let (s, c) = q.sin_cos();
-            let (x, y) = (r.column(0), r.column(1));
-            let rotation = nalgebra::Matrix3::from_columns(&[
-                x * c + y * s,
-                y * c - x * s,
-                r.column(2).into_owned(),
-            ]);
+            let r = &**r;
+            let rotation = nalgebra::Matrix3::new(
+                r.m11 * c + r.m12 * s,
+                r.m12 * c - r.m11 * s,
+                r.m13,
+                r.m21 * c + r.m22 * s,
+                r.m22 * c - r.m21 * s,
+                r.m23,
+                r.m31 * c + r.m32 * s,
+                r.m32 * c - r.m31 * s,
+                r.m33,
+            );
             Pose::new(rotation, tree.translation)
         }
         JointKind::Prismatic => Pose::new(*r, tree.translation + r.column(2) * q),

@@ -404,23 +404,39 @@ impl Inertia {
     /// `= R I Rᵀ − m (p pᵀ − |p|² I) − (h' pᵀ + p h'ᵀ − 2 (p·h') I)`.
     #[inline]
     pub fn transformed_by(&self, a_m_b: &Pose) -> Inertia {
-        let r = &a_m_b.rotation;
+        let r = &*a_m_b.rotation;
         let p = &a_m_b.translation;
         let m = self.mass;
-        let h = r * self.first_moment;
-        let rotated = r * self.rotational * r.transpose();
+        let h = a_m_b.rotation * self.first_moment;
+        // R I Rᵀ written out on the six independent entries of the symmetric I: A = R I (27
+        // products), then the upper triangle of A Rᵀ (18 products)
+        let i = &*self.rotational;
+        let (i11, i12, i13, i22, i23, i33) = (i.m11, i.m12, i.m13, i.m22, i.m23, i.m33);
+        let a = |r1: f64, r2: f64, r3: f64| {
+            (
+                r1 * i11 + r2 * i12 + r3 * i13,
+                r1 * i12 + r2 * i22 + r3 * i23,
+                r1 * i13 + r2 * i23 + r3 * i33,
+            )
+        };
+        let (a11, a12, a13) = a(r.m11, r.m12, r.m13);
+        let (a21, a22, a23) = a(r.m21, r.m22, r.m23);
+        let (a31, a32, a33) = a(r.m31, r.m32, r.m33);
         let diagonal = m * p.norm_squared() + 2.0 * p.dot(&h);
-        let mut rotational = rotated;
-        for row in 0..3 {
-            for col in 0..3 {
-                rotational[(row, col)] -= m * p[row] * p[col] + h[row] * p[col] + p[row] * h[col];
-            }
-            rotational[(row, row)] += diagonal;
-        }
+        // the shift of origin: −m (p pᵀ − |p|² I) − (h pᵀ + p hᵀ − 2 (p·h) I)
+        let shift = |pi: f64, pj: f64, hi: f64, hj: f64| m * pi * pj + hi * pj + pi * hj;
+        let (px, py, pz) = (p.x, p.y, p.z);
+        let (hx, hy, hz) = (h.x, h.y, h.z);
+        let xx = a11 * r.m11 + a12 * r.m12 + a13 * r.m13 - shift(px, px, hx, hx) + diagonal;
+        let yy = a21 * r.m21 + a22 * r.m22 + a23 * r.m23 - shift(py, py, hy, hy) + diagonal;
+        let zz = a31 * r.m31 + a32 * r.m32 + a33 * r.m33 - shift(pz, pz, hz, hz) + diagonal;
+        let xy = a11 * r.m21 + a12 * r.m22 + a13 * r.m23 - shift(px, py, hx, hy);
+        let xz = a11 * r.m31 + a12 * r.m32 + a13 * r.m33 - shift(px, pz, hx, hz);
+        let yz = a21 * r.m31 + a22 * r.m32 + a23 * r.m33 - shift(py, pz, hy, hz);
         Inertia {
             mass: m,
             first_moment: h + p * m,
-            rotational,
+            rotational: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
         }
     }
 

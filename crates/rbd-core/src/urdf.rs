@@ -236,7 +236,6 @@ fn rotation_z_to(axis: &Vector3<f64>) -> Matrix3<f64> {
     }
 }
 
-
 /// A joint that carries a DOF, or `None` for a fixed joint.
 fn movable_joint(
     joint: &urdf_rs::Joint,

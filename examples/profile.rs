@@ -1,0 +1,56 @@
+//! Runs one dynamics algorithm many times on prepared states, for instruction counts under
+//! `valgrind --tool=callgrind` (repeatable whatever else the machine is doing) or `perf`.
+//!
+//! `cargo build --release --example profile`
+//! `valgrind --tool=callgrind target/release/examples/profile crba robots/panda_arm.urdf 10000`
+
+use std::hint::black_box;
+
+use rbd::core::{Data, Model, aba, crba, forward_kinematics, nonlinear_effects, rnea};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let (Some(algorithm), Some(urdf)) = (args.get(1), args.get(2)) else {
+        eprintln!("usage: profile fk|rnea|crba|aba|nle URDF [CALLS]");
+        std::process::exit(2);
+    };
+    let calls: usize = args.get(3).and_then(|c| c.parse().ok()).unwrap_or(10_000);
+    let model = match Model::from_urdf_file(urdf) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    };
+    let n = model.nv();
+    let states: Vec<Vec<f64>> = (0..64)
+        .map(|k| {
+            (0..n)
+                .map(|i| ((k * 7 + i * 13) % 17) as f64 / 17.0 - 0.5)
+                .collect()
+        })
+        .collect();
+    let mut data = Data::new(&model);
+    for c in 0..calls {
+        let x = black_box(&states[c % states.len()]);
+        match algorithm.as_str() {
+            "fk" => forward_kinematics(&model, &mut data, x),
+            "rnea" => {
+                black_box(rnea(&model, &mut data, x, x, x));
+            }
+            "crba" => {
+                black_box(crba(&model, &mut data, x));
+            }
+            "aba" => {
+                black_box(aba(&model, &mut data, x, x, x));
+            }
+            "nle" => {
+                black_box(nonlinear_effects(&model, &mut data, x, x));
+            }
+            other => {
+                eprintln!("unknown algorithm {other}");
+                std::process::exit(2);
+            }
+        }
+    }
+}
