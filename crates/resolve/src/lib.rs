@@ -19,7 +19,7 @@
 //! | `StabilitySwitching` | `stability-switching` | 16, 19–21 | `θ̈_m + θ̈_h` if `θ̇_h·θ̈_h ≤ 0`, else `θ̈_m` |
 //!
 //! with `θ̈_m = J⁺ r`, `θ̈_h = −P M⁻¹N`, `θ̇_h = P q̇`. The torque is `τ = Mθ̈ + N` (Eq. 3,
-//! [`torque_into`]). See `METHODS.md` for what each optimises, when it goes unstable, and the
+//! [`torque_into`]). See `docs/methods.md` (workspace root) for what each optimises, when it goes unstable, and the
 //! paper's ambiguities.
 //!
 //! Usage: size a [`Resolver`] once for (m, n), then call [`Resolver::resolve`] every step; it
