@@ -12,3 +12,5 @@
 pub struct ReadmeDoctests;
 
 pub use rbd_core as core;
+pub use rbd_jacobian as jacobian;
+pub use rbd_resolve as resolve;
