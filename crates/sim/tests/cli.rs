@@ -543,3 +543,48 @@ fn info_on_the_malformed_corpus() {
     }
     assert!(refused >= 30, "only {refused} refused files");
 }
+
+/// A start outside the joint limits is run with a warning; `"joint_limits": "stop"` ends the
+/// run at the first step outside them, `"report"` counts them.
+#[test]
+fn joint_limits_are_reported_or_stop_the_run() {
+    let dir = out_dir("limits");
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string(root().join("scenarios/iiwa-position.json"))
+        .unwrap()
+        .replace(
+            "\"../robots/iiwa.urdf\"",
+            &format!("{:?}", root().join("robots/iiwa.urdf")),
+        )
+        .replace("[0, 30, 0, -60, 0, 60, 0]", "[0, 30, 0, -125, 0, 60, 0]");
+    for (policy, status) in [("report", "completed"), ("stop", "limit-reached")] {
+        let scenario = Path::new(&dir).join(format!("{policy}.json"));
+        std::fs::write(
+            &scenario,
+            base.replace(
+                "\"joint_limits\": \"report\"",
+                &format!("\"joint_limits\": \"{policy}\""),
+            ),
+        )
+        .unwrap();
+        let out = rbd_sim(&[
+            "run",
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--method",
+            "minimum-norm",
+            "--out",
+            &dir,
+            "--json",
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+        assert!(
+            stderr.contains("warning") && stderr.contains("lbr_iiwa_joint_4"),
+            "{stderr}"
+        );
+        let s = stdout_json(&out);
+        assert_eq!(s["status"], status, "{policy}: {s}");
+        assert!(s["limit_violations"].as_u64().unwrap() >= 1);
+        assert_eq!(s["first_limit_violation"], 0.0);
+    }
+}
