@@ -30,6 +30,7 @@
 #![warn(missing_docs)]
 
 mod error;
+pub mod jacobi;
 pub mod pinv;
 mod resolver;
 mod strategy;

@@ -32,6 +32,7 @@ use faer::linalg::svd::{self, ComputeSvdVectors};
 use faer::{Mat, MatMut, MatRef, Par};
 
 use crate::error::{ParameterError, ResolveError, check_matrix};
+use crate::jacobi;
 
 /// Default relative rank tolerance: σᵢ counts when `σᵢ > 1e-12 · σ₁` (see the module docs).
 pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-12;
@@ -96,6 +97,7 @@ pub struct Pinv {
     matrix: Mat<f64>,
     rank: usize,
     mem: MemBuffer,
+    jacobi_work: Vec<f64>,
 }
 
 impl Pinv {
@@ -124,6 +126,7 @@ impl Pinv {
             matrix: Mat::zeros(ncols, nrows),
             rank: 0,
             mem: MemBuffer::new(req),
+            jacobi_work: vec![0.0; nrows.max(ncols) * k + k * k + k],
         }
     }
 
@@ -179,20 +182,34 @@ impl Pinv {
         if k == 0 {
             return Ok(0);
         }
-        let stack = MemStack::new(&mut self.mem);
-        svd::svd(
-            a,
-            self.s.as_mut(),
-            Some(self.u.as_mut()),
-            Some(self.v.as_mut()),
-            Par::Seq,
-            stack,
-            Default::default(),
-        )
-        .map_err(|_| ResolveError::SvdNoConvergence { matrix: name })?;
-        let s = self.s.column_vector();
-        for j in 0..k {
-            self.sigma[j] = s[j];
+        if self.nrows.max(self.ncols) <= jacobi::MAX_JACOBI_DIM {
+            // small: one-sided Jacobi, several times faster than the general SVD here
+            let converged = jacobi::svd(
+                a,
+                &mut self.sigma,
+                self.u.as_mut(),
+                self.v.as_mut(),
+                &mut self.jacobi_work,
+            );
+            if !converged {
+                return Err(ResolveError::SvdNoConvergence { matrix: name });
+            }
+        } else {
+            let stack = MemStack::new(&mut self.mem);
+            svd::svd(
+                a,
+                self.s.as_mut(),
+                Some(self.u.as_mut()),
+                Some(self.v.as_mut()),
+                Par::Seq,
+                stack,
+                Default::default(),
+            )
+            .map_err(|_| ResolveError::SvdNoConvergence { matrix: name })?;
+            let s = self.s.column_vector();
+            for j in 0..k {
+                self.sigma[j] = s[j];
+            }
         }
         // singular values come sorted non-increasing: the kept ones are a prefix
         let cutoff = self.settings.relative_tolerance * self.sigma[0];

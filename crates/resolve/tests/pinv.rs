@@ -382,13 +382,15 @@ fn tiny_tolerance_breaks_hollerbach_suh() {
         }
     }
     eprintln!("round-off inverted: 1e-16 in {inverted_16}/{tried}, 1e-15 in {inverted_15}/{tried}");
-    // observed: about two thirds at 1e-16, one in eight at 1e-15
+    // observed: about half (one-sided Jacobi SVD, used for these sizes) to two thirds (faer's
+    // SVD) at 1e-16; one in 25 (Jacobi) to one in eight (faer) at 1e-15. The point is that it
+    // happens on a fair share of ordinary states, not its exact frequency.
     assert!(
-        inverted_16 > tried / 2,
+        inverted_16 > tried / 4,
         "1e-16 inverted round-off in {inverted_16}/{tried}"
     );
     assert!(
-        inverted_15 > tried / 20,
+        inverted_15 > tried / 50,
         "1e-15 inverted round-off in {inverted_15}/{tried}"
     );
 }

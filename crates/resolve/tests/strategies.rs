@@ -70,8 +70,16 @@ proptest! {
             prop_assert_eq!(d.rank, c.m);
             prop_assert!((d.acceleration_norm - norm(q)).abs() <= 1e-15 * norm(q));
             prop_assert!((d.stability_index - index).abs() < 1e-10 * (1.0 + index.abs()), "{s}: index {} vs {}", d.stability_index, index);
-            prop_assert!(rel_err(res.homogeneous_acceleration(), qdd_h.as_slice()) < 1e-10);
-            prop_assert!(rel_err(res.homogeneous_velocity(), qd_h.as_slice()) < 1e-10);
+            // P x for x = −M⁻¹N and q̇: exact up to rounding of the terms, so the bound scales
+            // with ‖x‖ as well as with ‖P x‖ (P x can be much smaller than x)
+            let bound = |px: &nalgebra::DVector<f64>, x: f64| 1e-10 * px.norm() + 1e-12 * x;
+            let err = |a: &[f64], b: &nalgebra::DVector<f64>| {
+                a.iter().zip(b.iter()).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+            };
+            let e_h = err(res.homogeneous_acceleration(), &qdd_h);
+            prop_assert!(e_h <= bound(&qdd_h, rf.minv_n.norm()), "{s}: θ̈_h error {e_h:e}");
+            let e_v = err(res.homogeneous_velocity(), &qd_h);
+            prop_assert!(e_v <= bound(&qd_h, norm(&c.velocity)), "{s}: θ̇_h error {e_v:e}");
         }
     }
 
