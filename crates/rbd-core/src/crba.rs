@@ -1,44 +1,49 @@
 //! Composite rigid-body algorithm: the joint-space inertia matrix M(q).
-//! RBDA Table 6.2 in world coordinates (as Pinocchio does it): with every composite inertia
-//! Iᶜⱼ and joint axis Sⱼ expressed in the world frame, `M_ij = Sᵢ · (Iᶜⱼ Sⱼ)` for each ancestor
-//! i of j is a dot product, with no transform in the inner loop. Writes `data.mass_matrix`
-//! (full and symmetric), `data.composite_inertias` (world frame), `data.placements`,
-//! `data.world_subspaces`; allocates nothing.
+//! RBDA Table 6.2, body-frame form. The body frames put every joint axis on local z, so
+//! `Iᶜⱼ Sⱼ` is a column of the composite inertia and `Sᵢ · F` one component of a force: the
+//! work is the composite-inertia transforms and carrying F up the chain. Writes
+//! `data.mass_matrix` (full and symmetric), `data.composite_inertias` (body frames) and
+//! `data.joint_poses`; allocates nothing.
 
 use faer::Mat;
 
 use crate::data::Data;
-use crate::kinematics::joint_pose;
+use crate::kinematics::{joint_pose, project};
 use crate::model::Model;
-use crate::spatial::Motion;
+use crate::spatial::Force;
 
 /// Joint-space inertia matrix M(q), nv × nv, kg·m² (kg for prismatic pairs, kg·m mixed).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     debug_assert_eq!(q.len(), model.nv());
-    // forward pass: placements, each body's inertia and joint axis in world coordinates
+    // forward pass: joint placements; each composite inertia starts as the body's own
     for i in model.bodies() {
-        let pose = joint_pose(model, i, q[i - 1]);
-        let world = data.placements[model.parents[i]].compose(&pose);
-        let axis = world.rotation.column(2).into_owned();
-        data.world_subspaces[i] = if model.kinds[i].is_rotational() {
-            Motion::new(world.translation.cross(&axis), axis)
-        } else {
-            Motion::new(axis, nalgebra::Vector3::zeros())
-        };
-        data.composite_inertias[i] = model.inertias[i].transformed_by(&world);
-        data.placements[i] = world;
-        data.joint_poses[i] = pose;
+        data.joint_poses[i] = joint_pose(model, i, q[i - 1]);
+        data.composite_inertias[i] = model.inertias[i];
     }
     // Pairs of bodies on different branches of a tree couple through nothing.
     data.mass_matrix.fill(0.0);
 
-    // backward pass: accumulate composite inertias; column j is Sᵢ · (Iᶜⱼ Sⱼ) up the chain
+    // backward pass: accumulate composite inertias; F = Iᶜⱼ Sⱼ walks up to fill column j
     let n = model.nv();
     for j in model.bodies().rev() {
-        let force = data.composite_inertias[j].mul_motion(&data.world_subspaces[j]);
+        let ic = &data.composite_inertias[j];
+        // Iᶜ S for S = [0; e_z] (revolute) or [e_z; 0] (prismatic): a column of the 6×6 inertia
+        // (f = [m v − h × ω; I ω + h × v]; h × e_z = (h_y, −h_x, 0))
+        let h = ic.first_moment;
+        let mut force = if model.kinds[j].is_rotational() {
+            Force::new(
+                nalgebra::Vector3::new(-h.y, h.x, 0.0),
+                ic.rotational.column(2).into_owned(),
+            )
+        } else {
+            Force::new(
+                nalgebra::Vector3::new(0.0, 0.0, ic.mass),
+                nalgebra::Vector3::new(h.y, -h.x, 0.0),
+            )
+        };
         let mut i = j;
-        while i != 0 {
-            let m_ij = data.world_subspaces[i].dot(&force);
+        loop {
+            let m_ij = project(model, i, &force);
             debug_assert!(i <= n && j <= n);
             // SAFETY: 1 ≤ i ≤ j ≤ nv (bodies are numbered 1..=nv, ancestors first), and the
             // matrix is nv × nv.
@@ -46,11 +51,15 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
                 *data.mass_matrix.get_mut_unchecked(i - 1, j - 1) = m_ij;
                 *data.mass_matrix.get_mut_unchecked(j - 1, i - 1) = m_ij;
             }
+            if model.parents[i] == 0 {
+                break;
+            }
+            force = data.joint_poses[i].act_force(&force);
             i = model.parents[i];
         }
         let parent = model.parents[j];
         if parent != 0 {
-            let child = data.composite_inertias[j];
+            let child = data.composite_inertias[j].transformed_by(&data.joint_poses[j]);
             data.composite_inertias[parent] += child;
         }
     }

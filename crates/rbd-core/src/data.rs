@@ -33,8 +33,8 @@ pub struct Data {
     pub gravity_torque: Vec<f64>,
     /// Joint-space inertia matrix M(q) from [`crate::crba`] (full and symmetric), kg·m².
     pub mass_matrix: Mat<f64>,
-    /// Composite rigid-body inertias from [`crate::crba`]: each subtree's inertia in world
-    /// coordinates.
+    /// Composite rigid-body inertias from [`crate::crba`]: each subtree's inertia in its root
+    /// body's frame.
     pub composite_inertias: Vec<Inertia>,
     /// Joint accelerations from [`crate::aba`] or [`crate::forward_dynamics_cholesky`].
     pub ddq: Vec<f64>,
@@ -54,8 +54,7 @@ pub struct Data {
     pub mass_cholesky: Mat<f64>,
     /// Coriolis matrix C(q, q̇) from [`crate::coriolis_matrix`], with Ṁ − 2C skew-symmetric.
     pub coriolis: Mat<f64>,
-    /// Joint motion subspace of each body in world coordinates (written by `crba` and
-    /// `coriolis_matrix`).
+    /// Joint motion subspace of each body in world coordinates (scratch of `coriolis_matrix`).
     pub world_subspaces: Vec<Motion>,
     /// Spatial velocity of each body in world coordinates (scratch of `coriolis_matrix`).
     pub world_velocities: Vec<Motion>,
