@@ -12,9 +12,14 @@ use crate::spatial::{Force, Motion, Pose};
 /// zero composed with the joint's turn about (or travel along) the body's z axis.
 #[inline]
 pub(crate) fn joint_pose(model: &Model, body: usize, q: f64) -> Pose {
-    let tree = &model.joint_placements[body];
+    pose_of(model.kinds[body], &model.joint_placements[body], q)
+}
+
+/// [`joint_pose`] from the joint's kind and zero-position placement `tree`.
+#[inline]
+pub(crate) fn pose_of(kind: JointKind, tree: &Pose, q: f64) -> Pose {
     let r = &tree.rotation;
-    match model.kinds[body] {
+    match kind {
         JointKind::Revolute | JointKind::Continuous => {
             // R Rz(q): the first two columns turn, the third (the axis) stays
             let (s, c) = q.sin_cos();
@@ -51,7 +56,13 @@ pub fn motion_subspace(model: &Model, body: usize) -> Motion {
 /// Joint velocity `S q̇` of body `i` for joint speed `qd`, body frame.
 #[inline]
 pub(crate) fn joint_motion(model: &Model, body: usize, qd: f64) -> Motion {
-    if model.kinds[body].is_rotational() {
+    motion_of(model.kinds[body], qd)
+}
+
+/// [`joint_motion`] from the joint's kind.
+#[inline]
+pub(crate) fn motion_of(kind: JointKind, qd: f64) -> Motion {
+    if kind.is_rotational() {
         Motion::new(Vector3::zeros(), Vector3::new(0.0, 0.0, qd))
     } else {
         Motion::new(Vector3::new(0.0, 0.0, qd), Vector3::zeros())
@@ -61,7 +72,13 @@ pub(crate) fn joint_motion(model: &Model, body: usize, qd: f64) -> Motion {
 /// `Sᵀ f`: the joint torque (or force) that wrench `f` (body frame) exerts on body `i`'s joint.
 #[inline]
 pub(crate) fn project(model: &Model, body: usize, f: &Force) -> f64 {
-    if model.kinds[body].is_rotational() {
+    project_of(model.kinds[body], f)
+}
+
+/// [`project`] from the joint's kind.
+#[inline]
+pub(crate) fn project_of(kind: JointKind, f: &Force) -> f64 {
+    if kind.is_rotational() {
         f.angular.z
     } else {
         f.linear.z
@@ -72,9 +89,15 @@ pub(crate) fn project(model: &Model, body: usize, f: &Force) -> f64 {
 /// frame) while its joint turns at speed `qd`. Written out: S has a single unit entry.
 #[inline]
 pub(crate) fn velocity_product(model: &Model, body: usize, v: &Motion, qd: f64) -> Motion {
+    velocity_product_of(model.kinds[body], v, qd)
+}
+
+/// [`velocity_product`] from the joint's kind.
+#[inline]
+pub(crate) fn velocity_product_of(kind: JointKind, v: &Motion, qd: f64) -> Motion {
     // a × (0, 0, w) = (a.y w, −a.x w, 0)
     let cross_z = |a: &Vector3<f64>| Vector3::new(a.y * qd, -a.x * qd, 0.0);
-    if model.kinds[body].is_rotational() {
+    if kind.is_rotational() {
         Motion::new(cross_z(&v.linear), cross_z(&v.angular))
     } else {
         Motion::new(cross_z(&v.angular), Vector3::zeros())

@@ -3,7 +3,7 @@
 //! allocates nothing.
 
 use crate::data::Data;
-use crate::kinematics::{joint_motion, joint_pose, project, velocity_product};
+use crate::kinematics::{motion_of, pose_of, project_of, velocity_product_of};
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -29,38 +29,52 @@ pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d [
 
 /// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector.
 fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a: Option<&[f64]>) {
-    debug_assert_eq!(q.len(), model.nv());
+    let nb = model.nbodies();
+    debug_assert_eq!(q.len(), nb - 1);
+    // Every per-body array sliced to exactly nb entries: indexing by i < nb needs no check.
+    let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
+    let (placements, inertias) = (&model.joint_placements[..nb], &model.inertias[..nb]);
+    let q = &q[..nb - 1];
+    let v = v.map(|v| &v[..nb - 1]);
+    let a = a.map(|a| &a[..nb - 1]);
+    let velocities = &mut data.velocities[..nb];
+    let accelerations = &mut data.accelerations_gravity[..nb];
+    let forces = &mut data.forces[..nb];
+    let joint_poses = &mut data.joint_poses[..nb];
+    let tau = &mut data.tau[..nb - 1];
+
     // The base accelerates upwards at −g: gravity then acts on every body for free.
-    data.velocities[0] = Motion::ZERO;
-    data.accelerations_gravity[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    velocities[0] = Motion::ZERO;
+    accelerations[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
 
     // forward pass: body velocities, accelerations and the net force each body needs
-    for i in model.bodies() {
-        let parent = model.parents[i];
-        let pose = joint_pose(model, i, q[i - 1]);
-        let mut vi = pose.inv_act_motion(&data.velocities[parent]);
-        let mut ai = pose.inv_act_motion(&data.accelerations_gravity[parent]);
+    for i in 1..nb {
+        let parent = parents[i];
+        let kind = kinds[i];
+        let pose = pose_of(kind, &placements[i], q[i - 1]);
+        let mut vi = pose.inv_act_motion(&velocities[parent]);
+        let mut ai = pose.inv_act_motion(&accelerations[parent]);
         if let Some(v) = v {
-            vi += joint_motion(model, i, v[i - 1]);
-            ai += velocity_product(model, i, &vi, v[i - 1]);
+            vi += motion_of(kind, v[i - 1]);
+            ai += velocity_product_of(kind, &vi, v[i - 1]);
         }
         if let Some(a) = a {
-            ai += joint_motion(model, i, a[i - 1]);
+            ai += motion_of(kind, a[i - 1]);
         }
-        let inertia = &model.inertias[i];
-        data.forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
-        data.velocities[i] = vi;
-        data.accelerations_gravity[i] = ai;
-        data.joint_poses[i] = pose;
+        let inertia = &inertias[i];
+        forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        velocities[i] = vi;
+        accelerations[i] = ai;
+        joint_poses[i] = pose;
     }
 
     // backward pass: project forces onto joint axes, pass the rest to the parent
-    for i in model.bodies().rev() {
-        let parent = model.parents[i];
-        data.tau[i - 1] = project(model, i, &data.forces[i]);
+    for i in (1..nb).rev() {
+        let parent = parents[i];
+        tau[i - 1] = project_of(kinds[i], &forces[i]);
         if parent != 0 {
-            let f = data.joint_poses[i].act_force(&data.forces[i]);
-            data.forces[parent] += f;
+            let f = joint_poses[i].act_force(&forces[i]);
+            forces[parent] += f;
         }
     }
 }
