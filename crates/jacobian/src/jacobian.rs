@@ -12,7 +12,7 @@
 
 use faer::MatMut;
 use rbd_core::spatial::{Motion, Pose};
-use rbd_core::{Data, Frame, Model, frame_placement, motion_subspace};
+use rbd_core::{Data, Frame, Model, frame_placement, world_motion_subspace};
 
 use crate::error::JacobianError;
 
@@ -68,9 +68,13 @@ pub(crate) fn check_shape(
 /// Writes the `[linear; angular]` motion `m` into column `col` of a 6-row matrix.
 #[inline]
 pub(crate) fn write_column(out: &mut MatMut<'_, f64>, col: usize, m: &Motion) {
+    assert!(out.nrows() == 6 && col < out.ncols());
     for r in 0..3 {
-        out[(r, col)] = m.linear[r];
-        out[(r + 3, col)] = m.angular[r];
+        // SAFETY: the output has 6 rows and more than `col` columns (asserted above).
+        unsafe {
+            *out.as_mut().get_mut_unchecked(r, col) = m.linear[r];
+            *out.as_mut().get_mut_unchecked(r + 3, col) = m.angular[r];
+        }
     }
 }
 
@@ -114,7 +118,7 @@ pub fn frame_jacobian(
     // walk from the frame's body to the base: each supporting joint contributes ⁰X_i S_i
     let mut i = f.body;
     while i > 0 {
-        let s_world = data.placements[i].act_motion(&motion_subspace(model, i));
+        let s_world = world_motion_subspace(model, data, i);
         write_column(
             &mut jacobian,
             i - 1,

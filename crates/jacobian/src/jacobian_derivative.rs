@@ -15,7 +15,7 @@
 
 use faer::MatMut;
 use rbd_core::spatial::{Motion, Pose};
-use rbd_core::{Data, Model, frame_placement, motion_subspace};
+use rbd_core::{Data, Model, frame_placement, world_motion_subspace};
 
 use crate::error::JacobianError;
 use crate::jacobian::{ReferenceFrame, check_shape, checked_frame, write_column};
@@ -49,7 +49,7 @@ pub fn frame_jacobian_time_derivative(
     let mut i = f.body;
     while i > 0 {
         let world_m_body = &data.placements[i];
-        let s = world_m_body.act_motion(&motion_subspace(model, i));
+        let s = world_motion_subspace(model, data, i);
         let v = world_m_body.act_motion(&data.velocities[i]);
         let s_dot = v.cross_motion(&s);
         let column = match reference {

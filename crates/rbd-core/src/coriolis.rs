@@ -10,7 +10,7 @@
 use faer::Mat;
 
 use crate::data::Data;
-use crate::kinematics::{forward_kinematics_velocity, motion_subspace};
+use crate::kinematics::{forward_kinematics_velocity, world_motion_subspace};
 use crate::model::Model;
 
 /// Coriolis and centrifugal matrix C(q, q̇), nv × nv, such that `C q̇ + g = N` and
@@ -25,7 +25,7 @@ pub fn coriolis_matrix<'d>(
     // forward pass: joint axes and body velocities in world coordinates
     for i in model.bodies() {
         let pose = &data.placements[i];
-        data.world_subspaces[i] = pose.act_motion(&motion_subspace(model, i));
+        data.world_subspaces[i] = world_motion_subspace(model, data, i);
         data.world_velocities[i] = pose.act_motion(&data.velocities[i]);
     }
     data.coriolis.fill(0.0);

@@ -104,6 +104,21 @@ pub(crate) fn velocity_product_of(kind: JointKind, v: &Motion, qd: f64) -> Motio
     }
 }
 
+/// Motion subspace of body `i`'s joint in world coordinates, from the placements of the last
+/// forward kinematics: `(p × z, z)` for a revolute joint and `(z, 0)` for a prismatic one, with
+/// `z` the joint axis (the body frame's z axis) and `p` the body origin, both in world
+/// coordinates. This is column `i − 1` of the spatial (World) Jacobian of any frame it supports.
+#[inline]
+pub fn world_motion_subspace(model: &Model, data: &Data, body: usize) -> Motion {
+    let pose = &data.placements[body];
+    let z = pose.rotation.column(2).into_owned();
+    if model.kinds[body].is_rotational() {
+        Motion::new(pose.translation.cross(&z), z)
+    } else {
+        Motion::new(z, Vector3::zeros())
+    }
+}
+
 /// Placements of every body for joint positions `q` (length `nv`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     debug_assert_eq!(q.len(), model.nv());

@@ -43,7 +43,7 @@ pub use error::{StateError, UrdfError, UrdfErrorKind, Warning};
 pub use forward_dynamics::forward_dynamics_cholesky;
 pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
-    frame_placement, motion_subspace,
+    frame_placement, motion_subspace, world_motion_subspace,
 };
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
