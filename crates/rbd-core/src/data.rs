@@ -25,18 +25,18 @@ pub struct Data {
     pub accelerations_gravity: Vec<Motion>,
     /// Net spatial force transmitted to each body through its joint, body frame (N, N·m).
     pub forces: Vec<Force>,
-    /// Joint torques/forces from [`crate::rnea`], N·m or N.
+    /// Joint torques/forces from [`crate::rnea()`], N·m or N.
     pub tau: Vec<f64>,
     /// Nonlinear effects C(q, q̇) q̇ + g(q) from [`crate::nonlinear_effects`].
     pub nle: Vec<f64>,
     /// Gravity torques g(q) from [`crate::gravity_torque`].
     pub gravity_torque: Vec<f64>,
-    /// Joint-space inertia matrix M(q) from [`crate::crba`] (full and symmetric), kg·m².
+    /// Joint-space inertia matrix M(q) from [`crate::crba()`] (full and symmetric), kg·m².
     pub mass_matrix: Mat<f64>,
-    /// Composite rigid-body inertias from [`crate::crba`]: each subtree's inertia in its root
+    /// Composite rigid-body inertias from [`crate::crba()`]: each subtree's inertia in its root
     /// body's frame.
     pub composite_inertias: Vec<Inertia>,
-    /// Joint accelerations from [`crate::aba`] or [`crate::forward_dynamics_cholesky`].
+    /// Joint accelerations from [`crate::aba()`] or [`crate::forward_dynamics_cholesky`].
     pub ddq: Vec<f64>,
     /// Articulated-body inertias, 6×6 in `[linear; angular]` order, body frames.
     pub articulated_inertias: Vec<Matrix6<f64>>,

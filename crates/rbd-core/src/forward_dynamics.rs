@@ -1,5 +1,5 @@
 //! Forward dynamics by CRBA + Cholesky: q̈ = M⁻¹ (τ − N). O(n³) but simple; a cross-check
-//! of [`crate::aba`]. Writes `data.mass_matrix`, `data.nle`, `data.mass_cholesky`, `data.ddq`;
+//! of [`crate::aba()`]. Writes `data.mass_matrix`, `data.nle`, `data.mass_cholesky`, `data.ddq`;
 //! allocates nothing.
 
 use crate::cholesky::{self, NotPositiveDefinite};

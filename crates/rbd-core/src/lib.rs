@@ -20,6 +20,8 @@
 //! assert!((m[(2, 2)] - 10.0 / 3.0).abs() < 1e-12); // a 10 kg, 1 m rod about its end
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod aba;
 pub mod cholesky;
 pub mod coriolis;

@@ -7,6 +7,8 @@
 //! Data flows `Scenario → Prepared → run() → RunResult { Summary, Record }`; the recorder can
 //! stream CSV as the run goes.
 
+#![warn(missing_docs)]
+
 pub mod bench;
 pub mod cli;
 pub mod controller;
