@@ -10,47 +10,20 @@ use rbd_core::{Data, Model};
 
 const STATES: usize = 1000;
 
-/// Deterministic uniform numbers in [0, 1) (splitmix64), so every run times the same states.
-struct Uniform(u64);
-
-impl Uniform {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
-
 struct States {
     q: Vec<Vec<f64>>,
     v: Vec<Vec<f64>>,
     a: Vec<Vec<f64>>,
 }
 
+/// The states `rbd-sim bench` times (q within limits, v and a in [−2, 2]).
 fn states(model: &Model) -> States {
-    let mut rng = Uniform(20241212);
-    let mut q = Vec::with_capacity(STATES);
-    let mut v = Vec::with_capacity(STATES);
-    let mut a = Vec::with_capacity(STATES);
-    for _ in 0..STATES {
-        q.push(
-            model
-                .joints()
-                .iter()
-                .map(|j| {
-                    let lo = j.limits.lower.max(-std::f64::consts::PI);
-                    let hi = j.limits.upper.min(std::f64::consts::PI);
-                    rng.range(lo, hi)
-                })
-                .collect(),
-        );
-        v.push((0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect());
-        a.push((0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect());
+    let all = rbd_sim::bench::random_states(model, STATES, 20241212);
+    let (mut q, mut v, mut a) = (Vec::new(), Vec::new(), Vec::new());
+    for [qi, vi, ai] in all {
+        q.push(qi);
+        v.push(vi);
+        a.push(ai);
     }
     States { q, v, a }
 }

@@ -18,21 +18,11 @@ use rbd::resolve::{Inputs, Resolver, Strategy, torque_into};
 
 const STATES: usize = 1000;
 
-/// Deterministic states: q in [−1.5, 1.5] (inside every shipped arm's limits), v in [−2, 2].
-fn states(n: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
-    let mut x = 0x2545_F491_4F6C_DD1Du64;
-    let mut uniform = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..STATES)
-        .map(|_| {
-            let q = (0..n).map(|_| 3.0 * uniform() - 1.5).collect();
-            let v = (0..n).map(|_| 4.0 * uniform() - 2.0).collect();
-            (q, v)
-        })
+/// The states `rbd-sim bench` times: (q, v) with q within limits and v in [−2, 2].
+fn states(model: &Model) -> Vec<(Vec<f64>, Vec<f64>)> {
+    rbd_sim::bench::random_states(model, STATES, 0x2545_F491)
+        .into_iter()
+        .map(|[q, v, _]| (q, v))
         .collect()
 }
 
@@ -41,7 +31,7 @@ fn bench_robot(c: &mut Criterion, name: &str, file: &str, frame: &str, planar: b
         .expect("robot loads");
     let n = model.nv();
     let frame_id = model.frame_index(frame).expect("frame exists");
-    let s = states(n);
+    let s = states(&model);
     let mut data = Data::new(&model);
     let mut task = if planar {
         Task::planar_position(&model, frame)

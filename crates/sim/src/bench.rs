@@ -73,10 +73,12 @@ impl Uniform {
     }
 }
 
-/// `STATES` states: q uniform within joint limits (±π for unlimited joints), v and a in [−2, 2].
-fn states(model: &Model) -> Vec<[Vec<f64>; 3]> {
-    let mut rng = Uniform(0x5EED);
-    (0..STATES)
+/// `count` deterministic states `[q, v, a]`: q uniform within the joint limits (clamped to
+/// ±π, so unlimited joints sample a full turn), v and a uniform in [−2, 2]. The same `seed`
+/// gives the same states on every machine.
+pub fn random_states(model: &Model, count: usize, seed: u64) -> Vec<[Vec<f64>; 3]> {
+    let mut rng = Uniform(seed);
+    (0..count)
         .map(|_| {
             let q = model
                 .joints()
@@ -121,7 +123,7 @@ fn time(allocations: &dyn Fn() -> usize, mut f: impl FnMut(usize)) -> (f64, usiz
 /// the count starts.
 pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> BenchReport {
     let n = model.nv();
-    let states = states(model);
+    let states = random_states(model, STATES, 0x5EED);
     let mut data = Data::new(model);
     let frame_name = model.frames()[frame].name.clone();
     let mut results = std::collections::BTreeMap::new();
