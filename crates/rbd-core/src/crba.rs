@@ -25,6 +25,12 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
 
     // backward pass: accumulate composite inertias; F = Iᶜⱼ Sⱼ walks up to fill column j
     let n = model.nv();
+    // the unchecked writes below rely on it (a Data built for another model would break it)
+    assert!(
+        data.mass_matrix.nrows() == n && data.mass_matrix.ncols() == n,
+        "crba: Data was built for a model with {} DOF, this one has {n}",
+        data.mass_matrix.nrows()
+    );
     for j in model.bodies().rev() {
         let ic = &data.composite_inertias[j];
         // Iᶜ S for S = [0; e_z] (revolute) or [e_z; 0] (prismatic): a column of the 6×6 inertia
