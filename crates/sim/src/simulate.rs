@@ -296,9 +296,12 @@ pub fn run(
         // plant: one RK4 step of ABA forward dynamics
         if scenario.controller_in_rk4_stages {
             rk4.step(t, dt, &mut q, &mut v, |ts, qs, vs, out| {
-                match controller.torque(model, &mut data, trajectory, ts, qs, vs) {
-                    Ok(tau) => held.copy_from_slice(tau),
-                    Err(_) => held.fill(f64::NAN),
+                // the first stage is the step's own state, whose torque is already in `held`
+                if ts != t {
+                    match controller.torque(model, &mut data, trajectory, ts, qs, vs) {
+                        Ok(tau) => held.copy_from_slice(tau),
+                        Err(_) => held.fill(f64::NAN),
+                    }
                 }
                 out.copy_from_slice(aba(model, &mut data, qs, vs, &held));
             });

@@ -588,3 +588,53 @@ fn joint_limits_are_reported_or_stop_the_run() {
         assert_eq!(s["first_limit_violation"], 0.0);
     }
 }
+
+/// Re-evaluating the controller in every RK4 stage (a continuous-time controller) keeps the
+/// proposed method's result and removes most of the zero-order-hold chatter of Eq. 20.
+#[test]
+fn controller_in_every_stage_keeps_the_result_and_chatters_less() {
+    let dir = out_dir("stages");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/paper.json"))
+        .unwrap()
+        .replace(
+            "\"../robots/planar3.urdf\"",
+            &format!("{:?}", root().join("robots/planar3.urdf")),
+        );
+    let mut flips = Vec::new();
+    for stages in [false, true] {
+        let scenario = Path::new(&dir).join(format!("stages-{stages}.json"));
+        std::fs::write(
+            &scenario,
+            text.replace(
+                "\"step\": 0.002,",
+                &format!("\"step\": 0.002, \"controller_in_rk4_stages\": {stages},"),
+            ),
+        )
+        .unwrap();
+        let s = stdout_json(&rbd_sim(&[
+            "run",
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--method",
+            "stability-switching",
+            "--out",
+            &dir,
+            "--json",
+        ]));
+        assert_eq!(s["status"], "completed");
+        let peak = num(&s, "peak_torque");
+        assert!(
+            (100.0..170.0).contains(&peak),
+            "stages {stages}: peak {peak}"
+        );
+        assert!(num(&s, "final_error") < 1e-3);
+        flips.push(s["branch_flips"].as_u64().unwrap());
+    }
+    assert!(
+        flips[1] * 2 < flips[0],
+        "flips with a held torque {} vs in every stage {}",
+        flips[0],
+        flips[1]
+    );
+}
