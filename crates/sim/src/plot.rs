@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use rbd_core::{Data, forward_kinematics, frame_placement};
 
@@ -48,6 +49,30 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// Stride through a record so a figure draws at most ~2000 points per line.
 fn stride(len: usize) -> usize {
     (len / 2000).max(1)
+}
+
+/// A panel plotting against time `0..t_end` s, with the y range `y` and its mesh drawn.
+fn time_chart<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    caption: &str,
+    y_desc: &str,
+    t_end: f64,
+    y: (f64, f64),
+) -> Result<ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..t_end, y.0..y.1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(y_desc)
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
 }
 
 /// The four panels of one run: stick figure, joint torques, stability index, minors.
@@ -162,19 +187,7 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     {
         let n = record.joints;
         let (y0, y1) = range(record.tau.iter().copied());
-        let mut chart = ChartBuilder::on(&panels[1])
-            .caption("joint torques", ("sans-serif", 16))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_end, y0..y1)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("t [s]")
-            .y_desc("τ [N·m]")
-            .draw()
-            .map_err(err)?;
+        let mut chart = time_chart(&panels[1], "joint torques", "τ [N·m]", t_end, (y0, y1))?;
         for (j, name) in prepared.model.joint_names().enumerate() {
             let color = color(j);
             chart
@@ -199,22 +212,13 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     // stability index, with the homogeneous branch marked
     {
         let (y0, y1) = range(record.stability_index.iter().copied());
-        let mut chart = ChartBuilder::on(&panels[2])
-            .caption(
-                "stability index θ̇h·θ̈h (dots: homogeneous term applied)",
-                ("sans-serif", 16),
-            )
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_end, y0..y1)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("t [s]")
-            .y_desc("θ̇h·θ̈h [rad²/s³]")
-            .draw()
-            .map_err(err)?;
+        let mut chart = time_chart(
+            &panels[2],
+            "stability index θ̇h·θ̈h (dots: homogeneous term applied)",
+            "θ̇h·θ̈h [rad²/s³]",
+            t_end,
+            (y0, y1),
+        )?;
         chart
             .draw_series(LineSeries::new(
                 steps
@@ -243,19 +247,13 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     {
         let c = record.minor_count;
         let (y0, y1) = range(record.minors.iter().copied());
-        let mut chart = ChartBuilder::on(&panels[3])
-            .caption("full-row-rank minors δᵢ of J", ("sans-serif", 16))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_end, y0..y1)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("t [s]")
-            .y_desc("δ")
-            .draw()
-            .map_err(err)?;
+        let mut chart = time_chart(
+            &panels[3],
+            "full-row-rank minors δᵢ of J",
+            "δ",
+            t_end,
+            (y0, y1),
+        )?;
         let names = prepared.minor_names();
         for (i, name) in names.iter().enumerate().take(c) {
             let color = color(i);
