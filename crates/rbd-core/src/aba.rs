@@ -2,7 +2,7 @@
 //! RBDA Table 7.1, body-frame form. Writes `data.ddq`; allocates nothing.
 
 use crate::data::Data;
-use crate::kinematics::{joint_motion, joint_pose, velocity_product};
+use crate::kinematics::{joint_motion, update_joint_poses, velocity_product};
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -12,18 +12,18 @@ pub fn aba<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], tau: &[f
     debug_assert_eq!(v.len(), model.nv());
     debug_assert_eq!(tau.len(), model.nv());
     data.velocities[0] = Motion::ZERO;
+    update_joint_poses(model, data, q);
 
     // forward pass: velocities, velocity-product accelerations, rigid inertias and bias forces
     for i in model.bodies() {
         let parent = model.parents[i];
-        let pose = joint_pose(model, i, q[i - 1]);
+        let pose = &data.joint_poses[i];
         let vi = pose.inv_act_motion(&data.velocities[parent]) + joint_motion(model, i, v[i - 1]);
         let inertia = &model.inertias[i];
         data.aba_bias_accelerations[i] = velocity_product(model, i, &vi, v[i - 1]);
         data.articulated_inertias[i] = inertia.to_matrix();
         data.bias_forces[i] = vi.cross_force(&inertia.mul_motion(&vi)).to_vector6();
         data.velocities[i] = vi;
-        data.joint_poses[i] = pose;
     }
 
     // backward pass: articulated inertias and bias forces, each handed to the parent

@@ -8,7 +8,7 @@
 use faer::Mat;
 
 use crate::data::Data;
-use crate::kinematics::{joint_pose, project};
+use crate::kinematics::{project, update_joint_poses};
 use crate::model::Model;
 use crate::spatial::Force;
 
@@ -16,10 +16,8 @@ use crate::spatial::Force;
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     debug_assert_eq!(q.len(), model.nv());
     // forward pass: joint placements; each composite inertia starts as the body's own
-    for i in model.bodies() {
-        data.joint_poses[i] = joint_pose(model, i, q[i - 1]);
-        data.composite_inertias[i] = model.inertias[i];
-    }
+    update_joint_poses(model, data, q);
+    data.composite_inertias.copy_from_slice(&model.inertias);
     // Pairs of bodies on different branches of a tree couple through nothing.
     data.mass_matrix.fill(0.0);
 

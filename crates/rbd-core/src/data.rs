@@ -11,6 +11,10 @@ use crate::spatial::{Force, Inertia, Motion, Pose};
 /// fixed base), joint-space vectors by DOF.
 #[derive(Clone, Debug)]
 pub struct Data {
+    /// sin of each joint position at the last joint-pose update (prismatic joints too: unused).
+    pub joint_sin: Vec<f64>,
+    /// cos of each joint position at the last joint-pose update.
+    pub joint_cos: Vec<f64>,
     /// `parent_M_body` at the current q: placement of each body in its parent's frame.
     pub joint_poses: Vec<Pose>,
     /// `world_M_body`: placement of each body in the world frame.
@@ -68,6 +72,8 @@ impl Data {
         let nb = model.nbodies();
         let nv = model.nv();
         Data {
+            joint_sin: vec![0.0; nv],
+            joint_cos: vec![0.0; nv],
             joint_poses: vec![Pose::IDENTITY; nb],
             placements: vec![Pose::IDENTITY; nb],
             velocities: vec![Motion::ZERO; nb],

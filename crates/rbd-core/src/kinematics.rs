@@ -4,25 +4,36 @@
 
 use crate::data::Data;
 use crate::model::{JointKind, Model};
+use crate::sincos::sin_cos_into;
 use nalgebra::Vector3;
 
 use crate::spatial::{Force, Motion, Pose};
 
-/// Placement `parent_M_body` of body `i` at joint position `q` (rad or m): its placement at
-/// zero composed with the joint's turn about (or travel along) the body's z axis.
-#[inline]
-pub(crate) fn joint_pose(model: &Model, body: usize, q: f64) -> Pose {
-    pose_of(model.kinds[body], &model.joint_placements[body], q)
+/// Every body's placement in its parent's frame at joint positions `q` (rad or m), into
+/// `data.joint_poses`: the sin and cos of all angles in one vectorised pass
+/// ([`crate::sincos`]), then each pose from its joint's kind and zero-position placement.
+/// The first step of every recursion; allocates nothing.
+pub(crate) fn update_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
+    let nb = model.nbodies();
+    let q = &q[..nb - 1];
+    let (sin, cos) = (&mut data.joint_sin[..nb - 1], &mut data.joint_cos[..nb - 1]);
+    sin_cos_into(q, sin, cos);
+    let (kinds, trees) = (&model.kinds[..nb], &model.joint_placements[..nb]);
+    let poses = &mut data.joint_poses[..nb];
+    for i in 1..nb {
+        poses[i] = pose_of(kinds[i], &trees[i], q[i - 1], sin[i - 1], cos[i - 1]);
+    }
 }
 
-/// [`joint_pose`] from the joint's kind and zero-position placement `tree`.
-#[inline]
-pub(crate) fn pose_of(kind: JointKind, tree: &Pose, q: f64) -> Pose {
+/// Placement `parent_M_body` of a joint of kind `kind` with zero-position placement `tree` at
+/// position `q` (rad or m), given `sin q` and `cos q`: `tree` composed with the joint's turn
+/// about (or travel along) the body's z axis.
+#[inline(always)]
+pub(crate) fn pose_of(kind: JointKind, tree: &Pose, q: f64, s: f64, c: f64) -> Pose {
     let r = &tree.rotation;
     match kind {
         JointKind::Revolute | JointKind::Continuous => {
             // R Rz(q): the first two columns turn, the third (the axis) stays
-            let (s, c) = q.sin_cos();
             let r = &**r;
             let rotation = nalgebra::Matrix3::new(
                 r.m11 * c + r.m12 * s,
@@ -122,11 +133,10 @@ pub fn world_motion_subspace(model: &Model, data: &Data, body: usize) -> Motion 
 /// Placements of every body for joint positions `q` (length `nv`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     debug_assert_eq!(q.len(), model.nv());
+    update_joint_poses(model, data, q);
     // forward pass: compose each joint's motion onto its parent's placement
     for i in model.bodies() {
-        let pose = joint_pose(model, i, q[i - 1]);
-        data.placements[i] = data.placements[model.parents[i]].compose(&pose);
-        data.joint_poses[i] = pose;
+        data.placements[i] = data.placements[model.parents[i]].compose(&data.joint_poses[i]);
     }
 }
 
@@ -134,14 +144,14 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
 pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
     debug_assert_eq!(q.len(), model.nv());
     debug_assert_eq!(v.len(), model.nv());
+    update_joint_poses(model, data, q);
     // forward pass: v_i = ⁱX_λ v_λ + S_i q̇_i
     for i in model.bodies() {
         let parent = model.parents[i];
-        let pose = joint_pose(model, i, q[i - 1]);
-        data.placements[i] = data.placements[parent].compose(&pose);
+        let pose = &data.joint_poses[i];
+        data.placements[i] = data.placements[parent].compose(pose);
         data.velocities[i] = pose.inv_act_motion(&data.velocities[parent])
             + motion_subspace(model, i).scale(v[i - 1]);
-        data.joint_poses[i] = pose;
     }
 }
 

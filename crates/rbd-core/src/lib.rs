@@ -33,6 +33,7 @@ pub mod forward_dynamics;
 pub mod kinematics;
 pub mod model;
 pub mod rnea;
+mod sincos;
 pub mod spatial;
 pub mod urdf;
 

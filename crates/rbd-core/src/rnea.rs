@@ -3,7 +3,7 @@
 //! allocates nothing.
 
 use crate::data::Data;
-use crate::kinematics::{motion_of, pose_of, project_of, velocity_product_of};
+use crate::kinematics::{motion_of, project_of, update_joint_poses, velocity_product_of};
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -33,14 +33,14 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     debug_assert_eq!(q.len(), nb - 1);
     // Every per-body array sliced to exactly nb entries: indexing by i < nb needs no check.
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
-    let (placements, inertias) = (&model.joint_placements[..nb], &model.inertias[..nb]);
-    let q = &q[..nb - 1];
+    let inertias = &model.inertias[..nb];
+    update_joint_poses(model, data, q);
     let v = v.map(|v| &v[..nb - 1]);
     let a = a.map(|a| &a[..nb - 1]);
     let velocities = &mut data.velocities[..nb];
     let accelerations = &mut data.accelerations_gravity[..nb];
     let forces = &mut data.forces[..nb];
-    let joint_poses = &mut data.joint_poses[..nb];
+    let joint_poses = &data.joint_poses[..nb];
     let tau = &mut data.tau[..nb - 1];
 
     // The base accelerates upwards at −g: gravity then acts on every body for free.
@@ -51,7 +51,7 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     for i in 1..nb {
         let parent = parents[i];
         let kind = kinds[i];
-        let pose = pose_of(kind, &placements[i], q[i - 1]);
+        let pose = &joint_poses[i];
         let mut vi = pose.inv_act_motion(&velocities[parent]);
         let mut ai = pose.inv_act_motion(&accelerations[parent]);
         if let Some(v) = v {
@@ -65,7 +65,6 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
         forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
         velocities[i] = vi;
         accelerations[i] = ai;
-        joint_poses[i] = pose;
     }
 
     // backward pass: project forces onto joint axes, pass the rest to the parent
