@@ -422,20 +422,23 @@ impl Inertia {
         let (a11, a12, a13) = a(r.m11, r.m12, r.m13);
         let (a21, a22, a23) = a(r.m21, r.m22, r.m23);
         let (a31, a32, a33) = a(r.m31, r.m32, r.m33);
-        let diagonal = m * p.norm_squared() + 2.0 * p.dot(&h);
-        // the shift of origin: −m (p pᵀ − |p|² I) − (h pᵀ + p hᵀ − 2 (p·h) I)
-        let shift = |pi: f64, pj: f64, hi: f64, hj: f64| m * pi * pj + hi * pj + pi * hj;
+        // With g = h' + m p (the new first moment), m pᵢpⱼ + h'ᵢpⱼ + pᵢh'ⱼ = gᵢpⱼ + pᵢh'ⱼ and
+        // m |p|² + 2 p·h' = p·(g + h'): the shift of origin in 12 products instead of 24.
+        let g = h + p * m;
+        let diagonal = p.dot(&(g + h));
+        let shift = |pi: f64, pj: f64, gi: f64, hj: f64| gi * pj + pi * hj;
         let (px, py, pz) = (p.x, p.y, p.z);
+        let (gx, gy, gz) = (g.x, g.y, g.z);
         let (hx, hy, hz) = (h.x, h.y, h.z);
-        let xx = a11 * r.m11 + a12 * r.m12 + a13 * r.m13 - shift(px, px, hx, hx) + diagonal;
-        let yy = a21 * r.m21 + a22 * r.m22 + a23 * r.m23 - shift(py, py, hy, hy) + diagonal;
-        let zz = a31 * r.m31 + a32 * r.m32 + a33 * r.m33 - shift(pz, pz, hz, hz) + diagonal;
-        let xy = a11 * r.m21 + a12 * r.m22 + a13 * r.m23 - shift(px, py, hx, hy);
-        let xz = a11 * r.m31 + a12 * r.m32 + a13 * r.m33 - shift(px, pz, hx, hz);
-        let yz = a21 * r.m31 + a22 * r.m32 + a23 * r.m33 - shift(py, pz, hy, hz);
+        let xx = a11 * r.m11 + a12 * r.m12 + a13 * r.m13 - shift(px, px, gx, hx) + diagonal;
+        let yy = a21 * r.m21 + a22 * r.m22 + a23 * r.m23 - shift(py, py, gy, hy) + diagonal;
+        let zz = a31 * r.m31 + a32 * r.m32 + a33 * r.m33 - shift(pz, pz, gz, hz) + diagonal;
+        let xy = a11 * r.m21 + a12 * r.m22 + a13 * r.m23 - shift(px, py, gx, hy);
+        let xz = a11 * r.m31 + a12 * r.m32 + a13 * r.m33 - shift(px, pz, gx, hz);
+        let yz = a21 * r.m31 + a22 * r.m32 + a23 * r.m33 - shift(py, pz, gy, hz);
         Inertia {
             mass: m,
-            first_moment: h + p * m,
+            first_moment: g,
             rotational: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
         }
     }
