@@ -8,33 +8,39 @@
 use faer::Mat;
 
 use crate::data::Data;
-use crate::kinematics::{project, update_joint_poses};
+use crate::kinematics::{project_of, update_joint_poses};
 use crate::model::Model;
 use crate::spatial::Force;
 
 /// Joint-space inertia matrix M(q), nv × nv, kg·m² (kg for prismatic pairs, kg·m mixed).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
-    debug_assert_eq!(q.len(), model.nv());
-    // forward pass: joint placements; each composite inertia starts as the body's own
-    update_joint_poses(model, data, q);
-    data.composite_inertias.copy_from_slice(&model.inertias);
-    // Pairs of bodies on different branches of a tree couple through nothing.
-    data.mass_matrix.fill(0.0);
-
-    // backward pass: accumulate composite inertias; F = Iᶜⱼ Sⱼ walks up to fill column j
-    let n = model.nv();
+    let nb = model.nbodies();
+    let n = nb - 1;
+    debug_assert_eq!(q.len(), n);
     // the unchecked writes below rely on it (a Data built for another model would break it)
     assert!(
         data.mass_matrix.nrows() == n && data.mass_matrix.ncols() == n,
         "crba: Data was built for a model with {} DOF, this one has {n}",
         data.mass_matrix.nrows()
     );
-    for j in model.bodies().rev() {
-        let ic = &data.composite_inertias[j];
+    // forward pass: joint placements; each composite inertia starts as the body's own
+    update_joint_poses(model, data, q);
+    // Every per-body array sliced to exactly nb entries: indexing by j < nb needs no check.
+    let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
+    let poses = &data.joint_poses[..nb];
+    let composite = &mut data.composite_inertias[..nb];
+    composite.copy_from_slice(&model.inertias[..nb]);
+    let mass = &mut data.mass_matrix;
+    // Pairs of bodies on different branches of a tree couple through nothing.
+    mass.fill(0.0);
+
+    // backward pass: accumulate composite inertias; F = Iᶜⱼ Sⱼ walks up to fill column j
+    for j in (1..nb).rev() {
+        let ic = &composite[j];
         // Iᶜ S for S = [0; e_z] (revolute) or [e_z; 0] (prismatic): a column of the 6×6 inertia
         // (f = [m v − h × ω; I ω + h × v]; h × e_z = (h_y, −h_x, 0))
         let h = ic.first_moment;
-        let mut force = if model.kinds[j].is_rotational() {
+        let mut force = if kinds[j].is_rotational() {
             Force::new(
                 nalgebra::Vector3::new(-h.y, h.x, 0.0),
                 ic.rotational.column(2).into_owned(),
@@ -47,24 +53,25 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
         };
         let mut i = j;
         loop {
-            let m_ij = project(model, i, &force);
+            let m_ij = project_of(kinds[i], &force);
             debug_assert!(i <= n && j <= n);
             // SAFETY: 1 ≤ i ≤ j ≤ nv (bodies are numbered 1..=nv, ancestors first), and the
             // matrix is nv × nv.
             unsafe {
-                *data.mass_matrix.get_mut_unchecked(i - 1, j - 1) = m_ij;
-                *data.mass_matrix.get_mut_unchecked(j - 1, i - 1) = m_ij;
+                *mass.get_mut_unchecked(i - 1, j - 1) = m_ij;
+                *mass.get_mut_unchecked(j - 1, i - 1) = m_ij;
             }
-            if model.parents[i] == 0 {
+            let parent = parents[i];
+            if parent == 0 {
                 break;
             }
-            force = data.joint_poses[i].act_force(&force);
-            i = model.parents[i];
+            force = poses[i].act_force(&force);
+            i = parent;
         }
-        let parent = model.parents[j];
+        let parent = parents[j];
         if parent != 0 {
-            let child = data.composite_inertias[j].transformed_by(&data.joint_poses[j]);
-            data.composite_inertias[parent] += child;
+            let child = composite[j].transformed_by(&poses[j]);
+            composite[parent] += child;
         }
     }
     &data.mass_matrix

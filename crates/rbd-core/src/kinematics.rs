@@ -80,13 +80,8 @@ pub(crate) fn motion_of(kind: JointKind, qd: f64) -> Motion {
     }
 }
 
-/// `Sᵀ f`: the joint torque (or force) that wrench `f` (body frame) exerts on body `i`'s joint.
-#[inline]
-pub(crate) fn project(model: &Model, body: usize, f: &Force) -> f64 {
-    project_of(model.kinds[body], f)
-}
-
-/// [`project`] from the joint's kind.
+/// `Sᵀ f`: the joint torque (or force) that wrench `f` (body frame) exerts on a joint of kind
+/// `kind`.
 #[inline]
 pub(crate) fn project_of(kind: JointKind, f: &Force) -> f64 {
     if kind.is_rotational() {
