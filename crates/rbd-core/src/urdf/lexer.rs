@@ -1,0 +1,230 @@
+//! A tokenizer that splits URDF text exactly where RustyXML 0.3 (the XML parser under
+//! `urdf-rs`) does, and the XML entity replacement it applies to attribute values.
+
+use crate::error::UrdfErrorKind;
+
+/// `prefix:name` → `name`, as RustyXML splits a qualified name.
+pub(super) fn local_name(name: &str) -> &str {
+    name.split_once(':').map_or(name, |(_, local)| local)
+}
+/// XML entities replaced as RustyXML replaces them; `None` for an invalid entity.
+pub(super) fn unescape(raw: &str) -> Option<String> {
+    let mut parts = raw.split('&');
+    let mut out = parts.next().unwrap_or_default().to_owned();
+    for part in parts {
+        let (entity, rest) = part.split_once(';')?;
+        let c = match entity {
+            "quot" => '"',
+            "apos" => '\'',
+            "gt" => '>',
+            "lt" => '<',
+            "amp" => '&',
+            _ => {
+                let code = if let Some(hex) = entity.strip_prefix("#x") {
+                    u32::from_str_radix(hex, 16).ok()
+                } else if let Some(dec) = entity.strip_prefix('#') {
+                    dec.parse().ok()
+                } else {
+                    None
+                };
+                char::from_u32(code?)?
+            }
+        };
+        out.push(c);
+        out.push_str(rest);
+    }
+    Some(out)
+}
+
+/// `what` at the line and column of byte `at`.
+pub(super) fn syntax_error(text: &str, at: usize, what: &str) -> UrdfErrorKind {
+    let before = text.as_bytes().get(..at).unwrap_or(text.as_bytes());
+    let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
+    let column = 1 + before.iter().rev().take_while(|&&b| b != b'\n').count();
+    UrdfErrorKind::Parse(format!("{what} at line {line}, column {column}"))
+}
+
+/// One piece of markup, delimited as RustyXML 0.3 delimits it.
+pub(super) enum Token<'a> {
+    /// `<name attr="value" …>`, or `<name …/>` when `empty`.
+    Start {
+        name: &'a str,
+        attributes: Vec<(&'a str, &'a str)>,
+        empty: bool,
+    },
+    /// `</name>`.
+    End { name: &'a str },
+    /// Character data between tags (entities not replaced).
+    Text(&'a str),
+    /// A comment, processing instruction, CDATA section or doctype.
+    Other,
+}
+
+/// Splits a document into [`Token`]s exactly where RustyXML 0.3's state machine does, including
+/// its quirks, so that the nesting counted here is the nesting RustyXML builds: a processing
+/// instruction ends at the first `>` after any `?`; a tag name runs to `/`, `>` or white space
+/// and may hold quotes; an attribute name runs to `=` and may hold `>`. Where RustyXML reports
+/// a syntax error (and stops), the lexer returns `Err(byte offset)`.
+pub(super) struct Lexer<'a> {
+    pub(super) text: &'a str,
+    pub(super) pos: usize,
+}
+
+/// White space as RustyXML knows it.
+fn is_space(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\r' | b'\n')
+}
+
+impl<'a> Lexer<'a> {
+    pub(super) fn next_token(&mut self) -> Option<Result<Token<'a>, usize>> {
+        let bytes = self.text.as_bytes();
+        let start = self.pos;
+        if start >= bytes.len() {
+            return None;
+        }
+        if bytes[start] != b'<' {
+            let end = self.find(start, b"<").unwrap_or(bytes.len());
+            self.pos = end;
+            return Some(Ok(Token::Text(self.slice(start, end))));
+        }
+        match self.markup(start) {
+            Ok((token, end)) => {
+                self.pos = end;
+                Some(Ok(token))
+            }
+            Err(at) => {
+                self.pos = bytes.len();
+                Some(Err(at))
+            }
+        }
+    }
+
+    /// First index `>= from` where `pattern` starts.
+    fn find(&self, from: usize, pattern: &[u8]) -> Option<usize> {
+        let rest = self.text.as_bytes().get(from..)?;
+        rest.windows(pattern.len())
+            .position(|w| w == pattern)
+            .map(|p| from + p)
+    }
+
+    /// First index `>= from` whose byte satisfies `pred`.
+    fn find_byte(&self, from: usize, pred: impl Fn(u8) -> bool) -> Option<usize> {
+        let rest = self.text.as_bytes().get(from..)?;
+        rest.iter().position(|&b| pred(b)).map(|p| from + p)
+    }
+
+    fn slice(&self, from: usize, to: usize) -> &'a str {
+        self.text.get(from..to).unwrap_or_default()
+    }
+
+    fn byte(&self, i: usize) -> Option<u8> {
+        self.text.as_bytes().get(i).copied()
+    }
+
+    /// The markup starting with the `<` at `lt`, and the index just after it.
+    fn markup(&self, lt: usize) -> Result<(Token<'a>, usize), usize> {
+        let eof = self.text.len();
+        match self.byte(lt + 1) {
+            None => Err(eof),
+            // processing instruction: ends at the first `>` after a `?`
+            Some(b'?') => {
+                let question = self.find(lt + 2, b"?").ok_or(eof)?;
+                let end = self.find(question + 1, b">").ok_or(eof)?;
+                Ok((Token::Other, end + 1))
+            }
+            Some(b'!') => match self.byte(lt + 2) {
+                // comment: ends at the first `--`, which must be followed by `>`
+                Some(b'-') if self.byte(lt + 3) == Some(b'-') => {
+                    let dashes = self.find(lt + 4, b"--").ok_or(eof)?;
+                    match self.byte(dashes + 2) {
+                        Some(b'>') => Ok((Token::Other, dashes + 3)),
+                        _ => Err(dashes + 2),
+                    }
+                }
+                Some(b'[') if self.text.as_bytes().get(lt + 3..lt + 9) == Some(b"CDATA[") => {
+                    let end = self.find(lt + 9, b"]]>").ok_or(eof)?;
+                    Ok((Token::Other, end + 3))
+                }
+                Some(b'D')
+                    if self.text.as_bytes().get(lt + 3..lt + 9) == Some(b"OCTYPE")
+                        && self.byte(lt + 9).is_some_and(is_space) =>
+                {
+                    let end = self.find(lt + 10, b">").ok_or(eof)?;
+                    Ok((Token::Other, end + 1))
+                }
+                _ => Err(lt + 2),
+            },
+            // end tag: the name runs to white space or `>`
+            Some(b'/') => {
+                let name_end = self
+                    .find_byte(lt + 2, |b| is_space(b) || b == b'>')
+                    .ok_or(eof)?;
+                let name = self.slice(lt + 2, name_end);
+                let close = self.find_byte(name_end, |b| !is_space(b)).ok_or(eof)?;
+                match self.byte(close) {
+                    Some(b'>') => Ok((Token::End { name }, close + 1)),
+                    _ => Err(close),
+                }
+            }
+            // start tag: the first character always belongs to the name
+            Some(_) => {
+                let name_end = self
+                    .find_byte(lt + 2, |b| is_space(b) || b == b'/' || b == b'>')
+                    .ok_or(eof)?;
+                let name = self.slice(lt + 1, name_end);
+                let mut attributes = Vec::new();
+                let mut i = name_end;
+                loop {
+                    i = self.find_byte(i, |b| !is_space(b)).ok_or(eof)?;
+                    match self.byte(i) {
+                        Some(b'>') => {
+                            let token = Token::Start {
+                                name,
+                                attributes,
+                                empty: false,
+                            };
+                            return Ok((token, i + 1));
+                        }
+                        Some(b'/') if self.byte(i + 1) == Some(b'>') => {
+                            let token = Token::Start {
+                                name,
+                                attributes,
+                                empty: true,
+                            };
+                            return Ok((token, i + 2));
+                        }
+                        Some(b'/') => return Err(i + 1),
+                        _ => {}
+                    }
+                    // attribute name: its first character (even `=`), then up to `=`; after white
+                    // space only `=` may follow
+                    let name_start = i;
+                    let mut name_stop = None;
+                    i += 1;
+                    loop {
+                        match self.byte(i) {
+                            None => return Err(eof),
+                            Some(b'=') => break,
+                            Some(b) if is_space(b) => {
+                                name_stop.get_or_insert(i);
+                            }
+                            Some(_) if name_stop.is_some() => return Err(i),
+                            Some(_) => {}
+                        }
+                        i += 1;
+                    }
+                    let attr = self.slice(name_start, name_stop.unwrap_or(i));
+                    let quote_at = self.find_byte(i + 1, |b| !is_space(b)).ok_or(eof)?;
+                    let quote = match self.byte(quote_at) {
+                        Some(q @ (b'"' | b'\'')) => q,
+                        _ => return Err(quote_at),
+                    };
+                    let value_end = self.find(quote_at + 1, &[quote]).ok_or(eof)?;
+                    let attr_local = local_name(attr);
+                    attributes.push((attr_local, self.slice(quote_at + 1, value_end)));
+                    i = value_end + 1;
+                }
+            }
+        }
+    }
+}
