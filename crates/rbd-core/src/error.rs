@@ -21,7 +21,8 @@ pub enum UrdfErrorKind {
     #[error("cannot read file: {0}")]
     Io(#[source] std::io::Error),
     /// The text is not a well-formed URDF document: not UTF-8, XML syntax, a root element other
-    /// than `<robot>`, content after `</robot>`, or a defect `urdf-rs` reports.
+    /// than `<robot>`, content after `</robot>`, an invalid entity or name, or a field in the
+    /// wrong place.
     #[error("invalid URDF: {0}")]
     Parse(String),
     /// An attribute whose text is not what the URDF specification asks for (a number, three
@@ -34,6 +35,15 @@ pub enum UrdfErrorKind {
         expected: &'static str,
         /// The text found (shortened if long).
         found: String,
+    },
+    /// An element or attribute that URDF allows once appears twice (two `<origin>` in one
+    /// joint, two `<inertial>` in one link): which one is meant cannot be known.
+    #[error("{element}: more than one {what}")]
+    Repeated {
+        /// The element holding them, e.g. `joint 'elbow'`.
+        element: String,
+        /// What is repeated, e.g. `<origin>` or `attribute 'name'`.
+        what: String,
     },
     /// A required attribute or child element is absent.
     #[error("{element}: missing {missing}")]

@@ -54,3 +54,4 @@ pub use spatial::{Force, Inertia, Motion, Pose};
 
 pub use faer;
 pub use nalgebra;
+pub use urdf_rs;

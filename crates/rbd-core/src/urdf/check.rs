@@ -1,149 +1,14 @@
-//! The pre-pass: the whole document read once, token by token, before `urdf-rs` sees it.
+//! What `urdf-rs` asks of each element it reads, checked element by element as
+//! [`read_document`](super::read::read_document) meets them: numbers that parse, required
+//! attributes and children, joint type words, each field at most once and in its place
+//! (attribute or child element), and one shape per `<geometry>`. Errors name the link or joint.
 
-use super::MAX_XML_DEPTH;
-use super::lexer::{Lexer, Token, local_name, syntax_error, unescape};
+use std::borrow::Cow;
+
 use crate::error::UrdfErrorKind;
 
-/// Reads the whole document once before `urdf-rs` does, splitting it where RustyXML 0.3 splits
-/// it, and refuses: XML nested deeper than [`MAX_XML_DEPTH`]; a root other than `<robot>`;
-/// text or elements outside it; end tags that do not match; and, inside each `<link>` and
-/// `<joint>`, numbers that do not parse, missing required attributes or children and unknown
-/// joint types.
-pub(super) fn check_document(text: &str) -> Result<(), UrdfErrorKind> {
-    let mut lexer = Lexer { text, pos: 0 };
-    // The open elements, `<robot>` first.
-    let mut open: Vec<OpenElement<'_>> = Vec::new();
-    let mut root_closed = false;
-    let mut version_1_2 = false;
-    let mut top_level = 0usize;
-    // The `<link>` or `<joint>` being read, as errors name it: `joint 'elbow'`.
-    let mut owner = String::new();
-    loop {
-        let at = lexer.pos;
-        let Some(token) = lexer.next_token() else {
-            break;
-        };
-        let token = token.map_err(|at| match open.last() {
-            Some(element) if at >= text.len() => {
-                UrdfErrorKind::Parse(format!("the document ends inside <{}>", element.name))
-            }
-            _ => syntax_error(text, at, "malformed XML"),
-        })?;
-        match token {
-            Token::Other => {}
-            Token::Text(t) => {
-                let blank = t
-                    .trim_matches(|c: char| c.is_whitespace() || c == '\u{feff}')
-                    .is_empty();
-                if open.is_empty() && !blank {
-                    let place = if root_closed {
-                        "after </robot>"
-                    } else {
-                        "before <robot>"
-                    };
-                    return Err(syntax_error(text, at, &format!("text {place}")));
-                }
-            }
-            Token::Start {
-                name,
-                attributes,
-                empty,
-            } => {
-                if root_closed {
-                    return Err(syntax_error(text, at, &format!("<{name}> after </robot>")));
-                }
-                if open.is_empty() && name != "robot" {
-                    return Err(UrdfErrorKind::Parse(format!(
-                        "the root element is <{name}>, expected <robot>"
-                    )));
-                }
-                if open.len() >= MAX_XML_DEPTH {
-                    return Err(UrdfErrorKind::TooDeep {
-                        limit: MAX_XML_DEPTH,
-                    });
-                }
-                let local = local_name(name);
-                if open.is_empty() {
-                    version_1_2 = urdf_version(&attributes) >= (1, 2);
-                    open.push(OpenElement::new(name));
-                    if empty {
-                        root_closed = true;
-                        open.clear();
-                    }
-                    continue;
-                }
-                if open.len() == 1 {
-                    top_level += 1;
-                    owner = match attributes.iter().find(|(a, _)| *a == "name") {
-                        Some((_, n)) => format!("{local} '{}'", unescape(n).unwrap_or_default()),
-                        None => format!("<{local}> #{top_level}"),
-                    };
-                } else if let Some(parent) = open.last_mut() {
-                    parent.children.push(local);
-                }
-                let path = element_path(&open, local);
-                check_attributes(&path, &attributes, &owner, version_1_2)?;
-                if empty {
-                    check_children(&path, &[], &owner)?;
-                } else {
-                    open.push(OpenElement::new(name));
-                }
-            }
-            Token::End { name } => {
-                let Some(element) = open.pop() else {
-                    return Err(syntax_error(
-                        text,
-                        at,
-                        &format!("</{name}> closes no element"),
-                    ));
-                };
-                if element.name != name {
-                    let message = format!("</{name}> closes <{}>", element.name);
-                    return Err(syntax_error(text, at, &message));
-                }
-                if open.is_empty() {
-                    root_closed = true;
-                } else {
-                    let path = element_path(&open, local_name(element.name));
-                    check_children(&path, &element.children, &owner)?;
-                }
-            }
-        }
-    }
-    match open.last() {
-        _ if root_closed => Ok(()),
-        Some(element) => Err(UrdfErrorKind::Parse(format!(
-            "the document ends inside <{}>",
-            element.name
-        ))),
-        None => Err(UrdfErrorKind::Parse("no <robot> element".to_owned())),
-    }
-}
-
-/// An element whose end tag has not been read yet.
-struct OpenElement<'a> {
-    name: &'a str,
-    /// Local names of the child elements read so far (not kept for `<robot>`).
-    children: Vec<&'a str>,
-}
-
-impl<'a> OpenElement<'a> {
-    fn new(name: &'a str) -> Self {
-        OpenElement {
-            name,
-            children: Vec::new(),
-        }
-    }
-}
-
-/// Local names from the child of `<robot>` down to `local`: `["joint", "origin"]`.
-fn element_path<'a>(open: &[OpenElement<'a>], local: &'a str) -> Vec<&'a str> {
-    let mut path: Vec<&str> = open.iter().skip(1).map(|e| local_name(e.name)).collect();
-    path.push(local);
-    path
-}
 /// `(major, minor)` of `<robot version>`; 1.0 when absent or malformed, as `urdf-rs` reads it.
-fn urdf_version(attributes: &[(&str, &str)]) -> (u32, u32) {
+pub(super) fn urdf_version(attributes: &[(&str, Cow<'_, str>)]) -> (u32, u32) {
     attributes
         .iter()
         .find(|(a, _)| *a == "version")
@@ -203,6 +68,17 @@ fn required_attributes(path: &[&str], version_1_2: bool) -> &'static [&'static s
         ["joint", "mimic"] => &["joint"],
         ["link", "inertial", "mass"] => &["value"],
         ["link", "inertial", "inertia"] => &["ixx", "ixy", "ixz", "iyy", "iyz", "izz"],
+        ["joint", "safety_controller"] => &["k_velocity"],
+        ["material"] | ["link", "visual", "material"] => &["name"],
+        ["material", "color"] | ["link", "visual", "material", "color"] => &["rgba"],
+        ["material", "texture"] | ["link", "visual", "material", "texture"] => &["filename"],
+        ["link", "visual" | "collision", "geometry", shape] => match *shape {
+            "box" => &["size"],
+            "cylinder" | "capsule" => &["radius", "length"],
+            "sphere" => &["radius"],
+            "mesh" => &["filename"],
+            _ => &[],
+        },
         _ => &[],
     }
 }
@@ -212,6 +88,7 @@ fn required_children(path: &[&str]) -> &'static [&'static str] {
     match path {
         ["joint"] => &["parent", "child"],
         ["link", "inertial"] => &["mass", "inertia"],
+        ["link", "visual" | "collision"] => &["geometry"],
         _ => &[],
     }
 }
@@ -228,16 +105,16 @@ const JOINT_TYPES: [&str; 7] = [
 ];
 
 /// `joint 'elbow' <origin xyz>` for attribute `attr` of the element at `path`.
-fn describe(owner: &str, path: &[&str], attr: &str) -> String {
+pub(super) fn describe(owner: &str, path: &[&str], attr: &str) -> String {
     match path.get(1..) {
         Some(inner) if !inner.is_empty() => format!("{owner} <{} {attr}>", inner.join(" ")),
         _ => format!("{owner} <{attr}>"),
     }
 }
 
-fn check_attributes(
+pub(super) fn check_attributes(
     path: &[&str],
-    attributes: &[(&str, &str)],
+    attributes: &[(&str, Cow<'_, str>)],
     owner: &str,
     version_1_2: bool,
 ) -> Result<(), UrdfErrorKind> {
@@ -253,15 +130,14 @@ fn check_attributes(
             });
         }
     }
-    for &(attr, raw) in attributes {
-        // A value with an invalid entity is left to RustyXML, which refuses it.
-        let Some(value) = unescape(raw) else { continue };
+    for (attr, value) in attributes {
+        let attr = *attr;
         if path == ["joint"] && attr == "type" {
-            if !JOINT_TYPES.contains(&value.as_str()) {
+            if !JOINT_TYPES.contains(&value.as_ref()) {
                 let joint = attributes.iter().find(|(a, _)| *a == "name");
                 return Err(UrdfErrorKind::UnsupportedJoint {
-                    joint: joint.and_then(|(_, n)| unescape(n)).unwrap_or_default(),
-                    kind: shorten(&value),
+                    joint: joint.map(|(_, n)| n.to_string()).unwrap_or_default(),
+                    kind: shorten(value),
                 });
             }
             continue;
@@ -287,14 +163,18 @@ fn check_attributes(
                     3 => "three numbers",
                     _ => "four numbers",
                 },
-                found: shorten(&value),
+                found: shorten(value),
             });
         }
     }
     Ok(())
 }
 
-fn check_children(path: &[&str], children: &[&str], owner: &str) -> Result<(), UrdfErrorKind> {
+pub(super) fn check_children(
+    path: &[&str],
+    children: &[&str],
+    owner: &str,
+) -> Result<(), UrdfErrorKind> {
     for required in required_children(path) {
         if !children.contains(required) {
             let element = match path.get(1..) {
@@ -311,9 +191,211 @@ fn check_children(path: &[&str], children: &[&str], owner: &str) -> Result<(), U
 }
 
 /// At most 40 characters of `text`, for an error message.
-fn shorten(text: &str) -> String {
+pub(super) fn shorten(text: &str) -> String {
     match text.char_indices().nth(40) {
         Some((i, _)) => format!("{}…", text.get(..i).unwrap_or_default()),
         None => text.to_owned(),
+    }
+}
+
+/// The fields `urdf-rs` reads from attributes of the element at `path`.
+fn attribute_fields(path: &[&str]) -> &'static [&'static str] {
+    match path {
+        ["link" | "material"]
+        | ["link", "visual" | "collision"]
+        | ["link", "visual", "material"] => &["name"],
+        ["joint"] => &["name", "type"],
+        ["joint", "origin"] | ["link", "inertial" | "visual" | "collision", "origin"] => {
+            &["xyz", "rpy"]
+        }
+        ["joint", "parent" | "child"] => &["link"],
+        ["joint", "axis"] => &["xyz"],
+        ["joint", "limit"] => &[
+            "lower",
+            "upper",
+            "effort",
+            "velocity",
+            "acceleration",
+            "deceleration",
+            "jerk",
+        ],
+        ["joint", "mimic"] => &["joint", "multiplier", "offset"],
+        ["joint", "dynamics"] => &["damping", "friction"],
+        ["joint", "calibration"] => &["rising", "falling"],
+        ["joint", "safety_controller"] => &[
+            "soft_lower_limit",
+            "soft_upper_limit",
+            "k_position",
+            "k_velocity",
+        ],
+        ["link", "inertial", "mass"] => &["value"],
+        ["link", "inertial", "inertia"] => &["ixx", "ixy", "ixz", "iyy", "iyz", "izz"],
+        ["material", "color"] | ["link", "visual", "material", "color"] => &["rgba"],
+        ["material", "texture"] | ["link", "visual", "material", "texture"] => &["filename"],
+        ["link", "visual" | "collision", "geometry", shape] => match *shape {
+            "box" => &["size"],
+            "cylinder" | "capsule" => &["radius", "length"],
+            "sphere" => &["radius"],
+            "mesh" => &["filename", "scale"],
+            _ => &[],
+        },
+        _ => &[],
+    }
+}
+
+/// The fields `urdf-rs` reads from child elements of the element at `path`, each at most once
+/// (`<visual>` and `<collision>` are lists and may repeat).
+fn element_fields(path: &[&str]) -> &'static [&'static str] {
+    match path {
+        ["link"] => &["inertial"],
+        ["joint"] => &[
+            "origin",
+            "parent",
+            "child",
+            "axis",
+            "limit",
+            "calibration",
+            "dynamics",
+            "mimic",
+            "safety_controller",
+        ],
+        ["link", "inertial"] => &["origin", "mass", "inertia"],
+        ["link", "visual"] => &["origin", "geometry", "material"],
+        ["link", "collision"] => &["origin", "geometry"],
+        ["material"] | ["link", "visual", "material"] => &["color", "texture"],
+        _ => &[],
+    }
+}
+
+/// The shapes a `<geometry>` may hold, one of them.
+const SHAPES: [&str; 5] = ["box", "cylinder", "capsule", "sphere", "mesh"];
+
+/// `<geometry>` of a `<visual>` or `<collision>`.
+fn is_geometry(path: &[&str]) -> bool {
+    matches!(path, ["link", "visual" | "collision", "geometry"])
+}
+
+/// The element at `path` (the child just met) against the children its parent already has:
+/// a field given twice (two `<origin>` in one joint) is refused, and so is an element that
+/// stands for an attribute field (`<origin><xyz>…</xyz></origin>`): `urdf-rs` would take one
+/// of two values, or read a value from element text where URDF has an attribute.
+pub(super) fn check_placement(
+    path: &[&str],
+    siblings: &[&str],
+    owner: &str,
+) -> Result<(), UrdfErrorKind> {
+    let Some((&child, parent)) = path.split_last() else {
+        return Ok(());
+    };
+    let element = || match parent.get(1..) {
+        Some(inner) if !inner.is_empty() => format!("{owner} <{}>", inner.join(" ")),
+        _ => owner.to_owned(),
+    };
+    if element_fields(parent).contains(&child) && siblings.contains(&child) {
+        return Err(UrdfErrorKind::Repeated {
+            element: element(),
+            what: format!("<{child}>"),
+        });
+    }
+    // `<link>` children other than <inertial>, <visual> and <collision> are dropped unread.
+    if parent != ["link"] && attribute_fields(parent).contains(&child) {
+        return Err(UrdfErrorKind::Parse(format!(
+            "{}: <{child}> is an attribute in URDF, not an element",
+            element()
+        )));
+    }
+    if is_geometry(parent) {
+        if !SHAPES.contains(&child) {
+            return Err(UrdfErrorKind::InvalidValue {
+                element: element(),
+                expected: "one of <box>, <cylinder>, <capsule>, <sphere>, <mesh>",
+                found: format!("<{}>", shorten(child)),
+            });
+        }
+        if !siblings.is_empty() {
+            return Err(UrdfErrorKind::Repeated {
+                element: element(),
+                what: "shape".to_owned(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The attributes of the element at `path`: none may name a field that is a child element in
+/// URDF (`<joint origin="…">`), and none may appear twice (RustyXML refuses a repeated
+/// attribute; two with one local name and different prefixes are two fields to `urdf-rs`).
+pub(super) fn check_attribute_names(
+    path: &[&str],
+    qualified: &[(&str, &str)],
+    owner: &str,
+) -> Result<(), UrdfErrorKind> {
+    let element = || match path.get(1..) {
+        Some(inner) if !inner.is_empty() => format!("{owner} <{}>", inner.join(" ")),
+        _ => owner.to_owned(),
+    };
+    for (i, &(name, _)) in qualified.iter().enumerate() {
+        let local = super::lexer::local_name(name);
+        let earlier = qualified.get(..i).unwrap_or_default();
+        let same_name = earlier.iter().any(|(n, _)| *n == name);
+        let same_field = attribute_fields(path).contains(&local)
+            && earlier
+                .iter()
+                .any(|(n, _)| super::lexer::local_name(n) == local);
+        if same_name || same_field {
+            return Err(UrdfErrorKind::Repeated {
+                element: element(),
+                what: format!("attribute '{}'", shorten(name)),
+            });
+        }
+        let lists: &[&str] = if path == ["link"] {
+            &["visual", "collision"]
+        } else {
+            &[]
+        };
+        if element_fields(path).contains(&local) || lists.contains(&local) {
+            return Err(UrdfErrorKind::Parse(format!(
+                "{}: '{local}' is an element in URDF, not an attribute",
+                element()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// A `<geometry>` of a `<visual>` or `<collision>` ends: it must have held a shape.
+pub(super) fn check_geometry(
+    path: &[&str],
+    children: &[&str],
+    owner: &str,
+) -> Result<(), UrdfErrorKind> {
+    if is_geometry(path) && children.is_empty() {
+        return Err(UrdfErrorKind::Missing {
+            element: describe_element(owner, path),
+            missing: "a shape (<box>, <cylinder>, <capsule>, <sphere> or <mesh>)".to_owned(),
+        });
+    }
+    Ok(())
+}
+
+/// Text inside the element at `path`: only a `<geometry>` refuses it (`urdf-rs` would read it
+/// as the name of a shape).
+pub(super) fn check_text(path: &[&str], text: &str, owner: &str) -> Result<(), UrdfErrorKind> {
+    let text = text.trim_matches(|c| matches!(c, ' ' | '\t' | '\n' | '\r'));
+    if is_geometry(path) && !text.is_empty() {
+        return Err(UrdfErrorKind::InvalidValue {
+            element: describe_element(owner, path),
+            expected: "a shape element",
+            found: shorten(text),
+        });
+    }
+    Ok(())
+}
+
+/// `joint 'elbow' <origin>` for the element at `path`.
+pub(super) fn describe_element(owner: &str, path: &[&str]) -> String {
+    match path.get(1..) {
+        Some(inner) if !inner.is_empty() => format!("{owner} <{}>", inner.join(" ")),
+        _ => owner.to_owned(),
     }
 }

@@ -1,14 +1,27 @@
 //! A tokenizer that splits URDF text exactly where RustyXML 0.3 (the XML parser under
 //! `urdf-rs`) does, and the XML entity replacement it applies to attribute values.
 
+use std::borrow::Cow;
+
 use crate::error::UrdfErrorKind;
 
 /// `prefix:name` → `name`, as RustyXML splits a qualified name.
 pub(super) fn local_name(name: &str) -> &str {
     name.split_once(':').map_or(name, |(_, local)| local)
 }
-/// XML entities replaced as RustyXML replaces them; `None` for an invalid entity.
-pub(super) fn unescape(raw: &str) -> Option<String> {
+
+/// `prefix:name` → `Some("prefix")`; `None` for an unqualified name.
+pub(super) fn prefix(name: &str) -> Option<&str> {
+    name.split_once(':').map(|(prefix, _)| prefix)
+}
+
+/// XML entities replaced as RustyXML replaces them; `None` for an invalid entity, or for a
+/// character reference to a character that XML does not allow (`&#0;`: RustyXML takes it, the
+/// XML parser that `urdf-rs` runs next refuses it).
+pub(super) fn unescape(raw: &str) -> Option<Cow<'_, str>> {
+    if !raw.contains('&') {
+        return Some(Cow::Borrowed(raw));
+    }
     let mut parts = raw.split('&');
     let mut out = parts.next().unwrap_or_default().to_owned();
     for part in parts {
@@ -27,13 +40,38 @@ pub(super) fn unescape(raw: &str) -> Option<String> {
                 } else {
                     None
                 };
-                char::from_u32(code?)?
+                char::from_u32(code?).filter(|&c| is_xml_char(c))?
             }
         };
         out.push(c);
         out.push_str(rest);
     }
-    Some(out)
+    Some(Cow::Owned(out))
+}
+
+/// A name as XML 1.0 defines one (its `Name` production). RustyXML takes anything up to the
+/// next delimiter as a name (`"effort` in `<limit "effort="1">`); the XML parser that `urdf-rs`
+/// runs after it refuses what is not a name.
+pub(super) fn is_xml_name(name: &str) -> bool {
+    let start = |c: char| {
+        matches!(c, ':' | 'A'..='Z' | '_' | 'a'..='z' | '\u{c0}'..='\u{d6}' | '\u{d8}'..='\u{f6}'
+            | '\u{f8}'..='\u{2ff}' | '\u{370}'..='\u{37d}' | '\u{37f}'..='\u{1fff}'
+            | '\u{200c}'..='\u{200d}' | '\u{2070}'..='\u{218f}' | '\u{2c00}'..='\u{2fef}'
+            | '\u{3001}'..='\u{d7ff}' | '\u{f900}'..='\u{fdcf}' | '\u{fdf0}'..='\u{fffd}'
+            | '\u{10000}'..='\u{effff}')
+    };
+    let mut chars = name.chars();
+    chars.next().is_some_and(start)
+        && chars.all(|c| {
+            start(c)
+                || matches!(c, '-' | '.' | '0'..='9' | '\u{b7}' | '\u{300}'..='\u{36f}'
+                    | '\u{203f}'..='\u{2040}')
+        })
+}
+
+/// A character XML 1.0 allows in a document (its `Char` production).
+pub(super) fn is_xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{d7ff}' | '\u{e000}'..='\u{fffd}' | '\u{10000}'..)
 }
 
 /// `what` at the line and column of byte `at`.
@@ -46,7 +84,7 @@ pub(super) fn syntax_error(text: &str, at: usize, what: &str) -> UrdfErrorKind {
 
 /// One piece of markup, delimited as RustyXML 0.3 delimits it.
 pub(super) enum Token<'a> {
-    /// `<name attr="value" …>`, or `<name …/>` when `empty`.
+    /// `<name attr="value" …>`, or `<name …/>` when `empty`; names qualified, values raw.
     Start {
         name: &'a str,
         attributes: Vec<(&'a str, &'a str)>,
@@ -220,8 +258,7 @@ impl<'a> Lexer<'a> {
                         _ => return Err(quote_at),
                     };
                     let value_end = self.find(quote_at + 1, &[quote]).ok_or(eof)?;
-                    let attr_local = local_name(attr);
-                    attributes.push((attr_local, self.slice(quote_at + 1, value_end)));
+                    attributes.push((attr, self.slice(quote_at + 1, value_end)));
                     i = value_end + 1;
                 }
             }

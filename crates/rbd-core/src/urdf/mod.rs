@@ -1,11 +1,23 @@
-//! URDF → [`Model`]: parse with `urdf-rs`, validate every number and name, merge fixed joints.
+//! URDF → [`Model`]: read the text into `urdf-rs`'s types, validate every number and name,
+//! merge fixed joints.
 //!
-//! Before `urdf-rs` sees the text, `check_document` reads it once, token by token, the way
-//! RustyXML 0.3 (the XML parser under `urdf-rs`) does. It refuses nesting deeper than
-//! [`MAX_XML_DEPTH`] (`urdf-rs`, its serialiser and the tree's drop all recurse), a root other
-//! than `<robot>` and content after `</robot>` (RustyXML ignores both), numbers that do not
-//! parse (`urdf-rs` silently drops the words it cannot parse from `xyz="1 junk 0 0"`), missing
-//! required attributes and unknown joint types, naming the link or joint at fault.
+//! The text is read once, token by token, by a reader of our own ([`read_robot`]): `lexer`
+//! splits it exactly where RustyXML 0.3 (the XML parser under `urdf-rs`) does, `check` holds
+//! what `urdf-rs` asks of each element, and `read` walks the tokens, refusing what is wrong
+//! with the link or joint at fault named, and fills an [`urdf_rs::Robot`], the
+//! ecosystem's type for a parsed URDF, with the values `urdf_rs::read_from_string` would give.
+//! It refuses nesting deeper than [`MAX_XML_DEPTH`], a root other than `<robot>`, content
+//! after `</robot>`, numbers that do not parse (`urdf-rs` silently drops the words it cannot
+//! parse from `xyz="1 junk 0 0"`), missing required attributes and children, unknown joint
+//! types, and a field given twice (two `<origin>` in one joint: `urdf-rs` refuses that too,
+//! and no reader can know which one is meant). Only what the engine uses is kept: robot name
+//! and version, links with their `<inertial>`, joints with everything `urdf-rs` reads of them;
+//! `visual`, `collision` and `materials` stay empty, as the engine ignores them (their elements
+//! are still checked the way `urdf-rs` checks them). `urdf-rs`'s own parser is no longer on
+//! the load path: it parses with RustyXML, re-serialises the tree and parses it again with
+//! serde-xml-rs, which took three quarters of the time to load a 10,000-link chain. It stays
+//! the oracle of the tests (`tests/urdf_oracle.rs`, `tests/urdf_fuzz.rs`), which compare the
+//! two field by field; docs/urdf-support.md lists where they differ on purpose.
 //!
 //! Fixed joints do not make bodies: the child link is welded to the parent's body, its inertia
 //! transformed into the body frame and summed, and it survives as a named [`Frame`]. The tree is
@@ -14,6 +26,7 @@
 
 mod check;
 mod lexer;
+mod read;
 mod validate;
 
 use std::collections::HashMap;
@@ -25,10 +38,9 @@ use crate::error::{UrdfError, UrdfErrorKind, Warning};
 use crate::model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, Model};
 use crate::spatial::{Inertia, Pose};
 
-use check::check_document;
 use validate::{link_inertia, movable_joint, pose};
 
-/// XML nesting accepted before parsing (the parser recurses; a URDF needs about 5 levels).
+/// XML nesting accepted (`urdf-rs`, the test oracle, recurses; a URDF needs about 5 levels).
 pub const MAX_XML_DEPTH: usize = 64;
 /// Links accepted in one URDF.
 pub const MAX_LINKS: usize = 100_000;
@@ -69,10 +81,17 @@ impl Model {
     }
 }
 
+/// Reads a URDF document into `urdf-rs`'s [`Robot`](urdf_rs::Robot), the form a [`Model`] is
+/// built from, with the checks of the loader: what `urdf_rs::read_from_string` would give for
+/// every field the engine uses, in one pass and without `urdf-rs`'s parser. `visual`,
+/// `collision` and `materials` are left empty (their elements are checked, not kept); see
+/// docs/urdf-support.md for where the two differ.
+pub fn read_robot(text: &str) -> Result<urdf_rs::Robot, UrdfErrorKind> {
+    read::read_document(text)
+}
+
 fn build(text: &str) -> Result<Model, UrdfErrorKind> {
-    check_document(text)?;
-    let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| UrdfErrorKind::Parse(one_line(&e.to_string())))?;
+    let robot = read_robot(text)?;
     if robot.links.is_empty() {
         return Err(UrdfErrorKind::NoLinks);
     }
@@ -243,9 +262,6 @@ fn rotation_z_to(axis: &Vector3<f64>) -> Matrix3<f64> {
     }
 }
 
-fn one_line(message: &str) -> String {
-    message.split_whitespace().collect::<Vec<_>>().join(" ")
-}
 #[cfg(test)]
 mod tests {
     use super::*;
