@@ -4,9 +4,14 @@
 //! never panic; it either fails with an error or yields a model whose dynamics are finite and
 //! consistent: CRBA gives a symmetric M, and when M is positive definite
 //! `rnea(q, v, a) = M a + nonlinear_effects(q, v)` and `aba(q, v, rnea(q, v, a)) = a`.
+//! Each mutant is also read by `urdf_rs::read_from_string`, the oracle of the loader's reader
+//! (`common::oracle::compare`): both read the same values, both refuse, or they differ in one of
+//! the named ways of `tests/urdf_oracle.rs` and docs/urdf-support.md.
 //!
 //! `URDF_FUZZ_SCALE=30` runs 30 times as many cases; `FUZZ_DEBUG=1` prints every error message
 //! and how many mutants loaded.
+
+mod common;
 
 use std::sync::atomic::{AtomicU32, Ordering};
 
@@ -15,6 +20,8 @@ use proptest::test_runner::{Config, TestCaseError, TestRunner};
 use rbd_core::faer::Mat;
 use rbd_core::nalgebra::{DMatrix, SymmetricEigen};
 use rbd_core::{Data, Model, aba, cholesky, crba, nonlinear_effects, rnea};
+
+use common::oracle::{Verdict, compare};
 
 const SEEDS: [(&str, &str); 3] = [
     ("planar3", include_str!("../robots/planar3.urdf")),
@@ -364,11 +371,23 @@ fn fuzz(seed_text: &str, cases: u32) {
     };
     let mut runner = TestRunner::new(config);
     let loaded = AtomicU32::new(0);
+    let compared = AtomicU32::new(0);
     let fully_checked = AtomicU32::new(0);
     let result = runner.run(&(mutations(), states()), |(ops, state)| {
         let mut text = seed_text.to_owned();
         for (op, a, b, c) in ops {
             text = mutate(&text, op, a, b, c);
+        }
+        // urdf-rs as the oracle of the reader: the same values, or a named difference.
+        let verdict =
+            compare(&text).map_err(|why| TestCaseError::fail(format!("{why}\n{text}")))?;
+        if verdict == Verdict::Same {
+            compared.fetch_add(1, Ordering::Relaxed);
+        }
+        if std::env::var("FUZZ_DEBUG").is_ok()
+            && !matches!(verdict, Verdict::Same | Verdict::BothRefuse)
+        {
+            eprintln!("{verdict:?}");
         }
         match Model::from_urdf_str(&text) {
             Err(e) => {
@@ -400,6 +419,12 @@ fn fuzz(seed_text: &str, cases: u32) {
     assert!(
         loaded >= cases / 10,
         "only {loaded} of {cases} mutants loaded"
+    );
+    // And the oracle compared values on some: a reader refusing everything would pass it too.
+    let compared = compared.into_inner();
+    assert!(
+        compared >= cases / 10,
+        "only {compared} of {cases} mutants were read by both readers"
     );
     assert!(
         fully_checked >= cases / 20,
