@@ -322,38 +322,40 @@ pub(super) fn check_placement(
     Ok(())
 }
 
-/// The attributes of the element at `path`: none may name a field that is a child element in
-/// URDF (`<joint origin="…">`), and none may appear twice (RustyXML refuses a repeated
-/// attribute; two with one local name and different prefixes are two fields to `urdf-rs`).
+/// The attributes of the element at `path` (`qualified` names, and the same attributes by
+/// local name): none may name a field that is a child element in URDF (`<joint origin="…">`),
+/// and none may appear twice (RustyXML refuses a repeated attribute; two with one local name
+/// and different prefixes are two values of one field to `urdf-rs`).
 pub(super) fn check_attribute_names(
     path: &[&str],
     qualified: &[(&str, &str)],
+    attributes: &[(&str, Cow<'_, str>)],
     owner: &str,
 ) -> Result<(), UrdfErrorKind> {
-    let element = || match path.get(1..) {
-        Some(inner) if !inner.is_empty() => format!("{owner} <{}>", inner.join(" ")),
-        _ => owner.to_owned(),
+    let element = || describe_element(owner, path);
+    let fields = attribute_fields(path);
+    let elements = element_fields(path);
+    let lists: &[&str] = if path == ["link"] {
+        &["visual", "collision"]
+    } else {
+        &[]
     };
-    for (i, &(name, _)) in qualified.iter().enumerate() {
-        let local = super::lexer::local_name(name);
+    for (i, (&(name, _), (local, _))) in qualified.iter().zip(attributes).enumerate() {
         let earlier = qualified.get(..i).unwrap_or_default();
         let same_name = earlier.iter().any(|(n, _)| *n == name);
-        let same_field = attribute_fields(path).contains(&local)
-            && earlier
+        let same_field = fields.contains(local)
+            && attributes
+                .get(..i)
+                .unwrap_or_default()
                 .iter()
-                .any(|(n, _)| super::lexer::local_name(n) == local);
+                .any(|(l, _)| l == local);
         if same_name || same_field {
             return Err(UrdfErrorKind::Repeated {
                 element: element(),
                 what: format!("attribute '{}'", shorten(name)),
             });
         }
-        let lists: &[&str] = if path == ["link"] {
-            &["visual", "collision"]
-        } else {
-            &[]
-        };
-        if element_fields(path).contains(&local) || lists.contains(&local) {
+        if elements.contains(local) || lists.contains(local) {
             return Err(UrdfErrorKind::Parse(format!(
                 "{}: '{local}' is an element in URDF, not an attribute",
                 element()

@@ -7,19 +7,27 @@ use crate::error::UrdfErrorKind;
 
 /// `prefix:name` → `name`, as RustyXML splits a qualified name.
 pub(super) fn local_name(name: &str) -> &str {
-    name.split_once(':').map_or(name, |(_, local)| local)
+    match colon(name) {
+        Some(i) => name.get(i + 1..).unwrap_or_default(),
+        None => name,
+    }
+}
+
+/// Index of the first `:` (a byte loop: names are short, and this runs for every name).
+fn colon(name: &str) -> Option<usize> {
+    name.as_bytes().iter().position(|&b| b == b':')
 }
 
 /// `prefix:name` → `Some("prefix")`; `None` for an unqualified name.
 pub(super) fn prefix(name: &str) -> Option<&str> {
-    name.split_once(':').map(|(prefix, _)| prefix)
+    colon(name).and_then(|i| name.get(..i))
 }
 
 /// XML entities replaced as RustyXML replaces them; `None` for an invalid entity, or for a
 /// character reference to a character that XML does not allow (`&#0;`: RustyXML takes it, the
 /// XML parser that `urdf-rs` runs next refuses it).
 pub(super) fn unescape(raw: &str) -> Option<Cow<'_, str>> {
-    if !raw.contains('&') {
+    if !raw.as_bytes().contains(&b'&') {
         return Some(Cow::Borrowed(raw));
     }
     let mut parts = raw.split('&');
@@ -60,6 +68,16 @@ pub(super) fn is_xml_name(name: &str) -> bool {
             | '\u{3001}'..='\u{d7ff}' | '\u{f900}'..='\u{fdcf}' | '\u{fdf0}'..='\u{fffd}'
             | '\u{10000}'..='\u{effff}')
     };
+    // the usual case, ASCII: letters, `_` and `:` to start, digits, `-` and `.` after
+    if name.is_ascii() {
+        let bytes = name.as_bytes();
+        return bytes
+            .first()
+            .is_some_and(|&b| b.is_ascii_alphabetic() || b == b'_' || b == b':')
+            && bytes
+                .iter()
+                .all(|&b| b.is_ascii_alphanumeric() || matches!(b, b'_' | b':' | b'-' | b'.'));
+    }
     let mut chars = name.chars();
     chars.next().is_some_and(start)
         && chars.all(|c| {
@@ -69,8 +87,22 @@ pub(super) fn is_xml_name(name: &str) -> bool {
         })
 }
 
+/// The first character of `text` that XML 1.0 does not allow, and its byte offset: a control
+/// character other than tab, line feed and carriage return, or U+FFFE, U+FFFF (the text is
+/// UTF-8, so it holds no surrogates).
+pub(super) fn first_non_xml_char(text: &str) -> Option<(usize, char)> {
+    let bytes = text.as_bytes();
+    let at = bytes.iter().enumerate().position(|(i, &b)| {
+        (b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r'))
+            || (b == 0xef
+                && bytes.get(i + 1) == Some(&0xbf)
+                && matches!(bytes.get(i + 2), Some(0xbe | 0xbf)))
+    })?;
+    text.get(at..)?.chars().next().map(|c| (at, c))
+}
+
 /// A character XML 1.0 allows in a document (its `Char` production).
-pub(super) fn is_xml_char(c: char) -> bool {
+fn is_xml_char(c: char) -> bool {
     matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{d7ff}' | '\u{e000}'..='\u{fffd}' | '\u{10000}'..)
 }
 
@@ -139,10 +171,17 @@ impl<'a> Lexer<'a> {
 
     /// First index `>= from` where `pattern` starts.
     fn find(&self, from: usize, pattern: &[u8]) -> Option<usize> {
-        let rest = self.text.as_bytes().get(from..)?;
-        rest.windows(pattern.len())
-            .position(|w| w == pattern)
-            .map(|p| from + p)
+        let bytes = self.text.as_bytes();
+        let (&first, tail) = pattern.split_first()?;
+        let mut at = from;
+        loop {
+            // scan for the first byte, then compare the rest: no call per byte
+            at += bytes.get(at..)?.iter().position(|&b| b == first)?;
+            if bytes.get(at + 1..at + pattern.len()) == Some(tail) {
+                return Some(at);
+            }
+            at += 1;
+        }
     }
 
     /// First index `>= from` whose byte satisfies `pred`.
@@ -261,6 +300,58 @@ impl<'a> Lexer<'a> {
                     attributes.push((attr, self.slice(quote_at + 1, value_end)));
                     i = value_end + 1;
                 }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn characters_xml_forbids_are_found_and_the_rest_pass() {
+        assert_eq!(first_non_xml_char("a\tb\r\nc \u{feff}é\u{fffd}𝄞"), None);
+        assert_eq!(first_non_xml_char("ab\0c"), Some((2, '\0')));
+        assert_eq!(first_non_xml_char("é\u{1b}"), Some((2, '\u{1b}')));
+        assert_eq!(first_non_xml_char("x\u{fffe}"), Some((1, '\u{fffe}')));
+        assert_eq!(first_non_xml_char("\u{ffff}"), Some((0, '\u{ffff}')));
+        assert_eq!(unescape("&#0;"), None);
+        assert_eq!(unescape("&#xFFFE;"), None);
+        assert_eq!(unescape("a&#10;&amp;b").as_deref(), Some("a\n&b"));
+    }
+
+    #[test]
+    fn xml_names() {
+        for name in ["robot", "xacro:link", "_a-b.c9", "é", "ｌｉｎｋ", "a·b"] {
+            assert!(is_xml_name(name), "{name}");
+        }
+        for name in [
+            "", "\"effort", "q\"", "9a", "-a", ".a", "a b", "a<", "a>b", "·a",
+        ] {
+            assert!(!is_xml_name(name), "{name}");
+        }
+    }
+
+    #[test]
+    fn find_matches_windows_search() {
+        let lexer = Lexer {
+            text: "a?b?>c--d-->]]x]]>",
+            pos: 0,
+        };
+        for pattern in [&b"?"[..], b"?>", b"--", b"]]>", b"zz"] {
+            for from in 0..=lexer.text.len() + 1 {
+                let expected = lexer
+                    .text
+                    .as_bytes()
+                    .get(from..)
+                    .and_then(|rest| rest.windows(pattern.len()).position(|w| w == pattern))
+                    .map(|p| from + p);
+                assert_eq!(
+                    lexer.find(from, pattern),
+                    expected,
+                    "{pattern:?} from {from}"
+                );
             }
         }
     }

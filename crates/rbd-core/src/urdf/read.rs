@@ -30,7 +30,7 @@ use super::check::{
     check_text, describe, describe_element, shorten, urdf_version,
 };
 use super::lexer::{
-    Lexer, Token, is_xml_char, is_xml_name, local_name, prefix, syntax_error, unescape,
+    Lexer, Token, first_non_xml_char, is_xml_name, local_name, prefix, syntax_error, unescape,
 };
 use crate::error::UrdfErrorKind;
 
@@ -41,6 +41,8 @@ type Attributes<'a> = [(&'a str, Cow<'a, str>)];
 struct OpenElement<'a> {
     /// Qualified name, as the end tag must repeat it.
     name: &'a str,
+    /// Its local name.
+    local: &'a str,
     /// Local names of the child elements read so far (not kept for `<robot>`).
     children: Vec<&'a str>,
     /// Namespace prefixes the start tag declares, and whether each is bound (`xmlns:p=""`
@@ -66,7 +68,7 @@ enum Item {
 /// `<origin>` with both `rpy` and `quat_xyzw`, negative or inverted URDF 1.2 limits, URDF 1.2
 /// shapes that are not positive).
 pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
-    if let Some((at, c)) = text.char_indices().find(|&(_, c)| !is_xml_char(c)) {
+    if let Some((at, c)) = first_non_xml_char(text) {
         let what = format!(
             "character U+{:04X}, which XML does not allow,",
             u32::from(c)
@@ -173,12 +175,13 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
                     }
                 }
                 if open.is_empty() {
-                    check_attribute_names(&[], &qualified, "<robot>")?;
+                    check_attribute_names(&[], &qualified, &attributes, "<robot>")?;
                     version = urdf_version(&attributes);
                     robot.name = value(&attributes, "name").unwrap_or_default().to_owned();
                     robot.version = value(&attributes, "version").map(str::to_owned);
                     open.push(OpenElement {
                         name,
+                        local,
                         children: Vec::new(),
                         namespaces,
                     });
@@ -188,7 +191,7 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
                     }
                     continue;
                 }
-                let parent_local = open.last().map_or("", |e| local_name(e.name));
+                let parent_local = open.last().map_or("", |e| e.local);
                 if open.len() == 1 {
                     top_level += 1;
                     owner = match value(&attributes, "name") {
@@ -203,7 +206,7 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
                     check_placement(&path, &parent.children, &owner)?;
                     parent.children.push(local);
                 }
-                check_attribute_names(&path, &qualified, &owner)?;
+                check_attribute_names(&path, &qualified, &attributes, &owner)?;
                 check_attributes(&path, &attributes, &owner, version >= (1, 2))?;
                 let context = Context {
                     path: &path,
@@ -225,6 +228,7 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
                 } else {
                     open.push(OpenElement {
                         name,
+                        local,
                         children: Vec::new(),
                         namespaces,
                     });
@@ -248,7 +252,7 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
                 if open.is_empty() {
                     root_closed = true;
                 } else {
-                    let path = element_path(&open, Some(local_name(element.name)));
+                    let path = element_path(&open, Some(element.local));
                     check_children(&path, &element.children, &owner)?;
                     check_geometry(&path, &element.children, &owner)?;
                     if open.len() == 1 {
@@ -276,7 +280,8 @@ fn not_a_name(text: &str, at: usize, name: &str) -> UrdfErrorKind {
 /// Local names from the child of `<robot>` down to `local` (or to the innermost open element):
 /// `["joint", "origin"]`.
 fn element_path<'a>(open: &[OpenElement<'a>], local: Option<&'a str>) -> Vec<&'a str> {
-    let mut path: Vec<&str> = open.iter().skip(1).map(|e| local_name(e.name)).collect();
+    let mut path = Vec::with_capacity(open.len() + 1);
+    path.extend(open.iter().skip(1).map(|e| e.local));
     path.extend(local);
     path
 }
