@@ -197,6 +197,8 @@ fn cases() -> Vec<(&'static str, String, Expect)> {
         ("geometry with two shapes", r("", "<visual><geometry><box size='1 1 1'/><sphere radius='1'/></geometry></visual>", ""), BothRefuse),
         ("geometry with an unknown shape", r("", "<collision><geometry><cone/></geometry></collision>", ""), BothRefuse),
         ("geometry with text", r("", "<visual><geometry>box</geometry></visual>", ""), BothRefuse),
+        ("geometry with CDATA text", r("", "<visual><geometry><![CDATA[x]]><box size='1 1 1'/></geometry></visual>", ""), BothRefuse),
+        ("geometry with blank CDATA", r("", "<visual><geometry><box size='1 1 1'/><![CDATA[ ]]></geometry></visual>", ""), Same),
         ("mesh without filename", r("", "<visual><geometry><mesh/></geometry></visual>", ""), BothRefuse),
         ("material without name", r("", "", "").replace("</robot>", "<material/></robot>"), BothRefuse),
         ("colour without rgba", r("", "", "").replace("</robot>", "<material name='m'><color/></material></robot>"), BothRefuse),

@@ -126,7 +126,9 @@ pub(super) enum Token<'a> {
     End { name: &'a str },
     /// Character data between tags (entities not replaced).
     Text(&'a str),
-    /// A comment, processing instruction, CDATA section or doctype.
+    /// The content of a CDATA section (`<![CDATA[…]]>`): text, without entities.
+    CData(&'a str),
+    /// A comment, processing instruction or doctype.
     Other,
 }
 
@@ -220,7 +222,7 @@ impl<'a> Lexer<'a> {
                 }
                 Some(b'[') if self.text.as_bytes().get(lt + 3..lt + 9) == Some(b"CDATA[") => {
                     let end = self.find(lt + 9, b"]]>").ok_or(eof)?;
-                    Ok((Token::Other, end + 3))
+                    Ok((Token::CData(self.slice(lt + 9, end)), end + 3))
                 }
                 Some(b'D')
                     if self.text.as_bytes().get(lt + 3..lt + 9) == Some(b"OCTYPE")

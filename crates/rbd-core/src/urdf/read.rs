@@ -104,6 +104,12 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
         })?;
         match token {
             Token::Other => {}
+            // urdf-rs's second parser reads CDATA as text: in a <geometry>, as a shape's name.
+            Token::CData(t) => {
+                if open.last().is_some_and(|e| e.local == "geometry") {
+                    check_text(&element_path(&open, None), t, &owner)?;
+                }
+            }
             Token::Text(t) => {
                 if open.is_empty() {
                     let blank = t
