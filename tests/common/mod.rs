@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests: fixture loading and comparisons.
 #![allow(dead_code)]
 
+pub mod identities;
 pub mod oracle;
 pub mod random_robot;
 
