@@ -64,6 +64,8 @@ fn expectations() -> Vec<(&'static str, Outcome)> {
         refused!("not-robot-root.urdf", K::Parse(m) if m.contains("<model>"), ["<model>"]),
         refused!("mismatched-end-tag.urdf", K::Parse(m) if m.contains("</jiont>"), ["</jiont>"]),
         refused!("trailing-content.urdf", K::Parse(m) if m.contains("after </robot>"), []),
+        refused!("end-tag-after-self-closed-robot.urdf", K::Parse(m) if m.contains("</link> after </robot>"), []),
+        refused!("malformed-after-self-closed-robot.urdf", K::Parse(m) if m.contains("malformed XML after </robot>"), []),
         refused!("deep-nesting.urdf", K::TooDeep { limit } if *limit == MAX_XML_DEPTH, []),
         refused!("deep-nesting-after-pi.urdf", K::TooDeep { .. }, []),
         refused!("deep-nesting-quote-in-name.urdf", K::TooDeep { .. }, []),

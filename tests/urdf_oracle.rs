@@ -66,7 +66,9 @@ fn the_malformed_corpus_agrees_or_differs_in_a_named_way() {
         ("deep-nesting-after-pi.urdf", "nesting"),
         ("deep-nesting-quote-in-name.urdf", "nesting"),
         ("deep-nesting.urdf", "nesting"),
+        ("end-tag-after-self-closed-robot.urdf", "after </robot>"),
         ("junk-word-in-xyz.urdf", "not a number"),
+        ("malformed-after-self-closed-robot.urdf", "after </robot>"),
         ("not-robot-root.urdf", "root element"),
         ("trailing-content.urdf", "after </robot>"),
     ];

@@ -100,6 +100,7 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
             Some(element) if at >= text.len() => {
                 UrdfErrorKind::Parse(format!("the document ends inside <{}>", element.name))
             }
+            _ if root_closed => syntax_error(text, at, "malformed XML after </robot>"),
             _ => syntax_error(text, at, "malformed XML"),
         })?;
         match token {
@@ -242,11 +243,13 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
             }
             Token::End { name } => {
                 let Some(element) = open.pop() else {
-                    return Err(syntax_error(
-                        text,
-                        at,
-                        &format!("</{name}> closes no element"),
-                    ));
+                    // after a self-closed `<robot/>` the stray end tag is content after the root
+                    let message = if root_closed {
+                        format!("</{name}> after </robot>")
+                    } else {
+                        format!("</{name}> closes no element")
+                    };
+                    return Err(syntax_error(text, at, &message));
                 };
                 if element.name != name {
                     let message = format!("</{name}> closes <{}>", element.name);
