@@ -69,6 +69,7 @@ fn the_malformed_corpus_agrees_or_differs_in_a_named_way() {
         ("end-tag-after-self-closed-robot.urdf", "after </robot>"),
         ("junk-word-in-xyz.urdf", "not a number"),
         ("malformed-after-self-closed-robot.urdf", "after </robot>"),
+        ("malformed-robot-end-tag.urdf", "malformed </robot>"),
         ("not-robot-root.urdf", "root element"),
         ("trailing-content.urdf", "after </robot>"),
     ];

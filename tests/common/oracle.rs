@@ -37,6 +37,9 @@ pub fn we_refuse(kind: &UrdfErrorKind) -> Option<&'static str> {
         }
         UrdfErrorKind::Parse(m) if m.contains("after </robot>") => "content after </robot>",
         UrdfErrorKind::Parse(m) if m.contains("before <robot>") => "text before <robot>",
+        UrdfErrorKind::Parse(m) if m.contains("malformed end tag in <robot>") => {
+            "a malformed </robot> (RustyXML closes the root at the name and stops reading)"
+        }
         UrdfErrorKind::Parse(m) if m.contains("is not an XML name") => {
             "a tag or attribute name XML does not allow, in a part urdf-rs drops before its second parse"
         }

@@ -96,11 +96,18 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
         let Some(token) = lexer.next_token() else {
             break;
         };
+        let start = at;
         let token = token.map_err(|at| match open.last() {
             Some(element) if at >= text.len() => {
                 UrdfErrorKind::Parse(format!("the document ends inside <{}>", element.name))
             }
             _ if root_closed => syntax_error(text, at, "malformed XML after </robot>"),
+            // `</robot ?>`: RustyXML ends the element at the name, so urdf-rs reads a root
+            // closed that way and ignores the rest
+            Some(element) if text[start..].starts_with("</") => {
+                let message = format!("malformed end tag in <{}>", element.name);
+                syntax_error(text, at, &message)
+            }
             _ => syntax_error(text, at, "malformed XML"),
         })?;
         match token {
