@@ -72,6 +72,7 @@ fn the_malformed_corpus_agrees_or_differs_in_a_named_way() {
         ("malformed-robot-end-tag.urdf", "malformed </robot>"),
         ("not-robot-root.urdf", "root element"),
         ("trailing-content.urdf", "after </robot>"),
+        ("xml-declaration-inside.urdf", "XML declaration"),
     ];
     let files = urdf_files("tests/urdf-malformed");
     assert!(files.len() >= 60, "only {} files", files.len());

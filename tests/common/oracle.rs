@@ -37,6 +37,9 @@ pub fn we_refuse(kind: &UrdfErrorKind) -> Option<&'static str> {
         }
         UrdfErrorKind::Parse(m) if m.contains("after </robot>") => "content after </robot>",
         UrdfErrorKind::Parse(m) if m.contains("before <robot>") => "text before <robot>",
+        UrdfErrorKind::Parse(m) if m.contains("after the start of the document") => {
+            "an XML declaration after the start (urdf-rs refuses it only inside the kept elements)"
+        }
         UrdfErrorKind::Parse(m) if m.contains("malformed end tag in <robot>") => {
             "a malformed </robot> (RustyXML closes the root at the name and stops reading)"
         }

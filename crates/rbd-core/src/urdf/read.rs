@@ -111,7 +111,18 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
             _ => syntax_error(text, at, "malformed XML"),
         })?;
         match token {
-            Token::Other => {}
+            Token::Other => {
+                // XML allows `<?xml …?>` only as the first thing in the document
+                if start > text.len() - text.trim_start_matches('\u{feff}').len()
+                    && is_xml_declaration(&text[start..])
+                {
+                    return Err(syntax_error(
+                        text,
+                        start,
+                        "an XML declaration <?xml …?> after the start of the document",
+                    ));
+                }
+            }
             // urdf-rs's second parser reads CDATA as text: in a <geometry>, as a shape's name.
             Token::CData(t) => {
                 if open.last().is_some_and(|e| e.local == "geometry") {
@@ -666,4 +677,14 @@ fn quaternion_to_rpy([x, y, z, w]: [f64; 4]) -> [f64; 3] {
             (2.0 * (x * y + w * z)).atan2(sqw + sqx - sqy - sqz),
         ]
     }
+}
+
+/// Whether `rest` begins with an XML declaration `<?xml …?>` (the target `xml` in any case,
+/// which XML reserves; `<?xml-stylesheet …?>` is an ordinary processing instruction).
+fn is_xml_declaration(rest: &str) -> bool {
+    let bytes = rest.as_bytes();
+    bytes.len() > 5
+        && bytes[..2] == *b"<?"
+        && bytes[2..5].eq_ignore_ascii_case(b"xml")
+        && (bytes[5].is_ascii_whitespace() || bytes[5] == b'?')
 }
