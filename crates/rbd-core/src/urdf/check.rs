@@ -335,10 +335,10 @@ pub(super) fn check_attribute_names(
     let element = || describe_element(owner, path);
     let fields = attribute_fields(path);
     let elements = element_fields(path);
-    let lists: &[&str] = if path == ["link"] {
-        &["visual", "collision"]
-    } else {
-        &[]
+    let lists: &[&str] = match path {
+        [] => &["link", "joint", "material"],
+        ["link"] => &["visual", "collision"],
+        _ => &[],
     };
     for (i, (&(name, _), (local, _))) in qualified.iter().zip(attributes).enumerate() {
         let earlier = qualified.get(..i).unwrap_or_default();
