@@ -8,7 +8,7 @@
 use faer::Mat;
 
 use crate::data::Data;
-use crate::kinematics::{project_of, update_joint_poses};
+use crate::kinematics::{project_moved_of, project_of, update_joint_poses};
 use crate::model::Model;
 use crate::spatial::Force;
 
@@ -52,8 +52,8 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
             )
         };
         let mut i = j;
+        let mut m_ij = project_of(kinds[j], &force);
         loop {
-            let m_ij = project_of(kinds[i], &force);
             debug_assert!(i <= n && j <= n);
             // SAFETY: 1 ≤ i ≤ j ≤ nv (bodies are numbered 1..=nv, ancestors first), and the
             // matrix is nv × nv.
@@ -65,7 +65,13 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
             if parent == 0 {
                 break;
             }
-            force = poses[i].act_force(&force);
+            // the last ancestor reads one component of the moved force: project it directly
+            if parents[parent] == 0 {
+                m_ij = project_moved_of(kinds[parent], &poses[i], &force);
+            } else {
+                force = poses[i].act_force(&force);
+                m_ij = project_of(kinds[parent], &force);
+            }
             i = parent;
         }
         let parent = parents[j];

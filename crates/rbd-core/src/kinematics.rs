@@ -91,6 +91,25 @@ pub(crate) fn project_of(kind: JointKind, f: &Force) -> f64 {
     }
 }
 
+/// `Sᵀ (X f)` for a joint of kind `kind`, with `X` = `pose.act_force`: [`project_of`] of the
+/// moved force without computing the five components it does not read (11 products instead of
+/// 24 for a revolute joint, 3 for a prismatic one).
+#[inline]
+pub(crate) fn project_moved_of(kind: JointKind, pose: &Pose, f: &Force) -> f64 {
+    let r = &*pose.rotation;
+    let (l, a) = (&f.linear, &f.angular);
+    if kind.is_rotational() {
+        // (R a + p × R l)_z
+        let rl_x = r.m11 * l.x + r.m12 * l.y + r.m13 * l.z;
+        let rl_y = r.m21 * l.x + r.m22 * l.y + r.m23 * l.z;
+        let p = &pose.translation;
+        (r.m31 * a.x + r.m32 * a.y + r.m33 * a.z) + (p.x * rl_y - p.y * rl_x)
+    } else {
+        // (R l)_z
+        r.m31 * l.x + r.m32 * l.y + r.m33 * l.z
+    }
+}
+
 /// `v × S q̇`: the velocity-product acceleration of body `i` moving with velocity `v` (body
 /// frame) while its joint turns at speed `qd`. Written out: S has a single unit entry.
 #[inline]
