@@ -7,10 +7,11 @@ use rbd_core::faer::Mat;
 use rbd_core::nalgebra::{DMatrix, SymmetricEigen};
 use rbd_core::{Data, Model, aba, cholesky, crba, nonlinear_effects, rnea};
 
-/// `return Err(message)` unless `condition` holds.
+/// `return Err(message)` unless `condition` holds (a comparison with a NaN does not hold).
 macro_rules! ensure {
     ($condition:expr, $($message:tt)+) => {
-        if !$condition {
+        let holds: bool = $condition;
+        if !holds {
             return Err(format!($($message)+));
         }
     };
