@@ -191,6 +191,8 @@ fn cases() -> Vec<(&'static str, String, Expect)> {
         ("two dynamics", r("", "", "<dynamics/><dynamics/>"), BothRefuse),
         ("two origins in a visual", r("", "<visual><origin/><origin/><geometry><box size='1 1 1'/></geometry></visual>", ""), BothRefuse),
         ("a repeated attribute", "<robot name='r'><link name='a' name='b'/></robot>".into(), BothRefuse),
+        ("two prefixes bound to one namespace on one attribute", "<robot name='r' xmlns:x='u' xmlns:y='u'><link x:name='a' y:name='b'/></robot>".into(), BothRefuse),
+        ("an end tag under another prefix of the same namespace", "<robot name='r' xmlns:x='u' xmlns:y='u'><x:link name='a'></y:link></robot>".into(), WeRefuse("an end tag")),
         ("one attribute under two prefixes", "<robot name='r' xmlns:x='u'><link x:name='q' name='a'/></robot>".into(), BothRefuse),
         ("a field element given as an attribute", r("", "", "").replace("type='revolute'", "type='revolute' origin='1 2 3'"), BothRefuse),
         ("an origin with both xyz attribute and element", r("", "", "<origin xyz='1 0 0'><xyz>1 2 3</xyz></origin>"), BothRefuse),

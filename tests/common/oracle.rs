@@ -40,6 +40,9 @@ pub fn we_refuse(kind: &UrdfErrorKind) -> Option<&'static str> {
         UrdfErrorKind::Parse(m) if m.contains("after the start of the document") => {
             "an XML declaration after the start (urdf-rs refuses it only inside the kept elements)"
         }
+        UrdfErrorKind::Parse(m) if m.contains("> closes <") => {
+            "an end tag whose name differs from its start tag's by the prefix alone (RustyXML compares namespaces, XML the names)"
+        }
         UrdfErrorKind::Parse(m) if m.contains("malformed end tag in <robot>") => {
             "a malformed </robot> (RustyXML closes the root at the name and stops reading)"
         }
