@@ -65,6 +65,7 @@ fn expectations() -> Vec<(&'static str, Outcome)> {
         refused!("mismatched-end-tag.urdf", K::Parse(m) if m.contains("</jiont>"), ["</jiont>"]),
         refused!("trailing-content.urdf", K::Parse(m) if m.contains("after </robot>"), []),
         refused!("end-tag-after-self-closed-robot.urdf", K::Parse(m) if m.contains("</link> after </robot>"), []),
+        refused!("nameless-processing-instruction.urdf", K::Parse(m) if m.contains("processing instruction target '' is not an XML name"), []),
         refused!("robot-link-attribute.urdf", K::Parse(m) if m.contains("'link' is an element in URDF"), ["<robot>"]),
         refused!("xml-declaration-inside.urdf", K::Parse(m) if m.contains("<?xml …?> after the start"), []),
         refused!("malformed-robot-end-tag.urdf", K::Parse(m) if m.contains("malformed end tag in <robot>"), []),

@@ -122,6 +122,19 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
                         "an XML declaration <?xml …?> after the start of the document",
                     ));
                 }
+                // a processing instruction names its target (`<??x>` has none)
+                if let Some(rest) = text[start..].strip_prefix("<?") {
+                    let target = &rest[..rest
+                        .find(|c: char| c.is_ascii_whitespace() || c == '?')
+                        .unwrap_or(rest.len())];
+                    if !is_xml_name(target) {
+                        let message = format!(
+                            "processing instruction target '{}' is not an XML name",
+                            shorten(target)
+                        );
+                        return Err(syntax_error(text, start, &message));
+                    }
+                }
             }
             // urdf-rs's second parser reads CDATA as text: in a <geometry>, as a shape's name.
             Token::CData(t) => {
