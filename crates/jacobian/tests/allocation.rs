@@ -2,11 +2,8 @@
 //! the manipulability, the determinant and the aspect tracker (within its capacity), counted by
 //! a global allocator that counts only on the thread under test.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use faer::Mat;
+use rbd_core::alloc_count::{CountingAllocator, allocations_in};
 use rbd_core::spatial::Pose;
 use rbd_core::{Data, Model, forward_kinematics_velocity};
 use rbd_jacobian::{
@@ -15,52 +12,12 @@ use rbd_jacobian::{
     manipulability, orientation_error, planar3_paper_minors,
 };
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn note() {
-    if COUNTING.with(Cell::get) {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Allocations made by `f` on this thread.
-fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn the_counter_sees_allocations() {
-    assert!(allocations_in(|| drop(std::hint::black_box(vec![1.0_f64; 8]))) >= 1);
+    assert!(allocations_in(|| drop(std::hint::black_box(vec![1.0_f64; 8]))).0 >= 1);
 }
 
 #[test]
@@ -98,7 +55,7 @@ fn hot_paths_allocate_nothing() {
     let target = Pose::IDENTITY;
     let mut sink = 0.0;
 
-    let count = allocations_in(|| {
+    let (count, ()) = allocations_in(|| {
         for step in 0..3 {
             for reference in [
                 ReferenceFrame::World,

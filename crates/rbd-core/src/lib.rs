@@ -23,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod aba;
+pub mod alloc_count;
 pub mod cholesky;
 pub mod coriolis;
 pub mod crba;

@@ -118,9 +118,9 @@ fn time(allocations: &dyn Fn() -> usize, mut f: impl FnMut(usize)) -> (f64, usiz
     (samples[REPEATS / 2], allocated)
 }
 
-/// Runs every bench on `model` with `frame`. `allocations` reads the process's allocation
-/// counter (a counting global allocator in the binary); the sample vector is allocated before
-/// the count starts.
+/// Runs every bench on `model` with `frame`, on the calling thread. `allocations` reads an
+/// allocation counter (the binary's: `rbd_core::alloc_count::allocations`); the sample vector
+/// is allocated before the count starts.
 pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> BenchReport {
     let n = model.nv();
     let states = random_states(model, STATES, 0x5EED);

@@ -1,36 +1,14 @@
 //! Robustness of the closed loop: singular configurations give finite torques or report the
 //! rank lost, a controller step allocates nothing, and out-of-limit starts are reported.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use rbd_core::alloc_count::{CountingAllocator, allocations, allocations_in};
 use rbd_core::{Data, Model, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::Strategy;
 use rbd_sim::{QuinticLine, ResolvedAcceleration};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn robot(file: &str) -> Model {
     Model::from_urdf_file(format!(
@@ -142,12 +120,12 @@ fn a_controller_step_allocates_nothing() {
             let mut data = Data::new(&model);
             ctl.torque(&model, &mut data, &trajectory, 0.1, &q, &v)
                 .unwrap();
-            let before = ALLOCATIONS.with(|n| n.get());
-            ctl.torque(&model, &mut data, &trajectory, 0.2, &q, &v)
-                .unwrap();
-            let count = ALLOCATIONS.with(|n| n.get()) - before;
+            let (count, _) = allocations_in(|| {
+                ctl.torque(&model, &mut data, &trajectory, 0.2, &q, &v)
+                    .unwrap()
+            });
             assert_eq!(count, 0, "{}: {count} allocations", strategy.name());
         }
     }
-    assert!(ALLOCATIONS.with(|n| n.get()) > 0, "the counter counts");
+    assert!(allocations() > 0, "the counter counts");
 }

@@ -5,10 +5,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use clap::{Args, Parser, Subcommand};
+use rbd_core::alloc_count::{CountingAllocator, allocations};
 use rbd_sim::cli;
 
 /// Dynamics and redundancy resolution for robot arms.
@@ -143,26 +141,8 @@ struct MethodParams {
     gamma: Option<f64>,
 }
 
-/// Counts heap allocations so that `rbd-sim bench` can report them (one relaxed atomic add per
+/// Counts heap allocations so that `rbd-sim bench` can report them (one thread-local add per
 /// allocation; nothing else changes).
-struct CountingAllocator;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
 
@@ -241,9 +221,7 @@ fn main() -> ExitCode {
         }),
         Some(Command::Info { urdf, json }) => cli::info(&urdf, json),
         Some(Command::Bench { urdf, frame, json }) => {
-            cli::bench(&urdf, frame.as_deref(), json, &|| {
-                ALLOCATIONS.load(Ordering::Relaxed)
-            })
+            cli::bench(&urdf, frame.as_deref(), json, &allocations)
         }
     };
     match result {
