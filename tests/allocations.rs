@@ -3,49 +3,20 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use rbd_core::alloc_count::{CountingAllocator, allocations_in};
 use rbd_core::{
     Data, Model, aba, coriolis_matrix, crba, forward_dynamics_cholesky, forward_kinematics,
     forward_kinematics_acceleration, forward_kinematics_velocity, frame_placement, gravity_torque,
     kinetic_energy, nonlinear_effects, potential_energy, rnea,
 };
 
-struct Counting;
-
-thread_local! {
-    // Counts this thread's allocations only: the test harness allocates on other threads.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(|n| n.get());
-    f();
-    ALLOCATIONS.with(|n| n.get()) - before
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn the_counter_sees_allocations() {
     // The proof below means something only if the counter counts.
-    assert!(allocations_in(|| drop(std::hint::black_box(vec![1.0f64; 8]))) >= 1);
+    assert!(allocations_in(|| drop(std::hint::black_box(vec![1.0f64; 8]))).0 >= 1);
 }
 
 #[test]
@@ -59,7 +30,7 @@ fn dynamics_allocate_nothing() {
         let a: Vec<f64> = (0..n).map(|i| 0.2 * i as f64 - 0.3).collect();
         let ee = model.frames().len() - 1;
         let mut check = |name: &str, f: &mut dyn FnMut(&mut Data)| {
-            let count = allocations_in(|| f(&mut data));
+            let (count, ()) = allocations_in(|| f(&mut data));
             assert_eq!(count, 0, "{file}: {name} allocated {count} times");
         };
         check("forward_kinematics", &mut |d| {

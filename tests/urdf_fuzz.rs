@@ -90,6 +90,21 @@ const GARBAGE: [&str; 14] = [
     "<", ">", "\"", "&", "&bogus;", "<?", "?>", "<!--", "-->", "]]>", "</robot>", "<a>", "\0", "é",
 ];
 
+/// `text` with the spans `a` and `b` exchanged, or `None` when they overlap.
+fn swap_spans(text: &str, a: (usize, usize), b: (usize, usize)) -> Option<String> {
+    let (first, second) = if a.0 < b.0 { (a, b) } else { (b, a) };
+    (first.1 <= second.0).then(|| {
+        format!(
+            "{}{}{}{}{}",
+            &text[..first.0],
+            &text[second.0..second.1],
+            &text[first.1..second.0],
+            &text[first.0..first.1],
+            &text[second.1..]
+        )
+    })
+}
+
 /// Applies one mutation chosen by `op` (number perturbations, which most often still load,
 /// weigh most), with `a`, `b`, `c` choosing where and how.
 fn mutate(text: &str, op: u8, a: u32, b: u32, c: u32) -> String {
@@ -112,17 +127,7 @@ fn mutate(text: &str, op: u8, a: u32, b: u32, c: u32) -> String {
         // swap two elements that do not overlap
         2 => {
             if let (Some(e1), Some(e2)) = (pick(&elements, a), pick(&elements, b)) {
-                let (first, second) = if e1.0 < e2.0 { (e1, e2) } else { (e2, e1) };
-                if first.1 <= second.0 {
-                    s = format!(
-                        "{}{}{}{}{}",
-                        &text[..first.0],
-                        &text[second.0..second.1],
-                        &text[first.1..second.0],
-                        &text[first.0..first.1],
-                        &text[second.1..]
-                    );
-                }
+                s = swap_spans(text, e1, e2).unwrap_or(s);
             }
         }
         // drop an attribute
@@ -140,17 +145,7 @@ fn mutate(text: &str, op: u8, a: u32, b: u32, c: u32) -> String {
         // swap the values of two attributes
         5 => {
             if let (Some((_, v1)), Some((_, v2))) = (pick(&attributes, a), pick(&attributes, b)) {
-                let (first, second) = if v1.0 < v2.0 { (v1, v2) } else { (v2, v1) };
-                if first.1 <= second.0 {
-                    s = format!(
-                        "{}{}{}{}{}",
-                        &text[..first.0],
-                        &text[second.0..second.1],
-                        &text[first.1..second.0],
-                        &text[first.0..first.1],
-                        &text[second.1..]
-                    );
-                }
+                s = swap_spans(text, v1, v2).unwrap_or(s);
             }
         }
         // perturb one number: scale, negate or replace
