@@ -96,34 +96,33 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
         let Some(token) = lexer.next_token() else {
             break;
         };
-        let start = at;
-        let token = token.map_err(|at| match open.last() {
-            Some(element) if at >= text.len() => {
+        let token = token.map_err(|bad| match open.last() {
+            Some(element) if bad >= text.len() => {
                 UrdfErrorKind::Parse(format!("the document ends inside <{}>", element.name))
             }
-            _ if root_closed => syntax_error(text, at, "malformed XML after </robot>"),
+            _ if root_closed => syntax_error(text, bad, "malformed XML after </robot>"),
             // `</robot ?>`: RustyXML ends the element at the name, so urdf-rs reads a root
             // closed that way and ignores the rest
-            Some(element) if text[start..].starts_with("</") => {
+            Some(element) if text[at..].starts_with("</") => {
                 let message = format!("malformed end tag in <{}>", element.name);
-                syntax_error(text, at, &message)
+                syntax_error(text, bad, &message)
             }
-            _ => syntax_error(text, at, "malformed XML"),
+            _ => syntax_error(text, bad, "malformed XML"),
         })?;
         match token {
             Token::Other => {
                 // XML allows `<?xml …?>` only as the first thing in the document
-                if start > text.len() - text.trim_start_matches('\u{feff}').len()
-                    && is_xml_declaration(&text[start..])
+                if at > text.len() - text.trim_start_matches('\u{feff}').len()
+                    && is_xml_declaration(&text[at..])
                 {
                     return Err(syntax_error(
                         text,
-                        start,
+                        at,
                         "an XML declaration <?xml …?> after the start of the document",
                     ));
                 }
                 // a processing instruction names its target (`<??x>` has none)
-                if let Some(rest) = text[start..].strip_prefix("<?") {
+                if let Some(rest) = text[at..].strip_prefix("<?") {
                     let target = &rest[..rest
                         .find(|c: char| c.is_ascii_whitespace() || c == '?')
                         .unwrap_or(rest.len())];
@@ -132,7 +131,7 @@ pub(crate) fn read_document(text: &str) -> Result<Robot, UrdfErrorKind> {
                             "processing instruction target '{}' is not an XML name",
                             shorten(target)
                         );
-                        return Err(syntax_error(text, start, &message));
+                        return Err(syntax_error(text, at, &message));
                     }
                 }
             }
