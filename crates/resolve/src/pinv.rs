@@ -284,10 +284,21 @@ impl Pinv {
         }
     }
 
+    /// Whether the null space of A is empty at the rank found (rank = c, so `I − A⁺A = 0`).
+    pub fn null_space_is_empty(&self) -> bool {
+        self.rank == self.ncols
+    }
+
     /// `x ← (I − V_ρV_ρᵀ) x`: projects a length-c vector onto the null space of A at the rank
     /// found. This is `I − A⁺A` of the undamped pseudoinverse; damping does not change it.
+    /// When the null space is empty (rank = c) the result is exactly zero, not the round-off of
+    /// `x − V Vᵀ x`.
     pub fn project_null_in_place(&mut self, x: &mut [f64]) {
         debug_assert_eq!(x.len(), self.ncols);
+        if self.null_space_is_empty() {
+            x.fill(0.0);
+            return;
+        }
         for j in 0..self.rank {
             let mut acc = 0.0;
             for (l, xl) in x.iter().enumerate() {
@@ -305,9 +316,13 @@ impl Pinv {
     }
 
     /// Writes the c×c null-space projector `P = I − V_ρV_ρᵀ` (= I − A⁺A, exactly symmetric)
-    /// into `p`.
+    /// into `p`; exactly zero when the null space is empty (rank = c).
     pub fn null_projector_into(&self, mut p: MatMut<'_, f64>) {
         debug_assert_eq!((p.nrows(), p.ncols()), (self.ncols, self.ncols));
+        if self.null_space_is_empty() {
+            p.fill(0.0);
+            return;
+        }
         for c in 0..self.ncols {
             for l in c..self.ncols {
                 let mut acc = 0.0;

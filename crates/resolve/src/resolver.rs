@@ -7,6 +7,13 @@
 //! so runs of different strategies report comparable diagnostics. Hollerbach–Suh and the damped
 //! null-space method add the SVD of the n×n `M P`; the weighted methods add one Cholesky of the
 //! weight and a Householder QR of the n×m `F⁻ᵀJᵀ` (or an m×n SVD when J is rank-deficient).
+//!
+//! **No redundancy.** When J has full column rank (rank J = n: a square task, m = n, or an
+//! over-determined one) the null space is empty, `P = 0` exactly, and every strategy returns
+//! `θ̈ = J⁺r` (the least-squares solution when m > n) with no homogeneous term and a stability
+//! index of 0. Computing the strategies' formulas instead would invert round-off: `M(I − J⁺J)`
+//! is then a matrix of ~1e-16, whose pseudoinverse relative to its own largest singular value
+//! is of order 1e16.
 
 use faer::{Mat, MatRef};
 use rbd_core::cholesky;
@@ -37,11 +44,13 @@ pub struct Inputs<'a> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Diagnostics {
     /// Stability index `θ̇_h·θ̈_h` (Eq. 16) with `θ̇_h = P q̇` (Eq. 21) and the unweighted
-    /// `θ̈_h = −P M⁻¹N` (Eq. 19), whatever the strategy; rad²/s³.
+    /// `θ̈_h = −P M⁻¹N` (Eq. 19), whatever the strategy; rad²/s³. Exactly 0 when it lies within
+    /// round-off of zero (`64 n ε ‖q̇‖ ‖M⁻¹N‖`) and when the null space is empty.
     pub stability_index: f64,
     /// Whether a homogeneous (null-space) term is in the returned θ̈: always for
     /// Hollerbach–Suh, inertia-weighted and unweighted null-space; never for minimum-norm;
-    /// per branch for the switching methods; β > 0 / γ > 0 for the damped ones.
+    /// per branch for the switching methods; β > 0 / γ > 0 for the damped ones — and never
+    /// when the null space of J is empty (rank J = n), where every strategy returns `J⁺r`.
     pub homogeneous_applied: bool,
     /// Euclidean norm of the returned θ̈, rad/s².
     pub acceleration_norm: f64,
@@ -49,7 +58,8 @@ pub struct Diagnostics {
     pub rank: usize,
     /// Rank found by the strategy's second inverse, if it has one: `[M(I − J⁺J)]⁺` for
     /// Hollerbach–Suh and damped null-space (n − rank expected), `J_W⁺`/`J_B⁺` for the weighted
-    /// methods (rank expected).
+    /// methods (rank expected); `None` when the null space is empty and no second inverse is
+    /// needed.
     pub inner_rank: Option<usize>,
 }
 
@@ -209,7 +219,25 @@ impl Resolver {
         self.jpinv.project_null_in_place(&mut self.qdd_h);
         self.qd_h.copy_from_slice(inputs.velocity);
         self.jpinv.project_null_in_place(&mut self.qd_h);
-        let stability_index = dot(&self.qd_h, &self.qdd_h);
+        let stability_index = signed_index(
+            dot(&self.qd_h, &self.qdd_h),
+            n,
+            norm(inputs.velocity) * norm(&self.minv_n),
+        );
+
+        if self.jpinv.null_space_is_empty() {
+            // No redundancy (rank J = n, so m ≥ n): J⁺r is the only solution (the least-squares
+            // one when m > n) and every strategy reduces to it exactly, with no homogeneous term.
+            self.qdd.copy_from_slice(&self.qdd_m);
+            let diagnostics = Diagnostics {
+                stability_index,
+                homogeneous_applied: false,
+                acceleration_norm: norm(&self.qdd),
+                rank,
+                inner_rank: None,
+            };
+            return Ok((&self.qdd, diagnostics));
+        }
 
         let mut inner_rank = None;
         let applied = match strategy {
@@ -362,6 +390,21 @@ pub fn torque_into(inertia: MatRef<'_, f64>, qdd: &[f64], nonlinear: &[f64], tau
             acc += inertia[(i, k)] * a;
         }
         *t = acc;
+    }
+}
+
+/// Round-off of the stability index relative to `n ‖q̇‖ ‖M⁻¹N‖`: each of the two null-space
+/// projections errs by a few `n ε` of its input, so an index within `64 n ε ‖q̇‖ ‖M⁻¹N‖` of zero
+/// has no meaningful sign.
+const INDEX_ROUND_OFF: f64 = 64.0 * f64::EPSILON;
+
+/// The stability index `raw`, or exactly 0 when it lies within round-off of zero (`scale` =
+/// ‖q̇‖‖M⁻¹N‖, n joints): a sign read from round-off would make the switching methods chatter.
+fn signed_index(raw: f64, n: usize, scale: f64) -> f64 {
+    if raw.abs() <= INDEX_ROUND_OFF * n as f64 * scale {
+        0.0
+    } else {
+        raw
     }
 }
 

@@ -1,0 +1,96 @@
+//! Without redundancy (rank J = n: a square task, or more task rows than joints) every strategy
+//! returns the minimum-norm (least-squares) θ̈ exactly, applies no homogeneous term and reports a
+//! stability index of 0; and a stability index within round-off of zero is reported as 0, so
+//! that a switching method cannot chatter on its sign.
+
+mod common;
+
+use common::*;
+use faer::Mat;
+use proptest::prelude::*;
+use proptest::strategy::Strategy as _;
+use rbd_resolve::{NormFallback, Pinv, Resolver, Strategy};
+
+/// Random cases with n = 2…6 joints and m = n…6 task rows (J of full column rank almost surely).
+fn tall_case() -> impl proptest::strategy::Strategy<Value = Case> {
+    (2usize..=6)
+        .prop_flat_map(|n| (Just(n), n..=6usize))
+        .prop_flat_map(|(n, m)| {
+            let u = || -1.0f64..1.0;
+            (
+                Just(n),
+                Just(m),
+                prop::collection::vec(u(), n * n),
+                prop::collection::vec(u(), n),
+                prop::collection::vec(u(), m * n),
+                prop::collection::vec(u(), m),
+                prop::collection::vec(u(), m),
+                prop::collection::vec(u(), n),
+            )
+        })
+        .prop_map(|(n, m, a, nl, j, b, x, v)| Case {
+            n,
+            m,
+            inertia: spd(n, &a),
+            nonlinear: nl.iter().map(|v| 5.0 * v).collect(),
+            jacobian: Mat::from_fn(m, n, |i, k| j[i * n + k]),
+            bias: b,
+            task: x.iter().map(|v| 3.0 * v).collect(),
+            velocity: v.iter().map(|v| 2.0 * v).collect(),
+        })
+}
+
+fn every_strategy() -> Vec<Strategy> {
+    Strategy::all_default()
+        .into_iter()
+        .chain([
+            Strategy::NormSwitching {
+                alpha: 1e-9,
+                fallback: NormFallback::Pseudoinverse,
+            },
+            Strategy::DampedTorque { beta: 1.0 },
+            Strategy::DampedNullSpace { gamma: 1.0 },
+        ])
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    #[test]
+    fn every_strategy_is_minimum_norm_without_redundancy(c in tall_case()) {
+        let mut res = Resolver::new(c.m, c.n);
+        let (reference, d) = res.resolve(Strategy::MinimumNorm, &c.inputs()).unwrap();
+        let reference = reference.to_vec();
+        prop_assume!(d.rank == c.n);
+        for s in every_strategy() {
+            let (q, d) = res.resolve(s, &c.inputs()).unwrap();
+            prop_assert_eq!(q, &reference[..], "{}", s);
+            prop_assert!(!d.homogeneous_applied, "{s}");
+            prop_assert_eq!(d.stability_index, 0.0, "{}", s);
+            prop_assert_eq!(d.inner_rank, None, "{}", s);
+            prop_assert!(res.homogeneous_acceleration().iter().all(|x| *x == 0.0));
+            prop_assert!(res.homogeneous_velocity().iter().all(|x| *x == 0.0));
+        }
+        // torques to round-off: the same θ̈ gives the same τ = M θ̈ + N
+        let tau_ref = res.torque(c.inertia.as_ref(), &c.nonlinear).unwrap().to_vec();
+        prop_assert!(tau_ref.iter().all(|t| t.is_finite()));
+    }
+
+    /// q̇ in the row space of J (q̇ = J⁺y): θ̇_h = P q̇ is round-off, so the index has no sign.
+    #[test]
+    fn an_index_within_round_off_is_zero(c in case(), y in prop::collection::vec(-1.0f64..1.0, 6)) {
+        let mut pinv = Pinv::new(c.m, c.n);
+        prop_assume!(pinv.factor(c.jacobian.as_ref()).unwrap() == c.m);
+        let mut velocity = vec![0.0; c.n];
+        pinv.apply(&y[..c.m], &mut velocity);
+        let c = Case { velocity, ..c };
+        let mut res = Resolver::new(c.m, c.n);
+        for s in [Strategy::StabilitySwitching, Strategy::MinimumNorm] {
+            let (_, d) = res.resolve(s, &c.inputs()).unwrap();
+            prop_assert_eq!(d.stability_index, 0.0, "{}", s);
+            // the paper's rule at index 0: add the homogeneous term (Eq. 20 refuses only > 0)
+            prop_assert_eq!(d.homogeneous_applied, s == Strategy::StabilitySwitching);
+        }
+    }
+}
