@@ -82,7 +82,7 @@ fn bench_robot(c: &mut Criterion, name: &str, file: &str) {
     group.bench_function("aba", |b| {
         b.iter(|| {
             let i = next();
-            black_box(rbd_core::aba(
+            let _ = black_box(rbd_core::aba(
                 &model,
                 &mut data,
                 black_box(&s.q[i]),

@@ -42,7 +42,7 @@ fn main() {
                 black_box(crba(&model, &mut data, x));
             }
             "aba" => {
-                black_box(aba(&model, &mut data, x, x, x));
+                let _ = black_box(aba(&model, &mut data, x, x, x));
             }
             "nle" => {
                 black_box(nonlinear_effects(&model, &mut data, x, x));

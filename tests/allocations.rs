@@ -58,7 +58,7 @@ fn dynamics_allocate_nothing() {
             crba(&model, d, &q);
         });
         check("aba", &mut |d| {
-            aba(&model, d, &q, &v, &a);
+            aba(&model, d, &q, &v, &a).unwrap();
         });
         check("forward_dynamics_cholesky", &mut |d| {
             forward_dynamics_cholesky(&model, d, &q, &v, &a).unwrap();

@@ -43,11 +43,13 @@ fn check_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
     // ABA ∘ RNEA = id, and ABA = CRBA + Cholesky
     assert_close(
         "aba(rnea(a)) = a",
-        aba(model, &mut data, q, v, &tau),
+        aba(model, &mut data, q, v, &tau).expect("M is SPD"),
         a,
         1e-9,
     );
-    let ddq = aba(model, &mut data, q, v, &tau).to_vec();
+    let ddq = aba(model, &mut data, q, v, &tau)
+        .expect("M is SPD")
+        .to_vec();
     let chol = forward_dynamics_cholesky(model, &mut data, q, v, &tau).expect("M SPD");
     assert_close("aba = crba + cholesky", &ddq, chol, 1e-9);
 

@@ -63,7 +63,7 @@ fn dynamics_match_pinocchio() {
             assert_close(&at("crba"), &m, &nested(&s.m), REL);
             assert_close(
                 &at("aba"),
-                aba(&model, &mut data, &s.q, &s.v, &s.tau_test),
+                aba(&model, &mut data, &s.q, &s.v, &s.tau_test).expect("M is SPD"),
                 &s.ddq_aba,
                 REL,
             );

@@ -155,7 +155,7 @@ fn expectations() -> Vec<(&'static str, Outcome)> {
             Warning::TriangleInequality { link, moments } if link == "link1" && moments[2] == 1.0,
             nv = 1
         ),
-        loads!("massless-leaf.urdf", Warning::MasslessBody { joint } if joint == "j2", nv = 2),
+        loads!("massless-leaf.urdf", Warning::MasslessBody { joint, link } if joint == "j2" && link == "link2", nv = 2),
         loads!(
             "mimic.urdf",
             Warning::MimicIgnored { joint, mimicked } if joint == "j2" && mimicked == "j1",

@@ -126,7 +126,9 @@ pub fn check_dynamics(model: &Model, state: &[(f64, f64, f64)]) -> Result<Checke
     if lambda_min <= 0.0 || lambda_max / lambda_min > 1e10 {
         return Ok(Checked::Rnea);
     }
-    let ddq = aba(model, &mut data, &q, &v, &tau).to_vec();
+    let ddq = aba(model, &mut data, &q, &v, &tau)
+        .map_err(|e| format!("aba refused a model whose M is positive definite: {e}"))?
+        .to_vec();
     let tolerance = 1e-11 * n as f64 * (scale + budget) / lambda_min;
     for i in 0..n {
         ensure!(

@@ -29,7 +29,7 @@ pub fn frame_bias_acceleration(
     data: &Data,
     frame: usize,
 ) -> Result<Motion, JacobianError> {
-    let f = checked_frame(model, frame)?;
+    let f = checked_frame(model, data, frame)?;
     let world_m_frame = frame_placement(model, data, frame);
     let twist = FrameTwist::new(&world_m_frame, &f.placement, &data.velocities[f.body]);
     // walk from the frame's body to the base: accumulate ˢv_i × ˢS_i q̇_i = ˢv_λ × ˢv_i

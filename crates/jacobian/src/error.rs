@@ -19,6 +19,12 @@ pub enum JacobianError {
         /// `model.frames().len()`.
         count: usize,
     },
+    /// A `Data` built for another model (see `rbd_core::Data::fits`).
+    #[error("this Data was not built for model '{model}': create it with Data::new(&model)")]
+    DataMismatch {
+        /// Name of the model given.
+        model: String,
+    },
     /// An output or input matrix of the wrong size.
     #[error(
         "{what}: expected a {expected_rows}×{expected_cols} matrix, found {found_rows}×{found_cols}"

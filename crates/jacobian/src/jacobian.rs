@@ -38,7 +38,18 @@ pub fn frame_id(model: &Model, name: &str) -> Result<usize, JacobianError> {
 }
 
 /// The frame at index `frame`, or an error naming the index.
-pub(crate) fn checked_frame(model: &Model, frame: usize) -> Result<&Frame, JacobianError> {
+/// The frame at `frame`, after checking that `data` was built for `model` ([`Data::fits`]):
+/// the input contract of every function of this crate that reads a `Data`.
+pub(crate) fn checked_frame<'m>(
+    model: &'m Model,
+    data: &Data,
+    frame: usize,
+) -> Result<&'m Frame, JacobianError> {
+    if !data.fits(model) {
+        return Err(JacobianError::DataMismatch {
+            model: model.name().to_owned(),
+        });
+    }
     model.frames().get(frame).ok_or(JacobianError::FrameIndex {
         index: frame,
         count: model.frames().len(),
@@ -105,7 +116,7 @@ pub fn frame_jacobian(
     reference: ReferenceFrame,
     mut jacobian: MatMut<'_, f64>,
 ) -> Result<(), JacobianError> {
-    let f = checked_frame(model, frame)?;
+    let f = checked_frame(model, data, frame)?;
     check_shape(
         "jacobian",
         jacobian.nrows(),

@@ -34,7 +34,7 @@ pub fn frame_jacobian_time_derivative(
     reference: ReferenceFrame,
     mut djacobian: MatMut<'_, f64>,
 ) -> Result<(), JacobianError> {
-    let f = checked_frame(model, frame)?;
+    let f = checked_frame(model, data, frame)?;
     check_shape(
         "jacobian time derivative",
         djacobian.nrows(),

@@ -188,7 +188,7 @@ impl Task {
     /// Task velocity ẋ = J q̇ (length m; m/s or rad/s, world axes), read from the body
     /// velocities of the last [`rbd_core::forward_kinematics_velocity`].
     pub fn velocity(&mut self, model: &Model, data: &Data) -> Result<&[f64], JacobianError> {
-        let f = checked_frame(model, self.frame)?;
+        let f = checked_frame(model, data, self.frame)?;
         let world_m_frame = frame_placement(model, data, self.frame);
         let twist = FrameTwist::new(&world_m_frame, &f.placement, &data.velocities[f.body]);
         let v = [
@@ -208,7 +208,7 @@ impl Task {
     /// Task position x(q) (length m, metres, world axes): the selected coordinates of the frame
     /// origin. Refused for a task with an angular row (see the [module documentation](self)).
     pub fn position(&mut self, model: &Model, data: &Data) -> Result<&[f64], JacobianError> {
-        checked_frame(model, self.frame)?;
+        checked_frame(model, data, self.frame)?;
         if let Some(row) = self.rows.iter().find(|r| r.is_angular()) {
             return Err(JacobianError::OrientationHasNoPosition {
                 frame: self.frame_name.clone(),
@@ -231,7 +231,7 @@ impl Task {
         data: &Data,
         target: &Pose,
     ) -> Result<&[f64], JacobianError> {
-        checked_frame(model, self.frame)?;
+        checked_frame(model, data, self.frame)?;
         let pose = frame_placement(model, data, self.frame);
         let dp = target.translation - pose.translation;
         let needs_rotation = self.rows.iter().any(|r| r.is_angular());

@@ -1,16 +1,31 @@
 //! Articulated-body algorithm: forward dynamics q̈ = M⁻¹(τ − C q̇ − g) in O(n).
 //! RBDA Table 7.1, body-frame form. Writes `data.ddq`; allocates nothing.
 
-use crate::data::Data;
+use crate::data::{Data, check_inputs};
+use crate::error::DynamicsError;
 use crate::kinematics::{joint_motion, update_joint_poses, velocity_product};
 use crate::model::Model;
 use crate::spatial::Motion;
 
-/// Joint accelerations (rad/s² or m/s²) produced by joint torques `tau` at state (`q`, `v`).
-pub fn aba<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], tau: &[f64]) -> &'d [f64] {
-    debug_assert_eq!(q.len(), model.nv());
-    debug_assert_eq!(v.len(), model.nv());
-    debug_assert_eq!(tau.len(), model.nv());
+/// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of its
+/// articulated inertia is round-off, not inertia: the bodies below the joint have none along its
+/// motion. 64 ε, far below any physical ratio (a 1 g, 1 mm sphere on a 1000 kg body is 1e-13).
+const SINGULAR_PIVOT: f64 = 64.0 * f64::EPSILON;
+
+/// Joint accelerations (rad/s² or m/s²) produced by joint torques `tau` (N·m or N) at state
+/// (`q`, `v`); all of length `nv`.
+///
+/// Fails with [`DynamicsError::NoInertia`], naming the joint, when the bodies a joint moves
+/// have no inertia along its motion (M singular). Panics if `data` or an input does not fit
+/// `model` (see [`Data::fits`]).
+pub fn aba<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+) -> Result<&'d [f64], DynamicsError> {
+    check_inputs("aba", model, data, &[("q", q), ("v", v), ("tau", tau)]);
     data.velocities[0] = Motion::ZERO;
     update_joint_poses(model, data, q);
 
@@ -32,6 +47,9 @@ pub fn aba<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], tau: &[f
         let k = if model.kinds[i].is_rotational() { 5 } else { 2 };
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
         let d = u_vec[k];
+        if d <= SINGULAR_PIVOT * data.articulated_inertias[i].diagonal().max() {
+            return Err(no_inertia(model, i, d));
+        }
         let u = tau[i - 1] - data.bias_forces[i][k];
         data.aba_u[i] = u_vec;
         data.aba_d[i] = d;
@@ -57,5 +75,16 @@ pub fn aba<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], tau: &[f
         data.accelerations_gravity[i] = a_in + joint_motion(model, i, ddq);
         data.ddq[i - 1] = ddq;
     }
-    &data.ddq
+    Ok(&data.ddq)
+}
+
+/// The error for body `body`'s joint (built only on failure: it allocates the names).
+#[cold]
+pub(crate) fn no_inertia(model: &Model, body: usize, pivot: f64) -> DynamicsError {
+    let joint = &model.joints[body - 1];
+    DynamicsError::NoInertia {
+        joint: joint.name.clone(),
+        link: joint.child_link.clone(),
+        pivot,
+    }
 }

@@ -9,7 +9,7 @@
 
 use faer::Mat;
 
-use crate::data::Data;
+use crate::data::{Data, check_inputs};
 use crate::kinematics::{forward_kinematics_velocity, world_motion_subspace};
 use crate::model::Model;
 
@@ -21,6 +21,7 @@ pub fn coriolis_matrix<'d>(
     q: &[f64],
     v: &[f64],
 ) -> &'d Mat<f64> {
+    check_inputs("coriolis_matrix", model, data, &[("q", q), ("v", v)]);
     forward_kinematics_velocity(model, data, q, v);
     // forward pass: joint axes and body velocities in world coordinates
     for i in model.bodies() {

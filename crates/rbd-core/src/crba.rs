@@ -7,22 +7,17 @@
 
 use faer::Mat;
 
-use crate::data::Data;
+use crate::data::{Data, check_inputs};
 use crate::kinematics::{project_moved_of, project_of, update_joint_poses};
 use crate::model::Model;
 use crate::spatial::Force;
 
 /// Joint-space inertia matrix M(q), nv × nv, kg·m² (kg for prismatic pairs, kg·m mixed).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
+    // the unchecked writes below rely on it (a Data built for another model would break it)
+    check_inputs("crba", model, data, &[("q", q)]);
     let nb = model.nbodies();
     let n = nb - 1;
-    debug_assert_eq!(q.len(), n);
-    // the unchecked writes below rely on it (a Data built for another model would break it)
-    assert!(
-        data.mass_matrix.nrows() == n && data.mass_matrix.ncols() == n,
-        "crba: Data was built for a model with {} DOF, this one has {n}",
-        data.mass_matrix.nrows()
-    );
     // forward pass: joint placements; each composite inertia starts as the body's own
     update_joint_poses(model, data, q);
     // Every per-body array sliced to exactly nb entries: indexing by j < nb needs no check.

@@ -99,4 +99,56 @@ impl Data {
             scratch_forces: vec![Force::ZERO; nb],
         }
     }
+
+    /// Whether this `Data` was sized for `model`: as many bodies and degrees of freedom (the
+    /// check Pinocchio calls `model.check(data)`). Every algorithm asserts it.
+    pub fn fits(&self, model: &Model) -> bool {
+        self.placements.len() == model.nbodies()
+            && self.tau.len() == model.nv()
+            && self.mass_matrix.nrows() == model.nv()
+    }
+}
+
+/// The input contract of every public algorithm: `data` was built for `model` and each
+/// joint-space input has one entry per degree of freedom. A violation is a programming error
+/// (user input is checked before it reaches an algorithm, e.g. by [`Model::check_vector`]), so
+/// it panics, in release builds too, with a message naming the algorithm and the input; it
+/// never reads or writes past a buffer and never truncates an input silently. The checks are
+/// a few integer comparisons per call.
+#[track_caller]
+#[inline]
+pub(crate) fn check_inputs(algorithm: &str, model: &Model, data: &Data, inputs: &[(&str, &[f64])]) {
+    if !data.fits(model) {
+        data_mismatch(algorithm, model, data);
+    }
+    for (name, x) in inputs {
+        if x.len() != model.nv() {
+            length_mismatch(algorithm, model, name, x.len());
+        }
+    }
+}
+
+#[cold]
+#[inline(never)]
+#[track_caller]
+fn data_mismatch(algorithm: &str, model: &Model, data: &Data) -> ! {
+    panic!(
+        "{algorithm}: this Data was built for a model with {} bodies and {} DOF; model '{}' has {} bodies and {} DOF (create it with Data::new(&model))",
+        data.placements.len(),
+        data.tau.len(),
+        model.name(),
+        model.nbodies(),
+        model.nv()
+    )
+}
+
+#[cold]
+#[inline(never)]
+#[track_caller]
+fn length_mismatch(algorithm: &str, model: &Model, name: &str, found: usize) -> ! {
+    panic!(
+        "{algorithm}: `{name}` has {found} entries; model '{}' has {} DOF (one entry per joint, in Model::joint_names order)",
+        model.name(),
+        model.nv()
+    )
 }

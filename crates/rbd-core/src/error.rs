@@ -200,10 +200,14 @@ pub enum Warning {
         /// Principal moments found, kg·m².
         moments: [f64; 3],
     },
-    /// A moving body (with everything welded to it) carries no mass: M can be singular.
+    /// A joint whose subtree (the link it moves, everything welded to it and every link below)
+    /// has no inertia along the joint's motion: M is singular, so forward dynamics and M⁻¹ are
+    /// undefined (see [`crate::Model::joints_without_inertia`]).
     MasslessBody {
         /// Name of the joint that moves the body.
         joint: String,
+        /// The link it moves (its child link).
+        link: String,
     },
     /// A `<mimic>` tag: the joint is kept as an independent DOF.
     MimicIgnored {
@@ -228,12 +232,10 @@ impl fmt::Display for Warning {
                 f,
                 "link '{link}': principal moments {moments:?} break the triangle inequality"
             ),
-            Warning::MasslessBody { joint } => {
-                write!(
-                    f,
-                    "joint '{joint}' moves a body without mass: M may be singular"
-                )
-            }
+            Warning::MasslessBody { joint, link } => write!(
+                f,
+                "link '{link}' (moved by joint '{joint}') and the links below it have no mass or inertia: the mass matrix is singular, so forward dynamics (ABA) and simulation are undefined; give it an <inertial>"
+            ),
             Warning::MimicIgnored { joint, mimicked } => write!(
                 f,
                 "joint '{joint}': <mimic joint='{mimicked}'> read; the joint stays an independent DOF"
@@ -243,6 +245,26 @@ impl fmt::Display for Warning {
             }
         }
     }
+}
+
+/// Forward dynamics (q̈ from τ) is undefined at the state asked for.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DynamicsError {
+    /// The bodies a joint moves have no inertia along its motion (no mass for a prismatic
+    /// joint, no moment of inertia about the axis for a revolute one): M is singular, so M⁻¹
+    /// and ABA are undefined. A link without `<inertial>` at the end of a chain is the usual
+    /// cause.
+    #[error(
+        "joint '{joint}': the bodies it moves (link '{link}' and the links below it) have no inertia along the joint's motion (pivot {pivot:e}), so the mass matrix is singular and forward dynamics is undefined; give them an <inertial>"
+    )]
+    NoInertia {
+        /// The joint whose subtree has no inertia.
+        joint: String,
+        /// Its child link.
+        link: String,
+        /// The pivot found: ABA's `D = Sᵀ Iᴬ S` or the Cholesky pivot of M (≤ 0 or round-off).
+        pivot: f64,
+    },
 }
 
 /// A joint-space vector handed to the engine that does not fit the model.

@@ -2,24 +2,35 @@
 //! of [`crate::aba()`]. Writes `data.mass_matrix`, `data.nle`, `data.mass_cholesky`, `data.ddq`;
 //! allocates nothing.
 
-use crate::cholesky::{self, NotPositiveDefinite};
+use crate::aba::no_inertia;
+use crate::cholesky;
 use crate::crba::crba;
-use crate::data::Data;
+use crate::data::{Data, check_inputs};
+use crate::error::DynamicsError;
 use crate::model::Model;
 use crate::rnea::nonlinear_effects;
 
 /// Joint accelerations produced by torques `tau` at (`q`, `v`), solving `M q̈ = τ − N`.
-/// Fails when M is not positive definite (a massless subtree).
+/// Fails with [`DynamicsError::NoInertia`] when M is not positive definite (the first joint
+/// whose Cholesky pivot fails is named: the bodies it moves have no inertia along its motion).
+/// Panics if `data` or an input does not fit `model` (see [`Data::fits`]).
 pub fn forward_dynamics_cholesky<'d>(
     model: &Model,
     data: &'d mut Data,
     q: &[f64],
     v: &[f64],
     tau: &[f64],
-) -> Result<&'d [f64], NotPositiveDefinite> {
+) -> Result<&'d [f64], DynamicsError> {
+    check_inputs(
+        "forward_dynamics_cholesky",
+        model,
+        data,
+        &[("q", q), ("v", v), ("tau", tau)],
+    );
     crba(model, data, q);
     nonlinear_effects(model, data, q, v);
-    cholesky::factor(data.mass_matrix.as_ref(), &mut data.mass_cholesky)?;
+    cholesky::factor(data.mass_matrix.as_ref(), &mut data.mass_cholesky)
+        .map_err(|e| no_inertia(model, e.column + 1, e.pivot))?;
     for (ddq, (t, n)) in data.ddq.iter_mut().zip(tau.iter().zip(&data.nle)) {
         *ddq = t - n;
     }

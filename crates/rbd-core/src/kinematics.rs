@@ -2,7 +2,7 @@
 //! RBDA §4.1 / Table 5.1 first pass. Writes `data.joint_poses`, `data.placements`
 //! (and `data.velocities`, `data.accelerations`); allocates nothing.
 
-use crate::data::Data;
+use crate::data::{Data, check_inputs};
 use crate::model::{JointKind, Model};
 use crate::sincos::sin_cos_into;
 use nalgebra::Vector3;
@@ -146,7 +146,7 @@ pub fn world_motion_subspace(model: &Model, data: &Data, body: usize) -> Motion 
 
 /// Placements of every body for joint positions `q` (length `nv`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
-    debug_assert_eq!(q.len(), model.nv());
+    check_inputs("forward_kinematics", model, data, &[("q", q)]);
     update_joint_poses(model, data, q);
     // forward pass: compose each joint's motion onto its parent's placement
     for i in model.bodies() {
@@ -156,8 +156,12 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
 
 /// Placements and body velocities (body frames) for `q`, `v`.
 pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
-    debug_assert_eq!(q.len(), model.nv());
-    debug_assert_eq!(v.len(), model.nv());
+    check_inputs(
+        "forward_kinematics_velocity",
+        model,
+        data,
+        &[("q", q), ("v", v)],
+    );
     update_joint_poses(model, data, q);
     // forward pass: v_i = ⁱX_λ v_λ + S_i q̇_i
     for i in model.bodies() {
@@ -178,7 +182,12 @@ pub fn forward_kinematics_acceleration(
     v: &[f64],
     a: &[f64],
 ) {
-    debug_assert_eq!(a.len(), model.nv());
+    check_inputs(
+        "forward_kinematics_acceleration",
+        model,
+        data,
+        &[("q", q), ("v", v), ("a", a)],
+    );
     forward_kinematics_velocity(model, data, q, v);
     data.accelerations[0] = Motion::ZERO;
     // forward pass: a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i
@@ -191,8 +200,16 @@ pub fn forward_kinematics_acceleration(
 }
 
 /// World placement `world_M_frame` of frame `frame` (an index into [`Model::frames`]), from the
-/// body placements of the last forward-kinematics call.
+/// body placements of the last forward-kinematics call. Panics if `frame` is out of range or
+/// `data` was built for another model (see [`Data::fits`]).
 pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Pose {
+    check_inputs("frame_placement", model, data, &[]);
+    assert!(
+        frame < model.frames.len(),
+        "frame_placement: frame index {frame} out of range; model '{}' has {} frames",
+        model.name,
+        model.frames.len()
+    );
     let f = &model.frames[frame];
     data.placements[f.body].compose(&f.placement)
 }

@@ -43,7 +43,7 @@ pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
-pub use error::{StateError, UrdfError, UrdfErrorKind, Warning};
+pub use error::{DynamicsError, StateError, UrdfError, UrdfErrorKind, Warning};
 pub use forward_dynamics::forward_dynamics_cholesky;
 pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,

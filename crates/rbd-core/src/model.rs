@@ -232,6 +232,44 @@ impl Model {
         body == ancestor
     }
 
+    /// The joints (DOF indices, in DOF order) whose subtree — the body they move and every body
+    /// below it — has no inertia along the joint's motion at any configuration: no mass and no
+    /// rotational inertia for a revolute joint, no mass for a prismatic one. Each gives M a zero
+    /// row and column, so M⁻¹ and forward dynamics are undefined; the loader warns about each
+    /// ([`Warning::MasslessBody`](crate::Warning::MasslessBody)).
+    pub fn joints_without_inertia(&self) -> Vec<usize> {
+        // backward pass: accumulate each subtree's mass and the size of its rotational inertias
+        let mut mass: Vec<f64> = self.inertias.iter().map(|i| i.mass).collect();
+        let mut rotational: Vec<f64> = self
+            .inertias
+            .iter()
+            .map(|i| i.rotational.abs().sum())
+            .collect();
+        for i in self.bodies().rev() {
+            let p = self.parents[i];
+            mass[p] += mass[i];
+            rotational[p] += rotational[i];
+        }
+        self.bodies()
+            .filter(|&i| {
+                let no_rotation = !self.kinds[i].is_rotational() || rotational[i] <= 0.0;
+                mass[i] <= 0.0 && no_rotation
+            })
+            .map(|i| i - 1)
+            .collect()
+    }
+
+    /// `Ok` when forward dynamics is defined for every state as far as the model's structure
+    /// tells; otherwise [`DynamicsError::NoInertia`](crate::DynamicsError::NoInertia) naming the
+    /// first joint of [`Model::joints_without_inertia`]. Simulations check this before they
+    /// start; [`crate::aba()`] also detects configuration-dependent singularities.
+    pub fn check_forward_dynamics(&self) -> Result<(), crate::DynamicsError> {
+        match self.joints_without_inertia().first() {
+            None => Ok(()),
+            Some(&j) => Err(crate::aba::no_inertia(self, j + 1, 0.0)),
+        }
+    }
+
     /// Checks that a joint-space vector has `nv()` finite entries; `what` names it in the error.
     pub fn check_vector(&self, what: &str, x: &[f64]) -> Result<(), crate::StateError> {
         if x.len() != self.nv() {

@@ -2,19 +2,21 @@
 //! RBDA Table 5.1, body-frame form. Writes `data.tau` (or `data.nle`, `data.gravity_torque`);
 //! allocates nothing.
 
-use crate::data::Data;
+use crate::data::{Data, check_inputs};
 use crate::kinematics::{motion_of, project_of, update_joint_poses, velocity_product_of};
 use crate::model::Model;
 use crate::spatial::Motion;
 
 /// Joint torques (N·m or N) that give accelerations `a` at state (`q`, `v`); all of length `nv`.
 pub fn rnea<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], a: &[f64]) -> &'d [f64] {
+    check_inputs("rnea", model, data, &[("q", q), ("v", v), ("a", a)]);
     newton_euler(model, data, q, Some(v), Some(a));
     &data.tau
 }
 
 /// Nonlinear effects `C(q, q̇) q̇ + g(q)` (the paper's N): RNEA at q̈ = 0. Writes `data.nle`.
 pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64]) -> &'d [f64] {
+    check_inputs("nonlinear_effects", model, data, &[("q", q), ("v", v)]);
     newton_euler(model, data, q, Some(v), None);
     data.nle.copy_from_slice(&data.tau);
     &data.nle
@@ -22,15 +24,16 @@ pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[
 
 /// Gravity torques `g(q)`: RNEA at q̇ = q̈ = 0. Writes `data.gravity_torque`.
 pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d [f64] {
+    check_inputs("gravity_torque", model, data, &[("q", q)]);
     newton_euler(model, data, q, None, None);
     data.gravity_torque.copy_from_slice(&data.tau);
     &data.gravity_torque
 }
 
-/// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector.
+/// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector. The callers
+/// checked the inputs ([`check_inputs`]).
 fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a: Option<&[f64]>) {
     let nb = model.nbodies();
-    debug_assert_eq!(q.len(), nb - 1);
     // Every per-body array sliced to exactly nb entries: indexing by i < nb needs no check.
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
     let inertias = &model.inertias[..nb];

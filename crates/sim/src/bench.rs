@@ -163,7 +163,7 @@ pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> Be
         "aba",
         time(allocations, |k| {
             let [q, v, a] = &states[k];
-            black_box(aba(
+            let _ = black_box(aba(
                 model,
                 &mut data,
                 black_box(q),

@@ -369,6 +369,9 @@ pub fn eval(args: &EvalArgs<'_>) -> Result<(), String> {
         }
         model.set_gravity(Vector3::new(g[0], g[1], g[2]));
     }
+    for w in model.warnings() {
+        eprintln!("warning: {}: {w}", args.urdf.display());
+    }
     let frame = match args.frame {
         Some(name) => model
             .frame_index(name)
@@ -414,15 +417,10 @@ pub fn eval(args: &EvalArgs<'_>) -> Result<(), String> {
                     .map_err(|e| format!("{}: {e}", at(what)))?;
             }
         }
-        out.push(evaluate(
-            &model,
-            &mut data,
-            frame,
-            &s.q,
-            v,
-            a,
-            s.tau.as_deref(),
-        ));
+        out.push(
+            evaluate(&model, &mut data, frame, &s.q, v, a, s.tau.as_deref())
+                .map_err(|e| format!("{}: {}: {e}", args.urdf.display(), at("tau")))?,
+        );
     }
     let names: Vec<&str> = model.joint_names().collect();
     if args.json {
@@ -488,7 +486,7 @@ fn evaluate(
     v: &[f64],
     a: &[f64],
     tau: Option<&[f64]>,
-) -> Value {
+) -> Result<Value, String> {
     let n = model.nv();
     let mut value = json!({ "joint_names": model.joint_names().collect::<Vec<_>>() });
     value["tau"] = json!(rnea(model, data, q, v, a));
@@ -496,7 +494,7 @@ fn evaluate(
     value["nonlinear_effects"] = json!(nonlinear_effects(model, data, q, v));
     value["gravity_torque"] = json!(gravity_torque(model, data, q));
     if let Some(tau) = tau {
-        value["ddq"] = json!(aba(model, data, q, v, tau));
+        value["ddq"] = json!(aba(model, data, q, v, tau).map_err(|e| e.to_string())?);
     }
     forward_kinematics_velocity(model, data, q, v);
     let pose = frame_placement(model, data, frame);
@@ -522,7 +520,7 @@ fn evaluate(
     if let Ok(bias) = frame_bias_acceleration(model, data, frame) {
         value["jdot_qdot"] = json!(bias.to_array());
     }
-    value
+    Ok(value)
 }
 
 /// `rbd-sim info`.

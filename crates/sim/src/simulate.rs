@@ -77,6 +77,13 @@ impl Prepared {
             file: scenario_file.to_owned(),
             message,
         };
+        // the plant integrates ABA: a joint whose subtree has no inertia makes it undefined
+        model
+            .check_forward_dynamics()
+            .map_err(|e| SimError::Setup {
+                file: scenario.urdf.display().to_string(),
+                message: format!("cannot simulate: {e}"),
+            })?;
         let n = model.nv();
         let q0 = scenario.q0.clone().unwrap_or_else(|| vec![0.0; n]);
         let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
@@ -293,7 +300,18 @@ pub fn run(
             break;
         }
 
-        // plant: one RK4 step of ABA forward dynamics
+        // plant: one RK4 step of ABA forward dynamics (a singular stage stops the run)
+        let mut plant_error = None;
+        let mut forward_dynamics =
+            |data: &mut Data, qs: &[f64], vs: &[f64], tau: &[f64], out: &mut [f64]| match aba(
+                model, data, qs, vs, tau,
+            ) {
+                Ok(ddq) => out.copy_from_slice(ddq),
+                Err(e) => {
+                    out.fill(f64::NAN);
+                    plant_error.get_or_insert(e);
+                }
+            };
         if scenario.controller_in_rk4_stages {
             rk4.step(t, dt, &mut q, &mut v, |ts, qs, vs, out| {
                 // the first stage is the step's own state, whose torque is already in `held`
@@ -303,12 +321,16 @@ pub fn run(
                         Err(_) => held.fill(f64::NAN),
                     }
                 }
-                out.copy_from_slice(aba(model, &mut data, qs, vs, &held));
+                forward_dynamics(&mut data, qs, vs, &held, out);
             });
         } else {
             rk4.step(t, dt, &mut q, &mut v, |_, qs, vs, out| {
-                out.copy_from_slice(aba(model, &mut data, qs, vs, &held));
+                forward_dynamics(&mut data, qs, vs, &held, out);
             });
+        }
+        if let Some(e) = plant_error {
+            stop = Some((Status::Diverged, t, format!("plant: {e}")));
+            break;
         }
         if q.iter().chain(&v).any(|x| !x.is_finite()) {
             stop = Some((Status::Diverged, t + dt, "non-finite joint state".into()));

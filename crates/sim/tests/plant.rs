@@ -27,7 +27,9 @@ fn free_motion(
     let steps = (duration / dt).round() as usize;
     for k in 0..steps {
         rk4.step(k as f64 * dt, dt, &mut q, &mut v, |_, q, v, out| {
-            out.copy_from_slice(aba(model, &mut data, q, v, &zero));
+            out.copy_from_slice(
+                aba(model, &mut data, q, v, &zero).expect("every body has inertia"),
+            );
         });
     }
     (q, v)

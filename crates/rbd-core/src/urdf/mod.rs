@@ -228,18 +228,12 @@ fn build(text: &str) -> Result<Model, UrdfErrorKind> {
         return Err(UrdfErrorKind::Cycle(robot.links[l].name.clone()));
     }
 
-    // A body whose whole subtree is massless gives M a zero row.
-    let mut subtree_mass: Vec<f64> = model.inertias.iter().map(|i| i.mass).collect();
-    for i in model.bodies().rev() {
-        let p = model.parents[i];
-        subtree_mass[p] += subtree_mass[i];
-    }
-    for i in model.bodies() {
-        if subtree_mass[i] <= 0.0 {
-            warnings.push(Warning::MasslessBody {
-                joint: model.joints[i - 1].name.clone(),
-            });
-        }
+    // A joint whose whole subtree has no inertia gives M a zero row.
+    for j in model.joints_without_inertia() {
+        warnings.push(Warning::MasslessBody {
+            joint: model.joints[j].name.clone(),
+            link: model.joints[j].child_link.clone(),
+        });
     }
     model.warnings = warnings;
     Ok(model)
