@@ -84,6 +84,17 @@ pub enum JacobianError {
         /// The first orientation row of the task.
         row: TaskRow,
     },
+    /// [`crate::Task::pose_error`] on one or two orientation rows about axes the frame can
+    /// also leave: such a row has no position-level error whose rate is the row's ω component.
+    #[error(
+        "frame '{frame}': orientation rows {rows:?} control the orientation only partly, and the frame can also turn about other axes, so no orientation error exists whose rate is the controlled ω (a component of log(R_target Rᵀ) would drift instead of converging); use all three orientation rows (rx, ry, rz) or none, or a single row about the axis all joints moving the frame share (a planar arm's rz)"
+    )]
+    PartialOrientation {
+        /// Frame of the task.
+        frame: String,
+        /// The task's orientation rows.
+        rows: Vec<TaskRow>,
+    },
     /// Minors or a determinant asked of a matrix with more than [`crate::MAX_MINOR_SIZE`] rows.
     #[error("{rows} rows: minors and determinants are computed for at most {max} rows")]
     TooManyRows {

@@ -11,6 +11,16 @@
 //! angular rows are the rotation vector `log(R_target Rᵀ)` (world axes, rad), which is zero
 //! exactly when the orientation is on target and whose rate is `ω_target − ω` to first order,
 //! so it can stand in for `e = x_d − x` in `K_p e` for the angular rows.
+//!
+//! **Partial orientation rows.** One or two angular rows have a position-level error only where
+//! the frame can turn about nothing else: a component of `log(R_target Rᵀ)` is not the integral
+//! of the matching ω component when the frame also turns about other axes, so a controller
+//! using it would not get the error dynamics it was designed for (the error drifts after the
+//! motion ends). [`Task::pose_error`] therefore accepts angular rows only as all three (full
+//! orientation) or as the single row about an axis that every revolute joint moving the frame
+//! shares (a planar arm's `rz`), and refuses the rest with
+//! [`JacobianError::PartialOrientation`]. The Jacobian, bias and velocity of such rows are
+//! well-defined and stay available.
 
 use faer::{Mat, MatRef};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
@@ -75,6 +85,8 @@ pub struct Task {
     velocity: Vec<f64>,
     position: Vec<f64>,
     error: Vec<f64>,
+    /// Whether [`Task::pose_error`] is defined for these rows (see the module docs).
+    orientation_error_defined: bool,
 }
 
 impl Task {
@@ -96,6 +108,7 @@ impl Task {
             }
         }
         let (m, n) = (rows.len(), model.nv());
+        let orientation_error_defined = orientation_rows_have_an_error(model, index, rows);
         Ok(Task {
             frame: index,
             frame_name: frame.to_owned(),
@@ -106,7 +119,27 @@ impl Task {
             velocity: vec![0.0; m],
             position: vec![0.0; m],
             error: vec![0.0; m],
+            orientation_error_defined,
         })
+    }
+
+    /// `Ok` when [`Task::pose_error`] is defined for this task's rows: no angular row, all
+    /// three, or a single one about an axis every revolute joint moving the frame shares;
+    /// otherwise [`JacobianError::PartialOrientation`] (see the module docs).
+    pub fn check_pose_error(&self) -> Result<(), JacobianError> {
+        if self.orientation_error_defined {
+            Ok(())
+        } else {
+            Err(JacobianError::PartialOrientation {
+                frame: self.frame_name.clone(),
+                rows: self
+                    .rows
+                    .iter()
+                    .copied()
+                    .filter(|r| r.is_angular())
+                    .collect(),
+            })
+        }
     }
 
     /// Planar position (x, y) of the frame origin, m = 2: the paper's task for the 3-link arm.
@@ -224,7 +257,7 @@ impl Task {
 
     /// Task error towards the world pose `target` (length m): linear rows `p_target − p` (m),
     /// angular rows the components of [`orientation_error`]`(R_target, R)` (rad, world axes).
-    /// Works for every task, including those with orientation rows.
+    /// Refused for partial orientation rows the frame can leave ([`Task::check_pose_error`]).
     pub fn pose_error(
         &mut self,
         model: &Model,
@@ -232,6 +265,7 @@ impl Task {
         target: &Pose,
     ) -> Result<&[f64], JacobianError> {
         checked_frame(model, data, self.frame)?;
+        self.check_pose_error()?;
         let pose = frame_placement(model, data, self.frame);
         let dp = target.translation - pose.translation;
         let needs_rotation = self.rows.iter().any(|r| r.is_angular());
@@ -245,6 +279,42 @@ impl Task {
             *out = e[row.index()];
         }
         Ok(&self.error)
+    }
+}
+
+/// Whether the angular rows among `rows` have a position-level error on frame `frame`: none or
+/// all three, or one row about the world axis that every revolute joint moving the frame turns
+/// about (at q = 0, which then holds at every q: turning about that axis keeps the others
+/// parallel to it). Prismatic joints do not turn the frame.
+fn orientation_rows_have_an_error(model: &Model, frame: usize, rows: &[TaskRow]) -> bool {
+    let angular: Vec<usize> = rows
+        .iter()
+        .filter(|r| r.is_angular())
+        .map(|r| r.index() - 3)
+        .collect();
+    match angular[..] {
+        [] | [_, _, _] => true,
+        [axis] => {
+            let mut data = Data::new(model);
+            rbd_core::forward_kinematics(model, &mut data, &vec![0.0; model.nv()]);
+            let mut body = model.frames()[frame].body;
+            while body != 0 {
+                if model.joints()[body - 1].kind.is_rotational() {
+                    // the body frame's z axis is the joint axis
+                    let z = data.placements[body].rotation.column(2);
+                    let off_axis = (0..3)
+                        .filter(|&k| k != axis)
+                        .map(|k| z[k].abs())
+                        .sum::<f64>();
+                    if off_axis > 1e-9 {
+                        return false;
+                    }
+                }
+                body = model.parent(body);
+            }
+            true
+        }
+        _ => false,
     }
 }
 

@@ -231,3 +231,39 @@ fn unsupported_columns_are_zero() {
         assert!((0..9).all(|c| (0..6).all(|r| j[(r, c)] == 0.0)));
     }
 }
+
+/// Partial orientation rows have a pose error only about an axis every revolute joint moving
+/// the frame shares (see the task module docs); their Jacobian rows stay available.
+#[test]
+fn partial_orientation_rows_have_a_pose_error_only_on_a_planar_arm() {
+    use TaskRow::*;
+    let (model, data) = setup();
+    let target = frame_placement(&model, &data, frame_id(&model, "panda_hand_tcp").unwrap());
+    for rows in [
+        &[LinearX, LinearY, LinearZ, AngularZ][..],
+        &[AngularX, LinearZ, AngularY],
+    ] {
+        let mut task = Task::new(&model, "panda_hand_tcp", rows).unwrap();
+        let angular: Vec<TaskRow> = rows.iter().copied().filter(|r| r.is_angular()).collect();
+        let refused = |e: JacobianError| matches!(e, JacobianError::PartialOrientation { ref frame, ref rows } if frame == "panda_hand_tcp" && *rows == angular);
+        assert!(refused(task.check_pose_error().unwrap_err()));
+        assert!(refused(
+            task.pose_error(&model, &data, &target).unwrap_err()
+        ));
+        assert!(task.jacobian(&model, &data).is_ok());
+    }
+    for rows in [&TaskRow::ALL[..], &[LinearX, LinearZ]] {
+        let mut task = Task::new(&model, "panda_hand_tcp", rows).unwrap();
+        assert!(task.pose_error(&model, &data, &target).is_ok());
+    }
+    // the planar arm turns about z only: rz has an error, rx does not
+    let planar = Model::from_urdf_str(include_str!("../../../robots/planar3.urdf")).unwrap();
+    let mut planar_data = Data::new(&planar);
+    forward_kinematics_velocity(&planar, &mut planar_data, &[0.1, 0.2, 0.3], &[0.0; 3]);
+    let mut rz = Task::new(&planar, "tip", &[LinearX, LinearY, AngularZ]).unwrap();
+    let pose = frame_placement(&planar, &planar_data, rz.frame());
+    let e = rz.pose_error(&planar, &planar_data, &pose).unwrap();
+    assert_eq!(e, [0.0, 0.0, 0.0]);
+    let rx = Task::new(&planar, "tip", &[LinearX, AngularX]).unwrap();
+    assert!(rx.check_pose_error().is_err());
+}

@@ -103,6 +103,8 @@ impl Prepared {
         }
         let task = Task::new(&model, &scenario.tip_frame, &scenario.task)
             .map_err(|e| setup(format!("`tip_frame`/`task`: {e}")))?;
+        task.check_pose_error()
+            .map_err(|e| setup(format!("`task`: {e}")))?;
         let mut data = Data::new(&model);
         forward_kinematics(&model, &mut data, &q0);
         let start_pose = frame_placement(&model, &data, task.frame());
