@@ -1,0 +1,71 @@
+"""rbd: rigid-body dynamics for robot arms and acceleration-level redundancy resolution.
+
+Pinocchio's names in snake case, rbd's conventions: SI units, joint-space vectors in
+``model.joint_names`` order (depth-first over the URDF tree, children in file order), 6D
+vectors and Jacobian rows ``[linear; angular]``. Positions q have ``model.nq`` entries;
+velocities, accelerations and torques ``model.nv`` (equal today; a floating base will make
+them differ).
+
+Every dynamics function takes one state (1-D arrays) or a batch (2-D C-contiguous float64
+arrays, one state per row). A batch runs with the GIL released on ``threads`` worker threads
+(default: one per core; ``threads=1`` runs on the calling thread) and can write into a
+preallocated ``out=`` array. A float64 C-contiguous array is read in place; any other numpy
+array is refused with a ``ValueError`` (never copied silently); a Python list is converted.
+
+    >>> import numpy as np, rbd
+    >>> model = rbd.Model.from_urdf("robots/panda_arm.urdf")
+    >>> data = model.create_data()
+    >>> tau = rbd.rnea(model, data, np.zeros(model.nq), np.zeros(model.nv), np.zeros(model.nv))
+
+See docs/python.md for the API table against Pinocchio, batching, threading and the MuJoCo loop.
+"""
+
+from ._rbd import (
+    ControlError,
+    Controller,
+    Data,
+    DynamicsError,
+    Model,
+    ScenarioError,
+    SimResult,
+    UrdfError,
+    aba,
+    compare,
+    coriolis_matrix,
+    crba,
+    frame_jacobian,
+    frame_jdot_qdot,
+    frame_placement,
+    gravity_torque,
+    kinetic_energy,
+    nonlinear_effects,
+    potential_energy,
+    rnea,
+    simulate,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ControlError",
+    "Controller",
+    "Data",
+    "DynamicsError",
+    "Model",
+    "ScenarioError",
+    "SimResult",
+    "UrdfError",
+    "aba",
+    "compare",
+    "coriolis_matrix",
+    "crba",
+    "frame_jacobian",
+    "frame_jdot_qdot",
+    "frame_placement",
+    "gravity_torque",
+    "kinetic_energy",
+    "nonlinear_effects",
+    "potential_energy",
+    "rnea",
+    "simulate",
+]

@@ -1,0 +1,275 @@
+//! `rbd.Model` and `rbd.Data`.
+
+use std::path::PathBuf;
+
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::errors::UrdfError;
+
+/// Immutable kinematic and inertial description of a fixed-base robot, loaded from URDF.
+///
+/// Joint-space vectors are in `joint_names` order (depth-first over the URDF tree, children in
+/// file order). Positions q have `nq` entries, velocities, accelerations and torques `nv`.
+/// Picklable: the pickle holds the URDF text and the gravity.
+#[pyclass(module = "rbd", name = "Model", frozen)]
+pub struct Model {
+    pub(crate) inner: rbd_core::Model,
+    /// The URDF text, kept for pickling.
+    urdf: String,
+    /// Where it came from: the file path or `<string>`.
+    source: String,
+}
+
+impl Model {
+    fn new(inner: rbd_core::Model, urdf: String, source: String) -> Self {
+        Model {
+            inner,
+            urdf,
+            source,
+        }
+    }
+
+    /// Loads a URDF file, keeping its text for pickling.
+    pub(crate) fn load(path: &std::path::Path) -> PyResult<Self> {
+        let inner = rbd_core::Model::from_urdf_file(path).map_err(urdf_error)?;
+        // the loader read the file; a second read keeps the text for pickling
+        let urdf = std::fs::read_to_string(path)
+            .map_err(|e| UrdfError::new_err(format!("{}: {e}", path.display())))?;
+        Ok(Model::new(inner, urdf, path.display().to_string()))
+    }
+
+    /// A copy with gravity `g` (world coordinates, m/s²).
+    pub(crate) fn with_gravity_of(&self, g: [f64; 3]) -> PyResult<Self> {
+        if g.iter().any(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err("gravity: every value must be finite"));
+        }
+        let mut inner = self.inner.clone();
+        inner.set_gravity(g.into());
+        Ok(Model::new(inner, self.urdf.clone(), self.source.clone()))
+    }
+
+    /// Number of position coordinates (the length of q).
+    pub(crate) fn nq(&self) -> usize {
+        self.inner.nv()
+    }
+
+    /// Number of velocity coordinates (the length of v, a and tau).
+    pub(crate) fn nv(&self) -> usize {
+        self.inner.nv()
+    }
+
+    /// The index of `frame`, given by name or by index into `frame_names`.
+    pub(crate) fn frame_index(&self, frame: &Bound<'_, PyAny>) -> PyResult<usize> {
+        if let Ok(name) = frame.extract::<&str>() {
+            return rbd_jacobian::frame_id(&self.inner, name)
+                .map_err(|e| PyValueError::new_err(e.to_string()));
+        }
+        let count = self.inner.frames().len();
+        match frame.extract::<usize>() {
+            Ok(index) if index < count => Ok(index),
+            Ok(index) => Err(PyValueError::new_err(format!(
+                "frame index {index} out of range: model '{}' has {count} frames",
+                self.inner.name()
+            ))),
+            Err(_) => Err(PyValueError::new_err(
+                "frame: expected a frame name (str) or an index into model.frame_names (int)",
+            )),
+        }
+    }
+}
+
+/// What a pickled `Model` holds: URDF text, source label, gravity.
+type PickleState = (String, String, [f64; 3]);
+
+fn urdf_error(e: rbd_core::UrdfError) -> PyErr {
+    UrdfError::new_err(e.to_string())
+}
+
+#[pymethods]
+impl Model {
+    /// Loads a URDF file. Raises `rbd.UrdfError` naming the file and the element at fault.
+    #[staticmethod]
+    fn from_urdf(path: PathBuf) -> PyResult<Self> {
+        Model::load(&path)
+    }
+
+    /// Loads a URDF from its text. Raises `rbd.UrdfError`.
+    #[staticmethod]
+    fn from_urdf_string(text: &str) -> PyResult<Self> {
+        let inner = rbd_core::Model::from_urdf_str(text).map_err(urdf_error)?;
+        Ok(Model::new(inner, text.to_owned(), "<string>".to_owned()))
+    }
+
+    /// Rebuilds a pickled model.
+    #[staticmethod]
+    fn _from_pickle(urdf: &str, source: String, gravity: [f64; 3]) -> PyResult<Self> {
+        let mut inner = rbd_core::Model::from_urdf_str(urdf).map_err(urdf_error)?;
+        inner.set_gravity(gravity.into());
+        Ok(Model::new(inner, urdf.to_owned(), source))
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, PickleState)> {
+        let this = slf.get();
+        let rebuild = slf.get_type().getattr("_from_pickle")?;
+        let g = this.inner.gravity();
+        Ok((
+            rebuild,
+            (this.urdf.clone(), this.source.clone(), [g.x, g.y, g.z]),
+        ))
+    }
+
+    /// A copy of this model with gravity `g` (world coordinates, m/s²).
+    fn with_gravity(&self, g: [f64; 3]) -> PyResult<Self> {
+        self.with_gravity_of(g)
+    }
+
+    /// A `Data` (work buffers) sized for this model.
+    fn create_data(&self) -> Data {
+        Data::new(&self.inner)
+    }
+
+    /// Robot name from `<robot name>`.
+    #[getter]
+    pub(crate) fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    /// Number of position coordinates: the length of q (equal to nv for the joints rbd
+    /// supports today; a floating base will make them differ).
+    #[getter(nq)]
+    fn get_nq(&self) -> usize {
+        self.nq()
+    }
+
+    /// Number of velocity coordinates: the length of v, a and tau.
+    #[getter(nv)]
+    fn get_nv(&self) -> usize {
+        self.nv()
+    }
+
+    /// Joint names in the order of every joint-space vector.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.inner.joint_names().map(str::to_owned).collect()
+    }
+
+    /// Frame names (one per URDF link, fixed links included), in `frame` index order.
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.inner.frames().iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// Gravity in world coordinates, m/s² (3,).
+    #[getter]
+    fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.gravity().as_slice())
+    }
+
+    /// Total mass of the moving bodies, kg.
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.inner.total_mass()
+    }
+
+    /// Lower and upper position limits per joint (rad or m), each (nq,); ±inf where unlimited.
+    #[getter]
+    fn position_limits<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        let joints = self.inner.joints();
+        let lower: Vec<f64> = joints.iter().map(|j| j.limits.lower).collect();
+        let upper: Vec<f64> = joints.iter().map(|j| j.limits.upper).collect();
+        (PyArray1::from_vec(py, lower), PyArray1::from_vec(py, upper))
+    }
+
+    /// Problems found while loading that did not stop the load, one message each.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.inner
+            .warnings()
+            .iter()
+            .map(|w| w.to_string())
+            .collect()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "rbd.Model('{}', nq={}, nv={}, source='{}')",
+            self.inner.name(),
+            self.nq(),
+            self.nv(),
+            self.source
+        )
+    }
+}
+
+/// One worker's buffers: the engine's `Data` and a 6 × nv scratch matrix.
+pub(crate) struct Worker {
+    pub(crate) data: rbd_core::Data,
+    pub(crate) scratch: faer::Mat<f64>,
+}
+
+impl Worker {
+    pub(crate) fn new(model: &rbd_core::Model) -> Self {
+        Worker {
+            data: rbd_core::Data::new(model),
+            scratch: faer::Mat::zeros(6, model.nv()),
+        }
+    }
+}
+
+/// Work buffers for one `Model`, created by `model.create_data()` or `rbd.Data(model)`.
+///
+/// A single-state call writes into it; a batch keeps one set of buffers per worker thread in
+/// it, created on first use and reused. Not shareable between threads that call at once.
+#[pyclass(module = "rbd", name = "Data")]
+pub struct Data {
+    pub(crate) main: Worker,
+    pub(crate) workers: Vec<Worker>,
+}
+
+impl Data {
+    fn new(model: &rbd_core::Model) -> Self {
+        Data {
+            main: Worker::new(model),
+            workers: Vec::new(),
+        }
+    }
+
+    /// Checks that this `Data` was created for `model`.
+    pub(crate) fn check(&self, model: &Model) -> PyResult<()> {
+        if self.main.data.fits(&model.inner) {
+            Ok(())
+        } else {
+            Err(PyValueError::new_err(format!(
+                "data was not created for model '{}' ({} DOF): use model.create_data()",
+                model.inner.name(),
+                model.nv()
+            )))
+        }
+    }
+
+    /// At least `count` worker buffers for `model`.
+    pub(crate) fn workers(&mut self, model: &rbd_core::Model, count: usize) -> &mut [Worker] {
+        while self.workers.len() < count {
+            self.workers.push(Worker::new(model));
+        }
+        &mut self.workers[..count]
+    }
+}
+
+#[pymethods]
+impl Data {
+    /// Buffers sized for `model` (same as `model.create_data()`).
+    #[new]
+    fn py_new(model: &Model) -> Self {
+        Data::new(&model.inner)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("rbd.Data(nv={})", self.main.data.tau.len())
+    }
+}
