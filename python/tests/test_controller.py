@@ -1,0 +1,146 @@
+"""The controller from Python, in a Python step loop, reproduces `rbd-sim run` on the paper's
+scenario: same torques, states and diagnostics at every step."""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import rbd
+from conftest import ROOT, ROBOTS, SCENARIOS
+
+PAPER = SCENARIOS / "paper.json"
+
+
+def rk4_step(model, data, q, v, tau, dt):
+    """One RK4 step of ABA with τ held, in the order of rbd_sim::Rk4 (stages at t, t + dt/2,
+    t + dt/2, t + dt; weights 1/6, 1/3, 1/3, 1/6)."""
+    k_q, k_v = [], []
+    for stage, h in enumerate((0.0, 0.5 * dt, 0.5 * dt, dt)):
+        if stage == 0:
+            qs, vs = q, v
+        else:
+            qs, vs = q + h * k_q[-1], v + h * k_v[-1]
+        k_q.append(vs)
+        k_v.append(rbd.aba(model, data, qs, vs, tau))
+    w = dt / 6.0
+    q = q + w * (k_q[0] + 2.0 * (k_q[1] + k_q[2]) + k_q[3])
+    v = v + w * (k_v[0] + 2.0 * (k_v[1] + k_v[2]) + k_v[3])
+    return q, v
+
+
+def python_loop(controller):
+    model = controller.model
+    data = model.create_data()
+    dt = controller.step
+    steps = round(controller.duration / dt)
+    q, v = controller.q0, controller.v0
+    rows = {"tau": [], "q": [], "v": [], "stability_index": [], "homogeneous_applied": [], "minors": [], "rank": []}
+    for k in range(steps + 1):
+        t = k * dt
+        tau = controller.torque(t, q, v)
+        d = controller.diagnostics()
+        rows["tau"].append(tau)
+        rows["q"].append(q)
+        rows["v"].append(v)
+        for key in ("stability_index", "homogeneous_applied", "minors", "rank"):
+            rows[key].append(d[key])
+        if k == steps:
+            break
+        q, v = rk4_step(model, data, q, v, tau, dt)
+    return {key: np.array(value) for key, value in rows.items()}
+
+
+def joint_columns(columns, prefix, model):
+    return np.stack([columns[f"{prefix}_{j}"] for j in model.joint_names], axis=1)
+
+
+@pytest.mark.parametrize("method", ["stability-switching", "minimum-norm", "damped-null-space"])
+def test_python_loop_reproduces_the_simulator(method):
+    controller = rbd.Controller.from_scenario(PAPER, method)
+    assert controller.method.split(":")[0] == method
+    ours = python_loop(controller)
+    run = rbd.simulate(PAPER, method)
+    assert run.summary["status"] == "completed"
+    cols, model = run.columns, controller.model
+    assert len(cols["t"]) == len(ours["tau"]) == 1401
+    # same arithmetic in the same order: equal to the last bit
+    assert np.array_equal(ours["tau"], joint_columns(cols, "tau", model))
+    assert np.array_equal(ours["q"], joint_columns(cols, "q", model))
+    assert np.array_equal(ours["v"], joint_columns(cols, "v", model))
+    assert np.array_equal(ours["stability_index"], cols["stability_index"])
+    assert np.array_equal(ours["homogeneous_applied"], cols["homogeneous_applied"])
+    assert np.array_equal(ours["rank"], cols["rank"])
+    minors = np.stack([cols[f"minor_{n}"] for n in controller.minor_names], axis=1)
+    assert np.array_equal(ours["minors"], minors)
+    assert np.max(np.abs(ours["tau"])) == run.summary["peak_torque"]
+
+
+def test_controller_from_arguments_equals_from_scenario(planar3):
+    spec = json.loads(PAPER.read_text())
+    mine = rbd.Controller(
+        planar3,
+        spec["tip_frame"],
+        spec["task"],
+        "stability-switching",
+        spec["gains"]["kp"],
+        spec["gains"]["kv"],
+        spec["trajectory"],
+        q0=np.radians(spec["q0_deg"]),
+    )
+    theirs = rbd.Controller.from_scenario(PAPER, "stability-switching")
+    q, v = theirs.q0, np.array([0.1, -0.2, 0.3])
+    for t in (0.0, 0.5, 1.7, 2.6):
+        assert np.array_equal(mine.torque(t, q, v), theirs.torque(t, q, v))
+    x, xd, xdd = mine.desired(0.7)
+    assert x.shape == xd.shape == xdd.shape == (2,)
+    assert np.array_equal(xdd, [2.0, -1.0])
+
+
+def test_diagnostics_describe_the_last_call(planar3):
+    controller = rbd.Controller.from_scenario(PAPER)
+    controller.torque(0.0, controller.q0, controller.v0)
+    d = controller.diagnostics()
+    assert set(d) == {
+        "stability_index", "homogeneous_applied", "acceleration_norm", "rank", "inner_rank",
+        "minors", "manipulability", "error", "acceleration",
+    }
+    # the paper's minors at θ₀ (Eqs. 24–26): δ₁ = −2, δ₂ = 0, δ₃ = 1
+    assert np.allclose(d["minors"], [-2.0, 0.0, 1.0], atol=1e-12)
+    assert controller.minor_names == ["1-2", "2-3", "3-1"]
+    assert d["rank"] == 2
+    assert abs(d["manipulability"] - np.sqrt(5.0)) < 1e-12
+    assert np.linalg.norm(d["acceleration"]) == pytest.approx(d["acceleration_norm"], rel=1e-14)
+
+
+def cli():
+    """The rbd-sim binary CI built (`RBD_SIM`, else target/{debug,release}/rbd-sim)."""
+    if "RBD_SIM" in os.environ:
+        return pathlib.Path(os.environ["RBD_SIM"])
+    for profile in ("debug", "release"):
+        path = ROOT / "target" / profile / "rbd-sim"
+        if path.exists():
+            return path
+    pytest.skip("no rbd-sim binary: build it (cargo build -p rbd-sim) or set RBD_SIM")
+
+
+@pytest.mark.parametrize("method", ["stability-switching", "norm-switching:alpha=20"])
+def test_simulate_equals_the_cli(tmp_path, method):
+    binary = cli()
+    out = subprocess.run(
+        [str(binary), "run", "--scenario", str(PAPER), "--method", method, "--out", str(tmp_path), "--json"],
+        check=True, capture_output=True, text=True,
+    )
+    summary = json.loads(out.stdout)
+    run = rbd.simulate(PAPER, method)
+    assert run.summary == summary
+    csv_files = list((tmp_path / "paper").glob("*.csv"))
+    assert len(csv_files) == 1
+    header, *lines = csv_files[0].read_text().splitlines()
+    assert list(run.columns) == header.split(",")
+    table = np.array([[float(x) for x in line.split(",")] for line in lines])
+    for k, name in enumerate(run.columns):
+        assert np.array_equal(run.columns[name].astype(float), table[:, k]), name

@@ -1,0 +1,72 @@
+"""rbd.simulate and rbd.compare: the simulator's runs from Python."""
+
+import json
+
+import numpy as np
+
+import rbd
+from conftest import ROBOTS, SCENARIOS
+
+PAPER = SCENARIOS / "paper.json"
+
+SUMMARY_KEYS = {
+    "method", "status", "peak_torque", "peak_torque_time", "peak_torque_joint", "rms_torque",
+    "torque_squared_integral", "peak_stability_index", "positive_index_fraction",
+    "branch_flips", "aspect_switches", "final_error", "max_error", "diverged_at",
+    "stop_reason", "limit_violations", "first_limit_violation", "steps", "simulated_time",
+}
+
+
+def test_paper_comparison_from_python():
+    runs = rbd.compare(PAPER)
+    # labels carry the parameters (`damped-torque:beta=0.5`)
+    assert [label.split(":")[0] for label in runs] == [
+        "minimum-norm", "hollerbach-suh", "inertia-weighted", "norm-switching", "damped-torque",
+        "damped-null-space", "unweighted-null-space", "stability-switching",
+    ]
+    for label, run in runs.items():
+        assert SUMMARY_KEYS <= set(run.summary), label
+        assert run.summary["method"] == label
+    paper = runs["stability-switching"].summary
+    # the paper's method holds the peak near 130 N·m; the pseudoinverse needs ≈1400 N·m
+    assert 100 < paper["peak_torque"] < 160 and paper["status"] == "completed"
+    assert 1000 < runs["minimum-norm"].summary["peak_torque"] < 2000
+    assert len(paper["aspect_switches"]) == 1
+
+
+def test_compare_in_parallel_equals_serial():
+    methods = ["minimum-norm", "stability-switching", "damped-null-space"]
+    serial = rbd.compare(PAPER, methods, threads=1)
+    parallel = rbd.compare(PAPER, methods, threads=3)
+    assert list(serial) == list(parallel)
+    assert [label.split(":")[0] for label in serial] == methods
+    for m in serial:
+        assert serial[m].summary == parallel[m].summary
+        for name, column in serial[m].columns.items():
+            assert np.array_equal(column, parallel[m].columns[name]), (m, name)
+
+
+def test_columns_are_the_csv_columns():
+    run = rbd.simulate(PAPER, "stability-switching")
+    names = list(run.columns)
+    assert names[:4] == ["t", "q_joint1", "q_joint2", "q_joint3"]
+    assert names[-1] == "manipulability"
+    assert {"tau_joint1", "tip_x", "e_x", "e_y", "error_norm", "stability_index", "rank", "minor_1-2"} <= set(names)
+    assert run.columns["homogeneous_applied"].dtype == bool
+    assert run.columns["rank"].dtype == np.int64
+    assert np.all(run.columns["rank"] == 2)
+    steps = run.summary["steps"]
+    assert all(len(c) == steps for c in run.columns.values())
+
+
+def test_overrides_and_dicts():
+    short = rbd.simulate(PAPER, "minimum-norm", duration=0.5, step=0.001)
+    assert short.summary["steps"] == 501
+    assert short.columns["t"][-1] == 0.5
+    spec = json.loads(PAPER.read_text())
+    spec["urdf"] = str(ROBOTS / "planar3.urdf")
+    same = rbd.simulate(spec, "minimum-norm", duration=0.5, step=0.001)
+    assert same.summary == short.summary
+    # q0 replaces q0_deg
+    moved = rbd.simulate(spec, "minimum-norm", duration=0.1, q0=np.radians([170.0, -80.0, 5.0]))
+    assert moved.columns["q_joint1"][0] == np.radians(170.0)
