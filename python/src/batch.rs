@@ -82,9 +82,12 @@ fn as_array<'py>(arg: &Arg<'_, 'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     )))
 }
 
-/// The inputs of one call, borrowed from numpy for as long as the engine reads them.
+/// The inputs of one call, read in place.
 pub(crate) struct Inputs<'py> {
-    arrays: Vec<PyReadonlyArrayDyn<'py, f64>>,
+    arrays: Vec<Bound<'py, PyArrayDyn<f64>>>,
+    /// numpy's borrow-checked views, taken for a batch only: it runs with the GIL released,
+    /// when another Python thread could write into an input.
+    borrowed: Vec<PyReadonlyArrayDyn<'py, f64>>,
     /// `None` for one state, `Some(B)` for a batch of B states.
     pub(crate) batch: Option<usize>,
 }
@@ -132,57 +135,117 @@ impl<'py> Inputs<'py> {
                     )));
                 }
             }
-            let readonly = array.try_readonly().map_err(|e| {
-                PyValueError::new_err(format!("{}: cannot read the array: {e}", arg.name))
-            })?;
-            arrays.push(readonly);
+            arrays.push(array);
+        }
+        let batch = batch.flatten();
+        let mut borrowed = Vec::new();
+        if batch.is_some() {
+            for (array, arg) in arrays.iter().zip(args) {
+                borrowed.push(array.try_readonly().map_err(|e| {
+                    PyValueError::new_err(format!("{}: cannot read the array: {e}", arg.name))
+                })?);
+            }
         }
         Ok(Inputs {
             arrays,
-            batch: batch.flatten(),
+            borrowed,
+            batch,
         })
     }
 
     /// The inputs as flat slices (row-major for a batch).
     pub(crate) fn slices(&self) -> Vec<&[f64]> {
+        if self.batch.is_some() {
+            return self
+                .borrowed
+                .iter()
+                .map(|a| a.as_slice().unwrap_or(&[]))
+                .collect();
+        }
         self.arrays
             .iter()
-            .map(|a| a.as_slice().unwrap_or(&[]))
+            // SAFETY: one state is evaluated with the GIL held, so no Python code runs and
+            // nothing writes into the array while the slice lives; `Output::new` refuses an
+            // `out=` that overlaps an input. Contiguity was checked in `read`.
+            .map(|a| unsafe { a.as_slice() }.unwrap_or(&[]))
             .collect()
     }
 }
 
-/// The output array: a new one, or `out` after checking it.
-pub(crate) fn output<'py>(
-    py: Python<'py>,
-    out: Option<&Bound<'py, PyAny>>,
-    dims: &[usize],
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, PyReadwriteArrayDyn<'py, f64>)> {
-    let array = match out {
-        None => PyArrayDyn::<f64>::zeros(py, IxDyn(dims), false),
-        Some(out) => {
-            let wanted = shape_text(dims);
-            let array = out.cast::<PyArrayDyn<f64>>().map_err(|_| {
-                PyValueError::new_err(format!("out: expected a float64 array of shape {wanted}"))
-            })?;
-            if array.shape() != dims {
-                return Err(PyValueError::new_err(format!(
-                    "out: expected shape {wanted}, found {}",
-                    shape_text(array.shape())
-                )));
-            }
-            if !array.is_c_contiguous() {
-                return Err(PyValueError::new_err("out: the array must be C-contiguous"));
-            }
-            array.clone()
+/// Whether two slices share memory.
+fn overlap(a: &[f64], b: &[f64]) -> bool {
+    let (a, b) = (a.as_ptr_range(), b.as_ptr_range());
+    a.start < b.end && b.start < a.end
+}
+
+/// Where a call writes its result.
+pub(crate) enum Output<'py> {
+    /// An array this call created, not yet visible to Python.
+    Fresh(Bound<'py, PyArrayDyn<f64>>),
+    /// The caller's `out=`, borrow-checked by numpy.
+    Given(Bound<'py, PyArrayDyn<f64>>, PyReadwriteArrayDyn<'py, f64>),
+}
+
+impl<'py> Output<'py> {
+    /// A new zeroed array of shape `dims`, or `out` after checking it against `dims` and
+    /// against the inputs (it must not share memory with them).
+    pub(crate) fn new(
+        py: Python<'py>,
+        out: Option<&Bound<'py, PyAny>>,
+        dims: &[usize],
+        inputs: Option<&Inputs<'py>>,
+    ) -> PyResult<Self> {
+        let Some(out) = out else {
+            return Ok(Output::Fresh(PyArrayDyn::<f64>::zeros(
+                py,
+                IxDyn(dims),
+                false,
+            )));
+        };
+        let wanted = shape_text(dims);
+        let array = out.cast::<PyArrayDyn<f64>>().map_err(|_| {
+            PyValueError::new_err(format!("out: expected a float64 array of shape {wanted}"))
+        })?;
+        if array.shape() != dims {
+            return Err(PyValueError::new_err(format!(
+                "out: expected shape {wanted}, found {}",
+                shape_text(array.shape())
+            )));
         }
-    };
-    let writable = array.try_readwrite().map_err(|e| {
-        PyValueError::new_err(format!(
-            "out: cannot write into the array ({e}); it must be writeable and share no memory with an input"
-        ))
-    })?;
-    Ok((array, writable))
+        if !array.is_c_contiguous() {
+            return Err(PyValueError::new_err("out: the array must be C-contiguous"));
+        }
+        let refused = |why: String| {
+            PyValueError::new_err(format!(
+                "out: cannot write into the array ({why}); it must be writeable and share no memory with an input"
+            ))
+        };
+        let writable = array.try_readwrite().map_err(|e| refused(e.to_string()))?;
+        if let Some(inputs) = inputs
+            && let Ok(target) = writable.as_slice()
+            && inputs.slices().iter().any(|x| overlap(x, target))
+        {
+            return Err(refused("it overlaps an input".to_owned()));
+        }
+        Ok(Output::Given(array.clone(), writable))
+    }
+
+    /// The values to write, row-major.
+    pub(crate) fn values(&mut self) -> PyResult<&mut [f64]> {
+        match self {
+            // SAFETY: the array was created by this call and no one else holds it yet.
+            Output::Fresh(array) => unsafe { array.as_slice_mut() },
+            Output::Given(_, writable) => writable.as_slice_mut(),
+        }
+        .map_err(|e| PyValueError::new_err(format!("out: {e}")))
+    }
+
+    /// The array, for Python.
+    pub(crate) fn into_array(self) -> Bound<'py, PyArrayDyn<f64>> {
+        match self {
+            Output::Fresh(array) | Output::Given(array, _) => array,
+        }
+    }
 }
 
 /// Why a state failed: which one (in a batch) and the engine's message.

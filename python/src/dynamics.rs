@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyFloat;
 use rbd_jacobian::ReferenceFrame;
 
-use crate::batch::{Arg, Inputs, Kernel, evaluate, output};
+use crate::batch::{Arg, Inputs, Kernel, Output, evaluate};
 use crate::errors::DynamicsError;
 use crate::model::{Data, Model};
 
@@ -82,23 +82,19 @@ impl<'py> Call<'_, 'py> {
         let mut dims = Vec::with_capacity(self.dims.len() + 1);
         dims.extend(inputs.batch);
         dims.extend_from_slice(self.dims);
-        let (array, mut writable) = output(py, self.out, &dims)?;
-        let out = writable
-            .as_slice_mut()
-            .map_err(|e| PyValueError::new_err(format!("out: {e}")))?;
+        let mut output = Output::new(py, self.out, &dims, Some(&inputs))?;
         fail(evaluate(
             py,
             model,
             &mut data,
             &inputs,
             &widths,
-            out,
+            output.values()?,
             per_state,
             self.threads,
             kernel,
         ))?;
-        drop(writable);
-        Ok(array.into_any())
+        Ok(output.into_array().into_any())
     }
 }
 
@@ -501,15 +497,19 @@ fn frame_placement<'py>(
     } else {
         (vec![3], vec![3, 3])
     };
-    let (translation, mut t) = output(py, None, &t_dims)?;
-    let (rotation, mut r) = output(py, None, &r_dims)?;
-    let (t_out, r_out) = (t.as_slice_mut()?, r.as_slice_mut()?);
+    let (mut translation, mut rotation) = (
+        Output::new(py, None, &t_dims, None)?,
+        Output::new(py, None, &r_dims, None)?,
+    );
+    let (t_out, r_out) = (translation.values()?, rotation.values()?);
     for (s, v) in values.chunks_exact(12).enumerate() {
         t_out[3 * s..3 * s + 3].copy_from_slice(&v[..3]);
         r_out[9 * s..9 * s + 9].copy_from_slice(&v[3..]);
     }
-    drop((t, r));
-    Ok((translation.into_any(), rotation.into_any()))
+    Ok((
+        translation.into_array().into_any(),
+        rotation.into_array().into_any(),
+    ))
 }
 
 /// Jacobian of a frame (name or index) at q, 6 × nv with rows `[linear (m/s); angular (rad/s)]`
