@@ -276,7 +276,12 @@ fn crba<'py>(
         raise: Raise::Value,
     }
     .run(&|m, w, x, o| {
-        copy_row_major(rbd_core::crba(m, &mut w.data, x[0]).as_ref(), o);
+        // M is exactly symmetric (CRBA writes each entry and its mirror), so its columns are
+        // its rows: copy them whole
+        let mass = rbd_core::crba(m, &mut w.data, x[0]);
+        for (c, row) in o.chunks_exact_mut(m.nv()).enumerate() {
+            row.copy_from_slice(mass.col_as_slice(c));
+        }
         Ok(())
     })
 }
