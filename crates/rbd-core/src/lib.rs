@@ -56,3 +56,8 @@ pub use spatial::{Force, Inertia, Motion, Pose};
 pub use faer;
 pub use nalgebra;
 pub use urdf_rs;
+
+/// The README's example, compiled and run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctest;

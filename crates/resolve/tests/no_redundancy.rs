@@ -94,3 +94,53 @@ proptest! {
         }
     }
 }
+
+/// A tall, rank-deficient J (m > n, rank < n): the null space is not empty, and every strategy
+/// still returns finite accelerations that solve the least-squares problem J θ̈ ≈ r as well as
+/// minimum-norm does.
+#[test]
+fn a_tall_rank_deficient_jacobian_is_resolved_by_every_strategy() {
+    let (m, n) = (4, 3);
+    // rows 3 and 4 repeat combinations of rows 1 and 2: rank 2
+    let base = [[1.0, 0.2, -0.3], [0.1, 0.8, 0.5]];
+    let jacobian = Mat::from_fn(m, n, |i, k| match i {
+        0 | 1 => base[i][k],
+        2 => base[0][k] + base[1][k],
+        _ => 2.0 * base[0][k] - base[1][k],
+    });
+    let c = Case {
+        n,
+        m,
+        inertia: spd(n, &[0.3, -0.2, 0.5, 0.1, 0.9, -0.4, 0.2, 0.3, 0.7]),
+        nonlinear: vec![1.0, -2.0, 0.5],
+        jacobian,
+        bias: vec![0.1, 0.0, -0.2, 0.3],
+        task: vec![1.0, -1.0, 0.5, 2.0],
+        velocity: vec![0.4, -0.3, 0.2],
+    };
+    let residual = |q: &[f64]| {
+        let r = c.r();
+        (0..m)
+            .map(|i| {
+                let jq: f64 = (0..n).map(|k| c.jacobian[(i, k)] * q[k]).sum();
+                (jq - r[i]).powi(2)
+            })
+            .sum::<f64>()
+            .sqrt()
+    };
+    let mut res = Resolver::new(m, n);
+    let (q, d) = res.resolve(Strategy::MinimumNorm, &c.inputs()).unwrap();
+    assert_eq!(d.rank, 2);
+    let best = residual(q);
+    for s in every_strategy() {
+        let (q, _) = res
+            .resolve(s, &c.inputs())
+            .unwrap_or_else(|e| panic!("{s}: {e}"));
+        assert!(q.iter().all(|x| x.is_finite()), "{s}: {q:?}");
+        assert!(
+            residual(q) <= best * (1.0 + 1e-9) + 1e-12,
+            "{s}: residual {} vs {best}",
+            residual(q)
+        );
+    }
+}

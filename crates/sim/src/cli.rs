@@ -27,7 +27,7 @@ macro_rules! outln {
 }
 
 /// The paper's scenario, shipped in `scenarios/paper.json`.
-pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.json");
+pub const PAPER_SCENARIO: &str = include_str!("../scenarios/paper.json");
 
 /// Strategy parameters given as flags.
 #[derive(Clone, Copy, Debug, Default)]
