@@ -7,10 +7,25 @@ use crate::kinematics::{joint_motion, update_joint_poses, velocity_product};
 use crate::model::Model;
 use crate::spatial::Motion;
 
-/// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of its
-/// articulated inertia is round-off, not inertia: the bodies below the joint have none along its
-/// motion. 64 ε, far below any physical ratio (a 1 g, 1 mm sphere on a 1000 kg body is 1e-13).
+/// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of any body's
+/// spatial inertia is round-off, not inertia: the bodies below the joint have none along its
+/// motion. 64 ε, far below any physical ratio (a 1 g, 1 mm sphere beside a 1000 kg body is
+/// 1e-13); a point mass on a revolute axis gives ~1e-30.
 const SINGULAR_PIVOT: f64 = 64.0 * f64::EPSILON;
+
+/// [`SINGULAR_PIVOT`] times the model's inertia scale, computed once by [`Data::new`] (so the
+/// test costs one comparison per body).
+pub(crate) fn singular_pivot(model: &Model) -> f64 {
+    let scale = model
+        .bodies()
+        .map(|i| {
+            let inertia = &model.inertias[i];
+            let rotational = inertia.rotational.diagonal().max();
+            inertia.mass.max(rotational)
+        })
+        .fold(0.0, f64::max);
+    SINGULAR_PIVOT * scale
+}
 
 /// Joint accelerations (rad/s² or m/s²) produced by joint torques `tau` (N·m or N) at state
 /// (`q`, `v`); all of length `nv`.
@@ -47,7 +62,7 @@ pub fn aba<'d>(
         let k = if model.kinds[i].is_rotational() { 5 } else { 2 };
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
         let d = u_vec[k];
-        if d <= SINGULAR_PIVOT * data.articulated_inertias[i].diagonal().max() {
+        if d <= data.aba_singular_pivot {
             return Err(no_inertia(model, i, d));
         }
         let u = tau[i - 1] - data.bias_forces[i][k];

@@ -52,6 +52,10 @@ pub struct Data {
     pub aba_d: Vec<f64>,
     /// ABA: `u = τ − Sᵀ pA` per body.
     pub aba_torque: Vec<f64>,
+    /// ABA: a pivot `D = Sᵀ Iᴬ S` at or below this is round-off, not inertia (the bodies below
+    /// the joint have none along its motion): 64 ε times the largest diagonal entry of any
+    /// body's spatial inertia (kg or kg·m²), far below any physical pivot of the model.
+    pub aba_singular_pivot: f64,
     /// ABA: velocity-product acceleration `v × S q̇` per body.
     pub aba_bias_accelerations: Vec<Motion>,
     /// Lower Cholesky factor of M from [`crate::forward_dynamics_cholesky`].
@@ -91,6 +95,7 @@ impl Data {
             aba_u: vec![Vector6::zeros(); nb],
             aba_d: vec![0.0; nb],
             aba_torque: vec![0.0; nb],
+            aba_singular_pivot: crate::aba::singular_pivot(model),
             aba_bias_accelerations: vec![Motion::ZERO; nb],
             mass_cholesky: Mat::zeros(nv, nv),
             coriolis: Mat::zeros(nv, nv),
