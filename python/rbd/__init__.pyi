@@ -3,7 +3,7 @@
 Every function takes one state (1-D) or a batch (2-D, one state per row; C-contiguous float64)."""
 
 import os
-from typing import Any, Literal, Mapping, Sequence, overload
+from typing import Any, Literal, Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -89,15 +89,9 @@ def aba(model: Model, data: Data, q: ArrayLike, v: ArrayLike, tau: ArrayLike, *,
 def coriolis_matrix(model: Model, data: Data, q: ArrayLike, v: ArrayLike, *,
                     threads: int | None = None, out: Array | None = None) -> Array:
     """C(q, v) with C v + g = N, Ṁ − 2C skew: (nv, nv) or (B, nv, nv)."""
-@overload
-def kinetic_energy(model: Model, data: Data, q: Array | Sequence[float], v: Array | Sequence[float], *,
-                   threads: int | None = None, out: None = None) -> float | Array: ...
-@overload
-def kinetic_energy(model: Model, data: Data, q: ArrayLike, v: ArrayLike, *,
-                   threads: int | None = None, out: Array) -> Array: ...
 def kinetic_energy(model: Model, data: Data, q: ArrayLike, v: ArrayLike, *,
                    threads: int | None = None, out: Array | None = None) -> float | Array:
-    """½ vᵀ M v, J: a float for one state, (B,) for a batch."""
+    """½ vᵀ M v, J: a float for one state, (B,) for a batch (or `out`)."""
 def potential_energy(model: Model, data: Data, q: ArrayLike, *,
                      threads: int | None = None, out: Array | None = None) -> float | Array:
     """−Σ mᵢ g·cᵢ, J (world origin as reference): a float, or (B,)."""

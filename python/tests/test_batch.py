@@ -109,20 +109,56 @@ def test_energies_of_one_state_are_floats(panda):
 
 
 def test_batch_releases_the_gil(panda):
-    """Two Python threads running batches at once give the same results as one after the
-    other (each with its own Data)."""
+    """While a batch runs in one Python thread, another runs Python code; and two threads
+    running batches at once, each with its own Data, get the results one after the other
+    gives."""
     import threading
 
-    q, v, a = random_states(panda, 2000, seed=2)
-    expected = rbd.rnea(panda, panda.create_data(), q, v, a, threads=1)
+    q, v, a = random_states(panda, 200_000, seed=2)
+    started, count = threading.Event(), 0
+
+    def work():
+        started.set()
+        rbd.rnea(panda, panda.create_data(), q, v, a, threads=1)
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    started.wait()
+    while worker.is_alive():
+        count += 1
+    worker.join()
+    # holding the GIL, the call (tens of ms) would leave this thread a handful of iterations
+    assert count > 1000, count
+
+    expected = rbd.rnea(panda, panda.create_data(), q[:2000], v[:2000], a[:2000], threads=1)
     results = [None, None]
 
-    def work(k):
-        results[k] = rbd.rnea(panda, panda.create_data(), q, v, a, threads=1)
+    def batch(k):
+        results[k] = rbd.rnea(panda, panda.create_data(), q[:2000], v[:2000], a[:2000], threads=1)
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    threads = [threading.Thread(target=batch, args=(k,)) for k in range(2)]
     for t in threads:
         t.start()
     for t in threads:
         t.join()
     assert all(np.array_equal(r, expected) for r in results)
+
+
+def test_one_data_is_one_caller_at_a_time(panda):
+    """A Data busy in a batch on another thread is refused, not shared."""
+    import threading
+
+    q, v, a = random_states(panda, 200_000, seed=4)
+    data = panda.create_data()
+    started = threading.Event()
+    worker = threading.Thread(target=lambda: (started.set(), rbd.rnea(panda, data, q, v, a, threads=1)))
+    worker.start()
+    started.wait()
+    refused = None
+    while worker.is_alive() and refused is None:
+        try:
+            rbd.gravity_torque(panda, data, q[0])
+        except ValueError as e:
+            refused = str(e)
+    worker.join()
+    assert refused is not None and "data: in use by another call" in refused
