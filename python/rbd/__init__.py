@@ -21,6 +21,7 @@ See docs/python.md for the API table against Pinocchio, batching, threading and 
 """
 
 from ._rbd import (
+    __version__,
     ControlError,
     Controller,
     Data,
@@ -43,8 +44,6 @@ from ._rbd import (
     rnea,
     simulate,
 )
-
-__version__ = "0.1.0"
 
 __all__ = [
     "ControlError",

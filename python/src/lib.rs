@@ -24,6 +24,7 @@ mod simulate;
 #[pymodule]
 fn _rbd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("UrdfError", py.get_type::<errors::UrdfError>())?;
     m.add("DynamicsError", py.get_type::<errors::DynamicsError>())?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
