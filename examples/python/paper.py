@@ -1,8 +1,9 @@
 """The paper's comparison (Chung, Chung & Youm) from Python: every method of
 scenarios/paper.json on the planar three-rod arm, run in parallel by rbd.compare, with the
-largest joint torque of each over time plotted with matplotlib (out/python/paper.png).
+largest joint torque of each over time plotted with matplotlib (out/python/paper.png) when
+it is installed.
 
-    pip install ./python matplotlib
+    pip install ./python                 # and `pip install matplotlib` for the figure
     python examples/python/paper.py
 """
 
@@ -17,17 +18,22 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def main(out=ROOT / "out" / "python" / "paper.png"):
-    import matplotlib
-
+    runs = rbd.compare(ROOT / "scenarios" / "paper.json")
+    print(f"{'method':42} {'status':>10} {'peak |τ| N·m':>13} {'at s':>6} {'max err m':>10}")
+    for label, run in runs.items():
+        s = run.summary
+        print(f"{label:42} {s['status']:>10} {s['peak_torque']:13.4e} {s['peak_torque_time']:6.3f} {s['max_error']:10.3e}")
+    try:
+        import matplotlib
+    except ImportError:
+        print("no figure: pip install matplotlib for out/python/paper.png")
+        return
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    runs = rbd.compare(ROOT / "scenarios" / "paper.json")
-    print(f"{'method':42} {'status':>10} {'peak |τ| N·m':>13} {'at s':>6} {'max err m':>10}")
     fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
     for label, run in runs.items():
-        s, c = run.summary, run.columns
-        print(f"{label:42} {s['status']:>10} {s['peak_torque']:13.4e} {s['peak_torque_time']:6.3f} {s['max_error']:10.3e}")
+        c = run.columns
         taus = np.stack([c[name] for name in c if name.startswith("tau_")], axis=1)
         ax.semilogy(c["t"], np.max(np.abs(taus), axis=1), label=label, lw=2.0 if label == "stability-switching" else 1.0)
     ax.set_xlabel("t [s]")
