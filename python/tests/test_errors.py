@@ -141,6 +141,10 @@ def test_controller_errors(planar3):
         controller.torque(0.0, np.zeros((2, 3)), np.zeros((2, 3)))
     with pytest.raises(ValueError, match="t: must be finite"):
         controller.torque(float("nan"), np.zeros(3), np.zeros(3))
+    # the strategy refuses what it cannot resolve, naming the input
+    with pytest.raises(rbd.ControlError, match="not finite"):
+        controller.torque(0.0, np.array([np.nan, 0.0, 0.0]), np.zeros(3))
+    assert issubclass(rbd.ControlError, RuntimeError)
 
 
 def test_scenario_errors(tmp_path):
