@@ -1,13 +1,15 @@
 //! Malformed URDFs: every file under `tests/urdf-malformed/` is refused with the expected
-//! [`UrdfErrorKind`] (a one-line message naming the file and the element at fault) or loads with
-//! the expected [`Warning`]. Plus the size limits: a 10,000-link chain loads, a 100,000-deep
-//! nesting is refused without overflowing the stack.
+//! [`UrdfErrorKind`] (a one-line message naming the file and the element at fault) or loads,
+//! with the expected [`Warning`] or none. The files of `tests/urdf-malformed/several-errors/`
+//! hold several independent errors each, all reported, one line each. Plus the size limits:
+//! a 10,000-link chain loads, and so does a 100,000-deep nesting, without overflowing the
+//! stack.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use rbd_core::urdf::MAX_XML_DEPTH;
-use rbd_core::{Model, UrdfErrorKind, Warning};
+use rbd_core::urdf::MAX_ERRORS;
+use rbd_core::{JointLimits, Model, UrdfErrorKind, Warning};
 
 /// What loading one file must give.
 enum Outcome {
@@ -17,9 +19,9 @@ enum Outcome {
         variant: &'static str,
         names: &'static [&'static str],
     },
-    /// `Ok(model)` with `nv` DOF and a warning for which `check` holds.
+    /// `Ok(model)` with `nv` DOF and one warning, for which `check` holds, or none.
     Loads {
-        check: fn(&Warning) -> bool,
+        check: Option<fn(&Warning) -> bool>,
         warning: &'static str,
         nv: usize,
     },
@@ -43,8 +45,18 @@ macro_rules! loads {
         (
             $file,
             Outcome::Loads {
-                check: |warning| matches!(warning, $pattern $(if $guard)?),
+                check: Some(|warning| matches!(warning, $pattern $(if $guard)?)),
                 warning: stringify!($pattern $(if $guard)?),
+                nv: $nv,
+            },
+        )
+    };
+    ($file:literal, nv = $nv:literal) => {
+        (
+            $file,
+            Outcome::Loads {
+                check: None,
+                warning: "no warning",
                 nv: $nv,
             },
         )
@@ -53,26 +65,46 @@ macro_rules! loads {
 
 use UrdfErrorKind as K;
 
+/// A `Parse` error whose `expected` holds `$expected`.
+macro_rules! parse_error {
+    ($file:literal, $expected:literal) => {
+        refused!(
+            $file,
+            K::Parse { line, column, expected, .. } if *line > 0 && *column > 0 && expected.contains($expected),
+            ["line", "column", "expected"]
+        )
+    };
+}
+
 /// One row per file in `tests/urdf-malformed/`.
 fn expectations() -> Vec<(&'static str, Outcome)> {
     vec![
         // not a URDF document at all
-        refused!("empty.urdf", K::Parse(_), []),
-        refused!("whitespace-only.urdf", K::Parse(_), []),
-        refused!("binary-garbage.urdf", K::Parse(m) if m.contains("UTF-8"), []),
-        refused!("truncated.urdf", K::Parse(m) if m.contains("ends inside <joint>"), []),
-        refused!("not-robot-root.urdf", K::Parse(m) if m.contains("<model>"), ["<model>"]),
-        refused!("mismatched-end-tag.urdf", K::Parse(m) if m.contains("</jiont>"), ["</jiont>"]),
-        refused!("trailing-content.urdf", K::Parse(m) if m.contains("after </robot>"), []),
-        refused!("end-tag-after-self-closed-robot.urdf", K::Parse(m) if m.contains("</link> after </robot>"), []),
-        refused!("nameless-processing-instruction.urdf", K::Parse(m) if m.contains("processing instruction target '' is not an XML name"), []),
-        refused!("robot-link-attribute.urdf", K::Parse(m) if m.contains("'link' is an element in URDF"), ["<robot>"]),
-        refused!("xml-declaration-inside.urdf", K::Parse(m) if m.contains("<?xml …?> after the start"), []),
-        refused!("malformed-robot-end-tag.urdf", K::Parse(m) if m.contains("malformed end tag in <robot>"), []),
-        refused!("malformed-after-self-closed-robot.urdf", K::Parse(m) if m.contains("malformed XML after </robot>"), []),
-        refused!("deep-nesting.urdf", K::TooDeep { limit } if *limit == MAX_XML_DEPTH, []),
-        refused!("deep-nesting-after-pi.urdf", K::TooDeep { .. }, []),
-        refused!("deep-nesting-quote-in-name.urdf", K::TooDeep { .. }, []),
+        parse_error!("empty.urdf", "a <robot> element"),
+        parse_error!("whitespace-only.urdf", "a <robot> element"),
+        parse_error!("binary-garbage.urdf", "UTF-8"),
+        parse_error!("truncated.urdf", "end tags"),
+        refused!(
+            "not-robot-root.urdf",
+            K::Parse { expected, found, .. } if expected.contains("<robot>") && found == "<model>",
+            ["<model>"]
+        ),
+        refused!(
+            "mismatched-end-tag.urdf",
+            K::Parse { expected, found, .. } if expected == "</joint>" && found == "</jiont>",
+            ["</jiont>"]
+        ),
+        parse_error!("trailing-content.urdf", ""),
+        parse_error!("end-tag-after-self-closed-robot.urdf", ""),
+        parse_error!("nameless-processing-instruction.urdf", ""),
+        parse_error!("xml-declaration-inside.urdf", "XML declaration"),
+        parse_error!("malformed-robot-end-tag.urdf", "'>'"),
+        parse_error!("malformed-after-self-closed-robot.urdf", ""),
+        loads!("deep-nesting-after-pi.urdf", nv = 0),
+        parse_error!("deep-nesting-quote-in-name.urdf", ""),
+        refused!("version-2.urdf", K::UnsupportedVersion { found } if found == "2", ["version", "'2'"]),
+        refused!("version-foo.urdf", K::UnsupportedVersion { found } if found == "foo", ["version", "'foo'"]),
+        refused!("version-1.0.0.urdf", K::UnsupportedVersion { found } if found == "1.0.0", ["1.0.0"]),
         // names and tree
         refused!("no-links.urdf", K::NoLinks, []),
         refused!("link-without-name.urdf", K::Missing { missing, .. } if missing.contains("'name'"), ["<link>"]),
@@ -127,8 +159,16 @@ fn expectations() -> Vec<(&'static str, Outcome)> {
         refused!("negative-mass.urdf", K::NegativeMass { link, mass } if link == "link1" && *mass == -1.0, ["link1"]),
         refused!(
             "inertia-not-psd.urdf",
-            K::InertiaNotPsd { link, min_eigenvalue } if link == "link1" && *min_eigenvalue < 0.0,
-            ["link1"]
+            K::InertiaNotPsd { link, min_eigenvalue, tolerance }
+                if link == "link1" && *min_eigenvalue == -0.5 && *tolerance > 0.0 && *tolerance < 1e-9,
+            // numbers in scientific notation
+            ["link1", "-5e-1 kg·m²"]
+        ),
+        loads!("point-mass-rounding.urdf", nv = 1),
+        loads!(
+            "welded-inertia-not-psd.urdf",
+            Warning::WeldedInertiaNotPsd { links } if links == &[("antenna".to_owned(), -1e-10)],
+            nv = 1
         ),
         refused!("zero-axis.urdf", K::ZeroAxis(j) if j == "j1", ["j1"]),
         // joint types
@@ -144,33 +184,50 @@ fn expectations() -> Vec<(&'static str, Outcome)> {
         refused!("empty-limit-range.urdf", K::InvalidLimit { joint, .. } if joint == "j1", ["j1"]),
         refused!("negative-velocity-limit.urdf", K::InvalidLimit { joint, message } if joint == "j1" && message.contains("velocity"), ["j1"]),
         refused!("negative-effort-limit.urdf", K::InvalidLimit { joint, message } if joint == "j1" && message.contains("effort"), ["j1"]),
-        refused!(
+        loads!(
+            "zero-limit-revolute.urdf",
+            Warning::ZeroLimits { joints } if joints == &["j1"],
+            nv = 1
+        ),
+        loads!(
             "mimic-unknown-joint.urdf",
-            K::MimicUnknownJoint { joint, target } if joint == "j2" && target == "ghost",
-            ["j2", "ghost"]
+            Warning::MimicUnknownJoint { joints } if joints == &[("j2".to_owned(), "ghost".to_owned())],
+            nv = 2
         ),
         // odd but loadable
         loads!(
             "triangle-inequality.urdf",
-            Warning::TriangleInequality { link, moments } if link == "link1" && moments[2] == 1.0,
+            Warning::TriangleInequality { links } if links.len() == 1 && links[0].0 == "link1" && links[0].1[2] == 1.0,
             nv = 1
         ),
-        loads!("massless-leaf.urdf", Warning::MasslessBody { joint } if joint == "j2", nv = 2),
+        loads!(
+            "repeated-warnings.urdf",
+            Warning::TriangleInequality { links } if links.len() == 5,
+            nv = 5
+        ),
+        loads!("massless-leaf.urdf", Warning::MasslessBody { joints } if joints == &["j2"], nv = 2),
         loads!(
             "mimic.urdf",
-            Warning::MimicIgnored { joint, mimicked } if joint == "j2" && mimicked == "j1",
+            Warning::MimicIgnored { joints } if joints == &[("j2".to_owned(), "j1".to_owned())],
             nv = 2
         ),
         loads!(
             "non-unit-axis.urdf",
-            Warning::AxisNormalized { joint, norm } if joint == "j1" && *norm == 2.0,
+            Warning::AxisNormalized { joints } if joints == &[("j1".to_owned(), 2.0)],
             nv = 1
         ),
         loads!(
             "huge-axis.urdf",
-            Warning::AxisNormalized { joint, norm } if joint == "j1" && (norm / 1e200 - 2f64.sqrt()).abs() < 1e-12,
+            Warning::AxisNormalized { joints } if joints.len() == 1 && (joints[0].1 / 1e200 - 2f64.sqrt()).abs() < 1e-12,
             nv = 1
         ),
+        // what urdfdom reads and the engine has no use for
+        loads!("xmlns-on-robot.urdf", nv = 1),
+        loads!("empty-texture.urdf", nv = 1),
+        loads!("broken-visual.urdf", nv = 1),
+        loads!("robot-link-attribute.urdf", nv = 1),
+        loads!("deep-nesting.urdf", nv = 0),
+        loads!("version-1.0.urdf", nv = 1),
     ]
 }
 
@@ -191,8 +248,8 @@ fn check(path: &Path, outcome: &Outcome) -> Result<(), String> {
             },
         ) => {
             let message = e.to_string();
-            if !check(&e.kind) {
-                return Err(format!("expected {variant}, got {:?}", e.kind));
+            if !check(&e.kind) || !e.more.is_empty() {
+                return Err(format!("expected {variant} alone, got {:?}", e));
             }
             if e.file != shown {
                 return Err(format!("error names file {:?}, not {shown:?}", e.file));
@@ -218,7 +275,11 @@ fn check(path: &Path, outcome: &Outcome) -> Result<(), String> {
             if model.nv() != *nv {
                 return Err(format!("expected {nv} DOF, got {}", model.nv()));
             }
-            if !model.warnings().iter().any(check) {
+            let as_expected = match check {
+                Some(check) => model.warnings().len() == 1 && check(&model.warnings()[0]),
+                None => model.warnings().is_empty(),
+            };
+            if !as_expected {
                 return Err(format!(
                     "expected {warning}, got warnings {:?}",
                     model.warnings()
@@ -260,7 +321,10 @@ fn from_urdf_str_refuses_the_same_way_and_names_the_string() {
             }
             (Ok(model), Outcome::Loads { check, nv, .. }) => {
                 assert_eq!(model.nv(), nv, "{file}");
-                assert!(model.warnings().iter().any(check), "{file}");
+                match check {
+                    Some(check) => assert!(model.warnings().iter().any(check), "{file}"),
+                    None => assert!(model.warnings().is_empty(), "{file}"),
+                }
             }
             (Err(e), _) => panic!("{file}: unexpected error {e}"),
             (Ok(_), _) => panic!("{file}: loaded from a string but not from the file"),
@@ -285,7 +349,7 @@ fn every_file_in_the_folder_has_an_expectation_and_a_readme_line() {
                 .to_string_lossy()
                 .into_owned()
         })
-        .filter(|name| name != "README.md")
+        .filter(|name| name != "README.md" && name != "several-errors")
         .collect();
     let on_disk: BTreeSet<&str> = on_disk.iter().map(String::as_str).collect();
     let untested: Vec<_> = on_disk.difference(&table).collect();
@@ -372,41 +436,28 @@ fn nested(depth: usize, open: &str, close: &str) -> String {
 }
 
 #[test]
-fn nesting_100000_deep_is_refused_without_stack_overflow() {
-    let plain = with_nesting(&nested(100_000, "<a>", "</a>"));
-    // The same behind the two ways RustyXML reads markup differently from standard XML: a
-    // processing instruction ends at the first `>` after a `?`, and a quote in a tag name is
-    // part of the name. A depth count that skipped to `?>` or to the closing quote saw none of
-    // the nesting, and RustyXML built it (and urdf-rs overflowed the stack walking it).
-    let after_pi = with_nesting(&format!("<?x ? y>{}<?z ?>", nested(100_000, "<a>", "</a>")));
-    let quote_in_name = with_nesting(&format!("<q\">{}</q\">", nested(100_000, "<a>", "</a>")));
-    let self_closing_inside = with_nesting(&nested(100_000, "<a><b/>", "</a>"));
-    for text in [plain, after_pi, quote_in_name, self_closing_inside] {
-        match Model::from_urdf_str(&text) {
-            Err(e) => assert!(
-                matches!(e.kind, UrdfErrorKind::TooDeep { limit } if limit == MAX_XML_DEPTH),
-                "{e}"
-            ),
-            Ok(_) => panic!("a 100,000-deep document loaded"),
-        }
+fn nesting_100000_deep_loads_without_stack_overflow() {
+    // Unknown elements are skipped unread; neither the parser nor the reader recurses.
+    for text in [
+        with_nesting(&nested(100_000, "<a>", "</a>")),
+        with_nesting(&nested(100_000, "<a><b/>", "</a>")),
+    ] {
+        let model = Model::from_urdf_str(&text).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(model.nv(), 1);
     }
-}
-
-#[test]
-fn nesting_up_to_the_limit_loads_and_one_more_is_refused() {
-    // <robot> and <link> are two levels
-    let at_limit = with_nesting(&nested(MAX_XML_DEPTH - 2, "<a>", "</a>"));
-    let model = Model::from_urdf_str(&at_limit).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(model.nv(), 1);
-    let over = with_nesting(&nested(MAX_XML_DEPTH - 1, "<a>", "</a>"));
-    let err = Model::from_urdf_str(&over).expect_err("refused");
-    assert!(matches!(err.kind, UrdfErrorKind::TooDeep { .. }), "{err}");
+    // and an unclosed one is a parse error at the end of the text
+    let unclosed = with_nesting(&nested(100_000, "<a>", "")).replace("</link>", "");
+    let e = Model::from_urdf_str(&unclosed).expect_err("refused");
+    assert!(
+        matches!(*e.kind, UrdfErrorKind::Parse { line: 1, .. }),
+        "{e}"
+    );
 }
 
 #[test]
 fn markup_that_standard_xml_allows_still_loads() {
     // Comments, CDATA, a doctype, a processing instruction, entities, a `>` in an attribute
-    // value, single quotes and a byte-order mark: the pre-parse check must not refuse them.
+    // value, single quotes and a byte-order mark.
     let text = "\u{feff}<?xml version='1.0'?>\n<!DOCTYPE robot>\n<!-- a <fake> tag -->\n\
         <robot name='odd &amp; fine' version='1.0'>\
         <link name='base'><![CDATA[<not><a><tag>]]></link>\
@@ -423,10 +474,173 @@ fn markup_that_standard_xml_allows_still_loads() {
 }
 
 #[test]
-fn urdf_1_2_limit_without_velocity_loads() {
-    let text = "<robot name='r' version='1.2'><link name='base'/><link name='l1'/>\
-        <joint name='j1' type='revolute'><parent link='base'/><child link='l1'/>\
-        <limit lower='-1' upper='1'/></joint></robot>";
-    let model = Model::from_urdf_str(text).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(model.joints()[0].limits.velocity, f64::INFINITY);
+fn a_parse_error_says_where_what_was_expected_and_what_was_found() {
+    let text = "<robot name='r'>\n  <link name='a'/>\n  <joint name='j' type='fixed'>\n    \
+                <parent link='a'/>\n  </jiont>\n</robot>\n";
+    let e = Model::from_urdf_str(text).expect_err("refused");
+    match &*e.kind {
+        UrdfErrorKind::Parse {
+            line,
+            column,
+            expected,
+            found,
+        } => {
+            assert_eq!((*line, *column), (5, 3), "{e}");
+            assert_eq!(
+                (expected.as_str(), found.as_str()),
+                ("</joint>", "</jiont>")
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(
+        e.to_string(),
+        "<string>: line 5, column 3: expected </joint>, found </jiont>"
+    );
+}
+
+#[test]
+fn only_urdf_1_0_is_read() {
+    let robot = |version: &str| {
+        format!(
+            "<robot name='r'{version}><link name='a'/><link name='b'/>\
+             <joint name='j' type='continuous'><parent link='a'/><child link='b'/></joint></robot>"
+        )
+    };
+    for version in ["", " version='1.0'"] {
+        assert!(Model::from_urdf_str(&robot(version)).is_ok(), "{version}");
+    }
+    // urdfdom refuses these too ("1.1" and "1.2" are not defined by urdfdom's reader)
+    for version in ["2", "foo", "1.0.0", "1.1", "1.2", " 1.0", "1.", "", "1"] {
+        let e = Model::from_urdf_str(&robot(&format!(" version='{version}'"))).expect_err(version);
+        assert!(
+            matches!(&*e.kind, UrdfErrorKind::UnsupportedVersion { found } if found == version),
+            "{version}: {e}"
+        );
+        assert!(e.to_string().contains("only URDF version 1.0"), "{e}");
+    }
+}
+
+fn several_errors(file: &str) -> rbd_core::UrdfError {
+    let path = corpus_dir().join("several-errors").join(file);
+    Model::from_urdf_file(&path).expect_err(file)
+}
+
+#[test]
+fn every_independent_error_is_reported_one_line_each() {
+    let e = several_errors("seven-errors.urdf");
+    let kinds: Vec<&UrdfErrorKind> = e.kinds().collect();
+    let expected: [(&str, fn(&UrdfErrorKind) -> bool); 7] = [
+        (
+            "link1 negative mass",
+            |k| matches!(k, K::NegativeMass { link, .. } if link == "link1"),
+        ),
+        (
+            "link2 heavy",
+            |k| matches!(k, K::InvalidValue { element, found, .. } if element.contains("link2") && found == "heavy"),
+        ),
+        (
+            "link3 indefinite",
+            |k| matches!(k, K::InertiaNotPsd { link, .. } if link == "link3"),
+        ),
+        (
+            "j1 NaN origin",
+            |k| matches!(k, K::NonFinite { element, .. } if element.contains("j1")),
+        ),
+        (
+            "j2 hinge",
+            |k| matches!(k, K::UnsupportedJoint { joint, kind } if joint == "j2" && kind == "hinge"),
+        ),
+        (
+            "j3 without limit",
+            |k| matches!(k, K::MissingLimit(j, _) if j == "j3"),
+        ),
+        (
+            "j4 lower above upper",
+            |k| matches!(k, K::InvalidLimit { joint, .. } if joint == "j4"),
+        ),
+    ];
+    assert_eq!(kinds.len(), expected.len(), "{e}");
+    for (what, check) in expected {
+        assert_eq!(
+            kinds.iter().filter(|k| check(k)).count(),
+            1,
+            "{what} not reported once: {e}"
+        );
+    }
+    assert_eq!(e.omitted, 0);
+    let message = e.to_string();
+    let lines: Vec<&str> = message.split('\n').collect();
+    assert_eq!(lines.len(), 7, "{message}");
+    let file = e.file.clone();
+    for (line, kind) in lines.iter().zip(e.kinds()) {
+        assert_eq!(*line, format!("{file}: {kind}"));
+    }
+
+    let e = several_errors("three-name-errors.urdf");
+    let kinds: Vec<&UrdfErrorKind> = e.kinds().collect();
+    assert!(
+        matches!(
+            kinds.as_slice(),
+            [K::DuplicateLink(l), K::DuplicateJoint(j), K::UnknownLink { joint, link, .. }]
+                if l == "link1" && j == "j1" && joint == "j3" && link == "nowhere"
+        ),
+        "{e}"
+    );
+    assert_eq!(e.to_string().lines().count(), 3, "{e}");
+}
+
+#[test]
+fn errors_past_the_cap_are_counted_in_one_last_line() {
+    let n = MAX_ERRORS + 10;
+    let mut text = String::from("<robot name='r'><link name='base'/>");
+    for i in 0..n {
+        text.push_str(&format!(
+            "<link name='l{i}'><inertial><mass value='-1'/>\
+             <inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link>\
+             <joint name='j{i}' type='fixed'><parent link='base'/><child link='l{i}'/></joint>"
+        ));
+    }
+    text.push_str("</robot>");
+    let e = Model::from_urdf_str(&text).expect_err("refused");
+    assert_eq!(e.kinds().count(), MAX_ERRORS);
+    assert_eq!(e.omitted, 10);
+    let message = e.to_string();
+    assert_eq!(message.lines().count(), MAX_ERRORS + 1);
+    assert_eq!(
+        message.lines().last(),
+        Some("<string>: 10 more errors not listed")
+    );
+}
+
+#[test]
+fn warnings_are_grouped_and_tiny_axis_rounding_is_silent() {
+    let path = corpus_dir().join("repeated-warnings.urdf");
+    let model = Model::from_urdf_file(path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(model.warnings().len(), 1, "{:?}", model.warnings());
+    let line = model.warnings()[0].to_string();
+    assert_eq!(
+        line,
+        "links 'link1' (1e-2, 1e-2, 1e0 kg·m²), 'link2' (1e-2, 1e-2, 1e0 kg·m²), \
+         'link3' (1e-2, 1e-2, 1e0 kg·m²), 'link4' (1e-2, 1e-2, 1e0 kg·m²), \
+         'link5' (1e-2, 1e-2, 1e0 kg·m²): principal moments break the triangle inequality a + b ≥ c"
+    );
+    // the axes, 2e-7 off unit length, are normalised all the same
+    for joint in model.joints() {
+        assert_eq!(joint.axis, nalgebra::Vector3::z());
+    }
+}
+
+#[test]
+fn an_all_zero_limit_means_no_limits() {
+    let model = Model::from_urdf_file(corpus_dir().join("zero-limit-revolute.urdf"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(model.joints()[0].limits, JointLimits::NONE);
+    let warning = model.warnings()[0].to_string();
+    assert!(
+        warning.starts_with(
+            "joint 'j1': <limit lower='0' upper='0' effort='0' velocity='0'> read as no limits"
+        ),
+        "{warning}"
+    );
 }

@@ -266,8 +266,12 @@ fn fuzz(seed_text: &str, cases: u32) {
                 if std::env::var("FUZZ_DEBUG").is_ok() {
                     eprintln!("{message}");
                 }
-                prop_assert!(!message.contains('\n'), "multi-line error: {message:?}");
-                prop_assert!(message.starts_with("<string>: "), "{message}");
+                // one line per error, each naming the string
+                let lines = e.kinds().count() + usize::from(e.omitted > 0);
+                prop_assert_eq!(message.split('\n').count(), lines, "{}", message);
+                for line in message.split('\n') {
+                    prop_assert!(line.starts_with("<string>: "), "{}", message);
+                }
                 Ok(())
             }
             Ok(model) => {

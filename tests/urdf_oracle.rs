@@ -60,29 +60,50 @@ fn the_shipped_robots_and_the_fixtures_read_the_same() {
 
 #[test]
 fn the_malformed_corpus_agrees_or_differs_in_a_named_way() {
-    // The files the loader refuses and urdf-rs reads; every other file is read to the same
-    // values by both, or refused by both.
-    let we_refuse = [
-        ("deep-nesting-after-pi.urdf", "nesting"),
-        ("deep-nesting-quote-in-name.urdf", "nesting"),
-        ("deep-nesting.urdf", "nesting"),
-        ("end-tag-after-self-closed-robot.urdf", "after </robot>"),
-        ("junk-word-in-xyz.urdf", "not a number"),
-        ("malformed-after-self-closed-robot.urdf", "after </robot>"),
-        ("malformed-robot-end-tag.urdf", "malformed </robot>"),
-        ("not-robot-root.urdf", "root element"),
-        ("trailing-content.urdf", "after </robot>"),
-        ("xml-declaration-inside.urdf", "XML declaration"),
+    // The files one reads and the other refuses; every other file is read to the same values
+    // by both, or refused by both.
+    use Expect::{UrdfRsRefuses, WeRefuse};
+    let named = [
+        ("binary-garbage.urdf", WeRefuse("malformed XML")),
+        ("deep-nesting-quote-in-name.urdf", WeRefuse("malformed XML")),
+        ("empty.urdf", WeRefuse("malformed XML")),
+        (
+            "end-tag-after-self-closed-robot.urdf",
+            WeRefuse("malformed XML"),
+        ),
+        ("junk-word-in-xyz.urdf", WeRefuse("not a number")),
+        (
+            "malformed-after-self-closed-robot.urdf",
+            WeRefuse("malformed XML"),
+        ),
+        ("malformed-robot-end-tag.urdf", WeRefuse("malformed XML")),
+        ("mismatched-end-tag.urdf", WeRefuse("malformed XML")),
+        (
+            "nameless-processing-instruction.urdf",
+            WeRefuse("malformed XML"),
+        ),
+        ("not-robot-root.urdf", WeRefuse("root element")),
+        (
+            "robot-link-attribute.urdf",
+            UrdfRsRefuses("named like a list"),
+        ),
+        ("trailing-content.urdf", WeRefuse("malformed XML")),
+        ("truncated.urdf", WeRefuse("malformed XML")),
+        ("version-1.0.0.urdf", WeRefuse("version")),
+        ("version-2.urdf", WeRefuse("version")),
+        ("version-foo.urdf", WeRefuse("version")),
+        ("whitespace-only.urdf", WeRefuse("malformed XML")),
+        ("xml-declaration-inside.urdf", WeRefuse("malformed XML")),
     ];
     let files = urdf_files("tests/urdf-malformed");
     assert!(files.len() >= 60, "only {} files", files.len());
     let failures: Vec<String> = files
         .iter()
         .filter_map(|(name, text)| {
-            let expect = we_refuse
+            let expect = named
                 .iter()
                 .find(|(file, _)| file == name)
-                .map_or(Expect::Same, |&(_, word)| Expect::WeRefuse(word));
+                .map_or(Expect::Same, |&(_, expect)| expect);
             let verdict = compare(text);
             let ok = match (&verdict, expect) {
                 (Ok(v), Expect::Same) => matches!(v, Verdict::Same | Verdict::BothRefuse),
@@ -120,7 +141,7 @@ const INERTIAL: &str = "<inertial><origin xyz='0 0 0.1' rpy='0 0.5 0'/><mass val
     <inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial>";
 const VISUAL: &str = "<visual><geometry><box size='1 1 1'/></geometry></visual>";
 
-/// Hand-written texts for every default, every URDF-version rule and every named difference.
+/// Hand-written texts for every default, every rule and every named difference.
 fn cases() -> Vec<(&'static str, String, Expect)> {
     use Expect::*;
     let r = robot;
@@ -146,39 +167,27 @@ fn cases() -> Vec<(&'static str, String, Expect)> {
             Same,
         ),
         ("every joint type word", "<robot name='r'><link name='a'/><link name='b'/><link name='c'/><joint name='f' type='fixed'><parent link='a'/><child link='b'/></joint><joint name='p' type='planar'><parent link='b'/><child link='c'/></joint></robot>".into(), Same),
-        // what the reader ignores as urdf-rs does
+        ("version 1.0", r("1.0", "", ""), Same),
+        // what the reader skips, read as urdf-rs reads the rest
         ("text, comments, CDATA and a PI in a joint", r("", "", "text<!-- c --><![CDATA[x]]><?pi x?>"), Same),
         ("unknown elements", r("", "<foo/><joint name='x'/>", "<link name='z'/><bar><baz/></bar>"), Same),
         ("an element named like a field, in a link", "<robot name='r'><link name='a'><name>x</name></link></robot>".into(), Same),
         ("links and joints interleaved", "<robot name='r'><link name='a'/><joint name='j' type='fixed'><parent link='a'/><child link='b'/></joint><material name='m'/><link name='b'/></robot>".into(), Same),
         ("collision, visual, collision", r("", &format!("<collision><geometry><sphere radius='1'/></geometry></collision>{VISUAL}<collision><geometry><sphere radius='1'/></geometry></collision>"), ""), Same),
-        ("namespaced link", "<robot name='r' xmlns:x='u'><x:link name='a'/></robot>".into(), Same),
+        ("visual, inertial, visual", r("", &format!("{VISUAL}{INERTIAL}{VISUAL}"), ""), Same),
+        ("a namespaced link is not a link", "<robot name='r' xmlns:x='u'><link name='a'/><x:link name='b'/></robot>".into(), Same),
+        ("namespace declarations on <robot>", "<robot name='r' xmlns:joint='u' xmlns:xacro='v'><link name='a'/><gazebo><joint:hinge name='h'/></gazebo></robot>".into(), Same),
         ("gazebo and transmission", "<robot name='r'><gazebo><link name='zz'/></gazebo><link name='a'/><transmission name='t'><joint name='j'/></transmission></robot>".into(), Same),
+        ("an unknown attribute", "<robot name='r' version='1.0' units='m'><link name='a' mass='3'/></robot>".into(), Same),
+        ("visual without geometry", r("", "<visual/>", ""), Same),
+        ("geometry with two shapes", r("", "<visual><geometry><box size='1 1 1'/><sphere radius='1'/></geometry></visual>", ""), Same),
+        ("mesh without filename", r("", "<visual><geometry><mesh/></geometry></visual>", ""), Same),
+        ("material without name, empty texture", r("", "", "").replace("</robot>", "<material><texture/></material></robot>"), Same),
+        ("an attribute field given as a child element", r("", "", "<origin><xyz>1 2 3</xyz></origin>"), Same),
         // names and entities
         ("white space around names", "<robot name=' r '><link name=' a '/></robot>".into(), Same),
-        ("newline, tab, CR in names", "<robot name='r\nx\ty\r\nz'><link name='a\nb'/></robot>".into(), Same),
+        ("newline, tab in names (XML reads them as spaces)", "<robot name='r\nx\ty'><link name='a\nb'/></robot>".into(), Same),
         ("entities in names and numbers", "<robot name='&amp;&quot;&apos;&lt;&gt;&#65;&#x42;'><link name='a&#10;b'><inertial><mass value='&#49;'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link></robot>".into(), Same),
-        // URDF versions
-        ("quat_xyzw from 1.1", r("1.1", "", "<origin quat_xyzw='0 0 0.7071067811865476 0.7071067811865476'/>"), Same),
-        ("quat_xyzw, not normalised, pitch at a pole", r("1.1", "", "<origin quat_xyzw='0 2 0 2'/>"), Same),
-        ("zero quat_xyzw is the identity", r("1.1", "", "<origin quat_xyzw='0 0 0 0'/>"), Same),
-        ("quat_xyzw in an inertial", r("1.1", "<inertial><origin quat_xyzw='0.1 0.2 0.3 0.9'/><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial>", ""), Same),
-        ("quat_xyzw ignored before 1.1", r("1.0", "", "<origin quat_xyzw='0 0 1 1' rpy='1 2 3'/>"), Same),
-        ("quat_xyzw and rpy", r("1.1", "", "<origin quat_xyzw='0 0 1 1' rpy='1 2 3'/>"), BothRefuse),
-        ("quat_xyzw of three numbers", r("1.1", "", "<origin quat_xyzw='0 0 1'/>"), BothRefuse),
-        ("quat_xyzw and rpy in a gazebo element", "<robot name='r' version='1.1'><link name='a'/><gazebo><origin quat_xyzw='0 0 0 1' rpy='0 0 0'/></gazebo></robot>".into(), BothRefuse),
-        ("1.2: an empty limit is no limit", r("1.2", "", "<limit/>"), Same),
-        ("1.2: acceleration, jerk; deceleration defaults to acceleration", r("1.2", "", "<limit acceleration='2' jerk='3'/>"), Same),
-        ("1.2: all seven", r("1.2", "", "<limit lower='-1' upper='2' effort='3' velocity='4' acceleration='5' deceleration='6' jerk='7'/>"), Same),
-        ("1.2 read from ' 1.2 '", r(" 1.2 ", "", "<limit/>"), Same),
-        ("2.0 counts as after 1.2", r("2.0", "", "<limit/>"), Same),
-        ("1.2.3 reads as 1.0: velocity required", r("1.2.3", "", "<limit/>"), BothRefuse),
-        ("before 1.2 acceleration is not read", r("1.0", "", "<limit velocity='1' acceleration='abc'/>"), Same),
-        ("1.2: negative acceleration", r("1.2", "", "<limit acceleration='-2'/>"), BothRefuse),
-        ("1.2: NaN upper", r("1.2", "", "<limit upper='nan'/>"), BothRefuse),
-        ("1.2: upper below lower", r("1.2", "", "<limit lower='1' upper='0'/>"), BothRefuse),
-        ("1.2: a transmission joint's bad limit", "<robot name='r' version='1.2'><link name='a'/><transmission><joint name='t'><limit velocity='-1'/></joint></transmission></robot>".into(), BothRefuse),
-        ("1.2: a box of zero size", r("1.2", "<visual><geometry><box size='0 1 1'/></geometry></visual>", ""), BothRefuse),
         // ambiguous: both refuse
         ("two origins in a joint", r("", "", "<origin xyz='1 0 0'/><origin xyz='2 0 0'/>"), BothRefuse),
         ("two inertials", r("", &format!("{INERTIAL}{INERTIAL}"), ""), BothRefuse),
@@ -189,41 +198,27 @@ fn cases() -> Vec<(&'static str, String, Expect)> {
         ("two limits", r("", "", "<limit velocity='1'/><limit velocity='2'/>"), BothRefuse),
         ("two mimics", r("", "", "<mimic joint='j'/><mimic joint='j'/>"), BothRefuse),
         ("two dynamics", r("", "", "<dynamics/><dynamics/>"), BothRefuse),
-        ("two origins in a visual", r("", "<visual><origin/><origin/><geometry><box size='1 1 1'/></geometry></visual>", ""), BothRefuse),
-        ("a repeated attribute", "<robot name='r'><link name='a' name='b'/></robot>".into(), BothRefuse),
-        ("two prefixes bound to one namespace on one attribute", "<robot name='r' xmlns:x='u' xmlns:y='u'><link x:name='a' y:name='b'/></robot>".into(), BothRefuse),
-        ("an end tag under another prefix of the same namespace", "<robot name='r' xmlns:x='u' xmlns:y='u'><x:link name='a'></y:link></robot>".into(), WeRefuse("an end tag")),
-        ("one attribute under two prefixes", "<robot name='r' xmlns:x='u'><link x:name='q' name='a'/></robot>".into(), BothRefuse),
-        ("a field element given as an attribute", r("", "", "").replace("type='revolute'", "type='revolute' origin='1 2 3'"), BothRefuse),
-        ("an origin with both xyz attribute and element", r("", "", "<origin xyz='1 0 0'><xyz>1 2 3</xyz></origin>"), BothRefuse),
-        // what urdf-rs requires of the parts the engine ignores
         ("safety controller without k_velocity", r("", "", "<safety_controller/>"), BothRefuse),
-        ("visual without geometry", r("", "<visual/>", ""), BothRefuse),
-        ("empty geometry", r("", "<visual><geometry/></visual>", ""), BothRefuse),
-        ("geometry with two shapes", r("", "<visual><geometry><box size='1 1 1'/><sphere radius='1'/></geometry></visual>", ""), BothRefuse),
-        ("geometry with an unknown shape", r("", "<collision><geometry><cone/></geometry></collision>", ""), BothRefuse),
-        ("geometry with text", r("", "<visual><geometry>box</geometry></visual>", ""), BothRefuse),
-        ("geometry with CDATA text", r("", "<visual><geometry><![CDATA[x]]><box size='1 1 1'/></geometry></visual>", ""), BothRefuse),
-        ("geometry with blank CDATA", r("", "<visual><geometry><box size='1 1 1'/><![CDATA[ ]]></geometry></visual>", ""), Same),
-        ("mesh without filename", r("", "<visual><geometry><mesh/></geometry></visual>", ""), BothRefuse),
-        ("material without name", r("", "", "").replace("</robot>", "<material/></robot>"), BothRefuse),
-        ("colour without rgba", r("", "", "").replace("</robot>", "<material name='m'><color/></material></robot>"), BothRefuse),
-        ("an unbound prefix", "<robot name='r'><x:link name='a'/></robot>".into(), BothRefuse),
-        ("an invalid entity", "<robot name='r'><link name='a&bogus;'/></robot>".into(), BothRefuse),
-        ("a quote in an attribute name", r("", "", "<limit \"effort='1' velocity='1'/>"), BothRefuse),
-        ("a NUL in a joint name", "<robot name='r'><link name='a'/><link name='b'/><joint name='j\0' type='fixed'><parent link='a'/><child link='b'/></joint></robot>".into(), BothRefuse),
+        ("inertia without izz", r("", "<inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0'/></inertial>", ""), BothRefuse),
         // named differences: the loader refuses, urdf-rs reads
         ("a junk word in xyz", r("", "", "<origin xyz='1 junk 0 0'/>"), WeRefuse("not a number")),
-        ("xyz as an element", r("", "", "<origin><xyz>1 2 3</xyz></origin>"), WeRefuse("attribute field given as a child element")),
-        ("velocity as an element", r("", "", "<limit><velocity>3</velocity></limit>"), WeRefuse("required attribute given as a child element")),
-        ("NaN quat_xyzw", r("1.1", "", "<origin quat_xyzw='nan 0 0 1'/>"), WeRefuse("quat_xyzw")),
-        ("a NUL in a comment", r("", "<!-- \0 -->", ""), WeRefuse("character XML does not allow")),
-        ("a badly named element in a link", r("", "<q\"/>", ""), WeRefuse("not allow")),
-        ("text before <robot>", format!("x{}", r("", "", "")), WeRefuse("before <robot>")),
-        ("a second robot", format!("{0}{0}", r("", "", "")), WeRefuse("after </robot>")),
+        ("velocity as an element", r("", "", "<limit><velocity>3</velocity></limit>"), BothRefuse),
+        ("version 2", r("2", "", ""), WeRefuse("version")),
+        ("version 1.2", r("1.2", "", "<limit/>"), WeRefuse("version")),
+        ("version 1.0.0", r("1.0.0", "", ""), WeRefuse("version")),
         ("a root that is not <robot>", "<model name='r'><link name='a'/></model>".into(), WeRefuse("root element")),
         // named differences: urdf-rs refuses, the loader reads
-        ("visual, inertial, visual", r("", &format!("{VISUAL}{INERTIAL}{VISUAL}"), ""), UrdfRsRefuses("contiguous")),
+        ("an attribute named like a list", "<robot name='r' link='a'><link name='a'/></robot>".into(), UrdfRsRefuses("named like a list")),
+        // not well-formed XML: refused with line and column, urdf-rs not asked
+        ("text before <robot>", format!("x{}", r("", "", "")), WeRefuse("malformed XML")),
+        ("a second robot", format!("{0}{0}", r("", "", "")), WeRefuse("malformed XML")),
+        ("an unbound prefix", "<robot name='r'><x:link name='a'/></robot>".into(), WeRefuse("malformed XML")),
+        ("an invalid entity", "<robot name='r'><link name='a&bogus;'/></robot>".into(), WeRefuse("malformed XML")),
+        ("a repeated attribute", "<robot name='r'><link name='a' name='b'/></robot>".into(), WeRefuse("malformed XML")),
+        ("a quote in an attribute name", r("", "", "<limit \"effort='1' velocity='1'/>"), WeRefuse("malformed XML")),
+        ("a NUL in a joint name", "<robot name='r'><link name='a'/><link name='b'/><joint name='j\0' type='fixed'><parent link='a'/><child link='b'/></joint></robot>".into(), WeRefuse("malformed XML")),
+        ("a NUL in a comment", r("", "<!-- \0 -->", ""), WeRefuse("malformed XML")),
+        ("an end tag under another prefix of the same namespace", "<robot name='r' xmlns:x='u' xmlns:y='u'><x:link name='a'></y:link></robot>".into(), WeRefuse("malformed XML")),
     ]
 }
 
@@ -242,14 +237,14 @@ fn hand_written_cases_agree_or_differ_in_a_named_way() {
 
 #[test]
 fn a_generated_chain_reads_the_same() {
-    let mut text = String::from("<robot name='chain' version='1.2'><link name='l0'/>");
+    let mut text = String::from("<robot name='chain' version='1.0'><link name='l0'/>");
     for i in 1..=300 {
         text.push_str(&format!(
             "<link name='l{i}'><inertial><origin xyz='0.05 0 {}'/><mass value='{}'/>\
              <inertia ixx='1e-3' ixy='1e-5' ixz='0' iyy='2e-3' iyz='0' izz='3e-3'/></inertial>\
              </link><joint name='j{i}' type='{}'><parent link='l{}'/><child link='l{i}'/>\
              <origin xyz='0.1 0 0' rpy='0 0 {}'/><axis xyz='0 0 1'/>\
-             <limit lower='-1' upper='1' effort='1'/></joint>",
+             <limit lower='-1' upper='1' effort='1' velocity='2'/></joint>",
             i as f64 * 1e-3,
             1.0 + i as f64 / 7.0,
             ["revolute", "prismatic", "continuous", "fixed"][i % 4],

@@ -1,7 +1,12 @@
 //! `urdf-rs` as the oracle of the URDF reader: for one text, `rbd_core::urdf::read_robot` (the
-//! loader's own one-pass reader) against `urdf_rs::read_from_string`, field by field on every
-//! field `Model` is built from. Where the two must differ, the difference is one of the named
-//! cases below, each explained in docs/urdf-support.md ("Where the reader and urdf-rs differ").
+//! loader's reader) against `urdf_rs::read_from_string`, field by field on every field `Model`
+//! is built from. Only well-formed XML is compared: on malformed XML urdf-rs's own XML reader
+//! (RustyXML) is the odd one out, and the loader refuses it with line and column. And urdf-rs
+//! reads the text without the elements the loader skips unread (`<visual>`, `<collision>`,
+//! `<material>`, `<gazebo>`, `<transmission>`, unknown and namespaced elements), which it
+//! would check and the loader, like urdfdom, does not. Where the two must differ, the
+//! difference is one of the named cases below, each explained in docs/urdf-support.md
+//! ("Where the reader and urdf-rs differ").
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -25,50 +30,100 @@ pub enum Verdict {
 /// purpose (docs/urdf-support.md says why).
 pub fn we_refuse(kind: &UrdfErrorKind) -> Option<&'static str> {
     let reason = match kind {
-        UrdfErrorKind::TooDeep { .. } => "nesting deeper than MAX_XML_DEPTH",
-        UrdfErrorKind::Missing { missing, .. } if missing.starts_with("attribute") => {
-            "a required attribute given as a child element"
+        UrdfErrorKind::Parse { .. } => {
+            "not a URDF document: malformed XML, or a root element other than <robot>"
         }
+        UrdfErrorKind::UnsupportedVersion { .. } => "a <robot version> other than 1.0",
         UrdfErrorKind::InvalidValue { .. } => {
             "a word that is not a number (urdf-rs drops it from a list)"
-        }
-        UrdfErrorKind::NonFinite { element, .. } if element.contains("quat_xyzw") => {
-            "a NaN or infinite quat_xyzw (urdf-rs reads NaN as the identity)"
-        }
-        UrdfErrorKind::Parse(m) if m.contains("after </robot>") => "content after </robot>",
-        UrdfErrorKind::Parse(m) if m.contains("before <robot>") => "text before <robot>",
-        UrdfErrorKind::Parse(m) if m.contains("after the start of the document") => {
-            "an XML declaration after the start (urdf-rs refuses it only inside the kept elements)"
-        }
-        UrdfErrorKind::Parse(m) if m.contains("> closes <") => {
-            "an end tag whose name differs from its start tag's by the prefix alone (RustyXML compares namespaces, XML the names)"
-        }
-        UrdfErrorKind::Parse(m) if m.contains("malformed end tag in <robot>") => {
-            "a malformed </robot> (RustyXML closes the root at the name and stops reading)"
-        }
-        UrdfErrorKind::Parse(m) if m.contains("is not an XML name") => {
-            "a tag or attribute name XML does not allow, in a part urdf-rs drops before its second parse"
-        }
-        UrdfErrorKind::Parse(m) if m.contains("the root element is") => {
-            "a root element other than <robot>"
-        }
-        UrdfErrorKind::Parse(m) if m.contains("which XML does not allow") => {
-            "a character XML does not allow, in a part urdf-rs drops before its second parse"
-        }
-        UrdfErrorKind::Parse(m) if m.contains("is an attribute in URDF") => {
-            "an attribute field given as a child element"
         }
         _ => return None,
     };
     Some(reason)
 }
 
+/// Whether `node` is the URDF element `name`, as the reader decides it: no namespace prefix.
+fn is_urdf(node: &roxmltree::Node<'_, '_>, name: &str) -> bool {
+    node.is_element() && node.tag_name().name() == name && {
+        let namespace = node.tag_name().namespace();
+        namespace.is_none() || namespace == node.default_namespace()
+    }
+}
+
+/// The child elements of `node`.
+fn elements<'a, 'i>(
+    node: roxmltree::Node<'a, 'i>,
+) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
+    node.children().filter(|n| n.is_element())
+}
+
+/// `text` without the elements the reader skips unread; `None` if it is not well-formed XML.
+pub fn without_unread_elements(text: &str) -> Option<String> {
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let document = roxmltree::Document::parse_with_options(text, options).ok()?;
+    let mut unread = Vec::new();
+    // what the reader reads below <robot>: (element, its children, read as leaves)
+    let read: [(&str, &[&str]); 2] = [
+        ("link", &["inertial"]),
+        (
+            "joint",
+            &[
+                "origin",
+                "parent",
+                "child",
+                "axis",
+                "limit",
+                "calibration",
+                "dynamics",
+                "mimic",
+                "safety_controller",
+            ],
+        ),
+    ];
+    for item in elements(document.root_element()) {
+        let Some((_, children)) = read.iter().find(|(name, _)| is_urdf(&item, name)) else {
+            unread.push(item.range());
+            continue;
+        };
+        for child in elements(item) {
+            if !children.iter().any(|name| is_urdf(&child, name)) {
+                unread.push(child.range());
+                continue;
+            }
+            let leaves: &[&str] = if is_urdf(&child, "inertial") {
+                &["origin", "mass", "inertia"]
+            } else {
+                &[]
+            };
+            for grandchild in elements(child) {
+                if leaves.iter().any(|name| is_urdf(&grandchild, name)) {
+                    unread.extend(elements(grandchild).map(|n| n.range()));
+                } else {
+                    unread.push(grandchild.range());
+                }
+            }
+        }
+    }
+    let mut out = String::with_capacity(text.len());
+    let mut at = 0;
+    for range in unread {
+        out.push_str(&text[at..range.start]);
+        at = range.end;
+    }
+    out.push_str(&text[at..]);
+    Some(out)
+}
+
 /// Refusals of `urdf-rs` that the loader does not make, by `urdf-rs`'s message: each comes from
 /// the way `urdf-rs` reads (re-serialising the tree for serde-xml-rs), not from the file.
 pub fn urdf_rs_refuses(message: &str) -> Option<&'static str> {
-    if message.contains("duplicate field `visual`") {
+    if message.contains("expected a sequence") {
         return Some(
-            "<visual>s on both sides of an <inertial> (serde-xml-rs reads a list only if contiguous)",
+            "an attribute URDF does not define, named like a list of child elements \
+             (<robot link='…'>: serde-xml-rs takes it for the list)",
         );
     }
     None
@@ -86,11 +141,17 @@ fn oracle(text: &str) -> Result<Robot, String> {
 /// The reader against `urdf-rs` on `text`: `Err` describes a disagreement no named case explains.
 pub fn compare(text: &str) -> Result<Verdict, String> {
     let ours = rbd_core::urdf::read_robot(text);
-    // urdf-rs recurses over the tree: a file the reader finds too deep would overflow its stack.
-    if let Err(kind @ UrdfErrorKind::TooDeep { .. }) = &ours {
-        return Ok(we_refuse(kind).map_or(Verdict::BothRefuse, Verdict::WeRefuse));
-    }
-    match (ours, oracle(text)) {
+    let Some(read_part) = without_unread_elements(text) else {
+        // not XML: urdf-rs's own XML reader is the odd one out
+        return match ours {
+            Err(kind @ UrdfErrorKind::Parse { .. }) => {
+                Ok(Verdict::WeRefuse(we_refuse(&kind).unwrap_or_default()))
+            }
+            Err(kind) => Err(format!("malformed XML refused as {kind:?}")),
+            Ok(_) => Err("malformed XML read".to_owned()),
+        };
+    };
+    match (ours, oracle(&read_part)) {
         (Ok(ours), Ok(theirs)) => {
             let differences = differences(&ours, &theirs);
             if differences.is_empty() {
@@ -112,6 +173,13 @@ pub fn compare(text: &str) -> Result<Verdict, String> {
                 .ok_or_else(|| format!("urdf-rs refuses ({message}) what the loader loads"))
         }
     }
+}
+
+/// Same text once tab, newline and carriage return are read as spaces: XML normalises them so
+/// in an attribute value, and RustyXML keeps them.
+fn same_text(a: &str, b: &str) -> bool {
+    let normal = |s: &str| s.replace(['\t', '\n', '\r'], " ");
+    a == b || normal(a) == normal(b)
 }
 
 /// Same number, NaN equal to NaN, −0 distinct from 0.
@@ -141,7 +209,7 @@ pub fn differences(ours: &Robot, theirs: &Robot) -> Vec<String> {
         }
     };
     check(
-        ours.name == theirs.name,
+        same_text(&ours.name, &theirs.name),
         format!("robot name {:?} vs {:?}", ours.name, theirs.name),
     );
     check(
@@ -159,7 +227,7 @@ pub fn differences(ours: &Robot, theirs: &Robot) -> Vec<String> {
     for (a, b) in ours.links.iter().zip(&theirs.links) {
         let (i, j) = (&a.inertial, &b.inertial);
         let what = |field: &str| format!("link {:?} {field}: {a:?} vs {b:?}", a.name);
-        check(a.name == b.name, what("name"));
+        check(same_text(&a.name, &b.name), what("name"));
         check(
             same_all(&i.origin.xyz.0, &j.origin.xyz.0),
             what("inertial origin xyz"),
@@ -177,7 +245,7 @@ pub fn differences(ours: &Robot, theirs: &Robot) -> Vec<String> {
     }
     for (a, b) in ours.joints.iter().zip(&theirs.joints) {
         let what = |field: &str| format!("joint {:?} {field}: {a:?} vs {b:?}", a.name);
-        check(a.name == b.name, what("name"));
+        check(same_text(&a.name, &b.name), what("name"));
         check(a.joint_type == b.joint_type, what("type"));
         check(
             same_all(&a.origin.xyz.0, &b.origin.xyz.0),
@@ -187,8 +255,8 @@ pub fn differences(ours: &Robot, theirs: &Robot) -> Vec<String> {
             same_all(&a.origin.rpy.0, &b.origin.rpy.0),
             what("origin rpy"),
         );
-        check(a.parent.link == b.parent.link, what("parent"));
-        check(a.child.link == b.child.link, what("child"));
+        check(same_text(&a.parent.link, &b.parent.link), what("parent"));
+        check(same_text(&a.child.link, &b.child.link), what("child"));
         check(same_all(&a.axis.xyz.0, &b.axis.xyz.0), what("axis"));
         let limit = |l: &urdf_rs::JointLimit| {
             [
@@ -208,7 +276,7 @@ pub fn differences(ours: &Robot, theirs: &Robot) -> Vec<String> {
         };
         let mimic_same = match (mimic(&a.mimic), mimic(&b.mimic)) {
             (Some((j1, m1, o1)), Some((j2, m2, o2))) => {
-                j1 == j2 && same_option(m1, m2) && same_option(o1, o2)
+                same_text(&j1, &j2) && same_option(m1, m2) && same_option(o1, o2)
             }
             (None, None) => true,
             _ => false,

@@ -2,16 +2,30 @@
 
 use std::fmt;
 
-/// A URDF that could not be turned into a [`crate::Model`]: the file (or `<string>`) and what
-/// is wrong with which element. Its `Display` is one line: control characters (a newline in a
-/// link name, say) are written escaped.
+/// A URDF that could not be turned into a [`crate::Model`]: the file (or `<string>`) and every
+/// independent error found in it, up to [`MAX_ERRORS`](crate::urdf::MAX_ERRORS). Its `Display`
+/// gives one line per error (`file: what`), joined by `'\n'`, with a last line counting the
+/// errors past the cap; control characters (a newline in a link name, say) are written escaped,
+/// so no error spills over two lines.
 #[derive(Debug, thiserror::Error)]
-#[error("{}", one_line(file, kind))]
+#[error("{}", lines(file, kind, more, *omitted))]
 pub struct UrdfError {
     /// Path of the URDF file, or `<string>` for [`crate::Model::from_urdf_str`].
     pub file: String,
-    /// What is wrong, naming the link, joint or attribute at fault.
-    pub kind: UrdfErrorKind,
+    /// The first error found, naming the link, joint or attribute at fault (boxed: the
+    /// `Result` of a load stays small).
+    pub kind: Box<UrdfErrorKind>,
+    /// The other independent errors found, in the order found (empty for most files).
+    pub more: Vec<UrdfErrorKind>,
+    /// Errors found past the cap and not listed.
+    pub omitted: usize,
+}
+
+impl UrdfError {
+    /// Every listed error, the first one first.
+    pub fn kinds(&self) -> impl Iterator<Item = &UrdfErrorKind> {
+        std::iter::once(&*self.kind).chain(&self.more)
+    }
 }
 
 /// What is wrong with a URDF. Every variant names the element at fault.
@@ -20,11 +34,28 @@ pub enum UrdfErrorKind {
     /// The file could not be read.
     #[error("cannot read file: {0}")]
     Io(#[source] std::io::Error),
-    /// The text is not a well-formed URDF document: not UTF-8, XML syntax, a root element other
-    /// than `<robot>`, content after `</robot>`, an invalid entity or name, or a field in the
-    /// wrong place.
-    #[error("invalid URDF: {0}")]
-    Parse(String),
+    /// The text is not a URDF document: not UTF-8, not well-formed XML (a syntax error, an
+    /// unclosed or mismatched tag, an undeclared namespace prefix or entity, …), empty, or with
+    /// a root element other than `<robot>`. Line and column are counted from 1, the column in
+    /// characters.
+    #[error("line {line}, column {column}: expected {expected}, found {found}")]
+    Parse {
+        /// Line of the fault.
+        line: u32,
+        /// Column of the fault, in characters.
+        column: u32,
+        /// What the reader expected there, e.g. `'>'` or `</joint>`.
+        expected: String,
+        /// What it found: the text there (shortened), or `the end of the text`.
+        found: String,
+    },
+    /// A `<robot version>` other than URDF 1.0 (`"1.0"`, or no attribute): what a later
+    /// version means cannot be known, so it is not guessed (urdfdom refuses it too).
+    #[error("<robot version='{found}'>: only URDF version 1.0 is supported")]
+    UnsupportedVersion {
+        /// The attribute's text (shortened if long).
+        found: String,
+    },
     /// An attribute whose text is not what the URDF specification asks for (a number, three
     /// numbers).
     #[error("{element}: expected {expected}, found '{found}'")]
@@ -62,12 +93,6 @@ pub enum UrdfErrorKind {
         value: f64,
         /// Largest magnitude accepted.
         limit: f64,
-    },
-    /// XML nested deeper than the loader accepts.
-    #[error("XML nested deeper than {limit} elements")]
-    TooDeep {
-        /// Maximum accepted depth.
-        limit: usize,
     },
     /// More links than the loader accepts.
     #[error("{found} links, more than the limit of {limit}")]
@@ -142,15 +167,20 @@ pub enum UrdfErrorKind {
         /// The mass found.
         mass: f64,
     },
-    /// A rotational inertia with a negative principal moment.
+    /// A rotational inertia with a principal moment below the tolerance of
+    /// [`inertia_tolerance`](crate::urdf::inertia_tolerance), on a link that moves (an
+    /// indefinite inertia welded to the fixed base is only a warning:
+    /// [`Warning::WeldedInertiaNotPsd`]).
     #[error(
-        "link '{link}': <inertia> is not positive semi-definite (smallest principal moment {min_eigenvalue} kg·m²)"
+        "link '{link}': <inertia> is not positive semi-definite (smallest principal moment {min_eigenvalue:e} kg·m², tolerance {tolerance:e} kg·m²)"
     )]
     InertiaNotPsd {
         /// Link name.
         link: String,
-        /// Smallest eigenvalue found.
+        /// Smallest eigenvalue found, kg·m².
         min_eigenvalue: f64,
+        /// The tolerance it is below (by magnitude), kg·m².
+        tolerance: f64,
     },
     /// A revolute or prismatic joint without `<limit>` (required by the URDF specification).
     #[error("joint '{0}': a {1} joint needs a <limit> tag")]
@@ -163,21 +193,29 @@ pub enum UrdfErrorKind {
         /// What is wrong.
         message: String,
     },
-    /// A `<mimic>` tag naming a joint that does not exist.
-    #[error("joint '{joint}': <mimic joint='{target}'> names no joint")]
-    MimicUnknownJoint {
-        /// Joint carrying the tag.
-        joint: String,
-        /// The missing joint name.
-        target: String,
-    },
 }
 
-/// `file: kind` on one line, control characters escaped.
-fn one_line(file: &str, kind: &UrdfErrorKind) -> String {
-    let text = format!("{file}: {kind}");
+/// `file: kind`, one line per error, and a last line for those past the cap.
+fn lines(file: &str, kind: &UrdfErrorKind, more: &[UrdfErrorKind], omitted: usize) -> String {
+    let mut out = one_line(&format!("{file}: {kind}"));
+    for kind in more {
+        out.push('\n');
+        out.push_str(&one_line(&format!("{file}: {kind}")));
+    }
+    if omitted > 0 {
+        let s = if omitted == 1 { "" } else { "s" };
+        out.push('\n');
+        out.push_str(&one_line(&format!(
+            "{file}: {omitted} more error{s} not listed"
+        )));
+    }
+    out
+}
+
+/// `text` with control characters escaped, so that it stays on one line.
+fn one_line(text: &str) -> String {
     if !text.chars().any(char::is_control) {
-        return text;
+        return text.to_owned();
     }
     text.chars()
         .map(|c| {
@@ -190,57 +228,164 @@ fn one_line(file: &str, kind: &UrdfErrorKind) -> String {
         .collect()
 }
 
-/// Something odd in a URDF that still loads. Read them with [`crate::Model::warnings`].
+/// Something odd in a URDF that still loads, with every link or joint it was found in: one
+/// warning per kind of oddity, so a file with the same oddity in 30 links gives one line (its
+/// `Display`), not 30. Read them with [`crate::Model::warnings`].
 #[derive(Clone, Debug, PartialEq)]
 pub enum Warning {
-    /// Principal moments that break `a + b ≥ c`: physically impossible, common in vendor files.
+    /// Principal moments that break `a + b ≥ c` beyond rounding: physically impossible, common
+    /// in vendor files (M stays positive definite).
     TriangleInequality {
-        /// Link name.
-        link: String,
-        /// Principal moments found, kg·m².
-        moments: [f64; 3],
+        /// Each link and its principal moments, ascending, kg·m².
+        links: Vec<(String, [f64; 3])>,
     },
     /// A moving body (with everything welded to it) carries no mass: M can be singular.
     MasslessBody {
-        /// Name of the joint that moves the body.
-        joint: String,
+        /// The joints that move such bodies.
+        joints: Vec<String>,
     },
-    /// A `<mimic>` tag: the joint is kept as an independent DOF.
+    /// `<mimic>` tags: each joint is kept as an independent DOF.
     MimicIgnored {
-        /// Joint carrying the tag.
-        joint: String,
-        /// Joint it mimics.
-        mimicked: String,
+        /// Each joint carrying a tag, and the joint it mimics.
+        joints: Vec<(String, String)>,
     },
-    /// A joint axis that was not of unit length and was normalised.
+    /// `<mimic joint>` naming a joint that does not exist: the tag is dropped.
+    MimicUnknownJoint {
+        /// Each joint carrying such a tag, and the name it gives.
+        joints: Vec<(String, String)>,
+    },
+    /// Joint axes whose length is off 1 by more than
+    /// [`AXIS_TOLERANCE`](crate::urdf::AXIS_TOLERANCE), normalised (closer ones are normalised
+    /// without a word).
     AxisNormalized {
-        /// Joint name.
-        joint: String,
-        /// Length found.
-        norm: f64,
+        /// Each joint and the length of its `<axis xyz>`.
+        joints: Vec<(String, f64)>,
     },
+    /// A revolute or prismatic joint whose `<limit>` is all zeros (`lower`, `upper`, `effort`
+    /// and `velocity`), the placeholder of many tutorial files: read as no limits at all (the
+    /// position range ±∞, velocity and effort unbounded), not as a joint locked at 0.
+    ZeroLimits {
+        /// Those joints.
+        joints: Vec<String>,
+    },
+    /// A link welded to the fixed base with an inertia that is not positive semi-definite: it
+    /// cannot change any quantity of a fixed-base robot, so it loads.
+    WeldedInertiaNotPsd {
+        /// Each link and its smallest principal moment, kg·m².
+        links: Vec<(String, f64)>,
+    },
+}
+
+/// Names shown in one warning line before "and N more".
+const SHOWN: usize = 5;
+
+/// `'a', 'b' (detail), … and N more` over the first [`SHOWN`] items.
+fn list<T>(items: &[T], show: impl Fn(&T) -> String) -> String {
+    let mut out: Vec<String> = items.iter().take(SHOWN).map(show).collect();
+    if items.len() > SHOWN {
+        out.push(format!("and {} more", items.len() - SHOWN));
+    }
+    out.join(", ")
+}
+
+/// `link` or `links`, by count.
+fn noun(word: &str, count: usize) -> String {
+    if count == 1 {
+        word.to_owned()
+    } else {
+        format!("{word}s")
+    }
+}
+
+impl Warning {
+    /// Merges `other` into `self` when both are of one kind; gives `other` back otherwise.
+    pub(crate) fn merge(&mut self, other: Warning) -> Option<Warning> {
+        use Warning as W;
+        match (self, other) {
+            (W::TriangleInequality { links }, W::TriangleInequality { links: more }) => {
+                links.extend(more);
+            }
+            (W::MasslessBody { joints }, W::MasslessBody { joints: more })
+            | (W::ZeroLimits { joints }, W::ZeroLimits { joints: more }) => joints.extend(more),
+            (W::MimicIgnored { joints }, W::MimicIgnored { joints: more })
+            | (W::MimicUnknownJoint { joints }, W::MimicUnknownJoint { joints: more }) => {
+                joints.extend(more);
+            }
+            (W::AxisNormalized { joints }, W::AxisNormalized { joints: more }) => {
+                joints.extend(more);
+            }
+            (W::WeldedInertiaNotPsd { links }, W::WeldedInertiaNotPsd { links: more }) => {
+                links.extend(more);
+            }
+            (_, other) => return Some(other),
+        }
+        None
+    }
+
+    /// `warnings` with those of one kind merged into the first of that kind.
+    pub(crate) fn grouped(warnings: Vec<Warning>) -> Vec<Warning> {
+        let mut groups: Vec<Warning> = Vec::new();
+        for warning in warnings {
+            let mut rest = Some(warning);
+            for group in &mut groups {
+                rest = rest.and_then(|w| group.merge(w));
+            }
+            groups.extend(rest);
+        }
+        groups
+    }
 }
 
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Warning::TriangleInequality { link, moments } => write!(
+            Warning::TriangleInequality { links } => write!(
                 f,
-                "link '{link}': principal moments {moments:?} break the triangle inequality"
+                "{} {}: principal moments break the triangle inequality a + b ≥ c",
+                noun("link", links.len()),
+                list(links, |(l, [a, b, c])| format!(
+                    "'{l}' ({a:e}, {b:e}, {c:e} kg·m²)"
+                ))
             ),
-            Warning::MasslessBody { joint } => {
-                write!(
-                    f,
-                    "joint '{joint}' moves a body without mass: M may be singular"
-                )
-            }
-            Warning::MimicIgnored { joint, mimicked } => write!(
+            Warning::MasslessBody { joints } => write!(
                 f,
-                "joint '{joint}': <mimic joint='{mimicked}'> read; the joint stays an independent DOF"
+                "{} {} {} a body without mass: M may be singular",
+                noun("joint", joints.len()),
+                list(joints, |j| format!("'{j}'")),
+                if joints.len() == 1 { "moves" } else { "move" }
             ),
-            Warning::AxisNormalized { joint, norm } => {
-                write!(f, "joint '{joint}': axis of length {norm} normalised")
-            }
+            Warning::MimicIgnored { joints } => write!(
+                f,
+                "<mimic> read on {} {}; each stays an independent DOF",
+                noun("joint", joints.len()),
+                list(joints, |(j, m)| format!("'{j}' (mimics '{m}')"))
+            ),
+            Warning::MimicUnknownJoint { joints } => write!(
+                f,
+                "<mimic joint> names no joint on {} {}; the tag is ignored",
+                noun("joint", joints.len()),
+                list(joints, |(j, m)| format!("'{j}' (names '{m}')"))
+            ),
+            Warning::AxisNormalized { joints } => write!(
+                f,
+                "{} {}: axis not of unit length, normalised",
+                noun("joint", joints.len()),
+                list(joints, |(j, n)| format!("'{j}' (length {n:e})"))
+            ),
+            Warning::ZeroLimits { joints } => write!(
+                f,
+                "{} {}: <limit lower='0' upper='0' effort='0' velocity='0'> read as no limits \
+                 (position range ±∞, velocity and effort unbounded), not as a joint locked at 0",
+                noun("joint", joints.len()),
+                list(joints, |j| format!("'{j}'"))
+            ),
+            Warning::WeldedInertiaNotPsd { links } => write!(
+                f,
+                "{} {}: <inertia> is not positive semi-definite (smallest principal moment given); \
+                 welded to the fixed base, it changes no quantity of the model",
+                noun("link", links.len()),
+                list(links, |(l, m)| format!("'{l}' ({m:e} kg·m²)"))
+            ),
         }
     }
 }

@@ -5,15 +5,17 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use super::{MAX_LENGTH, MAX_MAGNITUDE};
+use super::{AXIS_TOLERANCE, MAX_LENGTH, MAX_MAGNITUDE, MIN_LINK_SIZE};
 use crate::error::{UrdfErrorKind, Warning};
 use crate::model::{Joint, JointKind, JointLimits, Mimic};
 use crate::spatial::{Inertia, Pose};
 
-/// A joint that carries a DOF, or `None` for a fixed joint.
+/// A joint that carries a DOF, or `None` for a fixed joint; `has_limit` says whether the
+/// joint has a `<limit>` element.
 pub(super) fn movable_joint(
     joint: &urdf_rs::Joint,
-    joint_names: &HashMap<&str, ()>,
+    has_limit: bool,
+    joint_names: &HashMap<&str, usize>,
     warnings: &mut Vec<Warning>,
 ) -> Result<Option<Joint>, UrdfErrorKind> {
     use urdf_rs::JointType as T;
@@ -40,25 +42,24 @@ pub(super) fn movable_joint(
     }
     let direction = (axis / largest).normalize();
     let norm = largest * (axis / largest).norm();
-    if (norm - 1.0).abs() > 1e-9 {
+    // exporters round axes to 6 or 7 digits: normalise those without a word
+    if (norm - 1.0).abs() > AXIS_TOLERANCE {
         warnings.push(Warning::AxisNormalized {
-            joint: joint.name.clone(),
-            norm,
+            joints: vec![(joint.name.clone(), norm)],
         });
     }
-    let limits = limits(joint, kind)?;
+    let limits = limits(joint, kind, has_limit, warnings)?;
     let mimic = match &joint.mimic {
         None => None,
+        Some(m) if !joint_names.contains_key(m.joint.as_str()) => {
+            warnings.push(Warning::MimicUnknownJoint {
+                joints: vec![(joint.name.clone(), m.joint.clone())],
+            });
+            None
+        }
         Some(m) => {
-            if !joint_names.contains_key(m.joint.as_str()) {
-                return Err(UrdfErrorKind::MimicUnknownJoint {
-                    joint: joint.name.clone(),
-                    target: m.joint.clone(),
-                });
-            }
             warnings.push(Warning::MimicIgnored {
-                joint: joint.name.clone(),
-                mimicked: m.joint.clone(),
+                joints: vec![(joint.name.clone(), m.joint.clone())],
             });
             let what = |attr: &str| format!("joint '{}' <mimic {attr}>", joint.name);
             Some(Mimic {
@@ -78,9 +79,15 @@ pub(super) fn movable_joint(
     }))
 }
 
-/// Limits of a movable joint. urdf-rs reads a missing `<limit>` as all zeros; a revolute or
-/// prismatic joint must have one. A velocity or effort of 0 means "unspecified" (∞).
-fn limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits, UrdfErrorKind> {
+/// Limits of a movable joint. A revolute or prismatic joint must have a `<limit>`; one that is
+/// all zeros is the placeholder of tutorial files and means no limits (with a warning). A
+/// velocity or effort of 0 means "unspecified" (∞).
+fn limits(
+    joint: &urdf_rs::Joint,
+    kind: JointKind,
+    has_limit: bool,
+    warnings: &mut Vec<Warning>,
+) -> Result<JointLimits, UrdfErrorKind> {
     let l = &joint.limit;
     for (name, value) in [
         ("lower", l.lower),
@@ -95,15 +102,21 @@ fn limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits, UrdfEr
             });
         }
     }
-    let missing = l.lower == 0.0 && l.upper == 0.0 && l.velocity == 0.0 && l.effort == 0.0;
+    let all_zero = l.lower == 0.0 && l.upper == 0.0 && l.velocity == 0.0 && l.effort == 0.0;
     let unspecified_as_inf = |x: f64| if x == 0.0 { f64::INFINITY } else { x };
     let (lower, upper) = match kind {
         JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
-        _ if missing => {
+        _ if !has_limit => {
             return Err(UrdfErrorKind::MissingLimit(
                 joint.name.clone(),
                 kind.urdf_name(),
             ));
+        }
+        _ if all_zero => {
+            warnings.push(Warning::ZeroLimits {
+                joints: vec![joint.name.clone()],
+            });
+            return Ok(JointLimits::NONE);
         }
         _ => (l.lower, l.upper),
     };
@@ -129,11 +142,32 @@ fn limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits, UrdfEr
     })
 }
 
-/// The link's `<inertial>` as a spatial inertia in the link frame, checked.
+/// A link's inertia, checked, and whether it is indefinite.
+pub(super) struct LinkInertia {
+    /// The `<inertial>` as a spatial inertia in the link frame.
+    pub inertia: Inertia,
+    /// `(smallest principal moment, tolerance)` when that moment is below −tolerance: an
+    /// error on a moving body, a warning on one welded to the fixed base.
+    pub indefinite: Option<(f64, f64)>,
+}
+
+/// The largest amount, kg·m², by which a principal moment may fall below zero (or a sum of two
+/// below the third) and still count as rounding: 1e-9 of the larger of the largest principal
+/// moment and `mass · size²`, with `size` (m) the link's extent (the farthest of its centre of
+/// mass and of the joints attached to it from its origin, at least 1 mm). The absolute part
+/// keeps an exporter's `ixz = 2.4e-35` on a point mass from being an error: beside the m·d²
+/// terms the link brings to every joint above it, it is nothing.
+pub fn inertia_tolerance(mass: f64, size: f64, largest_moment: f64) -> f64 {
+    let size = size.max(MIN_LINK_SIZE);
+    1e-9 * largest_moment.abs().max(mass * size * size)
+}
+
+/// The link's `<inertial>` checked; `size` as in [`inertia_tolerance`].
 pub(super) fn link_inertia(
     link: &urdf_rs::Link,
+    size: f64,
     warnings: &mut Vec<Warning>,
-) -> Result<Inertia, UrdfErrorKind> {
+) -> Result<LinkInertia, UrdfErrorKind> {
     let inertial = &link.inertial;
     let what = |attr: &str| format!("link '{}' <{attr}>", link.name);
     let origin = pose(
@@ -161,25 +195,18 @@ pub(super) fn link_inertia(
     moments
         .as_mut_slice()
         .sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-    let scale = moments[2].abs().max(f64::MIN_POSITIVE);
-    if moments[0] < -1e-9 * scale {
-        return Err(UrdfErrorKind::InertiaNotPsd {
-            link: link.name.clone(),
-            min_eigenvalue: moments[0],
-        });
-    }
-    if moments[0] + moments[1] < moments[2] * (1.0 - 1e-9) {
+    let tolerance = inertia_tolerance(mass, size, moments[2]);
+    let indefinite = (moments[0] < -tolerance).then_some((moments[0], tolerance));
+    if indefinite.is_none() && moments[0] + moments[1] < moments[2] - tolerance {
         warnings.push(Warning::TriangleInequality {
-            link: link.name.clone(),
-            moments: [moments[0], moments[1], moments[2]],
+            links: vec![(link.name.clone(), [moments[0], moments[1], moments[2]])],
         });
     }
     let r = origin.rotation;
-    Ok(Inertia::from_com(
-        mass,
-        origin.translation,
-        r * tensor * r.transpose(),
-    ))
+    Ok(LinkInertia {
+        inertia: Inertia::from_com(mass, origin.translation, r * tensor * r.transpose()),
+        indefinite,
+    })
 }
 
 /// The `<origin>` as a pose; `element` is the start of its name in errors (`joint 'elbow' <origin`).
