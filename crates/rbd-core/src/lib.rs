@@ -9,7 +9,8 @@
 //! Algorithms are free functions `f(&model, &mut data, q, v, …)` that allocate nothing.
 //!
 //! Units are SI; joint-space vectors are in [`Model::joint_names`] order (depth-first over the
-//! URDF tree, children in file order). Spatial vectors are `[linear; angular]`.
+//! URDF tree, children in file order, or in Pinocchio's order with [`urdf::LoadOptions`]).
+//! Spatial vectors are `[linear; angular]`.
 //! Internally the names follow Featherstone's RBDA: `S` motion subspace, `ⁱX_λ` the transform
 //! from parent λ to body i (here [`Pose::inv_act_motion`] of `data.joint_poses[i]`).
 //!
@@ -52,6 +53,7 @@ pub use kinematics::{
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
 pub use spatial::{Force, Inertia, Motion, Pose};
+pub use urdf::{JointOrder, LoadOptions};
 
 pub use faer;
 pub use nalgebra;

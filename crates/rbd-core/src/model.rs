@@ -3,7 +3,8 @@
 //! Bodies are numbered in topological order: body 0 is the fixed base (the URDF root link and
 //! every link welded to it), bodies `1..=nv` each carry one joint, and `parent(i) < i`. Joint
 //! (DOF) `j` moves body `j + 1`; every joint-space vector is in that order, which is the
-//! depth-first order of the URDF tree with children in file order.
+//! depth-first order of the URDF tree with children in file order (or by joint name, as in
+//! Pinocchio: [`JointOrder`](crate::urdf::JointOrder)).
 
 use nalgebra::Vector3;
 

@@ -139,14 +139,12 @@ fn parse_inertial(link: &Element<'_, '_, '_>) -> Result<Inertial, UrdfErrorKind>
     let Some(inertial) = link.child("inertial", "inertial")? else {
         return Ok(Inertial::default());
     };
-    let origin = match inertial.child("origin", "inertial origin")? {
-        Some(origin) => parse_pose(&origin)?,
-        None => Pose::default(),
-    };
+    let origin = inertial.child("origin", "inertial origin")?;
+    let origin = origin.as_ref().map(parse_pose).transpose()?;
     let mass = inertial.required_child("mass", "inertial mass")?;
     let i = inertial.required_child("inertia", "inertial inertia")?;
     Ok(Inertial {
-        origin,
+        origin: origin.unwrap_or_default(),
         mass: Mass {
             value: mass.required_number("value")?,
         },
@@ -186,58 +184,14 @@ fn parse_joint(node: Node<'_, '_>, errors: &mut Errors) -> (Joint, bool) {
     };
     let parent = errors.ok(link_of("parent"));
     let child = errors.ok(link_of("child"));
-    let origin = errors.ok(joint
-        .child("origin", "origin")
-        .and_then(|origin| origin.map_or(Ok(Pose::default()), |origin| parse_pose(&origin))));
-    let axis = errors.ok(joint.child("axis", "axis").and_then(|axis| match axis {
-        Some(axis) => axis.required_vec3("xyz"),
-        None => Ok(Axis::default().xyz),
-    }));
-    let limit = errors.ok(joint.child("limit", "limit"));
+    let origin = errors.ok(joint.optional("origin", parse_pose)).flatten();
+    let axis = errors.ok(joint.optional("axis", |axis| axis.required_vec3("xyz")));
+    let limit = errors.ok(joint.optional("limit", parse_limit));
     let has_limit = matches!(limit, Some(Some(_)));
-    let limit = limit
-        .flatten()
-        .and_then(|limit| errors.ok(parse_limit(&limit)));
-    let mut optional = |element: &'static str| errors.ok(joint.child(element, element)).flatten();
-    let calibration = optional("calibration");
-    let dynamics = optional("dynamics");
-    let mimic = optional("mimic");
-    let safety = optional("safety_controller");
-    let calibration = calibration.and_then(|c| {
-        errors.ok((|| {
-            Ok(Calibration {
-                rising: c.number("rising")?,
-                falling: c.number("falling")?,
-            })
-        })())
-    });
-    let dynamics = dynamics.and_then(|d| {
-        errors.ok((|| {
-            Ok(Dynamics {
-                damping: d.number_or_zero("damping")?,
-                friction: d.number_or_zero("friction")?,
-            })
-        })())
-    });
-    let mimic = mimic.and_then(|m| {
-        errors.ok((|| {
-            Ok(Mimic {
-                joint: m.required_text("joint")?.to_owned(),
-                multiplier: m.number("multiplier")?,
-                offset: m.number("offset")?,
-            })
-        })())
-    });
-    let safety_controller = safety.and_then(|s| {
-        errors.ok((|| {
-            Ok(SafetyController {
-                soft_lower_limit: s.number_or_zero("soft_lower_limit")?,
-                soft_upper_limit: s.number_or_zero("soft_upper_limit")?,
-                k_position: s.number_or_zero("k_position")?,
-                k_velocity: s.required_number("k_velocity")?,
-            })
-        })())
-    });
+    let calibration = errors.ok(joint.optional("calibration", parse_calibration));
+    let dynamics = errors.ok(joint.optional("dynamics", parse_dynamics));
+    let mimic = errors.ok(joint.optional("mimic", parse_mimic));
+    let safety_controller = errors.ok(joint.optional("safety_controller", parse_safety));
     let joint = Joint {
         name: name.unwrap_or_default().to_owned(),
         joint_type: joint_type.unwrap_or(JointType::Fixed),
@@ -248,14 +202,14 @@ fn parse_joint(node: Node<'_, '_>, errors: &mut Errors) -> (Joint, bool) {
         child: LinkName {
             link: child.unwrap_or_default(),
         },
-        axis: Axis {
-            xyz: axis.unwrap_or_default(),
-        },
-        limit: limit.unwrap_or_default(),
-        calibration,
-        dynamics,
-        mimic,
-        safety_controller,
+        axis: axis
+            .flatten()
+            .map_or_else(Axis::default, |xyz| Axis { xyz }),
+        limit: limit.flatten().unwrap_or_default(),
+        calibration: calibration.flatten(),
+        dynamics: dynamics.flatten(),
+        mimic: mimic.flatten(),
+        safety_controller: safety_controller.flatten(),
     };
     (joint, has_limit)
 }
@@ -287,6 +241,37 @@ fn parse_limit(limit: &Element<'_, '_, '_>) -> Result<JointLimit, UrdfErrorKind>
         effort: limit.number_or_zero("effort")?,
         velocity: limit.required_number("velocity")?,
         ..JointLimit::default()
+    })
+}
+
+fn parse_calibration(calibration: &Element<'_, '_, '_>) -> Result<Calibration, UrdfErrorKind> {
+    Ok(Calibration {
+        rising: calibration.number("rising")?,
+        falling: calibration.number("falling")?,
+    })
+}
+
+fn parse_dynamics(dynamics: &Element<'_, '_, '_>) -> Result<Dynamics, UrdfErrorKind> {
+    Ok(Dynamics {
+        damping: dynamics.number_or_zero("damping")?,
+        friction: dynamics.number_or_zero("friction")?,
+    })
+}
+
+fn parse_mimic(mimic: &Element<'_, '_, '_>) -> Result<Mimic, UrdfErrorKind> {
+    Ok(Mimic {
+        joint: mimic.required_text("joint")?.to_owned(),
+        multiplier: mimic.number("multiplier")?,
+        offset: mimic.number("offset")?,
+    })
+}
+
+fn parse_safety(safety: &Element<'_, '_, '_>) -> Result<SafetyController, UrdfErrorKind> {
+    Ok(SafetyController {
+        soft_lower_limit: safety.number_or_zero("soft_lower_limit")?,
+        soft_upper_limit: safety.number_or_zero("soft_upper_limit")?,
+        k_position: safety.number_or_zero("k_position")?,
+        k_velocity: safety.required_number("k_velocity")?,
     })
 }
 
@@ -368,6 +353,15 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
             });
         }
         Ok(found)
+    }
+
+    /// The child element `name` of a `<joint>` read by `read`, if there is one.
+    fn optional<T>(
+        &self,
+        name: &'static str,
+        read: impl FnOnce(&Self) -> Result<T, UrdfErrorKind>,
+    ) -> Result<Option<T>, UrdfErrorKind> {
+        self.child(name, name)?.as_ref().map(read).transpose()
     }
 
     fn required_child(&self, name: &str, path: &'static str) -> Result<Self, UrdfErrorKind> {
