@@ -1,4 +1,5 @@
-//! Any bytes → `Model::from_urdf_str`: an error, or a model that passes the dynamics
+//! Any bytes → `Model::from_urdf_str`: an error (one line per independent error), or a model
+//! that passes the dynamics
 //! identities (`tests/common/identities.rs`: M symmetric; with M positive definite,
 //! RNEA = M a + N and ABA ∘ RNEA = id). Every input the loader reads is also read by
 //! `urdf_rs::read_from_string`, the reader's oracle (`tests/common/oracle.rs`): both must read
@@ -47,7 +48,8 @@ fuzz_target!(|bytes: &[u8]| {
     match Model::from_urdf_str(text) {
         Err(e) => {
             let message = e.to_string();
-            assert!(!message.contains('\n'), "multi-line error: {message:?}");
+            let lines = e.kinds().count() + usize::from(e.omitted > 0);
+            assert_eq!(message.split('\n').count(), lines, "{message:?}");
         }
         Ok(model) => {
             if let Err(why) = identities::check_dynamics(&model, &STATE) {
