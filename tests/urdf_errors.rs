@@ -530,7 +530,8 @@ fn several_errors(file: &str) -> rbd_core::UrdfError {
 fn every_independent_error_is_reported_one_line_each() {
     let e = several_errors("seven-errors.urdf");
     let kinds: Vec<&UrdfErrorKind> = e.kinds().collect();
-    let expected: [(&str, fn(&UrdfErrorKind) -> bool); 7] = [
+    type Check = fn(&UrdfErrorKind) -> bool;
+    let expected: [(&str, Check); 7] = [
         (
             "link1 negative mass",
             |k| matches!(k, K::NegativeMass { link, .. } if link == "link1"),
