@@ -13,10 +13,22 @@ use crate::error::{UrdfErrorKind, Warning};
 use crate::model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, Model};
 use crate::spatial::{Inertia, Pose};
 
+/// Index of each name; the names given more than once.
+fn index<'r>(names: impl Iterator<Item = &'r str>) -> (HashMap<&'r str, usize>, Vec<&'r str>) {
+    let mut index = HashMap::new();
+    let mut repeated = Vec::new();
+    for (i, name) in names.enumerate() {
+        if index.insert(name, i).is_some() {
+            repeated.push(name);
+        }
+    }
+    (index, repeated)
+}
+
 /// The kinematic tree of a robot whose names are consistent.
-struct Tree {
+struct Tree<'r> {
     /// Index of each link by name.
-    link_index: HashMap<String, usize>,
+    link_index: HashMap<&'r str, usize>,
     /// The root link.
     root: usize,
     /// Per link, the joints whose parent it is, in walking order.
@@ -41,15 +53,24 @@ pub(super) fn build(text: &str, options: LoadOptions) -> Result<Model, Errors> {
         });
         return Err(errors);
     }
+    let (link_index, repeated_links) = index(robot.links.iter().map(|l| l.name.as_str()));
+    let (joint_index, repeated_joints) = index(robot.joints.iter().map(|j| j.name.as_str()));
     // The tree only when every name was read: a joint that lost its <child> to an error
     // would make its link a second root, an error that is not the file's.
     let tree = if errors.is_empty() {
-        tree(robot, options, &mut errors)
+        let repeated = (repeated_links, repeated_joints);
+        tree(robot, link_index, repeated, options, &mut errors)
     } else {
         None
     };
     let mut warnings = Vec::new();
-    let (link_inertias, joints) = validate(&parsed, tree.as_ref(), &mut errors, &mut warnings);
+    let (link_inertias, joints) = validate(
+        &parsed,
+        tree.as_ref(),
+        &joint_index,
+        &mut errors,
+        &mut warnings,
+    );
     let Some(tree) = tree.filter(|_| errors.is_empty()) else {
         return Err(errors);
     };
@@ -74,19 +95,19 @@ pub(super) fn build(text: &str, options: LoadOptions) -> Result<Model, Errors> {
 
 /// Unique names, every joint between two existing links, one parent per link, one root, no
 /// cycle; each fault found is kept, and `None` returned if there was one.
-fn tree(robot: &urdf_rs::Robot, options: LoadOptions, errors: &mut Errors) -> Option<Tree> {
+fn tree<'r>(
+    robot: &'r urdf_rs::Robot,
+    link_index: HashMap<&'r str, usize>,
+    (repeated_links, repeated_joints): (Vec<&str>, Vec<&str>),
+    options: LoadOptions,
+    errors: &mut Errors,
+) -> Option<Tree<'r>> {
     let before = errors.count();
-    let mut link_index = HashMap::with_capacity(robot.links.len());
-    for (i, link) in robot.links.iter().enumerate() {
-        if link_index.insert(link.name.clone(), i).is_some() {
-            errors.push(UrdfErrorKind::DuplicateLink(link.name.clone()));
-        }
+    for link in repeated_links {
+        errors.push(UrdfErrorKind::DuplicateLink(link.to_owned()));
     }
-    let mut joint_names = HashMap::with_capacity(robot.joints.len());
-    for joint in &robot.joints {
-        if joint_names.insert(joint.name.as_str(), ()).is_some() {
-            errors.push(UrdfErrorKind::DuplicateJoint(joint.name.clone()));
-        }
+    for joint in repeated_joints {
+        errors.push(UrdfErrorKind::DuplicateJoint(joint.to_owned()));
     }
     let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
     let mut child_joints: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
@@ -152,7 +173,7 @@ fn tree(robot: &urdf_rs::Robot, options: LoadOptions, errors: &mut Errors) -> Op
     while let Some(link) = stack.pop() {
         for &j in &child_joints[link] {
             let joint = &robot.joints[j];
-            let child = link_index[&joint.child.link];
+            let child = link_index[joint.child.link.as_str()];
             reached[child] = true;
             welded_to_base[child] =
                 welded_to_base[link] && joint.joint_type == urdf_rs::JointType::Fixed;
@@ -176,12 +197,13 @@ fn tree(robot: &urdf_rs::Robot, options: LoadOptions, errors: &mut Errors) -> Op
 /// the tree shows the link welded to the fixed base.
 fn validate(
     parsed: &Parsed,
-    tree: Option<&Tree>,
+    tree: Option<&Tree<'_>>,
+    joint_index: &HashMap<&str, usize>,
     errors: &mut Errors,
     warnings: &mut Vec<Warning>,
 ) -> (Vec<Inertia>, Vec<(Pose, Option<Joint>)>) {
     let robot = &parsed.robot;
-    let sizes = link_sizes(robot);
+    let sizes = link_sizes(robot, tree.map(|t| &t.link_index));
     let mut inertias = Vec::with_capacity(robot.links.len());
     for (l, link) in robot.links.iter().enumerate() {
         if !parsed.link_read[l] {
@@ -207,26 +229,19 @@ fn validate(
         }
         inertias.push(checked.inertia);
     }
-    let joint_names: HashMap<&str, usize> = robot
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(j, joint)| (joint.name.as_str(), j))
-        .collect();
     let mut joints = Vec::with_capacity(robot.joints.len());
     for (j, joint) in robot.joints.iter().enumerate() {
         if !parsed.joint_read[j] {
             joints.push((Pose::IDENTITY, None));
             continue;
         }
-        let origin = errors.ok(pose(
-            &joint.origin,
-            &format!("joint '{}' <origin", joint.name),
-        ));
+        let origin = errors.ok(pose(&joint.origin, &|| {
+            format!("joint '{}' <origin", joint.name)
+        }));
         let movable = errors.ok(movable_joint(
             joint,
             parsed.has_limit[j],
-            &joint_names,
+            joint_index,
             warnings,
         ));
         joints.push((origin.unwrap_or(Pose::IDENTITY), movable.flatten()));
@@ -236,7 +251,7 @@ fn validate(
 
 /// Per link, its extent for [`inertia_tolerance`](super::inertia_tolerance): the largest
 /// distance from its origin to its centre of mass or to a joint attached to it (m).
-fn link_sizes(robot: &urdf_rs::Robot) -> Vec<f64> {
+fn link_sizes(robot: &urdf_rs::Robot, link_index: Option<&HashMap<&str, usize>>) -> Vec<f64> {
     let length = |xyz: [f64; 3]| {
         let l = Vector3::from(xyz).norm();
         if l.is_finite() { l } else { 0.0 }
@@ -246,12 +261,10 @@ fn link_sizes(robot: &urdf_rs::Robot) -> Vec<f64> {
         .iter()
         .map(|link| length(link.inertial.origin.xyz.0))
         .collect();
-    let index: HashMap<&str, usize> = robot
-        .links
-        .iter()
-        .enumerate()
-        .map(|(i, link)| (link.name.as_str(), i))
-        .collect();
+    // without a tree the names may not be unique: the sizes are then only the links' own
+    let Some(index) = link_index else {
+        return sizes;
+    };
     for joint in &robot.joints {
         let offset = length(joint.origin.xyz.0);
         // the joint sits at `offset` from its parent link's origin (and at its child's)
@@ -266,7 +279,7 @@ fn link_sizes(robot: &urdf_rs::Robot) -> Vec<f64> {
 /// together.
 fn walk(
     robot: &urdf_rs::Robot,
-    tree: &Tree,
+    tree: &Tree<'_>,
     link_inertias: &[Inertia],
     mut joints: Vec<(Pose, Option<Joint>)>,
 ) -> Model {
@@ -302,7 +315,7 @@ fn walk(
     };
     visit_link(&mut model, &mut stack, tree.root, 0, Pose::IDENTITY);
     while let Some((j, parent_body, parent_placement)) = stack.pop() {
-        let child = tree.link_index[&robot.joints[j].child.link];
+        let child = tree.link_index[robot.joints[j].child.link.as_str()];
         let (origin, movable) = &mut joints[j];
         let joint_frame = parent_placement.compose(origin);
         match movable.take() {

@@ -31,10 +31,9 @@ pub(super) fn movable_joint(
             });
         }
     };
-    let axis = finite3(
-        joint.axis.xyz.0,
-        &format!("joint '{}' <axis xyz>", joint.name),
-    )?;
+    let axis = finite3(joint.axis.xyz.0, &|| {
+        format!("joint '{}' <axis xyz>", joint.name)
+    })?;
     // Scale by the largest component first: the norm of (1e200, 1e200, 0) overflows.
     let largest = axis.amax();
     if largest < 1e-12 {
@@ -64,8 +63,8 @@ pub(super) fn movable_joint(
             let what = |attr: &str| format!("joint '{}' <mimic {attr}>", joint.name);
             Some(Mimic {
                 joint: m.joint.clone(),
-                multiplier: finite(m.multiplier.unwrap_or(1.0), &what("multiplier"))?,
-                offset: finite(m.offset.unwrap_or(0.0), &what("offset"))?,
+                multiplier: finite(m.multiplier.unwrap_or(1.0), &|| what("multiplier"))?,
+                offset: finite(m.offset.unwrap_or(0.0), &|| what("offset"))?,
             })
         }
     };
@@ -170,11 +169,10 @@ pub(super) fn link_inertia(
 ) -> Result<LinkInertia, UrdfErrorKind> {
     let inertial = &link.inertial;
     let what = |attr: &str| format!("link '{}' <{attr}>", link.name);
-    let origin = pose(
-        &inertial.origin,
-        &format!("link '{}' <inertial origin", link.name),
-    )?;
-    let mass = bounded(inertial.mass.value, &what("mass value"), MAX_MAGNITUDE)?;
+    let origin = pose(&inertial.origin, &|| {
+        format!("link '{}' <inertial origin", link.name)
+    })?;
+    let mass = bounded(inertial.mass.value, &|| what("mass value"), MAX_MAGNITUDE)?;
     if mass < 0.0 {
         return Err(UrdfErrorKind::NegativeMass {
             link: link.name.clone(),
@@ -187,7 +185,7 @@ pub(super) fn link_inertia(
         .iter_mut()
         .zip(["ixx", "ixy", "ixz", "iyy", "iyz", "izz"])
     {
-        *value = bounded(*value, &what(&format!("inertia {name}")), MAX_MAGNITUDE)?;
+        *value = bounded(*value, &|| what(&format!("inertia {name}")), MAX_MAGNITUDE)?;
     }
     let [ixx, ixy, ixz, iyy, iyz, izz] = components;
     let tensor = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
@@ -209,33 +207,38 @@ pub(super) fn link_inertia(
     })
 }
 
-/// The `<origin>` as a pose; `element` is the start of its name in errors (`joint 'elbow' <origin`).
-pub(super) fn pose(origin: &urdf_rs::Pose, element: &str) -> Result<Pose, UrdfErrorKind> {
-    let xyz = finite3(origin.xyz.0, &format!("{element} xyz>"))?;
+/// The `<origin>` as a pose; `element` gives the start of its name in errors
+/// (`joint 'elbow' <origin`), called only on an error.
+pub(super) fn pose(
+    origin: &urdf_rs::Pose,
+    element: &dyn Fn() -> String,
+) -> Result<Pose, UrdfErrorKind> {
+    let xyz = finite3(origin.xyz.0, &|| format!("{} xyz>", element()))?;
     for x in origin.xyz.0 {
-        bounded(x, &format!("{element} xyz>"), MAX_LENGTH)?;
+        bounded(x, &|| format!("{} xyz>", element()), MAX_LENGTH)?;
     }
-    let rpy = finite3(origin.rpy.0, &format!("{element} rpy>"))?;
+    let rpy = finite3(origin.rpy.0, &|| format!("{} rpy>", element()))?;
     Ok(Pose::from_xyz_rpy(xyz.into(), rpy.into()))
 }
 
-fn finite(value: f64, element: &str) -> Result<f64, UrdfErrorKind> {
+/// `value` if finite; `element` names it in the error.
+fn finite(value: f64, element: &dyn Fn() -> String) -> Result<f64, UrdfErrorKind> {
     if value.is_finite() {
         Ok(value)
     } else {
         Err(UrdfErrorKind::NonFinite {
-            element: element.to_owned(),
+            element: element(),
             value,
         })
     }
 }
 
 /// A finite value no larger in magnitude than `limit`.
-fn bounded(value: f64, element: &str, limit: f64) -> Result<f64, UrdfErrorKind> {
+fn bounded(value: f64, element: &dyn Fn() -> String, limit: f64) -> Result<f64, UrdfErrorKind> {
     let value = finite(value, element)?;
     if value.abs() > limit {
         return Err(UrdfErrorKind::OutOfRange {
-            element: element.to_owned(),
+            element: element(),
             value,
             limit,
         });
@@ -243,7 +246,7 @@ fn bounded(value: f64, element: &str, limit: f64) -> Result<f64, UrdfErrorKind> 
     Ok(value)
 }
 
-fn finite3(v: [f64; 3], element: &str) -> Result<Vector3<f64>, UrdfErrorKind> {
+fn finite3(v: [f64; 3], element: &dyn Fn() -> String) -> Result<Vector3<f64>, UrdfErrorKind> {
     for x in v {
         finite(x, element)?;
     }
