@@ -504,24 +504,30 @@ fn a_parse_error_says_where_what_was_expected_and_what_was_found() {
 }
 
 #[test]
-fn only_urdf_1_0_is_read() {
+fn only_urdf_1_0_and_1_1_are_read() {
     let robot = |version: &str| {
         format!(
             "<robot name='r'{version}><link name='a'/><link name='b'/>\
              <joint name='j' type='continuous'><parent link='a'/><child link='b'/></joint></robot>"
         )
     };
-    for version in ["", " version='1.0'"] {
+    for version in ["", " version='1.0'", " version='1.1'"] {
         assert!(Model::from_urdf_str(&robot(version)).is_ok(), "{version}");
     }
-    // urdfdom refuses these too ("1.1" and "1.2" are not defined by urdfdom's reader)
-    for version in ["2", "foo", "1.0.0", "1.1", "1.2", " 1.0", "1.", "", "1"] {
+    // urdfdom refuses these too ("1.2" is urdf-rs's, not urdfdom's)
+    for version in [
+        "2", "foo", "1.0.0", "1.2", " 1.0", "1.", "", "1", ".1", "-1.0",
+    ] {
         let e = Model::from_urdf_str(&robot(&format!(" version='{version}'"))).expect_err(version);
         assert!(
             matches!(&*e.kind, UrdfErrorKind::UnsupportedVersion { found } if found == version),
             "{version}: {e}"
         );
-        assert!(e.to_string().contains("only URDF version 1.0"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("only URDF versions 1.0 and 1.1 are supported"),
+            "{e}"
+        );
     }
 }
 

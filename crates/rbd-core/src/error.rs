@@ -51,7 +51,7 @@ pub enum UrdfErrorKind {
     },
     /// A `<robot version>` other than URDF 1.0 (`"1.0"`, or no attribute): what a later
     /// version means cannot be known, so it is not guessed (urdfdom refuses it too).
-    #[error("<robot version='{found}'>: only URDF version 1.0 is supported")]
+    #[error("<robot version='{found}'>: only URDF versions 1.0 and 1.1 are supported")]
     UnsupportedVersion {
         /// The attribute's text (shortened if long).
         found: String,

@@ -72,7 +72,7 @@ fn parse_robot(document: &Document<'_>, errors: &mut Errors) -> Option<Parsed> {
         return None;
     }
     let version = root.attribute("version");
-    if let Some(v) = version.filter(|v| !is_urdf_1_0(v)) {
+    if let Some(v) = version.filter(|v| urdf_minor_version(v).is_none()) {
         errors.push(UrdfErrorKind::UnsupportedVersion { found: shorten(v) });
         return None;
     }
@@ -103,18 +103,25 @@ fn parse_robot(document: &Document<'_>, errors: &mut Errors) -> Option<Parsed> {
     Some(parsed)
 }
 
-/// URDF 1.0 as urdfdom reads `<robot version>`: `major.minor`, both unsigned integers, equal to
-/// 1 and 0.
-fn is_urdf_1_0(version: &str) -> bool {
+/// The minor version of a supported `<robot version>`, read as urdfdom reads it: `major.minor`,
+/// both unsigned integers; URDF 1.0 and 1.1 (which adds `<origin quat_xyzw>`) are supported.
+fn urdf_minor_version(version: &str) -> Option<u32> {
     let number = |s: &str| {
         (!s.is_empty() && s.bytes().all(|b| b.is_ascii_digit()))
             .then(|| s.parse::<u32>().ok())
             .flatten()
     };
-    match version.split_once('.') {
-        Some((major, minor)) => number(major) == Some(1) && number(minor) == Some(0),
-        None => false,
+    let (major, minor) = version.split_once('.')?;
+    match (number(major)?, number(minor)?) {
+        (1, minor @ (0 | 1)) => Some(minor),
+        _ => None,
     }
+}
+
+/// Whether the document of `node` is URDF 1.1 or later (absent or malformed versions are 1.0).
+fn is_urdf_1_1(node: Node<'_, '_>) -> bool {
+    let version = node.document().root_element().attribute("version");
+    version.and_then(urdf_minor_version).unwrap_or(0) >= 1
 }
 
 fn parse_link(node: Node<'_, '_>, errors: &mut Errors) -> Link {
@@ -159,10 +166,29 @@ fn parse_inertial(link: &Element<'_, '_, '_>) -> Result<Inertial, UrdfErrorKind>
     })
 }
 
+/// `<origin xyz rpy>`; from URDF 1.1 on the orientation may be `quat_xyzw` instead of `rpy`
+/// (not both), read into the roll-pitch-yaw angles that give the same rotation.
 fn parse_pose(origin: &Element<'_, '_, '_>) -> Result<Pose, UrdfErrorKind> {
+    let rpy = origin.vec3("rpy")?;
+    let quat = match is_urdf_1_1(origin.node) {
+        true => origin.quaternion("quat_xyzw")?,
+        false => None,
+    };
+    let rpy = match (rpy, quat) {
+        (Some(_), Some(_)) => {
+            let found = origin.node.attribute("quat_xyzw").unwrap_or_default();
+            return Err(origin.invalid("quat_xyzw", "either rpy or quat_xyzw, not both", found));
+        }
+        (Some(rpy), None) => rpy,
+        (None, Some(q)) => {
+            let (roll, pitch, yaw) = q.euler_angles();
+            Vec3([roll, pitch, yaw])
+        }
+        (None, None) => Vec3::default(),
+    };
     Ok(Pose {
         xyz: origin.vec3("xyz")?.unwrap_or_default(),
-        rpy: origin.vec3("rpy")?.unwrap_or_default(),
+        rpy,
     })
 }
 
@@ -413,6 +439,31 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
             return Err(self.invalid(attr, "three numbers", v));
         }
         Ok(Some(Vec3(xyz)))
+    }
+
+    /// Four finite numbers `x y z w`, not all zero, as a unit quaternion.
+    fn quaternion(
+        &self,
+        attr: &str,
+    ) -> Result<Option<nalgebra::UnitQuaternion<f64>>, UrdfErrorKind> {
+        let Some(v) = self.node.attribute(attr) else {
+            return Ok(None);
+        };
+        let expected = "four finite numbers x y z w, not all zero";
+        let numbers: Vec<f64> = v
+            .split_whitespace()
+            .map(|w| w.parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| self.invalid(attr, expected, v))?;
+        match numbers[..] {
+            [x, y, z, w]
+                if numbers.iter().all(|n| n.is_finite()) && numbers.iter().any(|n| *n != 0.0) =>
+            {
+                let q = nalgebra::Quaternion::new(w, x, y, z);
+                Ok(Some(nalgebra::UnitQuaternion::from_quaternion(q)))
+            }
+            _ => Err(self.invalid(attr, expected, v)),
+        }
     }
 
     fn required_vec3(&self, attr: &str) -> Result<Vec3, UrdfErrorKind> {
