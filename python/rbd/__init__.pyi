@@ -14,6 +14,7 @@ Array = npt.NDArray[np.float64]
 ArrayLike = Array | Sequence[float] | Sequence[Sequence[float]]
 Frame = str | int
 Reference = Literal["local_world_aligned", "world", "local"]
+JointOrder = Literal["file", "pinocchio"]
 ScenarioLike = str | os.PathLike[str] | Mapping[str, Any]
 
 class UrdfError(ValueError):
@@ -32,10 +33,11 @@ class Model:
     """Immutable robot model loaded from URDF. Picklable (the URDF text and gravity travel)."""
 
     @staticmethod
-    def from_urdf(path: str | os.PathLike[str]) -> Model:
-        """Loads a URDF file; raises UrdfError naming the file and element at fault."""
+    def from_urdf(path: str | os.PathLike[str], joint_order: JointOrder = "file") -> Model:
+        """Loads a URDF file; raises UrdfError naming the file and element at fault.
+        joint_order: "file" (siblings in file order) or "pinocchio" (siblings by name)."""
     @staticmethod
-    def from_urdf_string(text: str) -> Model:
+    def from_urdf_string(text: str, joint_order: JointOrder = "file") -> Model:
         """Loads a URDF from its text; raises UrdfError."""
     def with_gravity(self, g: Sequence[float]) -> Model:
         """A copy with gravity g (world coordinates, m/s²)."""
@@ -43,6 +45,9 @@ class Model:
         """Work buffers sized for this model."""
     @property
     def name(self) -> str: ...
+    @property
+    def joint_order(self) -> JointOrder:
+        """The sibling joint order the model was loaded with."""
     @property
     def nq(self) -> int:
         """Length of q (position coordinates)."""

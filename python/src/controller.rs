@@ -147,7 +147,7 @@ impl Controller {
             Some(m) => strategy_of(m)?,
             None => scenario.methods[0],
         };
-        let model = Model::load(&scenario.urdf)?;
+        let model = Model::load(&scenario.urdf, rbd_core::JointOrder::File)?;
         let model = match scenario.gravity {
             Some(g) => model.with_gravity_of(g)?,
             None => model,

@@ -6,7 +6,27 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+use rbd_core::{JointOrder, LoadOptions};
+
 use crate::errors::UrdfError;
+
+/// `"file"` or `"pinocchio"`.
+fn joint_order(name: &str) -> PyResult<JointOrder> {
+    match name {
+        "file" => Ok(JointOrder::File),
+        "pinocchio" => Ok(JointOrder::Pinocchio),
+        other => Err(PyValueError::new_err(format!(
+            "joint_order: expected 'file' or 'pinocchio', found '{other}'"
+        ))),
+    }
+}
+
+fn joint_order_name(order: JointOrder) -> &'static str {
+    match order {
+        JointOrder::File => "file",
+        JointOrder::Pinocchio => "pinocchio",
+    }
+}
 
 /// Immutable kinematic and inertial description of a fixed-base robot, loaded from URDF.
 ///
@@ -20,24 +40,28 @@ pub struct Model {
     urdf: String,
     /// Where it came from: the file path or `<string>`.
     source: String,
+    /// The sibling joint order it was loaded with, kept for pickling.
+    order: JointOrder,
 }
 
 impl Model {
-    fn new(inner: rbd_core::Model, urdf: String, source: String) -> Self {
+    fn new(inner: rbd_core::Model, urdf: String, source: String, order: JointOrder) -> Self {
         Model {
             inner,
             urdf,
             source,
+            order,
         }
     }
 
-    /// Loads a URDF file, keeping its text for pickling.
-    pub(crate) fn load(path: &std::path::Path) -> PyResult<Self> {
-        let inner = rbd_core::Model::from_urdf_file(path).map_err(urdf_error)?;
+    /// Loads a URDF file with the sibling joint order `order`, keeping its text for pickling.
+    pub(crate) fn load(path: &std::path::Path, order: JointOrder) -> PyResult<Self> {
+        let options = LoadOptions::default().with_joint_order(order);
+        let inner = rbd_core::Model::from_urdf_file_with(path, options).map_err(urdf_error)?;
         // the loader read the file; a second read keeps the text for pickling
         let urdf = std::fs::read_to_string(path)
             .map_err(|e| UrdfError::new_err(format!("{}: {e}", path.display())))?;
-        Ok(Model::new(inner, urdf, path.display().to_string()))
+        Ok(Model::new(inner, urdf, path.display().to_string(), order))
     }
 
     /// A copy with gravity `g` (world coordinates, m/s²).
@@ -47,7 +71,12 @@ impl Model {
         }
         let mut inner = self.inner.clone();
         inner.set_gravity(g.into());
-        Ok(Model::new(inner, self.urdf.clone(), self.source.clone()))
+        Ok(Model::new(
+            inner,
+            self.urdf.clone(),
+            self.source.clone(),
+            self.order,
+        ))
     }
 
     /// Number of position coordinates (the length of q).
@@ -80,8 +109,8 @@ impl Model {
     }
 }
 
-/// What a pickled `Model` holds: URDF text, source label, gravity.
-type PickleState = (String, String, [f64; 3]);
+/// What a pickled `Model` holds: URDF text, source label, gravity, joint order.
+type PickleState = (String, String, [f64; 3], &'static str);
 
 fn urdf_error(e: rbd_core::UrdfError) -> PyErr {
     UrdfError::new_err(e.to_string())
@@ -90,24 +119,44 @@ fn urdf_error(e: rbd_core::UrdfError) -> PyErr {
 #[pymethods]
 impl Model {
     /// Loads a URDF file. Raises `rbd.UrdfError` naming the file and the element at fault.
+    ///
+    /// `joint_order`: `"file"` (default: siblings in the order of the file) or `"pinocchio"`
+    /// (siblings by joint name, as Pinocchio orders them, so that q, v and tau are
+    /// interchangeable with Pinocchio's). Either way depth-first.
     #[staticmethod]
-    fn from_urdf(path: PathBuf) -> PyResult<Self> {
-        Model::load(&path)
+    #[pyo3(signature = (path, joint_order="file"))]
+    fn from_urdf(path: PathBuf, joint_order: &str) -> PyResult<Self> {
+        Model::load(&path, self::joint_order(joint_order)?)
     }
 
-    /// Loads a URDF from its text. Raises `rbd.UrdfError`.
+    /// Loads a URDF from its text. Raises `rbd.UrdfError`. `joint_order` as in `from_urdf`.
     #[staticmethod]
-    fn from_urdf_string(text: &str) -> PyResult<Self> {
-        let inner = rbd_core::Model::from_urdf_str(text).map_err(urdf_error)?;
-        Ok(Model::new(inner, text.to_owned(), "<string>".to_owned()))
+    #[pyo3(signature = (text, joint_order="file"))]
+    fn from_urdf_string(text: &str, joint_order: &str) -> PyResult<Self> {
+        let order = self::joint_order(joint_order)?;
+        let options = LoadOptions::default().with_joint_order(order);
+        let inner = rbd_core::Model::from_urdf_str_with(text, options).map_err(urdf_error)?;
+        Ok(Model::new(
+            inner,
+            text.to_owned(),
+            "<string>".to_owned(),
+            order,
+        ))
     }
 
     /// Rebuilds a pickled model.
     #[staticmethod]
-    fn _from_pickle(urdf: &str, source: String, gravity: [f64; 3]) -> PyResult<Self> {
-        let mut inner = rbd_core::Model::from_urdf_str(urdf).map_err(urdf_error)?;
+    fn _from_pickle(
+        urdf: &str,
+        source: String,
+        gravity: [f64; 3],
+        joint_order: &str,
+    ) -> PyResult<Self> {
+        let order = self::joint_order(joint_order)?;
+        let options = LoadOptions::default().with_joint_order(order);
+        let mut inner = rbd_core::Model::from_urdf_str_with(urdf, options).map_err(urdf_error)?;
         inner.set_gravity(gravity.into());
-        Ok(Model::new(inner, urdf.to_owned(), source))
+        Ok(Model::new(inner, urdf.to_owned(), source, order))
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, PickleState)> {
@@ -116,7 +165,12 @@ impl Model {
         let g = this.inner.gravity();
         Ok((
             rebuild,
-            (this.urdf.clone(), this.source.clone(), [g.x, g.y, g.z]),
+            (
+                this.urdf.clone(),
+                this.source.clone(),
+                [g.x, g.y, g.z],
+                joint_order_name(this.order),
+            ),
         ))
     }
 
@@ -193,6 +247,12 @@ impl Model {
             .iter()
             .map(|w| w.to_string())
             .collect()
+    }
+
+    /// The sibling joint order the model was loaded with: `"file"` or `"pinocchio"`.
+    #[getter(joint_order)]
+    fn get_joint_order(&self) -> &'static str {
+        joint_order_name(self.order)
     }
 
     fn __repr__(&self) -> String {

@@ -24,6 +24,8 @@ def test_urdf_errors_name_the_file_and_element(tmp_path):
     with pytest.raises(rbd.UrdfError):
         rbd.Model.from_urdf_string("not xml")
     assert issubclass(rbd.UrdfError, ValueError)
+    with pytest.raises(ValueError, match="joint_order: expected 'file' or 'pinocchio', found 'name'"):
+        rbd.Model.from_urdf(ROBOTS / "planar3.urdf", joint_order="name")
 
 
 def test_wrong_lengths_say_the_expected_shape(panda):

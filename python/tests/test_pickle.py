@@ -44,3 +44,35 @@ def test_model_in_a_subprocess(panda):
 
 def _rnea(model, q, v, a):
     return rbd.rnea(model, model.create_data(), q, v, a)
+
+
+def test_pickle_keeps_the_joint_order():
+    copy = pickle.loads(pickle.dumps(rbd.Model.from_urdf_string(SIBLINGS, joint_order="pinocchio")))
+    assert copy.joint_order == "pinocchio"
+    assert copy.joint_names == ["a_joint", "b_joint"]
+
+
+# a base with two child joints whose file order is not their alphabetical order
+SIBLINGS = """<robot name="siblings">
+  <link name="base"/>
+  <joint name="b_joint" type="revolute"><parent link="base"/><child link="b"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <joint name="a_joint" type="revolute"><parent link="base"/><child link="a"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <link name="a"><inertial><mass value="2"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+</robot>"""
+
+
+def test_joint_order_option(tmp_path):
+    file_order = rbd.Model.from_urdf_string(SIBLINGS)
+    assert file_order.joint_order == "file" and file_order.joint_names == ["b_joint", "a_joint"]
+    path = tmp_path / "siblings.urdf"
+    path.write_text(SIBLINGS)
+    pinocchio = rbd.Model.from_urdf(path, joint_order="pinocchio")
+    assert pinocchio.joint_names == ["a_joint", "b_joint"]
+    # the same robot, its vectors permuted
+    q = np.array([0.3, -0.4])
+    g_file = rbd.crba(file_order, file_order.create_data(), q)
+    g_pin = rbd.crba(pinocchio, pinocchio.create_data(), q[::-1].copy())
+    assert np.array_equal(g_file, g_pin[::-1, ::-1])
