@@ -1,50 +1,14 @@
 //! Determinants of small square matrices (m ≤ [`MAX_MINOR_SIZE`]) by LU factorisation with
-//! partial pivoting on a stack array: no allocation, about m³/3 multiply-adds.
+//! partial pivoting on a stack array (`rbd_dense::determinant`): no allocation, about m³/3
+//! multiply-adds.
 
 use faer::MatRef;
+pub(crate) use rbd_dense::determinant::{SmallMatrix, determinant_in_place};
 
 use crate::error::JacobianError;
 
 /// Largest m for which minors, determinants and the manipulability are computed (a 6D task).
-pub const MAX_MINOR_SIZE: usize = 6;
-
-/// A square matrix of size m ≤ 6 held on the stack, row-major; only the top-left m×m is used.
-pub(crate) type SmallMatrix = [[f64; MAX_MINOR_SIZE]; MAX_MINOR_SIZE];
-
-/// Determinant of the top-left `m`×`m` block of `a`, destroying `a` (it ends up holding the
-/// U factor). Gaussian elimination with partial pivoting: det = ± Π pivots.
-pub(crate) fn determinant_in_place(a: &mut SmallMatrix, m: usize) -> f64 {
-    debug_assert!(m <= MAX_MINOR_SIZE);
-    let mut det = 1.0;
-    for k in 0..m {
-        // pivot: the largest |entry| of column k at or below the diagonal
-        let mut pivot_row = k;
-        for r in k + 1..m {
-            if a[r][k].abs() > a[pivot_row][k].abs() {
-                pivot_row = r;
-            }
-        }
-        let pivot = a[pivot_row][k];
-        if pivot == 0.0 {
-            return 0.0;
-        }
-        if pivot_row != k {
-            a.swap(pivot_row, k);
-            det = -det;
-        }
-        det *= pivot;
-        // eliminate below the pivot: row_r −= (a_rk / pivot) row_k
-        let (upper, lower) = a.split_at_mut(k + 1);
-        let pivot_row = &upper[k];
-        for row in lower.iter_mut().take(m - k - 1) {
-            let factor = row[k] / pivot;
-            for (x, p) in row[k + 1..m].iter_mut().zip(&pivot_row[k + 1..m]) {
-                *x -= factor * p;
-            }
-        }
-    }
-    det
-}
+pub const MAX_MINOR_SIZE: usize = rbd_dense::determinant::MAX_SIZE;
 
 /// Determinant of the square matrix `a` (m × m, m ≤ [`MAX_MINOR_SIZE`]); 1 for a 0×0 matrix.
 /// Allocates nothing.

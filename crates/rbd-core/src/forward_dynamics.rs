@@ -2,7 +2,7 @@
 //! of [`crate::aba()`]. Writes `data.mass_matrix`, `data.nle`, `data.mass_cholesky`, `data.ddq`;
 //! allocates nothing.
 
-use crate::cholesky::{self, NotPositiveDefinite};
+use rbd_dense::cholesky::{self, NotPositiveDefinite};
 use crate::crba::crba;
 use crate::data::Data;
 use crate::model::Model;

@@ -24,7 +24,6 @@
 
 pub mod aba;
 pub mod alloc_count;
-pub mod cholesky;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
@@ -54,5 +53,6 @@ pub use rnea::{gravity_torque, nonlinear_effects, rnea};
 pub use spatial::{Force, Inertia, Motion, Pose};
 
 pub use faer;
+pub use rbd_dense::cholesky;
 pub use nalgebra;
 pub use urdf_rs;

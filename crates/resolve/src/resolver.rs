@@ -9,7 +9,8 @@
 //! weight and a Householder QR of the n×m `F⁻ᵀJᵀ` (or an m×n SVD when J is rank-deficient).
 
 use faer::{Mat, MatRef};
-use rbd_core::cholesky;
+use rbd_dense::cholesky;
+use rbd_dense::products::{dot, mul_add_into, norm};
 
 use crate::error::{ParameterError, ResolveError, check_matrix, check_vector};
 use crate::pinv::{Pinv, PinvSettings};
@@ -355,20 +356,5 @@ impl Resolver {
 /// Writes τ = M θ̈ + N (Eq. 3) into `tau`: `inertia` n×n, `qdd` (rad/s²), `nonlinear` and `tau`
 /// length n.
 pub fn torque_into(inertia: MatRef<'_, f64>, qdd: &[f64], nonlinear: &[f64], tau: &mut [f64]) {
-    debug_assert_eq!(inertia.nrows(), tau.len());
-    for (i, t) in tau.iter_mut().enumerate() {
-        let mut acc = nonlinear[i];
-        for (k, a) in qdd.iter().enumerate() {
-            acc += inertia[(i, k)] * a;
-        }
-        *t = acc;
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-fn norm(a: &[f64]) -> f64 {
-    dot(a, a).sqrt()
+    mul_add_into(inertia, qdd, nonlinear, tau);
 }

@@ -16,7 +16,9 @@
 //! configured rank tolerance. Allocates nothing after [`WeightedPinv::new`].
 
 use faer::{Mat, MatRef};
-use rbd_core::cholesky;
+use rbd_dense::cholesky;
+use rbd_dense::products::gram_lower_into;
+use rbd_dense::qr::HouseholderQr;
 
 use crate::error::{ParameterError, ResolveError, check_matrix};
 use crate::pinv::{Pinv, PinvSettings};
@@ -61,11 +63,9 @@ pub struct WeightedPinv {
     w: Mat<f64>,
     chol: Mat<f64>,
     at: Mat<f64>,
-    qr: Mat<f64>,
-    beta: Vec<f64>,
+    qr: HouseholderQr,
     use_qr: bool,
     pinv: Pinv,
-    tmp_m: Vec<f64>,
     tmp_n: Vec<f64>,
     unit: Vec<f64>,
     matrix: Mat<f64>,
@@ -82,11 +82,9 @@ impl WeightedPinv {
             w: Mat::zeros(n, n),
             chol: Mat::zeros(n, n),
             at: Mat::zeros(n, m),
-            qr: Mat::zeros(n, m),
-            beta: vec![0.0; m],
+            qr: HouseholderQr::new(n, m),
             use_qr: false,
             pinv: Pinv::new(m, n),
-            tmp_m: vec![0.0; m],
             tmp_n: vec![0.0; n],
             unit: vec![0.0; m],
             matrix: Mat::zeros(n, m),
@@ -145,7 +143,7 @@ impl WeightedPinv {
         jacobian: MatRef<'_, f64>,
         full_rank: bool,
     ) -> Result<usize, ResolveError> {
-        let (m, n) = (self.m, self.n);
+        let m = self.m;
         // factor W = FᵀF and form Aᵀ = F⁻ᵀJᵀ column by column
         match weight {
             Weight::InertiaSquared => {
@@ -160,15 +158,7 @@ impl WeightedPinv {
             }
             Weight::DampedTorque { beta } => {
                 // lower triangle of W = (1 − β)I + βMᵀM
-                for c in 0..n {
-                    for l in c..n {
-                        let mut acc = 0.0;
-                        for k in 0..n {
-                            acc += inertia[(k, l)] * inertia[(k, c)];
-                        }
-                        self.w[(l, c)] = beta * acc + if l == c { 1.0 - beta } else { 0.0 };
-                    }
-                }
+                gram_lower_into(inertia, beta, 1.0 - beta, self.w.as_mut());
                 cholesky::factor(self.w.as_ref(), &mut self.chol).map_err(|e| {
                     ResolveError::NotPositiveDefinite {
                         matrix: "weight",
@@ -186,10 +176,10 @@ impl WeightedPinv {
             }
             match self.factor {
                 Factor::Inertia => cholesky::solve_in_place(&self.chol, col),
-                Factor::Lower => forward_in_place(&self.chol, col),
+                Factor::Lower => cholesky::solve_lower_in_place(&self.chol, col),
             }
         }
-        if full_rank && self.householder_qr() {
+        if full_rank && self.qr.factor(self.at.as_ref()) {
             self.use_qr = true;
             self.rank = m;
             return Ok(m);
@@ -199,60 +189,6 @@ impl WeightedPinv {
             .pinv
             .factor_unchecked(self.at.as_ref().transpose(), "weighted jacobian")?;
         Ok(self.rank)
-    }
-
-    /// Householder QR of Aᵀ (n×m) in place in `qr`: R in the upper triangle, the reflector
-    /// vectors vₖ below it (with vₖ[k] = 1 implied) and βₖ in `beta`. False if some column is
-    /// exactly dependent (R has a zero or non-finite pivot).
-    fn householder_qr(&mut self) -> bool {
-        let (m, n) = (self.m, self.n);
-        self.qr.copy_from(self.at.as_ref());
-        for k in 0..m {
-            // reflector taking column k (rows k..n) to −sign(a_kk)‖·‖ e_k
-            let norm = (k..n)
-                .map(|i| self.qr[(i, k)] * self.qr[(i, k)])
-                .sum::<f64>()
-                .sqrt();
-            if !(norm > 0.0 && norm.is_finite()) {
-                return false;
-            }
-            let akk = self.qr[(k, k)];
-            let alpha = if akk > 0.0 { -norm } else { norm };
-            let v0 = akk - alpha;
-            // v = (1, a_{k+1,k}/v0, …): βₖ = 2/‖v‖² = −v0/alpha
-            for i in k + 1..n {
-                self.qr[(i, k)] /= v0;
-            }
-            self.beta[k] = -v0 / alpha;
-            self.qr[(k, k)] = alpha;
-            // apply H = I − βvvᵀ to the remaining columns
-            for j in k + 1..m {
-                let mut s = self.qr[(k, j)];
-                for i in k + 1..n {
-                    s += self.qr[(i, k)] * self.qr[(i, j)];
-                }
-                s *= self.beta[k];
-                self.qr[(k, j)] -= s;
-                for i in k + 1..n {
-                    let vik = self.qr[(i, k)];
-                    self.qr[(i, j)] -= s * vik;
-                }
-            }
-        }
-        true
-    }
-
-    /// z ← Hₖ z with Hₖ = I − βₖvₖvₖᵀ from [`householder_qr`](Self::householder_qr).
-    fn reflect(&self, k: usize, z: &mut [f64]) {
-        let mut s = z[k];
-        for (i, zi) in z.iter().enumerate().skip(k + 1) {
-            s += self.qr[(i, k)] * zi;
-        }
-        s *= self.beta[k];
-        z[k] -= s;
-        for (i, zi) in z.iter_mut().enumerate().skip(k + 1) {
-            *zi -= s * self.qr[(i, k)];
-        }
     }
 
     /// Rank found by the last computation.
@@ -266,26 +202,15 @@ impl WeightedPinv {
         debug_assert_eq!(x.len(), self.n);
         // u = A⁺ b
         if self.use_qr {
-            // Aᵀ = QR  ⇒  A⁺ = Q R⁻ᵀ: solve Rᵀy = b, then x = Q [y; 0]
-            for (i, bi) in b.iter().enumerate() {
-                let mut acc = *bi;
-                for k in 0..i {
-                    acc -= self.qr[(k, i)] * self.tmp_m[k];
-                }
-                self.tmp_m[i] = acc / self.qr[(i, i)];
-            }
-            x.iter_mut().for_each(|v| *v = 0.0);
-            x[..self.m].copy_from_slice(&self.tmp_m);
-            for k in (0..self.m).rev() {
-                self.reflect(k, x);
-            }
+            // Aᵀ = QR  ⇒  A⁺ = Q R⁻ᵀ
+            self.qr.solve_transpose_min_norm(b, x);
         } else {
             self.pinv.apply(b, x);
         }
         // x = F⁻¹ u
         match self.factor {
             Factor::Inertia => cholesky::solve_in_place(&self.chol, x),
-            Factor::Lower => backward_in_place(&self.chol, x),
+            Factor::Lower => cholesky::solve_lower_transpose_in_place(&self.chol, x),
         }
     }
 
@@ -303,27 +228,5 @@ impl WeightedPinv {
         self.unit = unit;
         self.tmp_n = column;
         self.matrix.as_ref()
-    }
-}
-
-/// Solves `L y = b` in place (lower triangle of `l`).
-pub(crate) fn forward_in_place(l: &Mat<f64>, x: &mut [f64]) {
-    for i in 0..x.len() {
-        let mut s = x[i];
-        for k in 0..i {
-            s -= l[(i, k)] * x[k];
-        }
-        x[i] = s / l[(i, i)];
-    }
-}
-
-/// Solves `Lᵀ x = y` in place (lower triangle of `l`).
-pub(crate) fn backward_in_place(l: &Mat<f64>, x: &mut [f64]) {
-    for i in (0..x.len()).rev() {
-        let mut s = x[i];
-        for k in i + 1..x.len() {
-            s -= l[(k, i)] * x[k];
-        }
-        x[i] = s / l[(i, i)];
     }
 }
