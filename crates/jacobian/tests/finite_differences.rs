@@ -8,10 +8,8 @@
 //! comparisons use 1e-7 · max(1, ‖ref‖∞), far below the O(0.1) a wrong column or sign gives.
 //! Exact identities (no differencing) use 1e-12.
 
-mod common;
-
-use common::Rng;
-use common::random_urdf::{random_robot, random_state};
+use rbd_test_support::Rng;
+use rbd_test_support::random_robot::{random_state, seeded_robot, urdf};
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
@@ -33,10 +31,11 @@ const FRAMES: [ReferenceFrame; 3] = [
 ];
 
 fn load(seed: u64, n: usize, tree: bool) -> Model {
-    let robot = random_robot(seed, n, tree);
-    let model = Model::from_urdf_str(&robot.urdf).unwrap_or_else(|e| panic!("{e}\n{}", robot.urdf));
+    let links = seeded_robot(seed, n, tree);
+    let text = urdf(&links);
+    let model = Model::from_urdf_str(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
     assert_eq!(model.nv(), n);
-    assert_eq!(model.frames().len(), n + robot.fixed + 1);
+    assert_eq!(model.frames().len(), links.len() + 1);
     model
 }
 
@@ -255,10 +254,10 @@ proptest! {
 fn generator_covers_trees_fixed_joints_and_every_kind() {
     let (mut branching, mut fixed, mut kinds) = (false, false, [false; 3]);
     for seed in 0..40 {
-        let robot = random_robot(seed, 6, true);
-        let model = Model::from_urdf_str(&robot.urdf).unwrap();
+        let links = seeded_robot(seed, 6, true);
+        let model = Model::from_urdf_str(&urdf(&links)).unwrap();
         branching |= model.bodies().any(|i| model.parent(i) + 1 != i);
-        fixed |= robot.fixed > 0;
+        fixed |= links.iter().any(|l| !l.is_movable());
         for j in model.joints() {
             kinds[j.kind as usize] = true;
         }

@@ -2,18 +2,17 @@
 //! World, LocalWorldAligned and Local, J̇ (LWA) and J̇q̇ of each file's `ee_frame`, for every
 //! sample, to ‖err‖∞ ≤ 1e-9 · max(1, ‖ref‖∞).
 
-mod common;
-
-use common::json::Json;
-use common::{column, mat_from_rows, max_abs, max_abs_diff};
 use faer::Mat;
-use rbd_core::{Data, Model, forward_kinematics_velocity, frame_placement};
+use rbd_test_support::compare::{
+    column, mat_from_rows, mat_max_abs as max_abs, mat_max_abs_diff as max_abs_diff,
+};
+use rbd_test_support::fixtures::{load_reference, reference_model};
+use rbd_core::{Data, forward_kinematics_velocity, frame_placement};
 use rbd_jacobian::{
     ReferenceFrame, Task, frame_bias_acceleration, frame_id, frame_jacobian,
     frame_jacobian_time_derivative,
 };
 
-const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures");
 const TOLERANCE: f64 = 1e-9;
 
 /// Largest relative error seen per quantity, reported with `--nocapture`.
@@ -41,22 +40,14 @@ impl Worst {
 }
 
 fn check_robot(file: &str) {
-    let text = std::fs::read_to_string(format!("{FIXTURES}/{file}.json")).unwrap();
-    let fixture = Json::parse(&text).unwrap();
-    let urdf = fixture.get("urdf").as_str();
-    let model = Model::from_urdf_file(format!("{FIXTURES}/urdf/{urdf}")).unwrap();
-    let names: Vec<&str> = fixture
-        .get("joint_names")
-        .as_array()
-        .iter()
-        .map(Json::as_str)
-        .collect();
+    let fixture = load_reference(&format!("{file}.json"));
+    let model = reference_model(&fixture);
     assert_eq!(
         model.joint_names().collect::<Vec<_>>(),
-        names,
+        fixture.joint_names,
         "{file}: joint order"
     );
-    let frame_name = fixture.get("ee_frame").as_str();
+    let frame_name = fixture.ee_frame.as_str();
     let frame = frame_id(&model, frame_name).unwrap();
     let n = model.nv();
     let mut data = Data::new(&model);
@@ -64,15 +55,14 @@ fn check_robot(file: &str) {
     let mut djacobian = Mat::<f64>::zeros(6, n);
     let mut task = Task::position_3d(&model, frame_name).unwrap();
     let mut worst = Worst::default();
-    let samples = fixture.get("samples").as_array();
-    assert_eq!(samples.len(), 20, "{file}: sample count");
-    for (k, s) in samples.iter().enumerate() {
-        let (q, v) = (s.get("q").as_vec(), s.get("v").as_vec());
-        forward_kinematics_velocity(&model, &mut data, &q, &v);
+    assert_eq!(fixture.samples.len(), 20, "{file}: sample count");
+    for (k, s) in fixture.samples.iter().enumerate() {
+        let (q, v) = (&s.q, &s.v);
+        forward_kinematics_velocity(&model, &mut data, q, v);
 
         // the frame itself: placement of the end effector
         let pose = frame_placement(&model, &data, frame);
-        let r_ref = mat_from_rows(&s.get("ee_rotation").as_rows());
+        let r_ref = mat_from_rows(&s.ee_rotation);
         let r = Mat::from_fn(3, 3, |i, j| pose.rotation[(i, j)]);
         worst.check(
             file,
@@ -81,7 +71,7 @@ fn check_robot(file: &str) {
             max_abs_diff(r.as_ref(), r_ref.as_ref()),
             1.0,
         );
-        let p_ref = s.get("ee_translation").as_vec();
+        let p_ref = &s.ee_translation;
         let p = task.position(&model, &data).unwrap();
         let err = (0..3).map(|i| (p[i] - p_ref[i]).abs()).fold(0.0, f64::max);
         worst.check(
@@ -92,13 +82,13 @@ fn check_robot(file: &str) {
             p_ref.iter().fold(0.0, |m, x| m.max(x.abs())),
         );
 
-        for (reference, key) in [
-            (ReferenceFrame::LocalWorldAligned, "J_lwa"),
-            (ReferenceFrame::World, "J_world"),
-            (ReferenceFrame::Local, "J_local"),
+        for (reference, key, rows) in [
+            (ReferenceFrame::LocalWorldAligned, "J_lwa", &s.j_lwa),
+            (ReferenceFrame::World, "J_world", &s.j_world),
+            (ReferenceFrame::Local, "J_local", &s.j_local),
         ] {
             frame_jacobian(&model, &data, frame, reference, jacobian.as_mut()).unwrap();
-            let expected = mat_from_rows(&s.get(key).as_rows());
+            let expected = mat_from_rows(rows);
             worst.check(
                 file,
                 k,
@@ -116,7 +106,7 @@ fn check_robot(file: &str) {
             djacobian.as_mut(),
         )
         .unwrap();
-        let expected = mat_from_rows(&s.get("dJ_lwa").as_rows());
+        let expected = mat_from_rows(&s.dj_lwa);
         worst.check(
             file,
             k,
@@ -125,7 +115,7 @@ fn check_robot(file: &str) {
             max_abs(expected.as_ref()),
         );
 
-        let expected = column(&s.get("dJv_lwa").as_vec());
+        let expected = column(&s.djv_lwa);
         let bias = column(
             &frame_bias_acceleration(&model, &data, frame)
                 .unwrap()
@@ -138,7 +128,7 @@ fn check_robot(file: &str) {
             max_abs_diff(bias.as_ref(), expected.as_ref()),
             max_abs(expected.as_ref()),
         );
-        let product = &djacobian * column(&v);
+        let product = &djacobian * column(v);
         worst.check(
             file,
             k,
@@ -175,17 +165,4 @@ fn panda_tree_matches_pinocchio() {
 #[test]
 fn ur5_matches_pinocchio() {
     check_robot("ur5");
-}
-
-#[test]
-fn parses_nested_documents() {
-    let v = Json::parse(r#"{"a": [1, -2.5e-3, [3]], "b": "x\"y\n", "c": {"d": true, "e": null}}"#)
-        .unwrap();
-    assert_eq!(v.get("a").as_array()[1].as_f64(), -2.5e-3);
-    assert_eq!(v.get("a").as_array()[2].as_vec(), vec![3.0]);
-    assert_eq!(v.get("b").as_str(), "x\"y\n");
-    assert_eq!(v.get("c").get("d"), &Json::Bool(true));
-    assert!(Json::parse("[1, 2").is_err());
-    assert!(Json::parse("[1] x").is_err());
-    assert!(Json::parse("[1.2.3]").is_err());
 }

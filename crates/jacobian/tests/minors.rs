@@ -1,9 +1,7 @@
 //! Cauchy–Binet `det(J Jᵀ) = Σ δᵢ²` on random m×n matrices (m = 1…6), the small determinant
 //! against faer's, and the cyclic ordering against the lexicographic one.
 
-mod common;
-
-use common::Rng;
+use rbd_test_support::Rng;
 use faer::Mat;
 use proptest::prelude::*;
 use rbd_jacobian::{FullRowRankMinors, binomial, determinant, manipulability};

@@ -5,9 +5,8 @@
 //! column j of the Jacobian is (−Σ_{k≥j} l_k sin θ_{1..k}, Σ_{k≥j} l_k cos θ_{1..k}) in
 //! (x, y), 1 in ωz, 0 elsewhere; its derivative replaces (−sin, cos) by (−cos, −sin) · θ̇_{1..k}.
 
-mod common;
-
-use common::Rng;
+use rbd_test_support::Rng;
+use rbd_test_support::compare::mat_max_abs_diff;
 use faer::Mat;
 use proptest::prelude::*;
 use rbd_core::{Data, Model, forward_kinematics, forward_kinematics_velocity};
@@ -80,8 +79,8 @@ proptest! {
         frame_jacobian(&model, &data, frame, ReferenceFrame::LocalWorldAligned, j.as_mut()).unwrap();
         frame_jacobian_time_derivative(&model, &data, frame, ReferenceFrame::LocalWorldAligned, dj.as_mut()).unwrap();
         let scale = 1.0 + lengths.iter().sum::<f64>() * 2.0 * n as f64;
-        prop_assert!(common::max_abs_diff(j.as_ref(), j_ref.as_ref()) <= 1e-13 * scale);
-        prop_assert!(common::max_abs_diff(dj.as_ref(), dj_ref.as_ref()) <= 1e-13 * scale);
+        prop_assert!(mat_max_abs_diff(j.as_ref(), j_ref.as_ref()) <= 1e-13 * scale);
+        prop_assert!(mat_max_abs_diff(dj.as_ref(), dj_ref.as_ref()) <= 1e-13 * scale);
     }
 
     /// Eqs. 24–26 with general link lengths, at random angles.

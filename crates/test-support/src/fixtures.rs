@@ -1,0 +1,117 @@
+//! The Pinocchio 4.1 reference files under `tests/fixtures/` (see `tests/fixtures/README.md`),
+//! read with serde, and the paths of the files the tests load.
+
+use std::path::PathBuf;
+
+use serde::Deserialize;
+
+/// The workspace root (two levels above this crate's manifest).
+pub fn workspace_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Path of a file under `tests/fixtures/`.
+pub fn fixture_path(name: &str) -> PathBuf {
+    workspace_path().join("tests/fixtures").join(name)
+}
+
+/// Path of a file under `robots/`.
+pub fn robot_path(name: &str) -> PathBuf {
+    workspace_path().join("robots").join(name)
+}
+
+/// The shipped robot `robots/<name>`, loaded (panics naming the file if it does not load).
+pub fn robot(name: &str) -> rbd_core::Model {
+    rbd_core::Model::from_urdf_file(robot_path(name))
+        .unwrap_or_else(|e| panic!("robots/{name} does not load: {e}"))
+}
+
+/// One Pinocchio 4.1 reference file.
+#[derive(Deserialize)]
+pub struct Reference {
+    /// Robot name.
+    pub robot: String,
+    /// URDF file under `tests/fixtures/urdf/`.
+    pub urdf: String,
+    /// Pinocchio's joint order (must equal `Model::joint_names`).
+    pub joint_names: Vec<String>,
+    /// Gravity the values were computed in, m/s².
+    pub gravity: [f64; 3],
+    /// Total mass, kg.
+    pub total_mass: f64,
+    /// Frame of the placement, Jacobians and J̇q̇.
+    pub ee_frame: String,
+    /// The reference states.
+    pub samples: Vec<Sample>,
+}
+
+/// One reference state with Pinocchio's values (matrices as rows).
+#[derive(Deserialize)]
+pub struct Sample {
+    /// Joint positions.
+    pub q: Vec<f64>,
+    /// Joint velocities.
+    pub v: Vec<f64>,
+    /// Joint accelerations.
+    pub a: Vec<f64>,
+    /// `rnea(q, v, a)`.
+    pub tau: Vec<f64>,
+    /// `crba(q)`.
+    #[serde(rename = "M")]
+    pub m: Vec<Vec<f64>>,
+    /// `nonLinearEffects(q, v)`.
+    pub nle: Vec<f64>,
+    /// `computeGeneralizedGravity(q)`.
+    pub g: Vec<f64>,
+    /// The torques ABA is evaluated at.
+    pub tau_test: Vec<f64>,
+    /// `aba(q, v, tau_test)`.
+    pub ddq_aba: Vec<f64>,
+    /// `computeKineticEnergy(q, v)`.
+    pub kinetic_energy: f64,
+    /// Rotation of `ee_frame` in world.
+    pub ee_rotation: Vec<Vec<f64>>,
+    /// Origin of `ee_frame` in world, m.
+    pub ee_translation: Vec<f64>,
+    /// Frame Jacobian, LocalWorldAligned.
+    #[serde(rename = "J_lwa")]
+    pub j_lwa: Vec<Vec<f64>>,
+    /// Frame Jacobian, World.
+    #[serde(rename = "J_world")]
+    pub j_world: Vec<Vec<f64>>,
+    /// Frame Jacobian, Local.
+    #[serde(rename = "J_local")]
+    pub j_local: Vec<Vec<f64>>,
+    /// Jacobian time variation, LocalWorldAligned.
+    #[serde(rename = "dJ_lwa")]
+    pub dj_lwa: Vec<Vec<f64>>,
+    /// J̇q̇ (classical acceleration of the frame origin at q̈ = 0), LocalWorldAligned.
+    #[serde(rename = "dJv_lwa")]
+    pub djv_lwa: Vec<f64>,
+}
+
+/// The reference files the tests read.
+pub const REFERENCES: [&str; 5] = [
+    "planar3.json",
+    "planar3_gravity.json",
+    "panda_arm.json",
+    "panda.json",
+    "ur5.json",
+];
+
+/// Reads `tests/fixtures/<name>` (panics naming the file if it is missing or malformed).
+pub fn load_reference(name: &str) -> Reference {
+    let path = fixture_path(name);
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The model a reference was computed on, with the reference's gravity.
+pub fn reference_model(reference: &Reference) -> rbd_core::Model {
+    let path = fixture_path(&format!("urdf/{}", reference.urdf));
+    let mut model = rbd_core::Model::from_urdf_file(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    model.set_gravity(reference.gravity.into());
+    model
+}
