@@ -3,7 +3,7 @@
 
 mod common;
 
-use rbd_core::alloc_count::{CountingAllocator, allocations_in};
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_core::{
     Data, Model, aba, coriolis_matrix, crba, forward_dynamics_cholesky, forward_kinematics,
     forward_kinematics_acceleration, forward_kinematics_velocity, frame_placement, gravity_torque,

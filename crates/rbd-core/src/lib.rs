@@ -23,7 +23,6 @@
 #![warn(missing_docs)]
 
 pub mod aba;
-pub mod alloc_count;
 pub mod coriolis;
 pub mod crba;
 pub mod data;

@@ -119,7 +119,7 @@ fn time(allocations: &dyn Fn() -> usize, mut f: impl FnMut(usize)) -> (f64, usiz
 }
 
 /// Runs every bench on `model` with `frame`, on the calling thread. `allocations` reads an
-/// allocation counter (the binary's: `rbd_core::alloc_count::allocations`); the sample vector
+/// allocation counter (the binary's: `crate::alloc_count::allocations`); the sample vector
 /// is allocated before the count starts.
 pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> BenchReport {
     let n = model.nv();

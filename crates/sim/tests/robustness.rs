@@ -1,7 +1,7 @@
 //! Robustness of the closed loop: singular configurations give finite torques or report the
 //! rank lost, a controller step allocates nothing, and out-of-limit starts are reported.
 
-use rbd_core::alloc_count::{CountingAllocator, allocations, allocations_in};
+use rbd_sim::alloc_count::{CountingAllocator, allocations, allocations_in};
 use rbd_core::{Data, Model, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::Strategy;

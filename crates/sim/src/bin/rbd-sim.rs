@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use rbd_core::alloc_count::{CountingAllocator, allocations};
+use rbd_sim::alloc_count::{CountingAllocator, allocations};
 use rbd_sim::cli;
 
 /// Dynamics and redundancy resolution for robot arms.

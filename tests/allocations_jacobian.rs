@@ -3,7 +3,7 @@
 //! a global allocator that counts only on the thread under test.
 
 use faer::Mat;
-use rbd_core::alloc_count::{CountingAllocator, allocations_in};
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_core::spatial::Pose;
 use rbd_core::{Data, Model, forward_kinematics_velocity};
 use rbd_jacobian::{
@@ -23,8 +23,8 @@ fn the_counter_sees_allocations() {
 #[test]
 fn hot_paths_allocate_nothing() {
     let panda =
-        Model::from_urdf_str(include_str!("../../../tests/fixtures/urdf/panda.urdf")).unwrap();
-    let planar = Model::from_urdf_str(include_str!("../../../robots/planar3.urdf")).unwrap();
+        Model::from_urdf_str(include_str!("fixtures/urdf/panda.urdf")).unwrap();
+    let planar = Model::from_urdf_str(include_str!("../robots/planar3.urdf")).unwrap();
     let mut data = Data::new(&panda);
     let mut planar_data = Data::new(&planar);
     let q = [0.3, -0.5, 0.8, -2.0, 0.4, 1.9, -0.7, 0.02, 0.03];

@@ -1,9 +1,13 @@
-//! A counting global allocator: how the zero-allocation contract of every hot path is proved
-//! (the allocation tests of each crate, `rbd-sim bench`). Install it in a binary or a test
-//! target and read the calling thread's count around the code under test:
+//! A counting global allocator: how the zero-allocation contract of every hot path is proved.
+//! `rbd-sim bench` installs it to report the allocations inside its timed loops, and the
+//! allocation tests (the workspace's root `tests/allocations*.rs`, `crates/sim/tests/`) install
+//! it to assert zero. It lives here, in the application crate that reports allocations at run
+//! time, rather than in the library crates whose contract it checks: a library's public API
+//! has no business exporting a global allocator. Install it in a binary or a test target and
+//! read the calling thread's count around the code under test:
 //!
 //! ```
-//! use rbd_core::alloc_count::{CountingAllocator, allocations_in};
+//! use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 //!
 //! #[global_allocator]
 //! static GLOBAL: CountingAllocator = CountingAllocator;

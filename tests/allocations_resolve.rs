@@ -4,7 +4,7 @@
 //! allocations (thread-local, so the test harness's own threads do not interfere).
 
 use faer::Mat;
-use rbd_core::alloc_count::{CountingAllocator, allocations_in as allocations};
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in as allocations};
 use rbd_resolve::{
     Inputs, NormFallback, Pinv, PinvSettings, Resolver, Strategy, Weight, WeightedPinv,
 };
