@@ -45,8 +45,10 @@ fn controller(
     )
 }
 
-/// At a singular posture every strategy returns finite torques (or a clear error), and the
-/// rank J⁺ found is below the task dimension.
+/// At a singular posture every strategy returns finite torques, and the rank J⁺ found is below
+/// the task dimension. None may refuse: the pseudoinverses truncate the lost rank (relative
+/// tolerance), the weighted inverses fall back from their QR to the SVD at a zero pivot, and M
+/// stays positive definite, so an error here (a `ControlError` of any variant) is a failure.
 fn check_singular(
     model: &Model,
     make_task: &dyn Fn() -> Task,
@@ -57,24 +59,22 @@ fn check_singular(
     for strategy in Strategy::all_default() {
         let (mut ctl, trajectory) = controller(model, make_task(), strategy, q);
         let mut data = Data::new(model);
-        match ctl.torque(model, &mut data, &trajectory, 0.3, q, v) {
-            Ok(tau) => {
-                assert!(
-                    tau.iter().all(|t| t.is_finite()),
-                    "{}: τ = {tau:?}",
-                    strategy.name()
-                );
-                let d = ctl.diagnostics().unwrap();
-                assert!(
-                    d.rank < expected_rank_below,
-                    "{}: rank {} not reported lost",
-                    strategy.name(),
-                    d.rank
-                );
-                assert!(d.stability_index.is_finite());
-            }
-            Err(e) => assert!(!e.to_string().is_empty(), "{}", strategy.name()),
-        }
+        let tau = ctl
+            .torque(model, &mut data, &trajectory, 0.3, q, v)
+            .unwrap_or_else(|e| panic!("{}: refused a singular instant: {e:?}", strategy.name()));
+        assert!(
+            tau.iter().all(|t| t.is_finite()),
+            "{}: τ = {tau:?}",
+            strategy.name()
+        );
+        let d = ctl.diagnostics().unwrap();
+        assert!(
+            d.rank < expected_rank_below,
+            "{}: rank {} not reported lost",
+            strategy.name(),
+            d.rank
+        );
+        assert!(d.stability_index.is_finite());
     }
 }
 
