@@ -15,9 +15,9 @@ pub struct HouseholderQr {
 }
 
 impl HouseholderQr {
-    /// Workspace for an n×m matrix (n ≥ m).
+    /// Workspace for an n×m matrix (a wide one, n < m, never factors: see
+    /// [`factor`](Self::factor)).
     pub fn new(nrows: usize, ncols: usize) -> Self {
-        debug_assert!(nrows >= ncols);
         HouseholderQr {
             qr: Mat::zeros(nrows, ncols),
             beta: vec![0.0; ncols],
@@ -25,10 +25,14 @@ impl HouseholderQr {
     }
 
     /// Factors `t` (n×m). Returns false if some column is exactly dependent on the ones before
-    /// it (a zero or non-finite pivot of R): the factors are then unusable.
+    /// it (a zero or non-finite pivot of R), or if t is wide (n < m, so it cannot have full
+    /// column rank): the factors are then unusable.
     pub fn factor(&mut self, t: MatRef<'_, f64>) -> bool {
         let (n, m) = (self.qr.nrows(), self.qr.ncols());
         debug_assert_eq!((t.nrows(), t.ncols()), (n, m));
+        if n < m {
+            return false;
+        }
         self.qr.copy_from(t);
         let qr = &mut self.qr;
         for k in 0..m {
@@ -125,5 +129,7 @@ mod tests {
         }
         let dependent = Mat::from_fn(n, 2, |i, j| if j == 0 { i as f64 } else { 0.0 });
         assert!(!HouseholderQr::new(n, 2).factor(dependent.as_ref()));
+        let wide = Mat::from_fn(2, 3, |i, j| (i + 2 * j) as f64 + 1.0);
+        assert!(!HouseholderQr::new(2, 3).factor(wide.as_ref()));
     }
 }
