@@ -129,12 +129,14 @@ pub fn frame_jacobian(
     // walk from the frame's body to the base: each supporting joint contributes ⁰X_i S_i
     let mut i = f.body;
     while i > 0 {
-        let s_world = world_motion_subspace(model, data, i);
-        write_column(
-            &mut jacobian,
-            i - 1,
-            &express(&s_world, reference, &world_m_frame),
-        );
+        for k in 0..model.joint_kind(i).nv() {
+            let s_world = world_motion_subspace(model, data, i, k);
+            write_column(
+                &mut jacobian,
+                model.idx_v(i) + k,
+                &express(&s_world, reference, &world_m_frame),
+            );
+        }
         i = model.parent(i);
     }
     Ok(())

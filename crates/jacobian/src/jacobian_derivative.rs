@@ -49,25 +49,27 @@ pub fn frame_jacobian_time_derivative(
     let mut i = f.body;
     while i > 0 {
         let world_m_body = &data.placements[i];
-        let s = world_motion_subspace(model, data, i);
         let v = world_m_body.act_motion(&data.velocities[i]);
-        let s_dot = v.cross_motion(&s);
-        let column = match reference {
-            ReferenceFrame::World => s_dot,
-            ReferenceFrame::LocalWorldAligned => Motion::new(
-                s_dot.linear
-                    + s_dot.angular.cross(&world_m_frame.translation)
-                    + s.angular.cross(&frame_twist.origin_velocity),
-                s_dot.angular,
-            ),
-            ReferenceFrame::Local => {
-                world_m_frame.inv_act_motion(&s_dot)
-                    - frame_twist
-                        .local
-                        .cross_motion(&world_m_frame.inv_act_motion(&s))
-            }
-        };
-        write_column(&mut djacobian, i - 1, &column);
+        for k in 0..model.joint_kind(i).nv() {
+            let s = world_motion_subspace(model, data, i, k);
+            let s_dot = v.cross_motion(&s);
+            let column = match reference {
+                ReferenceFrame::World => s_dot,
+                ReferenceFrame::LocalWorldAligned => Motion::new(
+                    s_dot.linear
+                        + s_dot.angular.cross(&world_m_frame.translation)
+                        + s.angular.cross(&frame_twist.origin_velocity),
+                    s_dot.angular,
+                ),
+                ReferenceFrame::Local => {
+                    world_m_frame.inv_act_motion(&s_dot)
+                        - frame_twist
+                            .local
+                            .cross_motion(&world_m_frame.inv_act_motion(&s))
+                }
+            };
+            write_column(&mut djacobian, model.idx_v(i) + k, &column);
+        }
         i = model.parent(i);
     }
     Ok(())

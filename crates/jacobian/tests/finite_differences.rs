@@ -8,8 +8,6 @@
 //! comparisons use 1e-7 · max(1, ‖ref‖∞), far below the O(0.1) a wrong column or sign gives.
 //! Exact identities (no differencing) use 1e-12.
 
-use rbd_test_support::Rng;
-use rbd_test_support::random_robot::{random_state, seeded_robot, urdf};
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
@@ -20,6 +18,8 @@ use rbd_core::{
 use rbd_jacobian::{
     ReferenceFrame, frame_bias_acceleration, frame_jacobian, frame_jacobian_time_derivative,
 };
+use rbd_test_support::Rng;
+use rbd_test_support::random_robot::{random_state, seeded_robot, urdf};
 
 const H: f64 = 1e-6;
 const FD_TOLERANCE: f64 = 1e-7;

@@ -3,15 +3,15 @@
 //! sample, to ‖err‖∞ ≤ 1e-9 · max(1, ‖ref‖∞).
 
 use faer::Mat;
-use rbd_test_support::compare::{
-    column, mat_from_rows, mat_max_abs as max_abs, mat_max_abs_diff as max_abs_diff,
-};
-use rbd_test_support::fixtures::{load_reference, reference_model};
 use rbd_core::{Data, forward_kinematics_velocity, frame_placement};
 use rbd_jacobian::{
     ReferenceFrame, Task, frame_bias_acceleration, frame_id, frame_jacobian,
     frame_jacobian_time_derivative,
 };
+use rbd_test_support::compare::{
+    column, mat_from_rows, mat_max_abs as max_abs, mat_max_abs_diff as max_abs_diff,
+};
+use rbd_test_support::fixtures::{load_reference, reference_model};
 
 const TOLERANCE: f64 = 1e-9;
 

@@ -1,10 +1,10 @@
 //! Cauchy–Binet `det(J Jᵀ) = Σ δᵢ²` on random m×n matrices (m = 1…6), the small determinant
 //! against faer's, and the cyclic ordering against the lexicographic one.
 
-use rbd_test_support::Rng;
 use faer::Mat;
 use proptest::prelude::*;
 use rbd_jacobian::{FullRowRankMinors, binomial, determinant, manipulability};
+use rbd_test_support::Rng;
 
 fn random_matrix(rng: &mut Rng, m: usize, n: usize) -> Mat<f64> {
     Mat::from_fn(m, n, |_, _| rng.uniform(-2.0, 2.0))

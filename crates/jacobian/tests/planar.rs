@@ -5,8 +5,6 @@
 //! column j of the Jacobian is (−Σ_{k≥j} l_k sin θ_{1..k}, Σ_{k≥j} l_k cos θ_{1..k}) in
 //! (x, y), 1 in ωz, 0 elsewhere; its derivative replaces (−sin, cos) by (−cos, −sin) · θ̇_{1..k}.
 
-use rbd_test_support::Rng;
-use rbd_test_support::compare::mat_max_abs_diff;
 use faer::Mat;
 use proptest::prelude::*;
 use rbd_core::{Data, Model, forward_kinematics, forward_kinematics_velocity};
@@ -14,6 +12,8 @@ use rbd_jacobian::{
     AspectTracker, FullRowRankMinors, ReferenceFrame, Task, frame_id, frame_jacobian,
     frame_jacobian_time_derivative, manipulability, planar3_paper_minors,
 };
+use rbd_test_support::Rng;
+use rbd_test_support::compare::mat_max_abs_diff;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 const PLANAR3: &str = include_str!("../../../robots/planar3.urdf");

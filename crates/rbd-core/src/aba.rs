@@ -3,7 +3,7 @@
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
-use crate::kinematics::{joint_motion, update_joint_poses, velocity_product};
+use crate::joint::update_joint_poses;
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -25,17 +25,19 @@ pub fn aba<'d>(
     v: &[f64],
     tau: &[f64],
 ) -> Result<&'d [f64], DynamicsError> {
-    check_inputs("aba", model, data, &[("q", q), ("v", v), ("tau", tau)]);
+    check_inputs("aba", model, data, Some(q), &[("v", v), ("tau", tau)]);
     data.velocities[0] = Motion::ZERO;
     update_joint_poses(model, data, q);
 
     // forward pass: velocities, velocity-product accelerations, rigid inertias and bias forces
     for i in model.bodies() {
         let parent = model.parents[i];
+        let kind = model.kinds[i];
+        let vj = &v[model.idx_v(i)..model.idx_v(i) + kind.nv()];
         let pose = &data.joint_poses[i];
-        let vi = pose.inv_act_motion(&data.velocities[parent]) + joint_motion(model, i, v[i - 1]);
+        let vi = pose.inv_act_motion(&data.velocities[parent]) + kind.motion(vj);
         let inertia = &model.inertias[i];
-        data.aba_bias_accelerations[i] = velocity_product(model, i, &vi, v[i - 1]);
+        data.aba_bias_accelerations[i] = kind.velocity_product(&vi, vj);
         data.articulated_inertias[i] = inertia.to_matrix();
         data.bias_forces[i] = vi.cross_force(&inertia.mul_motion(&vi)).to_vector6();
         data.velocities[i] = vi;
@@ -43,14 +45,18 @@ pub fn aba<'d>(
 
     // backward pass: articulated inertias and bias forces, each handed to the parent
     for i in model.bodies().rev() {
-        // S selects one row/column: z of angular (revolute) or of linear (prismatic) motion
-        let k = if model.kinds[i].is_rotational() { 5 } else { 2 };
+        // S = e_k selects one row/column (JointKind::subspace_rows): U = Iᴬ S is column k and
+        // D = Sᵀ Iᴬ S its k-th entry. Every kind so far has one DOF; a multi-DOF joint makes D
+        // an nv×nv block to factor here (and U, u one column and entry per DOF).
+        let &[k] = model.kinds[i].subspace_rows() else {
+            unreachable!("ABA handles one-DOF joints; see crate::joint")
+        };
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
         let d = u_vec[k];
         if d <= SINGULAR_PIVOT * data.articulated_inertias[i].diagonal().max() {
             return Err(no_inertia(model, i, d));
         }
-        let u = tau[i - 1] - data.bias_forces[i][k];
+        let u = tau[model.idx_v(i)] - data.bias_forces[i][k];
         data.aba_u[i] = u_vec;
         data.aba_d[i] = d;
         data.aba_torque[i] = u;
@@ -72,8 +78,8 @@ pub fn aba<'d>(
         let a_in = data.joint_poses[i].inv_act_motion(&data.accelerations_gravity[parent])
             + data.aba_bias_accelerations[i];
         let ddq = (data.aba_torque[i] - data.aba_u[i].dot(&a_in.to_vector6())) / data.aba_d[i];
-        data.accelerations_gravity[i] = a_in + joint_motion(model, i, ddq);
-        data.ddq[i - 1] = ddq;
+        data.accelerations_gravity[i] = a_in + model.kinds[i].motion(&[ddq]);
+        data.ddq[model.idx_v(i)] = ddq;
     }
     Ok(&data.ddq)
 }

@@ -21,37 +21,45 @@ pub fn coriolis_matrix<'d>(
     q: &[f64],
     v: &[f64],
 ) -> &'d Mat<f64> {
-    check_inputs("coriolis_matrix", model, data, &[("q", q), ("v", v)]);
+    check_inputs("coriolis_matrix", model, data, Some(q), &[("v", v)]);
     forward_kinematics_velocity(model, data, q, v);
-    // forward pass: joint axes and body velocities in world coordinates
+    // forward pass: joint axes (one per DOF) and body velocities in world coordinates
     for i in model.bodies() {
         let pose = &data.placements[i];
-        data.world_subspaces[i] = world_motion_subspace(model, data, i);
+        for k in 0..model.kinds[i].nv() {
+            data.world_subspaces[model.idx_v(i) + k] = world_motion_subspace(model, data, i, k);
+        }
         data.world_velocities[i] = pose.act_motion(&data.velocities[i]);
     }
     data.coriolis.fill(0.0);
-    // every body adds Jᵢᵀ (Iᵢ J̇ᵢ + Bᵢ Jᵢ) over the joints that support it
+    // every body adds Jᵢᵀ (Iᵢ J̇ᵢ + Bᵢ Jᵢ) over the DOFs of the joints that support it
     for i in model.bodies() {
         let inertia = model.inertias[i].transformed_by(&data.placements[i]);
         let vi = data.world_velocities[i];
         let momentum = inertia.mul_motion(&vi);
         let mut b = i;
         while b != 0 {
-            let sb = data.world_subspaces[b];
-            let sb_dot = data.world_velocities[b].cross_motion(&sb);
-            let bs = vi.cross_force(&inertia.mul_motion(&sb))
-                - inertia.mul_motion(&vi.cross_motion(&sb))
-                + sb.cross_force(&momentum);
-            data.scratch_forces[b] = inertia.mul_motion(&sb_dot) + bs.scale(0.5);
+            for db in model.idx_v(b)..model.idx_v(b) + model.kinds[b].nv() {
+                let sb = data.world_subspaces[db];
+                let sb_dot = data.world_velocities[b].cross_motion(&sb);
+                let bs = vi.cross_force(&inertia.mul_motion(&sb))
+                    - inertia.mul_motion(&vi.cross_motion(&sb))
+                    + sb.cross_force(&momentum);
+                data.scratch_forces[db] = inertia.mul_motion(&sb_dot) + bs.scale(0.5);
+            }
             b = model.parents[b];
         }
         let mut a = i;
         while a != 0 {
-            let sa = data.world_subspaces[a];
-            let mut b = i;
-            while b != 0 {
-                data.coriolis[(a - 1, b - 1)] += sa.dot(&data.scratch_forces[b]);
-                b = model.parents[b];
+            for da in model.idx_v(a)..model.idx_v(a) + model.kinds[a].nv() {
+                let sa = data.world_subspaces[da];
+                let mut b = i;
+                while b != 0 {
+                    for db in model.idx_v(b)..model.idx_v(b) + model.kinds[b].nv() {
+                        data.coriolis[(da, db)] += sa.dot(&data.scratch_forces[db]);
+                    }
+                    b = model.parents[b];
+                }
             }
             a = model.parents[a];
         }

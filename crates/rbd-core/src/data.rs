@@ -11,9 +11,10 @@ use crate::spatial::{Force, Inertia, Motion, Pose};
 /// fixed base), joint-space vectors by DOF.
 #[derive(Clone, Debug)]
 pub struct Data {
-    /// sin of each joint position at the last joint-pose update (prismatic joints too: unused).
+    /// sin of each position coordinate at the last joint-pose update, length nq (computed for
+    /// every coordinate in one vectorised pass; the joints that are not rotations ignore it).
     pub joint_sin: Vec<f64>,
-    /// cos of each joint position at the last joint-pose update.
+    /// cos of each position coordinate at the last joint-pose update, length nq.
     pub joint_cos: Vec<f64>,
     /// `parent_M_body` at the current q: placement of each body in its parent's frame.
     pub joint_poses: Vec<Pose>,
@@ -58,11 +59,12 @@ pub struct Data {
     pub mass_cholesky: Mat<f64>,
     /// Coriolis matrix C(q, q̇) from [`crate::coriolis_matrix`], with Ṁ − 2C skew-symmetric.
     pub coriolis: Mat<f64>,
-    /// Joint motion subspace of each body in world coordinates (scratch of `coriolis_matrix`).
+    /// Column of the motion subspace of each DOF in world coordinates, length nv (scratch of
+    /// `coriolis_matrix`).
     pub world_subspaces: Vec<Motion>,
     /// Spatial velocity of each body in world coordinates (scratch of `coriolis_matrix`).
     pub world_velocities: Vec<Motion>,
-    /// Per-body force scratch.
+    /// Per-DOF force scratch, length nv (of `coriolis_matrix`).
     pub scratch_forces: Vec<Force>,
 }
 
@@ -71,9 +73,10 @@ impl Data {
     pub fn new(model: &Model) -> Data {
         let nb = model.nbodies();
         let nv = model.nv();
+        let nq = model.nq();
         Data {
-            joint_sin: vec![0.0; nv],
-            joint_cos: vec![0.0; nv],
+            joint_sin: vec![0.0; nq],
+            joint_cos: vec![0.0; nq],
             joint_poses: vec![Pose::IDENTITY; nb],
             placements: vec![Pose::IDENTITY; nb],
             velocities: vec![Motion::ZERO; nb],
@@ -94,9 +97,9 @@ impl Data {
             aba_bias_accelerations: vec![Motion::ZERO; nb],
             mass_cholesky: Mat::zeros(nv, nv),
             coriolis: Mat::zeros(nv, nv),
-            world_subspaces: vec![Motion::ZERO; nb],
+            world_subspaces: vec![Motion::ZERO; nv],
             world_velocities: vec![Motion::ZERO; nb],
-            scratch_forces: vec![Force::ZERO; nb],
+            scratch_forces: vec![Force::ZERO; nv],
         }
     }
 
@@ -104,26 +107,39 @@ impl Data {
     /// check Pinocchio calls `model.check(data)`). Every algorithm asserts it.
     pub fn fits(&self, model: &Model) -> bool {
         self.placements.len() == model.nbodies()
+            && self.joint_sin.len() == model.nq()
             && self.tau.len() == model.nv()
             && self.mass_matrix.nrows() == model.nv()
     }
 }
 
-/// The input contract of every public algorithm: `data` was built for `model` and each
-/// joint-space input has one entry per degree of freedom. A violation is a programming error
+/// The input contract of every public algorithm: `data` was built for `model`, `q` (if given)
+/// has one entry per position coordinate ([`Model::nq`]) and each other joint-space input one
+/// per degree of freedom ([`Model::nv`]). A violation is a programming error
 /// (user input is checked before it reaches an algorithm, e.g. by [`Model::check_vector`]), so
 /// it panics, in release builds too, with a message naming the algorithm and the input; it
 /// never reads or writes past a buffer and never truncates an input silently. The checks are
 /// a few integer comparisons per call.
 #[track_caller]
 #[inline]
-pub(crate) fn check_inputs(algorithm: &str, model: &Model, data: &Data, inputs: &[(&str, &[f64])]) {
+pub(crate) fn check_inputs(
+    algorithm: &str,
+    model: &Model,
+    data: &Data,
+    q: Option<&[f64]>,
+    inputs: &[(&str, &[f64])],
+) {
     if !data.fits(model) {
         data_mismatch(algorithm, model, data);
     }
+    if let Some(q) = q
+        && q.len() != model.nq()
+    {
+        length_mismatch(algorithm, model, "q", q.len(), model.nq());
+    }
     for (name, x) in inputs {
         if x.len() != model.nv() {
-            length_mismatch(algorithm, model, name, x.len());
+            length_mismatch(algorithm, model, name, x.len(), model.nv());
         }
     }
 }
@@ -145,10 +161,11 @@ fn data_mismatch(algorithm: &str, model: &Model, data: &Data) -> ! {
 #[cold]
 #[inline(never)]
 #[track_caller]
-fn length_mismatch(algorithm: &str, model: &Model, name: &str, found: usize) -> ! {
+fn length_mismatch(algorithm: &str, model: &Model, name: &str, found: usize, expected: usize) -> ! {
     panic!(
-        "{algorithm}: `{name}` has {found} entries; model '{}' has {} DOF (one entry per joint, in Model::joint_names order)",
+        "{algorithm}: `{name}` has {found} entries, expected {expected}; model '{}' has {} DOF and {} position coordinates (in Model::joint_names order)",
         model.name(),
-        model.nv()
+        model.nv(),
+        model.nq()
     )
 }

@@ -6,7 +6,7 @@ use crate::model::Model;
 
 /// Kinetic energy ½ Σ vᵢ · (Iᵢ vᵢ) = ½ q̇ᵀ M q̇, J. Runs forward kinematics on (`q`, `v`).
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> f64 {
-    check_inputs("kinetic_energy", model, data, &[("q", q), ("v", v)]);
+    check_inputs("kinetic_energy", model, data, Some(q), &[("v", v)]);
     forward_kinematics_velocity(model, data, q, v);
     0.5 * model
         .bodies()
@@ -20,7 +20,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> f
 /// Potential energy −Σ mᵢ g · cᵢ of the moving bodies in the model's gravity, J, with the
 /// world origin as reference (cᵢ: centre of mass in world coordinates). Runs forward kinematics.
 pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
-    check_inputs("potential_energy", model, data, &[("q", q)]);
+    check_inputs("potential_energy", model, data, Some(q), &[]);
     forward_kinematics(model, data, q);
     -model
         .bodies()

@@ -26,12 +26,13 @@ pub fn forward_dynamics_cholesky<'d>(
         "forward_dynamics_cholesky",
         model,
         data,
-        &[("q", q), ("v", v), ("tau", tau)],
+        Some(q),
+        &[("v", v), ("tau", tau)],
     );
     crba(model, data, q);
     nonlinear_effects(model, data, q, v);
     cholesky::factor(data.mass_matrix.as_ref(), &mut data.mass_cholesky)
-        .map_err(|e| no_inertia(model, e.column + 1, e.pivot))?;
+        .map_err(|e| no_inertia(model, model.dof_body(e.column), e.pivot))?;
     for (ddq, (t, n)) in data.ddq.iter_mut().zip(tau.iter().zip(&data.nle)) {
         *ddq = t - n;
     }

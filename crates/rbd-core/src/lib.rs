@@ -29,6 +29,7 @@ pub mod data;
 pub mod energy;
 pub mod error;
 pub mod forward_dynamics;
+pub mod joint;
 pub mod kinematics;
 pub mod model;
 pub mod rnea;
@@ -43,15 +44,16 @@ pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, StateError, UrdfError, UrdfErrorKind, Warning};
 pub use forward_dynamics::forward_dynamics_cholesky;
+pub use joint::JointKind;
 pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
-    frame_placement, motion_subspace, world_motion_subspace,
+    frame_placement, world_motion_subspace,
 };
-pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, JointLimits, Mimic, Model};
+pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
 pub use spatial::{Force, Inertia, Motion, Pose};
 
 pub use faer;
-pub use rbd_dense::cholesky;
 pub use nalgebra;
+pub use rbd_dense::cholesky;
 pub use urdf_rs;

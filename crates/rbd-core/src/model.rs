@@ -1,42 +1,17 @@
 //! The kinematic tree of a fixed-base robot: immutable after loading.
 //!
 //! Bodies are numbered in topological order: body 0 is the fixed base (the URDF root link and
-//! every link welded to it), bodies `1..=nv` each carry one joint, and `parent(i) < i`. Joint
-//! (DOF) `j` moves body `j + 1`; every joint-space vector is in that order, which is the
-//! depth-first order of the URDF tree with children in file order.
+//! every link welded to it), every other body carries one joint, and `parent(i) < i`. Joint
+//! `j` (an index into [`Model::joints`]) moves body `j + 1`; its position coordinates are
+//! `q[idx_q(j + 1)..][..nq]` and its velocity coordinates `v[idx_v(j + 1)..][..nv]` (see
+//! [`crate::joint`]), so joint-space vectors follow the depth-first order of the URDF tree with
+//! children in file order.
 
 use nalgebra::Vector3;
 
 use crate::error::Warning;
+pub use crate::joint::JointKind;
 use crate::spatial::{Inertia, Pose};
-
-/// Kind of a joint that carries a degree of freedom.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointKind {
-    /// Rotation about the joint axis, with position limits (rad).
-    Revolute,
-    /// Rotation about the joint axis without position limits (rad).
-    Continuous,
-    /// Translation along the joint axis (m).
-    Prismatic,
-}
-
-impl JointKind {
-    /// The URDF `type` attribute of this kind.
-    pub fn urdf_name(self) -> &'static str {
-        match self {
-            JointKind::Revolute => "revolute",
-            JointKind::Continuous => "continuous",
-            JointKind::Prismatic => "prismatic",
-        }
-    }
-
-    /// Whether the joint rotates (revolute or continuous).
-    #[inline]
-    pub fn is_rotational(self) -> bool {
-        !matches!(self, JointKind::Prismatic)
-    }
-}
 
 /// Joint limits from the URDF `<limit>` tag. Position in rad (revolute) or m (prismatic);
 /// velocity in rad/s or m/s; effort in N·m or N. A continuous joint has ±∞ position limits.
@@ -111,7 +86,7 @@ pub struct Frame {
 /// Immutable kinematic and inertial description of a fixed-base robot.
 ///
 /// Per-body arrays are indexed by body (`0..nbodies()`); index 0 is the fixed base, whose
-/// entries are placeholders. Per-joint data is indexed by DOF (`0..nv()`), DOF `j` moving body
+/// entries are placeholders. Per-joint data is indexed by joint (`0..joints().len()`), joint `j` moving body
 /// `j + 1`.
 #[derive(Clone, Debug)]
 pub struct Model {
@@ -135,13 +110,57 @@ impl Model {
         &self.name
     }
 
-    /// Number of degrees of freedom (= length of q, v, a and τ).
+    /// Number of degrees of freedom: the length of v, a and τ (the sum of the joints'
+    /// [`JointKind::nv`]).
     #[inline]
     pub fn nv(&self) -> usize {
+        // every joint kind so far has one velocity coordinate
         self.joints.len()
     }
 
-    /// Number of bodies including the fixed base (`nv() + 1`).
+    /// Number of position coordinates: the length of q (the sum of the joints'
+    /// [`JointKind::nq`]). Equal to [`nv`](Self::nv) while every joint kind has nq = nv = 1;
+    /// a floating joint (7 coordinates with a quaternion, 6 velocities) would make it larger.
+    #[inline]
+    pub fn nq(&self) -> usize {
+        // every joint kind so far has one position coordinate
+        self.joints.len()
+    }
+
+    /// Index in q of the first position coordinate of body `body`'s joint (`body ≥ 1`). The
+    /// joint owns `q[idx_q..idx_q + nq]`.
+    #[inline(always)]
+    pub fn idx_q(&self, body: usize) -> usize {
+        // one coordinate per joint, in body order; a kind with nq ≠ 1 makes this a table the
+        // model build fills from JointKind::nq (see crate::joint)
+        debug_assert!(body >= 1 && self.kinds[body].nq() == 1);
+        body - 1
+    }
+
+    /// Index in v (and a, τ, the rows and columns of M) of the first velocity coordinate of
+    /// body `body`'s joint (`body ≥ 1`). The joint owns `v[idx_v..idx_v + nv]`.
+    #[inline(always)]
+    pub fn idx_v(&self, body: usize) -> usize {
+        // as idx_q: a table once a kind has nv ≠ 1
+        debug_assert!(body >= 1 && self.kinds[body].nv() == 1);
+        body - 1
+    }
+
+    /// The body whose joint owns velocity coordinate `dof` (< nv): the inverse of
+    /// [`idx_v`](Self::idx_v).
+    #[inline]
+    pub fn dof_body(&self, dof: usize) -> usize {
+        // as idx_v: a table once a kind has nv ≠ 1
+        dof + 1
+    }
+
+    /// Kind of body `body`'s joint (`body ≥ 1`; the entry of the fixed base is a placeholder).
+    #[inline(always)]
+    pub fn joint_kind(&self, body: usize) -> JointKind {
+        self.kinds[body]
+    }
+
+    /// Number of bodies including the fixed base (one per joint, plus the base).
     #[inline]
     pub fn nbodies(&self) -> usize {
         self.parents.len()
@@ -173,17 +192,18 @@ impl Model {
         &self.inertias[body]
     }
 
-    /// The joints in DOF order.
+    /// The joints in body order (joint `j` moves body `j + 1`).
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }
 
-    /// Joint names in DOF order (the order of every joint-space vector).
+    /// Joint names in body order (the order of every joint-space vector).
     pub fn joint_names(&self) -> impl ExactSizeIterator<Item = &str> {
         self.joints.iter().map(|j| j.name.as_str())
     }
 
-    /// DOF index of the joint called `name`.
+    /// Index into [`Model::joints`] of the joint called `name` (its first velocity
+    /// coordinate is `idx_v(index + 1)`).
     pub fn joint_index(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)
     }

@@ -3,20 +3,20 @@
 //! allocates nothing.
 
 use crate::data::{Data, check_inputs};
-use crate::kinematics::{motion_of, project_of, update_joint_poses, velocity_product_of};
+use crate::joint::update_joint_poses;
 use crate::model::Model;
 use crate::spatial::Motion;
 
 /// Joint torques (N·m or N) that give accelerations `a` at state (`q`, `v`); all of length `nv`.
 pub fn rnea<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], a: &[f64]) -> &'d [f64] {
-    check_inputs("rnea", model, data, &[("q", q), ("v", v), ("a", a)]);
+    check_inputs("rnea", model, data, Some(q), &[("v", v), ("a", a)]);
     newton_euler(model, data, q, Some(v), Some(a));
     &data.tau
 }
 
 /// Nonlinear effects `C(q, q̇) q̇ + g(q)` (the paper's N): RNEA at q̈ = 0. Writes `data.nle`.
 pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64]) -> &'d [f64] {
-    check_inputs("nonlinear_effects", model, data, &[("q", q), ("v", v)]);
+    check_inputs("nonlinear_effects", model, data, Some(q), &[("v", v)]);
     newton_euler(model, data, q, Some(v), None);
     data.nle.copy_from_slice(&data.tau);
     &data.nle
@@ -24,7 +24,7 @@ pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[
 
 /// Gravity torques `g(q)`: RNEA at q̇ = q̈ = 0. Writes `data.gravity_torque`.
 pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d [f64] {
-    check_inputs("gravity_torque", model, data, &[("q", q)]);
+    check_inputs("gravity_torque", model, data, Some(q), &[]);
     newton_euler(model, data, q, None, None);
     data.gravity_torque.copy_from_slice(&data.tau);
     &data.gravity_torque
@@ -38,13 +38,14 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
     let inertias = &model.inertias[..nb];
     update_joint_poses(model, data, q);
-    let v = v.map(|v| &v[..nb - 1]);
-    let a = a.map(|a| &a[..nb - 1]);
+    let nv = model.nv();
+    let v = v.map(|v| &v[..nv]);
+    let a = a.map(|a| &a[..nv]);
     let velocities = &mut data.velocities[..nb];
     let accelerations = &mut data.accelerations_gravity[..nb];
     let forces = &mut data.forces[..nb];
     let joint_poses = &data.joint_poses[..nb];
-    let tau = &mut data.tau[..nb - 1];
+    let tau = &mut data.tau[..nv];
 
     // The base accelerates upwards at −g: gravity then acts on every body for free.
     velocities[0] = Motion::ZERO;
@@ -54,15 +55,17 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     for i in 1..nb {
         let parent = parents[i];
         let kind = kinds[i];
+        // this joint's velocity coordinates
+        let dofs = model.idx_v(i)..model.idx_v(i) + kind.nv();
         let pose = &joint_poses[i];
         let mut vi = pose.inv_act_motion(&velocities[parent]);
         let mut ai = pose.inv_act_motion(&accelerations[parent]);
         if let Some(v) = v {
-            vi += motion_of(kind, v[i - 1]);
-            ai += velocity_product_of(kind, &vi, v[i - 1]);
+            vi += kind.motion(&v[dofs.clone()]);
+            ai += kind.velocity_product(&vi, &v[dofs.clone()]);
         }
         if let Some(a) = a {
-            ai += motion_of(kind, a[i - 1]);
+            ai += kind.motion(&a[dofs]);
         }
         let inertia = &inertias[i];
         forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
@@ -73,7 +76,9 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     // backward pass: project forces onto joint axes, pass the rest to the parent
     for i in (1..nb).rev() {
         let parent = parents[i];
-        tau[i - 1] = project_of(kinds[i], &forces[i]);
+        let kind = kinds[i];
+        let dofs = model.idx_v(i)..model.idx_v(i) + kind.nv();
+        kind.project(&forces[i], &mut tau[dofs]);
         if parent != 0 {
             let f = joint_poses[i].act_force(&forces[i]);
             forces[parent] += f;

@@ -1,0 +1,363 @@
+//! The joint model: what every algorithm asks of a joint, per joint kind, in one place — the
+//! equivalent of Pinocchio's `JointModel::calc` and spatial_v2's `jcalc`.
+//!
+//! Each body carries one joint, whose kind answers the same short list (RBDA §4.4, Table 4.1):
+//!
+//! | question | method | revolute / continuous | prismatic |
+//! |---|---|---|---|
+//! | position and velocity coordinates | [`JointKind::nq`], [`JointKind::nv`] | 1, 1 | 1, 1 |
+//! | joint pose `parent_M_body(q)` | [`JointKind::pose`] | `X_T Rz(q)` | `X_T Tz(q)` |
+//! | motion subspace S (body frame) | [`JointKind::subspace_rows`], [`JointKind::subspace_column`] | `[0; e_z]` | `[e_z; 0]` |
+//! | joint velocity `v_J = S q̇` | [`JointKind::motion`] | | |
+//! | projection `Sᵀ f` | [`JointKind::project`], [`JointKind::project_moved`] | `n_z` | `f_z` |
+//! | `I S` (CRBA, ABA) | [`JointKind::inertia_column`] | | |
+//! | velocity product `v × v_J` (bias; `c_J = Ṡ q̇ = 0`) | [`JointKind::velocity_product`] | | |
+//! | S in world coordinates (Jacobians) | [`JointKind::world_subspace_column`] | `(p × z, z)` | `(z, 0)` |
+//! | `q̇ = G(q) v` and `q ⊕ v dt` | [`JointKind::position_rate`], [`JointKind::integrate`] | identity | identity |
+//!
+//! The body frame of a joint is its URDF joint frame turned so that the joint axis is local z
+//! (see [`crate::Model::joint_placement`]): S is then a selection of rows of the 6×6 identity
+//! (`[linear; angular]` order), constant in the body frame (so `c_J = 0`), and every product
+//! with it reads or writes single components. The methods are written out per kind for that
+//! reason; an algorithm calls them through one `match` per joint (no dynamic dispatch).
+//!
+//! Joint-space vectors are indexed through [`crate::Model::idx_q`] and
+//! [`crate::Model::idx_v`]: joint `i` (body `i`) owns `q[idx_q(i)..idx_q(i) + nq]` and
+//! `v[idx_v(i)..idx_v(i) + nv]`. Every slice argument below is that joint's own slice.
+//!
+//! Adding a kind (a free-flyer: nq = 7 with a unit quaternion, nv = 6, S = I₆; a spherical
+//! joint: nq = 4, nv = 3, S = `[0; I₃]`) is one more arm in each method, the q/v index tables
+//! filled by the model build from `nq`/`nv`, and — the one algorithm step that assumes a single
+//! DOF — ABA's `D = Sᵀ Iᴬ S`, which becomes an nv×nv block to factor (`crate::aba`). Its
+//! `pose` then reads the quaternion instead of the precomputed sin/cos, and `position_rate` /
+//! `integrate` are the quaternion kinematics instead of the identity.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::data::Data;
+use crate::model::Model;
+use crate::sincos::sin_cos_into;
+use crate::spatial::{Force, Inertia, Motion, Pose};
+
+/// Most velocity coordinates a joint kind has (a floating joint's six): the size of the stack
+/// buffers that hold one joint's share of a joint-space vector.
+pub const MAX_JOINT_NV: usize = 6;
+
+/// Every body's placement in its parent's frame at joint positions `q` (length nq, rad or m),
+/// into `data.joint_poses`: the sin and cos of all coordinates in one vectorised pass
+/// ([`crate::sincos`]), then each joint's [`JointKind::pose`]. The first step of every
+/// recursion (the `jcalc` of all joints at once); allocates nothing.
+pub(crate) fn update_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
+    let nb = model.nbodies();
+    let nq = model.nq();
+    let q = &q[..nq];
+    let (sin, cos) = (&mut data.joint_sin[..nq], &mut data.joint_cos[..nq]);
+    sin_cos_into(q, sin, cos);
+    let (kinds, trees) = (&model.kinds[..nb], &model.joint_placements[..nb]);
+    let poses = &mut data.joint_poses[..nb];
+    for i in 1..nb {
+        let kind = kinds[i];
+        let range = model.idx_q(i)..model.idx_q(i) + kind.nq();
+        poses[i] = kind.pose(
+            &trees[i],
+            &q[range.clone()],
+            &sin[range.clone()],
+            &cos[range],
+        );
+    }
+}
+
+/// Kind of a joint that carries degrees of freedom.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about the joint axis, with position limits (rad).
+    Revolute,
+    /// Rotation about the joint axis without position limits (rad).
+    Continuous,
+    /// Translation along the joint axis (m).
+    Prismatic,
+}
+
+impl JointKind {
+    /// The URDF `type` attribute of this kind.
+    pub fn urdf_name(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Continuous => "continuous",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+
+    /// Whether the joint rotates (revolute or continuous).
+    #[inline]
+    pub fn is_rotational(self) -> bool {
+        !matches!(self, JointKind::Prismatic)
+    }
+
+    /// Number of position coordinates (entries of q) of this kind.
+    #[inline(always)]
+    pub const fn nq(self) -> usize {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => 1,
+        }
+    }
+
+    /// Number of velocity coordinates (entries of v, q̈ and τ; columns of S) of this kind.
+    #[inline(always)]
+    pub const fn nv(self) -> usize {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => 1,
+        }
+    }
+
+    /// The rows of a body-frame spatial vector (`[linear; angular]`, 0..6) that S selects:
+    /// column `k` of S is the unit vector `e_rows[k]`. Length [`nv`](Self::nv).
+    #[inline(always)]
+    pub const fn subspace_rows(self) -> &'static [usize] {
+        match self {
+            JointKind::Revolute | JointKind::Continuous => &[5],
+            JointKind::Prismatic => &[2],
+        }
+    }
+
+    /// Placement `parent_M_body` of the joint at position `q` (its `nq` coordinates, rad or
+    /// m), given the zero-position placement `tree` and `sin q`, `cos q` (computed for the
+    /// whole model in one vectorised pass): `tree` composed with the turn about (or travel
+    /// along) the body's z axis.
+    #[inline(always)]
+    pub fn pose(self, tree: &Pose, q: &[f64], sin: &[f64], cos: &[f64]) -> Pose {
+        let r = &tree.rotation;
+        match self {
+            JointKind::Revolute | JointKind::Continuous => {
+                let (s, c) = (sin[0], cos[0]);
+                // R Rz(q): the first two columns turn, the third (the axis) stays
+                let r = &**r;
+                let rotation = Matrix3::new(
+                    r.m11 * c + r.m12 * s,
+                    r.m12 * c - r.m11 * s,
+                    r.m13,
+                    r.m21 * c + r.m22 * s,
+                    r.m22 * c - r.m21 * s,
+                    r.m23,
+                    r.m31 * c + r.m32 * s,
+                    r.m32 * c - r.m31 * s,
+                    r.m33,
+                );
+                Pose::new(rotation, tree.translation)
+            }
+            JointKind::Prismatic => Pose::new(*r, tree.translation + r.column(2) * q[0]),
+        }
+    }
+
+    /// Column `k` (< [`nv`](Self::nv)) of the motion subspace S, body frame: the spatial
+    /// velocity of a unit speed of the joint's `k`-th velocity coordinate.
+    #[inline]
+    pub fn subspace_column(self, k: usize) -> Motion {
+        debug_assert!(k < self.nv());
+        match self {
+            JointKind::Revolute | JointKind::Continuous => {
+                Motion::new(Vector3::zeros(), Vector3::z())
+            }
+            JointKind::Prismatic => Motion::new(Vector3::z(), Vector3::zeros()),
+        }
+    }
+
+    /// Joint velocity `v_J = S v` (body frame) for the joint's velocity coordinates `v` (or
+    /// any joint-space quantity mapped through S, such as `S q̈`).
+    #[inline(always)]
+    pub fn motion(self, v: &[f64]) -> Motion {
+        let w = Vector3::new(0.0, 0.0, v[0]);
+        match self {
+            JointKind::Revolute | JointKind::Continuous => Motion::new(Vector3::zeros(), w),
+            JointKind::Prismatic => Motion::new(w, Vector3::zeros()),
+        }
+    }
+
+    /// `out = Sᵀ f`: the joint torques (or forces) that wrench `f` (body frame) exerts on the
+    /// joint's velocity coordinates.
+    #[inline(always)]
+    pub fn project(self, f: &Force, out: &mut [f64]) {
+        out[0] = match self {
+            JointKind::Revolute | JointKind::Continuous => f.angular.z,
+            JointKind::Prismatic => f.linear.z,
+        };
+    }
+
+    /// `out = Sᵀ (X f)` with `X = pose.act_force`: [`project`](Self::project) of the moved
+    /// force without computing the components it does not read (11 products instead of 24 for
+    /// a revolute joint, 3 for a prismatic one).
+    #[inline(always)]
+    pub fn project_moved(self, pose: &Pose, f: &Force, out: &mut [f64]) {
+        let r = &*pose.rotation;
+        let (l, a) = (&f.linear, &f.angular);
+        out[0] = match self {
+            JointKind::Revolute | JointKind::Continuous => {
+                // (R a + p × R l)_z
+                let rl_x = r.m11 * l.x + r.m12 * l.y + r.m13 * l.z;
+                let rl_y = r.m21 * l.x + r.m22 * l.y + r.m23 * l.z;
+                let p = &pose.translation;
+                (r.m31 * a.x + r.m32 * a.y + r.m33 * a.z) + (p.x * rl_y - p.y * rl_x)
+            }
+            // (R l)_z
+            JointKind::Prismatic => r.m31 * l.x + r.m32 * l.y + r.m33 * l.z,
+        };
+    }
+
+    /// `I S_k`: the spatial inertia `inertia` (body frame) times column `k` of S, as a force.
+    /// For a unit S this is one column of the 6×6 inertia: with `f = [m v − h × ω; I ω + h × v]`
+    /// and `h × e_z = (h_y, −h_x, 0)`.
+    #[inline(always)]
+    pub fn inertia_column(self, inertia: &Inertia, k: usize) -> Force {
+        debug_assert!(k < self.nv());
+        let h = &inertia.first_moment;
+        match self {
+            JointKind::Revolute | JointKind::Continuous => Force::new(
+                Vector3::new(-h.y, h.x, 0.0),
+                inertia.rotational.column(2).into_owned(),
+            ),
+            JointKind::Prismatic => Force::new(
+                Vector3::new(0.0, 0.0, inertia.mass),
+                Vector3::new(h.y, -h.x, 0.0),
+            ),
+        }
+    }
+
+    /// `v × S q̇`: the velocity-product acceleration of a body moving with velocity `v` (body
+    /// frame) while its joint moves at speeds `qd`. With S constant in the body frame this is
+    /// the whole bias acceleration of the joint (`c_J = Ṡ q̇ = 0`). Written out: S has a single
+    /// unit entry, `a × (0, 0, w) = (a.y w, −a.x w, 0)`.
+    #[inline(always)]
+    pub fn velocity_product(self, v: &Motion, qd: &[f64]) -> Motion {
+        let w = qd[0];
+        let cross_z = |a: &Vector3<f64>| Vector3::new(a.y * w, -a.x * w, 0.0);
+        match self {
+            JointKind::Revolute | JointKind::Continuous => {
+                Motion::new(cross_z(&v.linear), cross_z(&v.angular))
+            }
+            JointKind::Prismatic => Motion::new(cross_z(&v.angular), Vector3::zeros()),
+        }
+    }
+
+    /// Column `k` of S in world coordinates (spatial velocity at the world origin) for a body
+    /// placed at `world_m_body`: `(p × z, z)` for a revolute joint and `(z, 0)` for a prismatic
+    /// one, with `z` the joint axis (the body's z axis) and `p` the body origin, in world
+    /// coordinates. It is the column of the World Jacobian of any frame the joint supports.
+    #[inline(always)]
+    pub fn world_subspace_column(self, world_m_body: &Pose, k: usize) -> Motion {
+        debug_assert!(k < self.nv());
+        let z = world_m_body.rotation.column(2).into_owned();
+        match self {
+            JointKind::Revolute | JointKind::Continuous => {
+                Motion::new(world_m_body.translation.cross(&z), z)
+            }
+            JointKind::Prismatic => Motion::new(z, Vector3::zeros()),
+        }
+    }
+
+    /// `qdot = G(q) v`: the rate of the joint's position coordinates for velocity `v`
+    /// (identity for every one-DOF kind; the quaternion rate for a floating joint).
+    #[inline]
+    pub fn position_rate(self, q: &[f64], v: &[f64], qdot: &mut [f64]) {
+        let _ = q;
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => qdot[0] = v[0],
+        }
+    }
+
+    /// `out = q ⊕ v dt`: the position reached from `q` moving at constant velocity `v` for `dt`
+    /// seconds (`q + v dt` for every one-DOF kind; on the unit sphere for a quaternion).
+    #[inline]
+    pub fn integrate(self, q: &[f64], v: &[f64], dt: f64, out: &mut [f64]) {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => {
+                out[0] = q[0] + v[0] * dt;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const KINDS: [JointKind; 3] = [
+        JointKind::Revolute,
+        JointKind::Continuous,
+        JointKind::Prismatic,
+    ];
+
+    fn inertia() -> Inertia {
+        Inertia::from_com(
+            2.5,
+            Vector3::new(0.1, -0.2, 0.3),
+            Matrix3::new(0.3, 0.01, -0.02, 0.01, 0.2, 0.03, -0.02, 0.03, 0.25),
+        )
+    }
+
+    fn force() -> Force {
+        Force::new(Vector3::new(1.0, -2.0, 3.0), Vector3::new(-0.5, 0.25, 4.0))
+    }
+
+    fn pose() -> Pose {
+        Pose::from_xyz_rpy([0.3, -0.1, 0.7], [0.4, -1.1, 2.0])
+    }
+
+    /// Every written-out product equals the general spatial operation on S.
+    #[test]
+    fn written_out_products_match_the_general_operations() {
+        let (f, x, i) = (force(), pose(), inertia());
+        let v = Motion::new(Vector3::new(0.2, -0.7, 1.1), Vector3::new(-0.3, 0.9, 0.4));
+        for kind in KINDS {
+            assert_eq!(kind.subspace_rows().len(), kind.nv());
+            for k in 0..kind.nv() {
+                let s = kind.subspace_column(k);
+                let row = kind.subspace_rows()[k];
+                assert_eq!(s.to_vector6()[row], 1.0);
+                assert_eq!(s.to_vector6().norm(), 1.0);
+                let mut out = [0.0];
+                kind.project(&f, &mut out);
+                assert_eq!(out[0], s.dot(&f));
+                kind.project_moved(&x, &f, &mut out);
+                assert!((out[0] - s.dot(&x.act_force(&f))).abs() < 1e-14);
+                let is = kind.inertia_column(&i, k);
+                assert!((is.to_vector6() - i.mul_motion(&s).to_vector6()).norm() < 1e-15);
+                assert_eq!(kind.motion(&[0.7]).to_vector6(), s.scale(0.7).to_vector6());
+                let vp = kind.velocity_product(&v, &[0.7]);
+                assert!(
+                    (vp.to_vector6() - v.cross_motion(&s.scale(0.7)).to_vector6()).norm() < 1e-15
+                );
+                let world = kind.world_subspace_column(&x, k);
+                assert!((world.to_vector6() - x.act_motion(&s).to_vector6()).norm() < 1e-15);
+            }
+        }
+    }
+
+    /// The pose turns about (or slides along) the body z axis, and the rate and integration
+    /// maps are the identity for one-DOF kinds.
+    #[test]
+    fn pose_and_position_maps() {
+        let tree = pose();
+        let q: f64 = 0.8;
+        let (s, c) = q.sin_cos();
+        for kind in KINDS {
+            let moved = kind.pose(&tree, &[q], &[s], &[c]);
+            let motion = if kind.is_rotational() {
+                Pose::new(
+                    *nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), q).matrix(),
+                    Vector3::zeros(),
+                )
+            } else {
+                Pose::new(Matrix3::identity(), Vector3::new(0.0, 0.0, q))
+            };
+            let want = tree.compose(&motion);
+            assert!((moved.rotation - want.rotation).norm() < 1e-15);
+            assert!((moved.translation - want.translation).norm() < 1e-15);
+            let mut out = [0.0];
+            kind.position_rate(&[q], &[1.5], &mut out);
+            assert_eq!(out[0], 1.5);
+            kind.integrate(&[q], &[1.5], 0.1, &mut out);
+            assert_eq!(out[0], q + 0.15);
+            assert_eq!((kind.nq(), kind.nv()), (1, 1));
+        }
+    }
+}
