@@ -3,12 +3,12 @@
 
 mod common;
 
-use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_core::{
     Data, Model, aba, coriolis_matrix, crba, forward_dynamics_cholesky, forward_kinematics,
     forward_kinematics_acceleration, forward_kinematics_velocity, frame_placement, gravity_torque,
     kinetic_energy, nonlinear_effects, potential_energy, rnea,
 };
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

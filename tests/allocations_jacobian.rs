@@ -3,7 +3,6 @@
 //! a global allocator that counts only on the thread under test.
 
 use faer::Mat;
-use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_core::spatial::Pose;
 use rbd_core::{Data, Model, forward_kinematics_velocity};
 use rbd_jacobian::{
@@ -11,6 +10,7 @@ use rbd_jacobian::{
     frame_bias_acceleration, frame_id, frame_jacobian, frame_jacobian_time_derivative,
     manipulability, orientation_error, planar3_paper_minors,
 };
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
@@ -22,8 +22,7 @@ fn the_counter_sees_allocations() {
 
 #[test]
 fn hot_paths_allocate_nothing() {
-    let panda =
-        Model::from_urdf_str(include_str!("fixtures/urdf/panda.urdf")).unwrap();
+    let panda = Model::from_urdf_str(include_str!("fixtures/urdf/panda.urdf")).unwrap();
     let planar = Model::from_urdf_str(include_str!("../robots/planar3.urdf")).unwrap();
     let mut data = Data::new(&panda);
     let mut planar_data = Data::new(&planar);

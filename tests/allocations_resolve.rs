@@ -4,10 +4,10 @@
 //! allocations (thread-local, so the test harness's own threads do not interfere).
 
 use faer::Mat;
-use rbd_sim::alloc_count::{CountingAllocator, allocations_in as allocations};
 use rbd_resolve::{
     Inputs, NormFallback, Pinv, PinvSettings, Resolver, Strategy, Weight, WeightedPinv,
 };
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in as allocations};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

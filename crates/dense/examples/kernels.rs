@@ -7,7 +7,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::cholesky::llt::factor::{LltParams, cholesky_in_place, cholesky_in_place_scratch};
+use faer::linalg::cholesky::llt::factor::{
+    LltParams, cholesky_in_place, cholesky_in_place_scratch,
+};
 use faer::linalg::cholesky::llt::solve::solve_in_place as llt_solve_in_place;
 use faer::linalg::householder::{
     apply_block_householder_sequence_on_the_left_in_place_scratch,
@@ -65,14 +67,24 @@ fn main() {
             for i in 0..n {
                 xm[(i, 0)] = b[i];
             }
-            llt_solve_in_place(l.as_ref(), xm.as_mut(), Par::Seq, MemStack::new(&mut buffer));
+            llt_solve_in_place(
+                l.as_ref(),
+                xm.as_mut(),
+                Par::Seq,
+                MemStack::new(&mut buffer),
+            );
             black_box(&xm);
         });
-        println!("{:<44} {hand:>10.0} {faer:>10.0}", format!("cholesky factor + solve, n = {n}"));
+        println!(
+            "{:<44} {hand:>10.0} {faer:>10.0}",
+            format!("cholesky factor + solve, n = {n}")
+        );
 
         // Householder QR of an n×6 matrix + the minimum-norm solve of the wide system
         let k = 6;
-        let t = Mat::from_fn(n, k, |i, j| ((i * 5 + j * 3) % 7) as f64 - 3.0 + (i == j) as u8 as f64);
+        let t = Mat::from_fn(n, k, |i, j| {
+            ((i * 5 + j * 3) % 7) as f64 - 3.0 + (i == j) as u8 as f64
+        });
         let rhs: Vec<f64> = (0..k).map(|i| 0.5 - 0.2 * i as f64).collect();
         let mut qr = HouseholderQr::new(n, k);
         let mut y = vec![0.0; n];
@@ -93,7 +105,13 @@ fn main() {
         let mut ym = Mat::<f64>::zeros(n, 1);
         let faer = time(20_000, || {
             a.copy_from(black_box(t.as_ref()));
-            qr_in_place(a.as_mut(), coeff.as_mut(), Par::Seq, MemStack::new(&mut buffer), qr_params);
+            qr_in_place(
+                a.as_mut(),
+                coeff.as_mut(),
+                Par::Seq,
+                MemStack::new(&mut buffer),
+                qr_params,
+            );
             ym.fill(0.0);
             for i in 0..k {
                 ym[(i, 0)] = rhs[i];
@@ -115,8 +133,13 @@ fn main() {
             black_box(&ym);
         });
         // the two agree (R's signs may differ, the minimum-norm solution does not)
-        let diff = (0..n).map(|i| (y[i] - ym[(i, 0)]).abs()).fold(0.0, f64::max);
+        let diff = (0..n)
+            .map(|i| (y[i] - ym[(i, 0)]).abs())
+            .fold(0.0, f64::max);
         assert!(diff < 1e-10, "QR solutions differ by {diff:e}");
-        println!("{:<44} {hand:>10.0} {faer:>10.0}", format!("householder QR {n}×{k} + min-norm solve"));
+        println!(
+            "{:<44} {hand:>10.0} {faer:>10.0}",
+            format!("householder QR {n}×{k} + min-norm solve")
+        );
     }
 }

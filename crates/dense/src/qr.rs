@@ -107,7 +107,9 @@ mod tests {
     #[test]
     fn minimum_norm_solution_of_the_wide_system() {
         let (n, m) = (7, 4);
-        let t = Mat::from_fn(n, m, |i, j| ((i * 5 + j * 3) % 7) as f64 - 3.0 + (i == j) as u8 as f64);
+        let t = Mat::from_fn(n, m, |i, j| {
+            ((i * 5 + j * 3) % 7) as f64 - 3.0 + (i == j) as u8 as f64
+        });
         let mut qr = HouseholderQr::new(n, m);
         assert!(qr.factor(t.as_ref()));
         let b = [1.0, -0.5, 2.0, 0.25];

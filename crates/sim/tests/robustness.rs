@@ -1,10 +1,10 @@
 //! Robustness of the closed loop: singular configurations give finite torques or report the
 //! rank lost, a controller step allocates nothing, and out-of-limit starts are reported.
 
-use rbd_sim::alloc_count::{CountingAllocator, allocations, allocations_in};
 use rbd_core::{Data, Model, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::Strategy;
+use rbd_sim::alloc_count::{CountingAllocator, allocations, allocations_in};
 use rbd_sim::{QuinticLine, ResolvedAcceleration};
 
 #[global_allocator]

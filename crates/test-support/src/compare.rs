@@ -26,7 +26,11 @@ pub fn assert_close(what: &str, got: &[f64], want: &[f64], rel: f64) {
 
 /// ‖a − b‖∞ over all entries of two matrices of the same shape.
 pub fn mat_max_abs_diff(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> f64 {
-    assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()), "shape mismatch");
+    assert_eq!(
+        (a.nrows(), a.ncols()),
+        (b.nrows(), b.ncols()),
+        "shape mismatch"
+    );
     max_abs_diff(mat_rows(a), mat_rows(b))
 }
 

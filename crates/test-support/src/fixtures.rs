@@ -102,8 +102,7 @@ pub const REFERENCES: [&str; 5] = [
 /// Reads `tests/fixtures/<name>` (panics naming the file if it is missing or malformed).
 pub fn load_reference(name: &str) -> Reference {
     let path = fixture_path(name);
-    let text = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
