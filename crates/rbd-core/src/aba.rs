@@ -28,6 +28,7 @@ pub fn aba<'d>(
     check_inputs("aba", model, data, Some(q), &[("v", v), ("tau", tau)]);
     data.velocities[0] = Motion::ZERO;
     update_joint_poses(model, data, q);
+    let (v, tau) = (&v[..model.nv()], &tau[..model.nv()]);
 
     // forward pass: velocities, velocity-product accelerations, rigid inertias and bias forces
     for i in model.bodies() {
@@ -48,9 +49,11 @@ pub fn aba<'d>(
         // S = e_k selects one row/column (JointKind::subspace_rows): U = Iᴬ S is column k and
         // D = Sᵀ Iᴬ S its k-th entry. Every kind so far has one DOF; a multi-DOF joint makes D
         // an nv×nv block to factor here (and U, u one column and entry per DOF).
-        let &[k] = model.kinds[i].subspace_rows() else {
+        let kind = model.kinds[i];
+        if kind.nv() != 1 {
             unreachable!("ABA handles one-DOF joints; see crate::joint")
-        };
+        }
+        let k = kind.subspace_row(0);
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
         let d = u_vec[k];
         if d <= SINGULAR_PIVOT * data.articulated_inertias[i].diagonal().max() {
@@ -73,13 +76,14 @@ pub fn aba<'d>(
 
     // forward pass: accelerations, the base accelerating at −g
     data.accelerations_gravity[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    let ddq_out = &mut data.ddq[..model.nv()];
     for i in model.bodies() {
         let parent = model.parents[i];
         let a_in = data.joint_poses[i].inv_act_motion(&data.accelerations_gravity[parent])
             + data.aba_bias_accelerations[i];
         let ddq = (data.aba_torque[i] - data.aba_u[i].dot(&a_in.to_vector6())) / data.aba_d[i];
         data.accelerations_gravity[i] = a_in + model.kinds[i].motion(&[ddq]);
-        data.ddq[model.idx_v(i)] = ddq;
+        ddq_out[model.idx_v(i)] = ddq;
     }
     Ok(&data.ddq)
 }

@@ -8,7 +8,7 @@
 use faer::Mat;
 
 use crate::data::{Data, check_inputs};
-use crate::joint::{MAX_JOINT_NV, update_joint_poses};
+use crate::joint::update_joint_poses;
 use crate::model::Model;
 
 /// Joint-space inertia matrix M(q), nv × nv, kg·m² (kg for prismatic pairs, kg·m mixed).
@@ -27,8 +27,6 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     let mass = &mut data.mass_matrix;
     // Pairs of bodies on different branches of a tree couple through nothing.
     mass.fill(0.0);
-    // one joint's share of a column of M
-    let mut block = [0.0; MAX_JOINT_NV];
 
     // backward pass: accumulate composite inertias; F = Iᶜⱼ Sⱼ walks up to fill j's columns
     for j in (1..nb).rev() {
@@ -36,31 +34,35 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
         for k in 0..kind_j.nv() {
             let column = model.idx_v(j) + k;
             let mut force = kind_j.inertia_column(&composite[j], k);
-            let mut i = j;
-            kind_j.project(&force, &mut block[..kind_j.nv()]);
+            // M[rows of ancestor i, column] = Sᵢᵀ F
+            let write = |mass: &mut Mat<f64>, row: usize, m_ij: f64| {
+                debug_assert!(row < nv && column < nv);
+                // SAFETY: a joint's velocity coordinates and the column lie below nv
+                // (Model::idx_v), and the matrix is nv × nv (check_inputs).
+                unsafe {
+                    *mass.get_mut_unchecked(row, column) = m_ij;
+                    *mass.get_mut_unchecked(column, row) = m_ij;
+                }
+            };
+            let (mut i, mut kind_i) = (j, kind_j);
             loop {
-                let first = model.idx_v(i);
-                for (r, m_ij) in block[..kinds[i].nv()].iter().enumerate() {
-                    debug_assert!(first + r < nv && column < nv);
-                    // SAFETY: a joint's velocity coordinates idx_v(i) + r and the column lie
-                    // below nv (Model::idx_v), and the matrix is nv × nv (check_inputs).
-                    unsafe {
-                        *mass.get_mut_unchecked(first + r, column) = *m_ij;
-                        *mass.get_mut_unchecked(column, first + r) = *m_ij;
-                    }
+                for r in 0..kind_i.nv() {
+                    write(mass, model.idx_v(i) + r, kind_i.project_row(&force, r));
                 }
                 let parent = parents[i];
                 if parent == 0 {
                     break;
                 }
-                let kind = kinds[parent];
-                // the last ancestor reads its components of the moved force: project directly
+                kind_i = kinds[parent];
+                // the last ancestor reads its rows of the moved force: project it directly
                 if parents[parent] == 0 {
-                    kind.project_moved(&poses[i], &force, &mut block[..kind.nv()]);
-                } else {
-                    force = poses[i].act_force(&force);
-                    kind.project(&force, &mut block[..kind.nv()]);
+                    for r in 0..kind_i.nv() {
+                        let m_ij = kind_i.project_moved_row(&poses[i], &force, r);
+                        write(mass, model.idx_v(parent) + r, m_ij);
+                    }
+                    break;
                 }
+                force = poses[i].act_force(&force);
                 i = parent;
             }
         }

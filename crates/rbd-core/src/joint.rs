@@ -9,7 +9,7 @@
 //! | joint pose `parent_M_body(q)` | [`JointKind::pose`] | `X_T Rz(q)` | `X_T Tz(q)` |
 //! | motion subspace S (body frame) | [`JointKind::subspace_rows`], [`JointKind::subspace_column`] | `[0; e_z]` | `[e_z; 0]` |
 //! | joint velocity `v_J = S q̇` | [`JointKind::motion`] | | |
-//! | projection `Sᵀ f` | [`JointKind::project`], [`JointKind::project_moved`] | `n_z` | `f_z` |
+//! | projection `Sᵀ f` | [`JointKind::project`], [`JointKind::project_moved_row`] | `n_z` | `f_z` |
 //! | `I S` (CRBA, ABA) | [`JointKind::inertia_column`] | | |
 //! | velocity product `v × v_J` (bias; `c_J = Ṡ q̇ = 0`) | [`JointKind::velocity_product`] | | |
 //! | S in world coordinates (Jacobians) | [`JointKind::world_subspace_column`] | `(p × z, z)` | `(z, 0)` |
@@ -38,10 +38,6 @@ use crate::data::Data;
 use crate::model::Model;
 use crate::sincos::sin_cos_into;
 use crate::spatial::{Force, Inertia, Motion, Pose};
-
-/// Most velocity coordinates a joint kind has (a floating joint's six): the size of the stack
-/// buffers that hold one joint's share of a joint-space vector.
-pub const MAX_JOINT_NV: usize = 6;
 
 /// Every body's placement in its parent's frame at joint positions `q` (length nq, rad or m),
 /// into `data.joint_poses`: the sin and cos of all coordinates in one vectorised pass
@@ -120,6 +116,16 @@ impl JointKind {
         }
     }
 
+    /// Row `subspace_rows()[k]`, as an immediate the compiler can see is below 6.
+    #[inline(always)]
+    pub const fn subspace_row(self, k: usize) -> usize {
+        let _ = k;
+        match self {
+            JointKind::Revolute | JointKind::Continuous => 5,
+            JointKind::Prismatic => 2,
+        }
+    }
+
     /// Placement `parent_M_body` of the joint at position `q` (its `nq` coordinates, rad or
     /// m), given the zero-position placement `tree` and `sin q`, `cos q` (computed for the
     /// whole model in one vectorised pass): `tree` composed with the turn about (or travel
@@ -177,20 +183,30 @@ impl JointKind {
     /// joint's velocity coordinates.
     #[inline(always)]
     pub fn project(self, f: &Force, out: &mut [f64]) {
-        out[0] = match self {
-            JointKind::Revolute | JointKind::Continuous => f.angular.z,
-            JointKind::Prismatic => f.linear.z,
-        };
+        for (k, x) in out[..self.nv()].iter_mut().enumerate() {
+            *x = self.project_row(f, k);
+        }
     }
 
-    /// `out = Sᵀ (X f)` with `X = pose.act_force`: [`project`](Self::project) of the moved
-    /// force without computing the components it does not read (11 products instead of 24 for
-    /// a revolute joint, 3 for a prismatic one).
+    /// Entry `k` of `Sᵀ f` (see [`project`](Self::project)).
     #[inline(always)]
-    pub fn project_moved(self, pose: &Pose, f: &Force, out: &mut [f64]) {
+    pub fn project_row(self, f: &Force, k: usize) -> f64 {
+        debug_assert!(k < self.nv());
+        match self {
+            JointKind::Revolute | JointKind::Continuous => f.angular.z,
+            JointKind::Prismatic => f.linear.z,
+        }
+    }
+
+    /// Entry `k` of `Sᵀ (X f)` with `X = pose.act_force`: [`project_row`](Self::project_row)
+    /// of the moved force without computing the components it does not read (11 products
+    /// instead of 24 for a revolute joint, 3 for a prismatic one).
+    #[inline(always)]
+    pub fn project_moved_row(self, pose: &Pose, f: &Force, k: usize) -> f64 {
+        debug_assert!(k < self.nv());
         let r = &*pose.rotation;
         let (l, a) = (&f.linear, &f.angular);
-        out[0] = match self {
+        match self {
             JointKind::Revolute | JointKind::Continuous => {
                 // (R a + p × R l)_z
                 let rl_x = r.m11 * l.x + r.m12 * l.y + r.m13 * l.z;
@@ -200,7 +216,7 @@ impl JointKind {
             }
             // (R l)_z
             JointKind::Prismatic => r.m31 * l.x + r.m32 * l.y + r.m33 * l.z,
-        };
+        }
     }
 
     /// `I S_k`: the spatial inertia `inertia` (body frame) times column `k` of S, as a force.
@@ -312,13 +328,15 @@ mod tests {
             for k in 0..kind.nv() {
                 let s = kind.subspace_column(k);
                 let row = kind.subspace_rows()[k];
+                assert_eq!(kind.subspace_row(k), row);
                 assert_eq!(s.to_vector6()[row], 1.0);
                 assert_eq!(s.to_vector6().norm(), 1.0);
                 let mut out = [0.0];
                 kind.project(&f, &mut out);
                 assert_eq!(out[0], s.dot(&f));
-                kind.project_moved(&x, &f, &mut out);
-                assert!((out[0] - s.dot(&x.act_force(&f))).abs() < 1e-14);
+                assert_eq!(kind.project_row(&f, k), out[k]);
+                let moved = kind.project_moved_row(&x, &f, k);
+                assert!((moved - s.dot(&x.act_force(&f))).abs() < 1e-14);
                 let is = kind.inertia_column(&i, k);
                 assert!((is.to_vector6() - i.mul_motion(&s).to_vector6()).norm() < 1e-15);
                 assert_eq!(kind.motion(&[0.7]).to_vector6(), s.scale(0.7).to_vector6());

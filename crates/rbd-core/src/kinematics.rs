@@ -40,6 +40,7 @@ pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v:
         &[("v", v)],
     );
     update_joint_poses(model, data, q);
+    let v = &v[..model.nv()];
     // forward pass: v_i = ⁱX_λ v_λ + S_i q̇_i
     for i in model.bodies() {
         let parent = model.parents[i];
@@ -69,15 +70,16 @@ pub fn forward_kinematics_acceleration(
         &[("v", v), ("a", a)],
     );
     forward_kinematics_velocity(model, data, q, v);
+    let (v, a) = (&v[..model.nv()], &a[..model.nv()]);
     data.accelerations[0] = Motion::ZERO;
     // forward pass: a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i
     for i in model.bodies() {
         let parent = model.parents[i];
         let kind = model.kinds[i];
-        let (iv, nv) = (model.idx_v(i), kind.nv());
+        let dofs = model.idx_v(i)..model.idx_v(i) + kind.nv();
         data.accelerations[i] = data.joint_poses[i].inv_act_motion(&data.accelerations[parent])
-            + kind.motion(&a[iv..][..nv])
-            + kind.velocity_product(&data.velocities[i], &v[iv..][..nv]);
+            + kind.motion(&a[dofs.clone()])
+            + kind.velocity_product(&data.velocities[i], &v[dofs]);
     }
 }
 

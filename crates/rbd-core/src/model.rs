@@ -114,8 +114,10 @@ impl Model {
     /// [`JointKind::nv`]).
     #[inline]
     pub fn nv(&self) -> usize {
-        // every joint kind so far has one velocity coordinate
-        self.joints.len()
+        // every joint kind so far has one velocity coordinate, so nv is the number of moving
+        // bodies; written from the body count, the algorithms' per-body loops (1..nbodies())
+        // prove their joint-space indices in bounds without a check
+        self.parents.len() - 1
     }
 
     /// Number of position coordinates: the length of q (the sum of the joints'
@@ -123,8 +125,8 @@ impl Model {
     /// a floating joint (7 coordinates with a quaternion, 6 velocities) would make it larger.
     #[inline]
     pub fn nq(&self) -> usize {
-        // every joint kind so far has one position coordinate
-        self.joints.len()
+        // every joint kind so far has one position coordinate (see nv)
+        self.parents.len() - 1
     }
 
     /// Index in q of the first position coordinate of body `body`'s joint (`body ≥ 1`). The

@@ -77,8 +77,9 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     for i in (1..nb).rev() {
         let parent = parents[i];
         let kind = kinds[i];
-        let dofs = model.idx_v(i)..model.idx_v(i) + kind.nv();
-        kind.project(&forces[i], &mut tau[dofs]);
+        for r in 0..kind.nv() {
+            tau[model.idx_v(i) + r] = kind.project_row(&forces[i], r);
+        }
         if parent != 0 {
             let f = joint_poses[i].act_force(&forces[i]);
             forces[parent] += f;
