@@ -12,7 +12,10 @@
 //!   rotational inertia about the frame origin, so that summing two inertias in the same frame
 //!   is a plain sum of fields.
 //!
-//! Every operation is written out on 3-vectors and 3×3 blocks: no general 6×6 products.
+//! Operations on poses, motions, forces and inertias are written out on 3-vectors and 3×3
+//! blocks. The one place general 6×6 products remain is ABA's articulated inertias, which are
+//! not rigid-body inertias and are kept as `Matrix6` ([`Inertia::to_matrix`],
+//! [`Pose::force_matrix`]); `docs/performance.md` says why that is fast enough.
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
