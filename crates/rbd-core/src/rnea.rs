@@ -61,8 +61,9 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
         let mut vi = pose.inv_act_motion(&velocities[parent]);
         let mut ai = pose.inv_act_motion(&accelerations[parent]);
         if let Some(v) = v {
-            vi += kind.motion(&v[dofs.clone()]);
-            ai += kind.velocity_product(&vi, &v[dofs.clone()]);
+            let vj = &v[dofs.clone()];
+            vi += kind.motion(vj);
+            ai += kind.velocity_product(&vi, vj);
         }
         if let Some(a) = a {
             ai += kind.motion(&a[dofs]);
