@@ -57,3 +57,8 @@ pub use faer;
 pub use nalgebra;
 pub use rbd_dense::cholesky;
 pub use urdf_rs;
+
+/// The README's example, compiled and run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctest;
