@@ -24,6 +24,7 @@ rbd = "=$version"
 [patch.crates-io]
 rbd = { path = "$packages/rbd-$version" }
 rbd-core = { path = "$packages/rbd-core-$version" }
+rbd-dense = { path = "$packages/rbd-dense-$version" }
 rbd-jacobian = { path = "$packages/rbd-jacobian-$version" }
 rbd-resolve = { path = "$packages/rbd-resolve-$version" }
 TOML
