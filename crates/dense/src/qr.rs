@@ -75,8 +75,8 @@ impl HouseholderQr {
         // Rᵀ y = b (forward substitution) into x[..m], then x = Q [y; 0]
         for i in 0..m {
             let mut acc = b[i];
-            for k in 0..i {
-                acc -= self.qr[(k, i)] * x[k];
+            for (k, xk) in x[..i].iter().enumerate() {
+                acc -= self.qr[(k, i)] * xk;
             }
             x[i] = acc / self.qr[(i, i)];
         }

@@ -258,7 +258,7 @@ impl Model {
     /// below it — has no inertia along the joint's motion at any configuration: no mass and no
     /// rotational inertia for a revolute joint, no mass for a prismatic one. Each gives M a zero
     /// row and column, so M⁻¹ and forward dynamics are undefined; the loader warns about each
-    /// ([`Warning::MasslessBody`](crate::Warning::MasslessBody)).
+    /// ([`Warning::MasslessBody`]).
     pub fn joints_without_inertia(&self) -> Vec<usize> {
         // backward pass: accumulate each subtree's mass and the size of its rotational inertias
         let mut mass: Vec<f64> = self.inertias.iter().map(|i| i.mass).collect();
