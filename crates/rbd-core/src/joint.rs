@@ -22,15 +22,22 @@
 //! reason; an algorithm calls them through one `match` per joint (no dynamic dispatch).
 //!
 //! Joint-space vectors are indexed through [`crate::Model::idx_q`] and
-//! [`crate::Model::idx_v`]: joint `i` (body `i`) owns `q[idx_q(i)..idx_q(i) + nq]` and
+//! [`crate::Model::idx_v`]: the joint of body `i` owns `q[idx_q(i)..idx_q(i) + nq]` and
 //! `v[idx_v(i)..idx_v(i) + nv]`. Every slice argument below is that joint's own slice.
 //!
 //! Adding a kind (a free-flyer: nq = 7 with a unit quaternion, nv = 6, S = I₆; a spherical
-//! joint: nq = 4, nv = 3, S = `[0; I₃]`) is one more arm in each method, the q/v index tables
-//! filled by the model build from `nq`/`nv`, and — the one algorithm step that assumes a single
-//! DOF — ABA's `D = Sᵀ Iᴬ S`, which becomes an nv×nv block to factor (`crate::aba`). Its
-//! `pose` then reads the quaternion instead of the precomputed sin/cos, and `position_rate` /
-//! `integrate` are the quaternion kinematics instead of the identity.
+//! joint: nq = 4, nv = 3, S = `[0; I₃]`) is:
+//! - one more arm in each method here (its `pose` reads the quaternion instead of the
+//!   precomputed sin/cos; `position_rate` and `integrate` are the quaternion kinematics);
+//! - the index tables: `Model::idx_q`, `idx_v`, `nq`, `nv` and `dof_body` are the only places
+//!   that assume one coordinate per joint (each says so); the model build then stores them;
+//! - ABA's `D = Sᵀ Iᴬ S`, the one algorithm step written for a single DOF, which becomes an
+//!   nv×nv block to factor ([`crate::aba()`] says where);
+//! - callers that step q as a vector (`rbd-sim`'s RK4 adds `q + h q̇`) stepping it with
+//!   [`JointKind::integrate`] instead.
+//!
+//! FK, RNEA, CRBA, the Coriolis matrix and the Jacobians already loop over each joint's
+//! velocity coordinates.
 
 use nalgebra::{Matrix3, Vector3};
 
