@@ -357,6 +357,32 @@ mod tests {
         }
     }
 
+    /// Each joint's coordinates are one contiguous block, in body order, covering q and v
+    /// exactly once; `dof_body` inverts `idx_v` (a tree with prismatic fingers).
+    #[test]
+    fn index_tables_cover_q_and_v_once() {
+        let model =
+            Model::from_urdf_str(include_str!("../../../tests/fixtures/urdf/panda.urdf")).unwrap();
+        let (mut q_end, mut v_end) = (0, 0);
+        for i in model.bodies() {
+            let kind = model.joint_kind(i);
+            assert_eq!((model.idx_q(i), model.idx_v(i)), (q_end, v_end));
+            for k in 0..kind.nv() {
+                assert_eq!(model.dof_body(model.idx_v(i) + k), i);
+            }
+            q_end += kind.nq();
+            v_end += kind.nv();
+        }
+        assert_eq!((q_end, v_end), (model.nq(), model.nv()));
+        assert_eq!(model.nv(), model.joints().len());
+        assert!(
+            model
+                .joints()
+                .iter()
+                .any(|j| j.kind == JointKind::Prismatic)
+        );
+    }
+
     /// The pose turns about (or slides along) the body z axis, and the rate and integration
     /// maps are the identity for one-DOF kinds.
     #[test]
