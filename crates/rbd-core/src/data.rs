@@ -108,8 +108,9 @@ impl Data {
         }
     }
 
-    /// Whether this `Data` was sized for `model`: as many bodies and degrees of freedom (the
-    /// check Pinocchio calls `model.check(data)`). Every algorithm asserts it.
+    /// Whether this `Data` was sized for `model`: as many bodies, position coordinates and
+    /// degrees of freedom (the check Pinocchio calls `model.check(data)`). Every algorithm
+    /// asserts it.
     pub fn fits(&self, model: &Model) -> bool {
         self.placements.len() == model.nbodies()
             && self.joint_sin.len() == model.nq()

@@ -86,8 +86,8 @@ pub struct Frame {
 /// Immutable kinematic and inertial description of a fixed-base robot.
 ///
 /// Per-body arrays are indexed by body (`0..nbodies()`); index 0 is the fixed base, whose
-/// entries are placeholders. Per-joint data is indexed by joint (`0..joints().len()`), joint `j` moving body
-/// `j + 1`.
+/// entries are placeholders. Per-joint data is indexed by joint (`0..joints().len()`), joint
+/// `j` moving body `j + 1`.
 #[derive(Clone, Debug)]
 pub struct Model {
     pub(crate) name: String,
