@@ -5,7 +5,8 @@
 //! `j` (an index into [`Model::joints`]) moves body `j + 1`; its position coordinates are
 //! `q[idx_q(j + 1)..][..nq]` and its velocity coordinates `v[idx_v(j + 1)..][..nv]` (see
 //! [`crate::joint`]), so joint-space vectors follow the depth-first order of the URDF tree with
-//! children in file order.
+//! children in file order (or by joint name, as in Pinocchio:
+//! [`JointOrder`](crate::urdf::JointOrder)).
 
 use nalgebra::Vector3;
 
