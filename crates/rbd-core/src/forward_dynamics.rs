@@ -2,8 +2,9 @@
 //! of [`crate::aba()`]. Writes `data.mass_matrix`, `data.nle`, `data.mass_cholesky`, `data.ddq`;
 //! allocates nothing.
 
+use rbd_dense::cholesky;
+
 use crate::aba::no_inertia;
-use crate::cholesky;
 use crate::crba::crba;
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
@@ -25,12 +26,13 @@ pub fn forward_dynamics_cholesky<'d>(
         "forward_dynamics_cholesky",
         model,
         data,
-        &[("q", q), ("v", v), ("tau", tau)],
+        Some(q),
+        &[("v", v), ("tau", tau)],
     );
     crba(model, data, q);
     nonlinear_effects(model, data, q, v);
     cholesky::factor(data.mass_matrix.as_ref(), &mut data.mass_cholesky)
-        .map_err(|e| no_inertia(model, e.column + 1, e.pivot))?;
+        .map_err(|e| no_inertia(model, model.dof_body(e.column), e.pivot))?;
     for (ddq, (t, n)) in data.ddq.iter_mut().zip(tau.iter().zip(&data.nle)) {
         *ddq = t - n;
     }
