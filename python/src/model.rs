@@ -81,7 +81,7 @@ impl Model {
 
     /// Number of position coordinates (the length of q).
     pub(crate) fn nq(&self) -> usize {
-        self.inner.nv()
+        self.inner.nq()
     }
 
     /// Number of velocity coordinates (the length of v, a and tau).
