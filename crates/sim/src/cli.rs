@@ -1,160 +1,326 @@
 //! The work behind each `rbd-sim` subcommand, returning `Err(message)` for the binary to print
-//! as one line. Kept in the library so that tests can call it.
+//! as one line. Kept in the library so that tests can call it. The clap argument structs are
+//! derived here, where they are used; the binary only assembles them into its command tree.
 
+use std::fmt;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use clap::Args;
 use nalgebra::Vector3;
 use rbd_core::{
-    Data, Model, aba, crba, forward_kinematics_velocity, frame_placement, gravity_torque,
-    nonlinear_effects, rnea,
+    Data, Model, aba, crba, forward_kinematics, forward_kinematics_velocity, frame_placement,
+    gravity_torque, nonlinear_effects, rnea,
 };
 use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use rbd_resolve::Strategy;
-use serde::Deserialize;
-use serde_json::{Value, json};
+use serde::{Deserialize, Serialize};
 
 use crate::recorder::{CsvSink, Summary};
-use crate::scenario::{Scenario, parse_method};
-use crate::simulate::{Prepared, RunResult, run as simulate};
+use crate::scenario::{JointLimitPolicy, Scenario, check_distinct};
+use crate::simulate::{Prepared, RunResult, SimError, run as simulate};
 
-/// `println!` that ignores a closed stdout (`rbd-sim … | head` must not panic).
+/// Writes one line on stdout; an error is returned, except a closed pipe: `rbd-sim … | head`
+/// has already given its reader what it wanted, so exiting 0 is right, and the rest of the
+/// output has nowhere to go.
+pub fn write_stdout(line: fmt::Arguments<'_>) -> Result<(), String> {
+    match writeln!(std::io::stdout(), "{line}") {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(format!("cannot write to stdout: {e}"))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// `println!` through [`write_stdout`], returning its error from the enclosing function.
 macro_rules! outln {
-    ($($arg:tt)*) => {{
-        let _ = writeln!(std::io::stdout(), $($arg)*);
-    }};
+    ($($arg:tt)*) => {
+        write_stdout(format_args!($($arg)*))?
+    };
 }
 
 /// The paper's scenario, shipped in `scenarios/paper.json`.
 pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.json");
 
-/// Strategy parameters given as flags.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Overrides {
-    /// α of norm-switching.
+/// What the columns of a comparison table mean; printed under every table and in `--help`.
+pub const TABLE_LEGEND: &str = "\
+Table columns:
+  method         strategy and its parameters (files: <out>/<scenario>/<stem>.csv|svg|json,
+                 stem = method with ':' and ',' replaced by '_')
+  status         completed, or div@T / lim@T: diverged / stopped at a joint limit at T s
+                 (why: stop_reason in summary.json)
+  peak|τ|, at s, joint   largest |τᵢ| over the run (N·m or N), when, at which joint
+  rms τ          root mean square of τ over every step and joint
+  peak θ̇h·θ̈h     largest |θ̇_h·θ̈_h|, the stability index of the homogeneous term (Eq. 16)
+  idx>0          share of steps with θ̇_h·θ̈_h > 0 (where the homogeneous term destabilises)
+  flips          steps at which the homogeneous term went on or off (switching chatter)
+  aspect         aspect switches: sign changes of the minors δᵢ of J ('-': not tracked)
+  max pos m      largest error of the task's position rows, m
+  max ori rad    largest error of the task's orientation rows, rad ('-': no such rows)
+  limits q/v/τ   steps outside the position / velocity / effort limits ('-': not checked)";
+
+/// Output options of the commands that run scenarios.
+#[derive(Args, Clone, Debug)]
+pub struct OutputArgs {
+    /// Output folder; files go to <DIR>/<scenario name>/.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    /// Write every K-th step to the CSV files (default: the scenario's `record_every`, 1).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
+    pub record_every: Option<u64>,
+    /// Do not write the per-step CSV files (summaries and figures are still written).
+    #[arg(long)]
+    pub no_csv: bool,
+    /// Allow runs of up to N steps (default: the scenario's `max_steps`, 10⁷).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
+}
+
+impl OutputArgs {
+    fn apply(&self, scenario: &mut Scenario) {
+        if let Some(k) = self.record_every {
+            scenario.record_every = k;
+        }
+        if let Some(n) = self.max_steps {
+            scenario.max_steps = n;
+        }
+    }
+}
+
+/// Arguments of the bare `rbd-sim --urdf FILE`: the paper's comparison on a planar 3-DOF arm.
+#[derive(Args, Debug)]
+pub struct PaperArgs {
+    /// URDF of a planar three-joint arm to run the paper's scenario on.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
+    /// Tip frame (URDF link) the task controls.
+    #[arg(long, value_name = "NAME", default_value = "tip")]
+    pub frame: String,
+    /// A method to compare, `name` or `name:key=value,...`; repeat the flag for several
+    /// (default: all eight).
+    #[arg(long = "methods", value_name = "METHOD")]
+    pub methods: Vec<Strategy>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}
+
+/// Arguments of `rbd-sim run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Scenario JSON file.
+    #[arg(long, value_name = "FILE")]
+    pub scenario: PathBuf,
+    /// Method (default: the scenario's first); `name` or `name:key=value,...`.
+    #[arg(long, value_name = "METHOD")]
+    pub method: Option<Strategy>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub params: MethodParams,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    /// Print the summary as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `rbd-sim compare`.
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// Scenario JSON file.
+    #[arg(long, value_name = "FILE")]
+    pub scenario: PathBuf,
+    /// A method to run, `name` or `name:key=value,...`; repeat the flag for several
+    /// (default: the scenario's list).
+    #[arg(long = "methods", value_name = "METHOD")]
+    pub methods: Vec<Strategy>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    /// Print the summaries as a JSON array on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Strategy parameters that override the method's defaults in `rbd-sim run`.
+#[derive(Args, Clone, Copy, Debug, Default)]
+pub struct MethodParams {
+    /// α of norm-switching, rad/s² (> 0).
+    #[arg(long, allow_negative_numbers = true)]
     pub alpha: Option<f64>,
-    /// β of damped-torque.
+    /// β of damped-torque, in [0, 1].
+    #[arg(long, allow_negative_numbers = true)]
     pub beta: Option<f64>,
-    /// γ of damped-null-space.
+    /// γ of damped-null-space, in [0, 1].
+    #[arg(long, allow_negative_numbers = true)]
     pub gamma: Option<f64>,
 }
 
-/// `rbd-sim --urdf FILE`: the paper's comparison on that arm.
-pub fn paper(urdf: &Path, frame: &str, methods: &[String], out: &Path) -> Result<(), String> {
+/// `rbd-sim --urdf FILE`: the paper's comparison on that arm, which must be a planar 3-DOF
+/// arm (the paper's start posture and path are those of its three-rod arm).
+pub fn paper(args: &PaperArgs) -> Result<(), String> {
+    let Some(urdf) = &args.urdf else {
+        return Err(
+            "no --urdf given: try `rbd-sim --urdf robots/planar3.urdf`, or `rbd-sim --help`".into(),
+        );
+    };
     let mut scenario = Scenario::from_json(PAPER_SCENARIO, Path::new("."), "paper")
         .map_err(|e| format!("scenarios/paper.json: {e}"))?;
-    scenario.urdf = urdf.to_path_buf();
-    scenario.tip_frame = frame.to_owned();
-    if !methods.is_empty() {
-        scenario.methods = parse_methods(methods)?;
+    let model = Model::from_urdf_file(urdf).map_err(|e| e.to_string())?;
+    check_planar_three_joint(&model, scenario.q0.as_deref().unwrap_or(&[]))
+        .map_err(|e| format!("{}: {e}", urdf.display()))?;
+    scenario.urdf = urdf.clone();
+    scenario.tip_frame = args.frame.clone();
+    if !args.methods.is_empty() {
+        check_distinct(&args.methods, "--methods")?;
+        scenario.methods = args.methods.clone();
     }
-    compare_scenario(scenario, &urdf.display().to_string(), out, false)
+    args.output.apply(&mut scenario);
+    compare_scenario(scenario, &urdf.display().to_string(), &args.output, false)
+}
+
+/// The bare command runs the paper's scenario, whose start posture (180°, −90°, 0°) and path
+/// only make sense on a three-joint arm turning about parallel z axes.
+fn check_planar_three_joint(model: &Model, q0: &[f64]) -> Result<(), String> {
+    let hint = "write a scenario for this arm (docs/scenarios.md) and use `rbd-sim compare \
+                --scenario FILE`, e.g. scenarios/iiwa-position.json";
+    if model.nv() != 3 {
+        return Err(format!(
+            "this arm has {} DOF; the bare `rbd-sim --urdf` runs the paper's scenario, which \
+             needs a planar 3-DOF arm like robots/planar3.urdf: {hint}",
+            model.nv()
+        ));
+    }
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q0);
+    for (j, joint) in model.joints().iter().enumerate() {
+        let axis = data.placements[j + 1].rotation * joint.axis;
+        if joint.kind.urdf_name() == "prismatic" || (axis.z.abs() - 1.0).abs() > 1e-9 {
+            return Err(format!(
+                "joint '{}' does not turn about the world z axis; the bare `rbd-sim --urdf` \
+                 runs the paper's scenario, which needs a planar 3-DOF arm: {hint}",
+                joint.name
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `rbd-sim run --scenario FILE`.
-pub fn run(
-    scenario_path: &Path,
-    method: Option<&str>,
-    overrides: Overrides,
-    out: &Path,
-    json: bool,
-) -> Result<(), String> {
-    let scenario = Scenario::from_file(scenario_path).map_err(|e| e.to_string())?;
-    let mut strategy = match method {
-        Some(name) => parse_methods(&[name.to_owned()])?[0],
-        None => scenario.methods[0],
-    };
-    apply_overrides(&mut strategy, overrides)?;
-    let file = scenario_path.display().to_string();
+pub fn run(args: &RunArgs) -> Result<(), String> {
+    let mut scenario = Scenario::from_file(&args.scenario).map_err(|e| e.to_string())?;
+    args.output.apply(&mut scenario);
+    let mut strategy = args.method.unwrap_or(scenario.methods[0]);
+    apply_overrides(&mut strategy, args.params)?;
+    let file = args.scenario.display().to_string();
     let prepared = Prepared::new(scenario, &file).map_err(|e| e.to_string())?;
     for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }
-    let folder = out.join(&prepared.scenario.name);
-    let result = run_one(&prepared, strategy, &folder, true)?;
+    let folder = scenario_folder(&args.output.out, &prepared.scenario);
+    let result = run_one(&prepared, strategy, &folder, !args.output.no_csv)?;
     write_json(
-        &folder.join(format!("{}.json", file_stem(strategy))),
+        &folder.join(format!("{}.json", result.summary.file_stem)),
         &result.summary,
     )?;
-    crate::plot::run_figure(
-        &prepared,
-        &result,
-        &folder.join(format!("{}.svg", file_stem(strategy))),
-    )
-    .map_err(|e| format!("{}: {e}", folder.display()))?;
-    if json {
+    let figure = folder.join(format!("{}.svg", result.summary.file_stem));
+    crate::plot::run_figure(&prepared, &result, &figure)
+        .map_err(|e| format!("{}: {e}", figure.display()))?;
+    if args.json {
         outln!(
             "{}",
             serde_json::to_string(&result.summary).map_err(|e| e.to_string())?
         );
     } else {
-        print_table(&prepared, std::slice::from_ref(&result.summary));
+        print_table(&prepared, std::slice::from_ref(&result.summary))?;
         eprintln!("files: {}", folder.display());
     }
     Ok(())
 }
 
 /// `rbd-sim compare --scenario FILE`.
-pub fn compare(
-    scenario_path: &Path,
-    methods: &[String],
-    out: &Path,
-    json: bool,
-) -> Result<(), String> {
-    let mut scenario = Scenario::from_file(scenario_path).map_err(|e| e.to_string())?;
-    if !methods.is_empty() {
-        scenario.methods = parse_methods(methods)?;
+pub fn compare(args: &CompareArgs) -> Result<(), String> {
+    let mut scenario = Scenario::from_file(&args.scenario).map_err(|e| e.to_string())?;
+    if !args.methods.is_empty() {
+        check_distinct(&args.methods, "--methods")?;
+        scenario.methods = args.methods.clone();
     }
-    compare_scenario(scenario, &scenario_path.display().to_string(), out, json)
+    args.output.apply(&mut scenario);
+    compare_scenario(
+        scenario,
+        &args.scenario.display().to_string(),
+        &args.output,
+        args.json,
+    )
 }
 
-fn compare_scenario(scenario: Scenario, file: &str, out: &Path, json: bool) -> Result<(), String> {
-    let methods = scenario.methods.clone();
+fn compare_scenario(
+    scenario: Scenario,
+    file: &str,
+    output: &OutputArgs,
+    json: bool,
+) -> Result<(), String> {
     let prepared = Prepared::new(scenario, file).map_err(|e| e.to_string())?;
     for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }
-    let folder = out.join(&prepared.scenario.name);
-    let mut results = Vec::with_capacity(methods.len());
-    for strategy in methods {
-        let result = run_one(&prepared, strategy, &folder, true)?;
-        crate::plot::run_figure(
-            &prepared,
-            &result,
-            &folder.join(format!("{}.svg", file_stem(strategy))),
-        )
-        .map_err(|e| format!("{}: {e}", folder.display()))?;
-        results.push(result);
-    }
-    let summaries: Vec<Summary> = results.iter().map(|r| r.summary.clone()).collect();
-    write_json(&folder.join("summary.json"), &summaries)?;
-    write_summary_csv(&folder.join("summary.csv"), &summaries)?;
-    crate::plot::comparison_figure(&prepared, &results, &folder.join("torques.svg"))
-        .map_err(|e| format!("{}: {e}", folder.display()))?;
+    let folder = scenario_folder(&output.out, &prepared.scenario);
+    let summaries = write_comparison(&prepared, &folder, !output.no_csv)?;
     if json {
         outln!(
             "{}",
             serde_json::to_string(&summaries).map_err(|e| e.to_string())?
         );
     } else {
-        print_table(&prepared, &summaries);
+        print_table(&prepared, &summaries)?;
         eprintln!("files: {}", folder.display());
     }
     Ok(())
 }
 
-/// Runs one method, streaming its CSV to `folder/<method>.csv`.
+/// Runs every method of the prepared scenario and writes its files under `folder`: per method
+/// `<stem>.csv` (unless `csv` is false) and `<stem>.svg`, then `summary.json`, `summary.csv`
+/// and `torques.svg`. Returns the summaries, in the scenario's order.
+pub fn write_comparison(
+    prepared: &Prepared,
+    folder: &Path,
+    csv: bool,
+) -> Result<Vec<Summary>, String> {
+    check_distinct(&prepared.scenario.methods, "methods")?;
+    let mut results = Vec::with_capacity(prepared.scenario.methods.len());
+    for &strategy in &prepared.scenario.methods {
+        let result = run_one(prepared, strategy, folder, csv)?;
+        let figure = folder.join(format!("{}.svg", result.summary.file_stem));
+        crate::plot::run_figure(prepared, &result, &figure)
+            .map_err(|e| format!("{}: {e}", figure.display()))?;
+        results.push(result);
+    }
+    let summaries: Vec<Summary> = results.iter().map(|r| r.summary.clone()).collect();
+    write_json(&folder.join("summary.json"), &summaries)?;
+    write_summary_csv(&folder.join("summary.csv"), &summaries)?;
+    let figure = folder.join("torques.svg");
+    crate::plot::comparison_figure(prepared, &results, &figure)
+        .map_err(|e| format!("{}: {e}", figure.display()))?;
+    Ok(summaries)
+}
+
+/// Runs one method, streaming its CSV to `folder/<stem>.csv` when `csv` is true.
 fn run_one(
     prepared: &Prepared,
     strategy: Strategy,
     folder: &Path,
-    progress: bool,
+    csv: bool,
 ) -> Result<RunResult, String> {
     fs::create_dir_all(folder)
         .map_err(|e| format!("{}: cannot create folder: {e}", folder.display()))?;
+    if !csv {
+        return simulate(prepared, strategy, None, true).map_err(|e| e.to_string());
+    }
     let csv_path = folder.join(format!("{}.csv", file_stem(strategy)));
-    let file = fs::File::create(&csv_path).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+    let in_csv = |e: &dyn fmt::Display| format!("{}: {e}", csv_path.display());
+    let file = fs::File::create(&csv_path).map_err(|e| in_csv(&e))?;
     let joint_names: Vec<String> = prepared.model.joint_names().map(str::to_owned).collect();
     let rows: Vec<String> = prepared
         .scenario
@@ -164,53 +330,42 @@ fn run_one(
         .collect();
     let writer: Box<dyn Write> = Box::new(std::io::BufWriter::new(file));
     let mut sink = CsvSink::new(writer, &joint_names, &rows, &prepared.minor_names())
-        .map_err(|e| format!("{}: {e}", csv_path.display()))?;
-    simulate(prepared, strategy, Some(&mut sink), progress).map_err(|e| e.to_string())
+        .map_err(|e| in_csv(&e))?;
+    simulate(prepared, strategy, Some(&mut sink), true).map_err(|e| match e {
+        SimError::Csv(_) | SimError::Io(_) => in_csv(&e),
+        other => other.to_string(),
+    })
 }
 
-/// A file name for a strategy: its name, with parameters where it has some.
+/// The file stem of a run's CSV, SVG and JSON files: the method as [`Strategy`]'s `Display`
+/// writes it (every parameter, so that two parameter sets never share a file), with `:` and
+/// `,` replaced by `_`: `minimum-norm`, `damped-torque_beta=0.1`,
+/// `norm-switching_alpha=20_fallback=weighted`.
 pub fn file_stem(strategy: Strategy) -> String {
-    strategy.name().to_owned()
+    strategy.to_string().replace([':', ','], "_")
 }
 
 fn row_name(row: rbd_jacobian::TaskRow) -> &'static str {
     ["x", "y", "z", "rx", "ry", "rz"][row.index()]
 }
 
-fn parse_methods(names: &[String]) -> Result<Vec<Strategy>, String> {
-    names
-        .iter()
-        .map(|n| {
-            parse_method(&Value::String(n.trim().to_owned()))
-                .map_err(|e| format!("--method {n}: {e}"))
-        })
-        .collect()
-}
-
-fn apply_overrides(strategy: &mut Strategy, o: Overrides) -> Result<(), String> {
+fn apply_overrides(strategy: &mut Strategy, o: MethodParams) -> Result<(), String> {
     let name = strategy.name();
-    let accepts = match strategy {
-        Strategy::NormSwitching { .. } => "alpha",
-        Strategy::DampedTorque { .. } => "beta",
-        Strategy::DampedNullSpace { .. } => "gamma",
-        _ => "",
-    };
     for (flag, value) in [("alpha", o.alpha), ("beta", o.beta), ("gamma", o.gamma)] {
         let Some(value) = value else { continue };
-        if flag != accepts {
-            return Err(format!("--{flag} does not apply to method {name}"));
-        }
-        match strategy {
-            Strategy::NormSwitching { alpha, .. } => *alpha = value,
-            Strategy::DampedTorque { beta } => *beta = value,
-            Strategy::DampedNullSpace { gamma } => *gamma = value,
-            _ => {}
+        match (&mut *strategy, flag) {
+            (Strategy::NormSwitching { alpha, .. }, "alpha") => *alpha = value,
+            (Strategy::DampedTorque { beta }, "beta") => *beta = value,
+            (Strategy::DampedNullSpace { gamma }, "gamma") => *gamma = value,
+            _ => return Err(format!("--{flag} does not apply to method {name}")),
         }
     }
-    strategy.validate().map_err(|e| e.to_string())
+    strategy
+        .validate()
+        .map_err(|e| format!("--method {name}: {e}"))
 }
 
-fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), String> {
+fn write_json(path: &Path, value: &impl Serialize) -> Result<(), String> {
     let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
     fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))
 }
@@ -220,6 +375,7 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
     let mut w = csv::Writer::from_path(path).map_err(fail)?;
     w.write_record([
         "method",
+        "file_stem",
         "status",
         "peak_torque",
         "peak_torque_time",
@@ -230,15 +386,30 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
         "positive_index_fraction",
         "branch_flips",
         "aspect_switches",
-        "final_error",
-        "max_error",
+        "final_position_error",
+        "max_position_error",
+        "final_orientation_error",
+        "max_orientation_error",
         "diverged_at",
+        "stop_reason",
+        "joint_limits",
+        "limit_violations",
+        "position_limit_violations",
+        "velocity_limit_violations",
+        "effort_limit_violations",
+        "first_limit_violation",
+        "steps",
+        "simulated_time",
+        "notes",
     ])
     .map_err(fail)?;
+    let opt = |x: Option<f64>| x.map(|t| t.to_string()).unwrap_or_default();
     for s in summaries {
+        let limits = &s.limit_violations_by_kind;
         w.write_record([
             s.method.clone(),
-            status_name(s),
+            s.file_stem.clone(),
+            s.status.as_str().to_owned(),
             s.peak_torque.to_string(),
             s.peak_torque_time.to_string(),
             s.peak_torque_joint.clone(),
@@ -247,37 +418,60 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
             s.peak_stability_index.to_string(),
             s.positive_index_fraction.to_string(),
             s.branch_flips.to_string(),
-            s.aspect_switches.len().to_string(),
-            s.final_error.to_string(),
-            s.max_error.to_string(),
-            s.diverged_at.map(|t| t.to_string()).unwrap_or_default(),
+            s.aspect_switches
+                .as_ref()
+                .map(|a| a.len().to_string())
+                .unwrap_or_default(),
+            s.final_position_error.to_string(),
+            s.max_position_error.to_string(),
+            opt(s.final_orientation_error),
+            opt(s.max_orientation_error),
+            opt(s.diverged_at),
+            s.stop_reason.clone().unwrap_or_default(),
+            s.joint_limits.as_str().to_owned(),
+            s.limit_violations.to_string(),
+            limits.position.to_string(),
+            limits.velocity.to_string(),
+            limits.effort.to_string(),
+            opt(s.first_limit_violation),
+            s.steps.to_string(),
+            s.simulated_time.to_string(),
+            s.notes.join("; "),
         ])
         .map_err(fail)?;
     }
     w.flush().map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn status_name(s: &Summary) -> String {
-    serde_json::to_value(s.status)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_owned))
-        .unwrap_or_default()
-}
-
-fn print_table(prepared: &Prepared, summaries: &[Summary]) {
+/// The comparison table, its legend and the runs' notes, on stdout.
+fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String> {
     let sc = &prepared.scenario;
     outln!(
-        "{} — {} ({} DOF), frame {}, {} task rows, {:.3} s at {} ms",
+        "{} — {} ({} DOF), frame {}, {} task rows, {} s at {} ms, joint limits: {}",
         sc.name,
         prepared.model.name(),
         prepared.model.nv(),
         sc.tip_frame,
         sc.task.len(),
         sc.duration,
-        sc.step * 1e3
+        crate::recorder::tidy_time(sc.step * 1e3),
+        sc.joint_limits.as_str()
+    );
+    let width = |values: &mut dyn Iterator<Item = usize>, heading: &str| {
+        values.max().unwrap_or(0).max(heading.chars().count())
+    };
+    let mw = width(
+        &mut summaries.iter().map(|s| s.method.chars().count()),
+        "method",
+    );
+    let jw = width(
+        &mut summaries
+            .iter()
+            .map(|s| s.peak_torque_joint.chars().count()),
+        "joint",
     );
     outln!(
-        "{:<24} {:>9} {:>12} {:>7} {:>8} {:>10} {:>11} {:>7} {:>6} {:>7} {:>10}",
+        "{:<mw$} {:>9} {:>12} {:>7} {:>jw$} {:>10} {:>11} {:>7} {:>6} {:>6} {:>10} {:>11} {:>13}",
         "method",
         "status",
         "peak|τ| N·m",
@@ -288,16 +482,31 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) {
         "idx>0",
         "flips",
         "aspect",
-        "max err m"
+        "max pos m",
+        "max ori rad",
+        "limits q/v/τ"
     );
     for s in summaries {
         let status = match s.diverged_at {
-            Some(t) => format!("{}@{t:.2}", &status_name(s)[..3]),
-            None => status_name(s),
+            Some(t) => format!("{}@{t:.2}", &s.status.as_str()[..3]),
+            None => s.status.as_str().to_owned(),
+        };
+        let aspect = s
+            .aspect_switches
+            .as_ref()
+            .map_or("-".to_owned(), |a| a.len().to_string());
+        let orientation = s
+            .max_orientation_error
+            .map_or("-".to_owned(), |e| format!("{e:.3e}"));
+        let limits = if s.joint_limits == JointLimitPolicy::Ignore {
+            "-".to_owned()
+        } else {
+            let k = &s.limit_violations_by_kind;
+            format!("{}/{}/{}", k.position, k.velocity, k.effort)
         };
         outln!(
-            "{:<24} {:>9} {:>12.4e} {:>7.3} {:>8} {:>10.4e} {:>11.3e} {:>6.1}% {:>6} {:>7} {:>10.3e}",
-            s.method.split(':').next().unwrap_or(&s.method),
+            "{:<mw$} {:>9} {:>12.4e} {:>7.3} {:>jw$} {:>10.4e} {:>11.3e} {:>6.1}% {:>6} {:>6} {:>10.3e} {:>11} {:>13}",
+            s.method,
             status,
             s.peak_torque,
             s.peak_torque_time,
@@ -306,31 +515,50 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) {
             s.peak_stability_index,
             100.0 * s.positive_index_fraction,
             s.branch_flips,
-            s.aspect_switches.len(),
-            s.max_error,
+            aspect,
+            s.max_position_error,
+            orientation,
+            limits,
         );
     }
+    let mut notes: Vec<&String> = summaries.iter().flat_map(|s| &s.notes).collect();
+    notes.dedup();
+    for note in notes {
+        outln!("note: {note}");
+    }
+    outln!("{TABLE_LEGEND}");
+    Ok(())
 }
 
 /// Arguments of `rbd-sim eval`.
-pub struct EvalArgs<'a> {
+#[derive(Args, Debug, Default)]
+pub struct EvalArgs {
     /// URDF file.
-    pub urdf: &'a Path,
-    /// q as comma-separated text.
-    pub q: Option<&'a str>,
-    /// v as comma-separated text.
-    pub v: Option<&'a str>,
-    /// a as comma-separated text.
-    pub a: Option<&'a str>,
-    /// τ as comma-separated text.
-    pub tau: Option<&'a str>,
-    /// Frame name.
-    pub frame: Option<&'a str>,
-    /// Gravity as gx,gy,gz.
-    pub gravity: Option<&'a str>,
-    /// Batch file.
-    pub states: Option<&'a Path>,
-    /// JSON output.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: PathBuf,
+    /// Joint positions, comma-separated, rad or m, in joint order.
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Joint velocities (default zero).
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
+    pub v: Option<String>,
+    /// Joint accelerations (default zero).
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
+    pub a: Option<String>,
+    /// Joint torques: also report ABA forward dynamics.
+    #[arg(long, value_name = "TAU", allow_hyphen_values = true)]
+    pub tau: Option<String>,
+    /// Frame for placement, Jacobian and J̇q̇ (default: the last link of the file's tree walk).
+    #[arg(long, value_name = "NAME")]
+    pub frame: Option<String>,
+    /// Gravity gx,gy,gz in m/s² (default 0,0,-9.81).
+    #[arg(long, value_name = "G", allow_hyphen_values = true)]
+    pub gravity: Option<String>,
+    /// A JSON array of {"q", "v", "a", "tau"} objects to evaluate in a batch.
+    #[arg(long, value_name = "FILE", conflicts_with = "q")]
+    pub states: Option<PathBuf>,
+    /// Print JSON.
+    #[arg(long)]
     pub json: bool,
 }
 
@@ -356,10 +584,64 @@ pub fn parse_vector(what: &str, text: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
-/// `rbd-sim eval`.
-pub fn eval(args: &EvalArgs<'_>) -> Result<(), String> {
-    let mut model = Model::from_urdf_file(args.urdf).map_err(|e| e.to_string())?;
-    if let Some(g) = args.gravity {
+/// Everything `rbd-sim eval` reports for one state (SI units, joint order). Every number is
+/// finite: a state whose results overflow is an error naming the quantity.
+#[derive(Clone, Debug, Serialize)]
+pub struct Evaluation {
+    /// Joint names, in the order of every vector.
+    pub joint_names: Vec<String>,
+    /// Inverse dynamics τ = M a + C v + g (RNEA), N·m or N.
+    pub tau: Vec<f64>,
+    /// Joint-space inertia M(q) (CRBA), rows.
+    pub mass_matrix: Vec<Vec<f64>>,
+    /// Nonlinear effects N = C v + g.
+    pub nonlinear_effects: Vec<f64>,
+    /// Gravity torque g(q).
+    pub gravity_torque: Vec<f64>,
+    /// Forward dynamics (ABA) under the given τ, rad/s² or m/s²; absent without `--tau`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ddq: Option<Vec<f64>>,
+    /// The frame of the quantities below.
+    pub frame: String,
+    /// World rotation of the frame, rows.
+    pub rotation: [[f64; 3]; 3],
+    /// World position of the frame origin, m.
+    pub translation: [f64; 3],
+    /// 6×n frame Jacobian, LocalWorldAligned, `[linear; angular]` rows.
+    pub jacobian: Vec<Vec<f64>>,
+    /// J̇q̇ of the frame, LocalWorldAligned, `[linear; angular]`.
+    pub jdot_qdot: [f64; 6],
+}
+
+impl Evaluation {
+    /// The first non-finite number, named as `quantity[i]` or `quantity[i][j]`.
+    fn first_non_finite(&self) -> Option<(String, f64)> {
+        let vector = |what: &str, x: &[f64]| {
+            x.iter()
+                .position(|x| !x.is_finite())
+                .map(|i| (format!("{what}[{i}]"), x[i]))
+        };
+        let rows = |what: &str, rows: &mut dyn Iterator<Item = &[f64]>| {
+            rows.enumerate()
+                .find_map(|(i, r)| vector(&format!("{what}[{i}]"), r))
+        };
+        vector("tau", &self.tau)
+            .or_else(|| rows("mass_matrix", &mut self.mass_matrix.iter().map(|r| &r[..])))
+            .or_else(|| vector("nonlinear_effects", &self.nonlinear_effects))
+            .or_else(|| vector("gravity_torque", &self.gravity_torque))
+            .or_else(|| self.ddq.as_ref().and_then(|d| vector("ddq", d)))
+            .or_else(|| rows("rotation", &mut self.rotation.iter().map(|r| &r[..])))
+            .or_else(|| vector("translation", &self.translation))
+            .or_else(|| rows("jacobian", &mut self.jacobian.iter().map(|r| &r[..])))
+            .or_else(|| vector("jdot_qdot", &self.jdot_qdot))
+    }
+}
+
+/// Evaluates the states `rbd-sim eval` was given: the model (with `--gravity`), the frame and
+/// one [`Evaluation`] per state. An input or a result that is not finite is an error.
+pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), String> {
+    let mut model = Model::from_urdf_file(&args.urdf).map_err(|e| e.to_string())?;
+    if let Some(g) = &args.gravity {
         let g = parse_vector("--gravity", g)?;
         if g.len() != 3 {
             return Err(format!(
@@ -369,22 +651,35 @@ pub fn eval(args: &EvalArgs<'_>) -> Result<(), String> {
         }
         model.set_gravity(Vector3::new(g[0], g[1], g[2]));
     }
-    let frame = match args.frame {
+    let frame = match &args.frame {
         Some(name) => model
             .frame_index(name)
             .ok_or_else(|| format!("{}: --frame: no link named '{name}'", args.urdf.display()))?,
         None => model.frames().len() - 1,
     };
-    let states: Vec<State> = match (args.states, args.q) {
+    let batch = args.states.is_some();
+    let states: Vec<State> = match (&args.states, &args.q) {
         (Some(path), _) => {
             let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?
         }
         (None, Some(q)) => vec![State {
             q: parse_vector("--q", q)?,
-            v: args.v.map(|v| parse_vector("--v", v)).transpose()?,
-            a: args.a.map(|a| parse_vector("--a", a)).transpose()?,
-            tau: args.tau.map(|t| parse_vector("--tau", t)).transpose()?,
+            v: args
+                .v
+                .as_deref()
+                .map(|v| parse_vector("--v", v))
+                .transpose()?,
+            a: args
+                .a
+                .as_deref()
+                .map(|a| parse_vector("--a", a))
+                .transpose()?,
+            tau: args
+                .tau
+                .as_deref()
+                .map(|t| parse_vector("--tau", t))
+                .transpose()?,
         }],
         (None, None) => return Err("eval needs --q (or --states FILE)".into()),
     };
@@ -392,14 +687,13 @@ pub fn eval(args: &EvalArgs<'_>) -> Result<(), String> {
     let mut out = Vec::with_capacity(states.len());
     for (k, s) in states.iter().enumerate() {
         let at = |what: &str| {
-            if states.len() > 1 || args.states.is_some() {
-                format!("state {k}: {what}")
+            if batch {
+                format!("state {k}: `{what}`")
             } else {
                 format!("--{what}")
             }
         };
-        let n = model.nv();
-        let zeros = vec![0.0; n];
+        let zeros = vec![0.0; model.nv()];
         let v = s.v.as_deref().unwrap_or(&zeros);
         let a = s.a.as_deref().unwrap_or(&zeros);
         for (what, x) in [
@@ -410,74 +704,94 @@ pub fn eval(args: &EvalArgs<'_>) -> Result<(), String> {
         ] {
             if let Some(x) = x {
                 model
-                    .check_vector(what, x)
-                    .map_err(|e| format!("{}: {e}", at(what)))?;
+                    .check_vector(&at(what), x)
+                    .map_err(|e| e.to_string())?;
             }
         }
-        out.push(evaluate(
-            &model,
-            &mut data,
-            frame,
-            &s.q,
-            v,
-            a,
-            s.tau.as_deref(),
-        ));
-    }
-    let names: Vec<&str> = model.joint_names().collect();
-    if args.json {
-        let value = if args.states.is_some() {
-            Value::Array(out)
-        } else {
-            out.remove(0)
-        };
-        outln!(
-            "{}",
-            serde_json::to_string(&value).map_err(|e| e.to_string())?
-        );
-    } else {
-        outln!(
-            "{} ({} DOF), frame {}; joints: {}",
-            model.name(),
-            model.nv(),
-            model.frames()[frame].name,
-            names.join(", ")
-        );
-        for (k, v) in out.iter().enumerate() {
-            if out.len() > 1 {
-                outln!("state {k}:");
-            }
-            for key in [
-                "tau",
-                "nonlinear_effects",
-                "gravity_torque",
-                "ddq",
-                "translation",
-                "jdot_qdot",
-            ] {
-                if let Some(x) = v.get(key) {
-                    outln!("  {key:<18} {x}");
-                }
-            }
-            for key in ["mass_matrix", "rotation", "jacobian"] {
-                if let Some(Value::Array(rows)) = v.get(key) {
-                    outln!("  {key}:");
-                    for r in rows {
-                        outln!("    {r}");
+        let evaluation =
+            evaluate(&model, &mut data, frame, &s.q, v, a, s.tau.as_deref()).map_err(|e| {
+                format!(
+                    "{}{e}",
+                    if batch {
+                        format!("state {k}: ")
+                    } else {
+                        String::new()
                     }
-                }
+                )
+            })?;
+        if let Some((what, value)) = evaluation.first_non_finite() {
+            let state = if batch {
+                format!("state {k}: ")
+            } else {
+                String::new()
+            };
+            return Err(format!(
+                "{state}{what} = {value} is not finite: the state is beyond what f64 \
+                 arithmetic can evaluate (overflow)"
+            ));
+        }
+        out.push(evaluation);
+    }
+    Ok((model, out))
+}
+
+/// `rbd-sim eval`.
+pub fn eval(args: &EvalArgs) -> Result<(), String> {
+    let (model, out) = evaluate_states(args)?;
+    if args.json {
+        let text = if args.states.is_some() {
+            serde_json::to_string(&out)
+        } else {
+            serde_json::to_string(&out[0])
+        };
+        outln!("{}", text.map_err(|e| e.to_string())?);
+        return Ok(());
+    }
+    outln!(
+        "{} ({} DOF), frame {}; joints: {}",
+        model.name(),
+        model.nv(),
+        out.first().map_or("", |e| e.frame.as_str()),
+        model.joint_names().collect::<Vec<_>>().join(", ")
+    );
+    let list = |x: &[f64]| {
+        let items: Vec<String> = x.iter().map(|v| v.to_string()).collect();
+        format!("[{}]", items.join(", "))
+    };
+    for (k, e) in out.iter().enumerate() {
+        if out.len() > 1 {
+            outln!("state {k}:");
+        }
+        outln!("  {:<18} {}", "tau", list(&e.tau));
+        outln!(
+            "  {:<18} {}",
+            "nonlinear_effects",
+            list(&e.nonlinear_effects)
+        );
+        outln!("  {:<18} {}", "gravity_torque", list(&e.gravity_torque));
+        if let Some(ddq) = &e.ddq {
+            outln!("  {:<18} {}", "ddq", list(ddq));
+        }
+        outln!("  {:<18} {}", "translation", list(&e.translation));
+        outln!("  {:<18} {}", "jdot_qdot", list(&e.jdot_qdot));
+        for (what, rows) in [
+            ("mass_matrix", &e.mass_matrix),
+            ("rotation", &e.rotation.iter().map(|r| r.to_vec()).collect()),
+            ("jacobian", &e.jacobian),
+        ] {
+            outln!("  {what}:");
+            for r in rows {
+                outln!("    {}", list(r));
             }
         }
     }
     Ok(())
 }
 
-fn rows_of(m: faer::MatRef<'_, f64>) -> Value {
-    Value::Array(
-        (0..m.nrows())
-            .map(|i| Value::from((0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>()))
-            .collect(),
-    )
+fn rows_of(m: faer::MatRef<'_, f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
 }
 
 fn evaluate(
@@ -488,99 +802,188 @@ fn evaluate(
     v: &[f64],
     a: &[f64],
     tau: Option<&[f64]>,
-) -> Value {
+) -> Result<Evaluation, String> {
     let n = model.nv();
-    let mut value = json!({ "joint_names": model.joint_names().collect::<Vec<_>>() });
-    value["tau"] = json!(rnea(model, data, q, v, a));
-    value["mass_matrix"] = rows_of(crba(model, data, q).as_ref());
-    value["nonlinear_effects"] = json!(nonlinear_effects(model, data, q, v));
-    value["gravity_torque"] = json!(gravity_torque(model, data, q));
-    if let Some(tau) = tau {
-        value["ddq"] = json!(aba(model, data, q, v, tau));
-    }
+    let inverse = rnea(model, data, q, v, a).to_vec();
+    let mass_matrix = rows_of(crba(model, data, q).as_ref());
+    let nle = nonlinear_effects(model, data, q, v).to_vec();
+    let gravity = gravity_torque(model, data, q).to_vec();
+    let ddq = tau.map(|tau| aba(model, data, q, v, tau).to_vec());
     forward_kinematics_velocity(model, data, q, v);
     let pose = frame_placement(model, data, frame);
-    value["frame"] = json!(model.frames()[frame].name);
-    value["rotation"] = rows_of(faer::MatRef::from_column_major_slice(
-        pose.rotation.as_slice(),
-        3,
-        3,
-    ));
-    value["translation"] = json!(pose.translation.as_slice());
+    let r = pose.rotation;
     let mut j = faer::Mat::zeros(6, n);
-    if frame_jacobian(
+    frame_jacobian(
         model,
         data,
         frame,
         ReferenceFrame::LocalWorldAligned,
         j.as_mut(),
     )
-    .is_ok()
-    {
-        value["jacobian"] = rows_of(j.as_ref());
-    }
-    if let Ok(bias) = frame_bias_acceleration(model, data, frame) {
-        value["jdot_qdot"] = json!(bias.to_array());
-    }
-    value
+    .map_err(|e| format!("jacobian: {e}"))?;
+    let bias =
+        frame_bias_acceleration(model, data, frame).map_err(|e| format!("jdot_qdot: {e}"))?;
+    Ok(Evaluation {
+        joint_names: model.joint_names().map(str::to_owned).collect(),
+        tau: inverse,
+        mass_matrix,
+        nonlinear_effects: nle,
+        gravity_torque: gravity,
+        ddq,
+        frame: model.frames()[frame].name.clone(),
+        rotation: [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]),
+        translation: [pose.translation.x, pose.translation.y, pose.translation.z],
+        jacobian: rows_of(j.as_ref()),
+        jdot_qdot: bias.to_array(),
+    })
+}
+
+/// Arguments of `rbd-sim info`.
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    /// URDF file.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: PathBuf,
+    /// Print JSON (limits the URDF does not give are `null`: no limit).
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Serialize)]
+struct InfoMimic<'a> {
+    joint: &'a str,
+    multiplier: f64,
+    offset: f64,
+}
+
+#[derive(Serialize)]
+struct InfoJoint<'a> {
+    name: &'a str,
+    #[serde(rename = "type")]
+    kind: &'static str,
+    child_link: &'a str,
+    axis: [f64; 3],
+    lower: Option<f64>,
+    upper: Option<f64>,
+    velocity: Option<f64>,
+    effort: Option<f64>,
+    mimic: Option<InfoMimic<'a>>,
+}
+
+#[derive(Serialize)]
+struct InfoFrame<'a> {
+    name: &'a str,
+    joint: Option<&'a str>,
+    translation: [f64; 3],
+}
+
+#[derive(Serialize)]
+struct Info<'a> {
+    robot: &'a str,
+    file: String,
+    dof: usize,
+    total_mass: f64,
+    gravity: [f64; 3],
+    joints: Vec<InfoJoint<'a>>,
+    frames: Vec<InfoFrame<'a>>,
+    warnings: Vec<String>,
 }
 
 /// `rbd-sim info`.
-pub fn info(urdf: &Path, json: bool) -> Result<(), String> {
+pub fn info(args: &InfoArgs) -> Result<(), String> {
+    let urdf = &args.urdf;
     let model = Model::from_urdf_file(urdf).map_err(|e| e.to_string())?;
-    let finite = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
-    let joints: Vec<Value> = model
+    // an infinite limit is "no limit"; a NaN would be a loader defect, refused here
+    let limit = |x: f64| x.is_finite().then_some(x);
+    let joints: Vec<InfoJoint<'_>> = model
         .joints()
         .iter()
-        .map(|j| {
-            json!({
-                "name": j.name,
-                "type": j.kind.urdf_name(),
-                "child_link": j.child_link,
-                "axis": j.axis.as_slice(),
-                "lower": finite(j.limits.lower),
-                "upper": finite(j.limits.upper),
-                "velocity": finite(j.limits.velocity),
-                "effort": finite(j.limits.effort),
-                "mimic": j.mimic.as_ref().map(|m| json!({"joint": m.joint, "multiplier": m.multiplier, "offset": m.offset})),
-            })
+        .map(|j| InfoJoint {
+            name: &j.name,
+            kind: j.kind.urdf_name(),
+            child_link: &j.child_link,
+            axis: [j.axis.x, j.axis.y, j.axis.z],
+            lower: limit(j.limits.lower),
+            upper: limit(j.limits.upper),
+            velocity: limit(j.limits.velocity),
+            effort: limit(j.limits.effort),
+            mimic: j.mimic.as_ref().map(|m| InfoMimic {
+                joint: &m.joint,
+                multiplier: m.multiplier,
+                offset: m.offset,
+            }),
         })
         .collect();
-    let frames: Vec<Value> = model
+    let frames: Vec<InfoFrame<'_>> = model
         .frames()
         .iter()
-        .map(|f| {
-            let joint = if f.body == 0 { Value::Null } else { json!(model.joints()[f.body - 1].name) };
-            json!({ "name": f.name, "joint": joint, "translation": f.placement.translation.as_slice() })
+        .map(|f| InfoFrame {
+            name: &f.name,
+            joint: (f.body > 0).then(|| model.joints()[f.body - 1].name.as_str()),
+            translation: [
+                f.placement.translation.x,
+                f.placement.translation.y,
+                f.placement.translation.z,
+            ],
         })
         .collect();
-    let warnings: Vec<String> = model.warnings().iter().map(|w| w.to_string()).collect();
-    if json {
-        let value = json!({
-            "robot": model.name(),
-            "file": urdf.display().to_string(),
-            "dof": model.nv(),
-            "total_mass": model.total_mass(),
-            "gravity": model.gravity().as_slice(),
-            "joints": joints,
-            "frames": frames,
-            "warnings": warnings,
-        });
+    let g = model.gravity();
+    let info = Info {
+        robot: model.name(),
+        file: urdf.display().to_string(),
+        dof: model.nv(),
+        total_mass: model.total_mass(),
+        gravity: [g.x, g.y, g.z],
+        joints,
+        frames,
+        warnings: model.warnings().iter().map(|w| w.to_string()).collect(),
+    };
+    // what info prints must be finite numbers (or `null`/`none` for an absent limit)
+    let at_fault = |what: String| format!("{}: {what} is not finite", urdf.display());
+    if !info.total_mass.is_finite() {
+        return Err(at_fault("the total mass".into()));
+    }
+    for j in model.joints() {
+        let l = &j.limits;
+        if j.axis.iter().any(|x| !x.is_finite())
+            || [l.lower, l.upper, l.velocity, l.effort]
+                .iter()
+                .any(|x| x.is_nan())
+        {
+            return Err(at_fault(format!(
+                "the axis or a limit of joint '{}'",
+                j.name
+            )));
+        }
+    }
+    for f in &info.frames {
+        if f.translation.iter().any(|x| !x.is_finite()) {
+            return Err(at_fault(format!("the position of frame '{}'", f.name)));
+        }
+    }
+    if args.json {
         outln!(
             "{}",
-            serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&info).map_err(|e| e.to_string())?
         );
         return Ok(());
     }
     outln!(
         "{} ({}): {} DOF, moving mass {:.4} kg",
-        model.name(),
+        info.robot,
         urdf.display(),
-        model.nv(),
-        model.total_mass()
+        info.dof,
+        info.total_mass
     );
+    let w = info
+        .joints
+        .iter()
+        .map(|j| j.name.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max("joint".len());
     outln!(
-        "{:<4} {:<28} {:<11} {:>10} {:>10} {:>9} {:>9}",
+        "{:<4} {:<w$} {:<11} {:>10} {:>10} {:>9} {:>9}",
         "#",
         "joint",
         "type",
@@ -589,47 +992,60 @@ pub fn info(urdf: &Path, json: bool) -> Result<(), String> {
         "velocity",
         "effort"
     );
-    for (k, j) in model.joints().iter().enumerate() {
+    let show =
+        |x: Option<f64>, digits: usize| x.map_or("none".to_owned(), |x| format!("{x:.digits$}"));
+    for (k, j) in info.joints.iter().enumerate() {
         outln!(
-            "{:<4} {:<28} {:<11} {:>10.4} {:>10.4} {:>9.3} {:>9.3}",
+            "{:<4} {:<w$} {:<11} {:>10} {:>10} {:>9} {:>9}",
             k,
             j.name,
-            j.kind.urdf_name(),
-            j.limits.lower,
-            j.limits.upper,
-            j.limits.velocity,
-            j.limits.effort
+            j.kind,
+            show(j.lower, 4),
+            show(j.upper, 4),
+            show(j.velocity, 3),
+            show(j.effort, 3)
         );
     }
-    let frame_names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+    let frame_names: Vec<&str> = info.frames.iter().map(|f| f.name).collect();
     outln!("frames: {}", frame_names.join(", "));
-    for w in warnings {
+    for w in &info.warnings {
         outln!("warning: {w}");
     }
     Ok(())
 }
 
-/// Where figures and files go for a scenario under `out`.
+/// Where figures and files go for a scenario under `out`: `out/<name>/` (the name is one safe
+/// path component, [`crate::scenario::check_name`]).
 pub fn scenario_folder(out: &Path, scenario: &Scenario) -> PathBuf {
     out.join(&scenario.name)
 }
 
+/// Arguments of `rbd-sim bench`.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// URDF file.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: PathBuf,
+    /// Frame for the Jacobian, J̇q̇ and the task (default: the last link of the tree walk).
+    #[arg(long, value_name = "NAME")]
+    pub frame: Option<String>,
+    /// Print JSON: {"robot", "dof", "results": {key: ns}, "allocations": {key: count}}.
+    #[arg(long)]
+    pub json: bool,
+}
+
 /// `rbd-sim bench`: times every hot path on `urdf`; `allocations` reads the binary's counter.
-pub fn bench(
-    urdf: &Path,
-    frame: Option<&str>,
-    json: bool,
-    allocations: &dyn Fn() -> usize,
-) -> Result<(), String> {
+pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), String> {
+    let urdf = &args.urdf;
     let model = Model::from_urdf_file(urdf).map_err(|e| e.to_string())?;
-    let frame = match frame {
+    let frame = match &args.frame {
         Some(name) => model
             .frame_index(name)
             .ok_or_else(|| format!("{}: --frame: no link named '{name}'", urdf.display()))?,
         None => model.frames().len() - 1,
     };
     let report = crate::bench::bench(&model, frame, allocations);
-    if json {
+    if args.json {
         outln!(
             "{}",
             serde_json::to_string(&report).map_err(|e| e.to_string())?

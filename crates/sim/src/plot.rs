@@ -84,9 +84,7 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         "{} — {} ({})",
         prepared.scenario.name,
         result.summary.method,
-        serde_json::to_string(&result.summary.status)
-            .unwrap_or_default()
-            .trim_matches('"')
+        result.summary.status.as_str()
     );
     let root = root.titled(&title, ("sans-serif", 22)).map_err(err)?;
     let panels = root.split_evenly((2, 2));
@@ -120,7 +118,8 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         } else {
             (0, 1)
         };
-        let dt = prepared.scenario.step;
+        // the record keeps every `stride`-th step
+        let dt = prepared.scenario.step * record.stride as f64;
         let sketch_every = ((0.1 / dt).round() as usize).max(1);
         let mut sticks = Vec::new();
         for k in (0..record.len()).step_by(sketch_every) {
@@ -243,8 +242,17 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
             .map_err(err)?;
     }
 
-    // minors
-    {
+    // minors (absent when they are not tracked: the panel says why)
+    if record.minor_count == 0 {
+        let note = result.summary.notes.first().map_or("", String::as_str);
+        panels[3]
+            .draw(&Text::new(
+                note.to_owned(),
+                (20, 40),
+                ("sans-serif", 14).into_font(),
+            ))
+            .map_err(err)?;
+    } else {
         let c = record.minor_count;
         let (y0, y1) = range(record.minors.iter().copied());
         let mut chart = time_chart(
@@ -323,7 +331,7 @@ pub fn comparison_figure(prepared: &Prepared, results: &[RunResult], path: &Path
     for (i, r) in results.iter().enumerate() {
         let color = color(i);
         let every = stride(r.record.len());
-        let label = r.summary.method.split(':').next().unwrap_or("").to_owned();
+        let label = r.summary.method.clone();
         chart
             .draw_series(LineSeries::new(
                 (0..r.record.len())

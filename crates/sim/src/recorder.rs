@@ -1,12 +1,19 @@
 //! Per-step records of a run and the summary computed from them.
 //!
-//! The recorder keeps every step in flat vectors (stride = joints, task rows or minors) for the
-//! figures, and can stream the same rows to a CSV writer as the run goes, so the file is
-//! complete up to the last step whatever happens after it.
+//! Three consumers see each step, each as it is computed:
+//! - [`RunStats`] folds every step into the summary numbers (peaks, RMS, errors, flips), so the
+//!   summary never depends on what was kept in memory;
+//! - [`CsvSink`] streams every `record_every`-th step to a CSV writer, so the file is complete
+//!   up to the last step whatever happens after it, and a long run needs no memory for it;
+//! - [`Record`] keeps every `stride`-th step in flat vectors (stride = joints, task rows or
+//!   minors) for the figures; the simulator picks the stride so that a record stays small
+//!   ([`crate::simulate::MAX_RECORDED_SAMPLES`]).
 
 use std::io::Write;
 
 use serde::Serialize;
+
+use crate::scenario::JointLimitPolicy;
 
 /// One step's values, borrowed from the simulator.
 pub struct StepValues<'a> {
@@ -16,12 +23,17 @@ pub struct StepValues<'a> {
     pub q: &'a [f64],
     /// Joint velocities.
     pub v: &'a [f64],
-    /// Joint torques applied over the step, N·m or N.
+    /// Joint torques applied over the step, N·m or N (under `joint_limits: "saturate"` the
+    /// clamped torque the plant applies).
     pub tau: &'a [f64],
     /// Tip frame origin, world, m.
     pub tip: [f64; 3],
     /// Task error x_d − x (m or rad per row).
     pub error: &'a [f64],
+    /// ‖e‖ over the position rows of the task, m.
+    pub position_error: f64,
+    /// ‖e‖ over the orientation rows of the task, rad (0 when the task has none).
+    pub orientation_error: f64,
     /// θ̇_h·θ̈_h (Eq. 16).
     pub stability_index: f64,
     /// Whether the strategy applied a homogeneous term.
@@ -30,22 +42,24 @@ pub struct StepValues<'a> {
     pub acceleration_norm: f64,
     /// Rank of J found.
     pub rank: usize,
-    /// Full-row-rank minors δᵢ of the task Jacobian.
+    /// Full-row-rank minors δᵢ of the task Jacobian (empty when minors are not tracked).
     pub minors: &'a [f64],
-    /// Manipulability √(Σ δᵢ²).
+    /// Manipulability √(Σ δᵢ²) (0 when minors are not tracked).
     pub manipulability: f64,
 }
 
-/// Everything recorded along a run, step by step.
+/// The steps a run kept in memory, every `stride`-th one, for the figures.
 #[derive(Clone, Debug, Default)]
 pub struct Record {
     /// Joints n.
     pub joints: usize,
     /// Task rows m.
     pub task_rows: usize,
-    /// Number of minors.
+    /// Number of minors (0 when minors are not tracked).
     pub minor_count: usize,
-    /// Time of each step, s.
+    /// Steps between two kept samples (1: every step).
+    pub stride: usize,
+    /// Time of each kept step, s.
     pub time: Vec<f64>,
     /// q, stride `joints`.
     pub q: Vec<f64>,
@@ -57,54 +71,65 @@ pub struct Record {
     pub tip: Vec<f64>,
     /// Task error, stride `task_rows`.
     pub error: Vec<f64>,
-    /// ‖x_d − x‖ per step.
-    pub error_norm: Vec<f64>,
-    /// θ̇_h·θ̈_h per step.
+    /// Position error ‖e_lin‖ per kept step, m.
+    pub position_error: Vec<f64>,
+    /// Orientation error ‖e_ang‖ per kept step, rad.
+    pub orientation_error: Vec<f64>,
+    /// θ̇_h·θ̈_h per kept step.
     pub stability_index: Vec<f64>,
-    /// Homogeneous term applied, per step.
+    /// Homogeneous term applied, per kept step.
     pub homogeneous_applied: Vec<bool>,
-    /// ‖θ̈‖ per step.
+    /// ‖θ̈‖ per kept step.
     pub acceleration_norm: Vec<f64>,
     /// Minors, stride `minor_count`.
     pub minors: Vec<f64>,
-    /// Manipulability per step.
+    /// Manipulability per kept step.
     pub manipulability: Vec<f64>,
 }
 
 impl Record {
-    /// An empty record for n joints, m task rows and `minor_count` minors.
-    pub fn new(joints: usize, task_rows: usize, minor_count: usize) -> Self {
+    /// An empty record for n joints, m task rows and `minor_count` minors, keeping every
+    /// `stride`-th step (`stride` ≥ 1).
+    pub fn new(joints: usize, task_rows: usize, minor_count: usize, stride: usize) -> Self {
         Self {
             joints,
             task_rows,
             minor_count,
+            stride: stride.max(1),
             ..Self::default()
         }
     }
 
-    /// Steps recorded.
+    /// Steps kept.
     pub fn len(&self) -> usize {
         self.time.len()
     }
 
-    /// Whether nothing was recorded.
+    /// Whether nothing was kept.
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
     }
 
-    /// τ of step `k`.
+    /// τ of kept step `k`.
     pub fn tau_at(&self, k: usize) -> &[f64] {
         &self.tau[k * self.joints..(k + 1) * self.joints]
     }
 
-    /// q of step `k`.
+    /// q of kept step `k`.
     pub fn q_at(&self, k: usize) -> &[f64] {
         &self.q[k * self.joints..(k + 1) * self.joints]
     }
 
-    /// Minors of step `k`.
+    /// Minors of kept step `k`.
     pub fn minors_at(&self, k: usize) -> &[f64] {
         &self.minors[k * self.minor_count..(k + 1) * self.minor_count]
+    }
+
+    /// Keeps step number `step` (0-based) if it falls on the stride.
+    pub fn offer(&mut self, step: usize, s: &StepValues<'_>) {
+        if step.is_multiple_of(self.stride) {
+            self.push(s);
+        }
     }
 
     /// Appends one step.
@@ -115,7 +140,8 @@ impl Record {
         self.tau.extend_from_slice(s.tau);
         self.tip.extend_from_slice(&s.tip);
         self.error.extend_from_slice(s.error);
-        self.error_norm.push(norm(s.error));
+        self.position_error.push(s.position_error);
+        self.orientation_error.push(s.orientation_error);
         self.stability_index.push(s.stability_index);
         self.homogeneous_applied.push(s.homogeneous_applied);
         self.acceleration_norm.push(s.acceleration_norm);
@@ -129,16 +155,25 @@ pub fn norm(x: &[f64]) -> f64 {
     x.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
+/// `t` rounded to 12 significant digits: `k · dt` without its float noise
+/// (`206 × 0.002 = 0.41200000000000003` is reported as `0.412`).
+pub fn tidy_time(t: f64) -> f64 {
+    format!("{t:.11e}").parse().unwrap_or(t)
+}
+
 /// Streams steps as CSV rows: `t, q_<joint>…, v_<joint>…, tau_<joint>…, tip_x, tip_y, tip_z,
-/// e_<row>…, error_norm, stability_index, homogeneous_applied, acceleration_norm, rank,
-/// minor_<columns>…, manipulability` (SI units; columns 1-based in minor names).
+/// e_<row>…, position_error, [orientation_error,] stability_index, homogeneous_applied,
+/// acceleration_norm, rank, minor_<columns>…, manipulability` (SI units; columns 1-based in
+/// minor names; `orientation_error` only when the task has orientation rows).
 pub struct CsvSink<W: Write> {
     writer: csv::Writer<W>,
     row: Vec<String>,
+    orientation: bool,
 }
 
 impl<W: Write> CsvSink<W> {
-    /// Writes the header now.
+    /// Writes the header now. `task_rows` are the row names (`x`, …, `rz`); an `orientation_error`
+    /// column is written when one of them is an orientation row (`r…`).
     pub fn new(
         out: W,
         joint_names: &[String],
@@ -146,15 +181,19 @@ impl<W: Write> CsvSink<W> {
         minor_names: &[String],
     ) -> csv::Result<Self> {
         let mut writer = csv::Writer::from_writer(out);
+        let orientation = task_rows.iter().any(|r| r.starts_with('r'));
         let mut header = vec!["t".to_owned()];
         for prefix in ["q", "v", "tau"] {
             header.extend(joint_names.iter().map(|j| format!("{prefix}_{j}")));
         }
         header.extend(["tip_x", "tip_y", "tip_z"].map(String::from));
         header.extend(task_rows.iter().map(|r| format!("e_{r}")));
+        header.push("position_error".to_owned());
+        if orientation {
+            header.push("orientation_error".to_owned());
+        }
         header.extend(
             [
-                "error_norm",
                 "stability_index",
                 "homogeneous_applied",
                 "acceleration_norm",
@@ -168,6 +207,7 @@ impl<W: Write> CsvSink<W> {
         Ok(Self {
             writer,
             row: Vec::with_capacity(header.len()),
+            orientation,
         })
     }
 
@@ -175,7 +215,7 @@ impl<W: Write> CsvSink<W> {
     pub fn write(&mut self, s: &StepValues<'_>) -> csv::Result<()> {
         self.row.clear();
         let num = |x: f64| format!("{x:e}");
-        self.row.push(num(s.time));
+        self.row.push(num(tidy_time(s.time)));
         for x in
             s.q.iter()
                 .chain(s.v)
@@ -185,7 +225,10 @@ impl<W: Write> CsvSink<W> {
         {
             self.row.push(num(*x));
         }
-        self.row.push(num(norm(s.error)));
+        self.row.push(num(s.position_error));
+        if self.orientation {
+            self.row.push(num(s.orientation_error));
+        }
         self.row.push(num(s.stability_index));
         self.row.push(u8::from(s.homogeneous_applied).to_string());
         self.row.push(num(s.acceleration_norm));
@@ -197,7 +240,7 @@ impl<W: Write> CsvSink<W> {
         self.writer.write_record(&self.row)
     }
 
-    /// Flushes what was written.
+    /// Flushes what was written, and the writer under it.
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.writer.flush()
     }
@@ -215,6 +258,28 @@ pub enum Status {
     LimitReached,
 }
 
+impl Status {
+    /// `completed`, `diverged` or `limit-reached` (the JSON and CSV spelling).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Completed => "completed",
+            Status::Diverged => "diverged",
+            Status::LimitReached => "limit-reached",
+        }
+    }
+}
+
+/// Why and when a run stopped before its end.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stop {
+    /// `Diverged` or `LimitReached`.
+    pub status: Status,
+    /// Simulated time of the stop, s.
+    pub time: f64,
+    /// What happened, naming the joint where one is at fault.
+    pub reason: String,
+}
+
 /// A sign change of one minor (an aspect switch).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AspectSwitchSummary {
@@ -226,15 +291,31 @@ pub struct AspectSwitchSummary {
     pub time: f64,
 }
 
+/// Steps outside the joint limits, by kind. A step counts once per kind however many joints
+/// are outside.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct LimitCounts {
+    /// Steps with some q outside [lower, upper].
+    pub position: usize,
+    /// Steps with some |q̇| above the velocity limit.
+    pub velocity: usize,
+    /// Steps with some commanded |τ| above the effort limit (under `saturate`: steps at which
+    /// the torque was clamped).
+    pub effort: usize,
+}
+
 /// The numbers that compare methods. JSON keys are a stable contract; SI units; `null` where
 /// a value does not apply.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
-    /// Strategy name with parameters (`norm-switching:alpha=20,fallback=weighted`).
+    /// Strategy with every parameter, as `rbd-sim` accepts it back
+    /// (`norm-switching:alpha=20,fallback=weighted`): the run's label in tables and legends.
     pub method: String,
+    /// File stem of the run's CSV, SVG and JSON files ([`crate::cli::file_stem`]).
+    pub file_stem: String,
     /// `completed`, `diverged` or `limit-reached`.
     pub status: Status,
-    /// Largest |τᵢ| over the run, N·m.
+    /// Largest |τᵢ| over the run, N·m (or N).
     pub peak_torque: f64,
     /// When it happened, s.
     pub peak_torque_time: f64,
@@ -250,22 +331,206 @@ pub struct Summary {
     pub positive_index_fraction: f64,
     /// Steps at which the homogeneous term went on or off (chattering of a switching method).
     pub branch_flips: usize,
-    /// Aspect switches.
-    pub aspect_switches: Vec<AspectSwitchSummary>,
-    /// ‖x_d − x‖ at the last step (m, rad).
-    pub final_error: f64,
-    /// Largest ‖x_d − x‖.
-    pub max_error: f64,
+    /// Aspect switches; `null` when the minors are not tracked (see `notes`).
+    pub aspect_switches: Option<Vec<AspectSwitchSummary>>,
+    /// ‖e‖ over the task's position rows at the last step, m.
+    pub final_position_error: f64,
+    /// Largest ‖e‖ over the position rows, m.
+    pub max_position_error: f64,
+    /// ‖e‖ over the task's orientation rows at the last step, rad; `null` without such rows.
+    pub final_orientation_error: Option<f64>,
+    /// Largest ‖e‖ over the orientation rows, rad; `null` without such rows.
+    pub max_orientation_error: Option<f64>,
     /// Time the run stopped early, s.
     pub diverged_at: Option<f64>,
     /// Why it stopped early.
     pub stop_reason: Option<String>,
-    /// Steps at which a joint was outside its position or velocity limits.
+    /// How joint limits were handled (`ignore`, `report`, `stop`, `saturate`).
+    pub joint_limits: JointLimitPolicy,
+    /// Steps at which some joint was outside a position, velocity or effort limit.
     pub limit_violations: usize,
+    /// The same steps by kind.
+    pub limit_violations_by_kind: LimitCounts,
     /// First such step's time, s.
     pub first_limit_violation: Option<f64>,
-    /// Steps recorded.
+    /// Steps simulated (controller evaluations), the last one included.
     pub steps: usize,
     /// Simulated time, s.
     pub simulated_time: f64,
+    /// What this run could not report and why (e.g. minors not tracked).
+    pub notes: Vec<String>,
+}
+
+/// Folds every step of a run into the summary numbers, as the run goes.
+#[derive(Clone, Debug)]
+pub struct RunStats {
+    has_orientation: bool,
+    steps: usize,
+    last_time: f64,
+    peak_torque: f64,
+    peak_torque_time: f64,
+    peak_torque_joint: usize,
+    sum_sq: f64,
+    torque_values: usize,
+    peak_stability_index: f64,
+    positive_index: usize,
+    flips: usize,
+    last_homogeneous: Option<bool>,
+    final_position_error: f64,
+    max_position_error: f64,
+    final_orientation_error: f64,
+    max_orientation_error: f64,
+}
+
+impl RunStats {
+    /// Empty statistics; `has_orientation`: whether the task has orientation rows.
+    pub fn new(has_orientation: bool) -> Self {
+        Self {
+            has_orientation,
+            steps: 0,
+            last_time: 0.0,
+            peak_torque: 0.0,
+            peak_torque_time: 0.0,
+            peak_torque_joint: 0,
+            sum_sq: 0.0,
+            torque_values: 0,
+            peak_stability_index: 0.0,
+            positive_index: 0,
+            flips: 0,
+            last_homogeneous: None,
+            final_position_error: 0.0,
+            max_position_error: 0.0,
+            final_orientation_error: 0.0,
+            max_orientation_error: 0.0,
+        }
+    }
+
+    /// Adds one step.
+    pub fn add(&mut self, s: &StepValues<'_>) {
+        self.steps += 1;
+        self.last_time = s.time;
+        for (j, tau) in s.tau.iter().enumerate() {
+            if tau.abs() > self.peak_torque {
+                self.peak_torque = tau.abs();
+                self.peak_torque_time = s.time;
+                self.peak_torque_joint = j;
+            }
+            self.sum_sq += tau * tau;
+        }
+        self.torque_values += s.tau.len();
+        self.peak_stability_index = self.peak_stability_index.max(s.stability_index.abs());
+        self.positive_index += usize::from(s.stability_index > 0.0);
+        if self
+            .last_homogeneous
+            .is_some_and(|h| h != s.homogeneous_applied)
+        {
+            self.flips += 1;
+        }
+        self.last_homogeneous = Some(s.homogeneous_applied);
+        self.final_position_error = s.position_error;
+        self.max_position_error = self.max_position_error.max(s.position_error);
+        self.final_orientation_error = s.orientation_error;
+        self.max_orientation_error = self.max_orientation_error.max(s.orientation_error);
+    }
+
+    /// Steps added so far.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The summary: `dt` is the step (s), `joint_names` names the peak's joint.
+    pub fn finish(self, dt: f64, joint_names: &[String], end: RunEnd) -> Summary {
+        let per_step = |count: usize| {
+            if self.steps > 0 {
+                count as f64 / self.steps as f64
+            } else {
+                0.0
+            }
+        };
+        let orientation = |x: f64| self.has_orientation.then_some(x);
+        let (status, diverged_at, stop_reason) = match end.stop {
+            None => (Status::Completed, None, None),
+            Some(stop) => (stop.status, Some(tidy_time(stop.time)), Some(stop.reason)),
+        };
+        Summary {
+            method: end.method,
+            file_stem: end.file_stem,
+            status,
+            peak_torque: self.peak_torque,
+            peak_torque_time: tidy_time(self.peak_torque_time),
+            peak_torque_joint: joint_names
+                .get(self.peak_torque_joint)
+                .cloned()
+                .unwrap_or_default(),
+            rms_torque: if self.torque_values > 0 {
+                (self.sum_sq / self.torque_values as f64).sqrt()
+            } else {
+                0.0
+            },
+            torque_squared_integral: self.sum_sq * dt,
+            peak_stability_index: self.peak_stability_index,
+            positive_index_fraction: per_step(self.positive_index),
+            branch_flips: self.flips,
+            aspect_switches: end.aspect_switches,
+            final_position_error: self.final_position_error,
+            max_position_error: self.max_position_error,
+            final_orientation_error: orientation(self.final_orientation_error),
+            max_orientation_error: orientation(self.max_orientation_error),
+            diverged_at,
+            stop_reason,
+            joint_limits: end.joint_limits,
+            limit_violations: end.limit_violations,
+            limit_violations_by_kind: end.limits_by_kind,
+            first_limit_violation: end.first_limit_violation.map(tidy_time),
+            steps: self.steps,
+            simulated_time: tidy_time(self.last_time),
+            notes: end.notes,
+        }
+    }
+}
+
+/// What the simulation loop knows at its end, beyond the per-step numbers.
+#[derive(Clone, Debug)]
+pub struct RunEnd {
+    /// The run's label ([`Summary::method`]).
+    pub method: String,
+    /// The run's file stem ([`Summary::file_stem`]).
+    pub file_stem: String,
+    /// Why the run stopped early, if it did.
+    pub stop: Option<Stop>,
+    /// Aspect switches, `None` when minors are not tracked.
+    pub aspect_switches: Option<Vec<AspectSwitchSummary>>,
+    /// The joint-limit policy of the run.
+    pub joint_limits: JointLimitPolicy,
+    /// Steps with any limit violation.
+    pub limit_violations: usize,
+    /// Steps with a violation, by kind.
+    pub limits_by_kind: LimitCounts,
+    /// Time of the first violation, s.
+    pub first_limit_violation: Option<f64>,
+    /// Notes for the summary.
+    pub notes: Vec<String>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn times_lose_their_float_noise() {
+        assert_eq!(tidy_time(206.0 * 0.002), 0.412);
+        assert_eq!(tidy_time(1400.0 * 0.002), 2.8);
+        assert_eq!(tidy_time(0.0), 0.0);
+        assert_eq!(tidy_time(1e-9 * 3.0), 3e-9);
+    }
+
+    #[test]
+    fn status_names_match_their_json() {
+        for s in [Status::Completed, Status::Diverged, Status::LimitReached] {
+            assert_eq!(
+                serde_json::to_value(s).unwrap(),
+                serde_json::Value::from(s.as_str())
+            );
+        }
+    }
 }

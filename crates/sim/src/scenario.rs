@@ -16,7 +16,9 @@
 //!   "gravity": [0, 0, -9.81],                // default the model's (0, 0, −9.81)
 //!   "controller_in_rk4_stages": false,       // default: torque held over each step
 //!   "divergence_torque": 1e9,                // N·m; |τ| beyond it stops the run as diverged
-//!   "joint_limits": "report"                 // "ignore" | "report" | "stop"
+//!   "joint_limits": "report",                // "ignore" | "report" | "stop" | "saturate"
+//!   "max_steps": 10000000,                   // refuse a longer run (default 10⁷)
+//!   "record_every": 1                        // CSV rows: every K-th step (default 1)
 //! }
 //! ```
 //!
@@ -28,7 +30,7 @@ use std::path::{Path, PathBuf};
 
 use rbd_jacobian::TaskRow;
 use rbd_resolve::Strategy;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 /// A scenario that failed to load: the file and what is wrong.
@@ -41,16 +43,32 @@ pub struct ScenarioError {
     pub message: String,
 }
 
-/// What a run does when it leaves the joint position or velocity limits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+/// What a run does when it leaves the joint position, velocity or effort limits of the URDF.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum JointLimitPolicy {
     /// Do not check.
     Ignore,
-    /// Count the steps outside the limits and report the first time (default).
+    /// Count the steps outside the limits, by kind, and report the first time (default).
     Report,
-    /// Stop the run at the first step outside the limits (status `limit-reached`).
+    /// Stop the run at the first step outside a limit (status `limit-reached`).
     Stop,
+    /// The plant applies the commanded torque clamped to ±effort (an actuator that
+    /// saturates); the steps at which it clamps are counted as effort violations, and
+    /// position and velocity limits are reported as under `Report`.
+    Saturate,
+}
+
+impl JointLimitPolicy {
+    /// `ignore`, `report`, `stop` or `saturate` (the JSON spelling).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JointLimitPolicy::Ignore => "ignore",
+            JointLimitPolicy::Report => "report",
+            JointLimitPolicy::Stop => "stop",
+            JointLimitPolicy::Saturate => "saturate",
+        }
+    }
 }
 
 /// A desired motion as the file gives it.
@@ -123,6 +141,8 @@ struct File {
     controller_in_rk4_stages: bool,
     divergence_torque: Option<f64>,
     joint_limits: Option<JointLimitPolicy>,
+    max_steps: Option<u64>,
+    record_every: Option<u64>,
 }
 
 /// A validated scenario. The robot is referenced by path; [`crate::simulate`] loads it.
@@ -162,6 +182,10 @@ pub struct Scenario {
     pub divergence_torque: f64,
     /// Joint-limit handling.
     pub joint_limits: JointLimitPolicy,
+    /// Most RK4 steps a run may take ([`MAX_STEPS`] unless raised).
+    pub max_steps: u64,
+    /// CSV rows: every `record_every`-th step (≥ 1; the summary always covers every step).
+    pub record_every: u64,
 }
 
 /// Default RK4 step, s (the paper's 2 ms).
@@ -170,6 +194,30 @@ pub const DEFAULT_STEP: f64 = 0.002;
 pub const DEFAULT_DIVERGENCE_TORQUE: f64 = 1e9;
 /// Longest simulated time accepted, s.
 pub const MAX_DURATION: f64 = 3600.0;
+/// Default bound on the RK4 steps of a run (`duration / step`): 10⁷, about a minute of work
+/// per method on a 7-DOF arm. Raise it with the scenario key `max_steps` or `--max-steps`.
+pub const MAX_STEPS: u64 = 10_000_000;
+/// Longest scenario name, characters.
+pub const MAX_NAME_LENGTH: usize = 64;
+
+/// Checks that a scenario name can be the output folder `out/<name>/`: one path component of
+/// 1 to [`MAX_NAME_LENGTH`] ASCII letters, digits, `-`, `_` or `.`, starting with a letter or
+/// a digit (so not `.`, `..`, a hidden name, an absolute path or a path with separators).
+pub fn check_name(name: &str) -> Result<(), String> {
+    let safe = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
+    let starts_well = name
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphanumeric());
+    if starts_well && name.len() <= MAX_NAME_LENGTH && name.chars().all(safe) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{name:?} is not a safe folder name: use 1 to {MAX_NAME_LENGTH} letters, digits, \
+             `-`, `_` or `.`, starting with a letter or a digit"
+        ))
+    }
+}
 
 impl Scenario {
     /// Reads and validates a scenario file.
@@ -191,7 +239,25 @@ impl Scenario {
     /// Parses scenario JSON; `folder` resolves a relative URDF path, `default_name` names an
     /// unnamed scenario. The error names the key at fault.
     pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Scenario, String> {
-        let f: File = serde_json::from_str(text).map_err(|e| format!("invalid scenario: {e}"))?;
+        let f: File = serde_json::from_str(text).map_err(|e| match serde_json::from_str(text) {
+            Ok(Value::Object(_)) | Err(_) => format!("invalid scenario: {e}"),
+            Ok(other) => format!(
+                "invalid scenario: expected a JSON object {{\"urdf\": …, \"task\": …}}, found {}",
+                json_kind(&other)
+            ),
+        })?;
+        let name = match f.name {
+            Some(name) => {
+                check_name(&name).map_err(|e| format!("`name`: {e}"))?;
+                name
+            }
+            None => {
+                check_name(default_name).map_err(|e| {
+                    format!("no `name`, and the file name {e}; give the scenario a `name`")
+                })?;
+                default_name.to_owned()
+            }
+        };
         let task = parse_task(&f.task)?;
         let q0 = match (f.q0, f.q0_deg) {
             (Some(_), Some(_)) => return Err("give either `q0` (rad) or `q0_deg`, not both".into()),
@@ -243,6 +309,14 @@ impl Scenario {
                 "`step` ({step} s) is longer than `duration` ({duration} s)"
             ));
         }
+        let max_steps = f.max_steps.unwrap_or(MAX_STEPS);
+        if max_steps == 0 {
+            return Err("`max_steps`: must be at least 1".into());
+        }
+        let record_every = f.record_every.unwrap_or(1);
+        if record_every == 0 {
+            return Err("`record_every`: must be at least 1 (every step)".into());
+        }
         let methods = match &f.methods {
             None => Strategy::all_default().to_vec(),
             Some(list) if list.is_empty() => return Err("`methods`: the list is empty".into()),
@@ -252,6 +326,7 @@ impl Scenario {
                 .map(|(k, v)| parse_method(v).map_err(|e| format!("`methods[{k}]`: {e}")))
                 .collect::<Result<_, _>>()?,
         };
+        check_distinct(&methods, "methods")?;
         if let Some(g) = f.gravity
             && g.iter().any(|x| !x.is_finite())
         {
@@ -269,8 +344,8 @@ impl Scenario {
         } else {
             folder.join(urdf)
         };
-        Ok(Scenario {
-            name: f.name.unwrap_or_else(|| default_name.to_owned()),
+        let scenario = Scenario {
+            name,
             description: f.description.unwrap_or_default(),
             urdf,
             tip_frame: f.tip_frame,
@@ -287,7 +362,61 @@ impl Scenario {
             controller_in_rk4_stages: f.controller_in_rk4_stages,
             divergence_torque,
             joint_limits: f.joint_limits.unwrap_or(JointLimitPolicy::Report),
-        })
+            max_steps,
+            record_every,
+        };
+        scenario.step_count()?;
+        Ok(scenario)
+    }
+
+    /// The number of RK4 steps, `duration / step`. Refused when the step does not divide the
+    /// duration (the run would end early without saying so) or when there are more than
+    /// `max_steps`.
+    pub fn step_count(&self) -> Result<u64, String> {
+        let (step, duration) = (self.step, self.duration);
+        let ratio = duration / step;
+        if ratio > self.max_steps as f64 + 0.5 {
+            return Err(format!(
+                "`duration` {duration} s at `step` {step} s is {ratio:.4e} steps, more than the \
+                 limit of {} steps; raise it with `max_steps` in the scenario or --max-steps N \
+                 (the run needs memory and time in proportion), or take a longer `step`",
+                self.max_steps
+            ));
+        }
+        let steps = ratio.round();
+        if (ratio - steps).abs() > 1e-6 {
+            return Err(format!(
+                "`step` ({step} s) does not divide `duration` ({duration} s) into whole steps \
+                 ({ratio:.4} steps): the run would end early at {} s; choose a step that divides it",
+                crate::recorder::tidy_time(ratio.floor() * step)
+            ));
+        }
+        Ok(steps as u64)
+    }
+}
+
+/// Refuses a list in which the same method with the same parameters appears twice: its runs
+/// would be identical and write the same files. `what` names the list in the message.
+pub fn check_distinct(methods: &[Strategy], what: &str) -> Result<(), String> {
+    for (k, m) in methods.iter().enumerate() {
+        if let Some(first) = methods[..k].iter().position(|x| x == m) {
+            return Err(format!(
+                "`{what}`: {m} is given twice (entries {first} and {k}); each method and \
+                 parameter set runs once"
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn json_kind(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
     }
 }
 

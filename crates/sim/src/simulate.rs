@@ -1,11 +1,13 @@
 //! Closed-loop runs: the controller computes τ, the plant integrates ABA forward dynamics with
-//! RK4 at a fixed step, the recorder keeps every step.
+//! RK4 at a fixed step; every step goes to the summary statistics and, as asked, to the CSV and
+//! to the in-memory record (decimated on long runs, see [`MAX_RECORDED_SAMPLES`]).
 //!
 //! By default the torque is computed once per step and held over it (zero-order hold, as a
 //! digital controller applies it); `controller_in_rk4_stages` re-evaluates the controller at
 //! every RK4 stage instead (a continuous-time controller). A run that produces a non-finite
 //! state or torque, or a torque beyond the scenario's threshold, stops with status `diverged`:
-//! a result, not an error.
+//! a result, not an error. Minors and aspects are diagnostics: where they cannot be computed
+//! (see [`Prepared::minors_note`]) the run goes on without them and the summary says so.
 
 use std::io::{IsTerminal, Write};
 
@@ -15,12 +17,15 @@ use rbd_jacobian::{AspectTracker, FullRowRankMinors, JacobianError, MinorOrderin
 use rbd_resolve::Strategy;
 
 use crate::controller::ResolvedAcceleration;
-use crate::recorder::{AspectSwitchSummary, CsvSink, Record, Status, StepValues, Summary};
+use crate::recorder::{
+    AspectSwitchSummary, CsvSink, LimitCounts, Record, RunEnd, RunStats, Status, StepValues, Stop,
+    Summary, norm, tidy_time,
+};
 use crate::rk4::Rk4;
 use crate::scenario::{JointLimitPolicy, Scenario, TrajectorySpec};
 use crate::trajectory::{BangBangLine, QuinticLine, Trajectory};
 
-/// A scenario that cannot be set up.
+/// A scenario that cannot be set up, or a run whose output could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
     /// The robot did not load.
@@ -34,18 +39,28 @@ pub enum SimError {
         /// What does not fit, naming the key.
         message: String,
     },
-    /// Writing an output file failed.
-    #[error("{path}: {message}")]
-    Output {
-        /// The file.
-        path: String,
-        /// The failure.
-        message: String,
-    },
+    /// The task could not be evaluated.
+    #[error(transparent)]
+    Task(#[from] JacobianError),
+    /// Writing the CSV stream failed (the caller knows the file's name).
+    #[error("cannot write the CSV: {0}")]
+    Csv(#[from] csv::Error),
+    /// Flushing the CSV stream failed.
+    #[error("cannot write the CSV: {0}")]
+    Io(#[from] std::io::Error),
 }
 
 /// Sign changes of minors smaller than this (in the minors' units, m^m) are not counted.
 pub const ASPECT_TOLERANCE: f64 = 1e-9;
+
+/// Most minors recorded per step. Beyond it (a pose task on a 14-DOF arm has C(14, 6) = 3003)
+/// the minors cost more than the rest of the step and fill the CSV with columns nobody reads,
+/// so the run goes on without them, with a note.
+pub const MAX_RECORDED_MINORS: usize = 1000;
+
+/// Most steps kept in memory for the figures: a longer run keeps every k-th step, k the
+/// smallest stride that fits (the summary and the CSV still see every step).
+pub const MAX_RECORDED_SAMPLES: usize = 20_000;
 
 /// A scenario made ready to run: robot loaded, start state checked, trajectory anchored at the
 /// tip's start position.
@@ -62,28 +77,42 @@ pub struct Prepared {
     pub start_pose: Pose,
     /// Trajectory over the task's position rows.
     pub trajectory: Box<dyn Trajectory>,
+    /// RK4 steps of a run (`duration / step`).
+    pub steps: usize,
     /// Warnings met while preparing (q₀ outside limits, model warnings).
     pub warnings: Vec<String>,
+    /// Why the minors and aspects are not tracked on this scenario, if they are not.
+    pub minors_note: Option<String>,
 }
 
 impl Prepared {
     /// Loads the robot and checks the scenario against it.
     pub fn new(scenario: Scenario, scenario_file: &str) -> Result<Prepared, SimError> {
-        let mut model = Model::from_urdf_file(&scenario.urdf)?;
-        if let Some(g) = scenario.gravity {
-            model.set_gravity(Vector3::from(g));
-        }
         let setup = |message: String| SimError::Setup {
             file: scenario_file.to_owned(),
             message,
         };
+        let steps = scenario.step_count().map_err(setup)?;
+        let steps = usize::try_from(steps)
+            .map_err(|_| setup(format!("{steps} steps do not fit this machine")))?;
+        let mut model = Model::from_urdf_file(&scenario.urdf)?;
+        if let Some(g) = scenario.gravity {
+            model.set_gravity(Vector3::from(g));
+        }
         let n = model.nv();
+        let m = scenario.task.len();
+        if m > n {
+            return Err(setup(format!(
+                "`task`: the task has {m} rows and the arm {n} DOF; a task can have at most \
+                 as many rows as the arm has joints"
+            )));
+        }
         let q0 = scenario.q0.clone().unwrap_or_else(|| vec![0.0; n]);
         let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
-        for (key, x) in [("q0", &q0), ("v0", &v0)] {
+        for (key, x) in [("`q0`", &q0), ("`v0`", &v0)] {
             model
                 .check_vector(key, x)
-                .map_err(|e| setup(format!("`{key}`: {e}")))?;
+                .map_err(|e| setup(e.to_string()))?;
         }
         let mut warnings: Vec<String> = model.warnings().iter().map(|w| w.to_string()).collect();
         for (j, (joint, q)) in model.joints().iter().zip(&q0).enumerate() {
@@ -123,6 +152,7 @@ impl Prepared {
                 Box::new(QuinticLine::new(start, end.clone(), *duration))
             }
         };
+        let minors_note = minor_workspace(m, n).err();
         Ok(Prepared {
             scenario,
             model,
@@ -130,16 +160,21 @@ impl Prepared {
             v0,
             start_pose,
             trajectory,
+            steps,
             warnings,
+            minors_note,
         })
     }
 
-    /// Names of the minors as `1-2`, `2-3`, … (1-based joint columns).
+    /// Names of the recorded minors as `1-2`, `2-3`, … (1-based joint columns); empty when
+    /// minors are not tracked.
     pub fn minor_names(&self) -> Vec<String> {
-        let minors = self.minors();
-        (0..minors.len())
-            .map(|k| {
-                let cols = minors.columns(k).unwrap_or(&[]);
+        let Some(minors) = self.minors() else {
+            return Vec::new();
+        };
+        minors
+            .iter()
+            .map(|(cols, _)| {
                 cols.iter()
                     .map(|c| (c + 1).to_string())
                     .collect::<Vec<_>>()
@@ -148,54 +183,98 @@ impl Prepared {
             .collect()
     }
 
-    /// The minors recorded: the paper's cyclic order when n = m + 1, else lexicographic.
-    fn minors(&self) -> FullRowRankMinors {
-        let (m, n) = (self.scenario.task.len(), self.model.nv());
-        let ordering = if n == m + 1 {
-            MinorOrdering::Cyclic
-        } else {
-            MinorOrdering::Lexicographic
-        };
-        FullRowRankMinors::new(m, n.max(m), ordering)
-            .or_else(|_| FullRowRankMinors::new(m, n.max(m), MinorOrdering::Lexicographic))
-            .unwrap_or_else(|_| FullRowRankMinors::lexicographic(1, 1).expect("1×1 minors"))
+    /// A workspace for the minors recorded (the paper's cyclic order when n = m + 1, else
+    /// lexicographic), or `None` when they are not tracked ([`Self::minors_note`] says why).
+    pub fn minors(&self) -> Option<FullRowRankMinors> {
+        minor_workspace(self.scenario.task.len(), self.model.nv()).ok()
     }
 }
 
-/// A finished run: its summary and every step.
+/// The minors of an m×n task Jacobian, or why they are not tracked.
+fn minor_workspace(m: usize, n: usize) -> Result<FullRowRankMinors, String> {
+    let ordering = if n == m + 1 {
+        MinorOrdering::Cyclic
+    } else {
+        MinorOrdering::Lexicographic
+    };
+    let not_tracked = |why: String| format!("minors and aspects not tracked: {why}");
+    let count = rbd_jacobian::binomial(n, m).unwrap_or(usize::MAX);
+    if count > MAX_RECORDED_MINORS {
+        return Err(not_tracked(format!(
+            "a {m}-row task on {n} joints has C({n}, {m}) = {} minors, more than the {MAX_RECORDED_MINORS} recorded",
+            if count == usize::MAX {
+                "too many".to_owned()
+            } else {
+                count.to_string()
+            }
+        )));
+    }
+    FullRowRankMinors::new(m, n, ordering).map_err(|e| not_tracked(e.to_string()))
+}
+
+/// A finished run: its summary and the steps kept for the figures.
 pub struct RunResult {
-    /// The comparison numbers.
+    /// The comparison numbers, over every step.
     pub summary: Summary,
-    /// Every step.
+    /// Every `record.stride`-th step.
     pub record: Record,
 }
 
-/// Runs `strategy` on a prepared scenario. `csv` receives each step as it is computed.
+/// Steps outside the joint limits, counted as the run goes.
+#[derive(Default)]
+struct LimitLog {
+    any: usize,
+    by_kind: LimitCounts,
+    first: Option<f64>,
+}
+
+/// Clamps `tau` to ±effort joint by joint; returns the first joint that was clamped.
+fn saturate(model: &Model, tau: &mut [f64]) -> Option<usize> {
+    let mut first = None;
+    for (j, (t, joint)) in tau.iter_mut().zip(model.joints()).enumerate() {
+        let limit = joint.limits.effort;
+        if t.abs() > limit {
+            *t = t.clamp(-limit, limit);
+            first.get_or_insert(j);
+        }
+    }
+    first
+}
+
+/// Runs `strategy` on a prepared scenario. `csv` receives every `record_every`-th step as it is
+/// computed (and the last scheduled one); a write error ends the run as an error.
 /// `progress` shows a progress bar on stderr when stderr is a terminal.
 pub fn run(
     prepared: &Prepared,
     strategy: Strategy,
     mut csv: Option<&mut CsvSink<Box<dyn Write>>>,
     progress: bool,
-) -> Result<RunResult, JacobianError> {
+) -> Result<RunResult, SimError> {
     let model = &prepared.model;
     let scenario = &prepared.scenario;
     let (m, n) = (scenario.task.len(), model.nv());
     let mut data = Data::new(model);
     let task = Task::new(model, &scenario.tip_frame, &scenario.task)?;
     let tip_frame = task.frame();
+    let angular: Vec<bool> = scenario.task.iter().map(|r| r.is_angular()).collect();
     let kp: Vec<f64> = (0..m).map(|k| scenario.kp.row(k)).collect();
     let kv: Vec<f64> = (0..m).map(|k| scenario.kv.row(k)).collect();
     let mut controller =
         ResolvedAcceleration::new(model, task, strategy, kp, kv, prepared.start_pose);
     let mut minors = prepared.minors();
-    let mut aspects = AspectTracker::new(minors.len(), ASPECT_TOLERANCE)?;
-    let mut record = Record::new(n, m, minors.len());
+    let minor_count = minors.as_ref().map_or(0, FullRowRankMinors::len);
+    let mut aspects = AspectTracker::new(minor_count, ASPECT_TOLERANCE)?;
+    let steps = prepared.steps;
+    let record_stride = (steps + 1).div_ceil(MAX_RECORDED_SAMPLES).max(1);
+    let mut record = Record::new(n, m, minor_count, record_stride);
+    let mut stats = RunStats::new(angular.contains(&true));
     let mut rk4 = Rk4::new(n);
     let trajectory = prepared.trajectory.as_ref();
+    let policy = scenario.joint_limits;
+    let csv_every = usize::try_from(scenario.record_every).unwrap_or(usize::MAX);
+    let joint_name = |j: usize| model.joints()[j].name.as_str();
 
     let dt = scenario.step;
-    let steps = (scenario.duration / dt).round() as usize;
     let bar = (progress && std::io::stderr().is_terminal()).then(|| {
         let bar = indicatif::ProgressBar::new(steps as u64);
         bar.set_message(strategy.name());
@@ -204,50 +283,94 @@ pub fn run(
     let mut q = prepared.q0.clone();
     let mut v = prepared.v0.clone();
     let mut held = vec![0.0; n];
-    let mut stop: Option<(Status, f64, String)> = None;
-    let mut limit_violations = 0;
-    let mut first_limit_violation = None;
+    let mut stop: Option<Stop> = None;
+    let mut limits = LimitLog::default();
+    let mut error_split = (Vec::with_capacity(m), Vec::with_capacity(m));
 
     for k in 0..=steps {
         let t = k as f64 * dt;
+        let stop_here = |status, reason: String| {
+            Some(Stop {
+                status,
+                time: t,
+                reason,
+            })
+        };
         // controller: τ for this step
         match controller.torque(model, &mut data, trajectory, t, &q, &v) {
             Ok(tau) => held.copy_from_slice(tau),
             Err(e) => {
-                stop = Some((Status::Diverged, t, format!("controller failed: {e}")));
+                stop = stop_here(Status::Diverged, format!("controller failed: {e}"));
                 break;
             }
         }
         if let Some(i) = held.iter().position(|x| !x.is_finite()) {
-            stop = Some((
+            stop = stop_here(
                 Status::Diverged,
-                t,
-                format!("non-finite torque at joint {}", model.joints()[i].name),
-            ));
+                format!("non-finite torque at joint {}", joint_name(i)),
+            );
             break;
         }
         if let Some(i) = held
             .iter()
             .position(|x| x.abs() > scenario.divergence_torque)
         {
-            stop = Some((
+            stop = stop_here(
                 Status::Diverged,
-                t,
                 format!(
                     "|τ| = {:.3e} at joint {} exceeds {:e}",
                     held[i].abs(),
-                    model.joints()[i].name,
+                    joint_name(i),
                     scenario.divergence_torque
                 ),
-            ));
+            );
             break;
+        }
+
+        // joint limits: positions, speeds and the commanded effort (clamped under `saturate`)
+        let mut outside: Option<(usize, &str)> = None;
+        if policy != JointLimitPolicy::Ignore {
+            let joints = model.joints();
+            let position = (0..n).find(|&j| !joints[j].limits.contains(q[j]));
+            let velocity = (0..n).find(|&j| v[j].abs() > joints[j].limits.velocity);
+            let effort = if policy == JointLimitPolicy::Saturate {
+                saturate(model, &mut held)
+            } else {
+                (0..n).find(|&j| held[j].abs() > joints[j].limits.effort)
+            };
+            limits.by_kind.position += usize::from(position.is_some());
+            limits.by_kind.velocity += usize::from(velocity.is_some());
+            limits.by_kind.effort += usize::from(effort.is_some());
+            outside = position
+                .map(|j| (j, "position"))
+                .or(velocity.map(|j| (j, "velocity")))
+                .or(effort.map(|j| (j, "effort")));
+            if outside.is_some() {
+                limits.any += 1;
+                limits.first.get_or_insert(t);
+            }
         }
 
         // recorder: this step's state, torque and diagnostics
         let diag = controller.diagnostics().expect("set by torque()");
-        let deltas = minors.compute(controller.jacobian())?;
-        aspects.record(t, deltas)?;
-        let manipulability = minors.manipulability();
+        let (lin, ang) = &mut error_split;
+        lin.clear();
+        ang.clear();
+        for (e, is_angular) in controller.error().iter().zip(&angular) {
+            if *is_angular {
+                ang.push(*e)
+            } else {
+                lin.push(*e)
+            }
+        }
+        let (minor_values, manipulability) = match minors.as_mut() {
+            Some(minors) => {
+                let deltas = minors.compute(controller.jacobian())?;
+                aspects.record(t, deltas)?;
+                (minors.values(), minors.manipulability())
+            }
+            None => (&[][..], 0.0),
+        };
         let tip = frame_placement(model, &data, tip_frame).translation;
         let step = StepValues {
             time: t,
@@ -256,38 +379,36 @@ pub fn run(
             tau: &held,
             tip: [tip.x, tip.y, tip.z],
             error: controller.error(),
+            position_error: norm(lin),
+            orientation_error: norm(ang),
             stability_index: diag.stability_index,
             homogeneous_applied: diag.homogeneous_applied,
             acceleration_norm: diag.acceleration_norm,
             rank: diag.rank,
-            minors: minors.values(),
+            minors: minor_values,
             manipulability,
         };
-        record.push(&step);
-        if let Some(sink) = csv.as_deref_mut() {
-            let _ = sink.write(&step);
+        stats.add(&step);
+        record.offer(k, &step);
+        if let Some(sink) = csv.as_deref_mut()
+            && (k.is_multiple_of(csv_every) || k == steps)
+        {
+            sink.write(&step)?;
         }
-
-        // joint limits: positions and speeds
-        if scenario.joint_limits != JointLimitPolicy::Ignore {
-            let outside = model.joints().iter().enumerate().find(|(j, joint)| {
-                !joint.limits.contains(q[*j]) || v[*j].abs() > joint.limits.velocity
-            });
-            if let Some((j, joint)) = outside {
-                limit_violations += 1;
-                first_limit_violation.get_or_insert(t);
-                if scenario.joint_limits == JointLimitPolicy::Stop {
-                    stop = Some((
-                        Status::LimitReached,
-                        t,
-                        format!(
-                            "joint '{}' left its limits (q = {}, q̇ = {})",
-                            joint.name, q[j], v[j]
-                        ),
-                    ));
-                    break;
-                }
-            }
+        if policy == JointLimitPolicy::Stop
+            && let Some((j, kind)) = outside
+        {
+            stop = stop_here(
+                Status::LimitReached,
+                format!(
+                    "joint '{}' left its {kind} limit (q = {}, q̇ = {}, τ = {})",
+                    joint_name(j),
+                    q[j],
+                    v[j],
+                    held[j]
+                ),
+            );
+            break;
         }
         if k == steps {
             break;
@@ -302,6 +423,9 @@ pub fn run(
                         Ok(tau) => held.copy_from_slice(tau),
                         Err(_) => held.fill(f64::NAN),
                     }
+                    if policy == JointLimitPolicy::Saturate {
+                        saturate(model, &mut held);
+                    }
                 }
                 out.copy_from_slice(aba(model, &mut data, qs, vs, &held));
             });
@@ -311,7 +435,11 @@ pub fn run(
             });
         }
         if q.iter().chain(&v).any(|x| !x.is_finite()) {
-            stop = Some((Status::Diverged, t + dt, "non-finite joint state".into()));
+            stop = Some(Stop {
+                status: Status::Diverged,
+                time: t + dt,
+                reason: "non-finite joint state".into(),
+            });
             break;
         }
         if let Some(bar) = &bar {
@@ -322,103 +450,37 @@ pub fn run(
         bar.finish_and_clear();
     }
     if let Some(sink) = csv {
-        let _ = sink.flush();
+        sink.flush()?;
     }
 
-    let switches = aspects
-        .switches()
-        .iter()
-        .map(|s| AspectSwitchSummary {
-            minor: s.minor + 1,
-            columns: minors
-                .columns(s.minor)
-                .unwrap_or(&[])
-                .iter()
-                .map(|c| c + 1)
-                .collect(),
-            time: s.time,
-        })
-        .collect();
-    let summary = summarise(
-        model,
-        strategy,
-        &record,
-        dt,
-        stop,
-        switches,
-        limit_violations,
-        first_limit_violation,
-    );
-    Ok(RunResult { summary, record })
-}
-
-#[allow(clippy::too_many_arguments)]
-fn summarise(
-    model: &Model,
-    strategy: Strategy,
-    record: &Record,
-    dt: f64,
-    stop: Option<(Status, f64, String)>,
-    aspect_switches: Vec<AspectSwitchSummary>,
-    limit_violations: usize,
-    first_limit_violation: Option<f64>,
-) -> Summary {
-    let n = record.joints;
-    let steps = record.len();
-    let (mut peak, mut peak_k, mut peak_j) = (0.0f64, 0, 0);
-    let mut sum_sq = 0.0;
-    for k in 0..steps {
-        for (j, tau) in record.tau_at(k).iter().enumerate() {
-            if tau.abs() > peak {
-                (peak, peak_k, peak_j) = (tau.abs(), k, j);
-            }
-            sum_sq += tau * tau;
-        }
-    }
-    let positive = record.stability_index.iter().filter(|x| **x > 0.0).count();
-    let flips = record
-        .homogeneous_applied
-        .windows(2)
-        .filter(|w| w[0] != w[1])
-        .count();
-    let (status, diverged_at, stop_reason) = match stop {
-        None => (Status::Completed, None, None),
-        Some((status, t, why)) => (status, Some(t), Some(why)),
-    };
-    Summary {
-        method: strategy.to_string(),
-        status,
-        peak_torque: peak,
-        peak_torque_time: record.time.get(peak_k).copied().unwrap_or(0.0),
-        peak_torque_joint: model
-            .joints()
-            .get(peak_j)
-            .map(|j| j.name.clone())
-            .unwrap_or_default(),
-        rms_torque: if steps > 0 {
-            (sum_sq / (steps * n) as f64).sqrt()
-        } else {
-            0.0
-        },
-        torque_squared_integral: sum_sq * dt,
-        peak_stability_index: record
-            .stability_index
+    let aspect_switches = minors.as_ref().map(|minors| {
+        aspects
+            .switches()
             .iter()
-            .fold(0.0, |m, x| m.max(x.abs())),
-        positive_index_fraction: if steps > 0 {
-            positive as f64 / steps as f64
-        } else {
-            0.0
-        },
-        branch_flips: flips,
+            .map(|s| AspectSwitchSummary {
+                minor: s.minor + 1,
+                columns: minors
+                    .columns(s.minor)
+                    .unwrap_or(&[])
+                    .iter()
+                    .map(|c| c + 1)
+                    .collect(),
+                time: tidy_time(s.time),
+            })
+            .collect()
+    });
+    let joint_names: Vec<String> = model.joint_names().map(str::to_owned).collect();
+    let end = RunEnd {
+        method: strategy.to_string(),
+        file_stem: crate::cli::file_stem(strategy),
+        stop,
         aspect_switches,
-        final_error: record.error_norm.last().copied().unwrap_or(0.0),
-        max_error: record.error_norm.iter().fold(0.0, |m, x| m.max(*x)),
-        diverged_at,
-        stop_reason,
-        limit_violations,
-        first_limit_violation,
-        steps,
-        simulated_time: record.time.last().copied().unwrap_or(0.0),
-    }
+        joint_limits: policy,
+        limit_violations: limits.any,
+        limits_by_kind: limits.by_kind,
+        first_limit_violation: limits.first,
+        notes: prepared.minors_note.iter().cloned().collect(),
+    };
+    let summary = stats.finish(dt, &joint_names, end);
+    Ok(RunResult { summary, record })
 }

@@ -103,7 +103,7 @@ fn paper_comparison_is_reproduced() {
     let switches = proposed["aspect_switches"].as_array().unwrap();
     assert_eq!(switches.len(), 1, "{switches:?}");
     assert!((1.6..1.8).contains(&num(&switches[0], "time")));
-    assert!(num(proposed, "final_error") < 1e-3);
+    assert!(num(proposed, "final_position_error") < 1e-3);
     // Under a zero-order hold Eq. 20 chatters: the branch flips on many steps.
     assert!(
         proposed["branch_flips"].as_u64().unwrap() > 100,
@@ -181,9 +181,16 @@ fn run_json_has_the_contract_keys() {
         "peak_stability_index",
         "positive_index_fraction",
         "aspect_switches",
-        "final_error",
-        "max_error",
+        "final_position_error",
+        "max_position_error",
+        "final_orientation_error",
+        "max_orientation_error",
         "diverged_at",
+        "stop_reason",
+        "file_stem",
+        "limit_violations_by_kind",
+        "steps",
+        "simulated_time",
     ] {
         assert!(s.get(key).is_some(), "{key} missing in {s}");
     }
@@ -261,7 +268,19 @@ fn seven_dof_scenarios_compare_every_method() {
         assert_eq!(summaries.as_array().unwrap().len(), 8, "{scenario}");
         let proposed = by_method(&summaries, "stability-switching");
         assert_eq!(proposed["status"], "completed", "{scenario}");
-        assert!(num(proposed, "max_error") < 1e-3, "{scenario}: {proposed}");
+        assert!(
+            num(proposed, "max_position_error") < 1e-3,
+            "{scenario}: {proposed}"
+        );
+        // the pose task reports its orientation error apart, in rad; the position task has none
+        if scenario.ends_with("pose.json") {
+            assert!(
+                num(proposed, "max_orientation_error") < 1e-3,
+                "{scenario}: {proposed}"
+            );
+        } else {
+            assert!(proposed["max_orientation_error"].is_null(), "{proposed}");
+        }
     }
 }
 
@@ -628,7 +647,7 @@ fn controller_in_every_stage_keeps_the_result_and_chatters_less() {
             (100.0..170.0).contains(&peak),
             "stages {stages}: peak {peak}"
         );
-        assert!(num(&s, "final_error") < 1e-3);
+        assert!(num(&s, "final_position_error") < 1e-3);
         flips.push(s["branch_flips"].as_u64().unwrap());
     }
     assert!(

@@ -1,144 +1,49 @@
 //! `rbd-sim`: run the paper's comparison and other scenarios, evaluate dynamics, inspect URDFs.
 //!
-//! Errors are one line on stderr and a non-zero exit; nothing here panics on user input.
+//! Errors are one line on stderr and a non-zero exit; nothing here panics on user input. The
+//! argument structs live in `rbd_sim::cli`, next to the code that uses them.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Parser, Subcommand};
 use rbd_core::alloc_count::{CountingAllocator, allocations};
-use rbd_sim::cli;
+use rbd_sim::cli::{self, TABLE_LEGEND};
 
 /// Dynamics and redundancy resolution for robot arms.
 ///
 /// With no subcommand, runs the paper's comparison (scenarios/paper.json: every method on the
-/// three-rod planar arm) on the URDF given by --urdf, prints a table and writes CSV, JSON and
-/// SVG files under --out.
+/// three-rod planar arm) on the URDF given by --urdf, which must be a planar arm with three
+/// joints about parallel z axes (for any other arm, write a scenario: docs/scenarios.md);
+/// prints a table and writes CSV, JSON and SVG files under --out.
 #[derive(Parser, Debug)]
-#[command(name = "rbd-sim", version, args_conflicts_with_subcommands = true)]
+#[command(
+    name = "rbd-sim",
+    version,
+    args_conflicts_with_subcommands = true,
+    after_help = TABLE_LEGEND
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
     #[command(flatten)]
-    paper: PaperArgs,
-}
-
-#[derive(Args, Debug)]
-struct PaperArgs {
-    /// URDF of the arm to run the paper's scenario on.
-    #[arg(long, value_name = "FILE")]
-    urdf: Option<PathBuf>,
-    /// Tip frame (URDF link) the task controls.
-    #[arg(long, value_name = "NAME", default_value = "tip")]
-    frame: String,
-    /// Methods to compare, comma-separated (default: all eight).
-    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
-    methods: Vec<String>,
-    /// Output folder.
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    out: PathBuf,
+    paper: cli::PaperArgs,
 }
 
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Run one method of a scenario.
-    Run {
-        /// Scenario JSON file.
-        #[arg(long, value_name = "FILE")]
-        scenario: PathBuf,
-        /// Method (default: the scenario's first); `name` or `name:key=value,...`.
-        #[arg(long, value_name = "NAME")]
-        method: Option<String>,
-        #[command(flatten)]
-        params: MethodParams,
-        /// Output folder for the CSV, JSON and figures.
-        #[arg(long, value_name = "DIR", default_value = "out")]
-        out: PathBuf,
-        /// Print the summary as one JSON object on stdout.
-        #[arg(long)]
-        json: bool,
-    },
+    #[command(after_help = TABLE_LEGEND)]
+    Run(cli::RunArgs),
     /// Run several methods of a scenario and compare them.
-    Compare {
-        /// Scenario JSON file.
-        #[arg(long, value_name = "FILE")]
-        scenario: PathBuf,
-        /// Methods, comma-separated (default: the scenario's list).
-        #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
-        methods: Vec<String>,
-        /// Output folder.
-        #[arg(long, value_name = "DIR", default_value = "out")]
-        out: PathBuf,
-        /// Print the summaries as a JSON array on stdout.
-        #[arg(long)]
-        json: bool,
-    },
+    #[command(after_help = TABLE_LEGEND)]
+    Compare(cli::CompareArgs),
     /// Evaluate dynamics at one state (or a batch of states).
-    Eval {
-        /// URDF file.
-        #[arg(long, value_name = "FILE")]
-        urdf: PathBuf,
-        /// Joint positions, comma-separated, rad or m, in joint order.
-        #[arg(long, value_name = "Q", allow_hyphen_values = true)]
-        q: Option<String>,
-        /// Joint velocities (default zero).
-        #[arg(long, value_name = "V", allow_hyphen_values = true)]
-        v: Option<String>,
-        /// Joint accelerations (default zero).
-        #[arg(long, value_name = "A", allow_hyphen_values = true)]
-        a: Option<String>,
-        /// Joint torques: also report ABA forward dynamics.
-        #[arg(long, value_name = "TAU", allow_hyphen_values = true)]
-        tau: Option<String>,
-        /// Frame for placement, Jacobian and J̇q̇ (default: the last link of the file's tree walk).
-        #[arg(long, value_name = "NAME")]
-        frame: Option<String>,
-        /// Gravity gx,gy,gz in m/s² (default 0,0,-9.81).
-        #[arg(long, value_name = "G", allow_hyphen_values = true)]
-        gravity: Option<String>,
-        /// A JSON array of {"q", "v", "a", "tau"} objects to evaluate in a batch.
-        #[arg(long, value_name = "FILE", conflicts_with = "q")]
-        states: Option<PathBuf>,
-        /// Print JSON.
-        #[arg(long)]
-        json: bool,
-    },
+    Eval(cli::EvalArgs),
     /// Time every hot path (FK, RNEA, CRBA, ABA, N, Jacobian, J̇q̇, pseudoinverse, a full
     /// resolution step) and count heap allocations inside the timed loops.
-    Bench {
-        /// URDF file.
-        #[arg(long, value_name = "FILE")]
-        urdf: PathBuf,
-        /// Frame for the Jacobian, J̇q̇ and the task (default: the last link of the tree walk).
-        #[arg(long, value_name = "NAME")]
-        frame: Option<String>,
-        /// Print JSON: {"robot", "dof", "results": {key: ns}, "allocations": {key: count}}.
-        #[arg(long)]
-        json: bool,
-    },
+    Bench(cli::BenchArgs),
     /// Describe a URDF: joints, limits, frames, mass.
-    Info {
-        /// URDF file.
-        #[arg(long, value_name = "FILE")]
-        urdf: PathBuf,
-        /// Print JSON.
-        #[arg(long)]
-        json: bool,
-    },
-}
-
-/// Strategy parameters that override the method's defaults.
-#[derive(Args, Debug)]
-struct MethodParams {
-    /// α of norm-switching, rad/s².
-    #[arg(long)]
-    alpha: Option<f64>,
-    /// β of damped-torque, in [0, 1].
-    #[arg(long)]
-    beta: Option<f64>,
-    /// γ of damped-null-space, in [0, 1].
-    #[arg(long)]
-    gamma: Option<f64>,
+    Info(cli::InfoArgs),
 }
 
 /// Counts heap allocations so that `rbd-sim bench` can report them (one thread-local add per
@@ -167,62 +72,13 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let result = match cli.command {
-        None => match cli.paper.urdf {
-            None => Err(
-                "no --urdf given: try `rbd-sim --urdf robots/planar3.urdf`, or `rbd-sim --help`"
-                    .into(),
-            ),
-            Some(urdf) => cli::paper(&urdf, &cli.paper.frame, &cli.paper.methods, &cli.paper.out),
-        },
-        Some(Command::Run {
-            scenario,
-            method,
-            params,
-            out,
-            json,
-        }) => cli::run(
-            &scenario,
-            method.as_deref(),
-            cli::Overrides {
-                alpha: params.alpha,
-                beta: params.beta,
-                gamma: params.gamma,
-            },
-            &out,
-            json,
-        ),
-        Some(Command::Compare {
-            scenario,
-            methods,
-            out,
-            json,
-        }) => cli::compare(&scenario, &methods, &out, json),
-        Some(Command::Eval {
-            urdf,
-            q,
-            v,
-            a,
-            tau,
-            frame,
-            gravity,
-            states,
-            json,
-        }) => cli::eval(&cli::EvalArgs {
-            urdf: &urdf,
-            q: q.as_deref(),
-            v: v.as_deref(),
-            a: a.as_deref(),
-            tau: tau.as_deref(),
-            frame: frame.as_deref(),
-            gravity: gravity.as_deref(),
-            states: states.as_deref(),
-            json,
-        }),
-        Some(Command::Info { urdf, json }) => cli::info(&urdf, json),
-        Some(Command::Bench { urdf, frame, json }) => {
-            cli::bench(&urdf, frame.as_deref(), json, &allocations)
-        }
+    let result = match &cli.command {
+        None => cli::paper(&cli.paper),
+        Some(Command::Run(args)) => cli::run(args),
+        Some(Command::Compare(args)) => cli::compare(args),
+        Some(Command::Eval(args)) => cli::eval(args),
+        Some(Command::Info(args)) => cli::info(args),
+        Some(Command::Bench(args)) => cli::bench(args, &allocations),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
