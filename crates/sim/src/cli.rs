@@ -457,35 +457,44 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
         crate::recorder::tidy_time(sc.step * 1e3),
         sc.joint_limits.as_str()
     );
-    let width = |values: &mut dyn Iterator<Item = usize>, heading: &str| {
-        values.max().unwrap_or(0).max(heading.chars().count())
+    let width = |heading: &str, values: &mut dyn Iterator<Item = &str>| {
+        values
+            .map(display_width)
+            .chain([display_width(heading)])
+            .max()
+            .unwrap_or(0)
     };
-    let mw = width(
-        &mut summaries.iter().map(|s| s.method.chars().count()),
-        "method",
+    let method_width = width("method", &mut summaries.iter().map(|s| s.method.as_str()));
+    let joint_width = width(
+        "joint",
+        &mut summaries.iter().map(|s| s.peak_torque_joint.as_str()),
     );
-    let jw = width(
-        &mut summaries
+    // (heading, width, left-aligned)
+    let columns = [
+        ("method", method_width, true),
+        ("status", 9, false),
+        ("peak|τ| N·m", 12, false),
+        ("at s", 7, false),
+        ("joint", joint_width, true),
+        ("rms τ", 10, false),
+        ("peak θ̇h·θ̈h", 11, false),
+        ("idx>0", 7, false),
+        ("flips", 6, false),
+        ("aspect", 6, false),
+        ("max pos m", 10, false),
+        ("max ori rad", 11, false),
+        ("limits q/v/τ", 12, false),
+    ];
+    let line = |cells: &[String]| {
+        let padded: Vec<String> = cells
             .iter()
-            .map(|s| s.peak_torque_joint.chars().count()),
-        "joint",
-    );
-    outln!(
-        "{:<mw$} {:>9} {:>12} {:>7} {:>jw$} {:>10} {:>11} {:>7} {:>6} {:>6} {:>10} {:>11} {:>13}",
-        "method",
-        "status",
-        "peak|τ| N·m",
-        "at s",
-        "joint",
-        "rms τ",
-        "peak θ̇h·θ̈h",
-        "idx>0",
-        "flips",
-        "aspect",
-        "max pos m",
-        "max ori rad",
-        "limits q/v/τ"
-    );
+            .zip(&columns)
+            .map(|(text, &(_, width, left))| pad(text, width, left))
+            .collect();
+        padded.join(" ").trim_end().to_owned()
+    };
+    let headings: Vec<String> = columns.iter().map(|c| c.0.to_owned()).collect();
+    outln!("{}", line(&headings));
     for s in summaries {
         let status = match s.diverged_at {
             Some(t) => format!("{}@{t:.2}", &s.status.as_str()[..3]),
@@ -504,22 +513,22 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
             let k = &s.limit_violations_by_kind;
             format!("{}/{}/{}", k.position, k.velocity, k.effort)
         };
-        outln!(
-            "{:<mw$} {:>9} {:>12.4e} {:>7.3} {:>jw$} {:>10.4e} {:>11.3e} {:>6.1}% {:>6} {:>6} {:>10.3e} {:>11} {:>13}",
-            s.method,
+        let cells = [
+            s.method.clone(),
             status,
-            s.peak_torque,
-            s.peak_torque_time,
-            s.peak_torque_joint,
-            s.rms_torque,
-            s.peak_stability_index,
-            100.0 * s.positive_index_fraction,
-            s.branch_flips,
+            format!("{:.4e}", s.peak_torque),
+            format!("{:.3}", s.peak_torque_time),
+            s.peak_torque_joint.clone(),
+            format!("{:.4e}", s.rms_torque),
+            format!("{:.3e}", s.peak_stability_index),
+            format!("{:.1}%", 100.0 * s.positive_index_fraction),
+            s.branch_flips.to_string(),
             aspect,
-            s.max_position_error,
+            format!("{:.3e}", s.max_position_error),
             orientation,
             limits,
-        );
+        ];
+        outln!("{}", line(&cells));
     }
     let mut notes: Vec<&String> = summaries.iter().flat_map(|s| &s.notes).collect();
     notes.dedup();
@@ -528,6 +537,24 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
     }
     outln!("{TABLE_LEGEND}");
     Ok(())
+}
+
+/// Width of `text` on a terminal: its characters without the combining marks (the dots of
+/// `θ̇`), which take no column.
+pub fn display_width(text: &str) -> usize {
+    text.chars()
+        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+        .count()
+}
+
+/// `text` padded with spaces to `width` terminal columns, on the right (`left`) or the left.
+fn pad(text: &str, width: usize, left: bool) -> String {
+    let fill = " ".repeat(width.saturating_sub(display_width(text)));
+    if left {
+        format!("{text}{fill}")
+    } else {
+        format!("{fill}{text}")
+    }
 }
 
 /// Arguments of `rbd-sim eval`.
@@ -614,26 +641,40 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
-    /// The first non-finite number, named as `quantity[i]` or `quantity[i][j]`.
+    /// The first non-finite number, named by quantity and joint (or by index for the frame's
+    /// quantities), with its value.
     fn first_non_finite(&self) -> Option<(String, f64)> {
-        let vector = |what: &str, x: &[f64]| {
-            x.iter()
-                .position(|x| !x.is_finite())
-                .map(|i| (format!("{what}[{i}]"), x[i]))
+        let names = &self.joint_names;
+        let per_joint = |what: &str, x: &[f64]| {
+            let i = x.iter().position(|x| !x.is_finite())?;
+            Some((format!("{what} at joint '{}'", names[i]), x[i]))
         };
-        let rows = |what: &str, rows: &mut dyn Iterator<Item = &[f64]>| {
-            rows.enumerate()
-                .find_map(|(i, r)| vector(&format!("{what}[{i}]"), r))
+        let indexed = |what: &str, x: &[f64]| {
+            let i = x.iter().position(|x| !x.is_finite())?;
+            Some((format!("{what}[{i}]"), x[i]))
         };
-        vector("tau", &self.tau)
-            .or_else(|| rows("mass_matrix", &mut self.mass_matrix.iter().map(|r| &r[..])))
-            .or_else(|| vector("nonlinear_effects", &self.nonlinear_effects))
-            .or_else(|| vector("gravity_torque", &self.gravity_torque))
-            .or_else(|| self.ddq.as_ref().and_then(|d| vector("ddq", d)))
-            .or_else(|| rows("rotation", &mut self.rotation.iter().map(|r| &r[..])))
-            .or_else(|| vector("translation", &self.translation))
-            .or_else(|| rows("jacobian", &mut self.jacobian.iter().map(|r| &r[..])))
-            .or_else(|| vector("jdot_qdot", &self.jdot_qdot))
+        let mass = self.mass_matrix.iter().enumerate().find_map(|(i, row)| {
+            let j = row.iter().position(|x| !x.is_finite())?;
+            Some((
+                format!("mass_matrix at joints '{}', '{}'", names[i], names[j]),
+                row[j],
+            ))
+        });
+        let rows = |what: &str, rows: &[Vec<f64>]| {
+            rows.iter()
+                .enumerate()
+                .find_map(|(i, r)| indexed(&format!("{what}[{i}]"), r))
+        };
+        let rotation: Vec<Vec<f64>> = self.rotation.iter().map(|r| r.to_vec()).collect();
+        per_joint("tau", &self.tau)
+            .or(mass)
+            .or_else(|| per_joint("nonlinear_effects", &self.nonlinear_effects))
+            .or_else(|| per_joint("gravity_torque", &self.gravity_torque))
+            .or_else(|| self.ddq.as_ref().and_then(|d| per_joint("ddq", d)))
+            .or_else(|| rows("rotation", &rotation))
+            .or_else(|| indexed("translation", &self.translation))
+            .or_else(|| rows("jacobian", &self.jacobian))
+            .or_else(|| indexed("jdot_qdot", &self.jdot_qdot))
     }
 }
 
@@ -726,8 +767,8 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
                 String::new()
             };
             return Err(format!(
-                "{state}{what} = {value} is not finite: the state is beyond what f64 \
-                 arithmetic can evaluate (overflow)"
+                "{state}{what} is {value}, not a finite number: the inputs overflow f64 \
+                 arithmetic, or the model cannot be evaluated there"
             ));
         }
         out.push(evaluation);
