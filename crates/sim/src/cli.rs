@@ -169,7 +169,7 @@ pub fn paper(args: &PaperArgs) -> Result<(), String> {
     let mut scenario = Scenario::from_json(PAPER_SCENARIO, Path::new("."), "paper")
         .map_err(|e| format!("scenarios/paper.json: {e}"))?;
     let model = Model::from_urdf_file(urdf).map_err(|e| e.to_string())?;
-    check_planar_three_joint(&model, scenario.q0.as_deref().unwrap_or(&[]))
+    check_planar_three_joint(&model, &args.frame, scenario.q0.as_deref().unwrap_or(&[]))
         .map_err(|e| format!("{}: {e}", urdf.display()))?;
     scenario.urdf = urdf.clone();
     scenario.tip_frame = args.frame.clone();
@@ -182,8 +182,9 @@ pub fn paper(args: &PaperArgs) -> Result<(), String> {
 }
 
 /// The bare command runs the paper's scenario, whose start posture (180°, −90°, 0°) and path
-/// only make sense on a three-joint arm turning about parallel z axes.
-fn check_planar_three_joint(model: &Model, q0: &[f64]) -> Result<(), String> {
+/// only make sense on a three-joint arm turning about parallel z axes: every column of the
+/// tip's Jacobian has the angular part (0, 0, ±1) at q₀.
+fn check_planar_three_joint(model: &Model, frame: &str, q0: &[f64]) -> Result<(), String> {
     let hint = "write a scenario for this arm (docs/scenarios.md) and use `rbd-sim compare \
                 --scenario FILE`, e.g. scenarios/iiwa-position.json";
     if model.nv() != 3 {
@@ -193,11 +194,19 @@ fn check_planar_three_joint(model: &Model, q0: &[f64]) -> Result<(), String> {
             model.nv()
         ));
     }
+    let tip = model
+        .frame_index(frame)
+        .ok_or_else(|| format!("--frame: no link named '{frame}'"))?;
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, q0);
-    for (j, joint) in model.joints().iter().enumerate() {
-        let axis = data.placements[j + 1].rotation * joint.axis;
-        if joint.kind.urdf_name() == "prismatic" || (axis.z.abs() - 1.0).abs() > 1e-9 {
+    let mut j = faer::Mat::zeros(6, 3);
+    frame_jacobian(model, &data, tip, ReferenceFrame::World, j.as_mut())
+        .map_err(|e| e.to_string())?;
+    for (c, joint) in model.joints().iter().enumerate() {
+        let about_z = j[(3, c)].abs() < 1e-9
+            && j[(4, c)].abs() < 1e-9
+            && (j[(5, c)].abs() - 1.0).abs() < 1e-9;
+        if !about_z {
             return Err(format!(
                 "joint '{}' does not turn about the world z axis; the bare `rbd-sim --urdf` \
                  runs the paper's scenario, which needs a planar 3-DOF arm: {hint}",

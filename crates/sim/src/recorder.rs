@@ -164,11 +164,13 @@ pub fn tidy_time(t: f64) -> f64 {
 /// Streams steps as CSV rows: `t, q_<joint>…, v_<joint>…, tau_<joint>…, tip_x, tip_y, tip_z,
 /// e_<row>…, position_error, [orientation_error,] stability_index, homogeneous_applied,
 /// acceleration_norm, rank, minor_<columns>…, manipulability` (SI units; columns 1-based in
-/// minor names; `orientation_error` only when the task has orientation rows).
+/// minor names; `orientation_error` only when the task has orientation rows, the minors and
+/// `manipulability` only when minors are tracked).
 pub struct CsvSink<W: Write> {
     writer: csv::Writer<W>,
     row: Vec<String>,
     orientation: bool,
+    minors: bool,
 }
 
 impl<W: Write> CsvSink<W> {
@@ -202,12 +204,17 @@ impl<W: Write> CsvSink<W> {
             .map(String::from),
         );
         header.extend(minor_names.iter().map(|m| format!("minor_{m}")));
-        header.push("manipulability".to_owned());
+        // without minors (not tracked) there is no manipulability from them either
+        let minors = !minor_names.is_empty();
+        if minors {
+            header.push("manipulability".to_owned());
+        }
         writer.write_record(&header)?;
         Ok(Self {
             writer,
             row: Vec::with_capacity(header.len()),
             orientation,
+            minors,
         })
     }
 
@@ -236,7 +243,9 @@ impl<W: Write> CsvSink<W> {
         for x in s.minors {
             self.row.push(num(*x));
         }
-        self.row.push(num(s.manipulability));
+        if self.minors {
+            self.row.push(num(s.manipulability));
+        }
         self.writer.write_record(&self.row)
     }
 

@@ -9,53 +9,12 @@
 //! - proposed method (stability-switching): ≈ 130 N·m, index of order 10⁻¹, one aspect switch
 //!   near 1.7 s → peak in [100, 170] N·m, peak index < 1, exactly one switch in [1.6, 1.8] s.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
+use std::path::Path;
+
+use common::{by_method, num, out_dir, rbd_sim, root, stdout_json};
 use serde_json::Value;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn rbd_sim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rbd-sim"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("rbd-sim runs")
-}
-
-fn out_dir(name: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("rbd-sim-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir.display().to_string()
-}
-
-fn stdout_json(out: &Output) -> Value {
-    assert!(
-        out.status.success(),
-        "exit {:?}, stderr: {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
-}
-
-fn by_method<'a>(summaries: &'a Value, name: &str) -> &'a Value {
-    summaries
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|s| s["method"].as_str().unwrap().split(':').next() == Some(name))
-        .unwrap_or_else(|| panic!("no summary for {name}"))
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} is not a number in {v}"))
-}
 
 #[test]
 fn paper_comparison_is_reproduced() {
