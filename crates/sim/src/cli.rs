@@ -522,7 +522,7 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
             let k = &s.limit_violations_by_kind;
             format!("{}/{}/{}", k.position, k.velocity, k.effort)
         };
-        let cells = [
+        let mut cells = [
             s.method.clone(),
             status,
             format!("{:.4e}", s.peak_torque),
@@ -537,6 +537,12 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
             orientation,
             limits,
         ];
+        if s.steps == 0 {
+            // nothing was measured: no numbers to show
+            for cell in &mut cells[2..] {
+                *cell = "-".to_owned();
+            }
+        }
         outln!("{}", line(&cells));
     }
     let mut notes: Vec<&String> = summaries.iter().flat_map(|s| &s.notes).collect();

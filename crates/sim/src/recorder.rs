@@ -457,6 +457,14 @@ impl RunStats {
             }
         };
         let orientation = |x: f64| self.has_orientation.then_some(x);
+        let mut notes = end.notes;
+        if self.steps == 0 {
+            notes.push(
+                "the run stopped before its first step: no step was measured, so its peaks, \
+                 RMS and errors are 0 only for want of data"
+                    .to_owned(),
+            );
+        }
         let (status, diverged_at, stop_reason) = match end.stop {
             None => (Status::Completed, None, None),
             Some(stop) => (stop.status, Some(tidy_time(stop.time)), Some(stop.reason)),
@@ -493,7 +501,7 @@ impl RunStats {
             first_limit_violation: end.first_limit_violation.map(tidy_time),
             steps: self.steps,
             simulated_time: tidy_time(self.last_time),
-            notes: end.notes,
+            notes,
         }
     }
 }
