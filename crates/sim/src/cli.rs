@@ -18,7 +18,7 @@ use rbd_resolve::Strategy;
 use serde::{Deserialize, Serialize};
 
 use crate::recorder::{CsvSink, Summary};
-use crate::scenario::{JointLimitPolicy, Scenario, check_distinct};
+use crate::scenario::{JointLimitPolicy, Scenario, check_distinct, row_name};
 use crate::simulate::{Prepared, RunResult, SimError, run as simulate};
 
 /// Writes one line on stdout; an error is returned, except a closed pipe: `rbd-sim … | head`
@@ -352,10 +352,6 @@ fn run_one(
 /// `norm-switching_alpha=20_fallback=weighted`.
 pub fn file_stem(strategy: Strategy) -> String {
     strategy.to_string().replace([':', ','], "_")
-}
-
-fn row_name(row: rbd_jacobian::TaskRow) -> &'static str {
-    ["x", "y", "z", "rx", "ry", "rz"][row.index()]
 }
 
 fn apply_overrides(strategy: &mut Strategy, o: MethodParams) -> Result<(), String> {
@@ -716,8 +712,14 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
     let batch = args.states.is_some();
     let states: Vec<State> = match (&args.states, &args.q) {
         (Some(path), _) => {
-            let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?
+            let text = fs::read_to_string(path)
+                .map_err(|e| format!("{}: cannot read file: {e}", path.display()))?;
+            serde_json::from_str(&text).map_err(|e| {
+                format!(
+                    "{}: expected a JSON array of {{\"q\", \"v\", \"a\", \"tau\"}} objects: {e}",
+                    path.display()
+                )
+            })?
         }
         (None, Some(q)) => vec![State {
             q: parse_vector("--q", q)?,

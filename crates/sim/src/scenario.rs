@@ -430,6 +430,11 @@ impl Gain {
     }
 }
 
+/// The scenario-file name of a task row: `x`, `y`, `z`, `rx`, `ry` or `rz`.
+pub fn row_name(row: TaskRow) -> &'static str {
+    ["x", "y", "z", "rx", "ry", "rz"][row.index()]
+}
+
 /// Task rows from `"planar"`, `"position"`, `"pose"` or a list of `x y z rx ry rz`.
 pub fn parse_task(value: &Value) -> Result<Vec<TaskRow>, String> {
     use TaskRow::*;
@@ -474,7 +479,7 @@ pub fn parse_task(value: &Value) -> Result<Vec<TaskRow>, String> {
     }
     for (k, r) in rows.iter().enumerate() {
         if rows[..k].contains(r) {
-            return Err(format!("`task`: row {r:?} given twice"));
+            return Err(format!("`task`: row `{}` given twice", row_name(*r)));
         }
     }
     if rows.iter().all(|r| r.is_angular()) {

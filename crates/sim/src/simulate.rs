@@ -124,7 +124,7 @@ impl Prepared {
             }
         }
         let task = Task::new(&model, &scenario.tip_frame, &scenario.task)
-            .map_err(|e| setup(format!("`tip_frame`/`task`: {e}")))?;
+            .map_err(|e| setup(format!("`tip_frame`: {e}")))?;
         let mut data = Data::new(&model);
         forward_kinematics(&model, &mut data, &q0);
         let start_pose = frame_placement(&model, &data, task.frame());
