@@ -63,7 +63,7 @@ Table columns:
 /// Output options of the commands that run scenarios.
 #[derive(Args, Clone, Debug)]
 pub struct OutputArgs {
-    /// Output folder; files go to <DIR>/<scenario name>/.
+    /// Output folder; a scenario's files go to its subfolder DIR/NAME, NAME the scenario's name.
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
     /// Write every K-th step to the CSV files (default: the scenario's `record_every`, 1).
