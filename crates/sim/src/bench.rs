@@ -120,8 +120,13 @@ fn time(allocations: &dyn Fn() -> usize, mut f: impl FnMut(usize)) -> (f64, usiz
 
 /// Runs every bench on `model` with `frame`, on the calling thread. `allocations` reads an
 /// allocation counter (the binary's: `rbd_core::alloc_count::allocations`); the sample vector
-/// is allocated before the count starts.
-pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> BenchReport {
+/// is allocated before the count starts. Every call timed is first made once outside the
+/// timing: one that fails is an error, not a time (a failing call is faster than a real one).
+pub fn bench(
+    model: &Model,
+    frame: usize,
+    allocations: &dyn Fn() -> usize,
+) -> Result<BenchReport, String> {
     let n = model.nv();
     let states = random_states(model, STATES, 0x5EED);
     let mut data = Data::new(model);
@@ -185,6 +190,16 @@ pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> Be
         }),
     );
     let mut jacobian = Mat::<f64>::zeros(6, n);
+    forward_kinematics_velocity(model, &mut data, &states[0][0], &states[0][1]);
+    frame_jacobian(
+        model,
+        &data,
+        frame,
+        ReferenceFrame::LocalWorldAligned,
+        jacobian.as_mut(),
+    )
+    .map_err(|e| format!("jacobian: {e}"))?;
+    frame_bias_acceleration(model, &data, frame).map_err(|e| format!("jdot_qdot: {e}"))?;
     record(
         "jacobian",
         time(allocations, |k| {
@@ -219,17 +234,18 @@ pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> Be
     };
     let rows = if planar { 2 } else { 6 };
     // J of every state, computed beforehand so that `pinv` times the pseudoinverse alone
+    let mut task = make_task().map_err(|e| format!("task: {e}"))?;
     let jacobians: Vec<Mat<f64>> = states
         .iter()
         .map(|[q, _, _]| {
             forward_kinematics(model, &mut data, q);
-            let mut task = make_task().expect("frame exists");
-            task.jacobian(model, &data)
-                .map(|j| j.to_owned())
-                .unwrap_or_else(|_| Mat::zeros(rows, n))
+            task.jacobian(model, &data).map(|j| j.to_owned())
         })
-        .collect();
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("task jacobian: {e}"))?;
     let mut pinv = Pinv::new(rows, n);
+    pinv.compute(jacobians[0].as_ref())
+        .map_err(|e| format!("pinv: {e}"))?;
     record(
         "pinv",
         time(allocations, |k| {
@@ -237,7 +253,7 @@ pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> Be
         }),
     );
 
-    if let Ok(task) = make_task() {
+    {
         forward_kinematics(model, &mut data, &states[0][0]);
         let start = rbd_core::frame_placement(model, &data, frame);
         let lin: Vec<f64> = (0..rows.min(3)).map(|i| start.translation[i]).collect();
@@ -251,6 +267,10 @@ pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> Be
             vec![32.0; rows],
             start,
         );
+        let [q, v, _] = &states[0];
+        controller
+            .torque(model, &mut data, &trajectory, 0.0, q, v)
+            .map_err(|e| format!("resolve_step: {e}"))?;
         record(
             "resolve_step",
             time(allocations, |k| {
@@ -268,12 +288,12 @@ pub fn bench(model: &Model, frame: usize, allocations: &dyn Fn() -> usize) -> Be
         );
     }
 
-    BenchReport {
+    Ok(BenchReport {
         robot: model.name().to_owned(),
         dof: n,
         frame: frame_name,
         task_rows: rows,
         results,
         allocations: counts,
-    }
+    })
 }

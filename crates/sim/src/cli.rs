@@ -408,27 +408,30 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
         "notes",
     ])
     .map_err(fail)?;
-    let opt = |x: Option<f64>| x.map(|t| t.to_string()).unwrap_or_default();
+    // numbers as summary.json writes them (shortest round-trip form, 1e-300 not 300 zeros)
+    let number =
+        |x: f64| serde_json::Number::from_f64(x).map_or_else(|| x.to_string(), |n| n.to_string());
+    let opt = |x: Option<f64>| x.map(number).unwrap_or_default();
     for s in summaries {
         let limits = &s.limit_violations_by_kind;
         w.write_record([
             s.method.clone(),
             s.file_stem.clone(),
             s.status.as_str().to_owned(),
-            s.peak_torque.to_string(),
-            s.peak_torque_time.to_string(),
+            number(s.peak_torque),
+            number(s.peak_torque_time),
             s.peak_torque_joint.clone(),
-            s.rms_torque.to_string(),
-            s.torque_squared_integral.to_string(),
-            s.peak_stability_index.to_string(),
-            s.positive_index_fraction.to_string(),
+            number(s.rms_torque),
+            number(s.torque_squared_integral),
+            number(s.peak_stability_index),
+            number(s.positive_index_fraction),
             s.branch_flips.to_string(),
             s.aspect_switches
                 .as_ref()
                 .map(|a| a.len().to_string())
                 .unwrap_or_default(),
-            s.final_position_error.to_string(),
-            s.max_position_error.to_string(),
+            number(s.final_position_error),
+            number(s.max_position_error),
             opt(s.final_orientation_error),
             opt(s.max_orientation_error),
             opt(s.diverged_at),
@@ -440,7 +443,7 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
             limits.effort.to_string(),
             opt(s.first_limit_violation),
             s.steps.to_string(),
-            s.simulated_time.to_string(),
+            number(s.simulated_time),
             s.notes.join("; "),
         ])
         .map_err(fail)?;
@@ -741,6 +744,12 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
         }],
         (None, None) => return Err("eval needs --q (or --states FILE)".into()),
     };
+    if let (Some(path), true) = (&args.states, states.is_empty()) {
+        return Err(format!(
+            "{}: no states to evaluate (the array is empty)",
+            path.display()
+        ));
+    }
     let mut data = Data::new(&model);
     let mut out = Vec::with_capacity(states.len());
     for (k, s) in states.iter().enumerate() {
@@ -1102,7 +1111,8 @@ pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), St
             .ok_or_else(|| format!("{}: --frame: no link named '{name}'", urdf.display()))?,
         None => model.frames().len() - 1,
     };
-    let report = crate::bench::bench(&model, frame, allocations);
+    let report = crate::bench::bench(&model, frame, allocations)
+        .map_err(|e| format!("{}: {e}", urdf.display()))?;
     if args.json {
         outln!(
             "{}",

@@ -152,6 +152,19 @@ impl Prepared {
                 Box::new(QuinticLine::new(start, end.clone(), *duration))
             }
         };
+        // a motion beyond f64 (a huge acceleration or end point) is refused, not run
+        let dim = trajectory.dim();
+        let (mut x, mut xd, mut xdd) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
+        let end = trajectory.duration();
+        for t in [0.0, 0.5 * end, end] {
+            trajectory.sample(t, &mut x, &mut xd, &mut xdd);
+            if x.iter().chain(&xd).chain(&xdd).any(|v| !v.is_finite()) {
+                return Err(setup(format!(
+                    "`trajectory`: the desired motion is not finite at t = {t} s (positions, \
+                     speeds or accelerations beyond f64)"
+                )));
+            }
+        }
         let minors_note = minor_workspace(m, n).err();
         Ok(Prepared {
             scenario,
@@ -415,13 +428,18 @@ pub fn run(
         }
 
         // plant: one RK4 step of ABA forward dynamics
+        let mut stage_failure = None;
         if scenario.controller_in_rk4_stages {
             rk4.step(t, dt, &mut q, &mut v, |ts, qs, vs, out| {
                 // the first stage is the step's own state, whose torque is already in `held`
                 if ts != t {
                     match controller.torque(model, &mut data, trajectory, ts, qs, vs) {
                         Ok(tau) => held.copy_from_slice(tau),
-                        Err(_) => held.fill(f64::NAN),
+                        Err(e) => {
+                            // the state goes non-finite below; keep the cause for the stop reason
+                            held.fill(f64::NAN);
+                            stage_failure.get_or_insert_with(|| format!("{e} (at t = {ts} s)"));
+                        }
                     }
                     if policy == JointLimitPolicy::Saturate {
                         saturate(model, &mut held);
@@ -435,10 +453,14 @@ pub fn run(
             });
         }
         if q.iter().chain(&v).any(|x| !x.is_finite()) {
+            let reason = match stage_failure {
+                Some(e) => format!("controller failed in an RK4 stage: {e}"),
+                None => "non-finite joint state".to_owned(),
+            };
             stop = Some(Stop {
                 status: Status::Diverged,
                 time: t + dt,
-                reason: "non-finite joint state".into(),
+                reason,
             });
             break;
         }

@@ -139,6 +139,11 @@ fn scenario_errors_name_the_key_at_fault() {
             "`v0`: expected 3 values (one per joint), found 2",
         ),
         (
+            "[2, -1]",
+            "[1e308, -1]",
+            "`trajectory`: the desired motion is not finite at t = 2.8 s (positions, speeds or accelerations beyond f64)",
+        ),
+        (
             "\"step\": 0.002",
             "\"step\": 0.002, \"joint_limits\": \"clamp\"",
             "invalid scenario: unknown variant `clamp`, expected one of `ignore`, `report`, `stop`, `saturate` at line 10 column 40",
@@ -166,6 +171,9 @@ fn flag_errors_name_the_flag() {
     let states = Path::new(&dir).join("states.json");
     std::fs::write(&states, r#"{"q": 1}"#).unwrap();
     let states = states.to_str().unwrap();
+    let empty = Path::new(&dir).join("empty.json");
+    std::fs::write(&empty, "[]").unwrap();
+    let empty = empty.to_str().unwrap();
     let missing = Path::new(&dir).join("none.json");
     let missing = missing.to_str().unwrap();
     let planar = ["eval", "--urdf", "robots/planar3.urdf"];
@@ -180,6 +188,7 @@ fn flag_errors_name_the_flag() {
         (with(&["--q", "0,0,0", "--tau", "1"]), "error: --tau: expected 3 values (one per joint), found 1".into()),
         (with(&["--q", "0,0,0", "--frame", "hand"]), "error: robots/planar3.urdf: --frame: no link named 'hand'".into()),
         (with(&[]), "error: eval needs --q (or --states FILE)".into()),
+        (with(&["--states", empty]), format!("error: {empty}: no states to evaluate (the array is empty)")),
         (with(&["--states", missing]), format!("error: {missing}: cannot read file: No such file or directory (os error 2)")),
         (with(&["--states", states]), format!("error: {states}: expected a JSON array of {{\"q\", \"v\", \"a\", \"tau\"}} objects: invalid type: map, expected a sequence at line 1 column 0")),
         (
