@@ -43,7 +43,7 @@ pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
-pub use error::{StateError, UrdfError, UrdfErrorKind, Warning};
+pub use error::{DynamicsError, StateError, UrdfError, UrdfErrorKind, Warning};
 pub use forward_dynamics::forward_dynamics_cholesky;
 pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
@@ -56,3 +56,8 @@ pub use spatial::{Force, Inertia, Motion, Pose};
 pub use faer;
 pub use nalgebra;
 pub use urdf_rs;
+
+/// The README's example, compiled and run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctest;

@@ -168,7 +168,7 @@ pub fn bench(
         "aba",
         time(allocations, |k| {
             let [q, v, a] = &states[k];
-            black_box(aba(
+            let _ = black_box(aba(
                 model,
                 &mut data,
                 black_box(q),

@@ -41,7 +41,7 @@ macro_rules! outln {
 }
 
 /// The paper's scenario, shipped in `scenarios/paper.json`.
-pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.json");
+pub const PAPER_SCENARIO: &str = include_str!("../scenarios/paper.json");
 
 /// What the columns of a comparison table mean; printed under every table and in `--help`.
 pub const TABLE_LEGEND: &str = "\
@@ -706,6 +706,9 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
         }
         model.set_gravity(Vector3::new(g[0], g[1], g[2]));
     }
+    for w in model.warnings() {
+        eprintln!("warning: {}: {w}", args.urdf.display());
+    }
     let frame = match &args.frame {
         Some(name) => model
             .frame_index(name)
@@ -775,17 +778,9 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
                     .map_err(|e| e.to_string())?;
             }
         }
-        let evaluation =
-            evaluate(&model, &mut data, frame, &s.q, v, a, s.tau.as_deref()).map_err(|e| {
-                format!(
-                    "{}{e}",
-                    if batch {
-                        format!("state {k}: ")
-                    } else {
-                        String::new()
-                    }
-                )
-            })?;
+        // an algorithm that refuses the state (ABA on a subtree without inertia) names it
+        let evaluation = evaluate(&model, &mut data, frame, &s.q, v, a, s.tau.as_deref())
+            .map_err(|e| format!("{}: {}: {e}", args.urdf.display(), at("tau")))?;
         if let Some((what, value)) = evaluation.first_non_finite() {
             let state = if batch {
                 format!("state {k}: ")
@@ -875,7 +870,14 @@ fn evaluate(
     let mass_matrix = rows_of(crba(model, data, q).as_ref());
     let nle = nonlinear_effects(model, data, q, v).to_vec();
     let gravity = gravity_torque(model, data, q).to_vec();
-    let ddq = tau.map(|tau| aba(model, data, q, v, tau).to_vec());
+    let ddq = match tau {
+        Some(tau) => Some(
+            aba(model, data, q, v, tau)
+                .map_err(|e| e.to_string())?
+                .to_vec(),
+        ),
+        None => None,
+    };
     forward_kinematics_velocity(model, data, q, v);
     let pose = frame_placement(model, data, frame);
     let r = pose.rotation;

@@ -99,6 +99,13 @@ impl Prepared {
         if let Some(g) = scenario.gravity {
             model.set_gravity(Vector3::from(g));
         }
+        // the plant integrates ABA: a joint whose subtree has no inertia makes it undefined
+        model
+            .check_forward_dynamics()
+            .map_err(|e| SimError::Setup {
+                file: scenario.urdf.display().to_string(),
+                message: format!("cannot simulate: {e}"),
+            })?;
         let n = model.nv();
         let m = scenario.task.len();
         if m > n {
@@ -125,6 +132,8 @@ impl Prepared {
         }
         let task = Task::new(&model, &scenario.tip_frame, &scenario.task)
             .map_err(|e| setup(format!("`tip_frame`: {e}")))?;
+        task.check_pose_error()
+            .map_err(|e| setup(format!("`task`: {e}")))?;
         let mut data = Data::new(&model);
         forward_kinematics(&model, &mut data, &q0);
         let start_pose = frame_placement(&model, &data, task.frame());
@@ -427,8 +436,19 @@ pub fn run(
             break;
         }
 
-        // plant: one RK4 step of ABA forward dynamics
+        // plant: one RK4 step of ABA forward dynamics (a singular stage stops the run)
         let mut stage_failure = None;
+        let mut plant_error = None;
+        let mut forward_dynamics =
+            |data: &mut Data, qs: &[f64], vs: &[f64], tau: &[f64], out: &mut [f64]| match aba(
+                model, data, qs, vs, tau,
+            ) {
+                Ok(ddq) => out.copy_from_slice(ddq),
+                Err(e) => {
+                    out.fill(f64::NAN);
+                    plant_error.get_or_insert(e);
+                }
+            };
         if scenario.controller_in_rk4_stages {
             rk4.step(t, dt, &mut q, &mut v, |ts, qs, vs, out| {
                 // the first stage is the step's own state, whose torque is already in `held`
@@ -445,22 +465,31 @@ pub fn run(
                         saturate(model, &mut held);
                     }
                 }
-                out.copy_from_slice(aba(model, &mut data, qs, vs, &held));
+                forward_dynamics(&mut data, qs, vs, &held, out);
             });
         } else {
             rk4.step(t, dt, &mut q, &mut v, |_, qs, vs, out| {
-                out.copy_from_slice(aba(model, &mut data, qs, vs, &held));
+                forward_dynamics(&mut data, qs, vs, &held, out);
             });
         }
+        let failure = match (stage_failure, plant_error) {
+            (Some(e), _) => Some(format!("controller failed in an RK4 stage: {e}")),
+            (None, Some(e)) => Some(format!("plant: {e}")),
+            (None, None) => None,
+        };
+        if let Some(reason) = failure {
+            stop = Some(Stop {
+                status: Status::Diverged,
+                time: t,
+                reason,
+            });
+            break;
+        }
         if q.iter().chain(&v).any(|x| !x.is_finite()) {
-            let reason = match stage_failure {
-                Some(e) => format!("controller failed in an RK4 stage: {e}"),
-                None => "non-finite joint state".to_owned(),
-            };
             stop = Some(Stop {
                 status: Status::Diverged,
                 time: t + dt,
-                reason,
+                reason: "non-finite joint state".into(),
             });
             break;
         }
