@@ -544,10 +544,24 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
         }
         outln!("{}", line(&cells));
     }
-    let mut notes: Vec<&String> = summaries.iter().flat_map(|s| &s.notes).collect();
-    notes.dedup();
+    // each note once, with the runs it concerns unless it concerns them all
+    let mut notes: Vec<&String> = Vec::new();
+    for note in summaries.iter().flat_map(|s| &s.notes) {
+        if !notes.contains(&note) {
+            notes.push(note);
+        }
+    }
     for note in notes {
-        outln!("note: {note}");
+        let runs: Vec<&str> = summaries
+            .iter()
+            .filter(|s| s.notes.contains(note))
+            .map(|s| s.method.as_str())
+            .collect();
+        if runs.len() == summaries.len() {
+            outln!("note: {note}");
+        } else {
+            outln!("note: {}: {note}", runs.join(", "));
+        }
     }
     outln!("{TABLE_LEGEND}");
     Ok(())

@@ -4,8 +4,10 @@
 //! the paper on any URDF arm, an RK4 plant integrating ABA forward dynamics, a recorder and
 //! scenario files, and the `rbd-sim` command line.
 //!
-//! Data flows `Scenario → Prepared → run() → RunResult { Summary, Record }`; the recorder can
-//! stream CSV as the run goes.
+//! Data flows `Scenario → Prepared → run() → RunResult { Summary, Record }`: the summary is
+//! folded from every step as the run goes, the CSV is streamed (every `record_every`-th step),
+//! and the record kept in memory for the figures is decimated on long runs, so memory does not
+//! grow with the run. [`cli`] holds the work and the argument structs of every subcommand.
 
 #![warn(missing_docs)]
 
@@ -20,7 +22,7 @@ pub mod simulate;
 pub mod trajectory;
 
 pub use controller::{ControlError, ResolvedAcceleration};
-pub use recorder::{CsvSink, Record, Status, Summary};
+pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;
 pub use scenario::{JointLimitPolicy, Scenario, ScenarioError};
 pub use simulate::{Prepared, RunResult, SimError, run};
