@@ -283,3 +283,58 @@ proptest! {
         let _ = std::fs::remove_dir_all(&folder);
     }
 }
+
+/// Keys of a summary that are `null` where they do not apply; every other value is finite.
+const OPTIONAL_KEYS: [&str; 6] = [
+    "diverged_at",
+    "stop_reason",
+    "first_limit_violation",
+    "final_orientation_error",
+    "max_orientation_error",
+    "aspect_switches",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 10, ..ProptestConfig::default() })]
+
+    /// `compare --json` through the binary: exit 0 only with one labelled summary per method,
+    /// finite wherever a value applies.
+    #[test]
+    fn compare_json_never_exits_zero_with_a_wrong_summary(text in scenario_text()) {
+        let dir = std::env::temp_dir().join(format!(
+            "rbd-sim-sweep-cli-{}-{}",
+            std::process::id(),
+            CASE.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        let robots = root().join("robots");
+        let text = text
+            .replace("\"planar3.urdf\"", &format!("{:?}", robots.join("planar3.urdf")))
+            .replace("\"iiwa.urdf\"", &format!("{:?}", robots.join("iiwa.urdf")));
+        let file = dir.join("scenario.json");
+        std::fs::write(&file, &text).unwrap();
+        let out = rbd_sim(&["compare", "--scenario", file.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--json"]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        prop_assert!(!stderr.contains("panicked"), "{stderr}");
+        if out.status.success() {
+            let summaries: Value = serde_json::from_slice(&out.stdout).unwrap();
+            let scenario: Value = serde_json::from_str(&text).unwrap();
+            let listed = scenario["methods"].as_array().unwrap();
+            let summaries = summaries.as_array().unwrap();
+            prop_assert_eq!(summaries.len(), listed.len());
+            for (s, listed) in summaries.iter().zip(listed) {
+                let ran: Method = s["method"].as_str().unwrap().parse().unwrap();
+                let asked: Method = listed.as_str().unwrap().parse().unwrap();
+                prop_assert_eq!(ran, asked);
+                for (key, value) in s.as_object().unwrap() {
+                    let applies = !(OPTIONAL_KEYS.contains(&key.as_str()) && value.is_null());
+                    prop_assert!(!applies || all_finite(value), "{key} = {value} in {s}");
+                }
+            }
+        } else {
+            prop_assert!(out.stdout.is_empty());
+            prop_assert_eq!(stderr.trim_end().lines().count(), 1, "{}", stderr);
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
