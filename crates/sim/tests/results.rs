@@ -996,6 +996,58 @@ fn output_errors_are_errors() {
             folder.display()
         ),
     );
+    // every other file a run writes: the figures, the summaries, run's JSON
+    for (file, command, message) in [
+        (
+            "minimum-norm.svg",
+            "compare",
+            "cannot draw figure: backend error: Drawing backend error: No space left on device (os error 28)",
+        ),
+        (
+            "torques.svg",
+            "compare",
+            "cannot draw figure: backend error: Drawing backend error: No space left on device (os error 28)",
+        ),
+        (
+            "summary.json",
+            "compare",
+            "No space left on device (os error 28)",
+        ),
+        (
+            "summary.csv",
+            "compare",
+            "No space left on device (os error 28)",
+        ),
+        (
+            "minimum-norm.json",
+            "run",
+            "No space left on device (os error 28)",
+        ),
+    ] {
+        let dir = out_dir(&format!("full-{file}"));
+        let folder = Path::new(&dir).join("paper");
+        std::fs::create_dir_all(&folder).unwrap();
+        std::os::unix::fs::symlink("/dev/full", folder.join(file)).unwrap();
+        let method = if command == "run" {
+            "--method"
+        } else {
+            "--methods"
+        };
+        let out = rbd_sim(&[
+            command,
+            "--scenario",
+            "scenarios/paper.json",
+            method,
+            "minimum-norm",
+            "--out",
+            &dir,
+        ]);
+        assert!(!out.status.success(), "{file}");
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr).trim_end(),
+            format!("error: {}/{file}: {message}", folder.display()),
+        );
+    }
     let full = std::fs::File::create("/dev/full").unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_rbd-sim"))
         .args(["info", "--urdf", "robots/planar3.urdf"])
