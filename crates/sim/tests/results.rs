@@ -1048,18 +1048,22 @@ fn output_errors_are_errors() {
             format!("error: {}/{file}: {message}", folder.display()),
         );
     }
-    let full = std::fs::File::create("/dev/full").unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rbd-sim"))
-        .args(["info", "--urdf", "robots/planar3.urdf"])
-        .current_dir(root())
-        .stdout(full)
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert_eq!(
-        String::from_utf8_lossy(&out.stderr).trim_end(),
-        "error: cannot write to stdout: No space left on device (os error 28)"
-    );
+    // a stdout that cannot take the output, for a result and for the help text
+    for args in [&["info", "--urdf", "robots/planar3.urdf"][..], &["--help"]] {
+        let full = std::fs::File::create("/dev/full").unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_rbd-sim"))
+            .args(args)
+            .current_dir(root())
+            .stdout(full)
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{args:?}");
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr).trim_end(),
+            "error: cannot write to stdout: No space left on device (os error 28)",
+            "{args:?}"
+        );
+    }
     // a reader that stops early: more output than a pipe holds, the pipe closed after 100 bytes
     let states = Path::new(&dir).join("states.json");
     std::fs::write(

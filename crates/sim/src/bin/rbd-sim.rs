@@ -57,8 +57,15 @@ fn main() -> ExitCode {
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-                print!("{e}");
-                return ExitCode::SUCCESS;
+                // through write_stdout: `rbd-sim --help | head` must not panic
+                let text = e.to_string();
+                return match cli::write_stdout(format_args!("{}", text.trim_end())) {
+                    Ok(()) => ExitCode::SUCCESS,
+                    Err(message) => {
+                        eprintln!("error: {message}");
+                        ExitCode::FAILURE
+                    }
+                };
             }
             // clap's message without its usage block, on one line
             let text = e.to_string();
