@@ -19,7 +19,7 @@ use rbd_resolve::Strategy;
 use crate::controller::ResolvedAcceleration;
 use crate::recorder::{
     AspectSwitchSummary, CsvSink, LimitCounts, Record, RunEnd, RunStats, Status, StepValues, Stop,
-    Summary, norm, tidy_time,
+    Summary, tidy_time,
 };
 use crate::rk4::Rk4;
 use crate::scenario::{JointLimitPolicy, Scenario, TrajectorySpec};
@@ -307,7 +307,6 @@ pub fn run(
     let mut held = vec![0.0; n];
     let mut stop: Option<Stop> = None;
     let mut limits = LimitLog::default();
-    let mut error_split = (Vec::with_capacity(m), Vec::with_capacity(m));
 
     for k in 0..=steps {
         let t = k as f64 * dt;
@@ -375,14 +374,13 @@ pub fn run(
 
         // recorder: this step's state, torque and diagnostics
         let diag = controller.diagnostics().expect("set by torque()");
-        let (lin, ang) = &mut error_split;
-        lin.clear();
-        ang.clear();
+        // ‖e‖ of the position rows (m) and of the orientation rows (rad), never added together
+        let (mut position_sq, mut orientation_sq) = (0.0, 0.0);
         for (e, is_angular) in controller.error().iter().zip(&angular) {
             if *is_angular {
-                ang.push(*e)
+                orientation_sq += e * e;
             } else {
-                lin.push(*e)
+                position_sq += e * e;
             }
         }
         let (minor_values, manipulability) = match minors.as_mut() {
@@ -401,8 +399,8 @@ pub fn run(
             tau: &held,
             tip: [tip.x, tip.y, tip.z],
             error: controller.error(),
-            position_error: norm(lin),
-            orientation_error: norm(ang),
+            position_error: position_sq.sqrt(),
+            orientation_error: orientation_sq.sqrt(),
             stability_index: diag.stability_index,
             homogeneous_applied: diag.homogeneous_applied,
             acceleration_norm: diag.acceleration_norm,
