@@ -830,10 +830,8 @@ pub fn eval(args: &EvalArgs) -> Result<(), String> {
         out.first().map_or("", |e| e.frame.as_str()),
         model.joint_names().collect::<Vec<_>>().join(", ")
     );
-    let list = |x: &[f64]| {
-        let items: Vec<String> = x.iter().map(|v| v.to_string()).collect();
-        format!("[{}]", items.join(", "))
-    };
+    // numbers as --json writes them (shortest round-trip form); all are finite by now
+    let list = |x: &[f64]| serde_json::to_string(x).unwrap_or_default();
     for (k, e) in out.iter().enumerate() {
         if out.len() > 1 {
             outln!("state {k}:");
