@@ -3,14 +3,29 @@
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
-use crate::kinematics::{joint_motion, update_joint_poses, velocity_product};
+use crate::joint::update_joint_poses;
 use crate::model::Model;
 use crate::spatial::Motion;
 
-/// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of its
-/// articulated inertia is round-off, not inertia: the bodies below the joint have none along its
-/// motion. 64 ε, far below any physical ratio (a 1 g, 1 mm sphere on a 1000 kg body is 1e-13).
+/// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of any body's
+/// spatial inertia is round-off, not inertia: the bodies below the joint have none along its
+/// motion. 64 ε, far below any physical ratio (a 1 g, 1 mm sphere beside a 1000 kg body is
+/// 1e-13); a point mass on a revolute axis gives ~1e-30.
 const SINGULAR_PIVOT: f64 = 64.0 * f64::EPSILON;
+
+/// [`SINGULAR_PIVOT`] times the model's inertia scale, computed once by [`Data::new`] (so the
+/// test costs one comparison per body).
+pub(crate) fn singular_pivot(model: &Model) -> f64 {
+    let scale = model
+        .bodies()
+        .map(|i| {
+            let inertia = &model.inertias[i];
+            let rotational = inertia.rotational.diagonal().max();
+            inertia.mass.max(rotational)
+        })
+        .fold(0.0, f64::max);
+    SINGULAR_PIVOT * scale
+}
 
 /// Joint accelerations (rad/s² or m/s²) produced by joint torques `tau` (N·m or N) at state
 /// (`q`, `v`); all of length `nv`.
@@ -25,17 +40,20 @@ pub fn aba<'d>(
     v: &[f64],
     tau: &[f64],
 ) -> Result<&'d [f64], DynamicsError> {
-    check_inputs("aba", model, data, &[("q", q), ("v", v), ("tau", tau)]);
+    check_inputs("aba", model, data, Some(q), &[("v", v), ("tau", tau)]);
     data.velocities[0] = Motion::ZERO;
     update_joint_poses(model, data, q);
+    let (v, tau) = (&v[..model.nv()], &tau[..model.nv()]);
 
     // forward pass: velocities, velocity-product accelerations, rigid inertias and bias forces
     for i in model.bodies() {
         let parent = model.parents[i];
+        let kind = model.kinds[i];
+        let vj = &v[model.idx_v(i)..model.idx_v(i) + kind.nv()];
         let pose = &data.joint_poses[i];
-        let vi = pose.inv_act_motion(&data.velocities[parent]) + joint_motion(model, i, v[i - 1]);
+        let vi = pose.inv_act_motion(&data.velocities[parent]) + kind.motion(vj);
         let inertia = &model.inertias[i];
-        data.aba_bias_accelerations[i] = velocity_product(model, i, &vi, v[i - 1]);
+        data.aba_bias_accelerations[i] = kind.velocity_product(&vi, vj);
         data.articulated_inertias[i] = inertia.to_matrix();
         data.bias_forces[i] = vi.cross_force(&inertia.mul_motion(&vi)).to_vector6();
         data.velocities[i] = vi;
@@ -43,14 +61,20 @@ pub fn aba<'d>(
 
     // backward pass: articulated inertias and bias forces, each handed to the parent
     for i in model.bodies().rev() {
-        // S selects one row/column: z of angular (revolute) or of linear (prismatic) motion
-        let k = if model.kinds[i].is_rotational() { 5 } else { 2 };
+        // S = e_k selects one row/column (JointKind::subspace_rows): U = Iᴬ S is column k and
+        // D = Sᵀ Iᴬ S its k-th entry. Every kind so far has one DOF; a multi-DOF joint makes D
+        // an nv×nv block to factor here (and U, u one column and entry per DOF).
+        let kind = model.kinds[i];
+        if kind.nv() != 1 {
+            unreachable!("ABA handles one-DOF joints; see crate::joint")
+        }
+        let k = kind.subspace_row(0);
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
         let d = u_vec[k];
-        if d <= SINGULAR_PIVOT * data.articulated_inertias[i].diagonal().max() {
+        if d <= data.aba_singular_pivot {
             return Err(no_inertia(model, i, d));
         }
-        let u = tau[i - 1] - data.bias_forces[i][k];
+        let u = tau[model.idx_v(i)] - data.bias_forces[i][k];
         data.aba_u[i] = u_vec;
         data.aba_d[i] = d;
         data.aba_torque[i] = u;
@@ -67,13 +91,14 @@ pub fn aba<'d>(
 
     // forward pass: accelerations, the base accelerating at −g
     data.accelerations_gravity[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    let ddq_out = &mut data.ddq[..model.nv()];
     for i in model.bodies() {
         let parent = model.parents[i];
         let a_in = data.joint_poses[i].inv_act_motion(&data.accelerations_gravity[parent])
             + data.aba_bias_accelerations[i];
         let ddq = (data.aba_torque[i] - data.aba_u[i].dot(&a_in.to_vector6())) / data.aba_d[i];
-        data.accelerations_gravity[i] = a_in + joint_motion(model, i, ddq);
-        data.ddq[i - 1] = ddq;
+        data.accelerations_gravity[i] = a_in + model.kinds[i].motion(&[ddq]);
+        ddq_out[model.idx_v(i)] = ddq;
     }
     Ok(&data.ddq)
 }

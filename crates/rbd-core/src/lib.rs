@@ -9,7 +9,8 @@
 //! Algorithms are free functions `f(&model, &mut data, q, v, …)` that allocate nothing.
 //!
 //! Units are SI; joint-space vectors are in [`Model::joint_names`] order (depth-first over the
-//! URDF tree, children in file order). Spatial vectors are `[linear; angular]`.
+//! URDF tree, children in file order, or in Pinocchio's order with [`urdf::LoadOptions`]).
+//! Spatial vectors are `[linear; angular]`.
 //! Internally the names follow Featherstone's RBDA: `S` motion subspace, `ⁱX_λ` the transform
 //! from parent λ to body i (here [`Pose::inv_act_motion`] of `data.joint_poses[i]`).
 //!
@@ -23,14 +24,13 @@
 #![warn(missing_docs)]
 
 pub mod aba;
-pub mod alloc_count;
-pub mod cholesky;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
 pub mod energy;
 pub mod error;
 pub mod forward_dynamics;
+pub mod joint;
 pub mod kinematics;
 pub mod model;
 pub mod rnea;
@@ -45,16 +45,19 @@ pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, StateError, UrdfError, UrdfErrorKind, Warning};
 pub use forward_dynamics::forward_dynamics_cholesky;
+pub use joint::JointKind;
 pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
-    frame_placement, motion_subspace, world_motion_subspace,
+    frame_placement, world_motion_subspace,
 };
-pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, JointLimits, Mimic, Model};
+pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
 pub use spatial::{Force, Inertia, Motion, Pose};
+pub use urdf::{JointOrder, LoadOptions};
 
 pub use faer;
 pub use nalgebra;
+pub use rbd_dense::cholesky;
 pub use urdf_rs;
 
 /// The README's example, compiled and run as a doctest so that it stays true.

@@ -119,7 +119,7 @@ fn time(allocations: &dyn Fn() -> usize, mut f: impl FnMut(usize)) -> (f64, usiz
 }
 
 /// Runs every bench on `model` with `frame`, on the calling thread. `allocations` reads an
-/// allocation counter (the binary's: `rbd_core::alloc_count::allocations`); the sample vector
+/// allocation counter (the binary's: `crate::alloc_count::allocations`); the sample vector
 /// is allocated before the count starts. Every call timed is first made once outside the
 /// timing: one that fails is an error, not a time (a failing call is faster than a real one).
 pub fn bench(

@@ -6,7 +6,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use rbd_core::alloc_count::{CountingAllocator, allocations};
+use rbd_sim::alloc_count::{CountingAllocator, allocations};
 use rbd_sim::cli::{self, TABLE_LEGEND};
 
 /// Dynamics and redundancy resolution for robot arms.
