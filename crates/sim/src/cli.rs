@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use nalgebra::Vector3;
 use rbd_core::{
-    Data, Model, aba, crba, forward_kinematics, forward_kinematics_velocity, frame_placement,
-    gravity_torque, nonlinear_effects, rnea,
+    Data, JointOrder, LoadOptions, Model, aba, crba, forward_kinematics,
+    forward_kinematics_velocity, frame_placement, gravity_torque, nonlinear_effects, rnea,
 };
 use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use rbd_resolve::Strategy;
@@ -612,6 +612,9 @@ pub struct EvalArgs {
     /// A JSON array of {"q", "v", "a", "tau"} objects to evaluate in a batch.
     #[arg(long, value_name = "FILE", conflicts_with = "q")]
     pub states: Option<PathBuf>,
+    /// Sibling joint order (`--joint-order`).
+    #[command(flatten)]
+    pub joint_order: JointOrderArg,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -624,6 +627,35 @@ struct State {
     v: Option<Vec<f64>>,
     a: Option<Vec<f64>>,
     tau: Option<Vec<f64>>,
+}
+
+/// The order of sibling joints, and so of every joint-space vector (`--joint-order`).
+#[derive(Args, Clone, Copy, Debug, Default)]
+pub struct JointOrderArg {
+    /// Order of sibling joints in q, v, a and τ: `file` (depth-first, children in file order)
+    /// or `pinocchio` (children sorted by joint name, as Pinocchio's URDF parser orders them).
+    #[arg(long = "joint-order", value_name = "ORDER", value_enum, default_value_t = JointOrderChoice::File)]
+    pub order: JointOrderChoice,
+}
+
+/// The values of `--joint-order`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum JointOrderChoice {
+    /// Depth-first over the URDF tree, children in file order (rbd's default).
+    #[default]
+    File,
+    /// Depth-first, children sorted by joint name (Pinocchio's order).
+    Pinocchio,
+}
+
+/// Loads `urdf` with the joint order asked for; the error is the loader's (one line per error).
+pub fn load_model(urdf: &Path, order: JointOrderArg) -> Result<Model, String> {
+    let order = match order.order {
+        JointOrderChoice::File => JointOrder::File,
+        JointOrderChoice::Pinocchio => JointOrder::Pinocchio,
+    };
+    Model::from_urdf_file_with(urdf, LoadOptions::default().with_joint_order(order))
+        .map_err(|e| e.to_string())
 }
 
 /// Parses a comma-separated vector; `what` names the flag in errors.
@@ -709,7 +741,7 @@ impl Evaluation {
 /// Evaluates the states `rbd-sim eval` was given: the model (with `--gravity`), the frame and
 /// one [`Evaluation`] per state. An input or a result that is not finite is an error.
 pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), String> {
-    let mut model = Model::from_urdf_file(&args.urdf).map_err(|e| e.to_string())?;
+    let mut model = load_model(&args.urdf, args.joint_order)?;
     if let Some(g) = &args.gravity {
         let g = parse_vector("--gravity", g)?;
         if g.len() != 3 {
@@ -925,6 +957,9 @@ pub struct InfoArgs {
     /// URDF file.
     #[arg(long, value_name = "FILE")]
     pub urdf: PathBuf,
+    /// Sibling joint order (`--joint-order`).
+    #[command(flatten)]
+    pub joint_order: JointOrderArg,
     /// Print JSON (limits the URDF does not give are `null`: no limit).
     #[arg(long)]
     pub json: bool,
@@ -973,7 +1008,7 @@ struct Info<'a> {
 /// `rbd-sim info`.
 pub fn info(args: &InfoArgs) -> Result<(), String> {
     let urdf = &args.urdf;
-    let model = Model::from_urdf_file(urdf).map_err(|e| e.to_string())?;
+    let model = load_model(urdf, args.joint_order)?;
     // an infinite limit is "no limit"; a NaN would be a loader defect, refused here
     let limit = |x: f64| x.is_finite().then_some(x);
     let joints: Vec<InfoJoint<'_>> = model
@@ -1110,6 +1145,9 @@ pub struct BenchArgs {
     /// Frame for the Jacobian, J̇q̇ and the task (default: the last link of the tree walk).
     #[arg(long, value_name = "NAME")]
     pub frame: Option<String>,
+    /// Sibling joint order (`--joint-order`).
+    #[command(flatten)]
+    pub joint_order: JointOrderArg,
     /// Print JSON: {"robot", "dof", "results": {key: ns}, "allocations": {key: count}}.
     #[arg(long)]
     pub json: bool,
@@ -1118,7 +1156,7 @@ pub struct BenchArgs {
 /// `rbd-sim bench`: times every hot path on `urdf`; `allocations` reads the binary's counter.
 pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), String> {
     let urdf = &args.urdf;
-    let model = Model::from_urdf_file(urdf).map_err(|e| e.to_string())?;
+    let model = load_model(urdf, args.joint_order)?;
     let frame = match &args.frame {
         Some(name) => model
             .frame_index(name)

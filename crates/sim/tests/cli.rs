@@ -497,25 +497,36 @@ fn errors_are_one_line_and_never_panic() {
 fn info_on_the_malformed_corpus() {
     let folder = root().join("tests/urdf-malformed");
     let mut refused = 0;
-    for entry in std::fs::read_dir(&folder).unwrap() {
+    let files = std::fs::read_dir(&folder)
+        .unwrap()
+        .chain(std::fs::read_dir(folder.join("several-errors")).unwrap());
+    for entry in files {
         let path = entry.unwrap().path();
         if path.extension().and_then(|e| e.to_str()) != Some("urdf") {
             continue;
         }
-        let rel = format!(
-            "tests/urdf-malformed/{}",
-            path.file_name().unwrap().to_string_lossy()
-        );
+        let rel = path
+            .strip_prefix(root())
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
         let out = rbd_sim(&["info", "--urdf", &rel]);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(!stderr.contains("panicked"), "{rel}: {stderr}");
         match rbd_core::Model::from_urdf_file(&path) {
             Ok(_) => assert!(out.status.success(), "{rel} loads in the library: {stderr}"),
-            Err(_) => {
+            Err(e) => {
                 refused += 1;
                 assert!(!out.status.success(), "{rel} should fail");
-                assert_eq!(stderr.trim_end().lines().count(), 1, "{rel}: {stderr}");
-                assert!(stderr.contains(&rel), "{rel} not named in: {stderr}");
+                // one line per error the loader lists, and one for those past its cap
+                let lines = e.kinds().count() + usize::from(e.omitted > 0);
+                assert_eq!(stderr.trim_end().lines().count(), lines, "{rel}: {stderr}");
+                for line in stderr.lines() {
+                    assert!(
+                        line.starts_with(&format!("error: {rel}: ")),
+                        "{rel}: {line}"
+                    );
+                }
             }
         }
     }
@@ -614,5 +625,64 @@ fn controller_in_every_stage_keeps_the_result_and_chatters_less() {
         "flips with a held torque {} vs in every stage {}",
         flips[0],
         flips[1]
+    );
+}
+
+/// `--joint-order pinocchio` orders sibling joints by name (Pinocchio's order), `file` (the
+/// default) as the file lists them; eval's vectors follow the order chosen.
+#[test]
+fn joint_order_flag_orders_siblings() {
+    let dir = out_dir("joint-order");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = Path::new(&dir).join("fork.urdf");
+    let link = |name: &str, mass: f64| {
+        format!(
+            r#"<link name="{name}"><inertial><origin xyz="0.2 0 0"/><mass value="{mass}"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>"#
+        )
+    };
+    let joint = |name: &str, child: &str| {
+        format!(
+            r#"<joint name="{name}" type="continuous"><parent link="base"/><child link="{child}"/><axis xyz="0 0 1"/></joint>"#
+        )
+    };
+    let text = format!(
+        r#"<robot name="fork"><link name="base"/>{}{}{}{}</robot>"#,
+        link("heavy", 5.0),
+        link("light", 1.0),
+        joint("z_joint", "heavy"),
+        joint("a_joint", "light"),
+    );
+    std::fs::write(&urdf, text).unwrap();
+    let urdf = urdf.to_str().unwrap();
+    for (flags, names) in [
+        (&[][..], ["z_joint", "a_joint"]),
+        (&["--joint-order", "file"][..], ["z_joint", "a_joint"]),
+        (&["--joint-order", "pinocchio"][..], ["a_joint", "z_joint"]),
+    ] {
+        let mut args = vec!["info", "--urdf", urdf, "--json"];
+        args.extend_from_slice(flags);
+        let info = stdout_json(&rbd_sim(&args));
+        let found: Vec<&str> = info["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(found, names, "{flags:?}");
+        // eval's M follows: the heavy link's joint has the larger diagonal entry
+        let mut args = vec!["eval", "--urdf", urdf, "--q", "0,0", "--json"];
+        args.extend_from_slice(flags);
+        let eval = stdout_json(&rbd_sim(&args));
+        let m = &eval["mass_matrix"];
+        let (m00, m11) = (m[0][0].as_f64().unwrap(), m[1][1].as_f64().unwrap());
+        let heavy_first = m00 > m11;
+        assert_eq!(heavy_first, names[0] == "z_joint", "{flags:?}: {m}");
+    }
+    let out = rbd_sim(&["info", "--urdf", urdf, "--joint-order", "name"]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("invalid value 'name' for '--joint-order <ORDER>'"),
+        "{stderr}"
     );
 }

@@ -90,7 +90,10 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
-            eprintln!("error: {}", one_line(&message));
+            // one line per error (a URDF with several faults reports each), white space folded
+            for line in message.lines().filter(|l| !l.trim().is_empty()) {
+                eprintln!("error: {}", one_line(line));
+            }
             ExitCode::FAILURE
         }
     }
