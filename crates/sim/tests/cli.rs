@@ -9,53 +9,12 @@
 //! - proposed method (stability-switching): ≈ 130 N·m, index of order 10⁻¹, one aspect switch
 //!   near 1.7 s → peak in [100, 170] N·m, peak index < 1, exactly one switch in [1.6, 1.8] s.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
+use std::path::Path;
+
+use common::{by_method, num, out_dir, rbd_sim, root, stdout_json};
 use serde_json::Value;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn rbd_sim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rbd-sim"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("rbd-sim runs")
-}
-
-fn out_dir(name: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("rbd-sim-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir.display().to_string()
-}
-
-fn stdout_json(out: &Output) -> Value {
-    assert!(
-        out.status.success(),
-        "exit {:?}, stderr: {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
-}
-
-fn by_method<'a>(summaries: &'a Value, name: &str) -> &'a Value {
-    summaries
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|s| s["method"].as_str().unwrap().split(':').next() == Some(name))
-        .unwrap_or_else(|| panic!("no summary for {name}"))
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} is not a number in {v}"))
-}
 
 #[test]
 fn paper_comparison_is_reproduced() {
@@ -103,7 +62,7 @@ fn paper_comparison_is_reproduced() {
     let switches = proposed["aspect_switches"].as_array().unwrap();
     assert_eq!(switches.len(), 1, "{switches:?}");
     assert!((1.6..1.8).contains(&num(&switches[0], "time")));
-    assert!(num(proposed, "final_error") < 1e-3);
+    assert!(num(proposed, "final_position_error") < 1e-3);
     // Under a zero-order hold Eq. 20 chatters: the branch flips on many steps.
     assert!(
         proposed["branch_flips"].as_u64().unwrap() > 100,
@@ -181,9 +140,16 @@ fn run_json_has_the_contract_keys() {
         "peak_stability_index",
         "positive_index_fraction",
         "aspect_switches",
-        "final_error",
-        "max_error",
+        "final_position_error",
+        "max_position_error",
+        "final_orientation_error",
+        "max_orientation_error",
         "diverged_at",
+        "stop_reason",
+        "file_stem",
+        "limit_violations_by_kind",
+        "steps",
+        "simulated_time",
     ] {
         assert!(s.get(key).is_some(), "{key} missing in {s}");
     }
@@ -261,7 +227,19 @@ fn seven_dof_scenarios_compare_every_method() {
         assert_eq!(summaries.as_array().unwrap().len(), 8, "{scenario}");
         let proposed = by_method(&summaries, "stability-switching");
         assert_eq!(proposed["status"], "completed", "{scenario}");
-        assert!(num(proposed, "max_error") < 1e-3, "{scenario}: {proposed}");
+        assert!(
+            num(proposed, "max_position_error") < 1e-3,
+            "{scenario}: {proposed}"
+        );
+        // the pose task reports its orientation error apart, in rad; the position task has none
+        if scenario.ends_with("pose.json") {
+            assert!(
+                num(proposed, "max_orientation_error") < 1e-3,
+                "{scenario}: {proposed}"
+            );
+        } else {
+            assert!(proposed["max_orientation_error"].is_null(), "{proposed}");
+        }
     }
 }
 
@@ -519,25 +497,36 @@ fn errors_are_one_line_and_never_panic() {
 fn info_on_the_malformed_corpus() {
     let folder = root().join("tests/urdf-malformed");
     let mut refused = 0;
-    for entry in std::fs::read_dir(&folder).unwrap() {
+    let files = std::fs::read_dir(&folder)
+        .unwrap()
+        .chain(std::fs::read_dir(folder.join("several-errors")).unwrap());
+    for entry in files {
         let path = entry.unwrap().path();
         if path.extension().and_then(|e| e.to_str()) != Some("urdf") {
             continue;
         }
-        let rel = format!(
-            "tests/urdf-malformed/{}",
-            path.file_name().unwrap().to_string_lossy()
-        );
+        let rel = path
+            .strip_prefix(root())
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
         let out = rbd_sim(&["info", "--urdf", &rel]);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(!stderr.contains("panicked"), "{rel}: {stderr}");
         match rbd_core::Model::from_urdf_file(&path) {
             Ok(_) => assert!(out.status.success(), "{rel} loads in the library: {stderr}"),
-            Err(_) => {
+            Err(e) => {
                 refused += 1;
                 assert!(!out.status.success(), "{rel} should fail");
-                assert_eq!(stderr.trim_end().lines().count(), 1, "{rel}: {stderr}");
-                assert!(stderr.contains(&rel), "{rel} not named in: {stderr}");
+                // one line per error the loader lists, and one for those past its cap
+                let lines = e.kinds().count() + usize::from(e.omitted > 0);
+                assert_eq!(stderr.trim_end().lines().count(), lines, "{rel}: {stderr}");
+                for line in stderr.lines() {
+                    assert!(
+                        line.starts_with(&format!("error: {rel}: ")),
+                        "{rel}: {line}"
+                    );
+                }
             }
         }
     }
@@ -628,7 +617,7 @@ fn controller_in_every_stage_keeps_the_result_and_chatters_less() {
             (100.0..170.0).contains(&peak),
             "stages {stages}: peak {peak}"
         );
-        assert!(num(&s, "final_error") < 1e-3);
+        assert!(num(&s, "final_position_error") < 1e-3);
         flips.push(s["branch_flips"].as_u64().unwrap());
     }
     assert!(
@@ -636,5 +625,64 @@ fn controller_in_every_stage_keeps_the_result_and_chatters_less() {
         "flips with a held torque {} vs in every stage {}",
         flips[0],
         flips[1]
+    );
+}
+
+/// `--joint-order pinocchio` orders sibling joints by name (Pinocchio's order), `file` (the
+/// default) as the file lists them; eval's vectors follow the order chosen.
+#[test]
+fn joint_order_flag_orders_siblings() {
+    let dir = out_dir("joint-order");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = Path::new(&dir).join("fork.urdf");
+    let link = |name: &str, mass: f64| {
+        format!(
+            r#"<link name="{name}"><inertial><origin xyz="0.2 0 0"/><mass value="{mass}"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>"#
+        )
+    };
+    let joint = |name: &str, child: &str| {
+        format!(
+            r#"<joint name="{name}" type="continuous"><parent link="base"/><child link="{child}"/><axis xyz="0 0 1"/></joint>"#
+        )
+    };
+    let text = format!(
+        r#"<robot name="fork"><link name="base"/>{}{}{}{}</robot>"#,
+        link("heavy", 5.0),
+        link("light", 1.0),
+        joint("z_joint", "heavy"),
+        joint("a_joint", "light"),
+    );
+    std::fs::write(&urdf, text).unwrap();
+    let urdf = urdf.to_str().unwrap();
+    for (flags, names) in [
+        (&[][..], ["z_joint", "a_joint"]),
+        (&["--joint-order", "file"][..], ["z_joint", "a_joint"]),
+        (&["--joint-order", "pinocchio"][..], ["a_joint", "z_joint"]),
+    ] {
+        let mut args = vec!["info", "--urdf", urdf, "--json"];
+        args.extend_from_slice(flags);
+        let info = stdout_json(&rbd_sim(&args));
+        let found: Vec<&str> = info["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(found, names, "{flags:?}");
+        // eval's M follows: the heavy link's joint has the larger diagonal entry
+        let mut args = vec!["eval", "--urdf", urdf, "--q", "0,0", "--json"];
+        args.extend_from_slice(flags);
+        let eval = stdout_json(&rbd_sim(&args));
+        let m = &eval["mass_matrix"];
+        let (m00, m11) = (m[0][0].as_f64().unwrap(), m[1][1].as_f64().unwrap());
+        let heavy_first = m00 > m11;
+        assert_eq!(heavy_first, names[0] == "z_joint", "{flags:?}: {m}");
+    }
+    let out = rbd_sim(&["info", "--urdf", urdf, "--joint-order", "name"]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("invalid value 'name' for '--joint-order <ORDER>'"),
+        "{stderr}"
     );
 }

@@ -100,9 +100,11 @@ fn assert_every_method_is_minimum_norm(name: &str, json: &str) {
             })
             .collect::<Vec<_>>()
     };
-    let reference = csv("minimum-norm");
-    for method in rbd_resolve::Strategy::NAMES {
-        assert_eq!(csv(method), reference, "{name}: {method}");
+    // each run's files are named by its file stem (the method with its parameters)
+    let stem = |s: &Value| s["file_stem"].as_str().unwrap().to_owned();
+    let reference = csv(&stem(&summaries[0]));
+    for s in summaries {
+        assert_eq!(csv(&stem(s)), reference, "{name}: {}", stem(s));
     }
 }
 
