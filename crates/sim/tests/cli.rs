@@ -372,7 +372,8 @@ fn errors_are_one_line_and_never_panic() {
     std::fs::write(&bad_key, r#"{"urdf": "x.urdf", "tip_frame": "tip", "task": "planar", "speed": 3,
         "trajectory": {"type": "quintic-line", "end": [1, 1], "duration": 1}, "gains": {"kp": 1, "kv": 1}}"#).unwrap();
     let bad_urdf = Path::new(&dir).join("bad.urdf");
-    std::fs::write(&bad_urdf, "<robot name='r'><link name='a'/><joint name='j' type='revolute'><parent link='a'/><child link='b'/></joint></robot>").unwrap();
+    // one fault only (a missing child link): a file with several prints one line for each
+    std::fs::write(&bad_urdf, "<robot name='r'><link name='a'/><joint name='j' type='revolute'><parent link='a'/><child link='b'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>").unwrap();
     let bad_key = bad_key.to_str().unwrap();
     let bad_urdf = bad_urdf.to_str().unwrap();
     let cases: &[(&[&str], &str)] = &[
