@@ -101,7 +101,7 @@ def compare_plants(scenario, method=METHOD):
     """Peak |τ| in both plants and the largest difference of the torque histories, N·m."""
     t_mj, tau_mj = run_mujoco(scenario, method)
     t_rbd, tau_rbd = run_rbd(scenario, method)
-    assert np.array_equal(t_mj, t_rbd)
+    assert np.allclose(t_mj, t_rbd, rtol=0.0, atol=1e-12)  # the CSV prints t rounded
     return {
         "peak_mujoco": float(np.max(np.abs(tau_mj))),
         "peak_rbd": float(np.max(np.abs(tau_rbd))),

@@ -22,7 +22,7 @@ def main(out=ROOT / "out" / "python" / "paper.png"):
     print(f"{'method':42} {'status':>10} {'peak |τ| N·m':>13} {'at s':>6} {'max err m':>10}")
     for label, run in runs.items():
         s = run.summary
-        print(f"{label:42} {s['status']:>10} {s['peak_torque']:13.4e} {s['peak_torque_time']:6.3f} {s['max_error']:10.3e}")
+        print(f"{label:42} {s['status']:>10} {s['peak_torque']:13.4e} {s['peak_torque_time']:6.3f} {s['max_position_error']:10.3e}")
     try:
         import matplotlib
     except ImportError:

@@ -20,8 +20,9 @@ use crate::scenario;
 
 /// One finished run: `summary` (dict, the keys of `rbd-sim run --json`) and `columns` (dict of
 /// numpy arrays named as the CSV's columns: `t`, `q_<joint>`, `v_<joint>`, `tau_<joint>`,
-/// `tip_x`…, `e_<row>`, `error_norm`, `stability_index`, `homogeneous_applied` (bool),
-/// `acceleration_norm`, `rank` (int), `minor_<columns>`, `manipulability`; SI units).
+/// `tip_x`…, `e_<row>`, `position_error` (and `orientation_error` with orientation rows),
+/// `stability_index`, `homogeneous_applied` (bool), `acceleration_norm`, `rank` (int),
+/// `minor_<columns>`, `manipulability`; SI units).
 #[pyclass(module = "rbd", name = "SimResult", frozen)]
 pub struct SimResult {
     summary: Py<PyAny>,

@@ -9,11 +9,11 @@ from conftest import ROBOTS, SCENARIOS
 
 PAPER = SCENARIOS / "paper.json"
 
+# the keys a comparison reads; the rest of the contract is the CLI's (test_controller.py
+# compares the whole summary with `rbd-sim run --json`)
 SUMMARY_KEYS = {
     "method", "status", "peak_torque", "peak_torque_time", "peak_torque_joint", "rms_torque",
-    "torque_squared_integral", "peak_stability_index", "positive_index_fraction",
-    "branch_flips", "aspect_switches", "final_error", "max_error", "diverged_at",
-    "stop_reason", "limit_violations", "first_limit_violation", "steps", "simulated_time",
+    "peak_stability_index", "branch_flips", "aspect_switches", "steps", "simulated_time",
 }
 
 
@@ -51,7 +51,7 @@ def test_columns_are_the_csv_columns():
     names = list(run.columns)
     assert names[:4] == ["t", "q_joint1", "q_joint2", "q_joint3"]
     assert names[-1] == "manipulability"
-    assert {"tau_joint1", "tip_x", "e_x", "e_y", "error_norm", "stability_index", "rank", "minor_1-2"} <= set(names)
+    assert {"tau_joint1", "tip_x", "e_x", "e_y", "position_error", "stability_index", "rank", "minor_1-2"} <= set(names)
     assert run.columns["homogeneous_applied"].dtype == bool
     assert run.columns["rank"].dtype == np.int64
     assert np.all(run.columns["rank"] == 2)
