@@ -22,9 +22,10 @@ echo "sdist: $(basename "$sdist")"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 python3 -m venv "$work/venv"
-# the build from the sdist compiles the crates the sdist carries; the third-party crates come
-# from the workspace's target directory, already compiled by the steps before
-CARGO_TARGET_DIR="$root/target" "$work/venv/bin/pip" install --quiet --disable-pip-version-check \
+# the build from the sdist compiles everything from the sdist's own crates, in a target
+# directory of its own (a shared one would take the checkout's artifacts for the sdist's crates,
+# whose paths relative to the workspace are the same), and no pip cache gives an older wheel
+CARGO_TARGET_DIR="$work/target" "$work/venv/bin/pip" install --quiet --disable-pip-version-check --no-cache-dir \
     --no-binary rbd "$sdist"
 cp "$root/robots/planar3.urdf" "$work/planar3.urdf"
 cd "$work"
