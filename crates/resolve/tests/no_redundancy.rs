@@ -8,36 +8,11 @@ mod common;
 use common::*;
 use faer::Mat;
 use proptest::prelude::*;
-use proptest::strategy::Strategy as _;
 use rbd_resolve::{NormFallback, Pinv, Resolver, Strategy};
 
 /// Random cases with n = 2…6 joints and m = n…6 task rows (J of full column rank almost surely).
 fn tall_case() -> impl proptest::strategy::Strategy<Value = Case> {
-    (2usize..=6)
-        .prop_flat_map(|n| (Just(n), n..=6usize))
-        .prop_flat_map(|(n, m)| {
-            let u = || -1.0f64..1.0;
-            (
-                Just(n),
-                Just(m),
-                prop::collection::vec(u(), n * n),
-                prop::collection::vec(u(), n),
-                prop::collection::vec(u(), m * n),
-                prop::collection::vec(u(), m),
-                prop::collection::vec(u(), m),
-                prop::collection::vec(u(), n),
-            )
-        })
-        .prop_map(|(n, m, a, nl, j, b, x, v)| Case {
-            n,
-            m,
-            inertia: spd(n, &a),
-            nonlinear: nl.iter().map(|v| 5.0 * v).collect(),
-            jacobian: Mat::from_fn(m, n, |i, k| j[i * n + k]),
-            bias: b,
-            task: x.iter().map(|v| 3.0 * v).collect(),
-            velocity: v.iter().map(|v| 2.0 * v).collect(),
-        })
+    sized_case(2..=6, |n| n..=6)
 }
 
 fn every_strategy() -> Vec<Strategy> {

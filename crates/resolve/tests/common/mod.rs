@@ -54,8 +54,16 @@ pub fn spd(n: usize, a: &[f64]) -> Mat<f64> {
 
 /// Random cases: n = 3…8, m = 1…min(6, n − 1), entries uniform in [-1, 1] (N, J̇q̇, ẍ scaled).
 pub fn case() -> impl Strategy<Value = Case> {
-    (3usize..=8)
-        .prop_flat_map(|n| (Just(n), 1usize..=(n - 1).min(6)))
+    sized_case(3..=8, |n| 1..=(n - 1).min(6))
+}
+
+/// Random cases with n in `joints` and m in `rows(n)`, entries as in [`case`].
+pub fn sized_case(
+    joints: std::ops::RangeInclusive<usize>,
+    rows: fn(usize) -> std::ops::RangeInclusive<usize>,
+) -> impl Strategy<Value = Case> {
+    joints
+        .prop_flat_map(move |n| (Just(n), rows(n)))
         .prop_flat_map(|(n, m)| {
             let u = || -1.0f64..1.0;
             (
