@@ -189,3 +189,95 @@ fn fixed_joints_lump_inertia_exactly() {
     assert_eq!(b.body, 1);
     assert!((b.placement.translation - nalgebra::Vector3::new(0.5, 0.0, 0.0)).norm() < 1e-15);
 }
+
+/// A rotor inertia per DOF, different on each (kg·m² or kg).
+fn armature_for(model: &Model) -> Vec<f64> {
+    (0..model.nv()).map(|k| 0.05 + 0.13 * k as f64).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// With rotor inertias every identity still holds, and M gains exactly diag(armature).
+    #[test]
+    fn identities_hold_with_armature((model, q, v, a) in model_and_state(1..10, true)) {
+        let mut with = model.clone();
+        let armature = armature_for(&model);
+        with.set_armature(&armature).unwrap();
+        check_identities(&with, &q, &v, &a);
+        let bare = mass_matrix(&model, &mut Data::new(&model), &q);
+        let m = mass_matrix(&with, &mut Data::new(&with), &q);
+        for i in 0..model.nv() {
+            for j in 0..model.nv() {
+                let added = if i == j { armature[i] } else { 0.0 };
+                prop_assert!((m[(i, j)] - bare[(i, j)] - added).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn identities_hold_with_armature_on_shipped_robots() {
+    for file in ["panda.urdf", "ur5.urdf", "iiwa.urdf"] {
+        let mut model = Model::from_urdf_file(common::robot_path(file)).expect("robot loads");
+        model.set_armature(&armature_for(&model)).unwrap();
+        let n = model.nv();
+        let q: Vec<f64> = (0..n).map(|i| 0.3 + 0.17 * i as f64).collect();
+        let v: Vec<f64> = (0..n).map(|i| 0.9 - 0.31 * i as f64).collect();
+        let a: Vec<f64> = (0..n).map(|i| -0.4 + 0.23 * i as f64).collect();
+        check_identities(&model, &q, &v, &a);
+    }
+}
+
+/// A joint that moves nothing has no inertia (M singular) until it drives a rotor.
+#[test]
+fn armature_gives_a_massless_joint_inertia() {
+    let text = r#"<robot name="r"><link name="base"/>
+      <joint name="j" type="continuous"><parent link="base"/><child link="l"/><axis xyz="0 0 1"/></joint>
+      <link name="l"/></robot>"#;
+    let mut model = Model::from_urdf_str(text).unwrap();
+    assert_eq!(model.joints_without_inertia(), [0]);
+    assert!(aba(&model, &mut Data::new(&model), &[0.0], &[0.0], &[1.0]).is_err());
+    model.set_joint_armature("j", 0.5).unwrap();
+    assert!(model.joints_without_inertia().is_empty());
+    model.check_forward_dynamics().unwrap();
+    let ddq = aba(&model, &mut Data::new(&model), &[0.3], &[2.0], &[1.0]).unwrap()[0];
+    assert_eq!(ddq, 2.0, "τ / armature");
+}
+
+#[test]
+fn bad_armature_is_refused_naming_the_joint() {
+    let mut model = Model::from_urdf_file(common::robot_path("ur5.urdf")).unwrap();
+    let n = model.nv();
+    let names: Vec<String> = model.joint_names().map(str::to_owned).collect();
+    let err = model
+        .set_armature(&vec![0.1; n - 1])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("armature") && err.contains(&(n - 1).to_string()),
+        "{err}"
+    );
+    let mut negative = vec![0.1; n];
+    negative[2] = -0.5;
+    let err = model.set_armature(&negative).unwrap_err().to_string();
+    assert!(err.contains(&names[2]) && err.contains("negative"), "{err}");
+    let mut nan = vec![0.1; n];
+    nan[4] = f64::NAN;
+    let err = model.set_armature(&nan).unwrap_err().to_string();
+    assert!(
+        err.contains(&names[4]) && err.contains("not finite"),
+        "{err}"
+    );
+    assert!(model.armature().iter().all(|a| *a == 0.0), "unchanged");
+    let err = model
+        .set_joint_armature("nope", 0.1)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("'nope'"), "{err}");
+    let err = model
+        .set_joint_armature(&names[1], -1.0)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains(&names[1]), "{err}");
+}

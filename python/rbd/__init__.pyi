@@ -54,7 +54,7 @@ class ControlError(RuntimeError):
 
 @final
 class Model:
-    """Immutable robot model loaded from URDF. Picklable (the URDF text and gravity travel)."""
+    """Immutable robot model loaded from URDF. Picklable (the URDF text, gravity and armature travel)."""
 
     @staticmethod
     def from_urdf(path: str | os.PathLike[str], joint_order: _JointOrder = "file") -> Model:
@@ -65,6 +65,9 @@ class Model:
         """Loads a URDF from its text; raises UrdfError."""
     def with_gravity(self, g: Sequence[float]) -> Model:
         """A copy with gravity g (world coordinates, m/s²)."""
+    def with_armature(self, armature: float | Sequence[float]) -> Model:
+        """A copy with rotor inertia (kg·m² or kg) on every velocity coordinate, or one per
+        coordinate (nv,): added to M's diagonal, as Pinocchio's model.armature."""
     def create_data(self) -> Data:
         """Work buffers sized for this model."""
     @property
@@ -86,6 +89,9 @@ class Model:
     @property
     def gravity(self) -> _Array:
         """Gravity, world coordinates, m/s², shape (3,)."""
+    @property
+    def armature(self) -> _Array:
+        """Rotor inertia per velocity coordinate, kg·m² or kg, shape (nv,)."""
     @property
     def total_mass(self) -> float:
         """Mass of the moving bodies, kg."""

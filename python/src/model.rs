@@ -32,7 +32,7 @@ fn joint_order_name(order: JointOrder) -> &'static str {
 ///
 /// Joint-space vectors are in `joint_names` order (depth-first over the URDF tree, children in
 /// file order). Positions q have `nq` entries, velocities, accelerations and torques `nv`.
-/// Picklable: the pickle holds the URDF text and the gravity.
+/// Picklable: the pickle holds the URDF text, the gravity and the armature.
 #[pyclass(module = "rbd", name = "Model", frozen)]
 pub struct Model {
     pub(crate) inner: rbd_core::Model,
@@ -69,6 +69,7 @@ impl Model {
         if g.iter().any(|x| !x.is_finite()) {
             return Err(PyValueError::new_err("gravity: every value must be finite"));
         }
+        // the copy keeps everything else, the armature included
         let mut inner = self.inner.clone();
         inner.set_gravity(g.into());
         Ok(Model::new(
@@ -109,8 +110,8 @@ impl Model {
     }
 }
 
-/// What a pickled `Model` holds: URDF text, source label, gravity, joint order.
-type PickleState = (String, String, [f64; 3], &'static str);
+/// What a pickled `Model` holds: URDF text, source label, gravity, joint order, armature.
+type PickleState = (String, String, [f64; 3], &'static str, Vec<f64>);
 
 fn urdf_error(e: rbd_core::UrdfError) -> PyErr {
     UrdfError::new_err(e.to_string())
@@ -151,11 +152,15 @@ impl Model {
         source: String,
         gravity: [f64; 3],
         joint_order: &str,
+        armature: Vec<f64>,
     ) -> PyResult<Self> {
         let order = self::joint_order(joint_order)?;
         let options = LoadOptions::default().with_joint_order(order);
         let mut inner = rbd_core::Model::from_urdf_str_with(urdf, options).map_err(urdf_error)?;
         inner.set_gravity(gravity.into());
+        inner
+            .set_armature(&armature)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(Model::new(inner, urdf.to_owned(), source, order))
     }
 
@@ -170,6 +175,7 @@ impl Model {
                 this.source.clone(),
                 [g.x, g.y, g.z],
                 joint_order_name(this.order),
+                this.inner.armature().to_vec(),
             ),
         ))
     }
@@ -177,6 +183,34 @@ impl Model {
     /// A copy of this model with gravity `g` (world coordinates, m/s²).
     fn with_gravity(&self, g: [f64; 3]) -> PyResult<Self> {
         self.with_gravity_of(g)
+    }
+
+    /// A copy of this model with rotor inertia `armature` (kg·m² or kg): one number for every
+    /// velocity coordinate, or one per velocity coordinate (nv,). It adds to M's diagonal
+    /// (Pinocchio's `model.armature`); raises ValueError naming the joint at fault.
+    fn with_armature(&self, armature: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let values: Vec<f64> = match armature.extract::<f64>() {
+            Ok(a) => vec![a; self.nv()],
+            Err(_) => armature.extract().map_err(|_| {
+                PyValueError::new_err("armature: expected a number or a sequence of nv numbers")
+            })?,
+        };
+        let mut inner = self.inner.clone();
+        inner
+            .set_armature(&values)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Model::new(
+            inner,
+            self.urdf.clone(),
+            self.source.clone(),
+            self.order,
+        ))
+    }
+
+    /// Rotor inertia (armature) of each velocity coordinate, kg·m² or kg (nv,).
+    #[getter]
+    fn armature<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.armature())
     }
 
     /// A `Data` (work buffers) sized for this model.

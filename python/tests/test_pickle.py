@@ -76,3 +76,30 @@ def test_joint_order_option(tmp_path):
     g_file = rbd.crba(file_order, file_order.create_data(), q)
     g_pin = rbd.crba(pinocchio, pinocchio.create_data(), q[::-1].copy())
     assert np.array_equal(g_file, g_pin[::-1, ::-1])
+
+
+def test_armature_adds_to_the_diagonal_and_travels_in_the_pickle(panda):
+    armature = 0.05 + 0.1 * np.arange(panda.nv)
+    model = panda.with_armature(armature)
+    assert np.array_equal(model.armature, armature) and not np.any(panda.armature)
+    q, v, a = random_states(panda, 3)
+    added = rbd.crba(model, model.create_data(), q) - rbd.crba(panda, panda.create_data(), q)
+    assert np.allclose(added, np.broadcast_to(np.diag(armature), added.shape), atol=1e-12)
+    tau = rbd.rnea(model, model.create_data(), q, v, a)
+    assert np.allclose(tau - rbd.rnea(panda, panda.create_data(), q, v, a), armature * a, atol=1e-11)
+    assert np.allclose(rbd.aba(model, model.create_data(), q, v, tau), a, atol=1e-9)
+    copy = pickle.loads(pickle.dumps(model))
+    assert np.array_equal(copy.armature, armature)
+    assert np.array_equal(model.with_gravity([0.0, 0.0, 0.0]).armature, armature)
+    assert np.array_equal(panda.with_armature(0.2).armature, np.full(panda.nv, 0.2))
+
+
+def test_bad_armature_names_the_joint(panda):
+    import pytest
+
+    bad = np.zeros(panda.nv)
+    bad[3] = -1.0
+    with pytest.raises(ValueError, match=panda.joint_names[3]):
+        panda.with_armature(bad)
+    with pytest.raises(ValueError, match="armature"):
+        panda.with_armature([0.1])

@@ -70,7 +70,9 @@ pub fn aba<'d>(
         }
         let k = kind.subspace_row(0);
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
-        let d = u_vec[k];
+        // the rotor (Model::armature) is joint-space inertia: τ = Sᵀ f + armature q̈, so it adds
+        // to the pivot D and not to U = Iᴬ S (the parent sees it only through 1/D)
+        let d = u_vec[k] + model.armature[model.idx_v(i)];
         if d <= data.aba_singular_pivot {
             return Err(no_inertia(model, i, d));
         }

@@ -1,4 +1,5 @@
-//! Composite rigid-body algorithm: the joint-space inertia matrix M(q).
+//! Composite rigid-body algorithm: the joint-space inertia matrix M(q), rotor inertias
+//! ([`Model::armature`]) included.
 //! RBDA Table 6.2, body-frame form. The body frames put every joint axis on local z, so
 //! `Iᶜⱼ Sⱼ` is a column of the composite inertia and `Sᵢᵀ F` one component of a force
 //! ([`crate::joint`]): the work is the composite-inertia transforms and carrying F up the chain. Writes
@@ -71,6 +72,10 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
             let child = composite[j].transformed_by(&poses[j]);
             composite[parent] += child;
         }
+    }
+    // the rotors' inertia seen through their gearboxes (Model::armature) sits on the diagonal
+    for (k, armature) in model.armature[..nv].iter().enumerate() {
+        mass[(k, k)] += armature;
     }
     &data.mass_matrix
 }

@@ -439,4 +439,17 @@ pub enum StateError {
         /// Joint at fault.
         joint: String,
     },
+    /// A negative entry where only values ≥ 0 have a meaning (an armature).
+    #[error("{what}: value {value} for joint '{joint}' is negative")]
+    Negative {
+        /// Which vector.
+        what: String,
+        /// Joint at fault.
+        joint: String,
+        /// The value given.
+        value: f64,
+    },
+    /// A joint name the model does not have.
+    #[error("no joint named '{0}' in the model")]
+    UnknownJoint(String),
 }

@@ -99,6 +99,9 @@ pub struct Model {
     pub(crate) joints: Vec<Joint>,
     pub(crate) frames: Vec<Frame>,
     pub(crate) gravity: Vector3<f64>,
+    /// Rotor inertia of each velocity coordinate (length nv), kg·m² or kg: see
+    /// [`Model::armature`].
+    pub(crate) armature: Vec<f64>,
     pub(crate) warnings: Vec<Warning>,
 }
 
@@ -236,6 +239,63 @@ impl Model {
         self.gravity = gravity;
     }
 
+    /// Rotor inertia (armature) of each velocity coordinate, in DOF order (length nv): kg·m²
+    /// for a rotation, kg for a translation. It is the inertia of a geared motor's rotor seen
+    /// through its gearbox (rotor inertia times the gear ratio squared), the usual model of
+    /// Pinocchio's `model.armature` and MuJoCo's `armature`: it adds to M's diagonal
+    /// (`M = M_bodies + diag(armature)`), so RNEA adds `armature · q̈`, ABA adds it to each
+    /// joint's pivot, and the kinetic energy has the rotors' `½ armature · q̇²`. Zero unless set
+    /// with [`Model::set_armature`].
+    pub fn armature(&self) -> &[f64] {
+        &self.armature
+    }
+
+    /// Sets the rotor inertia of every velocity coordinate (length nv, finite, ≥ 0; kg·m² or
+    /// kg), see [`Model::armature`]. The error names the first joint at fault; the model is
+    /// unchanged then.
+    pub fn set_armature(&mut self, armature: &[f64]) -> Result<(), crate::StateError> {
+        self.check_vector("armature", armature)?;
+        if let Some(dof) = armature.iter().position(|a| *a < 0.0) {
+            return Err(crate::StateError::Negative {
+                what: "armature".to_owned(),
+                joint: self.joints[self.dof_body(dof) - 1].name.clone(),
+                value: armature[dof],
+            });
+        }
+        self.armature.copy_from_slice(armature);
+        Ok(())
+    }
+
+    /// Sets the rotor inertia of joint `joint` (every velocity coordinate it owns) to
+    /// `armature` (finite, ≥ 0; kg·m² or kg), see [`Model::armature`].
+    pub fn set_joint_armature(
+        &mut self,
+        joint: &str,
+        armature: f64,
+    ) -> Result<(), crate::StateError> {
+        let Some(j) = self.joint_index(joint) else {
+            return Err(crate::StateError::UnknownJoint(joint.to_owned()));
+        };
+        if !armature.is_finite() {
+            return Err(crate::StateError::NonFinite {
+                what: "armature".to_owned(),
+                joint: joint.to_owned(),
+            });
+        }
+        if armature < 0.0 {
+            return Err(crate::StateError::Negative {
+                what: "armature".to_owned(),
+                joint: joint.to_owned(),
+                value: armature,
+            });
+        }
+        let body = j + 1;
+        let start = self.idx_v(body);
+        let nv = self.kinds[body].nv();
+        self.armature[start..start + nv].fill(armature);
+        Ok(())
+    }
+
     /// Total mass of the moving bodies, kg (the fixed base is not counted).
     pub fn total_mass(&self) -> f64 {
         self.bodies().map(|i| self.inertias[i].mass).sum()
@@ -273,10 +333,17 @@ impl Model {
             mass[p] += mass[i];
             rotational[p] += rotational[i];
         }
+        // a rotor (armature) gives its own joint inertia whatever the bodies carry
+        let no_armature = |i: usize| {
+            let start = self.idx_v(i);
+            self.armature[start..start + self.kinds[i].nv()]
+                .iter()
+                .all(|a| *a <= 0.0)
+        };
         self.bodies()
             .filter(|&i| {
                 let no_rotation = !self.kinds[i].is_rotational() || rotational[i] <= 0.0;
-                mass[i] <= 0.0 && no_rotation
+                mass[i] <= 0.0 && no_rotation && no_armature(i)
             })
             .map(|i| i - 1)
             .collect()

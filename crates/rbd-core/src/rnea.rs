@@ -8,6 +8,7 @@ use crate::model::Model;
 use crate::spatial::Motion;
 
 /// Joint torques (N·m or N) that give accelerations `a` at state (`q`, `v`); all of length `nv`.
+/// They include the rotors' `armature · a` ([`Model::armature`]).
 pub fn rnea<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], a: &[f64]) -> &'d [f64] {
     check_inputs("rnea", model, data, Some(q), &[("v", v), ("a", a)]);
     newton_euler(model, data, q, Some(v), Some(a));
@@ -84,6 +85,12 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
         if parent != 0 {
             let f = joint_poses[i].act_force(&forces[i]);
             forces[parent] += f;
+        }
+    }
+    // the rotors' torque armature · q̈ (Model::armature: M's diagonal term)
+    if let Some(a) = a {
+        for ((t, armature), a) in tau.iter_mut().zip(&model.armature[..nv]).zip(a) {
+            *t += armature * a;
         }
     }
 }

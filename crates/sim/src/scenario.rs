@@ -14,6 +14,7 @@
 //!   "duration": 2.8,                         // s; default the trajectory's duration
 //!   "methods": ["minimum-norm", "norm-switching:alpha=20", {"name": "damped-torque", "beta": 0.5}],
 //!   "gravity": [0, 0, -9.81],                // default the model's (0, 0, −9.81)
+//!   "armature": 0.1,                         // rotor inertia, kg·m² (or kg): one for all DOF or one per DOF; default 0
 //!   "controller_in_rk4_stages": false,       // default: torque held over each step
 //!   "divergence_torque": 1e9,                // N·m; |τ| beyond it stops the run as diverged
 //!   "joint_limits": "report",                // "ignore" | "report" | "stop" | "saturate"
@@ -113,6 +114,31 @@ pub enum Gain {
     PerRow(Vec<f64>),
 }
 
+/// A per-DOF quantity given as one number for every DOF or as one per DOF.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum PerDof {
+    /// Same value on every DOF.
+    Scalar(f64),
+    /// One value per DOF, in joint order.
+    PerDof(Vec<f64>),
+}
+
+impl PerDof {
+    /// The values for a model of `nv` DOF; an error naming `key` when a list has another
+    /// length.
+    pub fn values(&self, nv: usize, key: &str) -> Result<Vec<f64>, String> {
+        match self {
+            PerDof::Scalar(x) => Ok(vec![*x; nv]),
+            PerDof::PerDof(v) if v.len() == nv => Ok(v.clone()),
+            PerDof::PerDof(v) => Err(format!(
+                "`{key}`: expected one value per DOF ({nv}), found {}",
+                v.len()
+            )),
+        }
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Gains {
@@ -137,6 +163,7 @@ struct File {
     duration: Option<f64>,
     methods: Option<Vec<Value>>,
     gravity: Option<[f64; 3]>,
+    armature: Option<PerDof>,
     #[serde(default)]
     controller_in_rk4_stages: bool,
     divergence_torque: Option<f64>,
@@ -176,6 +203,8 @@ pub struct Scenario {
     pub methods: Vec<Strategy>,
     /// Gravity override, m/s², world frame.
     pub gravity: Option<[f64; 3]>,
+    /// Rotor inertia per DOF (kg·m² or kg; [`rbd_core::Model::armature`]); `None`: none.
+    pub armature: Option<PerDof>,
     /// Re-evaluate the controller in every RK4 stage instead of holding τ over the step.
     pub controller_in_rk4_stages: bool,
     /// |τ| (N·m or N) beyond which a run stops as diverged.
@@ -332,6 +361,17 @@ impl Scenario {
         {
             return Err("`gravity`: every value must be finite".into());
         }
+        let armature_values: &[f64] = match &f.armature {
+            Some(PerDof::Scalar(a)) => std::slice::from_ref(a),
+            Some(PerDof::PerDof(v)) => v,
+            None => &[],
+        };
+        if armature_values
+            .iter()
+            .any(|a| !(a.is_finite() && *a >= 0.0))
+        {
+            return Err("`armature`: every value must be finite and ≥ 0".into());
+        }
         let divergence_torque = f.divergence_torque.unwrap_or(DEFAULT_DIVERGENCE_TORQUE);
         if divergence_torque.is_nan() || divergence_torque <= 0.0 {
             return Err(format!(
@@ -359,6 +399,7 @@ impl Scenario {
             duration,
             methods,
             gravity: f.gravity,
+            armature: f.armature,
             controller_in_rk4_stages: f.controller_in_rk4_stages,
             divergence_torque,
             joint_limits: f.joint_limits.unwrap_or(JointLimitPolicy::Report),

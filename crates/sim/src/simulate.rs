@@ -99,6 +99,12 @@ impl Prepared {
         if let Some(g) = scenario.gravity {
             model.set_gravity(Vector3::from(g));
         }
+        if let Some(armature) = &scenario.armature {
+            let values = armature.values(model.nv(), "armature").map_err(setup)?;
+            model
+                .set_armature(&values)
+                .map_err(|e| setup(format!("`armature`: {e}")))?;
+        }
         // the plant integrates ABA: a joint whose subtree has no inertia makes it undefined
         model
             .check_forward_dynamics()

@@ -41,6 +41,13 @@ pub struct Reference {
     pub total_mass: f64,
     /// Frame of the placement, Jacobians and J̇q̇.
     pub ee_frame: String,
+    /// Rotor inertia per velocity coordinate set in Pinocchio's `model.armature` (absent:
+    /// none).
+    #[serde(default)]
+    pub armature: Option<Vec<f64>>,
+    /// Whether the model has a free-flyer root joint (absent: fixed base).
+    #[serde(default)]
+    pub floating_base: bool,
     /// The reference states.
     pub samples: Vec<Sample>,
 }
@@ -91,12 +98,13 @@ pub struct Sample {
 }
 
 /// The reference files the tests read.
-pub const REFERENCES: [&str; 5] = [
+pub const REFERENCES: [&str; 6] = [
     "planar3.json",
     "planar3_gravity.json",
     "panda_arm.json",
     "panda.json",
     "ur5.json",
+    "panda_arm_armature.json",
 ];
 
 /// Reads `tests/fixtures/<name>` (panics naming the file if it is missing or malformed).
@@ -106,11 +114,16 @@ pub fn load_reference(name: &str) -> Reference {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// The model a reference was computed on, with the reference's gravity.
+/// The model a reference was computed on, with the reference's gravity and armature.
 pub fn reference_model(reference: &Reference) -> rbd_core::Model {
     let path = fixture_path(&format!("urdf/{}", reference.urdf));
     let mut model = rbd_core::Model::from_urdf_file(&path)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     model.set_gravity(reference.gravity.into());
+    if let Some(armature) = &reference.armature {
+        model
+            .set_armature(armature)
+            .unwrap_or_else(|e| panic!("{}: {e}", reference.robot));
+    }
     model
 }

@@ -286,6 +286,7 @@ fn walk(
         joints: Vec::new(),
         frames: Vec::with_capacity(robot.links.len()),
         gravity: DEFAULT_GRAVITY,
+        armature: Vec::new(),
         warnings: Vec::new(),
     };
     // Stack of joints still to walk: (joint, body of its parent link, parent link in that body).
@@ -330,6 +331,7 @@ fn walk(
             }
         }
     }
+    model.armature = vec![0.0; model.nv()];
     model
 }
 
