@@ -85,3 +85,48 @@ fn dynamics_match_pinocchio() {
         }
     }
 }
+
+/// The floating-base and armature files also hold V(q) and `integrate(q, 0.01 v)`.
+#[test]
+fn potential_energy_and_integrate_match_pinocchio() {
+    let mut checked = 0;
+    for name in REFERENCES {
+        let reference = load_reference(name);
+        let model = reference_model(&reference);
+        let mut data = Data::new(&model);
+        for (k, s) in reference.samples.iter().enumerate() {
+            let at = |what: &str| format!("{name} sample {k}: {what}");
+            if let Some(pe) = s.potential_energy {
+                let ours = rbd_core::potential_energy(&model, &mut data, &s.q);
+                assert_close(&at("potential energy"), &[ours], &[pe], REL);
+                checked += 1;
+            }
+            if let Some(q_next) = &s.q_next {
+                let mut ours = vec![0.0; model.nq()];
+                rbd_core::integrate(&model, &s.q, &s.v, 0.01, &mut ours);
+                assert_close(&at("integrate"), &ours, q_next, REL);
+                let mut dv = vec![0.0; model.nv()];
+                rbd_core::difference(&model, &s.q, q_next, &mut dv);
+                let expected: Vec<f64> = s.v.iter().map(|v| 0.01 * v).collect();
+                assert_close(&at("difference"), &dv, &expected, REL);
+            }
+        }
+    }
+    assert_eq!(checked, 4 * 20, "four files carry potential energies");
+}
+
+/// The floating-base files are what they say: nq = nv + 1, the free flyer first.
+#[test]
+fn floating_base_models_have_pinocchio_layout() {
+    for (name, nq, nv) in [
+        ("solo12_floating.json", 19, 18),
+        ("talos_floating.json", 39, 38),
+    ] {
+        let reference = load_reference(name);
+        let model = reference_model(&reference);
+        assert!(model.has_floating_base(), "{name}");
+        assert_eq!((model.nq(), model.nv()), (nq, nv), "{name}");
+        assert_eq!(model.joint_names().next(), Some("root_joint"));
+        assert_eq!(reference.samples[0].q.len(), nq);
+    }
+}

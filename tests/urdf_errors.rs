@@ -172,7 +172,7 @@ fn expectations() -> Vec<(&'static str, Outcome)> {
         ),
         refused!("zero-axis.urdf", K::ZeroAxis(j) if j == "j1", ["j1"]),
         // joint types
-        refused!("floating-joint.urdf", K::UnsupportedJoint { joint, kind } if joint == "j1" && kind == "floating", ["j1", "floating"]),
+        refused!("floating-joint.urdf", K::FloatingJointNotAtRoot { joint, .. } if joint == "j1", ["j1", "floating", "link0"]),
         refused!("planar-joint.urdf", K::UnsupportedJoint { joint, kind } if joint == "j1" && kind == "planar", ["j1", "planar"]),
         refused!("spherical-joint.urdf", K::UnsupportedJoint { joint, kind } if joint == "j1" && kind == "spherical", ["j1", "spherical"]),
         refused!("unknown-joint-type.urdf", K::UnsupportedJoint { joint, kind } if joint == "j1" && kind == "hinge", ["j1", "hinge"]),

@@ -296,7 +296,7 @@ fn orientation_rows_have_an_error(model: &Model, frame: usize, rows: &[TaskRow])
         [] | [_, _, _] => true,
         [axis] => {
             let mut data = Data::new(model);
-            rbd_core::forward_kinematics(model, &mut data, &vec![0.0; model.nv()]);
+            rbd_core::forward_kinematics(model, &mut data, &model.neutral());
             let mut body = model.frames()[frame].body;
             while body != 0 {
                 if model.joints()[body - 1].kind.is_rotational() {

@@ -166,3 +166,19 @@ fn panda_tree_matches_pinocchio() {
 fn ur5_matches_pinocchio() {
     check_robot("ur5");
 }
+
+#[test]
+fn solo12_floating_base_matches_pinocchio() {
+    check_robot("solo12_floating");
+    check_robot("solo12_floating_armature");
+}
+
+#[test]
+fn talos_floating_base_matches_pinocchio() {
+    check_robot("talos_floating");
+}
+
+#[test]
+fn panda_arm_with_armature_matches_pinocchio() {
+    check_robot("panda_arm_armature");
+}

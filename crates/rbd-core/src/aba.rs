@@ -1,9 +1,11 @@
 //! Articulated-body algorithm: forward dynamics q̈ = M⁻¹(τ − C q̇ − g) in O(n).
-//! RBDA Table 7.1, body-frame form. Writes `data.ddq`; allocates nothing.
+//! RBDA Table 7.1, body-frame form: one-DOF joints with scalar pivots, a free flyer (floating
+//! base) with a 6×6 pivot block. Writes `data.ddq`; allocates nothing.
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
 use crate::joint::update_joint_poses;
+use crate::joint::JointKind;
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -61,13 +63,13 @@ pub fn aba<'d>(
 
     // backward pass: articulated inertias and bias forces, each handed to the parent
     for i in model.bodies().rev() {
-        // S = e_k selects one row/column (JointKind::subspace_rows): U = Iᴬ S is column k and
-        // D = Sᵀ Iᴬ S its k-th entry. Every kind so far has one DOF; a multi-DOF joint makes D
-        // an nv×nv block to factor here (and U, u one column and entry per DOF).
         let kind = model.kinds[i];
-        if kind.nv() != 1 {
-            unreachable!("ABA handles one-DOF joints; see crate::joint")
+        if kind == JointKind::FreeFlyer {
+            free_flyer_backward(model, data, i, tau)?;
+            continue;
         }
+        // S = e_k selects one row/column (JointKind::subspace_rows): U = Iᴬ S is column k and
+        // D = Sᵀ Iᴬ S its k-th entry.
         let k = kind.subspace_row(0);
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
         // the rotor (Model::armature) is joint-space inertia: τ = Sᵀ f + armature q̈, so it adds
@@ -98,11 +100,59 @@ pub fn aba<'d>(
         let parent = model.parents[i];
         let a_in = data.joint_poses[i].inv_act_motion(&data.accelerations_gravity[parent])
             + data.aba_bias_accelerations[i];
+        if model.kinds[i] == JointKind::FreeFlyer {
+            // S = I: q̈ = D⁻¹ (u − Uᵀ a), U = Iᴬ symmetric
+            let a = a_in.to_vector6();
+            let ddq = data.aba_block_inverse
+                * (data.aba_block_torque - data.articulated_inertias[i] * a);
+            ddq_out[model.idx_v(i)..][..6].copy_from_slice(ddq.as_slice());
+            data.accelerations_gravity[i] = Motion::from_vector6(&(a + ddq));
+            continue;
+        }
         let ddq = (data.aba_torque[i] - data.aba_u[i].dot(&a_in.to_vector6())) / data.aba_d[i];
         data.accelerations_gravity[i] = a_in + model.kinds[i].motion(&[ddq]);
         ddq_out[model.idx_v(i)] = ddq;
     }
     Ok(&data.ddq)
+}
+
+/// The backward step of a free flyer (S = I₆, body `i`): `U = Iᴬ`, `D = Iᴬ + diag(armature)`
+/// (6×6, inverted by Cholesky), `u = τ − pᴬ`, kept in `data.aba_block_*` (a model has one
+/// free flyer, its root joint). A root's parent is the world and needs nothing; below the root
+/// the parent would receive `Iᴬ − U D⁻¹ Uᵀ` and `pᴬ + Iᵃ c + U D⁻¹ u`.
+fn free_flyer_backward(
+    model: &Model,
+    data: &mut Data,
+    i: usize,
+    tau: &[f64],
+) -> Result<(), DynamicsError> {
+    let dofs = model.idx_v(i)..model.idx_v(i) + 6;
+    let inertia = data.articulated_inertias[i];
+    let mut d = inertia;
+    for (k, armature) in model.armature[dofs.clone()].iter().enumerate() {
+        d[(k, k)] += armature;
+    }
+    let Some(cholesky) = d.cholesky() else {
+        return Err(no_inertia(model, i, d.diagonal().min()));
+    };
+    let pivot = cholesky.l_dirty().diagonal().min();
+    if pivot * pivot <= data.aba_singular_pivot {
+        return Err(no_inertia(model, i, pivot * pivot));
+    }
+    let d_inv = cholesky.inverse();
+    let u = nalgebra::Vector6::from_column_slice(&tau[dofs]) - data.bias_forces[i];
+    data.aba_block_inverse = d_inv;
+    data.aba_block_torque = u;
+    let parent = model.parents[i];
+    if parent != 0 {
+        let c = data.aba_bias_accelerations[i].to_vector6();
+        let ia = inertia - inertia * d_inv * inertia;
+        let pa = data.bias_forces[i] + ia * c + inertia * (d_inv * u);
+        let x = data.joint_poses[i].force_matrix();
+        data.articulated_inertias[parent] += x * ia * x.transpose();
+        data.bias_forces[parent] += x * pa;
+    }
+    Ok(())
 }
 
 /// The error for body `body`'s joint (built only on failure: it allocates the names).

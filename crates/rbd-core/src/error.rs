@@ -140,13 +140,23 @@ pub enum UrdfErrorKind {
     /// A joint type the engine does not support (floating, planar, spherical), or a type word
     /// that URDF does not define.
     #[error(
-        "joint '{joint}': type '{kind}' is not supported (fixed, revolute, continuous and prismatic are)"
+        "joint '{joint}': type '{kind}' is not supported (fixed, revolute, continuous, prismatic and a floating root joint are)"
     )]
     UnsupportedJoint {
         /// Joint name.
         joint: String,
         /// URDF type word.
         kind: String,
+    },
+    /// A `floating` joint that is not the root joint: its parent link is not the root link
+    /// (or welded to it), another moving joint hangs from the root too, or the model was
+    /// asked for a floating base already.
+    #[error("joint '{joint}': a floating joint must be the only moving joint on the root link {why}")]
+    FloatingJointNotAtRoot {
+        /// Joint name.
+        joint: String,
+        /// What is wrong.
+        why: String,
     },
     /// A joint axis of zero length.
     #[error("joint '{0}': <axis xyz> has zero length")]
@@ -448,6 +458,24 @@ pub enum StateError {
         joint: String,
         /// The value given.
         value: f64,
+    },
+    /// A configuration of the wrong length on a model with a floating base (nq ≠ nv).
+    #[error("{what}: expected {expected} values (nq: the floating base's position and quaternion x, y, z, w, then one per joint), found {found}")]
+    ConfigurationLength {
+        /// Which vector.
+        what: String,
+        /// `model.nq()`.
+        expected: usize,
+        /// Length given.
+        found: usize,
+    },
+    /// A floating base whose quaternion `(x, y, z, w)` is (nearly) zero: no rotation.
+    #[error("{what}: the quaternion of joint '{joint}' is zero (q = [x, y, z, qx, qy, qz, qw, …])")]
+    ZeroQuaternion {
+        /// Which vector.
+        what: String,
+        /// The floating joint.
+        joint: String,
     },
     /// A joint name the model does not have.
     #[error("no joint named '{0}' in the model")]

@@ -39,7 +39,7 @@
 //! FK, RNEA, CRBA, the Coriolis matrix and the Jacobians already loop over each joint's
 //! velocity coordinates.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::data::Data;
 use crate::model::Model;
@@ -79,6 +79,11 @@ pub enum JointKind {
     Continuous,
     /// Translation along the joint axis (m).
     Prismatic,
+    /// Six degrees of freedom (a floating base), Pinocchio's `JointModelFreeFlyer`: q is the
+    /// position of the body in its parent (m) then a unit quaternion `x, y, z, w` (nq = 7); v
+    /// the linear velocity of the body origin and the angular velocity, both in the body frame
+    /// (nv = 6, S = I₆). Only a model's root joint has this kind.
+    FreeFlyer,
 }
 
 impl JointKind {
@@ -88,6 +93,7 @@ impl JointKind {
             JointKind::Revolute => "revolute",
             JointKind::Continuous => "continuous",
             JointKind::Prismatic => "prismatic",
+            JointKind::FreeFlyer => "floating",
         }
     }
 
@@ -102,6 +108,7 @@ impl JointKind {
     pub const fn nq(self) -> usize {
         match self {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => 1,
+            JointKind::FreeFlyer => 7,
         }
     }
 
@@ -110,6 +117,7 @@ impl JointKind {
     pub const fn nv(self) -> usize {
         match self {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => 1,
+            JointKind::FreeFlyer => 6,
         }
     }
 
@@ -120,16 +128,17 @@ impl JointKind {
         match self {
             JointKind::Revolute | JointKind::Continuous => &[5],
             JointKind::Prismatic => &[2],
+            JointKind::FreeFlyer => &[0, 1, 2, 3, 4, 5],
         }
     }
 
     /// Row `subspace_rows()[k]`, as an immediate the compiler can see is below 6.
     #[inline(always)]
     pub const fn subspace_row(self, k: usize) -> usize {
-        let _ = k;
         match self {
             JointKind::Revolute | JointKind::Continuous => 5,
             JointKind::Prismatic => 2,
+            JointKind::FreeFlyer => k,
         }
     }
 
@@ -159,6 +168,7 @@ impl JointKind {
                 Pose::new(rotation, tree.translation)
             }
             JointKind::Prismatic => Pose::new(*r, tree.translation + r.column(2) * q[0]),
+            JointKind::FreeFlyer => tree.compose(&free_flyer_pose(q)),
         }
     }
 
@@ -172,6 +182,7 @@ impl JointKind {
                 Motion::new(Vector3::zeros(), Vector3::z())
             }
             JointKind::Prismatic => Motion::new(Vector3::z(), Vector3::zeros()),
+            JointKind::FreeFlyer => unit_motion(k),
         }
     }
 
@@ -179,10 +190,15 @@ impl JointKind {
     /// any joint-space quantity mapped through S, such as `S q̈`).
     #[inline(always)]
     pub fn motion(self, v: &[f64]) -> Motion {
-        let w = Vector3::new(0.0, 0.0, v[0]);
         match self {
-            JointKind::Revolute | JointKind::Continuous => Motion::new(Vector3::zeros(), w),
-            JointKind::Prismatic => Motion::new(w, Vector3::zeros()),
+            JointKind::Revolute | JointKind::Continuous => {
+                Motion::new(Vector3::zeros(), Vector3::new(0.0, 0.0, v[0]))
+            }
+            JointKind::Prismatic => Motion::new(Vector3::new(0.0, 0.0, v[0]), Vector3::zeros()),
+            JointKind::FreeFlyer => Motion::new(
+                Vector3::new(v[0], v[1], v[2]),
+                Vector3::new(v[3], v[4], v[5]),
+            ),
         }
     }
 
@@ -202,6 +218,7 @@ impl JointKind {
         match self {
             JointKind::Revolute | JointKind::Continuous => f.angular.z,
             JointKind::Prismatic => f.linear.z,
+            JointKind::FreeFlyer => force_row(f, k),
         }
     }
 
@@ -223,6 +240,7 @@ impl JointKind {
             }
             // (R l)_z
             JointKind::Prismatic => r.m31 * l.x + r.m32 * l.y + r.m33 * l.z,
+            JointKind::FreeFlyer => force_row(&pose.act_force(f), k),
         }
     }
 
@@ -242,6 +260,7 @@ impl JointKind {
                 Vector3::new(0.0, 0.0, inertia.mass),
                 Vector3::new(h.y, -h.x, 0.0),
             ),
+            JointKind::FreeFlyer => inertia.mul_motion(&unit_motion(k)),
         }
     }
 
@@ -258,6 +277,7 @@ impl JointKind {
                 Motion::new(cross_z(&v.linear), cross_z(&v.angular))
             }
             JointKind::Prismatic => Motion::new(cross_z(&v.angular), Vector3::zeros()),
+            JointKind::FreeFlyer => v.cross_motion(&self.motion(qd)),
         }
     }
 
@@ -274,29 +294,129 @@ impl JointKind {
                 Motion::new(world_m_body.translation.cross(&z), z)
             }
             JointKind::Prismatic => Motion::new(z, Vector3::zeros()),
+            JointKind::FreeFlyer => world_m_body.act_motion(&unit_motion(k)),
         }
     }
 
     /// `qdot = G(q) v`: the rate of the joint's position coordinates for velocity `v`
-    /// (identity for every one-DOF kind; the quaternion rate for a floating joint).
+    /// (identity for every one-DOF kind; for a free flyer `ṗ = R v_lin` and the quaternion
+    /// rate `½ q ⊗ (ω, 0)`).
     #[inline]
     pub fn position_rate(self, q: &[f64], v: &[f64], qdot: &mut [f64]) {
-        let _ = q;
         match self {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => qdot[0] = v[0],
+            JointKind::FreeFlyer => {
+                let rotation = free_flyer_rotation(q);
+                let p_dot = rotation * Vector3::new(v[0], v[1], v[2]);
+                let omega = Quaternion::new(0.0, v[3], v[4], v[5]);
+                let quat_dot = Quaternion::new(q[6], q[3], q[4], q[5]) * omega * 0.5;
+                qdot[..3].copy_from_slice(p_dot.as_slice());
+                qdot[3..7].copy_from_slice(&[quat_dot.i, quat_dot.j, quat_dot.k, quat_dot.w]);
+            }
         }
     }
 
     /// `out = q ⊕ v dt`: the position reached from `q` moving at constant velocity `v` for `dt`
-    /// seconds (`q + v dt` for every one-DOF kind; on the unit sphere for a quaternion).
+    /// seconds (`q + v dt` for every one-DOF kind; for a free flyer `M(q) exp(v dt)` on SE(3),
+    /// as Pinocchio's `integrate`, the quaternion renormalised).
     #[inline]
     pub fn integrate(self, q: &[f64], v: &[f64], dt: f64, out: &mut [f64]) {
         match self {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => {
                 out[0] = q[0] + v[0] * dt;
             }
+            JointKind::FreeFlyer => {
+                let (rotation, translation) = crate::se3::exp6(&self.motion(v).scale(dt));
+                let start = free_flyer_quaternion(q);
+                let p = Vector3::new(q[0], q[1], q[2]) + start * translation;
+                write_free_flyer(&(start * rotation), &p, out);
+            }
         }
     }
+
+    /// `out = q1 ⊖ q0`: the constant velocity that goes from `q0` to `q1` in one second (the
+    /// inverse of [`integrate`](Self::integrate): `q1 − q0` for every one-DOF kind, for a free
+    /// flyer `log(M(q0)⁻¹ M(q1))` with a rotation angle in [0, π], as Pinocchio's
+    /// `difference`). Length nv.
+    #[inline]
+    pub fn difference(self, q0: &[f64], q1: &[f64], out: &mut [f64]) {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => {
+                out[0] = q1[0] - q0[0];
+            }
+            JointKind::FreeFlyer => {
+                let (r0, r1) = (free_flyer_quaternion(q0), free_flyer_quaternion(q1));
+                let dp = Vector3::new(q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2]);
+                let twist = crate::se3::log6(&(r0.inverse() * r1), &(r0.inverse() * dp));
+                out[..6].copy_from_slice(&twist.to_array());
+            }
+        }
+    }
+
+    /// `out = ξ̇`: the rate of the local coordinates ξ of `q = q₀ ⊕ ξ` (length nv) when the joint
+    /// moves at velocity `v`, to the order a fourth-order Runge–Kutta–Munthe-Kaas step needs
+    /// (`v` itself for every one-DOF kind; `dexp⁻¹_ξ v` on SE(3) for a free flyer).
+    #[inline]
+    pub fn local_rate(self, xi: &[f64], v: &[f64], out: &mut [f64]) {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => out[0] = v[0],
+            JointKind::FreeFlyer => {
+                let rate = crate::se3::dexp_inv(&self.motion(xi), &self.motion(v));
+                out[..6].copy_from_slice(&rate.to_array());
+            }
+        }
+    }
+
+    /// The joint's zero configuration (its `nq` coordinates): 0 for every one-DOF kind, the
+    /// origin and the identity quaternion `(0, 0, 0, 1)` for a free flyer (Pinocchio's
+    /// `neutral`).
+    #[inline]
+    pub fn neutral(self, out: &mut [f64]) {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => out[0] = 0.0,
+            JointKind::FreeFlyer => out[..7].copy_from_slice(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]),
+        }
+    }
+}
+
+/// Column `k` of the 6×6 identity as a motion (`[linear; angular]`).
+#[inline(always)]
+fn unit_motion(k: usize) -> Motion {
+    let mut e = nalgebra::Vector6::zeros();
+    e[k] = 1.0;
+    Motion::from_vector6(&e)
+}
+
+/// Component `k` of a force in `[linear; angular]` order.
+#[inline(always)]
+fn force_row(f: &Force, k: usize) -> f64 {
+    if k < 3 { f.linear[k] } else { f.angular[k - 3] }
+}
+
+/// The unit quaternion of a free-flyer configuration `[p; x, y, z, w]`, normalised (a q whose
+/// quaternion drifted off the unit sphere still gives a rotation).
+#[inline]
+fn free_flyer_quaternion(q: &[f64]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]))
+}
+
+/// The rotation matrix of a free-flyer configuration.
+#[inline]
+fn free_flyer_rotation(q: &[f64]) -> Matrix3<f64> {
+    free_flyer_quaternion(q).to_rotation_matrix().into_inner()
+}
+
+/// The placement `parent_M_body` of a free-flyer configuration.
+#[inline]
+fn free_flyer_pose(q: &[f64]) -> Pose {
+    Pose::new(free_flyer_rotation(q), Vector3::new(q[0], q[1], q[2]))
+}
+
+/// Writes a free-flyer configuration `[p; x, y, z, w]`.
+#[inline]
+fn write_free_flyer(rotation: &UnitQuaternion<f64>, p: &Vector3<f64>, out: &mut [f64]) {
+    let r = rotation.quaternion();
+    out[..7].copy_from_slice(&[p.x, p.y, p.z, r.i, r.j, r.k, r.w]);
 }
 
 #[cfg(test)]

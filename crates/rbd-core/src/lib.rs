@@ -1,6 +1,7 @@
 //! # rbd-core
 //!
-//! Rigid-body dynamics of fixed-base robot arms and trees loaded from URDF: forward kinematics,
+//! Rigid-body dynamics of robot arms, trees and floating-base robots (legged, humanoid) loaded
+//! from URDF: forward kinematics,
 //! inverse dynamics (RNEA), the joint-space inertia matrix (CRBA), forward dynamics (ABA, and
 //! CRBA + Cholesky as a cross-check), nonlinear effects, gravity torques, energies and the
 //! Coriolis matrix.
@@ -24,6 +25,7 @@
 #![warn(missing_docs)]
 
 pub mod aba;
+pub mod configuration;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
@@ -34,11 +36,13 @@ pub mod joint;
 pub mod kinematics;
 pub mod model;
 pub mod rnea;
+mod se3;
 mod sincos;
 pub mod spatial;
 pub mod urdf;
 
 pub use aba::aba;
+pub use configuration::{difference, integrate, local_rate};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use data::Data;

@@ -102,6 +102,14 @@ pub struct Model {
     /// Rotor inertia of each velocity coordinate (length nv), kg·m² or kg: see
     /// [`Model::armature`].
     pub(crate) armature: Vec<f64>,
+    /// Per body, the index in q of its joint's first position coordinate (entry 0 unused).
+    pub(crate) idx_qs: Vec<usize>,
+    /// Per body, the index in v of its joint's first velocity coordinate (entry 0 unused).
+    pub(crate) idx_vs: Vec<usize>,
+    /// Per velocity coordinate, the body whose joint owns it.
+    pub(crate) dof_bodies: Vec<usize>,
+    pub(crate) nq: usize,
+    pub(crate) nv: usize,
     pub(crate) warnings: Vec<Warning>,
 }
 
@@ -118,46 +126,86 @@ impl Model {
     /// [`JointKind::nv`]).
     #[inline]
     pub fn nv(&self) -> usize {
-        // every joint kind so far has one velocity coordinate, so nv is the number of moving
-        // bodies; written from the body count, the algorithms' per-body loops (1..nbodies())
-        // prove their joint-space indices in bounds without a check
-        self.parents.len() - 1
+        self.nv
     }
 
     /// Number of position coordinates: the length of q (the sum of the joints'
-    /// [`JointKind::nq`]). Equal to [`nv`](Self::nv) while every joint kind has nq = nv = 1;
-    /// a floating joint (7 coordinates with a quaternion, 6 velocities) would make it larger.
+    /// [`JointKind::nq`]): [`nv`](Self::nv) for a fixed base, nv + 1 with a floating base
+    /// (7 coordinates with a quaternion for its 6 velocities).
     #[inline]
     pub fn nq(&self) -> usize {
-        // every joint kind so far has one position coordinate (see nv)
-        self.parents.len() - 1
+        self.nq
+    }
+
+    /// Whether the root joint is a free flyer ([`JointKind::FreeFlyer`], body 1).
+    #[inline]
+    pub fn has_floating_base(&self) -> bool {
+        self.kinds.get(1) == Some(&JointKind::FreeFlyer)
     }
 
     /// Index in q of the first position coordinate of body `body`'s joint (`body ≥ 1`). The
     /// joint owns `q[idx_q..idx_q + nq]`.
     #[inline(always)]
     pub fn idx_q(&self, body: usize) -> usize {
-        // one coordinate per joint, in body order; a kind with nq ≠ 1 makes this a table the
-        // model build fills from JointKind::nq (see crate::joint)
-        debug_assert!(body >= 1 && self.kinds[body].nq() == 1);
-        body - 1
+        self.idx_qs[body]
     }
 
     /// Index in v (and a, τ, the rows and columns of M) of the first velocity coordinate of
     /// body `body`'s joint (`body ≥ 1`). The joint owns `v[idx_v..idx_v + nv]`.
     #[inline(always)]
     pub fn idx_v(&self, body: usize) -> usize {
-        // as idx_q: a table once a kind has nv ≠ 1
-        debug_assert!(body >= 1 && self.kinds[body].nv() == 1);
-        body - 1
+        self.idx_vs[body]
     }
 
     /// The body whose joint owns velocity coordinate `dof` (< nv): the inverse of
     /// [`idx_v`](Self::idx_v).
     #[inline]
     pub fn dof_body(&self, dof: usize) -> usize {
-        // as idx_v: a table once a kind has nv ≠ 1
-        dof + 1
+        self.dof_bodies[dof]
+    }
+
+    /// The name of the joint that owns velocity coordinate `dof` (< nv), with the coordinate's
+    /// index within the joint when it has several (`root_joint[3]`).
+    pub fn dof_name(&self, dof: usize) -> String {
+        let body = self.dof_body(dof);
+        let joint = &self.joints[body - 1];
+        if joint.kind.nv() == 1 {
+            joint.name.clone()
+        } else {
+            format!("{}[{}]", joint.name, dof - self.idx_v(body))
+        }
+    }
+
+    /// The joint's zero configuration `q₀` (length nq): every joint at 0, a floating base at
+    /// the origin with the identity quaternion (Pinocchio's `neutral`).
+    pub fn neutral(&self) -> Vec<f64> {
+        let mut q = vec![0.0; self.nq];
+        for i in self.bodies() {
+            let kind = self.kinds[i];
+            kind.neutral(&mut q[self.idx_q(i)..][..kind.nq()]);
+        }
+        q
+    }
+
+    /// Fills the index tables (`idx_q`, `idx_v`, `dof_body`, `nq`, `nv`) from the joint kinds,
+    /// in body order; the model build calls it once the bodies are known.
+    pub(crate) fn index_coordinates(&mut self) {
+        let nb = self.parents.len();
+        self.idx_qs = vec![0; nb];
+        self.idx_vs = vec![0; nb];
+        self.dof_bodies.clear();
+        let (mut nq, mut nv) = (0, 0);
+        for i in 1..nb {
+            let kind = self.kinds[i];
+            self.idx_qs[i] = nq;
+            self.idx_vs[i] = nv;
+            nq += kind.nq();
+            nv += kind.nv();
+            self.dof_bodies.extend(std::iter::repeat_n(i, kind.nv()));
+        }
+        self.nq = nq;
+        self.nv = nv;
+        self.armature = vec![0.0; nv];
     }
 
     /// Kind of body `body`'s joint (`body ≥ 1`; the entry of the fixed base is a placeholder).
@@ -315,7 +363,7 @@ impl Model {
         body == ancestor
     }
 
-    /// The joints (DOF indices, in DOF order) whose subtree — the body they move and every body
+    /// The joints (indices into [`Model::joints`], in joint order) whose subtree — the body they move and every body
     /// below it — has no inertia along the joint's motion at any configuration: no mass and no
     /// rotational inertia for a revolute joint, no mass for a prismatic one. Each gives M a zero
     /// row and column, so M⁻¹ and forward dynamics are undefined; the loader warns about each
@@ -372,8 +420,45 @@ impl Model {
         if let Some(j) = x.iter().position(|x| !x.is_finite()) {
             return Err(crate::StateError::NonFinite {
                 what: what.to_owned(),
-                joint: self.joints[j].name.clone(),
+                joint: self.dof_name(j),
             });
+        }
+        Ok(())
+    }
+
+    /// Checks that a configuration has `nq()` finite entries and that a floating base's
+    /// quaternion is not zero (it is normalised where it is read); `what` names it in the
+    /// error.
+    pub fn check_configuration(&self, what: &str, q: &[f64]) -> Result<(), crate::StateError> {
+        if q.len() != self.nq() && self.nq() == self.nv() {
+            return self.check_vector(what, q);
+        }
+        if q.len() != self.nq() {
+            return Err(crate::StateError::ConfigurationLength {
+                what: what.to_owned(),
+                expected: self.nq(),
+                found: q.len(),
+            });
+        }
+        for i in self.bodies() {
+            let kind = self.kinds[i];
+            let coordinates = &q[self.idx_q(i)..][..kind.nq()];
+            let name = || self.joints[i - 1].name.clone();
+            if coordinates.iter().any(|x| !x.is_finite()) {
+                return Err(crate::StateError::NonFinite {
+                    what: what.to_owned(),
+                    joint: name(),
+                });
+            }
+            if kind == JointKind::FreeFlyer {
+                let norm = coordinates[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+                if !(norm > 1e-6) {
+                    return Err(crate::StateError::ZeroQuaternion {
+                        what: what.to_owned(),
+                        joint: name(),
+                    });
+                }
+            }
         }
         Ok(())
     }

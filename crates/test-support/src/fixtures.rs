@@ -76,6 +76,12 @@ pub struct Sample {
     pub ddq_aba: Vec<f64>,
     /// `computeKineticEnergy(q, v)`.
     pub kinetic_energy: f64,
+    /// `computePotentialEnergy(q)` (only in the floating-base and armature files).
+    #[serde(default)]
+    pub potential_energy: Option<f64>,
+    /// `integrate(q, 0.01 v)` (only in the floating-base and armature files).
+    #[serde(default)]
+    pub q_next: Option<Vec<f64>>,
     /// Rotation of `ee_frame` in world.
     pub ee_rotation: Vec<Vec<f64>>,
     /// Origin of `ee_frame` in world, m.
@@ -98,13 +104,16 @@ pub struct Sample {
 }
 
 /// The reference files the tests read.
-pub const REFERENCES: [&str; 6] = [
+pub const REFERENCES: [&str; 9] = [
     "planar3.json",
     "planar3_gravity.json",
     "panda_arm.json",
     "panda.json",
     "ur5.json",
     "panda_arm_armature.json",
+    "solo12_floating.json",
+    "solo12_floating_armature.json",
+    "talos_floating.json",
 ];
 
 /// Reads `tests/fixtures/<name>` (panics naming the file if it is missing or malformed).
@@ -114,10 +123,15 @@ pub fn load_reference(name: &str) -> Reference {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// The model a reference was computed on, with the reference's gravity and armature.
+/// The model a reference was computed on, with the reference's gravity, armature and floating
+/// base, in Pinocchio's joint order.
 pub fn reference_model(reference: &Reference) -> rbd_core::Model {
     let path = fixture_path(&format!("urdf/{}", reference.urdf));
-    let mut model = rbd_core::Model::from_urdf_file(&path)
+    // Pinocchio's sibling order (the file order of every fixed-base fixture, not of TALOS)
+    let options = rbd_core::LoadOptions::default()
+        .with_joint_order(rbd_core::JointOrder::Pinocchio)
+        .with_floating_base(reference.floating_base);
+    let mut model = rbd_core::Model::from_urdf_file_with(&path, options)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     model.set_gravity(reference.gravity.into());
     if let Some(armature) = &reference.armature {

@@ -231,3 +231,34 @@ pub fn random_state(model: &rbd_core::Model, rng: &mut Rng) -> (Vec<f64>, Vec<f6
     let v = (0..model.nv()).map(|_| rng.uniform(-2.0, 2.0)).collect();
     (q, v)
 }
+
+/// A random model (chain or tree) on a floating base ([`rbd_core::LoadOptions::floating_base`])
+/// with a random state: the base anywhere in [−2, 2]³ m with a random orientation (a unit
+/// quaternion), joints, v and a in [−2, 2]. The base link gets a mass of 3 kg with an inertia
+/// off its origin (a free body of point masses alone could not turn about their line).
+pub fn floating_model_and_state(
+    links: std::ops::Range<usize>,
+    tree: bool,
+) -> impl Strategy<Value = (rbd_core::Model, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    random_links(links, tree).prop_flat_map(|links| {
+        let options = rbd_core::LoadOptions::default().with_floating_base(true);
+        let text = urdf(&links).replacen(
+            "<link name=\"l0\"/>",
+            "<link name=\"l0\"><inertial><origin xyz=\"0.1 -0.05 0.02\" rpy=\"0.3 0.1 -0.2\"/>\
+             <mass value=\"3\"/><inertia ixx=\"0.04\" ixy=\"0\" ixz=\"0\" iyy=\"0.03\" iyz=\"0\" \
+             izz=\"0.05\"/></inertial></link>",
+            1,
+        );
+        let model = rbd_core::Model::from_urdf_str_with(&text, options).expect("URDF loads");
+        let (nq, nv) = (model.nq(), model.nv());
+        let q = prop::collection::vec(-2.0..2.0f64, nq).prop_map(|mut q| {
+            // a quaternion drawn in the 4-cube, kept away from zero, then normalised
+            q[6] = if q[6] >= 0.0 { q[6] + 0.5 } else { q[6] - 0.5 };
+            let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+            q[3..7].iter_mut().for_each(|x| *x /= norm);
+            q
+        });
+        let state = prop::collection::vec(-2.0..2.0f64, nv);
+        (Just(model), q, state.clone(), state)
+    })
+}

@@ -10,7 +10,7 @@ use super::parse::{Parsed, parse_urdf};
 use super::validate::{link_inertia, movable_joint, pose};
 use super::{Errors, JointOrder, LoadOptions, MAX_LINKS};
 use crate::error::{UrdfErrorKind, Warning};
-use crate::model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, Model};
+use crate::model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, JointLimits, Model};
 use crate::spatial::{Inertia, Pose};
 
 /// Index of each name; the names given more than once.
@@ -74,7 +74,11 @@ pub(super) fn build(text: &str, options: LoadOptions) -> Result<Model, Errors> {
     let Some(tree) = tree.filter(|_| errors.is_empty()) else {
         return Err(errors);
     };
-    let mut model = walk(robot, &tree, &link_inertias, joints);
+    check_floating_joints(robot, &tree, &joints, options, &mut errors);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let mut model = walk(robot, &tree, &link_inertias, joints, options.floating_base);
 
     // A joint whose whole subtree has no inertia gives M a zero row.
     for j in model.joints_without_inertia() {
@@ -243,6 +247,43 @@ fn validate(
     (inertias, joints)
 }
 
+/// A `floating` joint is a floating base: the one moving joint on the root link (or a link
+/// welded to it), and not on a model that gets a floating base from [`LoadOptions`] already.
+/// Anywhere else it would be a 6-DOF joint inside the tree, which the engine does not model.
+fn check_floating_joints(
+    robot: &urdf_rs::Robot,
+    tree: &Tree<'_>,
+    joints: &[(Pose, Option<Joint>)],
+    options: LoadOptions,
+    errors: &mut Errors,
+) {
+    let on_base = |j: usize| tree.welded_to_base[tree.link_index[robot.joints[j].parent.link.as_str()]];
+    let moving_on_base = (0..joints.len())
+        .filter(|&j| joints[j].1.is_some() && on_base(j))
+        .count();
+    for (j, (_, joint)) in joints.iter().enumerate() {
+        let Some(joint) = joint.as_ref().filter(|j| j.kind == JointKind::FreeFlyer) else {
+            continue;
+        };
+        let why = if !on_base(j) {
+            format!(
+                "(its parent '{}' moves: 6-DOF joints inside the tree are not supported)",
+                robot.joints[j].parent.link
+            )
+        } else if options.floating_base {
+            "(the model was loaded with a floating base already: load it without one)".to_owned()
+        } else if moving_on_base > 1 {
+            "(another moving joint hangs from the root link too)".to_owned()
+        } else {
+            continue;
+        };
+        errors.push(UrdfErrorKind::FloatingJointNotAtRoot {
+            joint: joint.name.clone(),
+            why,
+        });
+    }
+}
+
 /// Per link, its extent for [`inertia_tolerance`](super::inertia_tolerance): the largest
 /// distance from its origin to its centre of mass or to a joint attached to it (m).
 fn link_sizes(robot: &urdf_rs::Robot, link_index: Option<&HashMap<&str, usize>>) -> Vec<f64> {
@@ -276,6 +317,7 @@ fn walk(
     tree: &Tree<'_>,
     link_inertias: &[Inertia],
     mut joints: Vec<(Pose, Option<Joint>)>,
+    floating_base: bool,
 ) -> Model {
     let mut model = Model {
         name: robot.name.clone(),
@@ -287,6 +329,11 @@ fn walk(
         frames: Vec::with_capacity(robot.links.len()),
         gravity: DEFAULT_GRAVITY,
         armature: Vec::new(),
+        idx_qs: Vec::new(),
+        idx_vs: Vec::new(),
+        dof_bodies: Vec::new(),
+        nq: 0,
+        nv: 0,
         warnings: Vec::new(),
     };
     // Stack of joints still to walk: (joint, body of its parent link, parent link in that body).
@@ -308,7 +355,26 @@ fn walk(
             stack.push((j, body, placement));
         }
     };
-    visit_link(&mut model, &mut stack, tree.root, 0, Pose::IDENTITY);
+    // A floating base is body 1, a free flyer between the world and the root link (named
+    // `root_joint`, as Pinocchio names it); the root link and its welded links then move.
+    let root_body = if floating_base {
+        model.parents.push(0);
+        model.joint_placements.push(Pose::IDENTITY);
+        model.kinds.push(JointKind::FreeFlyer);
+        model.inertias.push(Inertia::ZERO);
+        model.joints.push(Joint {
+            name: ROOT_JOINT.to_owned(),
+            kind: JointKind::FreeFlyer,
+            child_link: robot.links[tree.root].name.clone(),
+            axis: Vector3::z(),
+            limits: JointLimits::NONE,
+            mimic: None,
+        });
+        1
+    } else {
+        0
+    };
+    visit_link(&mut model, &mut stack, tree.root, root_body, Pose::IDENTITY);
     while let Some((j, parent_body, parent_placement)) = stack.pop() {
         let child = tree.link_index[robot.joints[j].child.link.as_str()];
         let (origin, movable) = &mut joints[j];
@@ -331,9 +397,12 @@ fn walk(
             }
         }
     }
-    model.armature = vec![0.0; model.nv()];
+    model.index_coordinates();
     model
 }
+
+/// Name of the free-flyer joint [`LoadOptions::floating_base`] adds (Pinocchio's).
+pub const ROOT_JOINT: &str = "root_joint";
 
 /// A rotation taking the z axis onto the unit vector `axis`, orthonormal to rounding.
 fn rotation_z_to(axis: &Vector3<f64>) -> Matrix3<f64> {

@@ -25,6 +25,7 @@ use std::path::Path;
 use crate::error::{UrdfError, UrdfErrorKind};
 use crate::model::Model;
 
+pub use build::ROOT_JOINT;
 pub use validate::inertia_tolerance;
 
 /// Links accepted in one URDF.
@@ -71,12 +72,24 @@ pub enum JointOrder {
 pub struct LoadOptions {
     /// The order of sibling joints; [`JointOrder::File`] by default.
     pub joint_order: JointOrder,
+    /// Add a 6-DOF free-flyer joint named `root_joint` between the world and the root link
+    /// (Pinocchio's `buildModelFromUrdf(path, JointModelFreeFlyer())`): q gains 7 leading
+    /// coordinates (position, m, then a unit quaternion x, y, z, w) and v 6 (linear and
+    /// angular velocity of the base in the base frame). `false` by default: the root link is
+    /// fixed to the world (unless the URDF's root joint is `floating`).
+    pub floating_base: bool,
 }
 
 impl LoadOptions {
     /// These options with the sibling joint order `order`.
     pub fn with_joint_order(mut self, order: JointOrder) -> Self {
         self.joint_order = order;
+        self
+    }
+
+    /// These options with a floating base (`true`) or the root link fixed (`false`).
+    pub fn with_floating_base(mut self, floating_base: bool) -> Self {
+        self.floating_base = floating_base;
         self
     }
 }

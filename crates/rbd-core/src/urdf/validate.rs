@@ -24,7 +24,18 @@ pub(super) fn movable_joint(
         T::Revolute => JointKind::Revolute,
         T::Continuous => JointKind::Continuous,
         T::Prismatic => JointKind::Prismatic,
-        T::Floating | T::Planar | T::Spherical => {
+        // six DOF, no axis and no limits; the tree check keeps it to the root (build.rs)
+        T::Floating => {
+            return Ok(Some(Joint {
+                name: joint.name.clone(),
+                kind: JointKind::FreeFlyer,
+                child_link: joint.child.link.clone(),
+                axis: Vector3::z(),
+                limits: JointLimits::NONE,
+                mimic: None,
+            }));
+        }
+        T::Planar | T::Spherical => {
             return Err(UrdfErrorKind::UnsupportedJoint {
                 joint: joint.name.clone(),
                 kind: format!("{:?}", joint.joint_type).to_lowercase(),
