@@ -1,13 +1,16 @@
 //! A counting global allocator proves that the dynamics algorithms allocate nothing once
-//! `Data::new` has sized the buffers.
+//! `Data::new` has sized the buffers, on fixed and floating bases (with armature), and so do
+//! `integrate`, `difference` and the RK4 step on the manifold.
 
 mod common;
 
 use rbd_core::{
-    Data, Model, aba, coriolis_matrix, crba, forward_dynamics_cholesky, forward_kinematics,
-    forward_kinematics_acceleration, forward_kinematics_velocity, frame_placement, gravity_torque,
-    kinetic_energy, nonlinear_effects, potential_energy, rnea,
+    Data, LoadOptions, Model, aba, coriolis_matrix, crba, difference, forward_dynamics_cholesky,
+    forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
+    frame_placement, gravity_torque, integrate, kinetic_energy, nonlinear_effects,
+    potential_energy, rnea,
 };
+use rbd_sim::Rk4;
 use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 
 #[global_allocator]
@@ -21,11 +24,26 @@ fn the_counter_sees_allocations() {
 
 #[test]
 fn dynamics_allocate_nothing() {
-    for file in ["panda_arm.urdf", "panda.urdf", "planar3.urdf"] {
-        let model = Model::from_urdf_file(common::robot_path(file)).unwrap();
+    for (file, floating) in [
+        ("panda_arm.urdf", false),
+        ("panda.urdf", false),
+        ("planar3.urdf", false),
+        ("solo12.urdf", true),
+        ("talos_reduced.urdf", true),
+    ] {
+        let options = LoadOptions::default().with_floating_base(floating);
+        let mut model = Model::from_urdf_file_with(common::robot_path(file), options).unwrap();
+        model.set_armature(&vec![0.01; model.nv()]).unwrap();
         let mut data = Data::new(&model);
         let n = model.nv();
-        let q: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
+        let mut q = model.neutral();
+        // past the floating base's position and quaternion, if any
+        let base = if floating { 7 } else { 0 };
+        for (i, x) in q.iter_mut().enumerate().skip(base) {
+            *x = 0.1 * i as f64;
+        }
+        let mut q_next = vec![0.0; model.nq()];
+        let mut dq = vec![0.0; n];
         let v: Vec<f64> = (0..n).map(|i| 0.5 - 0.1 * i as f64).collect();
         let a: Vec<f64> = (0..n).map(|i| 0.2 * i as f64 - 0.3).collect();
         let ee = model.frames().len() - 1;
@@ -70,6 +88,18 @@ fn dynamics_allocate_nothing() {
             std::hint::black_box(
                 kinetic_energy(&model, d, &q, &v) + potential_energy(&model, d, &q),
             );
+        });
+        check("integrate, difference", &mut |_| {
+            integrate(&model, &q, &v, 0.01, &mut q_next);
+            difference(&model, &q, &q_next, &mut dq);
+        });
+        let mut rk4 = Rk4::for_model(&model);
+        let (mut q1, mut v1) = (q.clone(), v.clone());
+        let tau = vec![0.0; n];
+        check("Rk4::step_on with ABA", &mut |d| {
+            rk4.step_on(&model, 0.0, 1e-3, &mut q1, &mut v1, |_, q, v, out| {
+                out.copy_from_slice(aba(&model, d, q, v, &tau).unwrap());
+            });
         });
     }
 }

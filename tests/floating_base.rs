@@ -75,7 +75,9 @@ fn check_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
             skew_sum.push(mdot(i, j) - 2.0 * c[(i, j)] + mdot(j, i) - 2.0 * c[(j, i)]);
         }
     }
-    let c_norm = mat_rows(c.as_ref()).iter().fold(1.0f64, |a, x| a.max(x.abs()));
+    let c_norm = mat_rows(c.as_ref())
+        .iter()
+        .fold(1.0f64, |a, x| a.max(x.abs()));
     assert_close("Ṁ − 2C skew", &skew_sum, &vec![0.0; n * n], 1e-6 * c_norm);
 
     let vmv: f64 = (0..n)
@@ -173,8 +175,14 @@ fn jacobian_is_the_derivative_along_the_manifold() {
         let frame = frame_id(&model, foot).unwrap();
         forward_kinematics(&model, &mut data, &q);
         let mut j = Mat::<f64>::zeros(6, n);
-        frame_jacobian(&model, &data, frame, ReferenceFrame::LocalWorldAligned, j.as_mut())
-            .unwrap();
+        frame_jacobian(
+            &model,
+            &data,
+            frame,
+            ReferenceFrame::LocalWorldAligned,
+            j.as_mut(),
+        )
+        .unwrap();
         let jv: Vec<f64> = (0..3)
             .map(|r| (0..n).map(|c| j[(r, c)] * v[c]).sum())
             .collect();
@@ -213,8 +221,13 @@ fn a_floating_root_joint_in_the_urdf_is_a_floating_base() {
 
     // a floating joint plus the option, or a second moving joint on the root, is refused
     let options = LoadOptions::default().with_floating_base(true);
-    let err = Model::from_urdf_str_with(&with_world, options).unwrap_err().to_string();
-    assert!(err.contains("base_free") && err.contains("floating base already"), "{err}");
+    let err = Model::from_urdf_str_with(&with_world, options)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("base_free") && err.contains("floating base already"),
+        "{err}"
+    );
     let two = with_world.replacen(
         "<link name=\"world\"/>",
         "<link name=\"world\"/><link name=\"pole\"><inertial><mass value=\"1\"/>\
@@ -223,7 +236,10 @@ fn a_floating_root_joint_in_the_urdf_is_a_floating_base() {
         1,
     );
     let err = Model::from_urdf_str(&two).unwrap_err().to_string();
-    assert!(err.contains("base_free") && err.contains("another moving joint"), "{err}");
+    assert!(
+        err.contains("base_free") && err.contains("another moving joint"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -232,8 +248,14 @@ fn configurations_are_checked_with_their_own_length_and_quaternion() {
     let mut q = model.neutral();
     assert_eq!(q[..7], [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
     model.check_configuration("q", &q).unwrap();
-    let err = model.check_configuration("q", &q[..18]).unwrap_err().to_string();
-    assert!(err.contains("expected 19") && err.contains("quaternion"), "{err}");
+    let err = model
+        .check_configuration("q", &q[..18])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("expected 19") && err.contains("quaternion"),
+        "{err}"
+    );
     q[3..7].fill(0.0);
     let err = model.check_configuration("q", &q).unwrap_err().to_string();
     assert!(err.contains("root_joint") && err.contains("zero"), "{err}");

@@ -47,8 +47,11 @@ fn pinocchio_order_gives_the_fixture_order_of_every_fixture() {
     for name in REFERENCES {
         let reference = load_reference(name);
         let path = fixture_path(&format!("urdf/{}", reference.urdf));
-        let model =
-            Model::from_urdf_file_with(&path, pinocchio_order()).unwrap_or_else(|e| panic!("{e}"));
+        let model = Model::from_urdf_file_with(
+            &path,
+            pinocchio_order().with_floating_base(reference.floating_base),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
         let names: Vec<&str> = model.joint_names().collect();
         assert_eq!(names, reference.joint_names, "{name}");
     }

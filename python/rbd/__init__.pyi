@@ -57,11 +57,14 @@ class Model:
     """Immutable robot model loaded from URDF. Picklable (the URDF text, gravity and armature travel)."""
 
     @staticmethod
-    def from_urdf(path: str | os.PathLike[str], joint_order: _JointOrder = "file") -> Model:
+    def from_urdf(path: str | os.PathLike[str], joint_order: _JointOrder = "file",
+                  floating_base: bool = False) -> Model:
         """Loads a URDF file; raises UrdfError naming the file and element at fault.
-        joint_order: "file" (siblings in file order) or "pinocchio" (siblings by name)."""
+        joint_order: "file" (siblings in file order) or "pinocchio" (siblings by name).
+        floating_base: add a free-flyer root joint (q = [p, quat x y z w, joints], nq = nv + 1)."""
     @staticmethod
-    def from_urdf_string(text: str, joint_order: _JointOrder = "file") -> Model:
+    def from_urdf_string(text: str, joint_order: _JointOrder = "file",
+                         floating_base: bool = False) -> Model:
         """Loads a URDF from its text; raises UrdfError."""
     def with_gravity(self, g: Sequence[float]) -> Model:
         """A copy with gravity g (world coordinates, m/s²)."""
@@ -70,6 +73,12 @@ class Model:
         coordinate (nv,): added to M's diagonal, as Pinocchio's model.armature."""
     def create_data(self) -> Data:
         """Work buffers sized for this model."""
+    def neutral(self) -> _Array:
+        """The zero configuration (nq,): a floating base at the origin, quaternion (0, 0, 0, 1)."""
+    def integrate(self, q: _ArrayLike, v: _ArrayLike, dt: float = 1.0) -> _Array:
+        """q ⊕ v dt (nq,), on the manifold for a floating base (pin.integrate)."""
+    def difference(self, q0: _ArrayLike, q1: _ArrayLike) -> _Array:
+        """q1 ⊖ q0 (nv,): the velocity that takes q0 to q1 in one second (pin.difference)."""
     @property
     def name(self) -> str: ...
     @property
@@ -89,6 +98,9 @@ class Model:
     @property
     def gravity(self) -> _Array:
         """Gravity, world coordinates, m/s², shape (3,)."""
+    @property
+    def floating_base(self) -> bool:
+        """Whether the root joint is a free flyer (nq = nv + 1)."""
     @property
     def armature(self) -> _Array:
         """Rotor inertia per velocity coordinate, kg·m² or kg, shape (nv,)."""

@@ -42,13 +42,14 @@ impl Controller {
     ) -> PyResult<Self> {
         let engine = &model.bind(py).get().inner;
         let n = engine.nv();
-        let q0 = scenario.q0.clone().unwrap_or_else(|| vec![0.0; n]);
+        let q0 = scenario.q0.clone().unwrap_or_else(|| engine.neutral());
         let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
-        for (key, x) in [("q0", &q0), ("v0", &v0)] {
-            engine
-                .check_vector(key, x)
-                .map_err(|e| PyValueError::new_err(format!("`{key}`: {e}")))?;
-        }
+        engine
+            .check_configuration("q0", &q0)
+            .map_err(|e| PyValueError::new_err(format!("`q0`: {e}")))?;
+        engine
+            .check_vector("v0", &v0)
+            .map_err(|e| PyValueError::new_err(format!("`v0`: {e}")))?;
         let setup = |e: rbd_jacobian::JacobianError| {
             PyValueError::new_err(format!("`tip_frame`/`task`: {e}"))
         };
@@ -150,6 +151,17 @@ impl Controller {
         let model = Model::load(&scenario.urdf, rbd_core::JointOrder::File)?;
         let model = match scenario.gravity {
             Some(g) => model.with_gravity_of(g)?,
+            None => model,
+        };
+        let model = match &scenario.armature {
+            Some(armature) => {
+                let values = armature
+                    .values(model.nv(), "armature")
+                    .map_err(|e| ScenarioError::new_err(format!("{file}: {e}")))?;
+                model
+                    .with_armature_of(&values)
+                    .map_err(|e| ScenarioError::new_err(format!("{file}: `armature`: {e}")))?
+            }
             None => model,
         };
         model

@@ -40,28 +40,32 @@ pub struct Model {
     urdf: String,
     /// Where it came from: the file path or `<string>`.
     source: String,
-    /// The sibling joint order it was loaded with, kept for pickling.
-    order: JointOrder,
+    /// The sibling joint order and floating base it was loaded with, kept for pickling.
+    options: LoadOptions,
 }
 
 impl Model {
-    fn new(inner: rbd_core::Model, urdf: String, source: String, order: JointOrder) -> Self {
+    fn new(inner: rbd_core::Model, urdf: String, source: String, options: LoadOptions) -> Self {
         Model {
             inner,
             urdf,
             source,
-            order,
+            options,
         }
     }
 
     /// Loads a URDF file with the sibling joint order `order`, keeping its text for pickling.
     pub(crate) fn load(path: &std::path::Path, order: JointOrder) -> PyResult<Self> {
-        let options = LoadOptions::default().with_joint_order(order);
+        Model::load_with(path, LoadOptions::default().with_joint_order(order))
+    }
+
+    /// Loads a URDF file with `options`, keeping its text for pickling.
+    pub(crate) fn load_with(path: &std::path::Path, options: LoadOptions) -> PyResult<Self> {
         let inner = rbd_core::Model::from_urdf_file_with(path, options).map_err(urdf_error)?;
         // the loader read the file; a second read keeps the text for pickling
         let urdf = std::fs::read_to_string(path)
             .map_err(|e| UrdfError::new_err(format!("{}: {e}", path.display())))?;
-        Ok(Model::new(inner, urdf, path.display().to_string(), order))
+        Ok(Model::new(inner, urdf, path.display().to_string(), options))
     }
 
     /// A copy with gravity `g` (world coordinates, m/s²).
@@ -76,7 +80,21 @@ impl Model {
             inner,
             self.urdf.clone(),
             self.source.clone(),
-            self.order,
+            self.options,
+        ))
+    }
+
+    /// A copy with rotor inertia `armature` (nv values, kg·m² or kg).
+    pub(crate) fn with_armature_of(&self, armature: &[f64]) -> PyResult<Self> {
+        let mut inner = self.inner.clone();
+        inner
+            .set_armature(armature)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Model::new(
+            inner,
+            self.urdf.clone(),
+            self.source.clone(),
+            self.options,
         ))
     }
 
@@ -110,8 +128,9 @@ impl Model {
     }
 }
 
-/// What a pickled `Model` holds: URDF text, source label, gravity, joint order, armature.
-type PickleState = (String, String, [f64; 3], &'static str, Vec<f64>);
+/// What a pickled `Model` holds: URDF text, source label, gravity, joint order, armature,
+/// floating base.
+type PickleState = (String, String, [f64; 3], &'static str, Vec<f64>, bool);
 
 fn urdf_error(e: rbd_core::UrdfError) -> PyErr {
     UrdfError::new_err(e.to_string())
@@ -124,24 +143,34 @@ impl Model {
     /// `joint_order`: `"file"` (default: siblings in the order of the file) or `"pinocchio"`
     /// (siblings by joint name, as Pinocchio orders them, so that q, v and tau are
     /// interchangeable with Pinocchio's). Either way depth-first.
+    ///
+    /// `floating_base=True` adds a 6-DOF free-flyer root joint `root_joint` (Pinocchio's
+    /// `buildModelFromUrdf(path, pin.JointModelFreeFlyer())`): q then has nq = nv + 1 entries,
+    /// the base position (m) and quaternion x, y, z, w first; v the base's linear and angular
+    /// velocity in the base frame first.
     #[staticmethod]
-    #[pyo3(signature = (path, joint_order="file"))]
-    fn from_urdf(path: PathBuf, joint_order: &str) -> PyResult<Self> {
-        Model::load(&path, self::joint_order(joint_order)?)
+    #[pyo3(signature = (path, joint_order="file", floating_base=false))]
+    fn from_urdf(path: PathBuf, joint_order: &str, floating_base: bool) -> PyResult<Self> {
+        let options = LoadOptions::default()
+            .with_joint_order(self::joint_order(joint_order)?)
+            .with_floating_base(floating_base);
+        Model::load_with(&path, options)
     }
 
-    /// Loads a URDF from its text. Raises `rbd.UrdfError`. `joint_order` as in `from_urdf`.
+    /// Loads a URDF from its text. Raises `rbd.UrdfError`. `joint_order` and `floating_base`
+    /// as in `from_urdf`.
     #[staticmethod]
-    #[pyo3(signature = (text, joint_order="file"))]
-    fn from_urdf_string(text: &str, joint_order: &str) -> PyResult<Self> {
-        let order = self::joint_order(joint_order)?;
-        let options = LoadOptions::default().with_joint_order(order);
+    #[pyo3(signature = (text, joint_order="file", floating_base=false))]
+    fn from_urdf_string(text: &str, joint_order: &str, floating_base: bool) -> PyResult<Self> {
+        let options = LoadOptions::default()
+            .with_joint_order(self::joint_order(joint_order)?)
+            .with_floating_base(floating_base);
         let inner = rbd_core::Model::from_urdf_str_with(text, options).map_err(urdf_error)?;
         Ok(Model::new(
             inner,
             text.to_owned(),
             "<string>".to_owned(),
-            order,
+            options,
         ))
     }
 
@@ -153,15 +182,17 @@ impl Model {
         gravity: [f64; 3],
         joint_order: &str,
         armature: Vec<f64>,
+        floating_base: bool,
     ) -> PyResult<Self> {
-        let order = self::joint_order(joint_order)?;
-        let options = LoadOptions::default().with_joint_order(order);
+        let options = LoadOptions::default()
+            .with_joint_order(self::joint_order(joint_order)?)
+            .with_floating_base(floating_base);
         let mut inner = rbd_core::Model::from_urdf_str_with(urdf, options).map_err(urdf_error)?;
         inner.set_gravity(gravity.into());
         inner
             .set_armature(&armature)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(Model::new(inner, urdf.to_owned(), source, order))
+        Ok(Model::new(inner, urdf.to_owned(), source, options))
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, PickleState)> {
@@ -174,8 +205,9 @@ impl Model {
                 this.urdf.clone(),
                 this.source.clone(),
                 [g.x, g.y, g.z],
-                joint_order_name(this.order),
+                joint_order_name(this.options.joint_order),
                 this.inner.armature().to_vec(),
+                this.options.floating_base,
             ),
         ))
     }
@@ -195,16 +227,7 @@ impl Model {
                 PyValueError::new_err("armature: expected a number or a sequence of nv numbers")
             })?,
         };
-        let mut inner = self.inner.clone();
-        inner
-            .set_armature(&values)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(Model::new(
-            inner,
-            self.urdf.clone(),
-            self.source.clone(),
-            self.order,
-        ))
+        self.with_armature_of(&values)
     }
 
     /// Rotor inertia (armature) of each velocity coordinate, kg·m² or kg (nv,).
@@ -224,8 +247,7 @@ impl Model {
         self.inner.name()
     }
 
-    /// Number of position coordinates: the length of q (equal to nv for the joints rbd
-    /// supports today; a floating base will make them differ).
+    /// Number of position coordinates: the length of q (nv, or nv + 1 with a floating base).
     #[getter(nq)]
     fn get_nq(&self) -> usize {
         self.nq()
@@ -261,16 +283,68 @@ impl Model {
         self.inner.total_mass()
     }
 
-    /// Lower and upper position limits per joint (rad or m), each (nq,); ±inf where unlimited.
+    /// Lower and upper position limits per position coordinate (rad or m), each (nq,); ±inf
+    /// where unlimited (the floating base's seven coordinates among them).
     #[getter]
     fn position_limits<'py>(
         &self,
         py: Python<'py>,
     ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
-        let joints = self.inner.joints();
-        let lower: Vec<f64> = joints.iter().map(|j| j.limits.lower).collect();
-        let upper: Vec<f64> = joints.iter().map(|j| j.limits.upper).collect();
+        let (mut lower, mut upper) = (Vec::new(), Vec::new());
+        for j in self.inner.joints() {
+            lower.extend(std::iter::repeat_n(j.limits.lower, j.kind.nq()));
+            upper.extend(std::iter::repeat_n(j.limits.upper, j.kind.nq()));
+        }
         (PyArray1::from_vec(py, lower), PyArray1::from_vec(py, upper))
+    }
+
+    /// Whether the root joint is a 6-DOF free flyer (nq = nv + 1).
+    #[getter]
+    fn floating_base(&self) -> bool {
+        self.inner.has_floating_base()
+    }
+
+    /// The zero configuration (nq,): every joint at 0, a floating base at the origin with the
+    /// identity quaternion (0, 0, 0, 1) (Pinocchio's `pin.neutral`).
+    fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.inner.neutral())
+    }
+
+    /// q ⊕ v dt: the configuration (nq,) reached from q (nq,) at the constant velocity v (nv,)
+    /// for dt seconds, on the manifold for a floating base (Pinocchio's `pin.integrate(model,
+    /// q, v * dt)`).
+    #[pyo3(signature = (q, v, dt=1.0))]
+    fn integrate<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        v: Vec<f64>,
+        dt: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.inner
+            .check_configuration("q", &q)
+            .and_then(|()| self.inner.check_vector("v", &v))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let mut out = vec![0.0; self.nq()];
+        rbd_core::integrate(&self.inner, &q, &v, dt, &mut out);
+        Ok(PyArray1::from_vec(py, out))
+    }
+
+    /// q1 ⊖ q0: the constant velocity (nv,) that takes q0 to q1 (both (nq,)) in one second
+    /// (Pinocchio's `pin.difference(model, q0, q1)`).
+    fn difference<'py>(
+        &self,
+        py: Python<'py>,
+        q0: Vec<f64>,
+        q1: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.inner
+            .check_configuration("q0", &q0)
+            .and_then(|()| self.inner.check_configuration("q1", &q1))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let mut out = vec![0.0; self.nv()];
+        rbd_core::difference(&self.inner, &q0, &q1, &mut out);
+        Ok(PyArray1::from_vec(py, out))
     }
 
     /// Problems found while loading that did not stop the load, one message each.
@@ -286,7 +360,7 @@ impl Model {
     /// The sibling joint order the model was loaded with: `"file"` or `"pinocchio"`.
     #[getter(joint_order)]
     fn get_joint_order(&self) -> &'static str {
-        joint_order_name(self.order)
+        joint_order_name(self.options.joint_order)
     }
 
     fn __repr__(&self) -> String {

@@ -15,7 +15,18 @@ ROBOTS = ROOT / "robots"
 SCENARIOS = ROOT / "scenarios"
 
 # the Pinocchio 4.1 fixtures (tests/fixtures/README.md)
-REFERENCES = ["planar3.json", "planar3_gravity.json", "panda_arm.json", "panda.json", "ur5.json"]
+REFERENCES = [
+    "planar3.json",
+    "planar3_gravity.json",
+    "panda_arm.json",
+    "panda.json",
+    "ur5.json",
+    # rotor inertia and floating bases (nq = nv + 1)
+    "panda_arm_armature.json",
+    "solo12_floating.json",
+    "solo12_floating_armature.json",
+    "talos_floating.json",
+]
 
 # agreement promised against Pinocchio: 1e-9 relative to the size of each quantity
 REL = 1e-9
@@ -26,8 +37,15 @@ def load_reference(name):
 
 
 def reference_model(reference):
-    model = rbd.Model.from_urdf(FIXTURES / "urdf" / reference["urdf"])
-    return model.with_gravity(reference["gravity"])
+    model = rbd.Model.from_urdf(
+        FIXTURES / "urdf" / reference["urdf"],
+        joint_order="pinocchio",
+        floating_base=reference.get("floating_base", False),
+    )
+    model = model.with_gravity(reference["gravity"])
+    if "armature" in reference:
+        model = model.with_armature(reference["armature"])
+    return model
 
 
 def assert_close(what, got, want, rel=REL):

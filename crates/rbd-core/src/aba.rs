@@ -4,8 +4,8 @@
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
-use crate::joint::update_joint_poses;
 use crate::joint::JointKind;
+use crate::joint::update_joint_poses;
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -103,8 +103,8 @@ pub fn aba<'d>(
         if model.kinds[i] == JointKind::FreeFlyer {
             // S = I: q̈ = D⁻¹ (u − Uᵀ a), U = Iᴬ symmetric
             let a = a_in.to_vector6();
-            let ddq = data.aba_block_inverse
-                * (data.aba_block_torque - data.articulated_inertias[i] * a);
+            let ddq =
+                data.aba_block_inverse * (data.aba_block_torque - data.articulated_inertias[i] * a);
             ddq_out[model.idx_v(i)..][..6].copy_from_slice(ddq.as_slice());
             data.accelerations_gravity[i] = Motion::from_vector6(&(a + ddq));
             continue;

@@ -151,7 +151,9 @@ pub enum UrdfErrorKind {
     /// A `floating` joint that is not the root joint: its parent link is not the root link
     /// (or welded to it), another moving joint hangs from the root too, or the model was
     /// asked for a floating base already.
-    #[error("joint '{joint}': a floating joint must be the only moving joint on the root link {why}")]
+    #[error(
+        "joint '{joint}': a floating joint must be the only moving joint on the root link {why}"
+    )]
     FloatingJointNotAtRoot {
         /// Joint name.
         joint: String,
@@ -460,7 +462,9 @@ pub enum StateError {
         value: f64,
     },
     /// A configuration of the wrong length on a model with a floating base (nq ≠ nv).
-    #[error("{what}: expected {expected} values (nq: the floating base's position and quaternion x, y, z, w, then one per joint), found {found}")]
+    #[error(
+        "{what}: expected {expected} values (nq: the floating base's position and quaternion x, y, z, w, then one per joint), found {found}"
+    )]
     ConfigurationLength {
         /// Which vector.
         what: String,

@@ -3,17 +3,17 @@
 //!
 //! Each body carries one joint, whose kind answers the same short list (RBDA §4.4, Table 4.1):
 //!
-//! | question | method | revolute / continuous | prismatic |
-//! |---|---|---|---|
-//! | position and velocity coordinates | [`JointKind::nq`], [`JointKind::nv`] | 1, 1 | 1, 1 |
-//! | joint pose `parent_M_body(q)` | [`JointKind::pose`] | `X_T Rz(q)` | `X_T Tz(q)` |
-//! | motion subspace S (body frame) | [`JointKind::subspace_rows`], [`JointKind::subspace_column`] | `[0; e_z]` | `[e_z; 0]` |
-//! | joint velocity `v_J = S q̇` | [`JointKind::motion`] | | |
-//! | projection `Sᵀ f` | [`JointKind::project`], [`JointKind::project_moved_row`] | `n_z` | `f_z` |
-//! | `I S` (CRBA, ABA) | [`JointKind::inertia_column`] | | |
-//! | velocity product `v × v_J` (bias; `c_J = Ṡ q̇ = 0`) | [`JointKind::velocity_product`] | | |
-//! | S in world coordinates (Jacobians) | [`JointKind::world_subspace_column`] | `(p × z, z)` | `(z, 0)` |
-//! | `q̇ = G(q) v` and `q ⊕ v dt` | [`JointKind::position_rate`], [`JointKind::integrate`] | identity | identity |
+//! | question | method | revolute / continuous | prismatic | free flyer |
+//! |---|---|---|---|---|
+//! | position and velocity coordinates | [`JointKind::nq`], [`JointKind::nv`] | 1, 1 | 1, 1 | 7, 6 |
+//! | joint pose `parent_M_body(q)` | [`JointKind::pose`] | `X_T Rz(q)` | `X_T Tz(q)` | `X_T (R(quat), p)` |
+//! | motion subspace S (body frame) | [`JointKind::subspace_rows`], [`JointKind::subspace_column`] | `[0; e_z]` | `[e_z; 0]` | `I₆` |
+//! | joint velocity `v_J = S q̇` | [`JointKind::motion`] | | | `v` |
+//! | projection `Sᵀ f` | [`JointKind::project`], [`JointKind::project_moved_row`] | `n_z` | `f_z` | `f` |
+//! | `I S` (CRBA, ABA) | [`JointKind::inertia_column`] | | | `I` |
+//! | velocity product `v × v_J` (bias; `c_J = Ṡ q̇ = 0`) | [`JointKind::velocity_product`] | | | |
+//! | S in world coordinates (Jacobians) | [`JointKind::world_subspace_column`] | `(p × z, z)` | `(z, 0)` | `⁰X_i` |
+//! | `q̇ = G(q) v`, `q ⊕ v dt`, `q₁ ⊖ q₀` | [`JointKind::position_rate`], [`JointKind::integrate`], [`JointKind::difference`] | identity | identity | SE(3) exp / log |
 //!
 //! The body frame of a joint is its URDF joint frame turned so that the joint axis is local z
 //! (see [`crate::Model::joint_placement`]): S is then a selection of rows of the 6×6 identity
@@ -25,19 +25,12 @@
 //! [`crate::Model::idx_v`]: the joint of body `i` owns `q[idx_q(i)..idx_q(i) + nq]` and
 //! `v[idx_v(i)..idx_v(i) + nv]`. Every slice argument below is that joint's own slice.
 //!
-//! Adding a kind (a free-flyer: nq = 7 with a unit quaternion, nv = 6, S = I₆; a spherical
-//! joint: nq = 4, nv = 3, S = `[0; I₃]`) is:
-//! - one more arm in each method here (its `pose` reads the quaternion instead of the
-//!   precomputed sin/cos; `position_rate` and `integrate` are the quaternion kinematics);
-//! - the index tables: `Model::idx_q`, `idx_v`, `nq`, `nv` and `dof_body` are the only places
-//!   that assume one coordinate per joint (each says so); the model build then stores them;
-//! - ABA's `D = Sᵀ Iᴬ S`, the one algorithm step written for a single DOF, which becomes an
-//!   nv×nv block to factor ([`crate::aba()`] says where);
-//! - callers that step q as a vector (`rbd-sim`'s RK4 adds `q + h q̇`) stepping it with
-//!   [`JointKind::integrate`] instead.
-//!
-//! FK, RNEA, CRBA, the Coriolis matrix and the Jacobians already loop over each joint's
-//! velocity coordinates.
+//! The free flyer (a floating base, Pinocchio's conventions: q = `[p; x, y, z, w]`, v the body
+//! twist `[linear; angular]` in the body frame) has S = I₆, constant in the body frame, so the
+//! same recursions hold; ABA factors its 6×6 pivot block ([`crate::aba()`]). Adding another
+//! kind (a spherical joint: nq = 4, nv = 3, S = `[0; I₃]`) is one more arm in each method here
+//! and, in ABA, a 3×3 pivot block. FK, RNEA, CRBA, the Coriolis matrix and the Jacobians loop
+//! over each joint's velocity coordinates through the model's index tables.
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 

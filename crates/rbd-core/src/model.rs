@@ -1,7 +1,9 @@
-//! The kinematic tree of a fixed-base robot: immutable after loading.
+//! The kinematic tree of a robot, fixed or floating base: immutable after loading (but for
+//! gravity and the rotor inertias).
 //!
-//! Bodies are numbered in topological order: body 0 is the fixed base (the URDF root link and
-//! every link welded to it), every other body carries one joint, and `parent(i) < i`. Joint
+//! Bodies are numbered in topological order: body 0 is the world (on a fixed base the URDF
+//! root link and every link welded to it; a floating base is body 1's free-flyer joint),
+//! every other body carries one joint, and `parent(i) < i`. Joint
 //! `j` (an index into [`Model::joints`]) moves body `j + 1`; its position coordinates are
 //! `q[idx_q(j + 1)..][..nq]` and its velocity coordinates `v[idx_v(j + 1)..][..nv]` (see
 //! [`crate::joint`]), so joint-space vectors follow the depth-first order of the URDF tree with
@@ -452,7 +454,7 @@ impl Model {
             }
             if kind == JointKind::FreeFlyer {
                 let norm = coordinates[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-                if !(norm > 1e-6) {
+                if norm.is_nan() || norm <= 1e-6 {
                     return Err(crate::StateError::ZeroQuaternion {
                         what: what.to_owned(),
                         joint: name(),

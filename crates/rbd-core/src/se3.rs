@@ -4,26 +4,35 @@
 //!
 //! With `θ = |ω|` and `W = [ω]×`, `exp([v; ω]) = (exp₃(ω), V(ω) v)` with
 //! `V = I + (1 − cos θ)/θ² W + (θ − sin θ)/θ³ W²`, and `log` inverts it with
-//! `V⁻¹ = I − ½ W + (1/θ²)(1 − θ sin θ / (2 (1 − cos θ))) W²`. Near θ = 0 the coefficients are
-//! taken from their Taylor series (the closed forms lose every digit there).
+//! `V⁻¹ = I − ½ W + (1/θ²)(1 − (θ/2) cot(θ/2)) W²`. The coefficients are written without
+//! cancellation (`(1 − cos θ)/θ² = ½ sinc²(θ/2)`) or, below [`SERIES_ANGLE`], taken from their
+//! Taylor series: the closed forms of the other two subtract nearly equal numbers there.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::spatial::{Motion, skew};
 
-/// Below this angle (rad) the coefficients of V and V⁻¹ come from their Taylor series: at
-/// 1e-4 the first dropped term is below 1e-17 relative.
-const SMALL_ANGLE: f64 = 1e-4;
+/// Below this angle (rad) `(θ − sin θ)/θ³` and `(1 − (θ/2) cot(θ/2))/θ²` come from their
+/// Taylor series to θ⁶: at 0.1 the first dropped term is below 1e-16 of the value, and above
+/// it the closed forms lose fewer than four digits to cancellation (3e-13 relative).
+const SERIES_ANGLE: f64 = 0.1;
 
 /// `V(ω)` (see the module documentation).
 fn left_jacobian(omega: &Vector3<f64>) -> Matrix3<f64> {
     let t2 = omega.norm_squared();
+    let t = t2.sqrt();
     let w = skew(omega);
-    let (a, b) = if t2.sqrt() < SMALL_ANGLE {
-        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
+    let half = 0.5 * t;
+    // (1 − cos θ)/θ² = ½ (sin(θ/2) / (θ/2))², without cancellation
+    let a = if half == 0.0 {
+        0.5
     } else {
-        let t = t2.sqrt();
-        ((1.0 - t.cos()) / t2, (t - t.sin()) / (t2 * t))
+        0.5 * (half.sin() / half).powi(2)
+    };
+    let b = if t < SERIES_ANGLE {
+        1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0 - t2 * t2 * t2 / 362_880.0
+    } else {
+        (t - t.sin()) / (t2 * t)
     };
     Matrix3::identity() + w * a + w * w * b
 }
@@ -31,12 +40,13 @@ fn left_jacobian(omega: &Vector3<f64>) -> Matrix3<f64> {
 /// `V(ω)⁻¹` (see the module documentation).
 fn left_jacobian_inverse(omega: &Vector3<f64>) -> Matrix3<f64> {
     let t2 = omega.norm_squared();
+    let t = t2.sqrt();
     let w = skew(omega);
-    let c = if t2.sqrt() < SMALL_ANGLE {
-        1.0 / 12.0 + t2 / 720.0
+    let c = if t < SERIES_ANGLE {
+        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30_240.0 + t2 * t2 * t2 / 1_209_600.0
     } else {
-        let t = t2.sqrt();
-        (1.0 - t * t.sin() / (2.0 * (1.0 - t.cos()))) / t2
+        let half = 0.5 * t;
+        (1.0 - half * half.cos() / half.sin()) / t2
     };
     Matrix3::identity() - w * 0.5 + w * w * c
 }
@@ -69,7 +79,7 @@ mod tests {
 
     #[test]
     fn log_inverts_exp_at_small_and_large_angles() {
-        for scale in [0.0, 1e-9, 1e-5, 1e-4, 2e-4, 0.3, 1.5, 3.0] {
+        for scale in [0.0, 1e-9, 1e-5, 1e-4, 2e-4, 0.0999, 0.1001, 0.3, 1.5, 3.0] {
             let twist = Motion::new(
                 Vector3::new(0.4, -1.2, 0.7),
                 Vector3::new(-0.3, 0.5, 0.8).normalize() * scale,
@@ -89,8 +99,9 @@ mod tests {
     fn v_is_the_integral_of_the_rotation() {
         let v = Vector3::new(0.4, -1.2, 0.7);
         for omega in [
-            Vector3::new(0.0, 0.0, 0.99e-4),
-            Vector3::new(0.0, 0.0, 1.01e-4),
+            Vector3::new(0.0, 0.0, 1e-4),
+            Vector3::new(0.0, 0.0, 0.0999),
+            Vector3::new(0.0, 0.0, 0.1001),
             Vector3::new(0.3, -1.1, 0.6),
         ] {
             let steps = 2000;

@@ -615,9 +615,22 @@ pub struct EvalArgs {
     /// Sibling joint order (`--joint-order`).
     #[command(flatten)]
     pub joint_order: JointOrderArg,
+    /// A floating base (`--floating-base`).
+    #[command(flatten)]
+    pub floating_base: FloatingBaseArg,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Whether the robot gets a floating base (`--floating-base`).
+#[derive(Args, Clone, Copy, Debug, Default)]
+pub struct FloatingBaseArg {
+    /// Add a 6-DOF free-flyer root joint (`root_joint`, as Pinocchio's JointModelFreeFlyer):
+    /// q then starts with the base position x,y,z (m) and quaternion qx,qy,qz,qw (nq = nv + 1),
+    /// v with the base's linear and angular velocity in the base frame.
+    #[arg(long = "floating-base")]
+    pub enabled: bool,
 }
 
 #[derive(Deserialize)]
@@ -650,12 +663,23 @@ pub enum JointOrderChoice {
 
 /// Loads `urdf` with the joint order asked for; the error is the loader's (one line per error).
 pub fn load_model(urdf: &Path, order: JointOrderArg) -> Result<Model, String> {
+    load_model_with(urdf, order, FloatingBaseArg::default())
+}
+
+/// Loads `urdf` with the joint order and the floating base asked for.
+pub fn load_model_with(
+    urdf: &Path,
+    order: JointOrderArg,
+    floating_base: FloatingBaseArg,
+) -> Result<Model, String> {
     let order = match order.order {
         JointOrderChoice::File => JointOrder::File,
         JointOrderChoice::Pinocchio => JointOrder::Pinocchio,
     };
-    Model::from_urdf_file_with(urdf, LoadOptions::default().with_joint_order(order))
-        .map_err(|e| e.to_string())
+    let options = LoadOptions::default()
+        .with_joint_order(order)
+        .with_floating_base(floating_base.enabled);
+    Model::from_urdf_file_with(urdf, options).map_err(|e| e.to_string())
 }
 
 /// Parses a comma-separated vector; `what` names the flag in errors.
@@ -677,6 +701,10 @@ pub fn parse_vector(what: &str, text: &str) -> Result<Vec<f64>, String> {
 pub struct Evaluation {
     /// Joint names, in the order of every vector.
     pub joint_names: Vec<String>,
+    /// The name of each velocity coordinate (the joint's, with `[k]` for the floating base's
+    /// six), for messages.
+    #[serde(skip)]
+    pub dof_names: Vec<String>,
     /// Inverse dynamics τ = M a + C v + g (RNEA), N·m or N.
     pub tau: Vec<f64>,
     /// Joint-space inertia M(q) (CRBA), rows.
@@ -704,7 +732,7 @@ impl Evaluation {
     /// The first non-finite number, named by quantity and joint (or by index for the frame's
     /// quantities), with its value.
     fn first_non_finite(&self) -> Option<(String, f64)> {
-        let names = &self.joint_names;
+        let names = &self.dof_names;
         let per_joint = |what: &str, x: &[f64]| {
             let i = x.iter().position(|x| !x.is_finite())?;
             Some((format!("{what} at joint '{}'", names[i]), x[i]))
@@ -741,7 +769,7 @@ impl Evaluation {
 /// Evaluates the states `rbd-sim eval` was given: the model (with `--gravity`), the frame and
 /// one [`Evaluation`] per state. An input or a result that is not finite is an error.
 pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), String> {
-    let mut model = load_model(&args.urdf, args.joint_order)?;
+    let mut model = load_model_with(&args.urdf, args.joint_order, args.floating_base)?;
     if let Some(g) = &args.gravity {
         let g = parse_vector("--gravity", g)?;
         if g.len() != 3 {
@@ -812,12 +840,10 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
         let zeros = vec![0.0; model.nv()];
         let v = s.v.as_deref().unwrap_or(&zeros);
         let a = s.a.as_deref().unwrap_or(&zeros);
-        for (what, x) in [
-            ("q", Some(&s.q[..])),
-            ("v", Some(v)),
-            ("a", Some(a)),
-            ("tau", s.tau.as_deref()),
-        ] {
+        model
+            .check_configuration(&at("q"), &s.q)
+            .map_err(|e| e.to_string())?;
+        for (what, x) in [("v", Some(v)), ("a", Some(a)), ("tau", s.tau.as_deref())] {
             if let Some(x) = x {
                 model
                     .check_vector(&at(what), x)
@@ -938,6 +964,7 @@ fn evaluate(
         frame_bias_acceleration(model, data, frame).map_err(|e| format!("jdot_qdot: {e}"))?;
     Ok(Evaluation {
         joint_names: model.joint_names().map(str::to_owned).collect(),
+        dof_names: (0..n).map(|k| model.dof_name(k)).collect(),
         tau: inverse,
         mass_matrix,
         nonlinear_effects: nle,
@@ -960,6 +987,9 @@ pub struct InfoArgs {
     /// Sibling joint order (`--joint-order`).
     #[command(flatten)]
     pub joint_order: JointOrderArg,
+    /// A floating base (`--floating-base`).
+    #[command(flatten)]
+    pub floating_base: FloatingBaseArg,
     /// Print JSON (limits the URDF does not give are `null`: no limit).
     #[arg(long)]
     pub json: bool,
@@ -998,6 +1028,7 @@ struct Info<'a> {
     robot: &'a str,
     file: String,
     dof: usize,
+    nq: usize,
     total_mass: f64,
     gravity: [f64; 3],
     joints: Vec<InfoJoint<'a>>,
@@ -1008,7 +1039,7 @@ struct Info<'a> {
 /// `rbd-sim info`.
 pub fn info(args: &InfoArgs) -> Result<(), String> {
     let urdf = &args.urdf;
-    let model = load_model(urdf, args.joint_order)?;
+    let model = load_model_with(urdf, args.joint_order, args.floating_base)?;
     // an infinite limit is "no limit"; a NaN would be a loader defect, refused here
     let limit = |x: f64| x.is_finite().then_some(x);
     let joints: Vec<InfoJoint<'_>> = model
@@ -1048,6 +1079,7 @@ pub fn info(args: &InfoArgs) -> Result<(), String> {
         robot: model.name(),
         file: urdf.display().to_string(),
         dof: model.nv(),
+        nq: model.nq(),
         total_mass: model.total_mass(),
         gravity: [g.x, g.y, g.z],
         joints,

@@ -105,6 +105,15 @@ impl Prepared {
                 .set_armature(&values)
                 .map_err(|e| setup(format!("`armature`: {e}")))?;
         }
+        // the controller and the limit checks index q by joint: a floating base (nq ≠ nv) is
+        // integrated by Rk4::step_on, but not driven by a scenario's task controller
+        if model.has_floating_base() {
+            return Err(SimError::Setup {
+                file: scenario.urdf.display().to_string(),
+                message: "cannot simulate: the URDF's root joint is floating; scenarios drive                           fixed-base robots (integrate a floating base with rbd_sim::Rk4::step_on)"
+                    .to_owned(),
+            });
+        }
         // the plant integrates ABA: a joint whose subtree has no inertia makes it undefined
         model
             .check_forward_dynamics()
@@ -296,7 +305,7 @@ pub fn run(
     let record_stride = (steps + 1).div_ceil(MAX_RECORDED_SAMPLES).max(1);
     let mut record = Record::new(n, m, minor_count, record_stride);
     let mut stats = RunStats::new(angular.contains(&true));
-    let mut rk4 = Rk4::new(n);
+    let mut rk4 = Rk4::for_model(model);
     let trajectory = prepared.trajectory.as_ref();
     let policy = scenario.joint_limits;
     let csv_every = usize::try_from(scenario.record_every).unwrap_or(usize::MAX);
@@ -454,7 +463,7 @@ pub fn run(
                 }
             };
         if scenario.controller_in_rk4_stages {
-            rk4.step(t, dt, &mut q, &mut v, |ts, qs, vs, out| {
+            rk4.step_on(model, t, dt, &mut q, &mut v, |ts, qs, vs, out| {
                 // the first stage is the step's own state, whose torque is already in `held`
                 if ts != t {
                     match controller.torque(model, &mut data, trajectory, ts, qs, vs) {
@@ -472,7 +481,7 @@ pub fn run(
                 forward_dynamics(&mut data, qs, vs, &held, out);
             });
         } else {
-            rk4.step(t, dt, &mut q, &mut v, |_, qs, vs, out| {
+            rk4.step_on(model, t, dt, &mut q, &mut v, |_, qs, vs, out| {
                 forward_dynamics(&mut data, qs, vs, &held, out);
             });
         }

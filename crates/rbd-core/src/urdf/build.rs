@@ -257,7 +257,8 @@ fn check_floating_joints(
     options: LoadOptions,
     errors: &mut Errors,
 ) {
-    let on_base = |j: usize| tree.welded_to_base[tree.link_index[robot.joints[j].parent.link.as_str()]];
+    let on_base =
+        |j: usize| tree.welded_to_base[tree.link_index[robot.joints[j].parent.link.as_str()]];
     let moving_on_base = (0..joints.len())
         .filter(|&j| joints[j].1.is_some() && on_base(j))
         .count();

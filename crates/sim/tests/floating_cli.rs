@@ -1,0 +1,149 @@
+//! `rbd-sim eval|info --floating-base`: the free-flyer layout on the command line, against
+//! Pinocchio 4.1 on the quadruped (tests/fixtures/solo12_floating.json).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn rbd_sim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rbd-sim"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("rbd-sim runs")
+}
+
+fn list(x: &[f64]) -> String {
+    x.iter()
+        .map(|x| format!("{x:e}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(a) => a.iter().flat_map(numbers).collect(),
+        Value::Number(n) => vec![n.as_f64().unwrap()],
+        _ => panic!("not a number: {v}"),
+    }
+}
+
+fn close(what: &str, ours: &[f64], theirs: &[f64]) {
+    assert_eq!(ours.len(), theirs.len(), "{what}: length");
+    let scale = theirs.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    for (a, b) in ours.iter().zip(theirs) {
+        assert!((a - b).abs() <= 1e-9 * scale, "{what}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn eval_with_a_floating_base_matches_pinocchio() {
+    let text = std::fs::read_to_string(root().join("tests/fixtures/solo12_floating.json")).unwrap();
+    let reference: Value = serde_json::from_str(&text).unwrap();
+    let frame = reference["ee_frame"].as_str().unwrap();
+    // the fixture's gravity and joint order are the defaults: the file order is Pinocchio's here
+    for s in reference["samples"].as_array().unwrap()[..3].iter() {
+        let get = |key: &str| numbers(&s[key]);
+        let out = rbd_sim(&[
+            "eval",
+            "--urdf",
+            "tests/fixtures/urdf/solo12.urdf",
+            "--floating-base",
+            "--q",
+            &list(&get("q")),
+            "--v",
+            &list(&get("v")),
+            "--a",
+            &list(&get("a")),
+            "--tau",
+            &list(&get("tau_test")),
+            "--frame",
+            frame,
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let e: Value = serde_json::from_slice(&out.stdout).unwrap();
+        close("tau", &numbers(&e["tau"]), &get("tau"));
+        close("M", &numbers(&e["mass_matrix"]), &get("M"));
+        close("nle", &numbers(&e["nonlinear_effects"]), &get("nle"));
+        close("ddq", &numbers(&e["ddq"]), &get("ddq_aba"));
+        close("J", &numbers(&e["jacobian"]), &get("J_lwa"));
+        close("J̇q̇", &numbers(&e["jdot_qdot"]), &get("dJv_lwa"));
+        close(
+            "translation",
+            &numbers(&e["translation"]),
+            &get("ee_translation"),
+        );
+    }
+}
+
+#[test]
+fn info_shows_the_root_joint_and_both_sizes() {
+    let out = rbd_sim(&[
+        "info",
+        "--urdf",
+        "robots/talos_reduced.urdf",
+        "--floating-base",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let info: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        (info["nq"].as_u64(), info["dof"].as_u64()),
+        (Some(39), Some(38))
+    );
+    assert_eq!(info["joints"][0]["name"], "root_joint");
+    assert_eq!(info["joints"][0]["type"], "floating");
+    let fixed = rbd_sim(&["info", "--urdf", "robots/talos_reduced.urdf", "--json"]);
+    let fixed: Value = serde_json::from_slice(&fixed.stdout).unwrap();
+    assert_eq!(
+        (fixed["nq"].as_u64(), fixed["dof"].as_u64()),
+        (Some(32), Some(32))
+    );
+}
+
+#[test]
+fn a_fixed_base_length_q_is_refused_in_one_line() {
+    let out = rbd_sim(&[
+        "eval",
+        "--urdf",
+        "robots/solo12.urdf",
+        "--floating-base",
+        "--q",
+        "0,0,0",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("--q: expected 19 values") && err.contains("quaternion"),
+        "{err}"
+    );
+    let zero_quat = "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0";
+    let out = rbd_sim(&[
+        "eval",
+        "--urdf",
+        "robots/solo12.urdf",
+        "--floating-base",
+        "--q",
+        zero_quat,
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("root_joint") && err.contains("zero"),
+        "{err}"
+    );
+}
