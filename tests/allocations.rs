@@ -103,3 +103,31 @@ fn dynamics_allocate_nothing() {
         });
     }
 }
+
+#[test]
+fn the_mimic_reduction_allocates_nothing() {
+    let model = Model::from_urdf_file(common::robot_path("panda.urdf")).unwrap();
+    let mut reduction = rbd_core::MimicReduction::new(&model).unwrap();
+    let mut data = Data::new(&model);
+    let n = reduction.nv();
+    assert_eq!(n, 8);
+    let q: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
+    let v: Vec<f64> = (0..n).map(|i| 0.5 - 0.1 * i as f64).collect();
+    let mut check = |name: &str, f: &mut dyn FnMut(&mut rbd_core::MimicReduction, &mut Data)| {
+        let (count, ()) = allocations_in(|| f(&mut reduction, &mut data));
+        assert_eq!(count, 0, "mimic {name} allocated {count} times");
+    };
+    check("rnea", &mut |r, d| {
+        r.rnea(&model, d, &q, &v, &v);
+    });
+    check("crba", &mut |r, d| {
+        r.crba(&model, d, &q);
+    });
+    check("nonlinear_effects, gravity_torque", &mut |r, d| {
+        r.nonlinear_effects(&model, d, &q, &v);
+        r.gravity_torque(&model, d, &q);
+    });
+    check("forward_dynamics", &mut |r, d| {
+        r.forward_dynamics(&model, d, &q, &v, &v).unwrap();
+    });
+}

@@ -34,6 +34,7 @@ pub mod error;
 pub mod forward_dynamics;
 pub mod joint;
 pub mod kinematics;
+pub mod mimic;
 pub mod model;
 pub mod rnea;
 mod se3;
@@ -54,6 +55,7 @@ pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
     frame_placement, world_motion_subspace,
 };
+pub use mimic::{MimicError, MimicReduction};
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
 pub use spatial::{Force, Inertia, Motion, Pose};
