@@ -1,6 +1,7 @@
 //! # rbd-core
 //!
-//! Rigid-body dynamics of fixed-base robot arms and trees loaded from URDF: forward kinematics,
+//! Rigid-body dynamics of robot arms, trees and floating-base robots (legged, humanoid) loaded
+//! from URDF: forward kinematics,
 //! inverse dynamics (RNEA), the joint-space inertia matrix (CRBA), forward dynamics (ABA, and
 //! CRBA + Cholesky as a cross-check), nonlinear effects, gravity torques, energies and the
 //! Coriolis matrix.
@@ -24,6 +25,7 @@
 #![warn(missing_docs)]
 
 pub mod aba;
+pub mod configuration;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
@@ -32,13 +34,16 @@ pub mod error;
 pub mod forward_dynamics;
 pub mod joint;
 pub mod kinematics;
+pub mod mimic;
 pub mod model;
 pub mod rnea;
+mod se3;
 mod sincos;
 pub mod spatial;
 pub mod urdf;
 
 pub use aba::aba;
+pub use configuration::{difference, integrate, local_rate};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use data::Data;
@@ -50,6 +55,7 @@ pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
     frame_placement, world_motion_subspace,
 };
+pub use mimic::{MimicError, MimicReduction};
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
 pub use spatial::{Force, Inertia, Motion, Pose};

@@ -41,6 +41,13 @@ pub struct Reference {
     pub total_mass: f64,
     /// Frame of the placement, Jacobians and J̇q̇.
     pub ee_frame: String,
+    /// Rotor inertia per velocity coordinate set in Pinocchio's `model.armature` (absent:
+    /// none).
+    #[serde(default)]
+    pub armature: Option<Vec<f64>>,
+    /// Whether the model has a free-flyer root joint (absent: fixed base).
+    #[serde(default)]
+    pub floating_base: bool,
     /// The reference states.
     pub samples: Vec<Sample>,
 }
@@ -69,6 +76,12 @@ pub struct Sample {
     pub ddq_aba: Vec<f64>,
     /// `computeKineticEnergy(q, v)`.
     pub kinetic_energy: f64,
+    /// `computePotentialEnergy(q)` (only in the floating-base and armature files).
+    #[serde(default)]
+    pub potential_energy: Option<f64>,
+    /// `integrate(q, 0.01 v)` (only in the floating-base and armature files).
+    #[serde(default)]
+    pub q_next: Option<Vec<f64>>,
     /// Rotation of `ee_frame` in world.
     pub ee_rotation: Vec<Vec<f64>>,
     /// Origin of `ee_frame` in world, m.
@@ -91,12 +104,16 @@ pub struct Sample {
 }
 
 /// The reference files the tests read.
-pub const REFERENCES: [&str; 5] = [
+pub const REFERENCES: [&str; 9] = [
     "planar3.json",
     "planar3_gravity.json",
     "panda_arm.json",
     "panda.json",
     "ur5.json",
+    "panda_arm_armature.json",
+    "solo12_floating.json",
+    "solo12_floating_armature.json",
+    "talos_floating.json",
 ];
 
 /// Reads `tests/fixtures/<name>` (panics naming the file if it is missing or malformed).
@@ -106,11 +123,21 @@ pub fn load_reference(name: &str) -> Reference {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// The model a reference was computed on, with the reference's gravity.
+/// The model a reference was computed on, with the reference's gravity, armature and floating
+/// base, in Pinocchio's joint order.
 pub fn reference_model(reference: &Reference) -> rbd_core::Model {
     let path = fixture_path(&format!("urdf/{}", reference.urdf));
-    let mut model = rbd_core::Model::from_urdf_file(&path)
+    // Pinocchio's sibling order (the file order of every fixed-base fixture, not of TALOS)
+    let options = rbd_core::LoadOptions::default()
+        .with_joint_order(rbd_core::JointOrder::Pinocchio)
+        .with_floating_base(reference.floating_base);
+    let mut model = rbd_core::Model::from_urdf_file_with(&path, options)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     model.set_gravity(reference.gravity.into());
+    if let Some(armature) = &reference.armature {
+        model
+            .set_armature(armature)
+            .unwrap_or_else(|e| panic!("{}: {e}", reference.robot));
+    }
     model
 }
