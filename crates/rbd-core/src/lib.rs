@@ -24,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod aba;
+pub mod articulated_solve;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
@@ -39,6 +40,7 @@ pub mod spatial;
 pub mod urdf;
 
 pub use aba::aba;
+pub use articulated_solve::ArticulatedSolver;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use data::Data;

@@ -90,6 +90,16 @@ pub enum ResolveError {
         /// Which matrix was being decomposed.
         matrix: &'static str,
     },
+    /// The strategy needs the inertia matrix itself (it inverts `M(I − J⁺J)` or factors a
+    /// weight built from `MᵀM`), but only an inertia operator was given
+    /// ([`crate::OperatorResolver`]); resolve it with [`crate::Resolver`] instead.
+    #[error(
+        "strategy `{strategy}` needs the inertia matrix M itself; it has no O(n) operator form (use the dense resolver)"
+    )]
+    NeedsInertiaMatrix {
+        /// The strategy's kebab-case name.
+        strategy: &'static str,
+    },
     /// A strategy parameter is invalid.
     #[error(transparent)]
     Parameter(#[from] ParameterError),

@@ -23,7 +23,9 @@
 //! paper's ambiguities.
 //!
 //! Usage: size a [`Resolver`] once for (m, n), then call [`Resolver::resolve`] every step; it
-//! allocates nothing. [`Pinv`] (SVD pseudoinverse with a relative rank tolerance, default
+//! allocates nothing. [`OperatorResolver`] resolves the same instant from an [`InertiaOperator`]
+//! (`M⁻¹x`, `Mx`) instead of M — O(n) per step with an articulated-body operator — for every
+//! strategy that does not need M itself ([`OperatorResolver::supports`]). [`Pinv`] (SVD pseudoinverse with a relative rank tolerance, default
 //! [`DEFAULT_RELATIVE_TOLERANCE`] = 1e-12, and optional damped least squares) and
 //! [`WeightedPinv`] are usable on their own.
 
@@ -31,12 +33,16 @@
 
 mod error;
 pub mod jacobi;
+mod operator;
+mod operator_resolver;
 pub mod pinv;
 mod resolver;
 mod strategy;
 pub mod weighted;
 
 pub use error::{ParameterError, ResolveError};
+pub use operator::{DenseInertia, InertiaOperator};
+pub use operator_resolver::{OperatorInputs, OperatorResolver};
 pub use pinv::{DEFAULT_RELATIVE_TOLERANCE, Pinv, PinvSettings};
 pub use resolver::{Diagnostics, Inputs, Resolver, torque_into};
 pub use strategy::{NormFallback, Strategy};

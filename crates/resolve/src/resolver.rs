@@ -394,7 +394,7 @@ const INDEX_ROUND_OFF: f64 = 64.0 * f64::EPSILON;
 
 /// The stability index `raw`, or exactly 0 when it lies within round-off of zero (`scale` =
 /// ‖q̇‖‖M⁻¹N‖, n joints): a sign read from round-off would make the switching methods chatter.
-fn signed_index(raw: f64, n: usize, scale: f64) -> f64 {
+pub(crate) fn signed_index(raw: f64, n: usize, scale: f64) -> f64 {
     if raw.abs() <= INDEX_ROUND_OFF * n as f64 * scale {
         0.0
     } else {

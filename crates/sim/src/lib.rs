@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod alloc_count;
+pub mod articulated_inertia;
 pub mod bench;
 pub mod cli;
 pub mod controller;
@@ -22,6 +23,7 @@ pub mod scenario;
 pub mod simulate;
 pub mod trajectory;
 
+pub use articulated_inertia::ArticulatedInertia;
 pub use controller::{ControlError, ResolvedAcceleration};
 pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;

@@ -1,0 +1,70 @@
+//! The joint-space inertia as an operator: what the resolution needs of M is `M⁻¹x` and `Mx`
+//! for a few vectors, not the n×n matrix.
+//!
+//! [`InertiaOperator`] is that contract; [`DenseInertia`] implements it from an explicit M (a
+//! Cholesky factor: O(n³) once, O(n²) per vector), and a recursive implementation on the
+//! articulated-body factorisation (O(n) once and per vector) lives where the robot model is
+//! known (`rbd_core::ArticulatedSolver`, wrapped by `rbd_sim::ArticulatedInertia`). This crate
+//! does not depend on the model: M may come from anywhere.
+
+use faer::{Mat, MatRef};
+use rbd_dense::cholesky;
+use rbd_dense::products::mul_add_into;
+
+use crate::error::{ResolveError, check_matrix};
+
+/// Products with a symmetric positive definite joint-space inertia M (n×n, kg·m² / kg) at one
+/// configuration, without requiring M itself. Implementations allocate nothing per call.
+pub trait InertiaOperator {
+    /// Joints n (the length of every vector passed in).
+    fn dof(&self) -> usize;
+    /// `x ← M⁻¹x`: torques (N·m, N) in, accelerations (rad/s², m/s²) out.
+    fn solve_in_place(&mut self, x: &mut [f64]);
+    /// `out = M x`: accelerations in, torques out.
+    fn apply(&mut self, x: &[f64], out: &mut [f64]);
+}
+
+/// [`InertiaOperator`] of an explicit M: its Cholesky factor `M = LLᵀ` (for solves) and a copy
+/// of M (for products). Sized once by [`DenseInertia::new`].
+pub struct DenseInertia {
+    matrix: Mat<f64>,
+    chol: Mat<f64>,
+    zero: Vec<f64>,
+}
+
+impl DenseInertia {
+    /// Workspace for an n×n inertia (nothing factored yet: call [`factor`](Self::factor)).
+    pub fn new(n: usize) -> Self {
+        Self {
+            matrix: Mat::zeros(n, n),
+            chol: Mat::zeros(n, n),
+            zero: vec![0.0; n],
+        }
+    }
+
+    /// Copies and factors M (n×n, finite, SPD); O(n³). Allocates nothing.
+    pub fn factor(&mut self, inertia: MatRef<'_, f64>) -> Result<(), ResolveError> {
+        let n = self.zero.len();
+        check_matrix("inertia", inertia, n, n)?;
+        self.matrix.copy_from(inertia);
+        cholesky::factor(inertia, &mut self.chol).map_err(|e| ResolveError::NotPositiveDefinite {
+            matrix: "inertia",
+            column: e.column,
+            pivot: e.pivot,
+        })
+    }
+}
+
+impl InertiaOperator for DenseInertia {
+    fn dof(&self) -> usize {
+        self.zero.len()
+    }
+
+    fn solve_in_place(&mut self, x: &mut [f64]) {
+        cholesky::solve_in_place(&self.chol, x);
+    }
+
+    fn apply(&mut self, x: &[f64], out: &mut [f64]) {
+        mul_add_into(self.matrix.as_ref(), x, &self.zero, out);
+    }
+}

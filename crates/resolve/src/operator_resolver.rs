@@ -1,0 +1,400 @@
+//! Redundancy resolution through an [`InertiaOperator`]: the strategies whose θ̈ needs only
+//! `M⁻¹x` and `Mx` for a few vectors, never an n×n matrix. With the articulated-body operator
+//! every step below is O(n) or O(m²n); with [`crate::DenseInertia`] it reproduces
+//! [`crate::Resolver`] (the same formulas, the same SVD of J).
+//!
+//! Per call, whatever the strategy (n joints, m task rows):
+//!
+//! | step | operation | cost |
+//! |---|---|---|
+//! | J = UΣVᵀ, J⁺ | SVD of the m×n Jacobian | O(m²n) |
+//! | `M⁻¹N` | one solve | O(n) recursive |
+//! | `θ̈_m = J⁺r` | from the factors | O(mn) |
+//! | `θ̈_h = −(I − J⁺J)M⁻¹N`, `θ̇_h = (I − J⁺J)q̇` | `x − V(Vᵀx)`, V the n×rank right singular vectors | O(mn) |
+//!
+//! and for the weighted strategies (`inertia-weighted`, `norm-switching`) with `B = MᵀM`:
+//! `Aᵀ = M⁻¹Jᵀ` (m solves), `A⁺` by a Householder QR of the n×m `Aᵀ` (O(m²n); the SVD of A
+//! when J is rank-deficient) and `J_B⁺b = M⁻¹A⁺b` (one more solve). `τ = Mθ̈ + N` is one
+//! product ([`OperatorResolver::torque`]).
+//!
+//! The strategies that invert `M(I − J⁺J)` (`hollerbach-suh`, `damped-null-space`) or weight by
+//! `(1 − β)I + βMᵀM` (`damped-torque`) need M itself and are refused with
+//! [`ResolveError::NeedsInertiaMatrix`]; [`OperatorResolver::supports`] says which is which, and
+//! `docs/methods.md` gives their costs. Allocates nothing after [`OperatorResolver::new`].
+
+use faer::{Mat, MatRef};
+use rbd_dense::products::{dot, norm};
+use rbd_dense::qr::HouseholderQr;
+
+use crate::error::{ParameterError, ResolveError, check_matrix, check_vector};
+use crate::operator::InertiaOperator;
+use crate::pinv::{Pinv, PinvSettings};
+use crate::resolver::{Diagnostics, signed_index};
+use crate::strategy::{NormFallback, Strategy};
+
+/// The quantities of one instant without the inertia matrix (sizes n joints, m task rows); the
+/// inertia comes as an [`InertiaOperator`] factored at the same configuration.
+#[derive(Clone, Copy, Debug)]
+pub struct OperatorInputs<'a> {
+    /// N = C(q, q̇)q̇ + g(q), length n (N·m / N).
+    pub nonlinear: &'a [f64],
+    /// J, m×n task Jacobian.
+    pub jacobian: MatRef<'a, f64>,
+    /// Task bias J̇q̇, length m (m/s², rad/s²).
+    pub bias: &'a [f64],
+    /// Commanded task acceleration ẍ_cmd, length m.
+    pub task_acceleration: &'a [f64],
+    /// Joint velocities q̇, length n (rad/s, m/s).
+    pub velocity: &'a [f64],
+}
+
+/// Workspace for resolving an m-row task on an n-joint arm through an [`InertiaOperator`];
+/// holds no n×n buffer. Sized once by [`OperatorResolver::new`].
+///
+/// Allocation contract: [`resolve`](Self::resolve) and [`torque`](Self::torque) allocate
+/// nothing (as far as the operator does not).
+pub struct OperatorResolver {
+    m: usize,
+    n: usize,
+    jpinv: Pinv,
+    weighted: InertiaWeightedPinv,
+    r: Vec<f64>,
+    rhs_m: Vec<f64>,
+    minv_n: Vec<f64>,
+    qdd_m: Vec<f64>,
+    qdd_h: Vec<f64>,
+    qd_h: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+impl OperatorResolver {
+    /// Workspace for an m×n Jacobian, default pseudoinverse settings (relative tolerance
+    /// [`crate::DEFAULT_RELATIVE_TOLERANCE`], no damping).
+    pub fn new(m: usize, n: usize) -> Self {
+        Self {
+            m,
+            n,
+            jpinv: Pinv::new(m, n),
+            weighted: InertiaWeightedPinv::new(m, n),
+            r: vec![0.0; m],
+            rhs_m: vec![0.0; m],
+            minv_n: vec![0.0; n],
+            qdd_m: vec![0.0; n],
+            qdd_h: vec![0.0; n],
+            qd_h: vec![0.0; n],
+            qdd: vec![0.0; n],
+            tau: vec![0.0; n],
+        }
+    }
+
+    /// Workspace with explicit settings, as [`crate::Resolver::with_settings`]: the damping λ
+    /// applies to J⁺ in `J⁺r` only, the tolerance to every SVD.
+    pub fn with_settings(
+        m: usize,
+        n: usize,
+        settings: PinvSettings,
+    ) -> Result<Self, ParameterError> {
+        settings.validate()?;
+        let mut s = Self::new(m, n);
+        s.jpinv.set_settings(settings)?;
+        s.weighted.pinv.set_settings(PinvSettings {
+            damping: 0.0,
+            ..settings
+        })?;
+        Ok(s)
+    }
+
+    /// Whether `strategy` has an operator form (resolves here): every strategy except
+    /// `hollerbach-suh`, `damped-null-space` and `damped-torque`, which need M itself.
+    pub fn supports(strategy: Strategy) -> bool {
+        match strategy {
+            Strategy::MinimumNorm
+            | Strategy::UnweightedNullSpace
+            | Strategy::StabilitySwitching
+            | Strategy::InertiaWeighted
+            | Strategy::NormSwitching { .. } => true,
+            Strategy::HollerbachSuh
+            | Strategy::DampedNullSpace { .. }
+            | Strategy::DampedTorque { .. } => false,
+        }
+    }
+
+    /// Task rows m.
+    pub fn task_dim(&self) -> usize {
+        self.m
+    }
+
+    /// Joints n.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// The pseudoinverse workspace of J from the last call.
+    pub fn jacobian_pinv(&self) -> &Pinv {
+        &self.jpinv
+    }
+
+    /// θ̈ (n, rad/s²) of the last successful [`resolve`](Self::resolve).
+    pub fn acceleration(&self) -> &[f64] {
+        &self.qdd
+    }
+
+    /// Minimum-norm part `θ̈_m = J⁺ r` (Eq. 18) of the last call, n.
+    pub fn minimum_norm_acceleration(&self) -> &[f64] {
+        &self.qdd_m
+    }
+
+    /// Homogeneous part `θ̈_h = −(I − J⁺J)M⁻¹N` (Eq. 19) of the last call, n.
+    pub fn homogeneous_acceleration(&self) -> &[f64] {
+        &self.qdd_h
+    }
+
+    /// Homogeneous velocity `θ̇_h = (I − J⁺J)q̇` (Eq. 21) of the last call, n.
+    pub fn homogeneous_velocity(&self) -> &[f64] {
+        &self.qd_h
+    }
+
+    /// Resolves one instant with `inertia` factored at the instant's configuration: returns θ̈
+    /// (n, rad/s²) and the same [`Diagnostics`] as [`crate::Resolver::resolve`]. Checks the
+    /// strategy (parameters, and that [`supports`](Self::supports) it), sizes and finiteness
+    /// first; allocates nothing.
+    pub fn resolve(
+        &mut self,
+        strategy: Strategy,
+        inputs: &OperatorInputs<'_>,
+        inertia: &mut dyn InertiaOperator,
+    ) -> Result<(&[f64], Diagnostics), ResolveError> {
+        strategy.validate()?;
+        if !Self::supports(strategy) {
+            return Err(ResolveError::NeedsInertiaMatrix {
+                strategy: strategy.name(),
+            });
+        }
+        let (m, n) = (self.m, self.n);
+        check_operator(inertia, n)?;
+        check_vector("nonlinear", inputs.nonlinear, n)?;
+        check_matrix("jacobian", inputs.jacobian, m, n)?;
+        check_vector("bias", inputs.bias, m)?;
+        check_vector("task_acceleration", inputs.task_acceleration, m)?;
+        check_vector("velocity", inputs.velocity, n)?;
+        let jac = inputs.jacobian;
+
+        // r = ẍ_cmd − J̇q̇
+        for ((r, x), b) in self
+            .r
+            .iter_mut()
+            .zip(inputs.task_acceleration)
+            .zip(inputs.bias)
+        {
+            *r = x - b;
+        }
+        // J = UΣVᵀ, rank; M⁻¹N by one solve
+        let rank = self.jpinv.factor_unchecked(jac, "jacobian")?;
+        self.minv_n.copy_from_slice(inputs.nonlinear);
+        inertia.solve_in_place(&mut self.minv_n);
+        // Eq. 18: θ̈_m = J⁺ r
+        self.jpinv.apply(&self.r, &mut self.qdd_m);
+        // Eq. 19: θ̈_h = −P M⁻¹N;  Eq. 21: θ̇_h = P q̇;  Eq. 16: θ̇_h·θ̈_h — P applied, never formed
+        for (h, x) in self.qdd_h.iter_mut().zip(&self.minv_n) {
+            *h = -x;
+        }
+        self.jpinv.project_null_in_place(&mut self.qdd_h);
+        self.qd_h.copy_from_slice(inputs.velocity);
+        self.jpinv.project_null_in_place(&mut self.qd_h);
+        let stability_index = signed_index(
+            dot(&self.qd_h, &self.qdd_h),
+            n,
+            norm(inputs.velocity) * norm(&self.minv_n),
+        );
+
+        if self.jpinv.null_space_is_empty() {
+            // no redundancy: J⁺r for every strategy, as in the dense resolver
+            self.qdd.copy_from_slice(&self.qdd_m);
+            let diagnostics = Diagnostics {
+                stability_index,
+                homogeneous_applied: false,
+                acceleration_norm: norm(&self.qdd),
+                rank,
+                inner_rank: None,
+            };
+            return Ok((&self.qdd, diagnostics));
+        }
+
+        let mut inner_rank = None;
+        let applied = match strategy {
+            Strategy::MinimumNorm => {
+                self.qdd.copy_from_slice(&self.qdd_m);
+                false
+            }
+            Strategy::UnweightedNullSpace => {
+                self.add_homogeneous();
+                true
+            }
+            Strategy::StabilitySwitching => {
+                // Eq. 20: add θ̈_h unless Eq. 16 holds (θ̇_h·θ̈_h > 0)
+                if stability_index <= 0.0 {
+                    self.add_homogeneous();
+                    true
+                } else {
+                    self.qdd.copy_from_slice(&self.qdd_m);
+                    false
+                }
+            }
+            Strategy::InertiaWeighted => {
+                inner_rank = Some(self.inertia_weighted(inertia, jac)?);
+                true
+            }
+            Strategy::NormSwitching { alpha, fallback } => {
+                inner_rank = Some(self.inertia_weighted(inertia, jac)?);
+                if norm(&self.qdd) < alpha {
+                    true
+                } else {
+                    match fallback {
+                        // J_B⁺ r = M⁻¹A⁺r: A is still factored
+                        NormFallback::WeightedParticular => {
+                            self.weighted.apply(inertia, &self.r, &mut self.qdd)
+                        }
+                        NormFallback::Pseudoinverse => self.qdd.copy_from_slice(&self.qdd_m),
+                    }
+                    false
+                }
+            }
+            Strategy::HollerbachSuh
+            | Strategy::DampedNullSpace { .. }
+            | Strategy::DampedTorque { .. } => {
+                return Err(ResolveError::NeedsInertiaMatrix {
+                    strategy: strategy.name(),
+                });
+            }
+        };
+        let diagnostics = Diagnostics {
+            stability_index,
+            homogeneous_applied: applied,
+            acceleration_norm: norm(&self.qdd),
+            rank,
+            inner_rank,
+        };
+        Ok((&self.qdd, diagnostics))
+    }
+
+    /// τ = M θ̈ + N (Eq. 3) for the θ̈ of the last [`resolve`](Self::resolve), through one
+    /// product with `inertia` (the operator of that call); n, N·m / N.
+    pub fn torque(
+        &mut self,
+        inertia: &mut dyn InertiaOperator,
+        nonlinear: &[f64],
+    ) -> Result<&[f64], ResolveError> {
+        check_operator(inertia, self.n)?;
+        check_vector("nonlinear", nonlinear, self.n)?;
+        inertia.apply(&self.qdd, &mut self.tau);
+        for (t, b) in self.tau.iter_mut().zip(nonlinear) {
+            *t += b;
+        }
+        Ok(&self.tau)
+    }
+
+    /// θ̈ = θ̈_m + θ̈_h.
+    fn add_homogeneous(&mut self) {
+        for ((q, a), b) in self.qdd.iter_mut().zip(&self.qdd_m).zip(&self.qdd_h) {
+            *q = a + b;
+        }
+    }
+
+    /// Eq. 9: θ̈ = J_B⁺(r + J M⁻¹N) − M⁻¹N (= J_B⁺r − (I − J_B⁺J)M⁻¹N), `B = MᵀM`; returns
+    /// the rank of `A = J M⁻¹` found.
+    fn inertia_weighted(
+        &mut self,
+        inertia: &mut dyn InertiaOperator,
+        jac: MatRef<'_, f64>,
+    ) -> Result<usize, ResolveError> {
+        let full = self.jpinv.rank() == self.m;
+        let rank = self.weighted.factor(inertia, jac, full)?;
+        for (i, out) in self.rhs_m.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for (l, h) in self.minv_n.iter().enumerate() {
+                acc += jac[(i, l)] * h;
+            }
+            *out = self.r[i] + acc;
+        }
+        self.weighted.apply(inertia, &self.rhs_m, &mut self.qdd);
+        for (q, h) in self.qdd.iter_mut().zip(&self.minv_n) {
+            *q -= h;
+        }
+        Ok(rank)
+    }
+}
+
+/// `J_B⁺ = B⁻¹Jᵀ(JB⁻¹Jᵀ)⁻¹` with `B = MᵀM` through the operator: `B = FᵀF` with F = M, so
+/// `J_B⁺ = M⁻¹A⁺` with `A = J M⁻¹` (as [`crate::WeightedPinv`] with
+/// [`crate::Weight::InertiaSquared`], whose Cholesky solves become operator solves).
+struct InertiaWeightedPinv {
+    /// `Aᵀ = M⁻¹Jᵀ` (M symmetric), n×m: one solve per task row.
+    at: Mat<f64>,
+    /// Householder QR of `Aᵀ` when J has full row rank: `A⁺ = Q R⁻ᵀ`.
+    qr: HouseholderQr,
+    /// SVD of A otherwise (or when a QR pivot is exactly zero).
+    pinv: Pinv,
+    use_qr: bool,
+}
+
+impl InertiaWeightedPinv {
+    fn new(m: usize, n: usize) -> Self {
+        Self {
+            at: Mat::zeros(n, m),
+            qr: HouseholderQr::new(n, m),
+            pinv: Pinv::new(m, n),
+            use_qr: false,
+        }
+    }
+
+    /// Forms `Aᵀ = M⁻¹Jᵀ` and factors it; returns rank(A). `full_rank`: J is known to have
+    /// full row rank, so the QR is tried first.
+    fn factor(
+        &mut self,
+        inertia: &mut dyn InertiaOperator,
+        jac: MatRef<'_, f64>,
+        full_rank: bool,
+    ) -> Result<usize, ResolveError> {
+        let m = jac.nrows();
+        for i in 0..m {
+            let col = self.at.col_as_slice_mut(i);
+            for (l, x) in col.iter_mut().enumerate() {
+                *x = jac[(i, l)];
+            }
+            inertia.solve_in_place(col);
+        }
+        if full_rank && self.qr.factor(self.at.as_ref()) {
+            self.use_qr = true;
+            return Ok(m);
+        }
+        self.use_qr = false;
+        self.pinv
+            .factor_unchecked(self.at.as_ref().transpose(), "weighted jacobian")
+    }
+
+    /// `x = J_B⁺ b = M⁻¹ A⁺ b` (b length m, x length n).
+    fn apply(&mut self, inertia: &mut dyn InertiaOperator, b: &[f64], x: &mut [f64]) {
+        if self.use_qr {
+            self.qr.solve_transpose_min_norm(b, x);
+        } else {
+            self.pinv.apply(b, x);
+        }
+        inertia.solve_in_place(x);
+    }
+}
+
+/// Checks the operator has n joints.
+fn check_operator(inertia: &dyn InertiaOperator, n: usize) -> Result<(), ResolveError> {
+    let found = inertia.dof();
+    if found != n {
+        return Err(ResolveError::Shape {
+            input: "inertia",
+            expected_rows: n,
+            expected_cols: n,
+            found_rows: found,
+            found_cols: found,
+        });
+    }
+    Ok(())
+}
