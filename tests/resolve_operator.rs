@@ -144,6 +144,7 @@ fn instant(seed: u64, n: usize, tree: bool) -> Instant {
 #[test]
 fn operator_resolver_matches_dense_resolver_on_random_trees() {
     let mut compared = 0;
+    let mut worst_null_space = Vec::new();
     for (seed, n, tree) in robots() {
         let s = instant(seed, n, tree);
         let (rows, nv) = (s.jac.nrows(), s.model.nv());
@@ -168,6 +169,9 @@ fn operator_resolver_matches_dense_resolver_on_random_trees() {
         let mut dense_op = DenseInertia::new(nv);
         dense_op.factor(s.m.as_ref()).unwrap();
         let mut dense = Resolver::new(rows, nv);
+        let m_norm = (0..nv)
+            .map(|i| (0..nv).map(|j| s.m[(i, j)].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
         let mut recursive = OperatorResolver::new(rows, nv);
         for strategy in strategies() {
             let what = format!("{strategy} on robot {seed} ({n} joints, tree {tree})");
@@ -184,7 +188,37 @@ fn operator_resolver_matches_dense_resolver_on_random_trees() {
                 };
                 let (got, got_d) = recursive.resolve(strategy, &op_inputs, op).unwrap();
                 let got = got.to_vec();
-                assert_close(&format!("θ̈ of {what}, {name} operator"), &got, &want, REL);
+                // every strategy solves the task exactly when J has full row rank
+                if got_d.rank == rows {
+                    let residual = task_residual(&s, &got);
+                    assert!(
+                        residual <= REL,
+                        "task residual {residual:e} of {what}, {name}"
+                    );
+                }
+                // the least-squares form of [M(I − J⁺J)]⁺ meets its defining conditions to
+                // 1e-10 everywhere; its θ̈ and the dense path's (an n×n SVD) agree to 1e-10 below
+                // 100 joints, and beyond, where the conditioning of M Z on long chains amplifies
+                // round-off in both, to 1e-9 (the worst seen, 1.5e-10, is printed)
+                let mut limit = REL;
+                if null_space_inverse(strategy) {
+                    let optimality = torque_optimality(&s, &got, strategy);
+                    assert!(
+                        optimality <= REL,
+                        "{what}, {name}: optimality {optimality:e}"
+                    );
+                    if n >= 100 {
+                        limit = 1e-9;
+                    }
+                    let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                    let err = got
+                        .iter()
+                        .zip(&want)
+                        .map(|(a, b)| (a - b).abs())
+                        .fold(0.0, f64::max);
+                    worst_null_space.push((seed, n, err / scale));
+                }
+                assert_close(&format!("θ̈ of {what}, {name} operator"), &got, &want, limit);
                 assert_eq!(got_d.rank, want_d.rank, "{what}");
                 assert_eq!(got_d.inner_rank, want_d.inner_rank, "{what}");
                 assert_eq!(
@@ -201,18 +235,85 @@ fn operator_resolver_matches_dense_resolver_on_random_trees() {
                     got_d.stability_index,
                     want_d.stability_index
                 );
+                // τ = Mθ̈ + N is accurate relative to the terms it sums, ‖M‖‖θ̈‖ + ‖N‖: θ̈'s
+                // own error (1e-10 of ‖θ̈‖) reaches τ multiplied by M, and the torque-optimal
+                // strategies cancel N down to a small τ (entries of 0.01 N·m against an N of
+                // thousands on a 40-link chain)
                 let tau = recursive.torque(op, &s.nl).unwrap().to_vec();
-                assert_close(
-                    &format!("τ of {what}, {name} operator"),
-                    &tau,
-                    &want_tau,
-                    REL,
+                let max_abs = |x: &[f64]| x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let scale = (m_norm * max_abs(&want) + max_abs(&s.nl)).max(1.0);
+                let err = tau
+                    .iter()
+                    .zip(&want_tau)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    err <= limit * scale,
+                    "τ of {what}, {name} operator: error {err:e}, scale {scale}"
                 );
                 compared += 1;
             }
         }
     }
+    worst_null_space.sort_by(|a, b| b.2.total_cmp(&a.2));
+    eprintln!(
+        "Hollerbach–Suh / damped null-space, largest relative θ̈ differences (seed, joints, difference): {:?}",
+        &worst_null_space[..4]
+    );
     assert_eq!(compared, robots().len() * strategies().len() * 2);
+}
+
+/// `‖Jθ̈ − r‖∞` relative to `‖J‖∞‖θ̈‖∞ + ‖r‖∞` (the round-off of the product).
+fn task_residual(s: &Instant, x: &[f64]) -> f64 {
+    let (rows, nv) = (s.jac.nrows(), s.model.nv());
+    let xmax = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut worst = 0.0f64;
+    for i in 0..rows {
+        let jx: f64 = (0..nv).map(|l| s.jac[(i, l)] * x[l]).sum();
+        let jrow: f64 = (0..nv).map(|l| s.jac[(i, l)].abs()).sum();
+        let r = s.task[i] - s.bias[i];
+        worst = worst.max((jx - r).abs() / (jrow * xmax + r.abs()).max(1e-300));
+    }
+    worst
+}
+
+fn null_space_inverse(strategy: Strategy) -> bool {
+    matches!(
+        strategy,
+        Strategy::HollerbachSuh | Strategy::DampedNullSpace { .. }
+    )
+}
+
+/// Hollerbach–Suh's optimality: θ̈ minimises ‖Mθ̈ + N‖ over the task's solutions, so τ = Mθ̈ + N
+/// is orthogonal to M null J: `(I − J⁺J) M τ = 0`; returns its ∞-norm relative to
+/// `‖M‖(‖N‖ + ‖τ‖)`. Damped null-space with γ: the same for `θ̈_HS = θ̈_m + (θ̈ − θ̈_m)/γ`.
+fn torque_optimality(s: &Instant, qdd: &[f64], strategy: Strategy) -> f64 {
+    let nv = s.model.nv();
+    let mut pinv = rbd_resolve::Pinv::new(s.jac.nrows(), nv);
+    pinv.factor(s.jac.as_ref()).unwrap();
+    let mut qdd_m = vec![0.0; nv];
+    let r: Vec<f64> = s.task.iter().zip(&s.bias).map(|(x, b)| x - b).collect();
+    pinv.apply(&r, &mut qdd_m);
+    let gamma = match strategy {
+        Strategy::DampedNullSpace { gamma } => gamma,
+        _ => 1.0,
+    };
+    let hs: Vec<f64> = qdd
+        .iter()
+        .zip(&qdd_m)
+        .map(|(q, m)| m + (q - m) / gamma)
+        .collect();
+    let mut tau = vec![0.0; nv];
+    torque_into(s.m.as_ref(), &hs, &s.nl, &mut tau);
+    let mut mtau = vec![0.0; nv];
+    torque_into(s.m.as_ref(), &tau, &vec![0.0; nv], &mut mtau);
+    pinv.project_null_in_place(&mut mtau);
+    let m_norm = (0..nv)
+        .map(|i| (0..nv).map(|j| s.m[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let tau_scale = s.nl.iter().chain(&tau).fold(1.0f64, |m, x| m.max(x.abs()));
+    let worst = mtau.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    worst / (m_norm * tau_scale)
 }
 
 #[test]

@@ -100,6 +100,13 @@ pub enum ResolveError {
         /// The strategy's kebab-case name.
         strategy: &'static str,
     },
+    /// A matrix that has full column rank in exact arithmetic (for an SPD inertia) lost it: a
+    /// Householder pivot was exactly zero or not finite.
+    #[error("matrix `{matrix}` is rank-deficient (a zero or non-finite Householder pivot)")]
+    RankDeficient {
+        /// Which matrix.
+        matrix: &'static str,
+    },
     /// A strategy parameter is invalid.
     #[error(transparent)]
     Parameter(#[from] ParameterError),

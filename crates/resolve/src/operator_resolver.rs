@@ -17,10 +17,15 @@
 //! when J is rank-deficient) and `J_B⁺b = M⁻¹A⁺b` (one more solve). `τ = Mθ̈ + N` is one
 //! product ([`OperatorResolver::torque`]).
 //!
-//! The strategies that invert `M(I − J⁺J)` (`hollerbach-suh`, `damped-null-space`) or weight by
-//! `(1 − β)I + βMᵀM` (`damped-torque`) need M itself and are refused with
-//! [`ResolveError::NeedsInertiaMatrix`]; [`OperatorResolver::supports`] says which is which, and
-//! `docs/methods.md` gives their costs. Allocates nothing after [`OperatorResolver::new`].
+//! Hollerbach–Suh and damped null-space invert `M(I − J⁺J)` (n×n, rank n − m) in its cheapest
+//! exact form: `[M(I − J⁺J)]⁺ = Z(MZ)⁺`, Z an orthonormal basis of null J, a least-squares
+//! problem in n − m unknowns (n − m products for MZ, a Householder QR of the n×(n − m) MZ:
+//! O(n(n − m)²), cubic but without the n×n SVD, and without its rank decision on m round-off
+//! singular values). `damped-torque` weights by `(1 − β)I + βMᵀM`, which the operator cannot
+//! factor: it is refused with [`ResolveError::NeedsInertiaMatrix`];
+//! [`OperatorResolver::supports`] and [`OperatorResolver::is_linear`] say which is which, and
+//! `docs/methods.md` gives the costs. Allocates nothing after [`OperatorResolver::new`] (which
+//! sizes the n×n workspace of the least-squares form once).
 
 use faer::{Mat, MatRef};
 use rbd_dense::products::{dot, norm};
@@ -58,6 +63,7 @@ pub struct OperatorResolver {
     n: usize,
     jpinv: Pinv,
     weighted: InertiaWeightedPinv,
+    null_space: NullSpaceLeastSquares,
     r: Vec<f64>,
     rhs_m: Vec<f64>,
     minv_n: Vec<f64>,
@@ -66,6 +72,8 @@ pub struct OperatorResolver {
     qd_h: Vec<f64>,
     qdd: Vec<f64>,
     tau: Vec<f64>,
+    rhs_n: Vec<f64>,
+    qdd_h_scratch: Vec<f64>,
 }
 
 impl OperatorResolver {
@@ -77,6 +85,7 @@ impl OperatorResolver {
             n,
             jpinv: Pinv::new(m, n),
             weighted: InertiaWeightedPinv::new(m, n),
+            null_space: NullSpaceLeastSquares::new(m, n),
             r: vec![0.0; m],
             rhs_m: vec![0.0; m],
             minv_n: vec![0.0; n],
@@ -85,6 +94,8 @@ impl OperatorResolver {
             qd_h: vec![0.0; n],
             qdd: vec![0.0; n],
             tau: vec![0.0; n],
+            rhs_n: vec![0.0; n],
+            qdd_h_scratch: vec![0.0; n],
         }
     }
 
@@ -106,18 +117,29 @@ impl OperatorResolver {
     }
 
     /// Whether `strategy` has an operator form (resolves here): every strategy except
-    /// `hollerbach-suh`, `damped-null-space` and `damped-torque`, which need M itself.
+    /// `damped-torque`, whose weight `(1 − β)I + βMᵀM` needs M itself.
     pub fn supports(strategy: Strategy) -> bool {
         match strategy {
             Strategy::MinimumNorm
             | Strategy::UnweightedNullSpace
             | Strategy::StabilitySwitching
             | Strategy::InertiaWeighted
-            | Strategy::NormSwitching { .. } => true,
-            Strategy::HollerbachSuh
-            | Strategy::DampedNullSpace { .. }
-            | Strategy::DampedTorque { .. } => false,
+            | Strategy::NormSwitching { .. }
+            | Strategy::HollerbachSuh
+            | Strategy::DampedNullSpace { .. } => true,
+            Strategy::DampedTorque { .. } => false,
         }
+    }
+
+    /// Whether the operator form of `strategy` is O(n) with the articulated-body operator
+    /// (every supported strategy but Hollerbach–Suh and damped null-space, whose least-squares
+    /// problem in the null space of J is O(n(n − m)²)).
+    pub fn is_linear(strategy: Strategy) -> bool {
+        Self::supports(strategy)
+            && !matches!(
+                strategy,
+                Strategy::HollerbachSuh | Strategy::DampedNullSpace { .. }
+            )
     }
 
     /// Task rows m.
@@ -260,9 +282,15 @@ impl OperatorResolver {
                     false
                 }
             }
-            Strategy::HollerbachSuh
-            | Strategy::DampedNullSpace { .. }
-            | Strategy::DampedTorque { .. } => {
+            Strategy::HollerbachSuh => {
+                inner_rank = Some(self.null_space_correction(inertia, inputs.nonlinear, 1.0)?);
+                true
+            }
+            Strategy::DampedNullSpace { gamma } => {
+                inner_rank = Some(self.null_space_correction(inertia, inputs.nonlinear, gamma)?);
+                gamma > 0.0
+            }
+            Strategy::DampedTorque { .. } => {
                 return Err(ResolveError::NeedsInertiaMatrix {
                     strategy: strategy.name(),
                 });
@@ -299,6 +327,30 @@ impl OperatorResolver {
         for ((q, a), b) in self.qdd.iter_mut().zip(&self.qdd_m).zip(&self.qdd_h) {
             *q = a + b;
         }
+    }
+
+    /// Eq. 7 / 15: θ̈ = θ̈_m − γ[M(I − J⁺J)]⁺ τ̃, τ̃ = Mθ̈_m + N (Eq. 4), as `Z(MZ)⁺τ̃`; returns
+    /// the rank of `M(I − J⁺J)`, n − rank J.
+    fn null_space_correction(
+        &mut self,
+        inertia: &mut dyn InertiaOperator,
+        nonlinear: &[f64],
+        gamma: f64,
+    ) -> Result<usize, ResolveError> {
+        let basis = self.jpinv.kept_right_singular_vectors();
+        let tau_tilde = &mut self.rhs_n;
+        inertia.apply(&self.qdd_m, tau_tilde);
+        for (t, b) in tau_tilde.iter_mut().zip(nonlinear) {
+            *t += b;
+        }
+        let correction = &mut self.qdd_h_scratch;
+        let k = self
+            .null_space
+            .solve(inertia, basis, tau_tilde, correction)?;
+        for ((q, a), c) in self.qdd.iter_mut().zip(&self.qdd_m).zip(correction.iter()) {
+            *q = a - gamma * c;
+        }
+        Ok(k)
     }
 
     /// Eq. 9: θ̈ = J_B⁺(r + J M⁻¹N) − M⁻¹N (= J_B⁺r − (I − J_B⁺J)M⁻¹N), `B = MᵀM`; returns
@@ -381,6 +433,76 @@ impl InertiaWeightedPinv {
             self.pinv.apply(b, x);
         }
         inertia.solve_in_place(x);
+    }
+}
+
+/// `[M(I − J⁺J)]⁺ b` in its cheapest exact form: with Z (n×k, k = n − rank J) an orthonormal
+/// basis of null J, `M(I − J⁺J) = MZZᵀ` and `[MZZᵀ]⁺ = Z(MZ)⁺` (MZ has full column rank, M being
+/// SPD), so the correction is `Z y` with y the least-squares solution of `MZ y ≈ b`, k unknowns.
+/// Z comes from a Householder QR of the kept right singular vectors V of J (`Z = Q[:, rank..]`),
+/// MZ from k operator products, y from a Householder QR of MZ. Costs O(n·rank²) + k products
+/// (O(nk) with the articulated operator) + O(nk²) for the QR: cubic in n, but no n×n SVD, and
+/// no rank decision on `M(I − J⁺J)` (whose m zero singular values come out as round-off).
+struct NullSpaceLeastSquares {
+    /// QR of V (n × rank).
+    basis_qr: HouseholderQr,
+    /// MZ, n×k (capacity n columns).
+    mz: Mat<f64>,
+    /// QR of MZ.
+    ls_qr: HouseholderQr,
+    z: Vec<f64>,
+    b: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl NullSpaceLeastSquares {
+    fn new(m: usize, n: usize) -> Self {
+        Self {
+            basis_qr: HouseholderQr::new(n, m.min(n)),
+            mz: Mat::zeros(n, n),
+            ls_qr: HouseholderQr::new(n, n),
+            z: vec![0.0; n],
+            b: vec![0.0; n],
+            y: vec![0.0; n],
+        }
+    }
+
+    /// `x = Z(MZ)⁺ b` for the null space of the rows `basis` (n × rank, orthonormal columns)
+    /// span; returns k = n − rank.
+    fn solve(
+        &mut self,
+        inertia: &mut dyn InertiaOperator,
+        basis: MatRef<'_, f64>,
+        b: &[f64],
+        x: &mut [f64],
+    ) -> Result<usize, ResolveError> {
+        let (n, rank) = (basis.nrows(), basis.ncols());
+        let k = n - rank;
+        if !self.basis_qr.factor(basis) {
+            return Err(ResolveError::RankDeficient {
+                matrix: "right singular vectors of the jacobian",
+            });
+        }
+        // column j of MZ = M (Q e_{rank+j})
+        for j in 0..k {
+            self.z.fill(0.0);
+            self.z[rank + j] = 1.0;
+            self.basis_qr.apply_q(&mut self.z);
+            inertia.apply(&self.z, self.mz.col_as_slice_mut(j));
+        }
+        if !self.ls_qr.factor(self.mz.as_ref().subcols(0, k)) {
+            return Err(ResolveError::RankDeficient {
+                matrix: "inertia times a null-space basis of the jacobian",
+            });
+        }
+        self.b.copy_from_slice(b);
+        self.ls_qr
+            .solve_least_squares(&mut self.b, &mut self.y[..k]);
+        // x = Z y = Q [0; y]
+        x[..rank].fill(0.0);
+        x[rank..].copy_from_slice(&self.y[..k]);
+        self.basis_qr.apply_q(x);
+        Ok(k)
     }
 }
 

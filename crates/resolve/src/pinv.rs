@@ -258,6 +258,12 @@ impl Pinv {
         self.rank
     }
 
+    /// The right singular vectors of the kept singular values (c × rank, orthonormal columns):
+    /// an orthonormal basis of the row space of A at the rank found.
+    pub fn kept_right_singular_vectors(&self) -> MatRef<'_, f64> {
+        self.v.as_ref().subcols(0, self.rank)
+    }
+
     /// Singular values of the last factorisation, non-increasing (length min(r, c)).
     pub fn singular_values(&self) -> &[f64] {
         &self.sigma

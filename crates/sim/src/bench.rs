@@ -97,25 +97,38 @@ pub fn random_states(model: &Model, count: usize, seed: u64) -> Vec<[Vec<f64>; 3
 }
 
 /// Times `f(state index)`; returns (median ns per call, allocations during the timed batches).
-fn time(allocations: &dyn Fn() -> usize, mut f: impl FnMut(usize)) -> (f64, usize) {
+fn time(allocations: &dyn Fn() -> usize, f: impl FnMut(usize)) -> (f64, usize) {
+    time_batches(allocations, BATCH, REPEATS, STATES, f)
+}
+
+/// Times `f(state index)` in `repeats` batches of `calls` calls cycling through `states`
+/// indices, after one warm-up batch; returns (median ns per call, allocations during the timed
+/// batches). The sample vector is allocated before the count starts.
+pub(crate) fn time_batches(
+    allocations: &dyn Fn() -> usize,
+    calls: usize,
+    repeats: usize,
+    states: usize,
+    mut f: impl FnMut(usize),
+) -> (f64, usize) {
     let mut k = 0;
     let mut batch = |f: &mut dyn FnMut(usize)| {
         let start = Instant::now();
-        for _ in 0..BATCH {
+        for _ in 0..calls {
             f(k);
-            k = (k + 1) % STATES;
+            k = (k + 1) % states;
         }
-        start.elapsed().as_secs_f64() * 1e9 / BATCH as f64
+        start.elapsed().as_secs_f64() * 1e9 / calls as f64
     };
     batch(&mut f);
-    let mut samples: Vec<f64> = Vec::with_capacity(REPEATS);
+    let mut samples: Vec<f64> = Vec::with_capacity(repeats);
     let before = allocations();
-    for _ in 0..REPEATS {
+    for _ in 0..repeats {
         samples.push(batch(&mut f));
     }
     let allocated = allocations() - before;
     samples.sort_by(|a, b| a.total_cmp(b));
-    (samples[REPEATS / 2], allocated)
+    (samples[repeats / 2], allocated)
 }
 
 /// Runs every bench on `model` with `frame`, on the calling thread. `allocations` reads an

@@ -1139,9 +1139,21 @@ pub fn scenario_folder(out: &Path, scenario: &Scenario) -> PathBuf {
 /// Arguments of `rbd-sim bench`.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// URDF file.
-    #[arg(long, value_name = "FILE")]
-    pub urdf: PathBuf,
+    /// URDF file (not with `--scaling`).
+    #[arg(
+        long,
+        value_name = "FILE",
+        required_unless_present = "scaling",
+        conflicts_with = "scaling"
+    )]
+    pub urdf: Option<PathBuf>,
+    /// Time generated spatial chains instead of a URDF: RNEA, ABA, Jacobian, CRBA and the
+    /// control step of every strategy on the dense and the recursive path (Markdown tables).
+    #[arg(long)]
+    pub scaling: bool,
+    /// Chain sizes (joints) of `--scaling`, comma-separated.
+    #[arg(long, value_name = "N,N,…", value_delimiter = ',', default_values_t = crate::scaling::DEFAULT_SIZES, requires = "scaling")]
+    pub sizes: Vec<usize>,
     /// Frame for the Jacobian, J̇q̇ and the task (default: the last link of the tree walk).
     #[arg(long, value_name = "NAME")]
     pub frame: Option<String>,
@@ -1155,7 +1167,26 @@ pub struct BenchArgs {
 
 /// `rbd-sim bench`: times every hot path on `urdf`; `allocations` reads the binary's counter.
 pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), String> {
-    let urdf = &args.urdf;
+    if args.scaling {
+        if let Some(bad) = args.sizes.iter().find(|n| **n == 0) {
+            return Err(format!(
+                "--sizes: a chain needs at least one joint, found {bad}"
+            ));
+        }
+        let chains = crate::scaling::scaling(&args.sizes, allocations)?;
+        if args.json {
+            outln!(
+                "{}",
+                serde_json::to_string(&chains).map_err(|e| e.to_string())?
+            );
+        } else {
+            outln!("{}", crate::scaling::markdown(&chains));
+        }
+        return Ok(());
+    }
+    let Some(urdf) = &args.urdf else {
+        return Err("bench: --urdf FILE or --scaling is required".to_owned());
+    };
     let model = load_model(urdf, args.joint_order)?;
     let frame = match &args.frame {
         Some(name) => model

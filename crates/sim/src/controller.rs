@@ -6,13 +6,58 @@
 //! Position rows track the trajectory; orientation rows (if any) hold the orientation the frame
 //! had at the start, their error being the rotation vector `log(R_target Rᵀ)`.
 //! Every buffer is sized by [`ResolvedAcceleration::new`]; an evaluation allocates nothing.
+//!
+//! Two paths compute θ̈ and τ ([`ResolvePath`]): the dense one forms M (CRBA), its Cholesky
+//! factor and, for the strategies that need them, n×n products — O(n³); the recursive one
+//! factors M(q) by the articulated-body recursion and resolves through `M⁻¹x` / `Mx` products
+//! (`rbd_resolve::OperatorResolver`) — O(n) in the joints, O(m²n) with the task. By default
+//! ([`ResolvePath::Auto`]) the recursive path runs from [`RECURSIVE_CROSSOVER`] joints on, for
+//! the strategies that have it; both give the same θ̈ to ~1e-10 relative.
 
 use faer::Mat;
-use rbd_core::{Data, Model, Pose, crba, forward_kinematics_velocity, nonlinear_effects};
+use rbd_core::{
+    ArticulatedSolver, Data, DynamicsError, Model, Pose, crba, forward_kinematics_velocity,
+    nonlinear_effects,
+};
 use rbd_jacobian::{JacobianError, Task};
-use rbd_resolve::{Diagnostics, Inputs, ResolveError, Resolver, Strategy, torque_into};
+use rbd_resolve::{
+    Diagnostics, Inputs, OperatorInputs, OperatorResolver, ResolveError, Resolver, Strategy,
+    torque_into,
+};
 
+use crate::articulated_inertia::ArticulatedInertia;
 use crate::trajectory::Trajectory;
+
+/// Joints from which [`ResolvePath::Auto`] takes the recursive path: measured with
+/// `rbd-sim bench --scaling` (see `docs/performance.md`), where the two paths of the
+/// stability-switching step cost the same.
+pub const RECURSIVE_CROSSOVER: usize = 20;
+
+/// Which computation of θ̈ and τ a controller uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ResolvePath {
+    /// Recursive from [`RECURSIVE_CROSSOVER`] joints on when the strategy has an operator
+    /// form (`OperatorResolver::supports`), dense otherwise. Default.
+    #[default]
+    Auto,
+    /// Always M from the CRBA and the dense resolver.
+    Dense,
+    /// The articulated-body operator whenever the strategy has an operator form (dense for
+    /// the others: Hollerbach–Suh, damped null-space, damped torque).
+    Recursive,
+}
+
+impl ResolvePath {
+    /// Whether this path resolves `strategy` on `n` joints recursively.
+    pub fn is_recursive(self, strategy: Strategy, n: usize) -> bool {
+        let supported = OperatorResolver::supports(strategy);
+        match self {
+            ResolvePath::Auto => supported && n >= RECURSIVE_CROSSOVER,
+            ResolvePath::Dense => false,
+            ResolvePath::Recursive => supported,
+        }
+    }
+}
 
 /// An evaluation of the controller failed.
 #[derive(Debug, thiserror::Error)]
@@ -23,14 +68,23 @@ pub enum ControlError {
     /// The strategy could not resolve the instant.
     #[error(transparent)]
     Resolve(#[from] ResolveError),
+    /// The articulated-body factorisation of M failed (a joint moves no inertia).
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
 }
 
 /// Resolved-acceleration control of one task with one strategy.
 pub struct ResolvedAcceleration {
     /// The redundancy-resolution strategy.
     pub strategy: Strategy,
+    /// Dense or recursive computation of θ̈ and τ; default [`ResolvePath::Auto`].
+    pub path: ResolvePath,
     task: Task,
     resolver: Resolver,
+    operator_resolver: OperatorResolver,
+    solver: ArticulatedSolver,
+    /// Whether the last evaluation took the recursive path.
+    recursive: bool,
     kp: Vec<f64>,
     kv: Vec<f64>,
     /// Target pose of the tip frame; position rows are overwritten from the trajectory.
@@ -71,7 +125,11 @@ impl ResolvedAcceleration {
         let dim = position_rows.len();
         Self {
             strategy,
+            path: ResolvePath::default(),
             resolver: Resolver::new(m, n),
+            operator_resolver: OperatorResolver::new(m, n),
+            solver: ArticulatedSolver::new(model),
+            recursive: false,
             kp,
             kv,
             target: start_pose,
@@ -88,7 +146,7 @@ impl ResolvedAcceleration {
     }
 
     /// Joint torques (N·m or N) at time `t` (s) and state (`q`, `v`) for `trajectory`.
-    /// Leaves in `data` the kinematics, M and N of that state.
+    /// Leaves in `data` the kinematics and N of that state, and M on the dense path.
     pub fn torque(
         &mut self,
         model: &Model,
@@ -120,9 +178,28 @@ impl ResolvedAcceleration {
             self.command[k] += ad[p] + self.kv[k] * vd[p];
         }
 
-        // joint space: M, N, the strategy's θ̈ and the computed torque
-        crba(model, data, q);
+        // joint space: M (or its articulated-body factorisation), N, θ̈ and τ = Mθ̈ + N
         nonlinear_effects(model, data, q, v);
+        self.recursive = self.path.is_recursive(self.strategy, model.nv());
+        if self.recursive {
+            self.solver.factor(model, data, q)?;
+            let mut inertia = ArticulatedInertia::new(model, &mut self.solver);
+            let inputs = OperatorInputs {
+                nonlinear: &data.nle,
+                jacobian: self.jacobian.as_ref(),
+                bias: &self.bias,
+                task_acceleration: &self.command,
+                velocity: v,
+            };
+            let (_, diagnostics) =
+                self.operator_resolver
+                    .resolve(self.strategy, &inputs, &mut inertia)?;
+            self.diagnostics = Some(diagnostics);
+            let tau = self.operator_resolver.torque(&mut inertia, &data.nle)?;
+            self.tau.copy_from_slice(tau);
+            return Ok(&self.tau);
+        }
+        crba(model, data, q);
         let inputs = Inputs {
             inertia: data.mass_matrix.as_ref(),
             nonlinear: &data.nle,
@@ -149,7 +226,16 @@ impl ResolvedAcceleration {
 
     /// The joint accelerations θ̈ the strategy returned last (n).
     pub fn acceleration(&self) -> &[f64] {
-        self.resolver.acceleration()
+        if self.recursive {
+            self.operator_resolver.acceleration()
+        } else {
+            self.resolver.acceleration()
+        }
+    }
+
+    /// Whether the last evaluation took the recursive path (see [`ResolvePath`]).
+    pub fn used_recursive_path(&self) -> bool {
+        self.recursive
     }
 
     /// The strategy's diagnostics from the last evaluation.

@@ -19,12 +19,13 @@ pub mod controller;
 pub mod plot;
 pub mod recorder;
 pub mod rk4;
+pub mod scaling;
 pub mod scenario;
 pub mod simulate;
 pub mod trajectory;
 
 pub use articulated_inertia::ArticulatedInertia;
-pub use controller::{ControlError, ResolvedAcceleration};
+pub use controller::{ControlError, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration};
 pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;
 pub use scenario::{JointLimitPolicy, Scenario, ScenarioError};
