@@ -1,7 +1,7 @@
 //! The controller's two resolution paths: on a 25-joint chain the recursive and the dense path
 //! give the same torque for every strategy, `Auto` takes the recursive one from the crossover
-//! on (and never for damped torque), and `rbd-sim bench --scaling` prints its tables with zero
-//! allocations, or one error line.
+//! on (and never for damped torque), a recursive control step allocates nothing, and
+//! `rbd-sim bench --scaling` prints its tables with zero allocations, or one error line.
 
 mod common;
 
@@ -11,7 +11,11 @@ use rbd_jacobian::Task;
 use rbd_resolve::{OperatorResolver, Strategy};
 use rbd_sim::bench::random_states;
 use rbd_sim::scaling::scaling_chain;
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_sim::{QuinticLine, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration};
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 /// Per state: θ̈, τ, the round-off scale of τ = Mθ̈ + N (`‖M‖∞‖θ̈‖∞ + ‖N‖∞`), and whether
 /// the step ran recursively.
@@ -83,6 +87,44 @@ fn recursive_and_dense_paths_give_the_same_torque() {
 }
 
 #[test]
+fn a_recursive_control_step_allocates_nothing() {
+    let model = scaling_chain(30).unwrap();
+    let frame = model.frames().len() - 1;
+    let tip = model.frames()[frame].name.clone();
+    let states = random_states(&model, 4, 7);
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &states[0][0]);
+    let start = frame_placement(&model, &data, frame);
+    let lin: Vec<f64> = (0..3).map(|i| start.translation[i]).collect();
+    let end: Vec<f64> = lin.iter().map(|x| x + 0.1).collect();
+    let trajectory = QuinticLine::new(lin, end, 1.0);
+    for strategy in Strategy::all_default() {
+        let task = Task::full_pose(&model, &tip).unwrap();
+        let mut controller = ResolvedAcceleration::new(
+            &model,
+            task,
+            strategy,
+            vec![256.0; 6],
+            vec![32.0; 6],
+            start,
+        );
+        for (k, [q, v, _]) in states.iter().enumerate() {
+            let (count, tau0) = allocations_in(|| {
+                controller
+                    .torque(&model, &mut data, &trajectory, 0.1 * k as f64, q, v)
+                    .unwrap()[0]
+            });
+            assert!(tau0.is_finite());
+            assert_eq!(count, 0, "{strategy} allocated {count} times");
+            assert_eq!(
+                controller.used_recursive_path(),
+                OperatorResolver::supports(strategy)
+            );
+        }
+    }
+}
+
+#[test]
 fn bench_scaling_prints_the_tables() {
     let text = stdout_text(&rbd_sim(&["bench", "--scaling", "--sizes", "3,8"]));
     assert!(
@@ -109,5 +151,9 @@ fn bench_scaling_prints_the_tables() {
     fails_with(
         &["bench", "--scaling", "--sizes", "0"],
         "error: --sizes: a chain needs at least one joint, found 0",
+    );
+    fails_with(
+        &["bench", "--scaling", "--urdf", "robots/planar3.urdf"],
+        "error: the argument '--scaling' cannot be used with '--urdf <FILE>' (see rbd-sim --help)",
     );
 }
