@@ -26,6 +26,7 @@
 
 pub mod aba;
 pub mod configuration;
+pub mod articulated_solve;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
@@ -44,6 +45,7 @@ pub mod urdf;
 
 pub use aba::aba;
 pub use configuration::{difference, integrate, local_rate};
+pub use articulated_solve::ArticulatedSolver;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use data::Data;
