@@ -47,6 +47,11 @@ fn nothing_allocates_after_new() {
             alpha: 1e-6,
             fallback: NormFallback::Pseudoinverse,
         });
+        strategies.push(Strategy::HysteresisSwitching {
+            band: 0.1,
+            dwell: 3,
+        });
+        strategies.push(Strategy::BlendedSwitching { horizon: 0.02 });
         let mut plain = Resolver::new(m, n);
         let mut damped = Resolver::with_settings(
             m,

@@ -13,8 +13,13 @@ pub enum ParameterError {
         /// The value given.
         found: f64,
     },
-    /// The strategy name is not one of [`crate::Strategy::NAMES`].
-    #[error("unknown strategy `{found}`; expected one of {}", crate::Strategy::NAMES.join(", "))]
+    /// The strategy name is not one of [`crate::Strategy::NAMES`] or
+    /// [`crate::Strategy::SWITCHING_VARIANT_NAMES`].
+    #[error(
+        "unknown strategy `{found}`; expected one of {}, {}",
+        crate::Strategy::NAMES.join(", "),
+        crate::Strategy::SWITCHING_VARIANT_NAMES.join(", ")
+    )]
     UnknownStrategy {
         /// The name given.
         found: String,

@@ -17,6 +17,8 @@
 //! | `DampedNullSpace { gamma }` | `damped-null-space` | 15 | `J⁺ r − γ[M P]⁺ τ̃` |
 //! | `UnweightedNullSpace` | `unweighted-null-space` | 17 | `J⁺ r − P M⁻¹N` |
 //! | `StabilitySwitching` | `stability-switching` | 16, 19–21 | `θ̈_m + θ̈_h` if `θ̇_h·θ̈_h ≤ 0`, else `θ̈_m` |
+//! | `HysteresisSwitching { band, dwell }` | `hysteresis-switching` | 20 with hysteresis | Eq. 20 with a band on `θ̇_h·θ̈_h/(‖θ̇_h‖‖θ̈_h‖)` and a minimum dwell |
+//! | `BlendedSwitching { horizon }` | `blended-switching` | 20, continuous | `θ̈_m + w θ̈_h`, `w = clamp(−θ̇_h·θ̈_h/(horizon‖θ̈_h‖²), 0, 1)` |
 //!
 //! with `θ̈_m = J⁺ r`, `θ̈_h = −P M⁻¹N`, `θ̇_h = P q̇`. The torque is `τ = Mθ̈ + N` (Eq. 3,
 //! [`torque_into`]). See `docs/methods.md` (workspace root) for what each optimises, when it goes unstable, and the
@@ -34,6 +36,7 @@ pub mod jacobi;
 pub mod pinv;
 mod resolver;
 mod strategy;
+pub mod switching;
 pub mod weighted;
 
 pub use error::{ParameterError, ResolveError};

@@ -22,6 +22,7 @@ use rbd_dense::products::{dot, mul_add_into, norm};
 use crate::error::{ParameterError, ResolveError, check_matrix, check_vector};
 use crate::pinv::{Pinv, PinvSettings};
 use crate::strategy::{NormFallback, Strategy};
+use crate::switching::{Hysteresis, normalised_index, predictive_weight};
 use crate::weighted::{Weight, WeightedPinv};
 
 /// The quantities of one instant (sizes n joints, m task rows). Borrowed, never copied.
@@ -87,6 +88,8 @@ pub struct Resolver {
     tmp_n: Vec<f64>,
     qdd: Vec<f64>,
     tau: Vec<f64>,
+    hysteresis: Hysteresis,
+    homogeneous_weight: f64,
 }
 
 impl Resolver {
@@ -112,6 +115,8 @@ impl Resolver {
             tmp_n: vec![0.0; n],
             qdd: vec![0.0; n],
             tau: vec![0.0; n],
+            hysteresis: Hysteresis::new(),
+            homogeneous_weight: 0.0,
         }
     }
 
@@ -176,6 +181,19 @@ impl Resolver {
         &self.qd_h
     }
 
+    /// The factor on `θ̈_h` of the last call for the stability-switching family
+    /// (`stability-switching`, `hysteresis-switching`: 0 or 1; `blended-switching`: w in
+    /// [0, 1]); for the other strategies 1 when a homogeneous term was applied, else 0.
+    pub fn homogeneous_weight(&self) -> f64 {
+        self.homogeneous_weight
+    }
+
+    /// Forgets the memory of `hysteresis-switching` (its branch and dwell counter), as a new
+    /// run needs; the next call decides by Eq. 20. The other strategies keep no memory.
+    pub fn reset_switching(&mut self) {
+        self.hysteresis.reset();
+    }
+
     /// Resolves one instant: returns θ̈ (n, rad/s²) and the diagnostics. Checks sizes, finiteness
     /// and the strategy's parameters first; allocates nothing.
     pub fn resolve(
@@ -230,6 +248,7 @@ impl Resolver {
             // No redundancy (rank J = n, so m ≥ n): J⁺r is the only solution (the least-squares
             // one when m > n) and every strategy reduces to it exactly, with no homogeneous term.
             self.qdd.copy_from_slice(&self.qdd_m);
+            self.homogeneous_weight = 0.0;
             let diagnostics = Diagnostics {
                 stability_index,
                 homogeneous_applied: false,
@@ -292,7 +311,28 @@ impl Resolver {
                     false
                 }
             }
+            Strategy::HysteresisSwitching { band, dwell } => {
+                let c = normalised_index(stability_index, norm(&self.qd_h), norm(&self.qdd_h));
+                if self.hysteresis.decide(stability_index, c, band, dwell) {
+                    self.add_homogeneous();
+                    true
+                } else {
+                    self.qdd.copy_from_slice(&self.qdd_m);
+                    false
+                }
+            }
+            Strategy::BlendedSwitching { horizon } => {
+                let w = predictive_weight(stability_index, norm(&self.qdd_h), horizon);
+                for ((q, a), b) in self.qdd.iter_mut().zip(&self.qdd_m).zip(&self.qdd_h) {
+                    *q = a + w * b;
+                }
+                self.homogeneous_weight = w;
+                w > 0.0
+            }
         };
+        if !matches!(strategy, Strategy::BlendedSwitching { .. }) {
+            self.homogeneous_weight = if applied { 1.0 } else { 0.0 };
+        }
         let diagnostics = Diagnostics {
             stability_index,
             homogeneous_applied: applied,

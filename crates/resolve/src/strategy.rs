@@ -87,6 +87,24 @@ pub enum Strategy {
     /// `stability-switching`, Eq. 16, 19–21 (the paper's method): `θ̈_m + θ̈_h` when
     /// `θ̇_h·θ̈_h ≤ 0`, else `θ̈_m`.
     StabilitySwitching,
+    /// `hysteresis-switching`: Eq. 20 with a band on the normalised index
+    /// `c = θ̇_h·θ̈_h / (‖θ̇_h‖‖θ̈_h‖)` and a minimum dwell before the term comes back on
+    /// ([`crate::switching::Hysteresis`]); `band = 0, dwell = 0` is `stability-switching`.
+    HysteresisSwitching {
+        /// Band b in [0, 1] on the normalised index: on → off at `c > b`, off → on at `c ≤ −b`.
+        /// Default [`Strategy::DEFAULT_BAND`].
+        band: f64,
+        /// Resolver calls (control periods), after the one that switched the term off, during
+        /// which it stays off. Default [`Strategy::DEFAULT_DWELL`].
+        dwell: u64,
+    },
+    /// `blended-switching`: `θ̈ = θ̈_m + w θ̈_h` with the continuous weight
+    /// `w = clamp(−θ̇_h·θ̈_h / (horizon ‖θ̈_h‖²), 0, 1)` ([`crate::switching::predictive_weight`]).
+    BlendedSwitching {
+        /// Prediction horizon, s (> 0): w is the largest weight whose index predicted that far
+        /// ahead is ≤ 0. Default [`Strategy::DEFAULT_HORIZON`].
+        horizon: f64,
+    },
 }
 
 impl Default for Strategy {
@@ -121,6 +139,19 @@ impl Strategy {
         "unweighted-null-space",
         "stability-switching",
     ];
+
+    /// The variants of Eq. 20 that switch without chatter (docs/methods.md), beyond the
+    /// paper's methods of [`Strategy::NAMES`].
+    pub const SWITCHING_VARIANT_NAMES: [&'static str; 2] =
+        ["hysteresis-switching", "blended-switching"];
+
+    /// Default band of [`Strategy::HysteresisSwitching`]: 0 (never applied with a positive
+    /// index, Eq. 20's guarantee kept exactly).
+    pub const DEFAULT_BAND: f64 = 0.0;
+    /// Default dwell of [`Strategy::HysteresisSwitching`]: 25 calls (50 ms at the paper's 2 ms).
+    pub const DEFAULT_DWELL: u64 = 25;
+    /// Default horizon of [`Strategy::BlendedSwitching`]: 0.02 s (ten of the paper's steps).
+    pub const DEFAULT_HORIZON: f64 = 0.02;
 
     /// Default α of [`Strategy::NormSwitching`]: 20 rad/s². The paper gives no value (it notes
     /// the threshold "is often critical"); 20 rad/s² is about ten times the accelerations of
@@ -184,6 +215,8 @@ impl Strategy {
             Strategy::DampedNullSpace { .. } => "damped-null-space",
             Strategy::UnweightedNullSpace => "unweighted-null-space",
             Strategy::StabilitySwitching => "stability-switching",
+            Strategy::HysteresisSwitching { .. } => "hysteresis-switching",
+            Strategy::BlendedSwitching { .. } => "blended-switching",
         }
     }
 
@@ -199,14 +232,34 @@ impl Strategy {
             }
             Strategy::DampedTorque { beta } => check_unit_interval("beta", beta),
             Strategy::DampedNullSpace { gamma } => check_unit_interval("gamma", gamma),
+            Strategy::HysteresisSwitching { band, .. } => check_unit_interval("band", band),
+            Strategy::BlendedSwitching { horizon } if !(horizon.is_finite() && horizon > 0.0) => {
+                Err(ParameterError::OutOfRange {
+                    name: "horizon",
+                    expected: "a finite number of seconds > 0",
+                    found: horizon,
+                })
+            }
             _ => Ok(()),
         }
     }
 
-    /// The strategy named `name` with default parameters, if the name is known.
+    /// The strategy named `name` (one of [`Strategy::NAMES`] or
+    /// [`Strategy::SWITCHING_VARIANT_NAMES`]) with default parameters, if the name is known.
     pub fn from_name(name: &str) -> Option<Self> {
-        let i = Self::NAMES.iter().position(|n| *n == name)?;
-        Some(Self::all_default()[i])
+        match name {
+            "hysteresis-switching" => Some(Strategy::HysteresisSwitching {
+                band: Self::DEFAULT_BAND,
+                dwell: Self::DEFAULT_DWELL,
+            }),
+            "blended-switching" => Some(Strategy::BlendedSwitching {
+                horizon: Self::DEFAULT_HORIZON,
+            }),
+            _ => {
+                let i = Self::NAMES.iter().position(|n| *n == name)?;
+                Some(Self::all_default()[i])
+            }
+        }
     }
 }
 
@@ -224,6 +277,12 @@ impl fmt::Display for Strategy {
             }
             Strategy::DampedTorque { beta } => write!(f, "{}:beta={beta}", self.name()),
             Strategy::DampedNullSpace { gamma } => write!(f, "{}:gamma={gamma}", self.name()),
+            Strategy::HysteresisSwitching { band, dwell } => {
+                write!(f, "{}:band={band},dwell={dwell}", self.name())
+            }
+            Strategy::BlendedSwitching { horizon } => {
+                write!(f, "{}:horizon={horizon}", self.name())
+            }
             _ => f.write_str(self.name()),
         }
     }
@@ -245,7 +304,8 @@ impl FromStr for Strategy {
 
     /// Parses `name` or `name:key=value[,key=value]`: keys `alpha`, `fallback`
     /// (`weighted`|`pseudoinverse`) for `norm-switching`, `beta` for `damped-torque`, `gamma`
-    /// for `damped-null-space`. Missing keys keep their defaults; values are validated.
+    /// for `damped-null-space`, `band` and `dwell` for `hysteresis-switching`, `horizon` for
+    /// `blended-switching`. Missing keys keep their defaults; values are validated.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let (name, params) = match s.split_once(':') {
             Some((n, p)) => (n.trim(), Some(p)),
@@ -276,11 +336,30 @@ impl FromStr for Strategy {
                 (Strategy::DampedNullSpace { gamma }, "gamma") => {
                     *gamma = parse_number(sname, "gamma", value)?
                 }
+                (Strategy::HysteresisSwitching { band, .. }, "band") => {
+                    *band = parse_number(sname, "band", value)?
+                }
+                (Strategy::HysteresisSwitching { dwell, .. }, "dwell") => {
+                    *dwell = value
+                        .trim()
+                        .parse::<u64>()
+                        .map_err(|_| ParameterError::BadValue {
+                            strategy: sname,
+                            key: "dwell",
+                            value: value.to_string(),
+                            expected: "a whole number of calls ≥ 0",
+                        })?
+                }
+                (Strategy::BlendedSwitching { horizon }, "horizon") => {
+                    *horizon = parse_number(sname, "horizon", value)?
+                }
                 _ => {
                     let expected = match strategy {
                         Strategy::NormSwitching { .. } => "`alpha`, `fallback`",
                         Strategy::DampedTorque { .. } => "`beta`",
                         Strategy::DampedNullSpace { .. } => "`gamma`",
+                        Strategy::HysteresisSwitching { .. } => "`band`, `dwell`",
+                        Strategy::BlendedSwitching { .. } => "`horizon`",
                         _ => "no parameters",
                     };
                     return Err(ParameterError::UnknownParameter {
@@ -307,6 +386,55 @@ mod tests {
             assert_eq!(name.parse::<Strategy>().unwrap(), *s);
             assert_eq!(s.to_string().parse::<Strategy>().unwrap(), *s);
         }
+    }
+
+    #[test]
+    fn switching_variants_round_trip_and_validate() {
+        for name in Strategy::SWITCHING_VARIANT_NAMES {
+            let s = Strategy::from_name(name).unwrap();
+            assert_eq!(s.name(), name);
+            assert_eq!(s.to_string().parse::<Strategy>().unwrap(), s);
+        }
+        assert_eq!(
+            "hysteresis-switching:band=0.1,dwell=7"
+                .parse::<Strategy>()
+                .unwrap(),
+            Strategy::HysteresisSwitching {
+                band: 0.1,
+                dwell: 7
+            }
+        );
+        let e = "hysteresis-switching:band=2"
+            .parse::<Strategy>()
+            .unwrap_err();
+        assert!(
+            matches!(e, ParameterError::OutOfRange { name: "band", .. }),
+            "{e}"
+        );
+        let e = "hysteresis-switching:dwell=-1"
+            .parse::<Strategy>()
+            .unwrap_err();
+        assert!(
+            matches!(e, ParameterError::BadValue { key: "dwell", .. }),
+            "{e}"
+        );
+        let e = "blended-switching:horizon=0"
+            .parse::<Strategy>()
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ParameterError::OutOfRange {
+                    name: "horizon",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = "blended-switching:band=1".parse::<Strategy>().unwrap_err();
+        assert!(matches!(e, ParameterError::UnknownParameter { .. }), "{e}");
+        let e = "no-such".parse::<Strategy>().unwrap_err();
+        assert!(e.to_string().contains("blended-switching"), "{e}");
     }
 
     #[test]

@@ -334,6 +334,10 @@ pub struct Summary {
     pub rms_torque: f64,
     /// ∫ ‖τ‖² dt, N²·m²·s.
     pub torque_squared_integral: f64,
+    /// Total variation of the torque, `Σₖ Σᵢ |τᵢ(k+1) − τᵢ(k)|` over consecutive steps and
+    /// joints, N·m: the torque steps an actuator has to follow (a chattering switch adds
+    /// twice its jump per on/off cycle; a smooth profile adds its swing).
+    pub torque_total_variation: f64,
     /// Largest |θ̇_h·θ̈_h| over the run.
     pub peak_stability_index: f64,
     /// Fraction of steps with θ̇_h·θ̈_h > 0 (the homogeneous term would destabilise).
@@ -380,6 +384,8 @@ pub struct RunStats {
     peak_torque_time: f64,
     peak_torque_joint: usize,
     sum_sq: f64,
+    total_variation: f64,
+    last_tau: Vec<f64>,
     torque_values: usize,
     peak_stability_index: f64,
     positive_index: usize,
@@ -392,8 +398,9 @@ pub struct RunStats {
 }
 
 impl RunStats {
-    /// Empty statistics; `has_orientation`: whether the task has orientation rows.
-    pub fn new(has_orientation: bool) -> Self {
+    /// Empty statistics; `has_orientation`: whether the task has orientation rows; `joints`:
+    /// the length of τ.
+    pub fn new(has_orientation: bool, joints: usize) -> Self {
         Self {
             has_orientation,
             steps: 0,
@@ -402,6 +409,8 @@ impl RunStats {
             peak_torque_time: 0.0,
             peak_torque_joint: 0,
             sum_sq: 0.0,
+            total_variation: 0.0,
+            last_tau: vec![0.0; joints],
             torque_values: 0,
             peak_stability_index: 0.0,
             positive_index: 0,
@@ -416,6 +425,12 @@ impl RunStats {
 
     /// Adds one step.
     pub fn add(&mut self, s: &StepValues<'_>) {
+        if self.steps > 0 {
+            for (now, before) in s.tau.iter().zip(&self.last_tau) {
+                self.total_variation += (now - before).abs();
+            }
+        }
+        self.last_tau.copy_from_slice(s.tau);
         self.steps += 1;
         self.last_time = s.time;
         for (j, tau) in s.tau.iter().enumerate() {
@@ -485,6 +500,7 @@ impl RunStats {
                 0.0
             },
             torque_squared_integral: self.sum_sq * dt,
+            torque_total_variation: self.total_variation,
             peak_stability_index: self.peak_stability_index,
             positive_index_fraction: per_step(self.positive_index),
             branch_flips: self.flips,

@@ -289,7 +289,7 @@ pub fn run(
     let steps = prepared.steps;
     let record_stride = (steps + 1).div_ceil(MAX_RECORDED_SAMPLES).max(1);
     let mut record = Record::new(n, m, minor_count, record_stride);
-    let mut stats = RunStats::new(angular.contains(&true));
+    let mut stats = RunStats::new(angular.contains(&true), n);
     let mut rk4 = Rk4::new(n);
     let trajectory = prepared.trajectory.as_ref();
     let policy = scenario.joint_limits;
