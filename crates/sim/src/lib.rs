@@ -15,6 +15,8 @@ pub mod alloc_count;
 pub mod bench;
 pub mod cli;
 pub mod controller;
+pub mod noise;
+pub mod plant;
 pub mod plot;
 pub mod recorder;
 pub mod rk4;
@@ -23,6 +25,7 @@ pub mod simulate;
 pub mod trajectory;
 
 pub use controller::{ControlError, ResolvedAcceleration};
+pub use plant::{Friction, Plant};
 pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;
 pub use scenario::{JointLimitPolicy, Scenario, ScenarioError};

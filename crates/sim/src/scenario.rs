@@ -18,7 +18,13 @@
 //!   "divergence_torque": 1e9,                // N·m; |τ| beyond it stops the run as diverged
 //!   "joint_limits": "report",                // "ignore" | "report" | "stop" | "saturate"
 //!   "max_steps": 10000000,                   // refuse a longer run (default 10⁷)
-//!   "record_every": 1                        // CSV rows: every K-th step (default 1)
+//!   "record_every": 1,                       // CSV rows: every K-th step (default 1)
+//!   "control_period": 0.002,                 // s, a multiple of `step` (default `step`)
+//!   "plant": {                               // the simulated arm (default: the model)
+//!     "urdf": "../robots/iiwa-heavy.urdf",   // same joints as `urdf`
+//!     "friction": "urdf",                    // "none" | "urdf" | {"viscous", "coulomb", "smoothing"}
+//!     "sensor_noise": {"q": 1e-5, "v": 1e-4, "seed": 1}
+//!   }
 //! }
 //! ```
 //!
@@ -143,6 +149,66 @@ struct File {
     joint_limits: Option<JointLimitPolicy>,
     max_steps: Option<u64>,
     record_every: Option<u64>,
+    control_period: Option<f64>,
+    plant: Option<PlantFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlantFile {
+    urdf: Option<String>,
+    friction: Option<Value>,
+    sensor_noise: Option<NoiseFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NoiseFile {
+    #[serde(default)]
+    q: f64,
+    #[serde(default)]
+    v: f64,
+    seed: u64,
+}
+
+/// Where the plant's joint friction comes from (`plant.friction`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum FrictionSpec {
+    /// No friction (default; also `"none"`).
+    None,
+    /// The URDF's `<dynamics damping friction>` of each joint (`"urdf"`).
+    Urdf,
+    /// Given values (`{"viscous": …, "coulomb": …, "smoothing": …}`); a coefficient not given
+    /// is the URDF's.
+    Given {
+        /// Viscous b, N·m·s/rad: one number for every joint or one per joint.
+        viscous: Option<Gain>,
+        /// Coulomb f_c, N·m: one number for every joint or one per joint.
+        coulomb: Option<Gain>,
+        /// Coulomb smoothing speed v_s, rad/s.
+        smoothing: f64,
+    },
+}
+
+/// The simulated arm, when it is not the controller's model (`plant`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantSpec {
+    /// The plant's URDF, resolved against the scenario's folder; `None`: the controller's.
+    pub urdf: Option<PathBuf>,
+    /// Joint friction.
+    pub friction: FrictionSpec,
+    /// Sensor noise on the q and q̇ the controller reads; `None`: exact measurements.
+    pub sensor_noise: Option<crate::noise::NoiseLevel>,
+}
+
+impl Default for PlantSpec {
+    fn default() -> Self {
+        Self {
+            urdf: None,
+            friction: FrictionSpec::None,
+            sensor_noise: None,
+        }
+    }
 }
 
 /// A validated scenario. The robot is referenced by path; [`crate::simulate`] loads it.
@@ -186,6 +252,11 @@ pub struct Scenario {
     pub max_steps: u64,
     /// CSV rows: every `record_every`-th step (≥ 1; the summary always covers every step).
     pub record_every: u64,
+    /// Control period, s: the controller runs every `control_period / step` RK4 steps and its
+    /// torque is held in between; `None`: every step ([`Scenario::control_period`]).
+    pub control_period: Option<f64>,
+    /// The plant: its URDF, friction and sensor noise.
+    pub plant: PlantSpec,
 }
 
 /// Default RK4 step, s (the paper's 2 ms).
@@ -338,11 +409,63 @@ impl Scenario {
                 "`divergence_torque`: must be a positive torque, found {divergence_torque}"
             ));
         }
-        let urdf = PathBuf::from(&f.urdf);
-        let urdf = if urdf.is_absolute() {
-            urdf
-        } else {
-            folder.join(urdf)
+        let resolve = |path: &str| {
+            let path = PathBuf::from(path);
+            if path.is_absolute() {
+                path
+            } else {
+                folder.join(path)
+            }
+        };
+        let urdf = resolve(&f.urdf);
+        if let Some(control_period) = f.control_period {
+            let ratio = control_period / step;
+            if !(control_period.is_finite() && ratio >= 1.0 - 1e-9)
+                || (ratio - ratio.round()).abs() > 1e-6
+            {
+                return Err(format!(
+                    "`control_period` ({control_period} s) must be a whole multiple of `step` \
+                     ({step} s)"
+                ));
+            }
+            if f.controller_in_rk4_stages && ratio.round() > 1.0 {
+                return Err(
+                    "`control_period` longer than `step` holds the torque over several \
+                            steps; it cannot be combined with `controller_in_rk4_stages`"
+                        .into(),
+                );
+            }
+        }
+        let plant = match f.plant {
+            None => PlantSpec::default(),
+            Some(p) => PlantSpec {
+                urdf: p.urdf.as_deref().map(resolve),
+                friction: parse_friction(p.friction.as_ref())?,
+                sensor_noise: match p.sensor_noise {
+                    None => None,
+                    Some(n) => {
+                        for (key, x) in [("q", n.q), ("v", n.v)] {
+                            if !(x.is_finite() && x >= 0.0) {
+                                return Err(format!(
+                                    "`plant.sensor_noise.{key}`: a standard deviation must be \
+                                     finite and ≥ 0, found {x}"
+                                ));
+                            }
+                        }
+                        if f.controller_in_rk4_stages {
+                            return Err("`plant.sensor_noise` samples the state once per \
+                                        control period; it cannot be combined with \
+                                        `controller_in_rk4_stages`"
+                                .into());
+                        }
+                        Some(crate::noise::NoiseLevel {
+                            position: n.q,
+                            velocity: n.v,
+                            seed: n.seed,
+                        })
+                    }
+                },
+            },
         };
         let scenario = Scenario {
             name,
@@ -364,8 +487,11 @@ impl Scenario {
             joint_limits: f.joint_limits.unwrap_or(JointLimitPolicy::Report),
             max_steps,
             record_every,
+            control_period: f.control_period,
+            plant,
         };
         scenario.step_count()?;
+        scenario.control_steps()?;
         Ok(scenario)
     }
 
@@ -392,6 +518,95 @@ impl Scenario {
             ));
         }
         Ok(steps as u64)
+    }
+}
+
+impl Scenario {
+    /// The control period, s: `control_period`, or `step` when it is not given.
+    pub fn control_period(&self) -> f64 {
+        self.control_period.unwrap_or(self.step)
+    }
+
+    /// RK4 steps per control period (≥ 1).
+    pub fn substeps(&self) -> u64 {
+        match self.control_period {
+            None => 1,
+            Some(period) => ((period / self.step).round() as u64).max(1),
+        }
+    }
+
+    /// Controller evaluations of a run, `duration / control_period`; refused when the control
+    /// period does not divide the duration.
+    pub fn control_steps(&self) -> Result<u64, String> {
+        let steps = self.step_count()?;
+        let k = self.substeps();
+        if !steps.is_multiple_of(k) {
+            return Err(format!(
+                "`control_period` ({} s) does not divide `duration` ({} s) into whole periods",
+                self.control_period(),
+                self.duration
+            ));
+        }
+        Ok(steps / k)
+    }
+}
+
+/// `plant.friction`: `"none"`, `"urdf"` or `{"viscous": …, "coulomb": …, "smoothing": …}`.
+fn parse_friction(value: Option<&Value>) -> Result<FrictionSpec, String> {
+    let gain = |map: &serde_json::Map<String, Value>, key: &str| -> Result<Option<Gain>, String> {
+        let Some(v) = map.get(key) else {
+            return Ok(None);
+        };
+        let g: Gain = serde_json::from_value(v.clone()).map_err(|_| {
+            format!("`plant.friction.{key}`: expected a number or one number per joint")
+        })?;
+        let values: &[f64] = match &g {
+            Gain::Scalar(x) => std::slice::from_ref(x),
+            Gain::PerRow(v) => v,
+        };
+        if values.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+            return Err(format!(
+                "`plant.friction.{key}`: coefficients must be finite and ≥ 0"
+            ));
+        }
+        Ok(Some(g))
+    };
+    match value {
+        None => Ok(FrictionSpec::None),
+        Some(Value::String(s)) if s == "none" => Ok(FrictionSpec::None),
+        Some(Value::String(s)) if s == "urdf" => Ok(FrictionSpec::Urdf),
+        Some(Value::Object(map)) => {
+            if let Some(key) = map
+                .keys()
+                .find(|k| !["viscous", "coulomb", "smoothing"].contains(&k.as_str()))
+            {
+                return Err(format!(
+                    "`plant.friction`: unknown key `{key}`, expected `viscous`, `coulomb` or \
+                     `smoothing`"
+                ));
+            }
+            let smoothing = match map.get("smoothing") {
+                None => crate::plant::DEFAULT_COULOMB_SMOOTHING,
+                Some(v) => match v.as_f64() {
+                    Some(x) if x.is_finite() && x > 0.0 => x,
+                    _ => {
+                        return Err(
+                            "`plant.friction.smoothing`: expected a speed > 0 (rad/s)".into()
+                        );
+                    }
+                },
+            };
+            Ok(FrictionSpec::Given {
+                viscous: gain(map, "viscous")?,
+                coulomb: gain(map, "coulomb")?,
+                smoothing,
+            })
+        }
+        Some(_) => Err(
+            "`plant.friction`: expected \"none\", \"urdf\" or an object {\"viscous\": …, \
+             \"coulomb\": …, \"smoothing\": …}"
+                .into(),
+        ),
     }
 }
 

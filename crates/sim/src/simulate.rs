@@ -12,17 +12,19 @@
 use std::io::{IsTerminal, Write};
 
 use nalgebra::Vector3;
-use rbd_core::{Data, Model, Pose, aba, forward_kinematics, frame_placement};
+use rbd_core::{Data, Model, Pose, forward_kinematics, frame_placement};
 use rbd_jacobian::{AspectTracker, FullRowRankMinors, JacobianError, MinorOrdering, Task};
 use rbd_resolve::Strategy;
 
 use crate::controller::ResolvedAcceleration;
+use crate::noise::SensorNoise;
+use crate::plant::{Friction, Plant, urdf_friction};
 use crate::recorder::{
     AspectSwitchSummary, CsvSink, LimitCounts, Record, RunEnd, RunStats, Status, StepValues, Stop,
     Summary, tidy_time,
 };
 use crate::rk4::Rk4;
-use crate::scenario::{JointLimitPolicy, Scenario, TrajectorySpec};
+use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario, TrajectorySpec};
 use crate::trajectory::{BangBangLine, QuinticLine, Trajectory};
 
 /// A scenario that cannot be set up, or a run whose output could not be written.
@@ -77,8 +79,15 @@ pub struct Prepared {
     pub start_pose: Pose,
     /// Trajectory over the task's position rows.
     pub trajectory: Box<dyn Trajectory>,
-    /// RK4 steps of a run (`duration / step`).
+    /// Control steps of a run (`duration / control_period`; the RK4 steps when the control
+    /// period is the step).
     pub steps: usize,
+    /// RK4 steps per control period.
+    pub substeps: usize,
+    /// The simulated arm's model (the controller's unless `plant.urdf` is given).
+    pub plant_model: Model,
+    /// The simulated arm's joint friction.
+    pub friction: Friction,
     /// Warnings met while preparing (q₀ outside limits, model warnings).
     pub warnings: Vec<String>,
     /// Why the minors and aspects are not tracked on this scenario, if they are not.
@@ -92,13 +101,16 @@ impl Prepared {
             file: scenario_file.to_owned(),
             message,
         };
-        let steps = scenario.step_count().map_err(setup)?;
+        let steps = scenario.control_steps().map_err(setup)?;
         let steps = usize::try_from(steps)
             .map_err(|_| setup(format!("{steps} steps do not fit this machine")))?;
+        let substeps = usize::try_from(scenario.substeps())
+            .map_err(|_| setup("`control_period`: too many steps per period".into()))?;
         let mut model = Model::from_urdf_file(&scenario.urdf)?;
         if let Some(g) = scenario.gravity {
             model.set_gravity(Vector3::from(g));
         }
+        let (plant_model, friction) = plant_of(&scenario, &model, scenario_file)?;
         // the plant integrates ABA: a joint whose subtree has no inertia makes it undefined
         model
             .check_forward_dynamics()
@@ -183,6 +195,9 @@ impl Prepared {
             start_pose,
             trajectory,
             steps,
+            substeps,
+            plant_model,
+            friction,
             warnings,
             minors_note,
         })
@@ -210,6 +225,91 @@ impl Prepared {
     pub fn minors(&self) -> Option<FullRowRankMinors> {
         minor_workspace(self.scenario.task.len(), self.model.nv()).ok()
     }
+}
+
+/// The plant's model (the controller's, or `plant.urdf` with the same joints) and friction.
+fn plant_of(
+    scenario: &Scenario,
+    model: &Model,
+    scenario_file: &str,
+) -> Result<(Model, Friction), SimError> {
+    let setup = |message: String| SimError::Setup {
+        file: scenario_file.to_owned(),
+        message,
+    };
+    let (plant, path) = match &scenario.plant.urdf {
+        None => (model.clone(), &scenario.urdf),
+        Some(path) => {
+            let mut plant = Model::from_urdf_file(path)?;
+            plant.set_gravity(model.gravity());
+            plant
+                .check_forward_dynamics()
+                .map_err(|e| SimError::Setup {
+                    file: path.display().to_string(),
+                    message: format!("cannot simulate: {e}"),
+                })?;
+            let names: Vec<&str> = model.joint_names().collect();
+            let plant_names: Vec<&str> = plant.joint_names().collect();
+            if names != plant_names {
+                let at = names
+                    .iter()
+                    .zip(&plant_names)
+                    .position(|(a, b)| a != b)
+                    .unwrap_or(names.len().min(plant_names.len()));
+                return Err(setup(format!(
+                    "`plant.urdf`: the plant's joints must be the controller's, in order; \
+                     joint {at} is '{}' in the plant and '{}' in the controller ({} and {} \
+                     joints)",
+                    plant_names.get(at).unwrap_or(&"none"),
+                    names.get(at).unwrap_or(&"none"),
+                    plant_names.len(),
+                    names.len()
+                )));
+            }
+            (plant, path)
+        }
+    };
+    let n = plant.nv();
+    let from_urdf = || -> Result<Friction, SimError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Setup {
+            file: path.display().to_string(),
+            message: format!("cannot read file: {e}"),
+        })?;
+        urdf_friction(&text, &plant).map_err(|message| SimError::Setup {
+            file: path.display().to_string(),
+            message,
+        })
+    };
+    let per_joint = |key: &str, gain: &Gain| -> Result<Vec<f64>, SimError> {
+        match gain {
+            Gain::Scalar(x) => Ok(vec![*x; n]),
+            Gain::PerRow(v) if v.len() == n => Ok(v.clone()),
+            Gain::PerRow(v) => Err(setup(format!(
+                "`plant.friction.{key}`: expected one value per joint ({n}), found {}",
+                v.len()
+            ))),
+        }
+    };
+    let friction = match &scenario.plant.friction {
+        FrictionSpec::None => Friction::none(n),
+        FrictionSpec::Urdf => from_urdf()?,
+        FrictionSpec::Given {
+            viscous,
+            coulomb,
+            smoothing,
+        } => {
+            let mut friction = from_urdf()?;
+            if let Some(g) = viscous {
+                friction.viscous = per_joint("viscous", g)?;
+            }
+            if let Some(g) = coulomb {
+                friction.coulomb = per_joint("coulomb", g)?;
+            }
+            friction.smoothing = *smoothing;
+            friction
+        }
+    };
+    Ok((plant, friction))
 }
 
 /// The minors of an m×n task Jacobian, or why they are not tracked.
@@ -250,19 +350,6 @@ struct LimitLog {
     first: Option<f64>,
 }
 
-/// Clamps `tau` to ±effort joint by joint; returns the first joint that was clamped.
-fn saturate(model: &Model, tau: &mut [f64]) -> Option<usize> {
-    let mut first = None;
-    for (j, (t, joint)) in tau.iter_mut().zip(model.joints()).enumerate() {
-        let limit = joint.limits.effort;
-        if t.abs() > limit {
-            *t = t.clamp(-limit, limit);
-            first.get_or_insert(j);
-        }
-    }
-    first
-}
-
 /// Runs `strategy` on a prepared scenario. `csv` receives every `record_every`-th step as it is
 /// computed (and the last scheduled one); a write error ends the run as an error.
 /// `progress` shows a progress bar on stderr when stderr is a terminal.
@@ -296,7 +383,13 @@ pub fn run(
     let csv_every = usize::try_from(scenario.record_every).unwrap_or(usize::MAX);
     let joint_name = |j: usize| model.joints()[j].name.as_str();
 
-    let dt = scenario.step;
+    // the controller runs every control period dt; the plant integrates `substeps` RK4 steps
+    // of h = step in between, the torque held
+    let dt = scenario.control_period();
+    let (substeps, h) = (prepared.substeps, scenario.step);
+    let mut plant = Plant::new(prepared.plant_model.clone(), prepared.friction.clone());
+    let mut noise = scenario.plant.sensor_noise.map(SensorNoise::new);
+    let (mut q_measured, mut v_measured) = (vec![0.0; n], vec![0.0; n]);
     let bar = (progress && std::io::stderr().is_terminal()).then(|| {
         let bar = indicatif::ProgressBar::new(steps as u64);
         bar.set_message(strategy.name());
@@ -317,8 +410,15 @@ pub fn run(
                 reason,
             })
         };
-        // controller: τ for this step
-        match controller.torque(model, &mut data, trajectory, t, &q, &v) {
+        // controller: τ for this step, from the state as the sensors read it
+        let (q_read, v_read) = match noise.as_mut() {
+            Some(noise) => {
+                noise.measure(&q, &v, &mut q_measured, &mut v_measured);
+                (&q_measured[..], &v_measured[..])
+            }
+            None => (&q[..], &v[..]),
+        };
+        match controller.torque(model, &mut data, trajectory, t, q_read, v_read) {
             Ok(tau) => held.copy_from_slice(tau),
             Err(e) => {
                 stop = stop_here(Status::Diverged, format!("controller failed: {e}"));
@@ -355,7 +455,7 @@ pub fn run(
             let position = (0..n).find(|&j| !joints[j].limits.contains(q[j]));
             let velocity = (0..n).find(|&j| v[j].abs() > joints[j].limits.velocity);
             let effort = if policy == JointLimitPolicy::Saturate {
-                saturate(model, &mut held)
+                plant.saturate(&mut held)
             } else {
                 (0..n).find(|&j| held[j].abs() > joints[j].limits.effort)
             };
@@ -391,6 +491,10 @@ pub fn run(
             }
             None => (&[][..], 0.0),
         };
+        if noise.is_some() {
+            // the controller's kinematics are those of the measured state; record the true tip
+            forward_kinematics(model, &mut data, &q);
+        }
         let tip = frame_placement(model, &data, tip_frame).translation;
         let step = StepValues {
             time: t,
@@ -434,15 +538,13 @@ pub fn run(
             break;
         }
 
-        // plant: one RK4 step of ABA forward dynamics (a singular stage stops the run)
+        // plant: RK4 steps of its forward dynamics over the control period (a singular stage
+        // stops the run)
         let mut stage_failure = None;
         let mut plant_error = None;
         let mut forward_dynamics =
-            |data: &mut Data, qs: &[f64], vs: &[f64], tau: &[f64], out: &mut [f64]| match aba(
-                model, data, qs, vs, tau,
-            ) {
-                Ok(ddq) => out.copy_from_slice(ddq),
-                Err(e) => {
+            |plant: &mut Plant, qs: &[f64], vs: &[f64], tau: &[f64], out: &mut [f64]| {
+                if let Err(e) = plant.acceleration(qs, vs, tau, out) {
                     out.fill(f64::NAN);
                     plant_error.get_or_insert(e);
                 }
@@ -460,15 +562,18 @@ pub fn run(
                         }
                     }
                     if policy == JointLimitPolicy::Saturate {
-                        saturate(model, &mut held);
+                        plant.saturate(&mut held);
                     }
                 }
-                forward_dynamics(&mut data, qs, vs, &held, out);
+                forward_dynamics(&mut plant, qs, vs, &held, out);
             });
         } else {
-            rk4.step(t, dt, &mut q, &mut v, |_, qs, vs, out| {
-                forward_dynamics(&mut data, qs, vs, &held, out);
-            });
+            for sub in 0..substeps {
+                let ts = if sub == 0 { t } else { t + sub as f64 * h };
+                rk4.step(ts, h, &mut q, &mut v, |_, qs, vs, out| {
+                    forward_dynamics(&mut plant, qs, vs, &held, out);
+                });
+            }
         }
         let failure = match (stage_failure, plant_error) {
             (Some(e), _) => Some(format!("controller failed in an RK4 stage: {e}")),
