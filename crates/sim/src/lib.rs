@@ -16,6 +16,8 @@ pub mod articulated_inertia;
 pub mod bench;
 pub mod cli;
 pub mod controller;
+pub mod noise;
+pub mod plant;
 pub mod plot;
 pub mod recorder;
 pub mod rk4;
@@ -26,6 +28,8 @@ pub mod trajectory;
 
 pub use articulated_inertia::ArticulatedInertia;
 pub use controller::{ControlError, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration};
+pub use controller::{ControlError, ResolvedAcceleration};
+pub use plant::{Friction, Plant};
 pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;
 pub use scenario::{JointLimitPolicy, Scenario, ScenarioError};
