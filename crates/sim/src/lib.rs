@@ -20,6 +20,7 @@ pub mod recorder;
 pub mod rk4;
 pub mod scenario;
 pub mod simulate;
+pub mod sweep;
 pub mod trajectory;
 
 pub use controller::{ControlError, ResolvedAcceleration};

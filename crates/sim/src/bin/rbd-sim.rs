@@ -44,6 +44,9 @@ enum Command {
     Bench(cli::BenchArgs),
     /// Describe a URDF: joints, limits, frames, mass.
     Info(cli::InfoArgs),
+    /// Run every method of a scenario over random start postures, paths and a grid of keys;
+    /// write Parquet rows, summary.json and figures.
+    Sweep(cli::SweepArgs),
 }
 
 /// Counts heap allocations so that `rbd-sim bench` can report them (one thread-local add per
@@ -86,6 +89,7 @@ fn main() -> ExitCode {
         Some(Command::Eval(args)) => cli::eval(args),
         Some(Command::Info(args)) => cli::info(args),
         Some(Command::Bench(args)) => cli::bench(args, &allocations),
+        Some(Command::Sweep(args)) => cli::sweep(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,617 @@
+//! Sweep specs: a base scenario, the methods, how many random draws, how start postures and
+//! paths are drawn, and an optional grid of scenario keys. Unknown keys and bad values are
+//! refused with a message naming them, as in scenarios.
+//!
+//! ```json
+//! {
+//!   "scenario": "../scenarios/paper.json",           // relative to the spec file
+//!   "methods": ["minimum-norm", "stability-switching"], // default: the scenario's list
+//!   "samples": 1000, "seed": 7,
+//!   "q0": {"around_deg": [180, -90, 0], "spread_deg": 20},   // or {"within_limits": true, "margin_deg": 5}
+//!   "path": {"length": [0.2, 1.0]},                   // m; straight, random direction
+//!   "grid": {"gains.kp": [64, 256], "step": [0.002, 0.001]},
+//!   "chunk_runs": 100                                 // runs per Parquet chunk (default 100)
+//! }
+//! ```
+//!
+//! Each grid point is applied to the scenario's JSON as dotted keys, then each sample's start
+//! posture and path, and the result goes through the scenario parser, so every check of a
+//! scenario applies to every run.
+
+use std::path::{Path, PathBuf};
+
+use rbd_core::{Data, Model, forward_kinematics, frame_placement};
+use serde::Deserialize;
+use serde_json::{Map, Value};
+
+use crate::scenario::{Scenario, TrajectorySpec};
+use crate::sweep::rng::{SplitMix64, fnv1a};
+
+/// Default runs per chunk: the unit of atomic writes, of resumption and of a Ray task.
+pub const DEFAULT_CHUNK_RUNS: u64 = 100;
+/// Most runs a spec may ask for (samples × grid points × methods).
+pub const MAX_RUNS: u64 = 100_000_000;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    name: Option<String>,
+    description: Option<String>,
+    scenario: String,
+    methods: Option<Vec<Value>>,
+    samples: u64,
+    seed: u64,
+    q0: Option<Value>,
+    path: Option<Value>,
+    grid: Option<Map<String, Value>>,
+    chunk_runs: Option<u64>,
+}
+
+/// How each sample's start posture is drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Q0Draw {
+    /// The scenario's own q₀ for every sample.
+    Fixed,
+    /// Uniform in the box `around ± spread`, rad, one entry per joint.
+    Around {
+        /// Centre of the box, rad (or m), joint order.
+        around: Vec<f64>,
+        /// Half-width per joint, rad (or m).
+        spread: Vec<f64>,
+    },
+    /// Uniform within every joint's position limits shrunk by `margin`, rad; a joint
+    /// without limits (continuous) draws in [−π, π].
+    WithinLimits {
+        /// Margin kept from each limit, rad (or m).
+        margin: f64,
+    },
+}
+
+/// How each sample's path is drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PathDraw {
+    /// The scenario's own trajectory for every sample.
+    Fixed,
+    /// A straight line from the start tip position, of uniform random length in
+    /// `[lo, hi]` m and uniform random direction in the space of the task's position rows.
+    Line {
+        /// Shortest length, m.
+        lo: f64,
+        /// Longest length, m.
+        hi: f64,
+    },
+}
+
+/// A validated sweep spec.
+#[derive(Clone, Debug)]
+pub struct Spec {
+    /// Name (file stem when the spec has none).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The spec's JSON as read (recorded in the manifest).
+    pub json: Value,
+    /// The base scenario file, resolved against the spec's folder.
+    pub scenario_file: PathBuf,
+    /// The base scenario's JSON, with the spec's methods put in.
+    pub base: Value,
+    /// Method labels, in order (as [`rbd_resolve::Strategy`]'s `Display` writes them).
+    pub methods: Vec<String>,
+    /// Random draws.
+    pub samples: u64,
+    /// Seed of every draw.
+    pub seed: u64,
+    /// Start postures.
+    pub q0: Q0Draw,
+    /// Paths.
+    pub path: PathDraw,
+    /// Grid keys (dotted scenario keys), in the order of the grid's columns.
+    pub grid_keys: Vec<String>,
+    /// Grid values per key.
+    pub grid_values: Vec<Vec<Value>>,
+    /// Runs per chunk (a chunk holds whole samples, so it may hold a few more).
+    pub chunk_runs: u64,
+    /// Hash of the spec and of the base scenario's text: the root of every run id.
+    pub hash: u64,
+    /// The arm (kinematics for the draws).
+    pub model: Model,
+    /// Joint names, joint order.
+    pub joint_names: Vec<String>,
+    /// Names of the task's position rows (`x`, `y`, `z`), the path's coordinates.
+    pub path_rows: Vec<String>,
+}
+
+/// One (grid point, sample): a scenario ready to parse and what was drawn for it.
+#[derive(Clone, Debug)]
+pub struct Unit {
+    /// Grid point index.
+    pub grid_point: u64,
+    /// Sample index.
+    pub sample: u64,
+    /// Start posture, rad (or m).
+    pub q0: Vec<f64>,
+    /// Path end, m, over the task's position rows (`None` when the path is the scenario's).
+    pub path_end: Option<Vec<f64>>,
+    /// Path length, m (`None` when the path is the scenario's).
+    pub path_length: Option<f64>,
+    /// The scenario, or why it could not be made.
+    pub scenario: Result<Scenario, String>,
+}
+
+fn number(v: &Value, key: &str) -> Result<f64, String> {
+    v.as_f64()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| format!("`{key}`: expected a finite number, found {v}"))
+}
+
+fn numbers(v: &Value, key: &str) -> Result<Vec<f64>, String> {
+    v.as_array()
+        .ok_or_else(|| format!("`{key}`: expected a list of numbers"))?
+        .iter()
+        .enumerate()
+        .map(|(k, x)| number(x, &format!("{key}[{k}]")))
+        .collect()
+}
+
+/// The keys of an object, refusing any not in `allowed`.
+fn object<'a>(v: &'a Value, key: &str, allowed: &[&str]) -> Result<&'a Map<String, Value>, String> {
+    let map = v
+        .as_object()
+        .ok_or_else(|| format!("`{key}`: expected an object"))?;
+    if let Some(k) = map.keys().find(|k| !allowed.contains(&k.as_str())) {
+        return Err(format!(
+            "`{key}.{k}`: unknown key (expected {})",
+            allowed.join(", ")
+        ));
+    }
+    Ok(map)
+}
+
+fn parse_q0(v: &Value, nq: usize) -> Result<Q0Draw, String> {
+    let map = object(
+        v,
+        "q0",
+        &["around_deg", "spread_deg", "within_limits", "margin_deg"],
+    )?;
+    match (map.get("around_deg"), map.get("within_limits")) {
+        (Some(around), None) => {
+            if map.contains_key("margin_deg") {
+                return Err("`q0.margin_deg`: goes with `within_limits`, not `around_deg`".into());
+            }
+            let around = numbers(around, "q0.around_deg")?;
+            if around.len() != nq {
+                return Err(format!(
+                    "`q0.around_deg`: expected {nq} values (one per joint), found {}",
+                    around.len()
+                ));
+            }
+            let spread = match map.get("spread_deg") {
+                None => return Err("`q0.spread_deg`: missing (the half-width of the box)".into()),
+                Some(Value::Array(_)) => numbers(&map["spread_deg"], "q0.spread_deg")?,
+                Some(s) => vec![number(s, "q0.spread_deg")?; nq],
+            };
+            if spread.len() != nq {
+                return Err(format!(
+                    "`q0.spread_deg`: expected a number or {nq} values, found {}",
+                    spread.len()
+                ));
+            }
+            if spread.iter().any(|s| *s < 0.0) {
+                return Err("`q0.spread_deg`: must be ≥ 0".into());
+            }
+            Ok(Q0Draw::Around {
+                around: around.iter().map(|d| d.to_radians()).collect(),
+                spread: spread.iter().map(|d| d.to_radians()).collect(),
+            })
+        }
+        (None, Some(w)) => {
+            if w != &Value::Bool(true) {
+                return Err("`q0.within_limits`: expected true".into());
+            }
+            if map.contains_key("spread_deg") {
+                return Err("`q0.spread_deg`: goes with `around_deg`, not `within_limits`".into());
+            }
+            let margin = match map.get("margin_deg") {
+                None => 0.0,
+                Some(m) => number(m, "q0.margin_deg")?,
+            };
+            if margin < 0.0 {
+                return Err("`q0.margin_deg`: must be ≥ 0".into());
+            }
+            Ok(Q0Draw::WithinLimits {
+                margin: margin.to_radians(),
+            })
+        }
+        _ => Err("`q0`: give either `around_deg` (with `spread_deg`) or `within_limits`".into()),
+    }
+}
+
+fn parse_path(v: &Value) -> Result<PathDraw, String> {
+    let map = object(v, "path", &["length"])?;
+    let length = map
+        .get("length")
+        .ok_or("`path.length`: missing ([shortest, longest] in m)")?;
+    let l = numbers(length, "path.length")?;
+    match l[..] {
+        [lo, hi] if 0.0 <= lo && lo <= hi => Ok(PathDraw::Line { lo, hi }),
+        _ => Err(format!(
+            "`path.length`: expected [shortest, longest] with 0 ≤ shortest ≤ longest, m, found {length}"
+        )),
+    }
+}
+
+/// Sets the dotted key `key` (`gains.kp`) of a JSON object to `value`; the objects on the way
+/// must exist, the last key may be new (the parser refuses it if the scenario has no such key).
+pub fn set_dotted(root: &mut Value, key: &str, value: Value) -> Result<(), String> {
+    let mut node = root;
+    let parts: Vec<&str> = key.split('.').collect();
+    for (k, part) in parts.iter().enumerate() {
+        let map = node.as_object_mut().ok_or_else(|| {
+            format!(
+                "`{}` is not an object in the scenario",
+                parts[..k].join(".")
+            )
+        })?;
+        if k + 1 == parts.len() {
+            map.insert((*part).to_owned(), value);
+            return Ok(());
+        }
+        node = map
+            .entry((*part).to_owned())
+            .or_insert_with(|| Value::Object(Map::new()));
+    }
+    unreachable!("split yields at least one part")
+}
+
+/// Grid keys a sweep sets itself or that would change the arm under the draws.
+const RESERVED: [&str; 4] = ["urdf", "tip_frame", "methods", "name"];
+
+impl Spec {
+    /// Reads and validates a spec file; errors are one line, naming the file and the key.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Spec, String> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{}: cannot read file: {e}", path.display()))?;
+        let folder = path.parent().unwrap_or(Path::new("."));
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Self::from_json(&text, folder, &stem).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Parses spec JSON; `folder` resolves the scenario path.
+    pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Spec, String> {
+        let json: Value =
+            serde_json::from_str(text).map_err(|e| format!("invalid sweep spec: {e}"))?;
+        let f: File =
+            serde_json::from_value(json.clone()).map_err(|e| format!("invalid sweep spec: {e}"))?;
+        let name = f.name.unwrap_or_else(|| default_name.to_owned());
+        crate::scenario::check_name(&name).map_err(|e| format!("`name`: {e}"))?;
+        let scenario_file = {
+            let p = PathBuf::from(&f.scenario);
+            if p.is_absolute() { p } else { folder.join(p) }
+        };
+        let scenario_text = std::fs::read_to_string(&scenario_file)
+            .map_err(|e| format!("`scenario`: cannot read {}: {e}", scenario_file.display()))?;
+        let mut base: Value = serde_json::from_str(&scenario_text)
+            .map_err(|e| format!("`scenario` {}: {e}", scenario_file.display()))?;
+        let scenario_folder = scenario_file.parent().unwrap_or(Path::new(".")).to_owned();
+        // the URDF path is made absolute so that the scenario parses from anywhere
+        if let Some(Value::String(urdf)) = base.get("urdf") {
+            let p = PathBuf::from(urdf);
+            if !p.is_absolute() {
+                let joined = scenario_folder.join(p);
+                set_dotted(
+                    &mut base,
+                    "urdf",
+                    Value::String(joined.display().to_string()),
+                )?;
+            }
+        }
+        if let Some(methods) = &f.methods {
+            set_dotted(&mut base, "methods", Value::Array(methods.clone()))?;
+        }
+        set_dotted(&mut base, "name", Value::String(name.clone()))?;
+        let in_scenario = |e: String| format!("`scenario` {}: {e}", scenario_file.display());
+        let scenario =
+            Scenario::from_json(&base.to_string(), &scenario_folder, &name).map_err(|e| match f
+                .methods
+            {
+                Some(_) if e.contains("`methods") => e,
+                _ => in_scenario(e),
+            })?;
+        let methods: Vec<String> = scenario.methods.iter().map(|m| m.to_string()).collect();
+        if f.samples == 0 {
+            return Err("`samples`: must be at least 1".into());
+        }
+        let mut model =
+            Model::from_urdf_file(&scenario.urdf).map_err(|e| in_scenario(e.to_string()))?;
+        if let Some(g) = scenario.gravity {
+            model.set_gravity(nalgebra::Vector3::from(g));
+        }
+        let nq = model.nq();
+        let q0 = match &f.q0 {
+            None => Q0Draw::Fixed,
+            Some(v) => parse_q0(v, nq)?,
+        };
+        if let Q0Draw::WithinLimits { margin } = q0 {
+            for joint in model.joints() {
+                let l = joint.limits;
+                if l.lower.is_finite() && l.lower + margin > l.upper - margin {
+                    return Err(format!(
+                        "`q0.margin_deg`: joint '{}' has limits [{}, {}] rad, narrower than twice the margin",
+                        joint.name, l.lower, l.upper
+                    ));
+                }
+            }
+        }
+        let path = match &f.path {
+            None => PathDraw::Fixed,
+            Some(v) => parse_path(v)?,
+        };
+        let (mut grid_keys, mut grid_values) = (Vec::new(), Vec::new());
+        for (key, values) in f.grid.iter().flatten() {
+            let first = key.split('.').next().unwrap_or_default();
+            if RESERVED.contains(&first) {
+                return Err(format!(
+                    "`grid.{key}`: a sweep runs one arm, task frame and method list; write one spec per arm, and list methods in `methods`"
+                ));
+            }
+            if (first == "q0" || first == "q0_deg") && q0 != Q0Draw::Fixed {
+                return Err(format!(
+                    "`grid.{key}`: the spec's `q0` draws the start posture"
+                ));
+            }
+            if first == "trajectory" && path != PathDraw::Fixed && key != "trajectory.duration" {
+                return Err(format!(
+                    "`grid.{key}`: the spec's `path` draws the path (only `trajectory.duration` can be a grid key)"
+                ));
+            }
+            let list = values
+                .as_array()
+                .filter(|l| !l.is_empty())
+                .ok_or_else(|| format!("`grid.{key}`: expected a non-empty list of values"))?;
+            grid_keys.push(key.clone());
+            grid_values.push(list.clone());
+        }
+        let grid_points: u64 = grid_values.iter().map(|v| v.len() as u64).product();
+        f.samples
+            .checked_mul(grid_points)
+            .and_then(|r| r.checked_mul(methods.len() as u64))
+            .filter(|r| *r <= MAX_RUNS)
+            .ok_or_else(|| {
+                format!("`samples`: samples × grid points × methods is more than {MAX_RUNS} runs")
+            })?;
+        let chunk_runs = f.chunk_runs.unwrap_or(DEFAULT_CHUNK_RUNS);
+        if chunk_runs == 0 {
+            return Err("`chunk_runs`: must be at least 1".into());
+        }
+        let canonical = serde_json::to_string(&json).expect("a Value serialises");
+        let hash = fnv1a(&[canonical.as_bytes(), b"\0", scenario_text.as_bytes()]);
+        if model.frame_index(&scenario.tip_frame).is_none() {
+            return Err(in_scenario(format!(
+                "`tip_frame`: no link named '{}'",
+                scenario.tip_frame
+            )));
+        }
+        let spec = Spec {
+            name,
+            description: f.description.unwrap_or_default(),
+            json,
+            scenario_file,
+            base,
+            methods,
+            samples: f.samples,
+            seed: f.seed,
+            q0,
+            path,
+            grid_keys,
+            grid_values,
+            chunk_runs,
+            hash,
+            joint_names: model.joint_names().map(str::to_owned).collect(),
+            path_rows: scenario
+                .task
+                .iter()
+                .filter(|r| !r.is_angular())
+                .map(|r| crate::scenario::row_name(*r).to_owned())
+                .collect(),
+            model,
+        };
+        // every grid point must give a valid scenario: checked now, not in the middle of a sweep
+        for g in 0..spec.grid_points() {
+            let mut value = spec.base.clone();
+            spec.apply_grid(&mut value, g)?;
+            Scenario::from_json(&value.to_string(), &scenario_folder, &spec.name)
+                .map_err(|e| format!("grid point {}: {e}", Value::Object(spec.grid_point(g))))?;
+        }
+        Ok(spec)
+    }
+
+    /// Number of grid points (1 without a grid).
+    pub fn grid_points(&self) -> u64 {
+        self.grid_values.iter().map(|v| v.len() as u64).product()
+    }
+
+    /// Methods per unit.
+    pub fn method_count(&self) -> u64 {
+        self.methods.len() as u64
+    }
+
+    /// Units (grid point, sample): `grid_points × samples`, grid point major.
+    pub fn units(&self) -> u64 {
+        self.grid_points() * self.samples
+    }
+
+    /// Total runs: units × methods.
+    pub fn runs(&self) -> u64 {
+        self.units() * self.method_count()
+    }
+
+    /// Units per chunk: enough whole samples to hold `chunk_runs` runs.
+    pub fn units_per_chunk(&self) -> u64 {
+        self.chunk_runs.div_ceil(self.method_count()).max(1)
+    }
+
+    /// Number of chunks.
+    pub fn chunks(&self) -> u64 {
+        self.units().div_ceil(self.units_per_chunk())
+    }
+
+    /// The units of chunk `k`.
+    pub fn chunk_units(&self, k: u64) -> std::ops::Range<u64> {
+        let per = self.units_per_chunk();
+        (k * per).min(self.units())..((k + 1) * per).min(self.units())
+    }
+
+    /// The grid values of point `g` as an object `{key: value}`.
+    pub fn grid_point(&self, g: u64) -> Map<String, Value> {
+        let mut map = Map::new();
+        let mut rest = g;
+        // the last key varies fastest
+        let mut index = vec![0; self.grid_keys.len()];
+        for k in (0..self.grid_keys.len()).rev() {
+            let len = self.grid_values[k].len() as u64;
+            index[k] = (rest % len) as usize;
+            rest /= len;
+        }
+        for (k, key) in self.grid_keys.iter().enumerate() {
+            map.insert(key.clone(), self.grid_values[k][index[k]].clone());
+        }
+        map
+    }
+
+    fn apply_grid(&self, value: &mut Value, g: u64) -> Result<(), String> {
+        for (key, v) in self.grid_point(g) {
+            set_dotted(value, &key, v).map_err(|e| format!("`grid.{key}`: {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// The run id of (sample, method, grid point): 16 hex digits of a hash of the spec, the
+    /// sample, the method label and the grid point's values.
+    pub fn run_id(&self, sample: u64, method: &str, grid_point: u64) -> String {
+        let grid = Value::Object(self.grid_point(grid_point)).to_string();
+        let h = fnv1a(&[
+            &self.hash.to_le_bytes(),
+            &sample.to_le_bytes(),
+            method.as_bytes(),
+            b"\0",
+            grid.as_bytes(),
+        ]);
+        format!("{h:016x}")
+    }
+
+    /// Unit `u`: grid point `u / samples`, sample `u % samples`, with its draws applied.
+    pub fn unit(&self, u: u64) -> Unit {
+        let (grid_point, sample) = (u / self.samples, u % self.samples);
+        let mut value = self.base.clone();
+        let scenario_folder = self.scenario_file.parent().unwrap_or(Path::new("."));
+        let mut unit = Unit {
+            grid_point,
+            sample,
+            q0: Vec::new(),
+            path_end: None,
+            path_length: None,
+            scenario: Err(String::new()),
+        };
+        if let Err(e) = self.apply_grid(&mut value, grid_point) {
+            unit.scenario = Err(e);
+            return unit;
+        }
+        // the grid-applied scenario, for its q₀ and trajectory
+        let plain = match Scenario::from_json(&value.to_string(), scenario_folder, &self.name) {
+            Ok(s) => s,
+            Err(e) => {
+                unit.scenario = Err(e);
+                return unit;
+            }
+        };
+        // the draws depend on the seed and the sample only: every grid point and method sees
+        // the same start posture and path of a sample
+        let mut rng = SplitMix64::new(fnv1a(&[&self.seed.to_le_bytes(), &sample.to_le_bytes()]));
+        let nq = self.model.nq();
+        let q0 = match &self.q0 {
+            Q0Draw::Fixed => plain.q0.clone().unwrap_or_else(|| vec![0.0; nq]),
+            Q0Draw::Around { around, spread } => around
+                .iter()
+                .zip(spread)
+                .map(|(c, s)| c + s * rng.uniform(-1.0, 1.0))
+                .collect(),
+            Q0Draw::WithinLimits { margin } => self
+                .model
+                .joints()
+                .iter()
+                .map(|j| {
+                    let l = j.limits;
+                    if l.lower.is_finite() && l.upper.is_finite() {
+                        rng.uniform(l.lower + margin, l.upper - margin)
+                    } else {
+                        rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
+                    }
+                })
+                .collect(),
+        };
+        if self.q0 != Q0Draw::Fixed {
+            value
+                .as_object_mut()
+                .map(|m| m.remove("q0_deg"))
+                .unwrap_or_default();
+            let _ = set_dotted(&mut value, "q0", serde_json::json!(q0));
+        }
+        if let PathDraw::Line { lo, hi } = self.path {
+            let length = rng.uniform(lo, hi);
+            let direction = rng.unit_vector(self.path_rows.len());
+            let mut data = Data::new(&self.model);
+            forward_kinematics(&self.model, &mut data, &q0);
+            let frame = self
+                .model
+                .frame_index(&plain.tip_frame)
+                .expect("checked when the spec was read");
+            let start = frame_placement(&self.model, &data, frame).translation;
+            let end: Vec<f64> = plain
+                .task
+                .iter()
+                .filter(|r| !r.is_angular())
+                .zip(&direction)
+                .map(|(r, d)| start[r.index()] + length * d)
+                .collect();
+            let kind = match plain.trajectory {
+                TrajectorySpec::BangBangLine { .. } => "bang-bang-line",
+                TrajectorySpec::QuinticLine { .. } => "quintic-line",
+            };
+            let trajectory = serde_json::json!({
+                "type": kind, "end": end, "duration": plain.trajectory.duration()
+            });
+            let _ = set_dotted(&mut value, "trajectory", trajectory);
+            unit.path_end = Some(end);
+            unit.path_length = Some(length);
+        }
+        unit.q0 = q0;
+        unit.scenario = Scenario::from_json(&value.to_string(), scenario_folder, &self.name);
+        unit
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dotted_keys_set_nested_values() {
+        let mut v = serde_json::json!({"gains": {"kp": 1, "kv": 2}});
+        set_dotted(&mut v, "gains.kp", Value::from(64)).unwrap();
+        set_dotted(&mut v, "step", Value::from(0.001)).unwrap();
+        assert_eq!(
+            v,
+            serde_json::json!({"gains": {"kp": 64, "kv": 2}, "step": 0.001})
+        );
+        let mut s = serde_json::json!({"step": 1});
+        assert!(
+            set_dotted(&mut s, "step.x", Value::from(1))
+                .unwrap_err()
+                .contains("step")
+        );
+    }
+}

@@ -1,0 +1,181 @@
+//! `summary.json`, built from whatever chunk files the folder holds (one shard's, all of them,
+//! or the union copied together from a cluster): run counts by status per method and the
+//! median and 95th percentile of the peak torque.
+//!
+//! Peak-torque statistics are over the runs that were simulated (`completed`, `diverged`,
+//! `limit-reached`): an unreachable path is not a method's result, and a diverged run's peak is
+//! part of what the method did.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::sweep::run::UNREACHABLE;
+use crate::sweep::spec::Spec;
+use crate::sweep::table::{Table, Values};
+
+/// Counts and peak-torque statistics of one method.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct MethodSummary {
+    /// Rows of this method.
+    pub runs: u64,
+    /// Ran their full duration.
+    pub completed: u64,
+    /// Stopped as diverged.
+    pub diverged: u64,
+    /// Stopped at a joint limit.
+    pub limit_reached: u64,
+    /// Path beyond reach: not run.
+    pub unreachable: u64,
+    /// Could not be set up.
+    pub failed: u64,
+    /// Median peak |τ| over the simulated runs, N·m; `null` without any.
+    pub peak_torque_median: Option<f64>,
+    /// 95th percentile of the peak |τ| over the simulated runs, N·m.
+    pub peak_torque_p95: Option<f64>,
+}
+
+/// The whole summary.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepSummary {
+    /// The spec's name.
+    pub name: String,
+    /// Rows found.
+    pub runs: u64,
+    /// Rows the whole spec has.
+    pub expected_runs: u64,
+    /// Chunk files found.
+    pub chunks_found: u64,
+    /// Chunks of the whole spec.
+    pub chunks: u64,
+    /// Samples (units) whose path is beyond reach, counted once for all methods.
+    pub unreachable_samples: u64,
+    /// Per method label, in the spec's order.
+    #[serde(serialize_with = "ordered")]
+    pub by_method: Vec<(String, MethodSummary)>,
+}
+
+fn ordered<S: serde::Serializer>(v: &[(String, MethodSummary)], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_map(v.iter().map(|(k, m)| (k, m)))
+}
+
+/// The `q`-quantile of sorted values, linear between order statistics (NumPy's default).
+pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let pos = q * (sorted.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    Some(sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64))
+}
+
+/// The rows of every chunk file in `out` that belongs to `spec` (chunk index below its count),
+/// in chunk order, and the number of files.
+pub fn read_rows(spec: &Spec, out: &Path) -> Result<(Table, u64), String> {
+    let mut table = Table::default();
+    let mut files = 0;
+    for k in 0..spec.chunks() {
+        let path = crate::sweep::run::chunk_path(out, k);
+        if path.exists() {
+            table
+                .append(Table::read_parquet(&path)?)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            files += 1;
+        }
+    }
+    Ok((table, files))
+}
+
+/// String column `name` (empty strings for nulls).
+pub fn strings<'a>(table: &'a Table, name: &str) -> Vec<&'a str> {
+    match table.column(name) {
+        Some(Values::Str(v)) => v.iter().map(|s| s.as_deref().unwrap_or("")).collect(),
+        _ => vec![""; table.rows()],
+    }
+}
+
+/// Float column `name` (`None` for nulls, or when there is no such float column).
+pub fn floats(table: &Table, name: &str) -> Vec<Option<f64>> {
+    match table.column(name) {
+        Some(Values::F64(v)) => v.clone(),
+        Some(Values::I64(v)) => v.iter().map(|x| x.map(|x| x as f64)).collect(),
+        _ => vec![None; table.rows()],
+    }
+}
+
+/// Whether a run with this status was simulated.
+pub fn simulated(status: &str) -> bool {
+    matches!(status, "completed" | "diverged" | "limit-reached")
+}
+
+/// The summary of the rows in `table`.
+pub fn summarise(spec: &Spec, table: &Table, chunks_found: u64) -> SweepSummary {
+    let methods = strings(table, "method");
+    let status = strings(table, "status");
+    let peak = floats(table, "peak_torque");
+    let units = floats(table, "sample")
+        .into_iter()
+        .zip(floats(table, "grid_point"))
+        .zip(&status)
+        .filter(|(_, s)| **s == UNREACHABLE)
+        .map(|((s, g), _)| (s.map(|x| x as u64), g.map(|x| x as u64)))
+        .collect::<std::collections::BTreeSet<_>>();
+    let mut by_method = Vec::new();
+    for label in &spec.methods {
+        let mut m = MethodSummary::default();
+        let mut peaks = Vec::new();
+        for i in (0..table.rows()).filter(|&i| methods[i] == label) {
+            m.runs += 1;
+            match status[i] {
+                "completed" => m.completed += 1,
+                "diverged" => m.diverged += 1,
+                "limit-reached" => m.limit_reached += 1,
+                UNREACHABLE => m.unreachable += 1,
+                _ => m.failed += 1,
+            }
+            if simulated(status[i])
+                && let Some(p) = peak[i]
+            {
+                peaks.push(p);
+            }
+        }
+        peaks.sort_by(f64::total_cmp);
+        m.peak_torque_median = quantile(&peaks, 0.5);
+        m.peak_torque_p95 = quantile(&peaks, 0.95);
+        by_method.push((label.clone(), m));
+    }
+    SweepSummary {
+        name: spec.name.clone(),
+        runs: table.rows() as u64,
+        expected_runs: spec.runs(),
+        chunks_found,
+        chunks: spec.chunks(),
+        unreachable_samples: units.len() as u64,
+        by_method,
+    }
+}
+
+/// Reads the rows in `out`, writes `summary.json` and the figures, returns the summary.
+pub fn finish(spec: &Spec, out: &Path) -> Result<SweepSummary, String> {
+    let (table, files) = read_rows(spec, out)?;
+    let summary = summarise(spec, &table, files);
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    crate::sweep::manifest::write_atomic(&out.join("summary.json"), &(text + "\n"))?;
+    crate::sweep::plot::figures(spec, &table, &summary, out)?;
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_interpolate_like_numpy() {
+        let v = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(quantile(&v, 0.5), Some(2.5));
+        // numpy.percentile([1, 2, 3, 4], 95) = 3.85
+        assert!((quantile(&v, 0.95).unwrap() - 3.85).abs() < 1e-12);
+        assert_eq!(quantile(&[7.0], 0.95), Some(7.0));
+        assert_eq!(quantile(&[], 0.5), None);
+    }
+}
