@@ -44,6 +44,7 @@ from ._rbd import (
     rnea,
     simulate,
 )
+from ._sweep import sweep
 
 __all__ = [
     "ControlError",
@@ -67,4 +68,5 @@ __all__ = [
     "potential_energy",
     "rnea",
     "simulate",
+    "sweep",
 ]

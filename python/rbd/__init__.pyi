@@ -186,3 +186,6 @@ def simulate(scenario: _ScenarioLike, method: str | None = None, **overrides: An
 def compare(scenario: _ScenarioLike, methods: Sequence[str] | None = None, *,
             threads: int | None = None, **overrides: Any) -> dict[str, SimResult]:
     """Every method (or `methods`), as rbd-sim compare, in parallel; keyed by method label."""
+def sweep(spec: str | os.PathLike[str], out: str | os.PathLike[str], engine: str = "local",
+          threads: int | None = None) -> dict[str, Any]:
+    """A sweep spec run into `out` as rbd-sim sweep does, here or on Ray; returns summary.json."""

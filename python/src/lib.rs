@@ -19,6 +19,7 @@ mod errors;
 mod model;
 mod scenario;
 mod simulate;
+mod sweep;
 
 /// The extension module `rbd._rbd`.
 #[pymodule]
@@ -36,5 +37,9 @@ fn _rbd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     dynamics::register(m)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_chunks, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_local, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_finish, m)?)?;
     Ok(())
 }

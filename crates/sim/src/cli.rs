@@ -228,6 +228,7 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
     for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }
+    warn_unreachable(&prepared);
     let folder = scenario_folder(&args.output.out, &prepared.scenario);
     let result = run_one(&prepared, strategy, &folder, !args.output.no_csv)?;
     write_json(
@@ -247,6 +248,14 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
         eprintln!("files: {}", folder.display());
     }
     Ok(())
+}
+
+/// Warns when the desired path leaves the arm's reach: every method would fail on it, which
+/// says nothing about the methods (see [`crate::sweep::reach`]).
+fn warn_unreachable(prepared: &Prepared) {
+    if let Err(why) = crate::sweep::reach::check(prepared) {
+        eprintln!("warning: {why}; every method will fail to follow it");
+    }
 }
 
 /// `rbd-sim compare --scenario FILE`.
@@ -275,6 +284,7 @@ fn compare_scenario(
     for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }
+    warn_unreachable(&prepared);
     let folder = scenario_folder(&output.out, &prepared.scenario);
     let summaries = write_comparison(&prepared, &folder, !output.no_csv)?;
     if json {

@@ -335,3 +335,68 @@ fn bad_specs_are_refused_with_one_line_naming_the_key() {
     let bad_shard = rbd_sim(&["sweep", "--spec", "x.json", "--out", "o", "--shard", "3/3"]);
     assert!(String::from_utf8_lossy(&bad_shard.stderr).contains("--shard"));
 }
+
+#[test]
+fn run_and_compare_warn_on_a_path_beyond_reach() {
+    let dir = PathBuf::from(out_dir("warn"));
+    let paper = std::fs::read_to_string(root().join("scenarios/paper.json")).unwrap();
+    let mut far: Value = serde_json::from_str(&paper).unwrap();
+    far["urdf"] = json!(root().join("robots/planar3.urdf").display().to_string());
+    far["trajectory"] = json!({"type": "quintic-line", "end": [3.5, 0.0], "duration": 2.8});
+    let far_path = dir.join("far.json");
+    std::fs::write(&far_path, far.to_string()).unwrap();
+    let out = dir.join("out").display().to_string();
+    for (scenario, warned) in [
+        (far_path.display().to_string(), true),
+        ("scenarios/paper.json".to_owned(), false),
+    ] {
+        for command in ["run", "compare"] {
+            let run = rbd_sim(
+                &[
+                    command,
+                    "--scenario",
+                    &scenario,
+                    "--methods",
+                    "minimum-norm",
+                    "--out",
+                    &out,
+                    "--no-csv",
+                ]
+                .iter()
+                .map(|a| {
+                    if *a == "--methods" && command == "run" {
+                        "--method"
+                    } else {
+                        a
+                    }
+                })
+                .collect::<Vec<_>>(),
+            );
+            let stderr = String::from_utf8_lossy(&run.stderr);
+            assert!(run.status.success(), "{stderr}");
+            assert_eq!(
+                stderr.contains("beyond the arm's reach"),
+                warned,
+                "{command} {scenario}: {stderr}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_study_specs_parse_and_name_their_arms() {
+    let folder = root().join("sweeps");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&folder).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let spec = Spec::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(spec.samples >= 1000, "{}", path.display());
+            assert_eq!(spec.methods.len(), 8, "{}", path.display());
+            // the first unit's scenario parses (relative paths resolve from the spec's folder)
+            spec.unit(0).scenario.unwrap();
+            count += 1;
+        }
+    }
+    assert!(count >= 5);
+}

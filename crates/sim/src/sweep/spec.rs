@@ -297,18 +297,6 @@ impl Spec {
         let mut base: Value = serde_json::from_str(&scenario_text)
             .map_err(|e| format!("`scenario` {}: {e}", scenario_file.display()))?;
         let scenario_folder = scenario_file.parent().unwrap_or(Path::new(".")).to_owned();
-        // the URDF path is made absolute so that the scenario parses from anywhere
-        if let Some(Value::String(urdf)) = base.get("urdf") {
-            let p = PathBuf::from(urdf);
-            if !p.is_absolute() {
-                let joined = scenario_folder.join(p);
-                set_dotted(
-                    &mut base,
-                    "urdf",
-                    Value::String(joined.display().to_string()),
-                )?;
-            }
-        }
         if let Some(methods) = &f.methods {
             set_dotted(&mut base, "methods", Value::Array(methods.clone()))?;
         }
