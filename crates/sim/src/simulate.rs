@@ -269,8 +269,27 @@ fn saturate(model: &Model, tau: &mut [f64]) -> Option<usize> {
 pub fn run(
     prepared: &Prepared,
     strategy: Strategy,
+    csv: Option<&mut CsvSink<Box<dyn Write>>>,
+    progress: bool,
+) -> Result<RunResult, SimError> {
+    run_steps(prepared, strategy, csv, progress, true)
+}
+
+/// Runs `strategy` on a prepared scenario for its summary alone: the same run and the same
+/// summary as [`run`], without the in-memory record and the tip position that only the record
+/// and the CSV read (what a sweep row needs, at less cost per step).
+pub fn run_summary(prepared: &Prepared, strategy: Strategy) -> Result<Summary, SimError> {
+    run_steps(prepared, strategy, None, false, false).map(|r| r.summary)
+}
+
+/// The run loop of [`run`]; `keep_record`: whether the steps go to the returned record (else it
+/// is empty).
+fn run_steps(
+    prepared: &Prepared,
+    strategy: Strategy,
     mut csv: Option<&mut CsvSink<Box<dyn Write>>>,
     progress: bool,
+    keep_record: bool,
 ) -> Result<RunResult, SimError> {
     let model = &prepared.model;
     let scenario = &prepared.scenario;
@@ -391,7 +410,12 @@ pub fn run(
             }
             None => (&[][..], 0.0),
         };
-        let tip = frame_placement(model, &data, tip_frame).translation;
+        // the tip position is for the record and the CSV only, not the summary
+        let tip = if keep_record || csv.is_some() {
+            frame_placement(model, &data, tip_frame).translation
+        } else {
+            Vector3::zeros()
+        };
         let step = StepValues {
             time: t,
             q: &q,
@@ -409,7 +433,9 @@ pub fn run(
             manipulability,
         };
         stats.add(&step);
-        record.offer(k, &step);
+        if keep_record {
+            record.offer(k, &step);
+        }
         if let Some(sink) = csv.as_deref_mut()
             && (k.is_multiple_of(csv_every) || k == steps)
         {

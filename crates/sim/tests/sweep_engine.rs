@@ -400,3 +400,44 @@ fn the_study_specs_parse_and_name_their_arms() {
     }
     assert!(count >= 5);
 }
+
+/// A sweep row comes from `run_summary`, which skips the in-memory record and the tip position:
+/// its summary must be the full run's, bit for bit, on every method, on a planar task whose
+/// torque methods diverge, on pose and position tasks under gravity, and under the joint-limit
+/// policies and the controller-in-RK4-stages option that change the loop.
+#[test]
+fn a_summary_only_run_gives_the_full_runs_summary() {
+    use rbd_sim::{JointLimitPolicy, Prepared, Scenario, run, simulate::run_summary};
+    let file = |name: &str| root().join(name);
+    let mut cases = Vec::new();
+    for name in [
+        "scenarios/paper.json",
+        "scenarios/iiwa-pose.json",
+        "sweeps/scenarios/panda-position.json",
+    ] {
+        cases.push((name.to_owned(), Scenario::from_file(file(name)).unwrap()));
+    }
+    for policy in [JointLimitPolicy::Stop, JointLimitPolicy::Saturate] {
+        let mut sc = Scenario::from_file(file("scenarios/iiwa-position.json")).unwrap();
+        sc.joint_limits = policy;
+        cases.push((format!("iiwa-position, {policy:?}"), sc));
+    }
+    let mut sc = Scenario::from_file(file("scenarios/paper.json")).unwrap();
+    sc.controller_in_rk4_stages = true;
+    cases.push(("paper, controller in RK4 stages".to_owned(), sc));
+
+    let mut statuses = std::collections::BTreeSet::new();
+    for (name, sc) in cases {
+        let prepared = Prepared::new(sc, &name).unwrap();
+        for &method in &prepared.scenario.methods {
+            let full = run(&prepared, method, None, false).unwrap();
+            assert!(!full.record.is_empty(), "{name}, {method}: no record");
+            let lean = run_summary(&prepared, method).unwrap();
+            assert_eq!(lean, full.summary, "{name}, {method}");
+            statuses.insert(full.summary.status.as_str());
+        }
+    }
+    // the cases reach every way a run ends
+    assert!(statuses.contains("completed") && statuses.contains("diverged"));
+    assert!(statuses.contains("limit-reached"), "{statuses:?}");
+}

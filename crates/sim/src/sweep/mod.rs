@@ -4,7 +4,7 @@
 //!
 //! Data flow: [`Spec`] → units (grid point × sample) → chunks of units → per chunk, each unit's
 //! scenario parsed by the scenario parser, prepared, checked for reach ([`reach`]), run once
-//! per method through [`crate::simulate::run`] (only its summary is kept) → rows → one Parquet
+//! per method through [`crate::simulate::run_summary`] (no record: only the summary) → rows → one Parquet
 //! file per chunk ([`table`]) → [`summary::finish`] reads every chunk file back.
 
 pub mod manifest;

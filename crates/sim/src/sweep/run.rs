@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::recorder::Summary;
-use crate::simulate::{Prepared, run as simulate};
+use crate::simulate::{Prepared, run_summary};
 use crate::sweep::reach;
 use crate::sweep::spec::{Spec, Unit};
 use crate::sweep::table::{Table, Values};
@@ -174,9 +174,9 @@ pub fn run_unit(spec: &Spec, u: u64) -> Vec<Row> {
         .iter()
         .map(|&strategy| {
             let start = Instant::now();
-            match simulate(&prepared, strategy, None, false) {
-                Ok(result) => {
-                    Row::from_summary(spec, &unit, &result.summary, start.elapsed().as_secs_f64())
+            match run_summary(&prepared, strategy) {
+                Ok(summary) => {
+                    Row::from_summary(spec, &unit, &summary, start.elapsed().as_secs_f64())
                 }
                 Err(e) => Row::new(
                     spec,
