@@ -24,6 +24,7 @@ pub mod rk4;
 pub mod scaling;
 pub mod scenario;
 pub mod simulate;
+pub mod sweep;
 pub mod trajectory;
 
 pub use articulated_inertia::ArticulatedInertia;
