@@ -11,9 +11,9 @@ use common::random_robot::floating_model_and_state;
 use common::{assert_close, mat_rows};
 use proptest::prelude::*;
 use rbd_core::{
-    Data, JointKind, LoadOptions, Model, aba, cholesky, coriolis_matrix, crba, difference,
-    forward_dynamics_cholesky, forward_kinematics, frame_placement, gravity_torque, integrate,
-    kinetic_energy, nonlinear_effects, potential_energy, rnea,
+    ArticulatedSolver, Data, JointKind, LoadOptions, Model, aba, cholesky, coriolis_matrix, crba,
+    difference, forward_dynamics_cholesky, forward_kinematics, frame_placement, gravity_torque,
+    integrate, kinetic_energy, nonlinear_effects, potential_energy, rnea,
 };
 
 fn floating(file: &str) -> Model {
@@ -56,6 +56,16 @@ fn check_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
     assert_close("aba(rnea(a)) = a", &ddq, a, 1e-8);
     let chol = forward_dynamics_cholesky(model, &mut data, q, v, &tau).expect("M SPD");
     assert_close("aba = crba + cholesky", &ddq, chol, 1e-8);
+    // the O(n) products with M and M⁻¹ (the resolution's operator): the free flyer's 6×6
+    // pivot block and the rotors
+    let mut solver = ArticulatedSolver::new(model);
+    solver.factor(model, &mut data, q).expect("M SPD");
+    let mut ma = vec![0.0; n];
+    solver.apply(model, a, &mut ma);
+    let want: Vec<f64> = ma_n.iter().zip(&nle).map(|(x, y)| x - y).collect();
+    assert_close("articulated solver: M a", &ma, &want, 1e-10);
+    solver.solve_in_place(model, &mut ma);
+    assert_close("articulated solver: M⁻¹(M a) = a", &ma, a, 1e-8);
 
     let g = gravity_torque(model, &mut data, q).to_vec();
     let c = coriolis_matrix(model, &mut data, q, v).clone();

@@ -47,6 +47,10 @@ fn strategies() -> Vec<Strategy> {
         .into_iter()
         .filter(|s| OperatorResolver::supports(*s))
         .collect();
+    // the chatter-free variants of Eq. 20
+    for name in Strategy::SWITCHING_VARIANT_NAMES {
+        s.push(Strategy::from_name(name).expect("known variant"));
+    }
     // both branches of norm switching, both fallbacks
     for alpha in [1e-9, 1e9] {
         for fallback in [
@@ -65,6 +69,11 @@ fn articulated_solver_matches_crba_cholesky_and_aba() {
         let mut model = model(seed, n, tree);
         let mut rng = Rng::new(seed ^ 0xA5A5);
         let (q, _) = random_state(&model, &mut rng);
+        if seed % 2 == 1 {
+            // rotor inertia on every other robot: joint-space inertia on M's diagonal
+            let armature: Vec<f64> = (0..model.nv()).map(|_| rng.uniform(0.0, 0.5)).collect();
+            model.set_armature(&armature).unwrap();
+        }
         let x: Vec<f64> = (0..model.nv()).map(|_| rng.uniform(-2.0, 2.0)).collect();
         let mut data = Data::new(&model);
         let m = crba(&model, &mut data, &q).clone();

@@ -16,16 +16,20 @@
 //! ([`apply`](ArticulatedSolver::apply)): `aᵢ = ᵢX_λ a_λ(i) + Sᵢxᵢ`, `fᵢ = Iᵢaᵢ` forward,
 //! `(Mx)ᵢ = Sᵢᵀfᵢ`, `f_λ(i) += ᵢX_λᵀfᵢ` backward.
 //!
+//! The rotor inertia ([`Model::armature`]) is joint-space inertia: it adds to each pivot D
+//! (and to `(Mx)ᵢ` as `armatureᵢ xᵢ`), as in [`crate::aba()`]. A free-flyer root (floating
+//! base, S = I₆) has a 6×6 pivot block `D = Iᴬ + diag(armature)`, inverted once by Cholesky.
+//!
 //! Costs, n bodies: factor ≈ one ABA (two 6×6 products per body), a solve or a product ≈ one
 //! RNEA without velocities (a few 6-vector transforms per body). Allocates nothing after
 //! [`ArticulatedSolver::new`].
 
-use nalgebra::Matrix6;
+use nalgebra::{Matrix6, Vector6};
 
 use crate::aba::no_inertia;
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
-use crate::joint::update_joint_poses;
+use crate::joint::{JointKind, update_joint_poses};
 use crate::model::Model;
 use crate::spatial::{Force, Motion, Pose};
 
@@ -48,6 +52,8 @@ pub struct ArticulatedSolver {
     motions: Vec<Motion>,
     /// Per-DOF scratch `u = x − Sᵀpᴬ`.
     torque: Vec<f64>,
+    /// `D⁻¹` of the free-flyer root's 6×6 pivot block (a model has at most one free flyer).
+    block_inverse: Matrix6<f64>,
     /// Whether [`factor`](Self::factor) succeeded since the last change of q.
     factored: bool,
 }
@@ -64,6 +70,7 @@ impl ArticulatedSolver {
             forces: vec![Force::ZERO; nb],
             motions: vec![Motion::ZERO; nb],
             torque: vec![0.0; model.nv()],
+            block_inverse: Matrix6::zeros(),
             factored: false,
         }
     }
@@ -100,20 +107,40 @@ impl ArticulatedSolver {
             self.articulated[i] = model.inertias[i].to_matrix();
         }
         for i in model.bodies().rev() {
-            // one-DOF joints only, as in ABA: S = e_k, U = column k of Iᴬ, D its k-th entry
             let kind = model.kinds[i];
-            if kind.nv() != 1 {
-                unreachable!("the articulated solver handles one-DOF joints; see crate::joint")
+            let parent = model.parents[i];
+            if kind == JointKind::FreeFlyer {
+                // S = I₆: U = Iᴬ, D = Iᴬ + diag(armature), the parent sees Iᴬ − Iᴬ D⁻¹ Iᴬ
+                let inertia = self.articulated[i];
+                let mut d = inertia;
+                let dofs = model.idx_v(i)..model.idx_v(i) + 6;
+                for (k, armature) in model.armature()[dofs].iter().enumerate() {
+                    d[(k, k)] += armature;
+                }
+                let Some(cholesky) = d.cholesky() else {
+                    return Err(no_inertia(model, i, d.diagonal().min()));
+                };
+                let pivot = cholesky.l_dirty().diagonal().min();
+                if pivot * pivot <= data.aba_singular_pivot {
+                    return Err(no_inertia(model, i, pivot * pivot));
+                }
+                self.block_inverse = cholesky.inverse();
+                if parent != 0 {
+                    let ia = inertia - inertia * self.block_inverse * inertia;
+                    let x = self.poses[i].force_matrix();
+                    self.articulated[parent] += x * ia * x.transpose();
+                }
+                continue;
             }
+            // one-DOF joints: S = e_k, U = column k of Iᴬ, D its k-th entry plus the rotor's
             let k = kind.subspace_row(0);
             let u = self.articulated[i].column(k).into_owned();
-            let d = u[k];
+            let d = u[k] + model.armature()[model.idx_v(i)];
             if d <= data.aba_singular_pivot {
                 return Err(no_inertia(model, i, d));
             }
             self.u[i] = Force::from_vector6(&u);
             self.d[i] = d;
-            let parent = model.parents[i];
             if parent != 0 {
                 // the inertia the parent feels through the joint: Iᴬ − U Uᵀ / D
                 let ia = self.articulated[i] - u * (u.transpose() / d);
@@ -136,6 +163,19 @@ impl ArticulatedSolver {
         for i in model.bodies().rev() {
             let kind = model.kinds[i];
             let dof = model.idx_v(i);
+            if kind == JointKind::FreeFlyer {
+                // u = x − pᴬ (6 entries); the parent receives pᴬ + Iᴬ D⁻¹ u
+                let u = Vector6::from_column_slice(&x[dof..dof + 6]) - self.forces[i].to_vector6();
+                self.torque[dof..dof + 6].copy_from_slice(u.as_slice());
+                let parent = model.parents[i];
+                if parent != 0 {
+                    let pa = self.forces[i].to_vector6()
+                        + self.articulated[i] * (self.block_inverse * u);
+                    let moved = self.poses[i].act_force(&Force::from_vector6(&pa));
+                    self.forces[parent] += moved;
+                }
+                continue;
+            }
             let u = x[dof] - kind.project_row(&self.forces[i], 0);
             self.torque[dof] = u;
             let parent = model.parents[i];
@@ -151,6 +191,15 @@ impl ArticulatedSolver {
             let kind = model.kinds[i];
             let dof = model.idx_v(i);
             let a = self.poses[i].inv_act_motion(&self.motions[model.parents[i]]);
+            if kind == JointKind::FreeFlyer {
+                // ẍ = D⁻¹ (u − Iᴬ a)
+                let a6 = a.to_vector6();
+                let u = Vector6::from_column_slice(&self.torque[dof..dof + 6]);
+                let xdd = self.block_inverse * (u - self.articulated[i] * a6);
+                self.motions[i] = Motion::from_vector6(&(a6 + xdd));
+                x[dof..dof + 6].copy_from_slice(xdd.as_slice());
+                continue;
+            }
             let xdd = (self.torque[dof] - a.dot(&self.u[i])) / self.d[i];
             self.motions[i] = a + kind.motion(&[xdd]);
             x[dof] = xdd;
@@ -168,13 +217,26 @@ impl ArticulatedSolver {
             let kind = model.kinds[i];
             let dof = model.idx_v(i);
             let a = self.poses[i].inv_act_motion(&self.motions[model.parents[i]])
-                + kind.motion(&x[dof..dof + 1]);
+                + kind.motion(&x[dof..dof + kind.nv()]);
             self.forces[i] = model.inertias[i].mul_motion(&a);
             self.motions[i] = a;
         }
         // backward: project onto each joint, hand the rest to the parent
         for i in model.bodies().rev() {
-            out[model.idx_v(i)] = model.kinds[i].project_row(&self.forces[i], 0);
+            let (kind, dof) = (model.kinds[i], model.idx_v(i));
+            if kind == JointKind::FreeFlyer {
+                let f = self.forces[i].to_vector6();
+                out[dof..dof + 6].copy_from_slice(f.as_slice());
+            } else {
+                out[dof] = kind.project_row(&self.forces[i], 0);
+            }
+            // the rotor's torque, armature · ẍ, is joint-space only: not handed to the parent
+            for (o, (xk, armature)) in out[dof..dof + kind.nv()]
+                .iter_mut()
+                .zip(x[dof..dof + kind.nv()].iter().zip(&model.armature()[dof..]))
+            {
+                *o += armature * xk;
+            }
             let parent = model.parents[i];
             if parent != 0 {
                 let moved = self.poses[i].act_force(&self.forces[i]);

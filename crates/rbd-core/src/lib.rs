@@ -25,8 +25,8 @@
 #![warn(missing_docs)]
 
 pub mod aba;
-pub mod configuration;
 pub mod articulated_solve;
+pub mod configuration;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
@@ -44,8 +44,8 @@ pub mod spatial;
 pub mod urdf;
 
 pub use aba::aba;
-pub use configuration::{difference, integrate, local_rate};
 pub use articulated_solve::ArticulatedSolver;
+pub use configuration::{difference, integrate, local_rate};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use data::Data;

@@ -36,6 +36,7 @@ use crate::operator::InertiaOperator;
 use crate::pinv::{Pinv, PinvSettings};
 use crate::resolver::{Diagnostics, signed_index};
 use crate::strategy::{NormFallback, Strategy};
+use crate::switching::{Hysteresis, normalised_index, predictive_weight};
 
 /// The quantities of one instant without the inertia matrix (sizes n joints, m task rows); the
 /// inertia comes as an [`InertiaOperator`] factored at the same configuration.
@@ -74,6 +75,8 @@ pub struct OperatorResolver {
     tau: Vec<f64>,
     rhs_n: Vec<f64>,
     qdd_h_scratch: Vec<f64>,
+    hysteresis: Hysteresis,
+    homogeneous_weight: f64,
 }
 
 impl OperatorResolver {
@@ -96,6 +99,8 @@ impl OperatorResolver {
             tau: vec![0.0; n],
             rhs_n: vec![0.0; n],
             qdd_h_scratch: vec![0.0; n],
+            hysteresis: Hysteresis::new(),
+            homogeneous_weight: 0.0,
         }
     }
 
@@ -123,6 +128,8 @@ impl OperatorResolver {
             Strategy::MinimumNorm
             | Strategy::UnweightedNullSpace
             | Strategy::StabilitySwitching
+            | Strategy::HysteresisSwitching { .. }
+            | Strategy::BlendedSwitching { .. }
             | Strategy::InertiaWeighted
             | Strategy::NormSwitching { .. }
             | Strategy::HollerbachSuh
@@ -233,6 +240,7 @@ impl OperatorResolver {
         if self.jpinv.null_space_is_empty() {
             // no redundancy: J⁺r for every strategy, as in the dense resolver
             self.qdd.copy_from_slice(&self.qdd_m);
+            self.homogeneous_weight = 0.0;
             let diagnostics = Diagnostics {
                 stability_index,
                 homogeneous_applied: false,
@@ -262,6 +270,24 @@ impl OperatorResolver {
                     self.qdd.copy_from_slice(&self.qdd_m);
                     false
                 }
+            }
+            Strategy::HysteresisSwitching { band, dwell } => {
+                let c = normalised_index(stability_index, norm(&self.qd_h), norm(&self.qdd_h));
+                if self.hysteresis.decide(stability_index, c, band, dwell) {
+                    self.add_homogeneous();
+                    true
+                } else {
+                    self.qdd.copy_from_slice(&self.qdd_m);
+                    false
+                }
+            }
+            Strategy::BlendedSwitching { horizon } => {
+                let w = predictive_weight(stability_index, norm(&self.qdd_h), horizon);
+                for ((q, a), b) in self.qdd.iter_mut().zip(&self.qdd_m).zip(&self.qdd_h) {
+                    *q = a + w * b;
+                }
+                self.homogeneous_weight = w;
+                w > 0.0
             }
             Strategy::InertiaWeighted => {
                 inner_rank = Some(self.inertia_weighted(inertia, jac)?);
@@ -296,6 +322,9 @@ impl OperatorResolver {
                 });
             }
         };
+        if !matches!(strategy, Strategy::BlendedSwitching { .. }) {
+            self.homogeneous_weight = if applied { 1.0 } else { 0.0 };
+        }
         let diagnostics = Diagnostics {
             stability_index,
             homogeneous_applied: applied,
@@ -304,6 +333,16 @@ impl OperatorResolver {
             inner_rank,
         };
         Ok((&self.qdd, diagnostics))
+    }
+
+    /// The factor on `θ̈_h` of the last call, as [`crate::Resolver::homogeneous_weight`].
+    pub fn homogeneous_weight(&self) -> f64 {
+        self.homogeneous_weight
+    }
+
+    /// Forgets the memory of `hysteresis-switching`, as [`crate::Resolver::reset_switching`].
+    pub fn reset_switching(&mut self) {
+        self.hysteresis.reset();
     }
 
     /// τ = M θ̈ + N (Eq. 3) for the θ̈ of the last [`resolve`](Self::resolve), through one

@@ -29,7 +29,6 @@ pub mod trajectory;
 
 pub use articulated_inertia::ArticulatedInertia;
 pub use controller::{ControlError, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration};
-pub use controller::{ControlError, ResolvedAcceleration};
 pub use plant::{Friction, Plant};
 pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;

@@ -9,9 +9,9 @@ use common::{fails_with, rbd_sim, stdout_json, stdout_text};
 use rbd_core::{Data, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::{OperatorResolver, Strategy};
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_sim::bench::random_states;
 use rbd_sim::scaling::scaling_chain;
-use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_sim::{QuinticLine, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration};
 
 #[global_allocator]
@@ -100,14 +100,8 @@ fn a_recursive_control_step_allocates_nothing() {
     let trajectory = QuinticLine::new(lin, end, 1.0);
     for strategy in Strategy::all_default() {
         let task = Task::full_pose(&model, &tip).unwrap();
-        let mut controller = ResolvedAcceleration::new(
-            &model,
-            task,
-            strategy,
-            vec![256.0; 6],
-            vec![32.0; 6],
-            start,
-        );
+        let mut controller =
+            ResolvedAcceleration::new(&model, task, strategy, vec![256.0; 6], vec![32.0; 6], start);
         for (k, [q, v, _]) in states.iter().enumerate() {
             let (count, tau0) = allocations_in(|| {
                 controller
