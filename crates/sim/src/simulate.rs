@@ -257,10 +257,6 @@ fn plant_of(
         Some(path) => {
             let mut plant = Model::from_urdf_file(path)?;
             plant.set_gravity(model.gravity());
-            // the rotor inertia is the motors', which the plant's URDF does not describe
-            plant
-                .set_armature(model.armature())
-                .map_err(|e| setup(format!("`armature` on the plant: {e}")))?;
             plant
                 .check_forward_dynamics()
                 .map_err(|e| SimError::Setup {
@@ -285,6 +281,10 @@ fn plant_of(
                     names.len()
                 )));
             }
+            // the rotor inertia is the motors', which the plant's URDF does not describe
+            plant
+                .set_armature(model.armature())
+                .map_err(|e| setup(format!("`armature` on the plant: {e}")))?;
             (plant, path)
         }
     };
