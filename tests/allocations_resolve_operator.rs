@@ -7,7 +7,7 @@ mod common;
 
 use common::random_robot::{random_state, seeded_robot, urdf};
 use faer::Mat;
-use rbd_core::{ArticulatedSolver, Data, Model, crba, nonlinear_effects};
+use rbd_core::{ArticulatedSolver, Data, Model, ShiftedSolver, crba, nonlinear_effects};
 use rbd_resolve::{
     DenseInertia, InertiaOperator, NormFallback, OperatorInputs, OperatorResolver, PinvSettings,
     Strategy,
@@ -55,6 +55,7 @@ fn nothing_allocates_after_new() {
             });
         }
         let mut solver = ArticulatedSolver::new(&model);
+        let mut shifted = ShiftedSolver::new(&model);
         let mut dense = DenseInertia::new(n);
         let mut plain = OperatorResolver::new(m, n);
         let damping = PinvSettings {
@@ -86,7 +87,8 @@ fn nothing_allocates_after_new() {
                 for res in [&mut plain, &mut damped] {
                     for articulated in [true, false] {
                         let (count, out) = allocations(|| {
-                            let mut op = ArticulatedInertia::new(&model, &mut solver);
+                            let mut op =
+                                ArticulatedInertia::with_weight(&model, &mut solver, &mut shifted);
                             let op: &mut dyn InertiaOperator =
                                 if articulated { &mut op } else { &mut dense };
                             let (qdd, d) = res.resolve(s, &inputs, op).unwrap();

@@ -8,11 +8,13 @@ mod common;
 use common::assert_close;
 use common::random_robot::{seeded_robot, urdf};
 use faer::Mat;
-use rbd_core::{ArticulatedSolver, Data, Model, aba, cholesky, crba, nonlinear_effects};
+use rbd_core::{
+    ArticulatedSolver, Data, Model, ShiftedSolver, aba, cholesky, crba, nonlinear_effects,
+};
 use rbd_jacobian::Task;
 use rbd_resolve::{
-    DenseInertia, Inputs, NormFallback, OperatorInputs, OperatorResolver, ResolveError, Resolver,
-    Strategy, torque_into,
+    DenseInertia, InertiaOperator, Inputs, NormFallback, OperatorInputs, OperatorResolver,
+    ResolveError, Resolver, Strategy, torque_into,
 };
 use rbd_sim::ArticulatedInertia;
 use rbd_test_support::Rng;
@@ -144,7 +146,7 @@ fn instant(seed: u64, n: usize, tree: bool) -> Instant {
 #[test]
 fn operator_resolver_matches_dense_resolver_on_random_trees() {
     let mut compared = 0;
-    let mut worst_null_space = Vec::new();
+    let mut worst_conditioned = Vec::new();
     for (seed, n, tree) in robots() {
         let s = instant(seed, n, tree);
         let (rows, nv) = (s.jac.nrows(), s.model.nv());
@@ -166,6 +168,7 @@ fn operator_resolver_matches_dense_resolver_on_random_trees() {
         let mut data = Data::new(&s.model);
         let mut solver = ArticulatedSolver::new(&s.model);
         solver.factor(&s.model, &mut data, &s.q).unwrap();
+        let mut shifted = ShiftedSolver::new(&s.model);
         let mut dense_op = DenseInertia::new(nv);
         dense_op.factor(s.m.as_ref()).unwrap();
         let mut dense = Resolver::new(rows, nv);
@@ -180,7 +183,8 @@ fn operator_resolver_matches_dense_resolver_on_random_trees() {
             let mut want_tau = vec![0.0; nv];
             torque_into(s.m.as_ref(), &want, &s.nl, &mut want_tau);
             for name in ["articulated", "dense"] {
-                let mut articulated = ArticulatedInertia::new(&s.model, &mut solver);
+                let mut articulated =
+                    ArticulatedInertia::with_weight(&s.model, &mut solver, &mut shifted);
                 let op: &mut dyn rbd_resolve::InertiaOperator = if name == "articulated" {
                     &mut articulated
                 } else {
@@ -196,27 +200,43 @@ fn operator_resolver_matches_dense_resolver_on_random_trees() {
                         "task residual {residual:e} of {what}, {name}"
                     );
                 }
-                // the least-squares form of [M(I − J⁺J)]⁺ meets its defining conditions to
-                // 1e-10 everywhere; its θ̈ and the dense path's (an n×n SVD) agree to 1e-10 below
-                // 100 joints, and beyond, where the conditioning of M Z on long chains amplifies
-                // round-off in both, to 1e-9 (the worst seen, 1.5e-10, is printed)
+                // the least-squares form of [M(I − J⁺J)]⁺ and the damped-torque weight
+                // (W ≈ M², conditioned as M squared) meet their defining conditions to 1e-10
+                // everywhere; their θ̈ and the dense path's agree to 1e-10 below 100 joints, and
+                // beyond, where the conditioning of M Z or W on long chains amplifies round-off
+                // in both paths, to 1e-9 (2e-8 for W, conditioned as M squared; the worst
+                // differences seen are printed)
                 let mut limit = REL;
-                if null_space_inverse(strategy) {
-                    let optimality = torque_optimality(&s, &got, strategy);
+                // (a task with a null space; with rank 0 there is no optimum to check)
+                let redundant = got_d.rank > 0 && got_d.rank < nv;
+                if let Some(got_optimality) = optimality(&s, &got, strategy).filter(|_| redundant) {
                     assert!(
-                        optimality <= REL,
-                        "{what}, {name}: optimality {optimality:e}"
+                        got_optimality <= REL,
+                        "{what}, {name}: optimality {got_optimality:e}"
                     );
                     if n >= 100 {
-                        limit = 1e-9;
+                        // W's condition number is about M's squared
+                        limit = if matches!(strategy, Strategy::DampedTorque { .. }) {
+                            2e-8
+                        } else {
+                            1e-9
+                        };
                     }
+                    let dense_optimality = optimality(&s, &want, strategy).unwrap_or(0.0);
                     let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
                     let err = got
                         .iter()
                         .zip(&want)
                         .map(|(a, b)| (a - b).abs())
                         .fold(0.0, f64::max);
-                    worst_null_space.push((seed, n, err / scale));
+                    worst_conditioned.push((
+                        strategy.name(),
+                        seed,
+                        n,
+                        err / scale,
+                        got_optimality,
+                        dense_optimality,
+                    ));
                 }
                 assert_close(&format!("θ̈ of {what}, {name} operator"), &got, &want, limit);
                 assert_eq!(got_d.rank, want_d.rank, "{what}");
@@ -255,10 +275,10 @@ fn operator_resolver_matches_dense_resolver_on_random_trees() {
             }
         }
     }
-    worst_null_space.sort_by(|a, b| b.2.total_cmp(&a.2));
+    worst_conditioned.sort_by(|a, b| b.3.total_cmp(&a.3));
     eprintln!(
-        "Hollerbach–Suh / damped null-space, largest relative θ̈ differences (seed, joints, difference): {:?}",
-        &worst_null_space[..4]
+        "Hollerbach–Suh, damped null-space, damped torque: largest relative θ̈ differences (strategy, seed, joints, difference, optimality of the operator path, of the dense path): {:?}",
+        &worst_conditioned[..6]
     );
     assert_eq!(compared, robots().len() * strategies().len() * 2);
 }
@@ -277,11 +297,47 @@ fn task_residual(s: &Instant, x: &[f64]) -> f64 {
     worst
 }
 
-fn null_space_inverse(strategy: Strategy) -> bool {
-    matches!(
-        strategy,
-        Strategy::HollerbachSuh | Strategy::DampedNullSpace { .. }
-    )
+/// The defining optimality condition of the strategies whose exact form is ill-conditioned on
+/// long chains, relative to its scale; `None` for the others.
+fn optimality(s: &Instant, qdd: &[f64], strategy: Strategy) -> Option<f64> {
+    match strategy {
+        Strategy::HollerbachSuh | Strategy::DampedNullSpace { .. } => {
+            Some(torque_optimality(s, qdd, strategy))
+        }
+        Strategy::DampedTorque { beta } => Some(weight_optimality(s, qdd, beta)),
+        _ => None,
+    }
+}
+
+/// Damped torque's optimality: `θ̈ + βM⁻¹N = J_W⁺(·)` lies in `W⁻¹ range Jᵀ`, so
+/// `(I − J⁺J) W (θ̈ + βM⁻¹N) = 0`, `W = (1 − β)I + βM²`; returns its ∞-norm relative to
+/// `‖W‖ ‖θ̈ + βM⁻¹N‖`.
+fn weight_optimality(s: &Instant, qdd: &[f64], beta: f64) -> f64 {
+    let nv = s.model.nv();
+    let mul = |y: &[f64]| -> Vec<f64> {
+        (0..nv)
+            .map(|i| (0..nv).map(|j| s.m[(i, j)] * y[j]).sum())
+            .collect()
+    };
+    let mut l = Mat::zeros(nv, nv);
+    cholesky::factor(s.m.as_ref(), &mut l).unwrap();
+    let mut y = s.nl.clone();
+    cholesky::solve_in_place(&l, &mut y);
+    let y: Vec<f64> = qdd.iter().zip(&y).map(|(q, h)| q + beta * h).collect();
+    let my = mul(&y);
+    let mmy = mul(&my);
+    let mut wy: Vec<f64> = (0..nv)
+        .map(|i| (1.0 - beta) * y[i] + beta * mmy[i])
+        .collect();
+    let mut pinv = rbd_resolve::Pinv::new(s.jac.nrows(), nv);
+    pinv.factor(s.jac.as_ref()).unwrap();
+    pinv.project_null_in_place(&mut wy);
+    let m_norm = (0..nv)
+        .map(|i| (0..nv).map(|j| s.m[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let w_norm = (1.0 - beta) + beta * m_norm * m_norm;
+    let ymax = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    wy.iter().fold(0.0f64, |m, x| m.max(x.abs())) / (w_norm * ymax)
 }
 
 /// Hollerbach–Suh's optimality: θ̈ minimises ‖Mθ̈ + N‖ over the task's solutions, so τ = Mθ̈ + N
@@ -317,11 +373,12 @@ fn torque_optimality(s: &Instant, qdd: &[f64], strategy: Strategy) -> f64 {
 }
 
 #[test]
-fn strategies_that_need_m_are_refused_by_name() {
+fn damped_torque_needs_the_weight_solver() {
     let s = instant(7, 9, false);
     let nv = s.model.nv();
-    let mut dense_op = DenseInertia::new(nv);
-    dense_op.factor(s.m.as_ref()).unwrap();
+    let mut data = Data::new(&s.model);
+    let mut solver = ArticulatedSolver::new(&s.model);
+    solver.factor(&s.model, &mut data, &s.q).unwrap();
     let mut resolver = OperatorResolver::new(s.jac.nrows(), nv);
     let inputs = OperatorInputs {
         nonlinear: &s.nl,
@@ -330,20 +387,34 @@ fn strategies_that_need_m_are_refused_by_name() {
         task_acceleration: &s.task,
         velocity: &s.v,
     };
-    for strategy in Strategy::all_default() {
-        let result = resolver.resolve(strategy, &inputs, &mut dense_op);
-        if OperatorResolver::supports(strategy) {
-            assert!(result.is_ok(), "{strategy}");
-        } else {
-            let e = result.unwrap_err();
-            assert_eq!(
-                e,
-                ResolveError::NeedsInertiaMatrix {
-                    strategy: strategy.name()
-                }
-            );
-            assert!(e.to_string().contains(strategy.name()), "{e}");
+    // without a ShiftedSolver the articulated operator refuses 0 < β < 1, by name
+    let mut op = ArticulatedInertia::new(&s.model, &mut solver);
+    let e = resolver
+        .resolve(Strategy::DampedTorque { beta: 0.5 }, &inputs, &mut op)
+        .unwrap_err();
+    assert_eq!(
+        e,
+        ResolveError::NeedsInertiaMatrix {
+            strategy: "damped-torque"
         }
+    );
+    assert!(e.to_string().contains("damped-torque"), "{e}");
+    // β = 0 and β = 1 need no shifted solve: minimum norm and inertia-weighted
+    for (beta, same_as) in [
+        (0.0, Strategy::MinimumNorm),
+        (1.0, Strategy::InertiaWeighted),
+    ] {
+        let got = resolver
+            .resolve(Strategy::DampedTorque { beta }, &inputs, &mut op)
+            .unwrap()
+            .0
+            .to_vec();
+        let want = resolver
+            .resolve(same_as, &inputs, &mut op)
+            .unwrap()
+            .0
+            .to_vec();
+        assert_close(&format!("damped torque at β = {beta}"), &got, &want, REL);
     }
     // an operator of the wrong size is a shape error naming the inertia
     let mut small = DenseInertia::new(nv - 1);
@@ -360,4 +431,60 @@ fn strategies_that_need_m_are_refused_by_name() {
         ),
         "{e}"
     );
+}
+
+#[test]
+fn shifted_solve_is_the_damped_torque_weight() {
+    // ((1 − β)I + βM²)⁻¹x from the complex-shifted articulated solve against Cholesky of W
+    for (seed, n, tree) in robots() {
+        let s = instant(seed, n, tree);
+        let nv = s.model.nv();
+        let mut data = Data::new(&s.model);
+        let mut solver = ArticulatedSolver::new(&s.model);
+        solver.factor(&s.model, &mut data, &s.q).unwrap();
+        let mut shifted = ShiftedSolver::new(&s.model);
+        let mut dense = DenseInertia::new(nv);
+        dense.factor(s.m.as_ref()).unwrap();
+        let mut rng = Rng::new(seed);
+        let x: Vec<f64> = (0..nv).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        for beta in [1e-3, 0.3, 0.5, 0.9, 1.0 - 1e-6] {
+            let mut op = ArticulatedInertia::with_weight(&s.model, &mut solver, &mut shifted);
+            op.factor_damped_weight(beta).unwrap();
+            let mut got = x.clone();
+            op.solve_damped_weight_in_place(&mut got);
+            dense.factor_damped_weight(beta).unwrap();
+            let mut want = x.clone();
+            dense.solve_damped_weight_in_place(&mut want);
+            // W x back: the residual of each solve relative to ‖W‖‖x‖ (W is formed densely)
+            let w_apply = |y: &[f64]| -> Vec<f64> {
+                let my: Vec<f64> = (0..nv)
+                    .map(|i| (0..nv).map(|j| s.m[(i, j)] * y[j]).sum())
+                    .collect();
+                (0..nv)
+                    .map(|i| {
+                        (1.0 - beta) * y[i]
+                            + beta * (0..nv).map(|j| s.m[(i, j)] * my[j]).sum::<f64>()
+                    })
+                    .collect()
+            };
+            let residual = |y: &[f64]| {
+                let wy = w_apply(y);
+                let ymax = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let m_norm = (0..nv)
+                    .map(|i| (0..nv).map(|j| s.m[(i, j)].abs()).sum::<f64>())
+                    .fold(0.0, f64::max);
+                let w_norm = (1.0 - beta) + beta * m_norm * m_norm;
+                wy.iter()
+                    .zip(&x)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max)
+                    / (w_norm * ymax)
+            };
+            let (r_got, r_want) = (residual(&got), residual(&want));
+            assert!(
+                r_got <= 1e-13,
+                "shifted solve, robot {seed} ({n}), β = {beta}: residual {r_got:e} (Cholesky {r_want:e})"
+            );
+        }
+    }
 }

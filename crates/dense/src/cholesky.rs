@@ -13,12 +13,13 @@ pub struct NotPositiveDefinite {
     pub pivot: f64,
 }
 
-/// Copies the lower triangle of `m` (n×n) into `l` (n×n) and factors it: afterwards the lower
-/// triangle of `l` holds L with `m = L Lᵀ`. Left-looking, about n³/6 multiply-adds.
+/// Copies the lower triangle of `m` (n×n) into `l` (n×n, or larger: its leading n×n block) and
+/// factors it: afterwards the lower triangle of that block holds L with `m = L Lᵀ`.
+/// Left-looking, about n³/6 multiply-adds.
 pub fn factor(m: MatRef<'_, f64>, l: &mut Mat<f64>) -> Result<(), NotPositiveDefinite> {
     let n = m.nrows();
     debug_assert_eq!(m.ncols(), n);
-    debug_assert_eq!((l.nrows(), l.ncols()), (n, n));
+    debug_assert!(l.nrows() >= n && l.ncols() >= n);
     for j in 0..n {
         for i in j..n {
             l[(i, j)] = m[(i, j)];
@@ -47,7 +48,8 @@ pub fn factor(m: MatRef<'_, f64>, l: &mut Mat<f64>) -> Result<(), NotPositiveDef
     Ok(())
 }
 
-/// Solves `L Lᵀ x = b` in place (`x` holds `b` on entry), with `L` from [`factor`].
+/// Solves `L Lᵀ x = b` in place (`x` holds `b` on entry), with `L` from [`factor`] (the leading
+/// `x.len()` × `x.len()` block of `l`).
 pub fn solve_in_place(l: &Mat<f64>, x: &mut [f64]) {
     solve_lower_in_place(l, x);
     solve_lower_transpose_in_place(l, x);
@@ -55,7 +57,7 @@ pub fn solve_in_place(l: &Mat<f64>, x: &mut [f64]) {
 
 /// Solves `L y = b` in place (forward substitution), reading the lower triangle of `l`.
 pub fn solve_lower_in_place(l: &Mat<f64>, x: &mut [f64]) {
-    debug_assert_eq!(l.nrows(), x.len());
+    debug_assert!(l.nrows() >= x.len());
     for i in 0..x.len() {
         let mut s = x[i];
         for k in 0..i {
@@ -67,7 +69,7 @@ pub fn solve_lower_in_place(l: &Mat<f64>, x: &mut [f64]) {
 
 /// Solves `Lᵀ x = y` in place (back substitution), reading the lower triangle of `l`.
 pub fn solve_lower_transpose_in_place(l: &Mat<f64>, x: &mut [f64]) {
-    debug_assert_eq!(l.nrows(), x.len());
+    debug_assert!(l.nrows() >= x.len());
     for i in (0..x.len()).rev() {
         let mut s = x[i];
         for k in i + 1..x.len() {

@@ -35,7 +35,7 @@ use crate::spatial::{Force, Motion, Pose};
 #[derive(Clone, Debug)]
 pub struct ArticulatedSolver {
     /// `parent_M_body` at the factored q (a copy, so that solves need no [`Data`]).
-    poses: Vec<Pose>,
+    pub(crate) poses: Vec<Pose>,
     /// Articulated inertias Iᴬ, 6×6 `[linear; angular]`, body frames (kg, kg·m, kg·m²).
     articulated: Vec<Matrix6<f64>>,
     /// `U = Iᴬ S` per body, as a force (body frame).

@@ -35,6 +35,7 @@ pub mod joint;
 pub mod kinematics;
 pub mod model;
 pub mod rnea;
+pub mod shifted_solve;
 mod sincos;
 pub mod spatial;
 pub mod urdf;
@@ -54,6 +55,7 @@ pub use kinematics::{
 };
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
+pub use shifted_solve::ShiftedSolver;
 pub use spatial::{Force, Inertia, Motion, Pose};
 pub use urdf::{JointOrder, LoadOptions};
 

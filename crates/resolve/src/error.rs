@@ -90,11 +90,12 @@ pub enum ResolveError {
         /// Which matrix was being decomposed.
         matrix: &'static str,
     },
-    /// The strategy needs the inertia matrix itself (it inverts `M(I − J⁺J)` or factors a
-    /// weight built from `MᵀM`), but only an inertia operator was given
-    /// ([`crate::OperatorResolver`]); resolve it with [`crate::Resolver`] instead.
+    /// The [`crate::InertiaOperator`] given to [`crate::OperatorResolver`] cannot do what the
+    /// strategy needs (an articulated-body operator built without the solver of the
+    /// damped-torque weight); resolve it with [`crate::Resolver`] and M, or give the operator
+    /// that solver.
     #[error(
-        "strategy `{strategy}` needs the inertia matrix M itself; it has no O(n) operator form (use the dense resolver)"
+        "strategy `{strategy}` needs a solve the inertia operator does not provide (use the dense resolver, or an operator with the damped-torque weight)"
     )]
     NeedsInertiaMatrix {
         /// The strategy's kebab-case name.

@@ -1,15 +1,17 @@
 //! The joint-space inertia as an operator: what the resolution needs of M is `M⁻¹x` and `Mx`
 //! for a few vectors, not the n×n matrix.
 //!
-//! [`InertiaOperator`] is that contract; [`DenseInertia`] implements it from an explicit M (a
-//! Cholesky factor: O(n³) once, O(n²) per vector), and a recursive implementation on the
+//! [`InertiaOperator`] is that contract, with the inverse of the damped squared-torque weight
+//! `(1 − β)I + βMᵀM` as a third operation; [`DenseInertia`] implements it from an explicit M
+//! (Cholesky factors: O(n³) once, O(n²) per vector), and a recursive implementation on the
 //! articulated-body factorisation (O(n) once and per vector) lives where the robot model is
-//! known (`rbd_core::ArticulatedSolver`, wrapped by `rbd_sim::ArticulatedInertia`). This crate
-//! does not depend on the model: M may come from anywhere.
+//! known (`rbd_core::ArticulatedSolver` and `ShiftedSolver`, wrapped by
+//! `rbd_sim::ArticulatedInertia`). This crate does not depend on the model: M may come from
+//! anywhere.
 
 use faer::{Mat, MatRef};
 use rbd_dense::cholesky;
-use rbd_dense::products::mul_add_into;
+use rbd_dense::products::{gram_lower_into, mul_add_into};
 
 use crate::error::{ResolveError, check_matrix};
 
@@ -22,6 +24,13 @@ pub trait InertiaOperator {
     fn solve_in_place(&mut self, x: &mut [f64]);
     /// `out = M x`: accelerations in, torques out.
     fn apply(&mut self, x: &[f64], out: &mut [f64]);
+    /// Prepares solves with the damped squared-torque weight `W = (1 − β)I + βMᵀM`, β in
+    /// [0, 1] (dimensionless; checked by the caller); fails if the operator cannot (or W is not
+    /// positive definite).
+    fn factor_damped_weight(&mut self, beta: f64) -> Result<(), ResolveError>;
+    /// `x ← W⁻¹x` with the W of the last successful
+    /// [`factor_damped_weight`](Self::factor_damped_weight).
+    fn solve_damped_weight_in_place(&mut self, x: &mut [f64]);
 }
 
 /// [`InertiaOperator`] of an explicit M: its Cholesky factor `M = LLᵀ` (for solves) and a copy
@@ -29,6 +38,9 @@ pub trait InertiaOperator {
 pub struct DenseInertia {
     matrix: Mat<f64>,
     chol: Mat<f64>,
+    /// Lower triangle of the damped-torque weight, then its Cholesky factor.
+    weight: Mat<f64>,
+    weight_chol: Mat<f64>,
     zero: Vec<f64>,
 }
 
@@ -38,6 +50,8 @@ impl DenseInertia {
         Self {
             matrix: Mat::zeros(n, n),
             chol: Mat::zeros(n, n),
+            weight: Mat::zeros(n, n),
+            weight_chol: Mat::zeros(n, n),
             zero: vec![0.0; n],
         }
     }
@@ -66,5 +80,21 @@ impl InertiaOperator for DenseInertia {
 
     fn apply(&mut self, x: &[f64], out: &mut [f64]) {
         mul_add_into(self.matrix.as_ref(), x, &self.zero, out);
+    }
+
+    /// `W = (1 − β)I + βMᵀM` formed (n³) and factored (n³/6), as the dense resolver does.
+    fn factor_damped_weight(&mut self, beta: f64) -> Result<(), ResolveError> {
+        gram_lower_into(self.matrix.as_ref(), beta, 1.0 - beta, self.weight.as_mut());
+        cholesky::factor(self.weight.as_ref(), &mut self.weight_chol).map_err(|e| {
+            ResolveError::NotPositiveDefinite {
+                matrix: "weight",
+                column: e.column,
+                pivot: e.pivot,
+            }
+        })
+    }
+
+    fn solve_damped_weight_in_place(&mut self, x: &mut [f64]) {
+        cholesky::solve_in_place(&self.weight_chol, x);
     }
 }

@@ -21,13 +21,16 @@
 //! exact form: `[M(I − J⁺J)]⁺ = Z(MZ)⁺`, Z an orthonormal basis of null J, a least-squares
 //! problem in n − m unknowns (n − m products for MZ, a Householder QR of the n×(n − m) MZ:
 //! O(n(n − m)²), cubic but without the n×n SVD, and without its rank decision on m round-off
-//! singular values). `damped-torque` weights by `(1 − β)I + βMᵀM`, which the operator cannot
-//! factor: it is refused with [`ResolveError::NeedsInertiaMatrix`];
-//! [`OperatorResolver::supports`] and [`OperatorResolver::is_linear`] say which is which, and
-//! `docs/methods.md` gives the costs. Allocates nothing after [`OperatorResolver::new`] (which
-//! sizes the n×n workspace of the least-squares form once).
+//! singular values). `damped-torque` weights by `W = (1 − β)I + βMᵀM`: `J_W⁺ = W⁻¹V H⁻¹Σ⁻¹Uᵀ`
+//! from the SVD of J and the ρ×ρ `H = VᵀW⁻¹V`, with ρ solves `W⁻¹x` that the operator provides
+//! ([`InertiaOperator::solve_damped_weight_in_place`]; O(n) each with the complex-shifted
+//! articulated factorisation, `rbd_core::ShiftedSolver`). [`OperatorResolver::supports`] and
+//! [`OperatorResolver::is_linear`] say which strategy is O(n), and `docs/methods.md` gives the
+//! costs. Allocates nothing after [`OperatorResolver::new`] (which sizes the n×n workspace of
+//! the least-squares form once).
 
 use faer::{Mat, MatRef};
+use rbd_dense::cholesky;
 use rbd_dense::products::{dot, norm};
 use rbd_dense::qr::HouseholderQr;
 
@@ -63,6 +66,7 @@ pub struct OperatorResolver {
     n: usize,
     jpinv: Pinv,
     weighted: InertiaWeightedPinv,
+    damped: DampedWeightedPinv,
     null_space: NullSpaceLeastSquares,
     r: Vec<f64>,
     rhs_m: Vec<f64>,
@@ -85,6 +89,7 @@ impl OperatorResolver {
             n,
             jpinv: Pinv::new(m, n),
             weighted: InertiaWeightedPinv::new(m, n),
+            damped: DampedWeightedPinv::new(m, n),
             null_space: NullSpaceLeastSquares::new(m, n),
             r: vec![0.0; m],
             rhs_m: vec![0.0; m],
@@ -116,8 +121,9 @@ impl OperatorResolver {
         Ok(s)
     }
 
-    /// Whether `strategy` has an operator form (resolves here): every strategy except
-    /// `damped-torque`, whose weight `(1 − β)I + βMᵀM` needs M itself.
+    /// Whether `strategy` has an operator form (resolves here): every strategy. (Kept for
+    /// callers that choose a path per strategy; an operator may still refuse damped torque
+    /// when it has no solve with its weight, see [`InertiaOperator::factor_damped_weight`].)
     pub fn supports(strategy: Strategy) -> bool {
         match strategy {
             Strategy::MinimumNorm
@@ -126,20 +132,19 @@ impl OperatorResolver {
             | Strategy::InertiaWeighted
             | Strategy::NormSwitching { .. }
             | Strategy::HollerbachSuh
-            | Strategy::DampedNullSpace { .. } => true,
-            Strategy::DampedTorque { .. } => false,
+            | Strategy::DampedNullSpace { .. }
+            | Strategy::DampedTorque { .. } => true,
         }
     }
 
     /// Whether the operator form of `strategy` is O(n) with the articulated-body operator
-    /// (every supported strategy but Hollerbach–Suh and damped null-space, whose least-squares
-    /// problem in the null space of J is O(n(n − m)²)).
+    /// (every strategy but Hollerbach–Suh and damped null-space, whose least-squares problem in
+    /// the null space of J is O(n(n − m)²)).
     pub fn is_linear(strategy: Strategy) -> bool {
-        Self::supports(strategy)
-            && !matches!(
-                strategy,
-                Strategy::HollerbachSuh | Strategy::DampedNullSpace { .. }
-            )
+        !matches!(
+            strategy,
+            Strategy::HollerbachSuh | Strategy::DampedNullSpace { .. }
+        )
     }
 
     /// Task rows m.
@@ -290,10 +295,9 @@ impl OperatorResolver {
                 inner_rank = Some(self.null_space_correction(inertia, inputs.nonlinear, gamma)?);
                 gamma > 0.0
             }
-            Strategy::DampedTorque { .. } => {
-                return Err(ResolveError::NeedsInertiaMatrix {
-                    strategy: strategy.name(),
-                });
+            Strategy::DampedTorque { beta } => {
+                inner_rank = Some(self.damped_torque(inertia, jac, beta)?);
+                beta > 0.0
             }
         };
         let diagnostics = Diagnostics {
@@ -351,6 +355,31 @@ impl OperatorResolver {
             *q = a - gamma * c;
         }
         Ok(k)
+    }
+
+    /// Eq. 12–14: θ̈ = J_W⁺(r + βJM⁻¹N) − βM⁻¹N (= J_W⁺r − β(I − J_W⁺J)M⁻¹N),
+    /// `W = (1 − β)I + βMᵀM`; returns the rank of J used.
+    fn damped_torque(
+        &mut self,
+        inertia: &mut dyn InertiaOperator,
+        jac: MatRef<'_, f64>,
+        beta: f64,
+    ) -> Result<usize, ResolveError> {
+        inertia.factor_damped_weight(beta)?;
+        for (i, out) in self.rhs_m.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for (l, h) in self.minv_n.iter().enumerate() {
+                acc += jac[(i, l)] * h;
+            }
+            *out = self.r[i] + beta * acc;
+        }
+        let rank = self
+            .damped
+            .apply(inertia, &self.jpinv, &self.rhs_m, &mut self.qdd)?;
+        for (q, h) in self.qdd.iter_mut().zip(&self.minv_n) {
+            *q -= beta * h;
+        }
+        Ok(rank)
     }
 
     /// Eq. 9: θ̈ = J_B⁺(r + J M⁻¹N) − M⁻¹N (= J_B⁺r − (I − J_B⁺J)M⁻¹N), `B = MᵀM`; returns
@@ -433,6 +462,93 @@ impl InertiaWeightedPinv {
             self.pinv.apply(b, x);
         }
         inertia.solve_in_place(x);
+    }
+}
+
+/// `J_W⁺ b` for an SPD weight W known only through solves `W⁻¹x`, from the SVD of J
+/// (`J = UΣVᵀ` over the ρ kept singular values): `J_W⁺ = W⁻¹V H⁻¹ Σ⁻¹Uᵀ` with the ρ×ρ SPD
+/// `H = VᵀW⁻¹V`. It is `F⁻¹(JF⁻¹)⁺` for any `W = FᵀF` (the dense resolver's form): `JF⁻¹ =
+/// UΣ(VᵀF⁻¹)` with both factors of full rank ρ, so `(JF⁻¹)⁺ = F⁻ᵀV H⁻¹ Σ⁻¹Uᵀ`. Least squares
+/// in the task first when J is rank-deficient, at the rank of J's SVD. ρ weight solves, O(ρ²n)
+/// for H, a ρ×ρ Cholesky.
+struct DampedWeightedPinv {
+    /// `W⁻¹V`, n × ρ (capacity m columns).
+    z: Mat<f64>,
+    /// H, then its Cholesky factor (leading ρ×ρ blocks).
+    h: Mat<f64>,
+    h_chol: Mat<f64>,
+    c: Vec<f64>,
+}
+
+impl DampedWeightedPinv {
+    fn new(m: usize, n: usize) -> Self {
+        let k = m.min(n);
+        Self {
+            z: Mat::zeros(n, k),
+            h: Mat::zeros(k, k),
+            h_chol: Mat::zeros(k, k),
+            c: vec![0.0; k],
+        }
+    }
+
+    /// `x = J_W⁺ b` with J factored in `jpinv` and W factored in `inertia`; returns ρ.
+    fn apply(
+        &mut self,
+        inertia: &mut dyn InertiaOperator,
+        jpinv: &Pinv,
+        b: &[f64],
+        x: &mut [f64],
+    ) -> Result<usize, ResolveError> {
+        let (u, v) = (
+            jpinv.kept_left_singular_vectors(),
+            jpinv.kept_right_singular_vectors(),
+        );
+        let rank = v.ncols();
+        for j in 0..rank {
+            let col = self.z.col_as_slice_mut(j);
+            for (l, x) in col.iter_mut().enumerate() {
+                *x = v[(l, j)];
+            }
+            inertia.solve_damped_weight_in_place(col);
+        }
+        // lower triangle of H = Vᵀ W⁻¹ V
+        for a in 0..rank {
+            for c in a..rank {
+                let mut acc = 0.0;
+                for l in 0..v.nrows() {
+                    acc += v[(l, c)] * self.z[(l, a)];
+                }
+                self.h[(c, a)] = acc;
+            }
+        }
+        cholesky::factor(
+            self.h.as_ref().submatrix(0, 0, rank, rank),
+            &mut self.h_chol,
+        )
+        .map_err(|e| ResolveError::NotPositiveDefinite {
+            matrix: "weight",
+            column: e.column,
+            pivot: e.pivot,
+        })?;
+        // c = Σ⁻¹Uᵀb (undamped: the weighted inverse never is), then y = H⁻¹c
+        let sigma = jpinv.singular_values();
+        let c = &mut self.c[..rank];
+        for (j, cj) in c.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for (i, bi) in b.iter().enumerate() {
+                acc += u[(i, j)] * bi;
+            }
+            *cj = acc / sigma[j];
+        }
+        cholesky::solve_in_place(&self.h_chol, c);
+        // x = W⁻¹V y
+        x.fill(0.0);
+        for (j, cj) in c.iter().enumerate() {
+            for (xl, zl) in x.iter_mut().zip(self.z.col_as_slice(j)) {
+                *xl += zl * cj;
+            }
+        }
+        Ok(rank)
     }
 }
 

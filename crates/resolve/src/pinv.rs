@@ -264,6 +264,11 @@ impl Pinv {
         self.v.as_ref().subcols(0, self.rank)
     }
 
+    /// The left singular vectors of the kept singular values (r × rank, orthonormal columns).
+    pub fn kept_left_singular_vectors(&self) -> MatRef<'_, f64> {
+        self.u.as_ref().subcols(0, self.rank)
+    }
+
     /// Singular values of the last factorisation, non-increasing (length min(r, c)).
     pub fn singular_values(&self) -> &[f64] {
         &self.sigma

@@ -11,13 +11,14 @@
 //! factor and, for the strategies that need them, n×n products — O(n³); the recursive one
 //! factors M(q) by the articulated-body recursion and resolves through `M⁻¹x` / `Mx` products
 //! (`rbd_resolve::OperatorResolver`) — O(n) in the joints, O(m²n) with the task. By default
-//! ([`ResolvePath::Auto`]) the recursive path runs from [`RECURSIVE_CROSSOVER`] joints on, for
-//! the strategies that have it; both give the same θ̈ to ~1e-10 relative.
+//! ([`ResolvePath::Auto`]) the recursive path runs from [`RECURSIVE_CROSSOVER`] joints on
+//! ([`DAMPED_TORQUE_CROSSOVER`] for damped torque); both give the same θ̈ to round-off (1e-10
+//! relative on random robots below 100 joints).
 
 use faer::Mat;
 use rbd_core::{
-    ArticulatedSolver, Data, DynamicsError, Model, Pose, crba, forward_kinematics_velocity,
-    nonlinear_effects,
+    ArticulatedSolver, Data, DynamicsError, Model, Pose, ShiftedSolver, crba,
+    forward_kinematics_velocity, nonlinear_effects,
 };
 use rbd_jacobian::{JacobianError, Task};
 use rbd_resolve::{
@@ -33,17 +34,22 @@ use crate::trajectory::Trajectory;
 /// stability-switching step cost the same.
 pub const RECURSIVE_CROSSOVER: usize = 20;
 
+/// Joints from which [`ResolvePath::Auto`] takes the recursive path for damped torque, whose
+/// operator form (m + 1 solves with the complex-shifted articulated factorisation) costs
+/// about as much as the dense path's `(1 − β)I + βMᵀM` and its Cholesky at 60–72 joints.
+pub const DAMPED_TORQUE_CROSSOVER: usize = 64;
+
 /// Which computation of θ̈ and τ a controller uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ResolvePath {
-    /// Recursive from [`RECURSIVE_CROSSOVER`] joints on when the strategy has an operator
-    /// form (`OperatorResolver::supports`), dense otherwise. Default.
+    /// Recursive from [`RECURSIVE_CROSSOVER`] joints on ([`DAMPED_TORQUE_CROSSOVER`] for damped
+    /// torque), dense below. Default.
     #[default]
     Auto,
     /// Always M from the CRBA and the dense resolver.
     Dense,
-    /// The articulated-body operator whenever the strategy has an operator form (dense for
-    /// the others: Hollerbach–Suh, damped null-space, damped torque).
+    /// The articulated-body operator whenever the strategy has an operator form (every
+    /// strategy has one).
     Recursive,
 }
 
@@ -51,8 +57,12 @@ impl ResolvePath {
     /// Whether this path resolves `strategy` on `n` joints recursively.
     pub fn is_recursive(self, strategy: Strategy, n: usize) -> bool {
         let supported = OperatorResolver::supports(strategy);
+        let crossover = match strategy {
+            Strategy::DampedTorque { .. } => DAMPED_TORQUE_CROSSOVER,
+            _ => RECURSIVE_CROSSOVER,
+        };
         match self {
-            ResolvePath::Auto => supported && n >= RECURSIVE_CROSSOVER,
+            ResolvePath::Auto => supported && n >= crossover,
             ResolvePath::Dense => false,
             ResolvePath::Recursive => supported,
         }
@@ -83,6 +93,7 @@ pub struct ResolvedAcceleration {
     resolver: Resolver,
     operator_resolver: OperatorResolver,
     solver: ArticulatedSolver,
+    shifted: ShiftedSolver,
     /// Whether the last evaluation took the recursive path.
     recursive: bool,
     kp: Vec<f64>,
@@ -129,6 +140,7 @@ impl ResolvedAcceleration {
             resolver: Resolver::new(m, n),
             operator_resolver: OperatorResolver::new(m, n),
             solver: ArticulatedSolver::new(model),
+            shifted: ShiftedSolver::new(model),
             recursive: false,
             kp,
             kv,
@@ -183,7 +195,8 @@ impl ResolvedAcceleration {
         self.recursive = self.path.is_recursive(self.strategy, model.nv());
         if self.recursive {
             self.solver.factor(model, data, q)?;
-            let mut inertia = ArticulatedInertia::new(model, &mut self.solver);
+            let mut inertia =
+                ArticulatedInertia::with_weight(model, &mut self.solver, &mut self.shifted);
             let inputs = OperatorInputs {
                 nonlinear: &data.nle,
                 jacobian: self.jacobian.as_ref(),

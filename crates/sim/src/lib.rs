@@ -25,7 +25,9 @@ pub mod simulate;
 pub mod trajectory;
 
 pub use articulated_inertia::ArticulatedInertia;
-pub use controller::{ControlError, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration};
+pub use controller::{
+    ControlError, DAMPED_TORQUE_CROSSOVER, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration,
+};
 pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;
 pub use scenario::{JointLimitPolicy, Scenario, ScenarioError};

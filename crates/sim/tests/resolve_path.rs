@@ -1,6 +1,6 @@
 //! The controller's two resolution paths: on a 25-joint chain the recursive and the dense path
 //! give the same torque for every strategy, `Auto` takes the recursive one from the crossover
-//! on (and never for damped torque), a recursive control step allocates nothing, and
+//! on (damped torque's is higher), a recursive control step allocates nothing, and
 //! `rbd-sim bench --scaling` prints its tables with zero allocations, or one error line.
 
 mod common;
@@ -9,9 +9,9 @@ use common::{fails_with, rbd_sim, stdout_json, stdout_text};
 use rbd_core::{Data, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::{OperatorResolver, Strategy};
+use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_sim::bench::random_states;
 use rbd_sim::scaling::scaling_chain;
-use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_sim::{QuinticLine, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration};
 
 #[global_allocator]
@@ -66,7 +66,11 @@ fn recursive_and_dense_paths_give_the_same_torque() {
         let auto = steps(n, strategy, ResolvePath::Auto);
         let supported = OperatorResolver::supports(strategy);
         for ((d, r), a) in dense.iter().zip(&recursive).zip(&auto) {
-            assert!(!d.3 && r.3 == supported && a.3 == supported, "{strategy}");
+            let auto_recursive = ResolvePath::Auto.is_recursive(strategy, n);
+            assert!(
+                !d.3 && r.3 == supported && a.3 == auto_recursive,
+                "{strategy}"
+            );
             // θ̈ to 1e-10 of its size; τ = Mθ̈ + N to 1e-10 of the terms it sums
             let qdd_scale = d.0.iter().fold(1.0f64, |m, x| m.max(x.abs()));
             for (x, y) in d.0.iter().zip(&r.0) {
@@ -78,7 +82,8 @@ fn recursive_and_dense_paths_give_the_same_torque() {
             for (x, y) in d.1.iter().zip(&r.1) {
                 assert!((x - y).abs() <= 1e-10 * d.2, "{strategy}: τ {x} vs {y}");
             }
-            assert_eq!(r.1, a.1, "{strategy}: Auto is the recursive path here");
+            let same = if auto_recursive { &r.1 } else { &d.1 };
+            assert_eq!(same, &a.1, "{strategy}: Auto is one of the two paths");
         }
     }
     // below the crossover Auto is the dense path
@@ -100,14 +105,9 @@ fn a_recursive_control_step_allocates_nothing() {
     let trajectory = QuinticLine::new(lin, end, 1.0);
     for strategy in Strategy::all_default() {
         let task = Task::full_pose(&model, &tip).unwrap();
-        let mut controller = ResolvedAcceleration::new(
-            &model,
-            task,
-            strategy,
-            vec![256.0; 6],
-            vec![32.0; 6],
-            start,
-        );
+        let mut controller =
+            ResolvedAcceleration::new(&model, task, strategy, vec![256.0; 6], vec![32.0; 6], start);
+        controller.path = ResolvePath::Recursive;
         for (k, [q, v, _]) in states.iter().enumerate() {
             let (count, tau0) = allocations_in(|| {
                 controller
@@ -136,7 +136,7 @@ fn bench_scaling_prints_the_tables() {
         "{text}"
     );
     assert!(
-        !text.contains("| damped-torque:beta=0.5 | recursive |"),
+        text.contains("| damped-torque:beta=0.5 | recursive |"),
         "{text}"
     );
     assert!(
