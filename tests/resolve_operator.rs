@@ -488,3 +488,17 @@ fn shifted_solve_is_the_damped_torque_weight() {
         }
     }
 }
+
+#[test]
+fn a_joint_without_inertia_is_named_by_the_factorisation() {
+    // as ABA: the bodies joint j2 moves have no inertia along its motion
+    let model = Model::from_urdf_str(include_str!("urdf-malformed/massless-leaf.urdf")).unwrap();
+    let mut data = Data::new(&model);
+    let mut solver = ArticulatedSolver::new(&model);
+    let e = solver.factor(&model, &mut data, &[0.3, -0.2]).unwrap_err();
+    assert!(
+        matches!(&e, rbd_core::DynamicsError::NoInertia { joint, link, .. } if joint == "j2" && link == "link2"),
+        "{e}"
+    );
+    assert!(!solver.is_factored());
+}

@@ -1160,7 +1160,9 @@ pub struct BenchArgs {
     /// Sibling joint order (`--joint-order`).
     #[command(flatten)]
     pub joint_order: JointOrderArg,
-    /// Print JSON: {"robot", "dof", "results": {key: ns}, "allocations": {key: count}}.
+    /// Print JSON: {"robot", "dof", "results": {key: ns}, "allocations": {key: count}}; with
+    /// `--scaling`, one object per chain: {"dof", "rnea", "aba", "jacobian", "crba": {"ns",
+    /// "allocations"}, "steps": [{"strategy", "dense", "recursive"}]}.
     #[arg(long)]
     pub json: bool,
 }
