@@ -39,6 +39,7 @@ pub mod mimic;
 pub mod model;
 pub mod rnea;
 mod se3;
+pub mod shifted_solve;
 mod sincos;
 pub mod spatial;
 pub mod urdf;
@@ -60,6 +61,7 @@ pub use kinematics::{
 pub use mimic::{MimicError, MimicReduction};
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
+pub use shifted_solve::ShiftedSolver;
 pub use spatial::{Force, Inertia, Motion, Pose};
 pub use urdf::{JointOrder, LoadOptions};
 
