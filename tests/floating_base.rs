@@ -11,9 +11,10 @@ use common::random_robot::floating_model_and_state;
 use common::{assert_close, mat_rows};
 use proptest::prelude::*;
 use rbd_core::{
-    ArticulatedSolver, Data, JointKind, LoadOptions, Model, aba, cholesky, coriolis_matrix, crba,
-    difference, forward_dynamics_cholesky, forward_kinematics, frame_placement, gravity_torque,
-    integrate, kinetic_energy, nonlinear_effects, potential_energy, rnea,
+    ArticulatedSolver, Data, JointKind, LoadOptions, Model, ShiftedSolver, aba, cholesky,
+    coriolis_matrix, crba, difference, forward_dynamics_cholesky, forward_kinematics,
+    frame_placement, gravity_torque, integrate, kinetic_energy, nonlinear_effects,
+    potential_energy, rnea,
 };
 
 fn floating(file: &str) -> Model {
@@ -66,6 +67,24 @@ fn check_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
     assert_close("articulated solver: M a", &ma, &want, 1e-10);
     solver.solve_in_place(model, &mut ma);
     assert_close("articulated solver: M⁻¹(M a) = a", &ma, a, 1e-8);
+    // (M² + μ²I)⁻¹x by the complex-shifted recursion (damped torque's weight)
+    let mu = 0.7;
+    let mut shifted = ShiftedSolver::new(model);
+    shifted.factor(model, &solver, mu);
+    let mut squared = faer::Mat::zeros(n, n);
+    for i in 0..n {
+        for j in 0..n {
+            squared[(i, j)] = (0..n).map(|k| m[(i, k)] * m[(k, j)]).sum::<f64>();
+        }
+        squared[(i, i)] += mu * mu;
+    }
+    let mut ls = faer::Mat::zeros(n, n);
+    cholesky::factor(squared.as_ref(), &mut ls).expect("M² + μ²I positive definite");
+    let mut want = a.to_vec();
+    cholesky::solve_in_place(&ls, &mut want);
+    let mut got = a.to_vec();
+    shifted.solve_squared_in_place(model, &mut got);
+    assert_close("shifted solver: (M² + μ²I)⁻¹ a", &got, &want, 1e-8);
 
     let g = gravity_torque(model, &mut data, q).to_vec();
     let c = coriolis_matrix(model, &mut data, q, v).clone();

@@ -8,6 +8,10 @@
 //! that of the real recursion over ℂ). The imaginary parts are computed from imaginary parts
 //! only, so they keep their relative accuracy as μ → 0.
 //!
+//! The rotor inertia ([`Model::armature`]) adds to each pivot, `D = SᵀIᴬS + armature + iμ`, as in
+//! the real recursion; a free-flyer root has the complex 6×6 pivot block
+//! `D = Iᴬ + diag(armature) + iμI₆`, inverted once.
+//!
 //! This is the weight of the damped squared-torque method: `(1 − β)I + βMᵀM = β(M² + μ²I)` with
 //! `μ² = (1 − β)/β`. Costs about four real ABA inertia passes to factor, four RNEA-like passes per
 //! solve. Allocates nothing after [`ShiftedSolver::new`].
@@ -15,6 +19,7 @@
 use nalgebra::{Complex, Matrix6, Vector6};
 
 use crate::articulated_solve::ArticulatedSolver;
+use crate::joint::JointKind;
 use crate::model::Model;
 
 type C = Complex<f64>;
@@ -35,6 +40,8 @@ pub struct ShiftedSolver {
     vectors: Vec<Vector6<C>>,
     /// Per-DOF scratch.
     torque: Vec<C>,
+    /// `D⁻¹` of a free-flyer root's 6×6 pivot block (a model has at most one free flyer).
+    block_inverse: Matrix6<C>,
     /// μ of the last factorisation (N·m·s²/rad: the units of M), NaN before the first.
     mu: f64,
 }
@@ -51,6 +58,7 @@ impl ShiftedSolver {
             d: vec![zero; nb],
             vectors: vec![Vector6::from_element(zero); nb],
             torque: vec![zero; model.nv()],
+            block_inverse: Matrix6::from_element(zero),
             mu: f64::NAN,
         }
     }
@@ -78,12 +86,31 @@ impl ShiftedSolver {
             self.articulated[i] = model.inertias[i].to_matrix().map(C::from);
         }
         for i in model.bodies().rev() {
+            let parent = model.parents[i];
+            if model.kinds[i] == JointKind::FreeFlyer {
+                // S = I₆: U = Iᴬ, D = Iᴬ + diag(armature) + iμI; D is invertible since its
+                // imaginary part μI is definite
+                let ia = self.articulated[i];
+                let mut d = ia;
+                let dof = model.idx_v(i);
+                for k in 0..6 {
+                    d[(k, k)] += C::new(model.armature()[dof + k], mu);
+                }
+                self.block_inverse = d
+                    .try_inverse()
+                    .expect("Iᴬ + iμI with Iᴬ real symmetric and μ > 0 is invertible");
+                if parent != 0 {
+                    let reduced = ia - ia * self.block_inverse * ia;
+                    let x = self.transforms[i].map(C::from);
+                    self.articulated[parent] += x * reduced * x.transpose();
+                }
+                continue;
+            }
             let k = model.kinds[i].subspace_row(0);
             let u = self.articulated[i].column(k).into_owned();
-            let d = u[k] + C::new(0.0, mu);
+            let d = u[k] + C::new(model.armature()[model.idx_v(i)], mu);
             self.u[i] = u;
             self.d[i] = d;
-            let parent = model.parents[i];
             if parent != 0 {
                 let ia = self.articulated[i] - u * (u.transpose() / d);
                 let x = self.transforms[i].map(C::from);
@@ -103,11 +130,24 @@ impl ShiftedSolver {
         // backward: bias forces under torques x
         self.vectors.fill(Vector6::from_element(zero));
         for i in model.bodies().rev() {
-            let k = model.kinds[i].subspace_row(0);
             let dof = model.idx_v(i);
+            let parent = model.parents[i];
+            if model.kinds[i] == JointKind::FreeFlyer {
+                let mut u = Vector6::from_element(zero);
+                for k in 0..6 {
+                    u[k] = C::from(x[dof + k]) - self.vectors[i][k];
+                    self.torque[dof + k] = u[k];
+                }
+                if parent != 0 {
+                    let pa = self.vectors[i] + self.articulated[i] * (self.block_inverse * u);
+                    let moved = self.transforms[i].map(C::from) * pa;
+                    self.vectors[parent] += moved;
+                }
+                continue;
+            }
+            let k = model.kinds[i].subspace_row(0);
             let u = C::from(x[dof]) - self.vectors[i][k];
             self.torque[dof] = u;
-            let parent = model.parents[i];
             if parent != 0 {
                 let pa = self.vectors[i] + self.u[i] * (u / self.d[i]);
                 let moved = self.transforms[i].map(C::from) * pa;
@@ -118,10 +158,19 @@ impl ShiftedSolver {
         // transpose); the base at rest
         self.vectors[0] = Vector6::from_element(zero);
         for i in model.bodies() {
-            let k = model.kinds[i].subspace_row(0);
             let dof = model.idx_v(i);
             let parent = model.parents[i];
             let mut a = self.transforms[i].transpose().map(C::from) * self.vectors[parent];
+            if model.kinds[i] == JointKind::FreeFlyer {
+                let u = Vector6::from_iterator(self.torque[dof..dof + 6].iter().copied());
+                let xdd = self.block_inverse * (u - self.articulated[i] * a);
+                self.vectors[i] = a + xdd;
+                for k in 0..6 {
+                    x[dof + k] = -xdd[k].im / self.mu;
+                }
+                continue;
+            }
+            let k = model.kinds[i].subspace_row(0);
             let xdd = (self.torque[dof] - self.u[i].dot(&a)) / self.d[i];
             a[k] += xdd;
             self.vectors[i] = a;
