@@ -31,6 +31,7 @@ __all__ = [
     "potential_energy",
     "rnea",
     "simulate",
+    "sweep",
 ]
 
 _Array = npt.NDArray[np.float64]

@@ -9,11 +9,15 @@ Ray worker sees (one machine, or a shared file system on a cluster).
 
 from __future__ import annotations
 
+import importlib
 import json
 import os
 from typing import Any
 
-from . import _rbd
+# The native module's sweep entry points are private (the package's stub, __init__.pyi,
+# describes its public names only, and the native module has no stub of its own), so type
+# checkers see the module as Any.
+_rbd: Any = importlib.import_module("rbd._rbd")
 
 #: Fewest runs a Ray task is given: below it the task's start costs more than its runs.
 RAY_TASK_RUNS = 100
@@ -63,6 +67,5 @@ def sweep(spec: str | os.PathLike[str], out: str | os.PathLike[str], engine: str
 
 def _run_chunks(spec: str, out: str, chunks: list[int]) -> int:
     """A Ray task: runs ``chunks`` and writes their files (the GIL is released meanwhile)."""
-    from rbd import _rbd as native
-
+    native: Any = importlib.import_module("rbd._rbd")
     return native._sweep_chunks(spec, out, chunks)
