@@ -4,8 +4,8 @@
 //!
 //! Data flow: [`Spec`] → units (grid point × sample) → chunks of units → per chunk, each unit's
 //! scenario parsed by the scenario parser, prepared, checked for reach ([`reach`]), run once
-//! per method through [`crate::simulate::run_summary`] (no record: only the summary) → rows → one Parquet
-//! file per chunk ([`table`]) → [`summary::finish`] reads every chunk file back.
+//! per method through [`crate::simulate::run_summary`] (no record: only the summary) → rows →
+//! one Parquet file per chunk ([`table`]) → [`summary::finish`] reads every chunk file back.
 
 pub mod manifest;
 pub mod plot;
