@@ -127,13 +127,20 @@ pub fn frame_jacobian(
     jacobian.fill(0.0);
     let world_m_frame = frame_placement(model, data, frame);
     // walk from the frame's body to the base: each supporting joint contributes ⁰X_i S_i
+    let floating = model.has_floating_base();
     let mut i = f.body;
     while i > 0 {
-        for k in 0..model.joint_kind(i).nv() {
+        // on a fixed base every joint has one DOF, at i − 1: no index table read
+        let (dof, nv) = if floating {
+            (model.idx_v(i), model.joint_kind(i).nv())
+        } else {
+            (model.idx_v_as::<false>(i), 1)
+        };
+        for k in 0..nv {
             let s_world = world_motion_subspace(model, data, i, k);
             write_column(
                 &mut jacobian,
-                model.idx_v(i) + k,
+                dof + k,
                 &express(&s_world, reference, &world_m_frame),
             );
         }

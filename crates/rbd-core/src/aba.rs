@@ -43,15 +43,34 @@ pub fn aba<'d>(
     tau: &[f64],
 ) -> Result<&'d [f64], DynamicsError> {
     check_inputs("aba", model, data, Some(q), &[("v", v), ("tau", tau)]);
+    if model.has_floating_base() {
+        articulated_body::<true>(model, data, q, v, tau)?;
+    } else {
+        articulated_body::<false>(model, data, q, v, tau)?;
+    }
+    Ok(&data.ddq)
+}
+
+/// [`aba()`] for one model shape (see [`Model::idx_v_as`]); the inputs are checked.
+#[inline(always)]
+fn articulated_body<const FLOATING: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+) -> Result<(), DynamicsError> {
     data.velocities[0] = Motion::ZERO;
     update_joint_poses(model, data, q);
-    let (v, tau) = (&v[..model.nv()], &tau[..model.nv()]);
+    let nv = model.nv_as::<FLOATING>();
+    let (v, tau) = (&v[..nv], &tau[..nv]);
 
     // forward pass: velocities, velocity-product accelerations, rigid inertias and bias forces
     for i in model.bodies() {
         let parent = model.parents[i];
         let kind = model.kinds[i];
-        let vj = &v[model.idx_v(i)..model.idx_v(i) + kind.nv()];
+        let start = model.idx_v_as::<FLOATING>(i);
+        let vj = &v[start..start + kind.nv_as::<FLOATING>()];
         let pose = &data.joint_poses[i];
         let vi = pose.inv_act_motion(&data.velocities[parent]) + kind.motion(vj);
         let inertia = &model.inertias[i];
@@ -64,7 +83,7 @@ pub fn aba<'d>(
     // backward pass: articulated inertias and bias forces, each handed to the parent
     for i in model.bodies().rev() {
         let kind = model.kinds[i];
-        if kind == JointKind::FreeFlyer {
+        if FLOATING && kind == JointKind::FreeFlyer {
             free_flyer_backward(model, data, i, tau)?;
             continue;
         }
@@ -74,11 +93,11 @@ pub fn aba<'d>(
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
         // the rotor (Model::armature) is joint-space inertia: τ = Sᵀ f + armature q̈, so it adds
         // to the pivot D and not to U = Iᴬ S (the parent sees it only through 1/D)
-        let d = u_vec[k] + model.armature[model.idx_v(i)];
+        let d = u_vec[k] + model.armature[model.idx_v_as::<FLOATING>(i)];
         if d <= data.aba_singular_pivot {
             return Err(no_inertia(model, i, d));
         }
-        let u = tau[model.idx_v(i)] - data.bias_forces[i][k];
+        let u = tau[model.idx_v_as::<FLOATING>(i)] - data.bias_forces[i][k];
         data.aba_u[i] = u_vec;
         data.aba_d[i] = d;
         data.aba_torque[i] = u;
@@ -95,12 +114,12 @@ pub fn aba<'d>(
 
     // forward pass: accelerations, the base accelerating at −g
     data.accelerations_gravity[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
-    let ddq_out = &mut data.ddq[..model.nv()];
+    let ddq_out = &mut data.ddq[..nv];
     for i in model.bodies() {
         let parent = model.parents[i];
         let a_in = data.joint_poses[i].inv_act_motion(&data.accelerations_gravity[parent])
             + data.aba_bias_accelerations[i];
-        if model.kinds[i] == JointKind::FreeFlyer {
+        if FLOATING && model.kinds[i] == JointKind::FreeFlyer {
             // S = I: q̈ = D⁻¹ (u − Uᵀ a), U = Iᴬ symmetric
             let a = a_in.to_vector6();
             let ddq =
@@ -111,9 +130,9 @@ pub fn aba<'d>(
         }
         let ddq = (data.aba_torque[i] - data.aba_u[i].dot(&a_in.to_vector6())) / data.aba_d[i];
         data.accelerations_gravity[i] = a_in + model.kinds[i].motion(&[ddq]);
-        ddq_out[model.idx_v(i)] = ddq;
+        ddq_out[model.idx_v_as::<FLOATING>(i)] = ddq;
     }
-    Ok(&data.ddq)
+    Ok(())
 }
 
 /// The backward step of a free flyer (S = I₆, body `i`): `U = Iᴬ`, `D = Iᴬ + diag(armature)`

@@ -9,15 +9,26 @@
 use faer::Mat;
 
 use crate::data::{Data, check_inputs};
-use crate::joint::update_joint_poses;
+use crate::joint::{JointKind, update_joint_poses};
 use crate::model::Model;
 
 /// Joint-space inertia matrix M(q), nv × nv, kg·m² (kg for prismatic pairs, kg·m mixed).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     // the unchecked writes below rely on it (a Data built for another model would break it)
     check_inputs("crba", model, data, Some(q), &[]);
+    if model.has_floating_base() {
+        composite_rigid_body::<true>(model, data, q);
+    } else {
+        composite_rigid_body::<false>(model, data, q);
+    }
+    &data.mass_matrix
+}
+
+/// [`crba`] for one model shape (see [`Model::idx_v_as`]); the inputs are checked.
+#[inline(always)]
+fn composite_rigid_body<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     let nb = model.nbodies();
-    let nv = model.nv();
+    let nv = model.nv_as::<FLOATING>();
     // forward pass: joint placements; each composite inertia starts as the body's own
     update_joint_poses(model, data, q);
     // Every per-body array sliced to exactly nb entries: indexing by j < nb needs no check.
@@ -32,8 +43,8 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     // backward pass: accumulate composite inertias; F = Iᶜⱼ Sⱼ walks up to fill j's columns
     for j in (1..nb).rev() {
         let kind_j = kinds[j];
-        for k in 0..kind_j.nv() {
-            let column = model.idx_v(j) + k;
+        for k in 0..kind_j.nv_as::<FLOATING>() {
+            let column = model.idx_v_as::<FLOATING>(j) + k;
             let mut force = kind_j.inertia_column(&composite[j], k);
             // M[rows of ancestor i, column] = Sᵢᵀ F
             let write = |mass: &mut Mat<f64>, row: usize, m_ij: f64| {
@@ -45,10 +56,21 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
                     *mass.get_mut_unchecked(column, row) = m_ij;
                 }
             };
+            // a free flyer's rows are the whole force (S = I₆), in its body frame
+            let write_all = |mass: &mut Mat<f64>, first: usize, f: &crate::spatial::Force| {
+                for (r, m_ij) in f.to_vector6().iter().enumerate() {
+                    write(mass, first + r, *m_ij);
+                }
+            };
             let (mut i, mut kind_i) = (j, kind_j);
             loop {
-                for r in 0..kind_i.nv() {
-                    write(mass, model.idx_v(i) + r, kind_i.project_row(&force, r));
+                if FLOATING && kind_i == JointKind::FreeFlyer {
+                    write_all(mass, model.idx_v_as::<FLOATING>(i), &force);
+                } else {
+                    for r in 0..kind_i.nv_as::<FLOATING>() {
+                        let m_ij = kind_i.project_row(&force, r);
+                        write(mass, model.idx_v_as::<FLOATING>(i) + r, m_ij);
+                    }
                 }
                 let parent = parents[i];
                 if parent == 0 {
@@ -56,10 +78,15 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
                 }
                 kind_i = kinds[parent];
                 // the last ancestor reads its rows of the moved force: project it directly
+                if FLOATING && parents[parent] == 0 && kind_i == JointKind::FreeFlyer {
+                    let moved = poses[i].act_force(&force);
+                    write_all(mass, model.idx_v_as::<FLOATING>(parent), &moved);
+                    break;
+                }
                 if parents[parent] == 0 {
-                    for r in 0..kind_i.nv() {
+                    for r in 0..kind_i.nv_as::<FLOATING>() {
                         let m_ij = kind_i.project_moved_row(&poses[i], &force, r);
-                        write(mass, model.idx_v(parent) + r, m_ij);
+                        write(mass, model.idx_v_as::<FLOATING>(parent) + r, m_ij);
                     }
                     break;
                 }
@@ -77,5 +104,4 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     for (k, armature) in model.armature[..nv].iter().enumerate() {
         mass[(k, k)] += armature;
     }
-    &data.mass_matrix
 }

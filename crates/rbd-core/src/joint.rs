@@ -44,6 +44,16 @@ use crate::spatial::{Force, Inertia, Motion, Pose};
 /// ([`crate::sincos`]), then each joint's [`JointKind::pose`]. The first step of every
 /// recursion (the `jcalc` of all joints at once); allocates nothing.
 pub(crate) fn update_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
+    if model.has_floating_base() {
+        joint_poses::<true>(model, data, q);
+    } else {
+        joint_poses::<false>(model, data, q);
+    }
+}
+
+/// [`update_joint_poses`] for one model shape (see [`Model::idx_v_as`]).
+#[inline(always)]
+fn joint_poses<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     let nb = model.nbodies();
     let nq = model.nq();
     let q = &q[..nq];
@@ -53,7 +63,8 @@ pub(crate) fn update_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
     let poses = &mut data.joint_poses[..nb];
     for i in 1..nb {
         let kind = kinds[i];
-        let range = model.idx_q(i)..model.idx_q(i) + kind.nq();
+        let start = model.idx_q_as::<FLOATING>(i);
+        let range = start..start + kind.nq_as::<FLOATING>();
         poses[i] = kind.pose(
             &trees[i],
             &q[range.clone()],
@@ -112,6 +123,20 @@ impl JointKind {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => 1,
             JointKind::FreeFlyer => 6,
         }
+    }
+
+    /// [`nv`](Self::nv) with the model's shape fixed at compile time: 1 when `FLOATING` is
+    /// false (no free flyer in the model, see [`crate::Model::idx_v_as`]).
+    #[inline(always)]
+    pub const fn nv_as<const FLOATING: bool>(self) -> usize {
+        if FLOATING { self.nv() } else { 1 }
+    }
+
+    /// [`nq`](Self::nq) with the model's shape fixed at compile time (see
+    /// [`nv_as`](Self::nv_as)).
+    #[inline(always)]
+    pub const fn nq_as<const FLOATING: bool>(self) -> usize {
+        if FLOATING { self.nq() } else { 1 }
     }
 
     /// The rows of a body-frame spatial vector (`[linear; angular]`, 0..6) that S selects:
@@ -175,7 +200,7 @@ impl JointKind {
                 Motion::new(Vector3::zeros(), Vector3::z())
             }
             JointKind::Prismatic => Motion::new(Vector3::z(), Vector3::zeros()),
-            JointKind::FreeFlyer => unit_motion(k),
+            JointKind::FreeFlyer => free_flyer::unit_motion(k),
         }
     }
 
@@ -188,10 +213,7 @@ impl JointKind {
                 Motion::new(Vector3::zeros(), Vector3::new(0.0, 0.0, v[0]))
             }
             JointKind::Prismatic => Motion::new(Vector3::new(0.0, 0.0, v[0]), Vector3::zeros()),
-            JointKind::FreeFlyer => Motion::new(
-                Vector3::new(v[0], v[1], v[2]),
-                Vector3::new(v[3], v[4], v[5]),
-            ),
+            JointKind::FreeFlyer => free_flyer::motion(v),
         }
     }
 
@@ -211,7 +233,7 @@ impl JointKind {
         match self {
             JointKind::Revolute | JointKind::Continuous => f.angular.z,
             JointKind::Prismatic => f.linear.z,
-            JointKind::FreeFlyer => force_row(f, k),
+            JointKind::FreeFlyer => free_flyer::force_row(f, k),
         }
     }
 
@@ -233,7 +255,7 @@ impl JointKind {
             }
             // (R l)_z
             JointKind::Prismatic => r.m31 * l.x + r.m32 * l.y + r.m33 * l.z,
-            JointKind::FreeFlyer => force_row(&pose.act_force(f), k),
+            JointKind::FreeFlyer => free_flyer::moved_force_row(pose, f, k),
         }
     }
 
@@ -253,7 +275,7 @@ impl JointKind {
                 Vector3::new(0.0, 0.0, inertia.mass),
                 Vector3::new(h.y, -h.x, 0.0),
             ),
-            JointKind::FreeFlyer => inertia.mul_motion(&unit_motion(k)),
+            JointKind::FreeFlyer => free_flyer::inertia_column(inertia, k),
         }
     }
 
@@ -270,7 +292,7 @@ impl JointKind {
                 Motion::new(cross_z(&v.linear), cross_z(&v.angular))
             }
             JointKind::Prismatic => Motion::new(cross_z(&v.angular), Vector3::zeros()),
-            JointKind::FreeFlyer => v.cross_motion(&self.motion(qd)),
+            JointKind::FreeFlyer => free_flyer::velocity_product(v, qd),
         }
     }
 
@@ -287,7 +309,7 @@ impl JointKind {
                 Motion::new(world_m_body.translation.cross(&z), z)
             }
             JointKind::Prismatic => Motion::new(z, Vector3::zeros()),
-            JointKind::FreeFlyer => world_m_body.act_motion(&unit_motion(k)),
+            JointKind::FreeFlyer => free_flyer::world_subspace_column(world_m_body, k),
         }
     }
 
@@ -372,18 +394,61 @@ impl JointKind {
     }
 }
 
-/// Column `k` of the 6×6 identity as a motion (`[linear; angular]`).
-#[inline(always)]
-fn unit_motion(k: usize) -> Motion {
-    let mut e = nalgebra::Vector6::zeros();
-    e[k] = 1.0;
-    Motion::from_vector6(&e)
-}
+/// The free flyer's arms of the per-kind methods, out of line: a model has at most one free
+/// flyer (its root), so the one-DOF arms that every other body takes stay small in the hot
+/// loops.
+mod free_flyer {
+    use nalgebra::Vector3;
 
-/// Component `k` of a force in `[linear; angular]` order.
-#[inline(always)]
-fn force_row(f: &Force, k: usize) -> f64 {
-    if k < 3 { f.linear[k] } else { f.angular[k - 3] }
+    use crate::spatial::{Force, Inertia, Motion, Pose};
+
+    /// Column `k` of the 6×6 identity as a motion (`[linear; angular]`).
+    #[inline]
+    pub(super) fn unit_motion(k: usize) -> Motion {
+        let mut e = nalgebra::Vector6::zeros();
+        e[k] = 1.0;
+        Motion::from_vector6(&e)
+    }
+
+    #[cold]
+    #[inline(never)]
+    pub(super) fn motion(v: &[f64]) -> Motion {
+        Motion::new(
+            Vector3::new(v[0], v[1], v[2]),
+            Vector3::new(v[3], v[4], v[5]),
+        )
+    }
+
+    /// Component `k` of a force in `[linear; angular]` order.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn force_row(f: &Force, k: usize) -> f64 {
+        if k < 3 { f.linear[k] } else { f.angular[k - 3] }
+    }
+
+    #[cold]
+    #[inline(never)]
+    pub(super) fn moved_force_row(pose: &Pose, f: &Force, k: usize) -> f64 {
+        force_row(&pose.act_force(f), k)
+    }
+
+    #[cold]
+    #[inline(never)]
+    pub(super) fn inertia_column(inertia: &Inertia, k: usize) -> Force {
+        inertia.mul_motion(&unit_motion(k))
+    }
+
+    #[cold]
+    #[inline(never)]
+    pub(super) fn velocity_product(v: &Motion, qd: &[f64]) -> Motion {
+        v.cross_motion(&motion(qd))
+    }
+
+    #[cold]
+    #[inline(never)]
+    pub(super) fn world_subspace_column(world_m_body: &Pose, k: usize) -> Motion {
+        world_m_body.act_motion(&unit_motion(k))
+    }
 }
 
 /// The unit quaternion of a free-flyer configuration `[p; x, y, z, w]`, normalised (a q whose

@@ -159,6 +159,46 @@ impl Model {
         self.idx_vs[body]
     }
 
+    /// [`idx_v`](Self::idx_v) with the model's shape fixed at compile time: with `FLOATING`
+    /// false the caller has checked [`has_floating_base`](Self::has_floating_base) is false, so
+    /// every joint has one coordinate and `idx_v(body) = body − 1` needs no table read. The
+    /// hot loops are compiled once per shape (the fixed-base one as before floating bases).
+    #[inline(always)]
+    pub fn idx_v_as<const FLOATING: bool>(&self, body: usize) -> usize {
+        if FLOATING {
+            self.idx_vs[body]
+        } else {
+            debug_assert_eq!(self.idx_vs[body], body - 1);
+            body - 1
+        }
+    }
+
+    /// [`nv`](Self::nv) with the model's shape fixed at compile time (see
+    /// [`idx_v_as`](Self::idx_v_as)): on a fixed base, the number of moving bodies, written
+    /// from the body count so that the per-body loops (`1..nbodies()`) prove their
+    /// joint-space indices in bounds without a check.
+    #[inline(always)]
+    pub fn nv_as<const FLOATING: bool>(&self) -> usize {
+        if FLOATING {
+            self.nv
+        } else {
+            debug_assert_eq!(self.nv, self.parents.len() - 1);
+            self.parents.len() - 1
+        }
+    }
+
+    /// [`idx_q`](Self::idx_q) with the model's shape fixed at compile time (see
+    /// [`idx_v_as`](Self::idx_v_as)).
+    #[inline(always)]
+    pub fn idx_q_as<const FLOATING: bool>(&self, body: usize) -> usize {
+        if FLOATING {
+            self.idx_qs[body]
+        } else {
+            debug_assert_eq!(self.idx_qs[body], body - 1);
+            body - 1
+        }
+    }
+
     /// The body whose joint owns velocity coordinate `dof` (< nv): the inverse of
     /// [`idx_v`](Self::idx_v).
     #[inline]
@@ -314,6 +354,12 @@ impl Model {
         }
         self.armature.copy_from_slice(armature);
         Ok(())
+    }
+
+    /// Whether any velocity coordinate has a rotor inertia ([`Model::armature`] not all zero).
+    #[inline]
+    pub fn has_armature(&self) -> bool {
+        self.armature.iter().any(|a| *a != 0.0)
     }
 
     /// Sets the rotor inertia of joint `joint` (every velocity coordinate it owns) to

@@ -34,12 +34,28 @@ pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d [
 /// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector. The callers
 /// checked the inputs ([`check_inputs`]).
 fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a: Option<&[f64]>) {
+    if model.has_floating_base() {
+        newton_euler_as::<true>(model, data, q, v, a);
+    } else {
+        newton_euler_as::<false>(model, data, q, v, a);
+    }
+}
+
+/// [`newton_euler`] for one model shape (see [`Model::idx_v_as`]).
+#[inline(always)]
+fn newton_euler_as<const FLOATING: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+) {
     let nb = model.nbodies();
     // Every per-body array sliced to exactly nb entries: indexing by i < nb needs no check.
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
     let inertias = &model.inertias[..nb];
     update_joint_poses(model, data, q);
-    let nv = model.nv();
+    let nv = model.nv_as::<FLOATING>();
     let v = v.map(|v| &v[..nv]);
     let a = a.map(|a| &a[..nv]);
     let velocities = &mut data.velocities[..nb];
@@ -57,7 +73,8 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
         let parent = parents[i];
         let kind = kinds[i];
         // this joint's velocity coordinates
-        let dofs = model.idx_v(i)..model.idx_v(i) + kind.nv();
+        let start = model.idx_v_as::<FLOATING>(i);
+        let dofs = start..start + kind.nv_as::<FLOATING>();
         let pose = &joint_poses[i];
         let mut vi = pose.inv_act_motion(&velocities[parent]);
         let mut ai = pose.inv_act_motion(&accelerations[parent]);
@@ -79,16 +96,18 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
     for i in (1..nb).rev() {
         let parent = parents[i];
         let kind = kinds[i];
-        for r in 0..kind.nv() {
-            tau[model.idx_v(i) + r] = kind.project_row(&forces[i], r);
+        for r in 0..kind.nv_as::<FLOATING>() {
+            tau[model.idx_v_as::<FLOATING>(i) + r] = kind.project_row(&forces[i], r);
         }
         if parent != 0 {
             let f = joint_poses[i].act_force(&forces[i]);
             forces[parent] += f;
         }
     }
-    // the rotors' torque armature · q̈ (Model::armature: M's diagonal term)
-    if let Some(a) = a {
+    // the rotors' torque armature · q̈ (Model::armature: M's diagonal term), when there are rotors
+    if let Some(a) = a
+        && model.has_armature()
+    {
         for ((t, armature), a) in tau.iter_mut().zip(&model.armature[..nv]).zip(a) {
             *t += armature * a;
         }

@@ -74,21 +74,26 @@ impl Uniform {
 }
 
 /// `count` deterministic states `[q, v, a]`: q uniform within the joint limits (clamped to
-/// ±π, so unlimited joints sample a full turn), v and a uniform in [−2, 2]. The same `seed`
-/// gives the same states on every machine.
+/// ±π, so unlimited joints sample a full turn; a floating base anywhere in [−1, 1]³ m with a
+/// unit quaternion drawn in the 4-cube and normalised), v and a uniform in [−2, 2]. The same
+/// `seed` gives the same states on every machine.
 pub fn random_states(model: &Model, count: usize, seed: u64) -> Vec<[Vec<f64>; 3]> {
     let mut rng = Uniform(seed);
     (0..count)
         .map(|_| {
-            let q = model
-                .joints()
-                .iter()
-                .map(|j| {
-                    let lo = j.limits.lower.max(-std::f64::consts::PI);
-                    let hi = j.limits.upper.min(std::f64::consts::PI);
-                    rng.range(lo, hi)
-                })
-                .collect();
+            let mut q = Vec::with_capacity(model.nq());
+            for j in model.joints() {
+                if j.kind == rbd_core::JointKind::FreeFlyer {
+                    q.extend((0..3).map(|_| rng.range(-1.0, 1.0)));
+                    let quat: Vec<f64> = (0..4).map(|_| rng.range(-1.0, 1.0)).collect();
+                    let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-3);
+                    q.extend(quat.iter().map(|x| x / norm));
+                    continue;
+                }
+                let lo = j.limits.lower.max(-std::f64::consts::PI);
+                let hi = j.limits.upper.min(std::f64::consts::PI);
+                q.push(rng.range(lo, hi));
+            }
             let v = (0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect();
             let a = (0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect();
             [q, v, a]

@@ -1180,6 +1180,9 @@ pub struct BenchArgs {
     /// Sibling joint order (`--joint-order`).
     #[command(flatten)]
     pub joint_order: JointOrderArg,
+    /// A floating base (`--floating-base`).
+    #[command(flatten)]
+    pub floating_base: FloatingBaseArg,
     /// Print JSON: {"robot", "dof", "results": {key: ns}, "allocations": {key: count}}.
     #[arg(long)]
     pub json: bool,
@@ -1188,7 +1191,7 @@ pub struct BenchArgs {
 /// `rbd-sim bench`: times every hot path on `urdf`; `allocations` reads the binary's counter.
 pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), String> {
     let urdf = &args.urdf;
-    let model = load_model(urdf, args.joint_order)?;
+    let model = load_model_with(urdf, args.joint_order, args.floating_base)?;
     let frame = match &args.frame {
         Some(name) => model
             .frame_index(name)
