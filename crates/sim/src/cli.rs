@@ -1204,6 +1204,9 @@ pub struct BenchArgs {
     /// Sibling joint order (`--joint-order`).
     #[command(flatten)]
     pub joint_order: JointOrderArg,
+    /// A floating base (`--floating-base`).
+    #[command(flatten)]
+    pub floating_base: FloatingBaseArg,
     /// Print JSON: {"robot", "dof", "results": {key: ns}, "allocations": {key: count}}; with
     /// `--scaling`, one object per chain: {"dof", "rnea", "aba", "jacobian", "crba": {"ns",
     /// "allocations"}, "steps": [{"strategy", "dense", "recursive"}]}.
@@ -1233,7 +1236,7 @@ pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), St
     let Some(urdf) = &args.urdf else {
         return Err("bench: --urdf FILE or --scaling is required".to_owned());
     };
-    let model = load_model(urdf, args.joint_order)?;
+    let model = load_model_with(urdf, args.joint_order, args.floating_base)?;
     let frame = match &args.frame {
         Some(name) => model
             .frame_index(name)
