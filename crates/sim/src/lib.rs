@@ -30,4 +30,4 @@ pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;
 pub use scenario::{JointLimitPolicy, Scenario, ScenarioError};
 pub use simulate::{Prepared, RunResult, SimError, run};
-pub use trajectory::{BangBangLine, QuinticLine, Trajectory};
+pub use trajectory::{Arc, BangBangLine, QuinticLine, Sampled, Trajectory, Waypoints};

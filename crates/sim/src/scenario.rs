@@ -97,14 +97,44 @@ pub enum TrajectorySpec {
         /// Duration, s.
         duration: f64,
     },
+    /// Minimum-jerk segments from the start through `points`, at rest at each.
+    Waypoints {
+        /// Waypoints, m, one value per position row each.
+        points: Vec<Vec<f64>>,
+        /// Duration of each segment, s (one per waypoint).
+        durations: Vec<f64>,
+    },
+    /// A circular arc from the start about `center` through `angle` (minimum-jerk in angle).
+    Arc {
+        /// Centre, m (one value per position row; 2 or 3 rows).
+        center: Vec<f64>,
+        /// Angle swept, rad (2π: a full circle); positive counter-clockwise about the normal.
+        angle: f64,
+        /// Rotation axis (3 position rows only; the plane's z for 2 rows).
+        normal: Option<[f64; 3]>,
+        /// Duration, s.
+        duration: f64,
+    },
+    /// Samples read from a CSV file (`t, p, v, a` per position row), interpolated.
+    Csv {
+        /// The file, relative to the scenario file.
+        file: String,
+        /// The samples, read when the scenario is loaded.
+        #[serde(skip)]
+        samples: Option<crate::trajectory::Sampled>,
+    },
 }
 
 impl TrajectorySpec {
     /// Duration of the motion, s.
     pub fn duration(&self) -> f64 {
+        use crate::trajectory::Trajectory;
         match self {
             TrajectorySpec::BangBangLine { duration, .. }
-            | TrajectorySpec::QuinticLine { duration, .. } => *duration,
+            | TrajectorySpec::QuinticLine { duration, .. }
+            | TrajectorySpec::Arc { duration, .. } => *duration,
+            TrajectorySpec::Waypoints { durations, .. } => durations.iter().sum(),
+            TrajectorySpec::Csv { samples, .. } => samples.as_ref().map_or(0.0, |s| s.duration()),
         }
     }
 }
@@ -310,7 +340,7 @@ impl Scenario {
     /// Parses scenario JSON; `folder` resolves a relative URDF path, `default_name` names an
     /// unnamed scenario. The error names the key at fault.
     pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Scenario, String> {
-        let f: File = serde_json::from_str(text).map_err(|e| match serde_json::from_str(text) {
+        let mut f: File = serde_json::from_str(text).map_err(|e| match serde_json::from_str(text) {
             Ok(Value::Object(_)) | Err(_) => format!("invalid scenario: {e}"),
             Ok(other) => format!(
                 "invalid scenario: expected a JSON object {{\"urdf\": …, \"task\": …}}, found {}",
@@ -344,6 +374,15 @@ impl Scenario {
             }
         }
         let linear_rows = task.iter().filter(|r| !r.is_angular()).count();
+        if let TrajectorySpec::Csv { file, samples } = &mut f.trajectory {
+            let path = folder.join(&*file);
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("`trajectory.file`: cannot read {}: {e}", path.display()))?;
+            *samples = Some(
+                crate::trajectory::Sampled::from_csv(&text, linear_rows)
+                    .map_err(|e| format!("`trajectory.file` {}: {e}", path.display()))?,
+            );
+        }
         check_trajectory(&f.trajectory, linear_rows)?;
         for (key, gain) in [("gains.kp", &f.gains.kp), ("gains.kv", &f.gains.kv)] {
             let values: &[f64] = match gain {
@@ -704,12 +743,17 @@ pub fn parse_task(value: &Value) -> Result<Vec<TaskRow>, String> {
 }
 
 fn check_trajectory(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
+    check_trajectory_keys(t, dim)?;
     let duration = t.duration();
     if !(duration.is_finite() && duration > 0.0) {
         return Err(format!(
             "`trajectory.duration`: must be positive, found {duration}"
         ));
     }
+    Ok(())
+}
+
+fn check_trajectory_keys(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
     let check = |key: &str, v: &Vec<f64>| {
         if v.len() != dim {
             return Err(format!(
@@ -734,6 +778,56 @@ fn check_trajectory(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
             ),
         },
         TrajectorySpec::QuinticLine { end, .. } => check("end", end),
+        TrajectorySpec::Waypoints { points, durations } => {
+            if points.is_empty() || points.len() != durations.len() {
+                return Err(format!(
+                    "`trajectory`: waypoints need one duration per point and at least one \
+                     point ({} points, {} durations)",
+                    points.len(),
+                    durations.len()
+                ));
+            }
+            if let Some(d) = durations.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
+                return Err(format!(
+                    "`trajectory.durations`: every segment must last a positive time, found {d}"
+                ));
+            }
+            for (k, p) in points.iter().enumerate() {
+                check(&format!("points[{k}]"), p)?;
+            }
+            Ok(())
+        }
+        TrajectorySpec::Arc {
+            center,
+            angle,
+            normal,
+            ..
+        } => {
+            check("center", center)?;
+            if !angle.is_finite() {
+                return Err("`trajectory.angle`: must be finite (rad)".into());
+            }
+            match (dim, normal) {
+                (2, None) => Ok(()),
+                (2, Some(_)) => Err(
+                    "`trajectory.normal`: a planar arc (2 position rows) turns about the \
+                     plane's z; give no normal"
+                        .into(),
+                ),
+                (3, Some(n)) if n.iter().all(|x| x.is_finite()) && n.iter().any(|x| *x != 0.0) => {
+                    Ok(())
+                }
+                (3, _) => Err(
+                    "`trajectory.normal`: an arc in space needs a finite, non-zero rotation \
+                     axis [nx, ny, nz]"
+                        .into(),
+                ),
+                _ => Err(format!(
+                    "`trajectory`: an arc needs 2 or 3 position rows, the task has {dim}"
+                )),
+            }
+        }
+        TrajectorySpec::Csv { .. } => Ok(()),
     }
 }
 

@@ -25,7 +25,7 @@ use crate::recorder::{
 };
 use crate::rk4::Rk4;
 use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario, TrajectorySpec};
-use crate::trajectory::{BangBangLine, QuinticLine, Trajectory};
+use crate::trajectory::{Arc, BangBangLine, QuinticLine, Trajectory, Waypoints};
 
 /// A scenario that cannot be set up, or a run whose output could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -171,6 +171,36 @@ impl Prepared {
             }
             TrajectorySpec::QuinticLine { end, duration } => {
                 Box::new(QuinticLine::new(start, end.clone(), *duration))
+            }
+            TrajectorySpec::Waypoints { points, durations } => {
+                Box::new(Waypoints::new(start, points.clone(), durations))
+            }
+            TrajectorySpec::Arc {
+                center,
+                angle,
+                normal,
+                duration,
+            } => Box::new(
+                Arc::new(&start, center, *normal, *angle, *duration)
+                    .ok_or_else(|| setup("`trajectory`: the arc's axis is not usable".into()))?,
+            ),
+            TrajectorySpec::Csv { samples, file } => {
+                let samples = samples
+                    .clone()
+                    .ok_or_else(|| setup(format!("`trajectory.file` {file}: not read")))?;
+                let gap = samples
+                    .start()
+                    .iter()
+                    .zip(&start)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                if gap > 1e-3 {
+                    warnings.push(format!(
+                        "`trajectory.file` {file}: the first sample is {gap:.3e} m from the tip \
+                         at q0; the run starts with that error"
+                    ));
+                }
+                Box::new(samples)
             }
         };
         // a motion beyond f64 (a huge acceleration or end point) is refused, not run

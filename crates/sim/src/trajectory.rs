@@ -1,8 +1,19 @@
 //! Desired task-space motions x_d(t), ẋ_d(t), ẍ_d(t).
 //!
-//! A [`Trajectory`] fills caller-owned slices (no allocation per sample). Two straight-line
-//! profiles ship: [`BangBangLine`] (the paper's constant acceleration, then its negative) and
-//! [`QuinticLine`] (minimum jerk). After its duration a trajectory holds its end point at rest.
+//! A [`Trajectory`] fills caller-owned slices (no allocation per sample). Straight lines:
+//! [`BangBangLine`] (the paper's constant acceleration, then its negative) and [`QuinticLine`]
+//! (minimum jerk); [`Waypoints`] (minimum-jerk segments through points), [`Arc`] (circles and
+//! arcs) and [`Sampled`] (samples from a CSV file, quintic Hermite between them). After its
+//! duration a trajectory holds its end point at rest.
+
+mod arc;
+pub mod hermite;
+mod sampled;
+mod waypoints;
+
+pub use arc::Arc;
+pub use sampled::Sampled;
+pub use waypoints::Waypoints;
 
 /// A desired motion in task space: `dim()` coordinates (m or rad) over `[0, duration()]` s.
 pub trait Trajectory {
@@ -197,6 +208,115 @@ mod tests {
         assert!(
             (p[0] - 0.5).abs() < 1e-12 && (p[1] + 0.2).abs() < 1e-12 && (p[2] - 0.3).abs() < 1e-12
         );
+    }
+
+    #[test]
+    fn waypoints_pass_through_their_points_at_rest() {
+        let path = Waypoints::new(
+            vec![0.0, 0.0, 0.5],
+            vec![
+                vec![0.3, 0.1, 0.5],
+                vec![0.3, -0.2, 0.7],
+                vec![0.0, 0.0, 0.5],
+            ],
+            &[0.7, 1.1, 0.4],
+        );
+        assert!((path.duration() - 2.2).abs() < 1e-15);
+        for (t, point) in [
+            (0.7, [0.3, 0.1, 0.5]),
+            (1.8, [0.3, -0.2, 0.7]),
+            (2.2, [0.0, 0.0, 0.5]),
+        ] {
+            let (p, v, a) = sample(&path, t);
+            for i in 0..3 {
+                assert!((p[i] - point[i]).abs() < 1e-12, "{p:?} at {t}");
+                assert!(v[i].abs() < 1e-12 && a[i].abs() < 1e-9, "rest at {t}");
+            }
+        }
+        check_derivatives(&path);
+    }
+
+    #[test]
+    fn arcs_stay_on_their_circle() {
+        // a quarter circle in the plane and a full circle about a tilted axis in space
+        let planar = Arc::new(
+            &[1.0, 0.0],
+            &[0.0, 0.0],
+            None,
+            std::f64::consts::FRAC_PI_2,
+            1.0,
+        )
+        .unwrap();
+        let (p, v, _) = sample(&planar, 1.0);
+        assert!(
+            p[0].abs() < 1e-15 && (p[1] - 1.0).abs() < 1e-15 && v.iter().all(|x| x.abs() < 1e-12)
+        );
+        check_derivatives(&planar);
+        let spatial = Arc::new(
+            &[0.4, 0.1, 0.6],
+            &[0.3, 0.0, 0.5],
+            Some([1.0, -1.0, 2.0]),
+            std::f64::consts::TAU,
+            2.0,
+        )
+        .unwrap();
+        // the start and the half-way point of a full circle are diametrically opposite
+        let (x0, _, _) = sample(&spatial, 0.0);
+        let (x1, _, _) = sample(&spatial, 1.0);
+        let centre: Vec<f64> = x0.iter().zip(&x1).map(|(a, b)| 0.5 * (a + b)).collect();
+        let radius = |p: &[f64]| {
+            p.iter()
+                .zip(&centre)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let r0 = radius(&sample(&spatial, 0.0).0);
+        for k in 0..=20 {
+            let (p, _, _) = sample(&spatial, 0.1 * k as f64);
+            assert!(
+                (radius(&p) - r0).abs() < 1e-12,
+                "off the circle at {}",
+                0.1 * k as f64
+            );
+        }
+        let (end, _, _) = sample(&spatial, 2.0);
+        let (start, _, _) = sample(&spatial, 0.0);
+        assert!(
+            end.iter().zip(&start).all(|(a, b)| (a - b).abs() < 1e-12),
+            "full circle"
+        );
+        check_derivatives(&spatial);
+        assert!(Arc::new(&[1.0, 0.0, 0.0], &[0.0; 3], None, 1.0, 1.0).is_none());
+        assert!(Arc::new(&[1.0, 0.0, 0.0], &[0.0; 3], Some([0.0; 3]), 1.0, 1.0).is_none());
+    }
+
+    #[test]
+    fn sampled_trajectories_meet_their_samples() {
+        let csv = "t,x,vx,ax,y,vy,ay\n0,0,0,0,1,0,0\n0.5,0.2,0.6,0,1.1,0,-1\n1.2,0.5,0,0,1.0,0,0\n";
+        let path = Sampled::from_csv(csv, 2).unwrap();
+        assert_eq!(path.start(), vec![0.0, 1.0]);
+        let (p, v, a) = sample(&path, 0.5);
+        assert!((p[0] - 0.2).abs() < 1e-14 && (v[0] - 0.6).abs() < 1e-12 && a[0].abs() < 1e-10);
+        assert!((p[1] - 1.1).abs() < 1e-14 && v[1].abs() < 1e-12 && (a[1] + 1.0).abs() < 1e-10);
+        check_derivatives(&path);
+        for (bad, why) in [
+            ("t,x,vx\n0,0,0\n", "line 1: expected 4 columns"),
+            ("t,x,vx,ax\n0.1,0,0,0\n1,0,0,0\n", "first time must be 0"),
+            (
+                "t,x,vx,ax\n0,0,0,0\n0,1,0,0\n",
+                "line 3: times must increase",
+            ),
+            (
+                "t,x,vx,ax\n0,0,0,0\n1,a,0,0\n",
+                "line 3: expected 4 numbers",
+            ),
+            ("t,x,vx,ax\n0,0,0,0\n", "at least two rows"),
+            ("", "empty"),
+        ] {
+            let e = Sampled::from_csv(bad, 1).unwrap_err();
+            assert!(e.contains(why), "{e}");
+        }
     }
 
     #[test]
