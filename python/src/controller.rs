@@ -13,7 +13,9 @@ use serde_json::json;
 use crate::batch::{Arg, Inputs};
 use crate::errors::{ControlError, ScenarioError};
 use crate::model::Model;
-use crate::scenario::{self, SharedTrajectory};
+use rbd_sim::scenario::SharedTrajectory;
+
+use crate::scenario;
 
 /// A 1-D numpy array.
 type Vector<'py> = Bound<'py, PyArray1<f64>>;
@@ -65,8 +67,10 @@ impl Controller {
             .filter(|r| !r.is_angular())
             .map(|r| start_pose.translation[r.index()])
             .collect();
-        let trajectory =
-            scenario::trajectory(&scenario.trajectory, start).map_err(PyValueError::new_err)?;
+        let trajectory = scenario
+            .trajectory
+            .build(start)
+            .map_err(PyValueError::new_err)?;
         let m = task.dim();
         let kp = (0..m).map(|k| scenario.kp.row(k)).collect();
         let kv = (0..m).map(|k| scenario.kv.row(k)).collect();

@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rbd_jacobian::{FullRowRankMinors, MinorOrdering, TaskRow};
-use rbd_sim::scenario::TrajectorySpec;
-use rbd_sim::{BangBangLine, QuinticLine, Scenario, Trajectory};
+use rbd_sim::Scenario;
 use serde_json::Value;
 
 use crate::errors::ScenarioError;
@@ -83,35 +82,6 @@ pub(crate) fn load(
     let scenario = Scenario::from_json(&text, &folder, &name)
         .map_err(|message| ScenarioError::new_err(format!("{file}: {message}")))?;
     Ok((scenario, file))
-}
-
-/// A desired motion that threads can share.
-pub(crate) type SharedTrajectory = Box<dyn Trajectory + Send + Sync>;
-
-/// The scenario's trajectory starting at `start` (the tip's position rows at q₀), as
-/// `rbd_sim::Prepared` builds it.
-pub(crate) fn trajectory(
-    spec: &TrajectorySpec,
-    start: Vec<f64>,
-) -> Result<SharedTrajectory, String> {
-    Ok(match spec {
-        TrajectorySpec::BangBangLine {
-            acceleration: Some(a),
-            duration,
-            ..
-        } => Box::new(BangBangLine::from_acceleration(start, a.clone(), *duration)),
-        TrajectorySpec::BangBangLine {
-            end: Some(e),
-            duration,
-            ..
-        } => Box::new(BangBangLine::from_end(start, e, *duration)),
-        TrajectorySpec::BangBangLine { .. } => {
-            return Err("`trajectory`: needs `acceleration` or `end`".into());
-        }
-        TrajectorySpec::QuinticLine { end, duration } => {
-            Box::new(QuinticLine::new(start, end.clone(), *duration))
-        }
-    })
 }
 
 /// The minors `rbd-sim` records for an m-row task on n joints: the paper's cyclic order when

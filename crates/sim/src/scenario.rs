@@ -78,6 +78,9 @@ impl JointLimitPolicy {
     }
 }
 
+/// A trajectory that can cross threads (the Python package's controllers are `Send`).
+pub type SharedTrajectory = Box<dyn crate::trajectory::Trajectory + Send + Sync>;
+
 /// A desired motion as the file gives it.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
@@ -127,6 +130,48 @@ pub enum TrajectorySpec {
 }
 
 impl TrajectorySpec {
+    /// The motion this spec describes, starting at `start` (the tip's position rows at q₀, m);
+    /// one builder for the simulator and the Python package. Fails with a message naming the
+    /// `trajectory` key when the spec cannot describe a motion.
+    pub fn build(&self, start: Vec<f64>) -> Result<SharedTrajectory, String> {
+        use crate::trajectory::{Arc, BangBangLine, QuinticLine, Waypoints};
+        Ok(match self {
+            TrajectorySpec::BangBangLine {
+                acceleration: Some(a),
+                duration,
+                ..
+            } => Box::new(BangBangLine::from_acceleration(start, a.clone(), *duration)),
+            TrajectorySpec::BangBangLine {
+                end: Some(e),
+                duration,
+                ..
+            } => Box::new(BangBangLine::from_end(start, e, *duration)),
+            TrajectorySpec::BangBangLine { .. } => {
+                return Err("`trajectory`: needs `acceleration` or `end`".into());
+            }
+            TrajectorySpec::QuinticLine { end, duration } => {
+                Box::new(QuinticLine::new(start, end.clone(), *duration))
+            }
+            TrajectorySpec::Waypoints { points, durations } => {
+                Box::new(Waypoints::new(start, points.clone(), durations))
+            }
+            TrajectorySpec::Arc {
+                center,
+                angle,
+                normal,
+                duration,
+            } => Box::new(
+                Arc::new(&start, center, *normal, *angle, *duration)
+                    .ok_or("`trajectory`: the arc's axis is not usable")?,
+            ),
+            TrajectorySpec::Csv { samples, file } => Box::new(
+                samples
+                    .clone()
+                    .ok_or_else(|| format!("`trajectory.file` {file}: not read"))?,
+            ),
+        })
+    }
+
     /// Duration of the motion, s.
     pub fn duration(&self) -> f64 {
         use crate::trajectory::Trajectory;

@@ -565,9 +565,11 @@ impl Spec {
                 .zip(&direction)
                 .map(|(r, d)| start[r.index()] + length * d)
                 .collect();
+            // a drawn path is a straight line: the base's line type, or a minimum-jerk line
+            // when the base scenario's path is not a line (waypoints, arc, CSV samples)
             let kind = match plain.trajectory {
                 TrajectorySpec::BangBangLine { .. } => "bang-bang-line",
-                TrajectorySpec::QuinticLine { .. } => "quintic-line",
+                _ => "quintic-line",
             };
             let trajectory = serde_json::json!({
                 "type": kind, "end": end, "duration": plain.trajectory.duration()
