@@ -147,3 +147,41 @@ fn a_fixed_base_length_q_is_refused_in_one_line() {
         "{err}"
     );
 }
+
+/// A scenario whose URDF has a `floating` root joint is refused in one line naming the URDF:
+/// scenarios drive fixed-base robots.
+#[test]
+fn a_scenario_on_a_floating_base_is_refused_in_one_line() {
+    let dir = std::env::temp_dir().join(format!("rbd-sim-floating-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(root().join("robots/solo12.urdf")).unwrap();
+    let floating = text.replacen(
+        "<link name=\"base_link\">",
+        "<link name=\"world\"/><joint name=\"base_free\" type=\"floating\"><parent link=\"world\"/>\
+         <child link=\"base_link\"/></joint><link name=\"base_link\">",
+        1,
+    );
+    std::fs::write(dir.join("solo_floating.urdf"), floating).unwrap();
+    let scenario = r#"{"name": "solo", "urdf": "solo_floating.urdf", "tip_frame": "FL_FOOT",
+        "task": "position", "trajectory": {"type": "quintic-line", "end": [0.2, 0.1, 0.0], "duration": 0.1},
+        "gains": {"kp": 100, "kv": 20}, "methods": ["minimum-norm"]}"#;
+    let path = dir.join("solo.json");
+    std::fs::write(&path, scenario).unwrap();
+    let out = rbd_sim(&[
+        "run",
+        "--scenario",
+        path.to_str().unwrap(),
+        "--method",
+        "minimum-norm",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("solo_floating.urdf") && err.contains("floating"),
+        "{err}"
+    );
+}
