@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rbd_jacobian::{FullRowRankMinors, MinorOrdering, TaskRow};
+use rbd_sim::Scenario;
 use rbd_sim::scenario::TrajectorySpec;
-use rbd_sim::{BangBangLine, QuinticLine, Scenario, Trajectory};
 use serde_json::Value;
 
 use crate::errors::ScenarioError;
@@ -86,7 +86,7 @@ pub(crate) fn load(
 }
 
 /// A desired motion that threads can share.
-pub(crate) type SharedTrajectory = Box<dyn Trajectory + Send + Sync>;
+pub(crate) type SharedTrajectory = rbd_sim::trajectory::SharedTrajectory;
 
 /// The scenario's trajectory starting at `start` (the tip's position rows at q₀), as
 /// `rbd_sim::Prepared` builds it.
@@ -94,24 +94,7 @@ pub(crate) fn trajectory(
     spec: &TrajectorySpec,
     start: Vec<f64>,
 ) -> Result<SharedTrajectory, String> {
-    Ok(match spec {
-        TrajectorySpec::BangBangLine {
-            acceleration: Some(a),
-            duration,
-            ..
-        } => Box::new(BangBangLine::from_acceleration(start, a.clone(), *duration)),
-        TrajectorySpec::BangBangLine {
-            end: Some(e),
-            duration,
-            ..
-        } => Box::new(BangBangLine::from_end(start, e, *duration)),
-        TrajectorySpec::BangBangLine { .. } => {
-            return Err("`trajectory`: needs `acceleration` or `end`".into());
-        }
-        TrajectorySpec::QuinticLine { end, duration } => {
-            Box::new(QuinticLine::new(start, end.clone(), *duration))
-        }
-    })
+    rbd_sim::trajectory::from_spec(spec, start).map(|(trajectory, _)| trajectory)
 }
 
 /// The minors `rbd-sim` records for an m-row task on n joints: the paper's cyclic order when

@@ -24,8 +24,8 @@ use crate::recorder::{
     Summary, tidy_time,
 };
 use crate::rk4::Rk4;
-use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario, TrajectorySpec};
-use crate::trajectory::{Arc, BangBangLine, QuinticLine, Trajectory, Waypoints};
+use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario};
+use crate::trajectory::Trajectory;
 
 /// A scenario that cannot be set up, or a run whose output could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -155,54 +155,10 @@ impl Prepared {
             .filter(|r| !r.is_angular())
             .map(|r| start_pose.translation[r.index()])
             .collect();
-        let trajectory: Box<dyn Trajectory> = match &scenario.trajectory {
-            TrajectorySpec::BangBangLine {
-                acceleration: Some(a),
-                duration,
-                ..
-            } => Box::new(BangBangLine::from_acceleration(start, a.clone(), *duration)),
-            TrajectorySpec::BangBangLine {
-                end: Some(e),
-                duration,
-                ..
-            } => Box::new(BangBangLine::from_end(start, e, *duration)),
-            TrajectorySpec::BangBangLine { .. } => {
-                return Err(setup("`trajectory`: needs `acceleration` or `end`".into()));
-            }
-            TrajectorySpec::QuinticLine { end, duration } => {
-                Box::new(QuinticLine::new(start, end.clone(), *duration))
-            }
-            TrajectorySpec::Waypoints { points, durations } => {
-                Box::new(Waypoints::new(start, points.clone(), durations))
-            }
-            TrajectorySpec::Arc {
-                center,
-                angle,
-                normal,
-                duration,
-            } => Box::new(
-                Arc::new(&start, center, *normal, *angle, *duration)
-                    .ok_or_else(|| setup("`trajectory`: the arc's axis is not usable".into()))?,
-            ),
-            TrajectorySpec::Csv { samples, file } => {
-                let samples = samples
-                    .clone()
-                    .ok_or_else(|| setup(format!("`trajectory.file` {file}: not read")))?;
-                let gap = samples
-                    .start()
-                    .iter()
-                    .zip(&start)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max);
-                if gap > 1e-3 {
-                    warnings.push(format!(
-                        "`trajectory.file` {file}: the first sample is {gap:.3e} m from the tip \
-                         at q0; the run starts with that error"
-                    ));
-                }
-                Box::new(samples)
-            }
-        };
+        let (trajectory, warning) =
+            crate::trajectory::from_spec(&scenario.trajectory, start).map_err(setup)?;
+        let trajectory: Box<dyn Trajectory> = trajectory;
+        warnings.extend(warning);
         // a motion beyond f64 (a huge acceleration or end point) is refused, not run
         let dim = trajectory.dim();
         let (mut x, mut xd, mut xdd) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);

@@ -15,6 +15,69 @@ pub use arc::Arc;
 pub use sampled::Sampled;
 pub use waypoints::Waypoints;
 
+use crate::scenario::TrajectorySpec;
+
+/// A desired motion that threads can share.
+pub type SharedTrajectory = Box<dyn Trajectory + Send + Sync>;
+
+/// The trajectory a scenario describes, starting at `start` (the tip's position rows at q₀;
+/// a `csv` path starts at its first sample), and a warning when a `csv` path starts more than
+/// 1 mm away from `start`. The error names the key.
+pub fn from_spec(
+    spec: &TrajectorySpec,
+    start: Vec<f64>,
+) -> Result<(SharedTrajectory, Option<String>), String> {
+    let trajectory: SharedTrajectory = match spec {
+        TrajectorySpec::BangBangLine {
+            acceleration: Some(a),
+            duration,
+            ..
+        } => Box::new(BangBangLine::from_acceleration(start, a.clone(), *duration)),
+        TrajectorySpec::BangBangLine {
+            end: Some(e),
+            duration,
+            ..
+        } => Box::new(BangBangLine::from_end(start, e, *duration)),
+        TrajectorySpec::BangBangLine { .. } => {
+            return Err("`trajectory`: needs `acceleration` or `end`".into());
+        }
+        TrajectorySpec::QuinticLine { end, duration } => {
+            Box::new(QuinticLine::new(start, end.clone(), *duration))
+        }
+        TrajectorySpec::Waypoints { points, durations } => {
+            Box::new(Waypoints::new(start, points.clone(), durations))
+        }
+        TrajectorySpec::Arc {
+            center,
+            angle,
+            normal,
+            duration,
+        } => Box::new(
+            Arc::new(&start, center, *normal, *angle, *duration)
+                .ok_or("`trajectory`: the arc needs 2 or 3 position rows and a non-zero axis")?,
+        ),
+        TrajectorySpec::Csv { samples, file } => {
+            let samples = samples
+                .clone()
+                .ok_or_else(|| format!("`trajectory.file` {file}: not read"))?;
+            let gap = samples
+                .start()
+                .iter()
+                .zip(&start)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            let warning = (gap > 1e-3).then(|| {
+                format!(
+                    "`trajectory.file` {file}: the first sample is {gap:.3e} m from the tip at \
+                     q0; the run starts with that error"
+                )
+            });
+            return Ok((Box::new(samples), warning));
+        }
+    };
+    Ok((trajectory, None))
+}
+
 /// A desired motion in task space: `dim()` coordinates (m or rad) over `[0, duration()]` s.
 pub trait Trajectory {
     /// Number of task coordinates.
