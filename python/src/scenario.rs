@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rbd_jacobian::{FullRowRankMinors, MinorOrdering, TaskRow};
 use rbd_sim::Scenario;
+use rbd_sim::scenario::TrajectorySpec;
 use serde_json::Value;
 
 use crate::errors::ScenarioError;
@@ -82,6 +83,18 @@ pub(crate) fn load(
     let scenario = Scenario::from_json(&text, &folder, &name)
         .map_err(|message| ScenarioError::new_err(format!("{file}: {message}")))?;
     Ok((scenario, file))
+}
+
+/// A desired motion that threads can share.
+pub(crate) type SharedTrajectory = rbd_sim::trajectory::SharedTrajectory;
+
+/// The scenario's trajectory starting at `start` (the tip's position rows at q₀), as
+/// `rbd_sim::Prepared` builds it.
+pub(crate) fn trajectory(
+    spec: &TrajectorySpec,
+    start: Vec<f64>,
+) -> Result<SharedTrajectory, String> {
+    rbd_sim::trajectory::from_spec(spec, start).map(|(trajectory, _)| trajectory)
 }
 
 /// The minors `rbd-sim` records for an m-row task on n joints: the paper's cyclic order when

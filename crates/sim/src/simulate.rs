@@ -24,7 +24,7 @@ use crate::recorder::{
     Summary, tidy_time,
 };
 use crate::rk4::Rk4;
-use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario, TrajectorySpec};
+use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario};
 use crate::trajectory::Trajectory;
 
 /// A scenario that cannot be set up, or a run whose output could not be written.
@@ -170,25 +170,10 @@ impl Prepared {
             .filter(|r| !r.is_angular())
             .map(|r| start_pose.translation[r.index()])
             .collect();
-        if let TrajectorySpec::Csv {
-            samples: Some(samples),
-            file,
-        } = &scenario.trajectory
-        {
-            let gap = samples
-                .start()
-                .iter()
-                .zip(&start)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
-            if gap > 1e-3 {
-                warnings.push(format!(
-                    "`trajectory.file` {file}: the first sample is {gap:.3e} m from the tip \
-                     at q0; the run starts with that error"
-                ));
-            }
-        }
-        let trajectory: Box<dyn Trajectory> = scenario.trajectory.build(start).map_err(setup)?;
+        let (trajectory, warning) =
+            crate::trajectory::from_spec(&scenario.trajectory, start).map_err(setup)?;
+        let trajectory: Box<dyn Trajectory> = trajectory;
+        warnings.extend(warning);
         // a motion beyond f64 (a huge acceleration or end point) is refused, not run
         let dim = trajectory.dim();
         let (mut x, mut xd, mut xdd) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
