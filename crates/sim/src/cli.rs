@@ -457,7 +457,7 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
 fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String> {
     let sc = &prepared.scenario;
     outln!(
-        "{} — {} ({} DOF), frame {}, {} task rows, {} s at {} ms, joint limits: {}",
+        "{} — {} ({} DOF), frame {}, {} task rows, {} s at {} ms{}, joint limits: {}",
         sc.name,
         prepared.model.name(),
         prepared.model.nv(),
@@ -465,6 +465,13 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
         sc.task.len(),
         sc.duration,
         crate::recorder::tidy_time(sc.step * 1e3),
+        match sc.control_period {
+            Some(period) => format!(
+                " (control every {} ms)",
+                crate::recorder::tidy_time(period * 1e3)
+            ),
+            None => String::new(),
+        },
         sc.joint_limits.as_str()
     );
     let width = |heading: &str, values: &mut dyn Iterator<Item = &str>| {
