@@ -243,6 +243,10 @@ fn armature_gives_a_massless_joint_inertia() {
     model.check_forward_dynamics().unwrap();
     let ddq = aba(&model, &mut Data::new(&model), &[0.3], &[2.0], &[1.0]).unwrap()[0];
     assert_eq!(ddq, 2.0, "τ / armature");
+    // RNEA sees the rotor set through set_joint_armature too (Model::has_armature is a stored
+    // flag, which every write of the armature must keep): the massless link leaves τ = 0.5 q̈
+    let tau = rnea(&model, &mut Data::new(&model), &[0.3], &[2.0], &[3.0])[0];
+    assert_eq!(tau, 1.5, "armature · q̈");
 }
 
 #[test]

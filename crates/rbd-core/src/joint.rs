@@ -55,14 +55,19 @@ pub(crate) fn update_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
 #[inline(always)]
 fn joint_poses<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     let nb = model.nbodies();
-    let nq = model.nq();
+    // on a fixed base nq = nv, written from the body count (the loop's indices need no check)
+    let nq = if FLOATING {
+        model.nq()
+    } else {
+        model.nv_as::<false>()
+    };
     let q = &q[..nq];
     let (sin, cos) = (&mut data.joint_sin[..nq], &mut data.joint_cos[..nq]);
     sin_cos_into(q, sin, cos);
     let (kinds, trees) = (&model.kinds[..nb], &model.joint_placements[..nb]);
     let poses = &mut data.joint_poses[..nb];
     for i in 1..nb {
-        let kind = kinds[i];
+        let kind = kinds[i].as_shape::<FLOATING>();
         let start = model.idx_q_as::<FLOATING>(i);
         let range = start..start + kind.nq_as::<FLOATING>();
         poses[i] = kind.pose(
@@ -130,6 +135,22 @@ impl JointKind {
     #[inline(always)]
     pub const fn nv_as<const FLOATING: bool>(self) -> usize {
         if FLOATING { self.nv() } else { 1 }
+    }
+
+    /// The kind itself, with the free flyer ruled out at compile time when `FLOATING` is false
+    /// (a fixed-base model has none, see [`crate::Model::idx_v_as`]). Matching on the result
+    /// then compiles to the one-DOF arms alone: without it every per-kind method keeps its
+    /// free-flyer arm, a call out of line around which the compiler gives up branchless
+    /// selects and keeps more values in memory (on the iiwa, 50 instructions more per RNEA).
+    #[inline(always)]
+    pub const fn as_shape<const FLOATING: bool>(self) -> JointKind {
+        match self {
+            JointKind::FreeFlyer if !FLOATING => {
+                debug_assert!(false, "a free flyer in a model without a floating base");
+                JointKind::Revolute
+            }
+            kind => kind,
+        }
     }
 
     /// [`nq`](Self::nq) with the model's shape fixed at compile time (see

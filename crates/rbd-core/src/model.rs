@@ -104,6 +104,10 @@ pub struct Model {
     /// Rotor inertia of each velocity coordinate (length nv), kg·m² or kg: see
     /// [`Model::armature`].
     pub(crate) armature: Vec<f64>,
+    /// Whether any entry of `armature` is non-zero, kept by every write of it: RNEA asks on
+    /// every call, and scanning the nv entries there cost the fixed-base iiwa ≈ 40
+    /// instructions per call (about 1 %).
+    pub(crate) any_armature: bool,
     /// Per body, the index in q of its joint's first position coordinate (entry 0 unused).
     pub(crate) idx_qs: Vec<usize>,
     /// Per body, the index in v of its joint's first velocity coordinate (entry 0 unused).
@@ -248,6 +252,7 @@ impl Model {
         self.nq = nq;
         self.nv = nv;
         self.armature = vec![0.0; nv];
+        self.any_armature = false;
     }
 
     /// Kind of body `body`'s joint (`body ≥ 1`; the entry of the fixed base is a placeholder).
@@ -353,13 +358,14 @@ impl Model {
             });
         }
         self.armature.copy_from_slice(armature);
+        self.any_armature = self.armature.iter().any(|a| *a != 0.0);
         Ok(())
     }
 
     /// Whether any velocity coordinate has a rotor inertia ([`Model::armature`] not all zero).
     #[inline]
     pub fn has_armature(&self) -> bool {
-        self.armature.iter().any(|a| *a != 0.0)
+        self.any_armature
     }
 
     /// Sets the rotor inertia of joint `joint` (every velocity coordinate it owns) to
@@ -389,6 +395,7 @@ impl Model {
         let start = self.idx_v(body);
         let nv = self.kinds[body].nv();
         self.armature[start..start + nv].fill(armature);
+        self.any_armature = self.armature.iter().any(|a| *a != 0.0);
         Ok(())
     }
 

@@ -71,7 +71,7 @@ fn newton_euler_as<const FLOATING: bool>(
     // forward pass: body velocities, accelerations and the net force each body needs
     for i in 1..nb {
         let parent = parents[i];
-        let kind = kinds[i];
+        let kind = kinds[i].as_shape::<FLOATING>();
         // this joint's velocity coordinates
         let start = model.idx_v_as::<FLOATING>(i);
         let dofs = start..start + kind.nv_as::<FLOATING>();
@@ -95,7 +95,7 @@ fn newton_euler_as<const FLOATING: bool>(
     // backward pass: project forces onto joint axes, pass the rest to the parent
     for i in (1..nb).rev() {
         let parent = parents[i];
-        let kind = kinds[i];
+        let kind = kinds[i].as_shape::<FLOATING>();
         for r in 0..kind.nv_as::<FLOATING>() {
             tau[model.idx_v_as::<FLOATING>(i) + r] = kind.project_row(&forces[i], r);
         }

@@ -31,6 +31,9 @@ const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
 /// Writes `sin[k] = sin(x[k])` and `cos[k] = cos(x[k])` for every `k`, x in rad.
 /// The three slices must have one length.
+// Inlined into each model shape's joint-pose loop (crate::joint): out of line, the call cost
+// the fixed-base iiwa 21 instructions per RNEA, N, FK or CRBA.
+#[inline(always)]
 pub(crate) fn sin_cos_into(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let n = x.len();
     let (sin, cos) = (&mut sin[..n], &mut cos[..n]);

@@ -330,6 +330,7 @@ fn walk(
         frames: Vec::with_capacity(robot.links.len()),
         gravity: DEFAULT_GRAVITY,
         armature: Vec::new(),
+        any_armature: false,
         idx_qs: Vec::new(),
         idx_vs: Vec::new(),
         dof_bodies: Vec::new(),
