@@ -95,6 +95,24 @@ pub enum JacobianError {
         /// The task's orientation rows.
         rows: Vec<TaskRow>,
     },
+    /// [`crate::Task::with_pointing`] given an orientation row.
+    #[error(
+        "frame '{frame}': task row {row:?} is an orientation row; a pointing task takes position rows (x, y, z) only, since orientation rows would control the same rotation as the pointing rows"
+    )]
+    PointingWithOrientationRows {
+        /// Frame of the task.
+        frame: String,
+        /// The first orientation row given.
+        row: TaskRow,
+    },
+    /// A pointing axis or direction of (near) zero length.
+    #[error("frame '{frame}': the {what} has zero length; give a non-zero vector")]
+    ZeroPointingVector {
+        /// Frame of the task.
+        frame: String,
+        /// `pointing axis` or `pointing direction`.
+        what: &'static str,
+    },
     /// Minors or a determinant asked of a matrix with more than [`crate::MAX_MINOR_SIZE`] rows.
     #[error("{rows} rows: minors and determinants are computed for at most {max} rows")]
     TooManyRows {

@@ -9,7 +9,8 @@
 //! - [`frame_bias_acceleration`]: J̇q̇, the frame origin's classical acceleration at q̈ = 0
 //!   (world axes) that `ẍ = J q̈ + J̇ q̇` (paper Eq. 1) needs, without forming J̇;
 //! - [`Task`]: a chosen subset of the six local-world-aligned rows (planar x-y, 3D position,
-//!   full pose, …) with its m×n Jacobian, J̇q̇, velocity, position and pose error;
+//!   full pose, …) with its m×n Jacobian, J̇q̇, velocity, position and pose error, optionally
+//!   with the two rows of a [`Pointing`] objective (a tool axis along a world direction);
 //! - [`FullRowRankMinors`], [`manipulability`], [`determinant()`]: the minors δᵢ and
 //!   `w = √det(JJᵀ) = (Σ δᵢ²)^½` of paper Eq. 22, with a documented sign convention
 //!   (lexicographic, or the paper's cyclic `δ₃ = det[J³ J¹]`);
@@ -47,6 +48,7 @@ pub mod error;
 pub mod jacobian;
 pub mod jacobian_derivative;
 pub mod minors;
+pub mod pointing;
 pub mod task;
 
 pub use aspect::{AspectSwitch, AspectTracker, Sign};
@@ -59,4 +61,5 @@ pub use minors::{
     FullRowRankMinors, MAX_MINOR_COUNT, MinorOrdering, binomial, manipulability,
     planar3_paper_minors,
 };
+pub use pointing::Pointing;
 pub use task::{Task, TaskRow, orientation_error};

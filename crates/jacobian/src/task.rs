@@ -21,6 +21,11 @@
 //! shares (a planar arm's `rz`), and refuses the rest with
 //! [`JacobianError::PartialOrientation`]. The Jacobian, bias and velocity of such rows are
 //! well-defined and stay available.
+//!
+//! **Pointing rows.** [`Task::with_pointing`] appends the two rows of a [`Pointing`] objective
+//! (a tool axis along a world direction, see [`crate::pointing`]) after the selected rows: their
+//! position is the pointing chart `x` ([`Pointing::coordinates`]), their error `−x` (the target
+//! is always the direction itself), their Jacobian, bias and velocity those of `x`.
 
 use faer::{Mat, MatRef};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
@@ -31,6 +36,7 @@ use crate::bias_acceleration::frame_bias_acceleration;
 use crate::error::JacobianError;
 use crate::jacobian::{ReferenceFrame, checked_frame, frame_id, frame_jacobian};
 use crate::jacobian_derivative::FrameTwist;
+use crate::pointing::Pointing;
 
 /// One row of a 6D local-world-aligned quantity: the linear rows are the frame origin's
 /// x, y, z (m, m/s, m/s²), the angular rows the rotation about the world x, y, z axes (rad/s,
@@ -87,6 +93,8 @@ pub struct Task {
     error: Vec<f64>,
     /// Whether [`Task::pose_error`] is defined for these rows (see the module docs).
     orientation_error_defined: bool,
+    /// Two pointing rows after `rows`, if any.
+    pointing: Option<Pointing>,
 }
 
 impl Task {
@@ -120,7 +128,54 @@ impl Task {
             position: vec![0.0; m],
             error: vec![0.0; m],
             orientation_error_defined,
+            pointing: None,
         })
+    }
+
+    /// A task on `frame` selecting the position rows `rows` (0…3 of x, y, z, in the given
+    /// order) followed by the two rows of `pointing`: m = `rows.len() + 2`. Orientation rows
+    /// are refused ([`JacobianError::PointingWithOrientationRows`]): they would fight the
+    /// pointing rows over the same rotation.
+    pub fn with_pointing(
+        model: &Model,
+        frame: &str,
+        rows: &[TaskRow],
+        pointing: Pointing,
+    ) -> Result<Task, JacobianError> {
+        if let Some(row) = rows.iter().find(|r| r.is_angular()) {
+            return Err(JacobianError::PointingWithOrientationRows {
+                frame: frame.to_owned(),
+                row: *row,
+            });
+        }
+        // `new` checks the frame and the rows; an empty selection is fine here
+        let mut task = Self::new(
+            model,
+            frame,
+            if rows.is_empty() {
+                &TaskRow::ALL[..1]
+            } else {
+                rows
+            },
+        )?;
+        task.rows = rows.to_vec();
+        let (m, n) = (rows.len() + 2, model.nv());
+        task.jacobian = Mat::zeros(m, n);
+        for buffer in [
+            &mut task.bias,
+            &mut task.velocity,
+            &mut task.position,
+            &mut task.error,
+        ] {
+            *buffer = vec![0.0; m];
+        }
+        task.pointing = Some(pointing);
+        Ok(task)
+    }
+
+    /// The pointing objective of the last two rows, if the task has one.
+    pub fn pointing(&self) -> Option<&Pointing> {
+        self.pointing.as_ref()
     }
 
     /// `Ok` when [`Task::pose_error`] is defined for this task's rows: no angular row, all
@@ -157,9 +212,9 @@ impl Task {
         Self::new(model, frame, &TaskRow::ALL)
     }
 
-    /// Task dimension m.
+    /// Task dimension m (the selected rows, plus two with a pointing objective).
     pub fn dim(&self) -> usize {
-        self.rows.len()
+        self.jacobian.nrows()
     }
 
     /// Number of joints n (columns of the task Jacobian).
@@ -167,7 +222,7 @@ impl Task {
         self.jacobian.ncols()
     }
 
-    /// The selected rows, in task order.
+    /// The selected rows, in task order (without the pointing rows, which come last).
     pub fn rows(&self) -> &[TaskRow] {
         &self.rows
     }
@@ -201,6 +256,16 @@ impl Task {
                 self.jacobian[(k, c)] = self.full_jacobian[(row.index(), c)];
             }
         }
+        if let Some(pointing) = &self.pointing {
+            let rotation = frame_placement(model, data, self.frame).rotation;
+            let k0 = self.rows.len();
+            for (i, g) in pointing.angular_rows(&rotation).iter().enumerate() {
+                for c in 0..self.jacobian.ncols() {
+                    self.jacobian[(k0 + i, c)] =
+                        (0..3).map(|a| g[a] * self.full_jacobian[(3 + a, c)]).sum();
+                }
+            }
+        }
         Ok(self.jacobian.as_ref())
     }
 
@@ -214,6 +279,14 @@ impl Task {
         let a = frame_bias_acceleration(model, data, self.frame)?.to_array();
         for (out, row) in self.bias.iter_mut().zip(&self.rows) {
             *out = a[row.index()];
+        }
+        if let Some(pointing) = &self.pointing {
+            let f = checked_frame(model, data, self.frame)?;
+            let world_m_frame = frame_placement(model, data, self.frame);
+            let twist = FrameTwist::new(&world_m_frame, &f.placement, &data.velocities[f.body]);
+            let alpha0 = Vector3::new(a[3], a[4], a[5]);
+            let b = pointing.bias(&world_m_frame.rotation, &twist.world.angular, &alpha0);
+            self.bias[self.rows.len()..].copy_from_slice(&b);
         }
         Ok(&self.bias)
     }
@@ -235,11 +308,17 @@ impl Task {
         for (out, row) in self.velocity.iter_mut().zip(&self.rows) {
             *out = v[row.index()];
         }
+        if let Some(pointing) = &self.pointing {
+            let w = pointing.velocity(&world_m_frame.rotation, &twist.world.angular);
+            self.velocity[self.rows.len()..].copy_from_slice(&w);
+        }
         Ok(&self.velocity)
     }
 
     /// Task position x(q) (length m, metres, world axes): the selected coordinates of the frame
-    /// origin. Refused for a task with an angular row (see the [module documentation](self)).
+    /// origin, then the pointing coordinates ([`Pointing::coordinates`]) if the task has
+    /// pointing rows. Refused for a task with an angular row (see the
+    /// [module documentation](self)).
     pub fn position(&mut self, model: &Model, data: &Data) -> Result<&[f64], JacobianError> {
         checked_frame(model, data, self.frame)?;
         if let Some(row) = self.rows.iter().find(|r| r.is_angular()) {
@@ -248,15 +327,20 @@ impl Task {
                 row: *row,
             });
         }
-        let p = frame_placement(model, data, self.frame).translation;
+        let pose = frame_placement(model, data, self.frame);
         for (out, row) in self.position.iter_mut().zip(&self.rows) {
-            *out = p[row.index()];
+            *out = pose.translation[row.index()];
+        }
+        if let Some(pointing) = &self.pointing {
+            let x = pointing.coordinates(&pose.rotation);
+            self.position[self.rows.len()..].copy_from_slice(&x);
         }
         Ok(&self.position)
     }
 
     /// Task error towards the world pose `target` (length m): linear rows `p_target − p` (m),
     /// angular rows the components of [`orientation_error`]`(R_target, R)` (rad, world axes).
+    /// Pointing rows: `−x` ([`Pointing::coordinates`]; `target` plays no part).
     /// Refused for partial orientation rows the frame can leave ([`Task::check_pose_error`]).
     pub fn pose_error(
         &mut self,
@@ -277,6 +361,10 @@ impl Task {
         let e = [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z];
         for (out, row) in self.error.iter_mut().zip(&self.rows) {
             *out = e[row.index()];
+        }
+        if let Some(pointing) = &self.pointing {
+            let x = pointing.coordinates(&pose.rotation);
+            self.error[self.rows.len()..].copy_from_slice(&[-x[0], -x[1]]);
         }
         Ok(&self.error)
     }
