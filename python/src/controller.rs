@@ -5,7 +5,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rbd_jacobian::{FullRowRankMinors, Task};
+use rbd_jacobian::FullRowRankMinors;
 use rbd_resolve::Strategy;
 use rbd_sim::{ResolvedAcceleration, Scenario};
 use serde_json::json;
@@ -53,7 +53,7 @@ impl Controller {
         let setup = |e: rbd_jacobian::JacobianError| {
             PyValueError::new_err(format!("`tip_frame`/`task`: {e}"))
         };
-        let task = Task::new(engine, &scenario.tip_frame, &scenario.task).map_err(setup)?;
+        let task = scenario.build_task(engine).map_err(setup)?;
         task.check_pose_error().map_err(setup)?;
         // the trajectory starts where the tip is at q₀; orientation rows hold its start pose
         let mut data = rbd_core::Data::new(engine);

@@ -18,7 +18,7 @@ use rbd_resolve::Strategy;
 use serde::{Deserialize, Serialize};
 
 use crate::recorder::{CsvSink, Summary};
-use crate::scenario::{JointLimitPolicy, Scenario, check_distinct, row_name};
+use crate::scenario::{JointLimitPolicy, Scenario, check_distinct};
 use crate::simulate::{Prepared, RunResult, SimError, run as simulate};
 
 /// Writes one line on stdout; an error is returned, except a closed pipe: `rbd-sim … | head`
@@ -341,12 +341,7 @@ fn run_one(
     let in_csv = |e: &dyn fmt::Display| format!("{}: {e}", csv_path.display());
     let file = fs::File::create(&csv_path).map_err(|e| in_csv(&e))?;
     let joint_names: Vec<String> = prepared.model.joint_names().map(str::to_owned).collect();
-    let rows: Vec<String> = prepared
-        .scenario
-        .task
-        .iter()
-        .map(|r| row_name(*r).to_owned())
-        .collect();
+    let rows = prepared.scenario.row_names();
     let writer: Box<dyn Write> = Box::new(std::io::BufWriter::new(file));
     let mut sink = CsvSink::new(writer, &joint_names, &rows, &prepared.minor_names())
         .map_err(|e| in_csv(&e))?;
@@ -472,7 +467,7 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
         prepared.model.name(),
         prepared.model.nv(),
         sc.tip_frame,
-        sc.task.len(),
+        sc.task_dim(),
         sc.duration,
         crate::recorder::tidy_time(sc.step * 1e3),
         match sc.control_period {

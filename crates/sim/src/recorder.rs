@@ -175,7 +175,8 @@ pub struct CsvSink<W: Write> {
 
 impl<W: Write> CsvSink<W> {
     /// Writes the header now. `task_rows` are the row names (`x`, …, `rz`); an `orientation_error`
-    /// column is written when one of them is an orientation row (`r…`).
+    /// column is written when one of them is an orientation row (`r…`) or a pointing row
+    /// (`point_…`).
     pub fn new(
         out: W,
         joint_names: &[String],
@@ -183,7 +184,9 @@ impl<W: Write> CsvSink<W> {
         minor_names: &[String],
     ) -> csv::Result<Self> {
         let mut writer = csv::Writer::from_writer(out);
-        let orientation = task_rows.iter().any(|r| r.starts_with('r'));
+        let orientation = task_rows
+            .iter()
+            .any(|r| r.starts_with('r') || r.starts_with("point"));
         let mut header = vec!["t".to_owned()];
         for prefix in ["q", "v", "tau"] {
             header.extend(joint_names.iter().map(|j| format!("{prefix}_{j}")));

@@ -7,6 +7,7 @@
 //!   "urdf": "../robots/planar3.urdf",        // relative to the scenario file
 //!   "tip_frame": "tip",
 //!   "task": "planar",                        // "planar" | "position" | "pose" | ["x","y","z","rx","ry","rz"] subset
+//!   "pointing": {"axis": [0, 0, 1], "direction": [0, 0, -1]},  // 2 more rows: tool axis (tip frame) along a world direction
 //!   "q0_deg": [180, -90, 0],                 // or "q0" in rad; "v0" (rad/s) defaults to rest
 //!   "trajectory": {"type": "bang-bang-line", "acceleration": [2, -1], "duration": 2.8},
 //!   "gains": {"kp": 256, "kv": 32},          // a number (all rows) or one per task row
@@ -190,6 +191,7 @@ struct File {
     urdf: String,
     tip_frame: String,
     task: Value,
+    pointing: Option<PointingFile>,
     q0: Option<Vec<f64>>,
     q0_deg: Option<Vec<f64>>,
     v0: Option<Vec<f64>>,
@@ -209,6 +211,26 @@ struct File {
     control_period: Option<f64>,
     plant: Option<PlantFile>,
 }
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointingFile {
+    axis: [f64; 3],
+    direction: [f64; 3],
+}
+
+/// A pointing objective (`pointing`): the tool axis kept along a world direction, two task
+/// rows after the position rows ([`rbd_jacobian::Pointing`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointingSpec {
+    /// Tool axis, tip frame (any non-zero length).
+    pub axis: [f64; 3],
+    /// Desired direction, world frame (any non-zero length).
+    pub direction: [f64; 3],
+}
+
+/// Names of the two pointing rows in CSV headers and tables.
+pub const POINTING_ROW_NAMES: [&str; 2] = ["point_1", "point_2"];
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -279,8 +301,10 @@ pub struct Scenario {
     pub urdf: PathBuf,
     /// Frame the task controls.
     pub tip_frame: String,
-    /// Task rows.
+    /// Task rows (position and orientation rows; the pointing rows, if any, come after them).
     pub task: Vec<TaskRow>,
+    /// Two pointing rows after `task`, if any.
+    pub pointing: Option<PointingSpec>,
     /// Start position, rad (or m), joint order; `None`: all zeros.
     pub q0: Option<Vec<f64>>,
     /// Start velocity; `None`: at rest.
@@ -389,6 +413,31 @@ impl Scenario {
             }
         };
         let task = parse_task(&f.task)?;
+        let pointing = match f.pointing {
+            None => None,
+            Some(p) => {
+                if let Some(r) = task.iter().find(|r| r.is_angular()) {
+                    return Err(format!(
+                        "`pointing`: the task has the orientation row `{}`; a pointing task takes \
+                         position rows only (orientation rows would control the same rotation)",
+                        row_name(*r)
+                    ));
+                }
+                for (key, v) in [("axis", p.axis), ("direction", p.direction)] {
+                    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    if !(norm.is_finite() && norm > 1e-9) {
+                        return Err(format!(
+                            "`pointing.{key}`: expected a finite non-zero vector, found {v:?}"
+                        ));
+                    }
+                }
+                Some(PointingSpec {
+                    axis: p.axis,
+                    direction: p.direction,
+                })
+            }
+        };
+        let rows = task.len() + if pointing.is_some() { 2 } else { 0 };
         let q0 = match (f.q0, f.q0_deg) {
             (Some(_), Some(_)) => return Err("give either `q0` (rad) or `q0_deg`, not both".into()),
             (Some(q), None) => Some(q),
@@ -417,10 +466,9 @@ impl Scenario {
             let values: &[f64] = match gain {
                 Gain::Scalar(g) => std::slice::from_ref(g),
                 Gain::PerRow(v) => {
-                    if v.len() != task.len() {
+                    if v.len() != rows {
                         return Err(format!(
-                            "`{key}`: expected one gain per task row ({}), found {}",
-                            task.len(),
+                            "`{key}`: expected one gain per task row ({rows}), found {}",
                             v.len()
                         ));
                     }
@@ -552,6 +600,7 @@ impl Scenario {
             urdf,
             tip_frame: f.tip_frame,
             task,
+            pointing,
             q0,
             v0: f.v0,
             trajectory: f.trajectory,
@@ -712,6 +761,42 @@ fn json_kind(value: &Value) -> &'static str {
         Value::String(_) => "a string",
         Value::Array(_) => "an array",
         Value::Object(_) => "an object",
+    }
+}
+
+impl Scenario {
+    /// Task dimension m: the rows of `task`, plus two with `pointing`.
+    pub fn task_dim(&self) -> usize {
+        self.task.len() + if self.pointing.is_some() { 2 } else { 0 }
+    }
+
+    /// Row names in task order: [`row_name`]s, then [`POINTING_ROW_NAMES`].
+    pub fn row_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = self.task.iter().map(|r| row_name(*r).to_owned()).collect();
+        if self.pointing.is_some() {
+            names.extend(POINTING_ROW_NAMES.map(String::from));
+        }
+        names
+    }
+
+    /// Whether task row `k` (task order) is an orientation row (error in rad): the angular
+    /// rows and the pointing rows.
+    pub fn row_is_orientation(&self, k: usize) -> bool {
+        self.task.get(k).is_none_or(|r| r.is_angular())
+    }
+
+    /// The task on `model`: `task` rows on `tip_frame`, then the pointing rows.
+    pub fn build_task(
+        &self,
+        model: &rbd_core::Model,
+    ) -> Result<rbd_jacobian::Task, rbd_jacobian::JacobianError> {
+        match self.pointing {
+            None => rbd_jacobian::Task::new(model, &self.tip_frame, &self.task),
+            Some(p) => {
+                let pointing = rbd_jacobian::Pointing::new(&self.tip_frame, p.axis, p.direction)?;
+                rbd_jacobian::Task::with_pointing(model, &self.tip_frame, &self.task, pointing)
+            }
+        }
     }
 }
 

@@ -13,7 +13,7 @@ use std::io::{IsTerminal, Write};
 
 use nalgebra::Vector3;
 use rbd_core::{Data, Model, Pose, forward_kinematics, frame_placement};
-use rbd_jacobian::{AspectTracker, FullRowRankMinors, JacobianError, MinorOrdering, Task};
+use rbd_jacobian::{AspectTracker, FullRowRankMinors, JacobianError, MinorOrdering};
 use rbd_resolve::Strategy;
 
 use crate::controller::ResolvedAcceleration;
@@ -134,7 +134,7 @@ impl Prepared {
                 message: format!("cannot simulate: {e}"),
             })?;
         let n = model.nv();
-        let m = scenario.task.len();
+        let m = scenario.task_dim();
         if m > n {
             return Err(setup(format!(
                 "`task`: the task has {m} rows and the arm {n} DOF; a task can have at most \
@@ -157,7 +157,8 @@ impl Prepared {
                 ));
             }
         }
-        let task = Task::new(&model, &scenario.tip_frame, &scenario.task)
+        let task = scenario
+            .build_task(&model)
             .map_err(|e| setup(format!("`tip_frame`: {e}")))?;
         task.check_pose_error()
             .map_err(|e| setup(format!("`task`: {e}")))?;
@@ -224,7 +225,7 @@ impl Prepared {
     /// A workspace for the minors recorded (the paper's cyclic order when n = m + 1, else
     /// lexicographic), or `None` when they are not tracked ([`Self::minors_note`] says why).
     pub fn minors(&self) -> Option<FullRowRankMinors> {
-        minor_workspace(self.scenario.task.len(), self.model.nv()).ok()
+        minor_workspace(self.scenario.task_dim(), self.model.nv()).ok()
     }
 }
 
@@ -385,11 +386,11 @@ fn run_steps(
 ) -> Result<RunResult, SimError> {
     let model = &prepared.model;
     let scenario = &prepared.scenario;
-    let (m, n) = (scenario.task.len(), model.nv());
+    let (m, n) = (scenario.task_dim(), model.nv());
     let mut data = Data::new(model);
-    let task = Task::new(model, &scenario.tip_frame, &scenario.task)?;
+    let task = scenario.build_task(model)?;
     let tip_frame = task.frame();
-    let angular: Vec<bool> = scenario.task.iter().map(|r| r.is_angular()).collect();
+    let angular: Vec<bool> = (0..m).map(|k| scenario.row_is_orientation(k)).collect();
     let kp: Vec<f64> = (0..m).map(|k| scenario.kp.row(k)).collect();
     let kv: Vec<f64> = (0..m).map(|k| scenario.kv.row(k)).collect();
     let mut controller =
