@@ -1,4 +1,5 @@
-//! No heap allocation after setup: J in three frames, J̇, J̇q̇, the task methods, the minors,
+//! No heap allocation after setup: J in three frames, J̇, J̇q̇, the task methods (with pointing
+//! rows too), the minors,
 //! the manipulability, the determinant and the aspect tracker (within its capacity), counted by
 //! a global allocator that counts only on the thread under test.
 
@@ -6,7 +7,7 @@ use faer::Mat;
 use rbd_core::spatial::Pose;
 use rbd_core::{Data, Model, forward_kinematics_velocity};
 use rbd_jacobian::{
-    AspectTracker, FullRowRankMinors, ReferenceFrame, Task, TaskRow, determinant,
+    AspectTracker, FullRowRankMinors, Pointing, ReferenceFrame, Task, TaskRow, determinant,
     frame_bias_acceleration, frame_id, frame_jacobian, frame_jacobian_time_derivative,
     manipulability, orientation_error, planar3_paper_minors,
 };
@@ -47,6 +48,9 @@ fn hot_paths_allocate_nothing() {
     )
     .unwrap();
     let mut planar_task = Task::planar_position(&planar, "tip").unwrap();
+    let pointing = Pointing::new("panda_hand_tcp", [0.0, 0.0, 1.0], [0.3, 0.0, -1.0]).unwrap();
+    let mut pointing_task =
+        Task::with_pointing(&panda, "panda_hand_tcp", &TaskRow::ALL[..3], pointing).unwrap();
     let mut minors6 = FullRowRankMinors::lexicographic(6, 9).unwrap();
     let mut minors3 = FullRowRankMinors::lexicographic(3, 9).unwrap();
     let mut cyclic = FullRowRankMinors::cyclic(2, 3).unwrap();
@@ -82,6 +86,11 @@ fn hot_paths_allocate_nothing() {
             sink += position_task.position(&panda, &data).unwrap()[2];
             sink += custom.jacobian(&panda, &data).unwrap()[(0, 0)];
             sink += custom.bias_acceleration(&panda, &data).unwrap()[1];
+            sink += pointing_task.jacobian(&panda, &data).unwrap()[(4, 0)];
+            sink += pointing_task.bias_acceleration(&panda, &data).unwrap()[4];
+            sink += pointing_task.velocity(&panda, &data).unwrap()[3];
+            sink += pointing_task.pose_error(&panda, &data, &target).unwrap()[4];
+            sink += pointing_task.position(&panda, &data).unwrap()[3];
             let jq = planar_task.jacobian(&planar, &planar_data).unwrap();
             sink += planar3_paper_minors(jq).unwrap()[2];
             sink += determinant(jq.subcols(0, 2)).unwrap();
