@@ -22,7 +22,7 @@ use rbd_dense::products::{dot, mul_add_into, norm};
 use crate::error::{ParameterError, ResolveError, check_matrix, check_vector};
 use crate::pinv::{Pinv, PinvSettings};
 use crate::strategy::{NormFallback, Strategy};
-use crate::switching::{Hysteresis, normalised_index, predictive_weight};
+use crate::switching::{Hysteresis, add_weighted, switching_weight};
 use crate::weighted::{Weight, WeightedPinv};
 
 /// The quantities of one instant (sizes n joints, m task rows). Borrowed, never copied.
@@ -301,36 +301,28 @@ impl Resolver {
                 self.add_homogeneous();
                 true
             }
-            Strategy::StabilitySwitching => {
-                // Eq. 20: add θ̈_h unless Eq. 16 holds (θ̇_h·θ̈_h > 0)
-                if stability_index <= 0.0 {
-                    self.add_homogeneous();
-                    true
-                } else {
-                    self.qdd.copy_from_slice(&self.qdd_m);
-                    false
-                }
-            }
-            Strategy::HysteresisSwitching { band, dwell } => {
-                let c = normalised_index(stability_index, norm(&self.qd_h), norm(&self.qdd_h));
-                if self.hysteresis.decide(stability_index, c, band, dwell) {
-                    self.add_homogeneous();
-                    true
-                } else {
-                    self.qdd.copy_from_slice(&self.qdd_m);
-                    false
-                }
-            }
-            Strategy::BlendedSwitching { horizon } => {
-                let w = predictive_weight(stability_index, norm(&self.qdd_h), horizon);
-                for ((q, a), b) in self.qdd.iter_mut().zip(&self.qdd_m).zip(&self.qdd_h) {
-                    *q = a + w * b;
-                }
+            Strategy::StabilitySwitching
+            | Strategy::HysteresisSwitching { .. }
+            | Strategy::BlendedSwitching { .. } => {
+                let w = switching_weight(
+                    strategy,
+                    stability_index,
+                    &self.qd_h,
+                    &self.qdd_h,
+                    &mut self.hysteresis,
+                )
+                .expect("a switching strategy");
+                add_weighted(&mut self.qdd, &self.qdd_m, &self.qdd_h, w);
                 self.homogeneous_weight = w;
                 w > 0.0
             }
         };
-        if !matches!(strategy, Strategy::BlendedSwitching { .. }) {
+        if !matches!(
+            strategy,
+            Strategy::StabilitySwitching
+                | Strategy::HysteresisSwitching { .. }
+                | Strategy::BlendedSwitching { .. }
+        ) {
             self.homogeneous_weight = if applied { 1.0 } else { 0.0 };
         }
         let diagnostics = Diagnostics {

@@ -16,6 +16,8 @@
 //! Both are pure decisions on numbers the [`crate::Resolver`] already has (s, ‖θ̇_h‖, ‖θ̈_h‖);
 //! the hysteresis keeps one branch and one counter between calls, nothing else.
 
+use rbd_dense::products::norm;
+
 /// The stability index normalised to the cosine of the angle between `θ̇_h` and `θ̈_h`,
 /// `c = s / (‖θ̇_h‖ ‖θ̈_h‖)` in [−1, 1]; 0 when the index is 0 (at rest, or within round-off,
 /// see [`crate::Diagnostics::stability_index`]) or either norm is 0.
@@ -97,6 +99,42 @@ impl Hysteresis {
         }
         self.on = Some(next);
         next
+    }
+}
+
+/// The factor on `θ̈_h` that the stability-switching family applies at this call: 1 or 0 for
+/// `stability-switching` (Eq. 20) and `hysteresis-switching` ([`Hysteresis`]), w in [0, 1] for
+/// `blended-switching` ([`predictive_weight`]); `None` for every other strategy. One decision for
+/// the dense and the operator resolver. `qd_h` is `θ̇_h = P q̇`, `qdd_h` is `θ̈_h = −P M⁻¹N`.
+pub(crate) fn switching_weight(
+    strategy: crate::Strategy,
+    index: f64,
+    qd_h: &[f64],
+    qdd_h: &[f64],
+    hysteresis: &mut Hysteresis,
+) -> Option<f64> {
+    use crate::Strategy;
+    let on_off = |on: bool| if on { 1.0 } else { 0.0 };
+    Some(match strategy {
+        // Eq. 20: add θ̈_h unless Eq. 16 holds (θ̇_h·θ̈_h > 0)
+        Strategy::StabilitySwitching => on_off(index <= 0.0),
+        Strategy::HysteresisSwitching { band, dwell } => {
+            let c = normalised_index(index, norm(qd_h), norm(qdd_h));
+            on_off(hysteresis.decide(index, c, band, dwell))
+        }
+        Strategy::BlendedSwitching { horizon } => predictive_weight(index, norm(qdd_h), horizon),
+        _ => return None,
+    })
+}
+
+/// `qdd = qdd_m + w qdd_h` (`qdd = qdd_m` exactly when w = 0).
+pub(crate) fn add_weighted(qdd: &mut [f64], qdd_m: &[f64], qdd_h: &[f64], w: f64) {
+    if w == 0.0 {
+        qdd.copy_from_slice(qdd_m);
+        return;
+    }
+    for ((q, a), b) in qdd.iter_mut().zip(qdd_m).zip(qdd_h) {
+        *q = a + w * b;
     }
 }
 

@@ -13,7 +13,7 @@ use crate::simulate::{Prepared, RunResult};
 type Result<T> = std::result::Result<T, String>;
 
 /// Eight colours that stay apart on white (one per method of the paper's comparison).
-const COLORS: [RGBColor; 8] = [
+pub(crate) const COLORS: [RGBColor; 8] = [
     RGBColor(230, 25, 75),
     RGBColor(60, 180, 75),
     RGBColor(255, 180, 0),

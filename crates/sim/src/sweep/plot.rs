@@ -11,6 +11,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use crate::plot::COLORS;
 use crate::sweep::spec::{Q0Draw, Spec};
 use crate::sweep::summary::{SweepSummary, floats, quantile, simulated, strings};
 use crate::sweep::table::Table;
@@ -27,17 +28,6 @@ const STATUS: [(&str, RGBColor); 4] = [
     ("limit-reached", RGBColor(255, 180, 0)),
     ("diverged", RGBColor(230, 25, 75)),
     ("failed", RGBColor(128, 128, 128)),
-];
-
-const LINES: [RGBColor; 8] = [
-    RGBColor(230, 25, 75),
-    RGBColor(60, 180, 75),
-    RGBColor(255, 180, 0),
-    RGBColor(0, 130, 200),
-    RGBColor(245, 130, 48),
-    RGBColor(145, 30, 180),
-    RGBColor(70, 200, 220),
-    RGBColor(240, 50, 230),
 ];
 
 /// Writes every figure that applies into `out`.
@@ -181,7 +171,7 @@ fn cdf_figure(spec: &Spec, table: &Table, path: &Path) -> Result<()> {
         if v.is_empty() {
             continue;
         }
-        let color = LINES[k % LINES.len()];
+        let color = COLORS[k % COLORS.len()];
         let n = v.len() as f64;
         let points = v
             .iter()
