@@ -24,6 +24,13 @@ pub(crate) struct Arg<'a, 'py> {
     pub(crate) width: usize,
 }
 
+impl<'a, 'py> Arg<'a, 'py> {
+    /// Input `name` (for messages), `width` entries per state.
+    pub(crate) fn new(name: &'static str, value: &'a Bound<'py, PyAny>, width: usize) -> Self {
+        Self { name, value, width }
+    }
+}
+
 /// Most inputs a kernel takes (q, v and a or tau).
 pub(crate) const MAX_INPUTS: usize = 3;
 

@@ -181,18 +181,7 @@ impl Controller {
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let model = self.model.bind(py).get();
-        let args = [
-            Arg {
-                name: "q",
-                value: q,
-                width: model.nq(),
-            },
-            Arg {
-                name: "v",
-                value: v,
-                width: model.nv(),
-            },
-        ];
+        let args = [Arg::new("q", q, model.nq()), Arg::new("v", v, model.nv())];
         let inputs = Inputs::read(&args)?;
         if inputs.batch.is_some() {
             return Err(PyValueError::new_err(

@@ -145,21 +145,9 @@ fn rnea<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let args = [
-        Arg {
-            name: "q",
-            value: q,
-            width: nq,
-        },
-        Arg {
-            name: "v",
-            value: v,
-            width: nv,
-        },
-        Arg {
-            name: "a",
-            value: a,
-            width: nv,
-        },
+        Arg::new("q", q, nq),
+        Arg::new("v", v, nv),
+        Arg::new("a", a, nv),
     ];
     Call {
         model,
@@ -189,18 +177,7 @@ fn nonlinear_effects<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [
-        Arg {
-            name: "q",
-            value: q,
-            width: nq,
-        },
-        Arg {
-            name: "v",
-            value: v,
-            width: nv,
-        },
-    ];
+    let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
     Call {
         model,
         data,
@@ -228,11 +205,7 @@ fn gravity_torque<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [Arg {
-        name: "q",
-        value: q,
-        width: nq,
-    }];
+    let args = [Arg::new("q", q, nq)];
     Call {
         model,
         data,
@@ -261,11 +234,7 @@ fn crba<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [Arg {
-        name: "q",
-        value: q,
-        width: nq,
-    }];
+    let args = [Arg::new("q", q, nq)];
     Call {
         model,
         data,
@@ -303,21 +272,9 @@ fn aba<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let args = [
-        Arg {
-            name: "q",
-            value: q,
-            width: nq,
-        },
-        Arg {
-            name: "v",
-            value: v,
-            width: nv,
-        },
-        Arg {
-            name: "tau",
-            value: tau,
-            width: nv,
-        },
+        Arg::new("q", q, nq),
+        Arg::new("v", v, nv),
+        Arg::new("tau", tau, nv),
     ];
     Call {
         model,
@@ -348,18 +305,7 @@ fn coriolis_matrix<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [
-        Arg {
-            name: "q",
-            value: q,
-            width: nq,
-        },
-        Arg {
-            name: "v",
-            value: v,
-            width: nv,
-        },
-    ];
+    let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
     Call {
         model,
         data,
@@ -391,18 +337,7 @@ fn kinetic_energy<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [
-        Arg {
-            name: "q",
-            value: q,
-            width: nq,
-        },
-        Arg {
-            name: "v",
-            value: v,
-            width: nv,
-        },
-    ];
+    let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
     Call {
         model,
         data,
@@ -430,11 +365,7 @@ fn potential_energy<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, _) = sizes(model);
-    let args = [Arg {
-        name: "q",
-        value: q,
-        width: nq,
-    }];
+    let args = [Arg::new("q", q, nq)];
     Call {
         model,
         data,
@@ -466,11 +397,7 @@ fn frame_placement<'py>(
     let py = model.py();
     let (nq, _) = sizes(model);
     let frame = model.get().frame_index(frame)?;
-    let args = [Arg {
-        name: "q",
-        value: q,
-        width: nq,
-    }];
+    let args = [Arg::new("q", q, nq)];
     let both = Call {
         model,
         data,
@@ -536,11 +463,7 @@ fn frame_jacobian<'py>(
     let (nq, nv) = sizes(model);
     let frame = model.get().frame_index(frame)?;
     let reference = reference_frame(reference)?;
-    let args = [Arg {
-        name: "q",
-        value: q,
-        width: nq,
-    }];
+    let args = [Arg::new("q", q, nq)];
     Call {
         model,
         data,
@@ -579,18 +502,7 @@ fn frame_jdot_qdot<'py>(
     let (nq, nv) = sizes(model);
     let frame = model.get().frame_index(frame)?;
     let reference = reference_frame(reference)?;
-    let args = [
-        Arg {
-            name: "q",
-            value: q,
-            width: nq,
-        },
-        Arg {
-            name: "v",
-            value: v,
-            width: nv,
-        },
-    ];
+    let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
     Call {
         model,
         data,
