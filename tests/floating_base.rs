@@ -7,124 +7,17 @@
 
 mod common;
 
+use common::assert_close;
+use common::physics::{check_identities, step};
 use common::random_robot::floating_model_and_state;
-use common::{assert_close, mat_rows};
 use proptest::prelude::*;
 use rbd_core::{
-    ArticulatedSolver, Data, JointKind, LoadOptions, Model, ShiftedSolver, aba, cholesky,
-    coriolis_matrix, crba, difference, forward_dynamics_cholesky, forward_kinematics,
-    frame_placement, gravity_torque, integrate, kinetic_energy, nonlinear_effects,
-    potential_energy, rnea,
+    Data, JointKind, LoadOptions, Model, difference, forward_kinematics, frame_placement, rnea,
 };
 
 fn floating(file: &str) -> Model {
     let options = LoadOptions::default().with_floating_base(true);
     Model::from_urdf_file_with(common::robot_path(file), options).expect("robot loads")
-}
-
-fn step(model: &Model, q: &[f64], v: &[f64], h: f64) -> Vec<f64> {
-    let mut out = vec![0.0; model.nq()];
-    integrate(model, q, v, h, &mut out);
-    out
-}
-
-fn unit(n: usize, k: usize) -> Vec<f64> {
-    let mut e = vec![0.0; n];
-    e[k] = 1.0;
-    e
-}
-
-fn check_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
-    let n = model.nv();
-    assert_eq!(model.nq(), n + 1);
-    let mut data = Data::new(model);
-    let m = crba(model, &mut data, q).clone();
-    for i in 0..n {
-        for j in 0..n {
-            assert_eq!(m[(i, j)], m[(j, i)], "M symmetric at ({i}, {j})");
-        }
-    }
-    let mut l = faer::Mat::zeros(n, n);
-    cholesky::factor(m.as_ref(), &mut l).expect("M positive definite");
-
-    let nle = nonlinear_effects(model, &mut data, q, v).to_vec();
-    let tau = rnea(model, &mut data, q, v, a).to_vec();
-    let ma_n: Vec<f64> = (0..n)
-        .map(|i| (0..n).map(|j| m[(i, j)] * a[j]).sum::<f64>() + nle[i])
-        .collect();
-    assert_close("rnea = M a + N", &tau, &ma_n, 1e-10);
-    let ddq = aba(model, &mut data, q, v, &tau).expect("M SPD").to_vec();
-    assert_close("aba(rnea(a)) = a", &ddq, a, 1e-8);
-    let chol = forward_dynamics_cholesky(model, &mut data, q, v, &tau).expect("M SPD");
-    assert_close("aba = crba + cholesky", &ddq, chol, 1e-8);
-    // the O(n) products with M and M⁻¹ (the resolution's operator): the free flyer's 6×6
-    // pivot block and the rotors
-    let mut solver = ArticulatedSolver::new(model);
-    solver.factor(model, &mut data, q).expect("M SPD");
-    let mut ma = vec![0.0; n];
-    solver.apply(model, a, &mut ma);
-    let want: Vec<f64> = ma_n.iter().zip(&nle).map(|(x, y)| x - y).collect();
-    assert_close("articulated solver: M a", &ma, &want, 1e-10);
-    solver.solve_in_place(model, &mut ma);
-    assert_close("articulated solver: M⁻¹(M a) = a", &ma, a, 1e-8);
-    // (M² + μ²I)⁻¹x by the complex-shifted recursion (damped torque's weight)
-    let mu = 0.7;
-    let mut shifted = ShiftedSolver::new(model);
-    shifted.factor(model, &solver, mu);
-    let mut squared = faer::Mat::zeros(n, n);
-    for i in 0..n {
-        for j in 0..n {
-            squared[(i, j)] = (0..n).map(|k| m[(i, k)] * m[(k, j)]).sum::<f64>();
-        }
-        squared[(i, i)] += mu * mu;
-    }
-    let mut ls = faer::Mat::zeros(n, n);
-    cholesky::factor(squared.as_ref(), &mut ls).expect("M² + μ²I positive definite");
-    let mut want = a.to_vec();
-    cholesky::solve_in_place(&ls, &mut want);
-    let mut got = a.to_vec();
-    shifted.solve_squared_in_place(model, &mut got);
-    assert_close("shifted solver: (M² + μ²I)⁻¹ a", &got, &want, 1e-8);
-
-    let g = gravity_torque(model, &mut data, q).to_vec();
-    let c = coriolis_matrix(model, &mut data, q, v).clone();
-    let cv_g: Vec<f64> = (0..n)
-        .map(|i| (0..n).map(|j| c[(i, j)] * v[j]).sum::<f64>() + g[i])
-        .collect();
-    assert_close("C v + g = N", &cv_g, &nle, 1e-10);
-
-    // Ṁ − 2C skew, Ṁ by a central difference along the manifold curve q ⊕ t v
-    let h = 1e-6;
-    let m_plus = crba(model, &mut data, &step(model, q, v, h)).clone();
-    let m_minus = crba(model, &mut data, &step(model, q, v, -h)).clone();
-    let mut skew_sum = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            let mdot = |i: usize, j: usize| (m_plus[(i, j)] - m_minus[(i, j)]) / (2.0 * h);
-            skew_sum.push(mdot(i, j) - 2.0 * c[(i, j)] + mdot(j, i) - 2.0 * c[(j, i)]);
-        }
-    }
-    let c_norm = mat_rows(c.as_ref())
-        .iter()
-        .fold(1.0f64, |a, x| a.max(x.abs()));
-    assert_close("Ṁ − 2C skew", &skew_sum, &vec![0.0; n * n], 1e-6 * c_norm);
-
-    let vmv: f64 = (0..n)
-        .map(|i| (0..n).map(|j| v[i] * m[(i, j)] * v[j]).sum::<f64>())
-        .sum();
-    let ke = kinetic_energy(model, &mut data, q, v);
-    assert_close("kinetic energy", &[ke], &[0.5 * vmv], 1e-10);
-
-    // g = ∂V/∂q on the manifold: the derivative of V along q ⊕ h e_k
-    let grad: Vec<f64> = (0..n)
-        .map(|k| {
-            let e = unit(n, k);
-            (potential_energy(model, &mut data, &step(model, q, &e, h))
-                - potential_energy(model, &mut data, &step(model, q, &e, -h)))
-                / (2.0 * h)
-        })
-        .collect();
-    assert_close("g = dV/dq", &g, &grad, 1e-6);
 }
 
 proptest! {

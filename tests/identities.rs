@@ -5,100 +5,24 @@
 
 mod common;
 
+use common::assert_close;
 use common::random_robot::model_and_state;
-use common::{assert_close, mat_rows};
 use proptest::prelude::*;
 use rbd_core::{
-    Data, Model, aba, cholesky, coriolis_matrix, crba, forward_dynamics_cholesky,
-    forward_kinematics_acceleration, forward_kinematics_velocity, gravity_torque, kinetic_energy,
-    nonlinear_effects, potential_energy, rnea,
+    Data, Model, aba, crba, forward_kinematics_acceleration, forward_kinematics_velocity, rnea,
 };
 
 fn mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> faer::Mat<f64> {
     crba(model, data, q).clone()
 }
 
+/// The identities of [`common::physics::check_identities`], and FK accelerations as the time
+/// derivative of the body velocities.
 fn check_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
+    common::physics::check_identities(model, q, v, a);
     let n = model.nv();
     let mut data = Data::new(model);
-    let m = mass_matrix(model, &mut data, q);
-
-    // M symmetric (exactly: the CRBA writes both triangles from one value) and positive definite
-    for i in 0..n {
-        for j in 0..n {
-            assert_eq!(m[(i, j)], m[(j, i)], "M symmetric at ({i}, {j})");
-        }
-    }
-    let mut l = faer::Mat::zeros(n, n);
-    cholesky::factor(m.as_ref(), &mut l).expect("M positive definite");
-
-    // RNEA = M a + N
-    let nle = nonlinear_effects(model, &mut data, q, v).to_vec();
-    let tau = rnea(model, &mut data, q, v, a).to_vec();
-    let ma_n: Vec<f64> = (0..n)
-        .map(|i| (0..n).map(|j| m[(i, j)] * a[j]).sum::<f64>() + nle[i])
-        .collect();
-    assert_close("rnea = M a + N", &tau, &ma_n, 1e-11);
-
-    // ABA ∘ RNEA = id, and ABA = CRBA + Cholesky
-    assert_close(
-        "aba(rnea(a)) = a",
-        aba(model, &mut data, q, v, &tau).expect("M is SPD"),
-        a,
-        1e-9,
-    );
-    let ddq = aba(model, &mut data, q, v, &tau)
-        .expect("M is SPD")
-        .to_vec();
-    let chol = forward_dynamics_cholesky(model, &mut data, q, v, &tau).expect("M SPD");
-    assert_close("aba = crba + cholesky", &ddq, chol, 1e-9);
-
-    // C q̇ + g = N
-    let g = gravity_torque(model, &mut data, q).to_vec();
-    let c = coriolis_matrix(model, &mut data, q, v).clone();
-    let cv_g: Vec<f64> = (0..n)
-        .map(|i| (0..n).map(|j| c[(i, j)] * v[j]).sum::<f64>() + g[i])
-        .collect();
-    assert_close("C v + g = N", &cv_g, &nle, 1e-11);
-
-    // Ṁ − 2C skew-symmetric, Ṁ by a central difference along v
     let h = 1e-6;
-    let shifted = |s: f64| -> Vec<f64> { q.iter().zip(v).map(|(q, v)| q + s * v).collect() };
-    let m_plus = mass_matrix(model, &mut data, &shifted(h));
-    let m_minus = mass_matrix(model, &mut data, &shifted(-h));
-    let mut skew_sum = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            let mdot = |i: usize, j: usize| (m_plus[(i, j)] - m_minus[(i, j)]) / (2.0 * h);
-            let s_ij = mdot(i, j) - 2.0 * c[(i, j)];
-            let s_ji = mdot(j, i) - 2.0 * c[(j, i)];
-            skew_sum.push(s_ij + s_ji);
-        }
-    }
-    let scale: Vec<f64> = mat_rows(c.as_ref());
-    let c_norm = scale.iter().fold(1.0f64, |a, x| a.max(x.abs()));
-    let zeros = vec![0.0; n * n];
-    assert_close("Ṁ − 2C skew", &skew_sum, &zeros, 1e-6 * c_norm);
-
-    // kinetic energy = ½ q̇ᵀ M q̇
-    let vmv: f64 = (0..n)
-        .map(|i| (0..n).map(|j| v[i] * m[(i, j)] * v[j]).sum::<f64>())
-        .sum();
-    let ke = kinetic_energy(model, &mut data, q, v);
-    assert_close("kinetic energy", &[ke], &[0.5 * vmv], 1e-11);
-
-    // g(q) = ∂V/∂q by central differences
-    let grad: Vec<f64> = (0..n)
-        .map(|k| {
-            let mut qp = q.to_vec();
-            let mut qm = q.to_vec();
-            qp[k] += h;
-            qm[k] -= h;
-            (potential_energy(model, &mut data, &qp) - potential_energy(model, &mut data, &qm))
-                / (2.0 * h)
-        })
-        .collect();
-    assert_close("g = dV/dq", &g, &grad, 1e-6);
 
     // FK accelerations are the time derivative of the body velocities (body frames) along
     // q(t) = q + t v + ½ t² a, by a central difference

@@ -5,6 +5,7 @@
 
 pub mod identities;
 pub mod oracle;
+pub mod physics;
 
 pub use rbd_test_support::compare::{assert_close, mat_rows, max_abs_diff, nested};
 pub use rbd_test_support::fixtures::{
