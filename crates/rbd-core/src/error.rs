@@ -434,7 +434,7 @@ pub enum DynamicsError {
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum StateError {
     /// Wrong number of entries.
-    #[error("{what}: expected {expected} values (one per joint), found {found}")]
+    #[error("{what}: expected {expected} values (nv: one per degree of freedom), found {found}")]
     Length {
         /// Which vector (`q`, `v`, `a`, `tau`, …).
         what: String,

@@ -136,7 +136,7 @@ fn scenario_errors_name_the_key_at_fault() {
         (
             "\"q0_deg\"",
             "\"v0\": [1, 2], \"q0_deg\"",
-            "`v0`: expected 3 values (one per joint), found 2",
+            "`v0`: expected 3 values (nv: one per degree of freedom), found 2",
         ),
         (
             "[2, -1]",
@@ -184,8 +184,8 @@ fn flag_errors_name_the_flag() {
         (with(&["--q", "0,0,0", "--gravity", "0,x,0"]), "error: --gravity: `x` is not a finite number".into()),
         (with(&["--q", "0,0,0", "--gravity", "0,0"]), "error: --gravity: expected 3 values gx,gy,gz, found 2".into()),
         (with(&["--q", "0,nan,0"]), "error: --q: `nan` is not a finite number".into()),
-        (with(&["--q", "0,0,0", "--v", "1,2,3,4"]), "error: --v: expected 3 values (one per joint), found 4".into()),
-        (with(&["--q", "0,0,0", "--tau", "1"]), "error: --tau: expected 3 values (one per joint), found 1".into()),
+        (with(&["--q", "0,0,0", "--v", "1,2,3,4"]), "error: --v: expected 3 values (nv: one per degree of freedom), found 4".into()),
+        (with(&["--q", "0,0,0", "--tau", "1"]), "error: --tau: expected 3 values (nv: one per degree of freedom), found 1".into()),
         (with(&["--q", "0,0,0", "--frame", "hand"]), "error: robots/planar3.urdf: --frame: no link named 'hand'".into()),
         (with(&[]), "error: eval needs --q (or --states FILE)".into()),
         (with(&["--states", empty]), format!("error: {empty}: no states to evaluate (the array is empty)")),
