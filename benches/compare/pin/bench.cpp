@@ -1,5 +1,9 @@
 // Pinocchio C++ micro-benchmark (median ns/call) + cross-check against fixtures/<robot>.json.
-// Usage: bench <label> <out.json> fixtures/<robot>.json...   (env BENCH_ITERS, default 100000)
+// Usage: bench [--floating-base] <label> <out.json> fixtures/<robot>.json...
+//        (env BENCH_ITERS, default 100000)
+// A fixture's URDF is read from ../urdf/ beside it, or with --floating-base from urdf/ beside it
+// (tests/fixtures/<robot>_floating.json and tests/fixtures/urdf/) and built on a
+// JointModelFreeFlyer, its states drawn with a unit quaternion.
 // Adapted for rbd's benches/compare from the project's Pinocchio recipe: adds `dJv_frame`
 // (J̇q̇ as the classical frame acceleration at a = 0, the quantity rbd's `jdot_qdot` returns)
 // next to `dJ_frame` (the full 6 x n J̇ matrix). Everything else is unchanged.
@@ -124,7 +128,12 @@ template <class F> std::vector<double> time_ns(const std::vector<State> &S, F &&
 }
 
 int main(int argc, char **argv) {
-  if (argc < 4) { std::cerr << "usage: bench <label> <out.json> <fixture.json>...\n"; return 2; }
+  const bool floating = argc > 1 && std::string(argv[1]) == "--floating-base";
+  if (floating) { --argc; ++argv; }
+  if (argc < 4) {
+    std::cerr << "usage: bench [--floating-base] <label> <out.json> <fixture.json>...\n";
+    return 2;
+  }
   if (const char *e = std::getenv("BENCH_ITERS")) ITERS = std::atoi(e);
   const std::vector<std::string> algs = {"fk_pos", "rnea", "crba", "nle", "gravity", "aba",
                                          "jac_frame", "dJ_frame", "dJv_frame", "pinv_svd", "ctrl_step"};
@@ -142,11 +151,15 @@ int main(int argc, char **argv) {
     std::string path(argv[ai]);
     std::string dir = path.substr(0, path.find_last_of('/') + 1);
     pin::Model m;
-    pin::urdf::buildModel(dir + "../urdf/" + std::string(fx.at("urdf").as_string()), m);
+    const std::string urdf = std::string(fx.at("urdf").as_string());
+    if (floating)
+      pin::urdf::buildModel(dir + "urdf/" + urdf, pin::JointModelFreeFlyer(), m);
+    else
+      pin::urdf::buildModel(dir + "../urdf/" + urdf, m);
     m.gravity.linear(vec(fx.at("gravity")));
     const std::string name(fx.at("robot").as_string()), frame(fx.at("ee_frame").as_string());
     const pin::FrameIndex fid = m.getFrameId(frame);
-    const int nv = m.nv, rows = nv < 6 ? 2 : 6;  // planar3: 2 x n (x, y) task Jacobian
+    const int nq = m.nq, nv = m.nv, rows = nv < 6 ? 2 : 6;  // planar3: 2 x n (x, y) task Jacobian
     const double err = check(m, fid, fx);
     ok = ok && err < 1e-9;
 
@@ -154,11 +167,19 @@ int main(int argc, char **argv) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::vector<State> S(NSTATES);
     for (auto &s : S) {
-      s.q.resize(nv); s.v.resize(nv); s.a.resize(nv); s.tau.resize(nv);
-      for (int i = 0; i < nv; ++i) {
+      s.q.resize(nq); s.v.resize(nv); s.a.resize(nv); s.tau.resize(nv);
+      for (int i = 0; i < nq; ++i) {
         double lo = m.lowerPositionLimit[i], hi = m.upperPositionLimit[i];
         if (!(std::abs(lo) < 1e10 && std::abs(hi) < 1e10)) { lo = -M_PI; hi = M_PI; }
         s.q[i] = lo + (hi - lo) * u(rng);
+      }
+      if (floating) {  // the free flyer: position in [-1, 1]^3, a unit quaternion
+        for (int i = 0; i < 3; ++i) s.q[i] = -1 + 2 * u(rng);
+        Eigen::Vector4d quat;
+        for (int i = 0; i < 4; ++i) quat[i] = -1 + 2 * u(rng);
+        s.q.segment<4>(3) = quat.normalized();
+      }
+      for (int i = 0; i < nv; ++i) {
         s.v[i] = -2 + 4 * u(rng); s.a[i] = -2 + 4 * u(rng); s.tau[i] = -10 + 20 * u(rng);
       }
     }
