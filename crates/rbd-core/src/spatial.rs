@@ -135,6 +135,86 @@ impl Pose {
     }
 }
 
+/// The vector-space part of a spatial vector type with `linear` and `angular` parts: `ZERO`,
+/// `new`, `scale`, the `[linear; angular]` 6-vector conversions, `+`, `-` and `+=`.
+macro_rules! spatial_vector {
+    ($name:ident, $what:literal) => {
+        impl $name {
+            #[doc = concat!("The zero ", $what, ".")]
+            pub const ZERO: $name = $name {
+                linear: Vector3::new(0.0, 0.0, 0.0),
+                angular: Vector3::new(0.0, 0.0, 0.0),
+            };
+
+            #[doc = concat!("A ", $what, " from its linear and angular parts.")]
+            pub fn new(linear: Vector3<f64>, angular: Vector3<f64>) -> Self {
+                Self { linear, angular }
+            }
+
+            /// `self * s` for a scalar `s`.
+            #[inline]
+            pub fn scale(&self, s: f64) -> $name {
+                $name {
+                    linear: self.linear * s,
+                    angular: self.angular * s,
+                }
+            }
+
+            /// `[linear; angular]` as a 6-vector.
+            #[inline]
+            pub fn to_vector6(&self) -> Vector6<f64> {
+                Vector6::new(
+                    self.linear.x,
+                    self.linear.y,
+                    self.linear.z,
+                    self.angular.x,
+                    self.angular.y,
+                    self.angular.z,
+                )
+            }
+
+            /// From a `[linear; angular]` 6-vector.
+            #[inline]
+            pub fn from_vector6(v: &Vector6<f64>) -> $name {
+                $name {
+                    linear: v.fixed_rows::<3>(0).into_owned(),
+                    angular: v.fixed_rows::<3>(3).into_owned(),
+                }
+            }
+        }
+
+        impl std::ops::Add for $name {
+            type Output = $name;
+            #[inline]
+            fn add(self, o: $name) -> $name {
+                $name {
+                    linear: self.linear + o.linear,
+                    angular: self.angular + o.angular,
+                }
+            }
+        }
+
+        impl std::ops::Sub for $name {
+            type Output = $name;
+            #[inline]
+            fn sub(self, o: $name) -> $name {
+                $name {
+                    linear: self.linear - o.linear,
+                    angular: self.angular - o.angular,
+                }
+            }
+        }
+
+        impl std::ops::AddAssign for $name {
+            #[inline]
+            fn add_assign(&mut self, o: $name) {
+                self.linear += o.linear;
+                self.angular += o.angular;
+            }
+        }
+    };
+}
+
 /// Spatial motion vector: `linear` (m/s or m/s², velocity of the point at the frame origin) and
 /// `angular` (rad/s or rad/s²).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -145,18 +225,9 @@ pub struct Motion {
     pub angular: Vector3<f64>,
 }
 
+spatial_vector!(Motion, "motion");
+
 impl Motion {
-    /// The zero motion.
-    pub const ZERO: Motion = Motion {
-        linear: Vector3::new(0.0, 0.0, 0.0),
-        angular: Vector3::new(0.0, 0.0, 0.0),
-    };
-
-    /// A motion from its linear and angular parts.
-    pub fn new(linear: Vector3<f64>, angular: Vector3<f64>) -> Self {
-        Self { linear, angular }
-    }
-
     /// Motion cross product `self ×ₘ m` (the derivative of `m` moving with velocity `self`).
     #[inline]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
@@ -181,37 +252,6 @@ impl Motion {
         self.linear.dot(&f.linear) + self.angular.dot(&f.angular)
     }
 
-    /// `self * s` for a scalar `s`.
-    #[inline]
-    pub fn scale(&self, s: f64) -> Motion {
-        Motion {
-            linear: self.linear * s,
-            angular: self.angular * s,
-        }
-    }
-
-    /// `[linear; angular]` as a 6-vector.
-    #[inline]
-    pub fn to_vector6(&self) -> Vector6<f64> {
-        Vector6::new(
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-        )
-    }
-
-    /// From a `[linear; angular]` 6-vector.
-    #[inline]
-    pub fn from_vector6(v: &Vector6<f64>) -> Motion {
-        Motion {
-            linear: v.fixed_rows::<3>(0).into_owned(),
-            angular: v.fixed_rows::<3>(3).into_owned(),
-        }
-    }
-
     /// `[linear; angular]` as an array.
     pub fn to_array(&self) -> [f64; 6] {
         [
@@ -225,36 +265,6 @@ impl Motion {
     }
 }
 
-impl std::ops::Add for Motion {
-    type Output = Motion;
-    #[inline]
-    fn add(self, o: Motion) -> Motion {
-        Motion {
-            linear: self.linear + o.linear,
-            angular: self.angular + o.angular,
-        }
-    }
-}
-
-impl std::ops::Sub for Motion {
-    type Output = Motion;
-    #[inline]
-    fn sub(self, o: Motion) -> Motion {
-        Motion {
-            linear: self.linear - o.linear,
-            angular: self.angular - o.angular,
-        }
-    }
-}
-
-impl std::ops::AddAssign for Motion {
-    #[inline]
-    fn add_assign(&mut self, o: Motion) {
-        self.linear += o.linear;
-        self.angular += o.angular;
-    }
-}
-
 /// Spatial force vector (wrench): `linear` force in N and `angular` moment about the frame
 /// origin in N·m.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -265,79 +275,7 @@ pub struct Force {
     pub angular: Vector3<f64>,
 }
 
-impl Force {
-    /// The zero force.
-    pub const ZERO: Force = Force {
-        linear: Vector3::new(0.0, 0.0, 0.0),
-        angular: Vector3::new(0.0, 0.0, 0.0),
-    };
-
-    /// A force from its linear and angular parts.
-    pub fn new(linear: Vector3<f64>, angular: Vector3<f64>) -> Self {
-        Self { linear, angular }
-    }
-
-    /// `[linear; angular]` as a 6-vector.
-    #[inline]
-    pub fn to_vector6(&self) -> Vector6<f64> {
-        Vector6::new(
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-        )
-    }
-
-    /// From a `[linear; angular]` 6-vector.
-    #[inline]
-    pub fn from_vector6(v: &Vector6<f64>) -> Force {
-        Force {
-            linear: v.fixed_rows::<3>(0).into_owned(),
-            angular: v.fixed_rows::<3>(3).into_owned(),
-        }
-    }
-
-    /// `self * s` for a scalar `s`.
-    #[inline]
-    pub fn scale(&self, s: f64) -> Force {
-        Force {
-            linear: self.linear * s,
-            angular: self.angular * s,
-        }
-    }
-}
-
-impl std::ops::Add for Force {
-    type Output = Force;
-    #[inline]
-    fn add(self, o: Force) -> Force {
-        Force {
-            linear: self.linear + o.linear,
-            angular: self.angular + o.angular,
-        }
-    }
-}
-
-impl std::ops::Sub for Force {
-    type Output = Force;
-    #[inline]
-    fn sub(self, o: Force) -> Force {
-        Force {
-            linear: self.linear - o.linear,
-            angular: self.angular - o.angular,
-        }
-    }
-}
-
-impl std::ops::AddAssign for Force {
-    #[inline]
-    fn add_assign(&mut self, o: Force) {
-        self.linear += o.linear;
-        self.angular += o.angular;
-    }
-}
+spatial_vector!(Force, "force");
 
 /// Spatial inertia of a rigid body in some frame: mass (kg), first moment `h = m c` (kg·m) and
 /// rotational inertia about the frame origin (kg·m²).
