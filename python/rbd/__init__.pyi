@@ -163,7 +163,8 @@ class Controller:
     def __new__(cls, model: Model, frame: str, task: str | Sequence[str],
                 strategy: str | Mapping[str, Any], kp: float | Sequence[float],
                 kv: float | Sequence[float], trajectory: Mapping[str, Any],
-                q0: _ArrayLike | None = None) -> Controller: ...
+                q0: _ArrayLike | None = None,
+                orientation: Mapping[str, Any] | None = None) -> Controller: ...
     @staticmethod
     def from_scenario(path: str | os.PathLike[str] | Mapping[str, Any],
                       method: str | Mapping[str, Any] | None = None) -> Controller: ...

@@ -55,18 +55,13 @@ impl Controller {
         };
         let task = scenario.build_task(engine).map_err(setup)?;
         task.check_pose_error().map_err(setup)?;
-        // the trajectory starts where the tip is at q₀; orientation rows hold its start pose
+        // the trajectory starts where the tip is at q₀; orientation rows hold its start
+        // orientation or follow the scenario's orientation path from it
         let mut data = rbd_core::Data::new(engine);
         rbd_core::forward_kinematics(engine, &mut data, &q0);
         let start_pose = rbd_core::frame_placement(engine, &data, task.frame());
-        let start = scenario
-            .task
-            .iter()
-            .filter(|r| !r.is_angular())
-            .map(|r| start_pose.translation[r.index()])
-            .collect();
         let trajectory =
-            scenario::trajectory(&scenario.trajectory, start).map_err(PyValueError::new_err)?;
+            scenario::trajectory(&scenario, &start_pose).map_err(PyValueError::new_err)?;
         let m = task.dim();
         let kp = (0..m).map(|k| scenario.kp.row(k)).collect();
         let kv = (0..m).map(|k| scenario.kv.row(k)).collect();
@@ -101,9 +96,11 @@ impl Controller {
     /// `{"type": "bang-bang-line", "acceleration": [2, -1], "duration": 2.8}` or
     /// `{"type": "quintic-line", "end": [...], "duration": T}`, over the task's position rows,
     /// starting where the frame is at `q0` (default zeros); orientation rows hold the start
-    /// orientation.
+    /// orientation, or follow `orientation`, a dict as the scenario key of that name (e.g.
+    /// `{"goal_rpy_deg": [0, 180, 0], "duration": 1.0}`: SLERP from the start orientation with
+    /// its ω and α fed forward).
     #[new]
-    #[pyo3(signature = (model, frame, task, strategy, kp, kv, trajectory, q0=None))]
+    #[pyo3(signature = (model, frame, task, strategy, kp, kv, trajectory, q0=None, orientation=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -115,6 +112,7 @@ impl Controller {
         kv: &Bound<'_, PyAny>,
         trajectory: &Bound<'_, PyAny>,
         q0: Option<&Bound<'_, PyAny>>,
+        orientation: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let mut spec = json!({
             "urdf": model.bind(py).get().name(),
@@ -126,6 +124,9 @@ impl Controller {
         });
         if let Some(q0) = q0 {
             spec["q0"] = scenario::to_json(q0)?;
+        }
+        if let Some(orientation) = orientation {
+            spec["orientation"] = scenario::to_json(orientation)?;
         }
         let scenario =
             Scenario::from_json(&spec.to_string(), std::path::Path::new("."), "controller")

@@ -8,7 +8,6 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rbd_jacobian::{FullRowRankMinors, MinorOrdering, TaskRow};
 use rbd_sim::Scenario;
-use rbd_sim::scenario::TrajectorySpec;
 use serde_json::Value;
 
 use crate::errors::ScenarioError;
@@ -88,13 +87,26 @@ pub(crate) fn load(
 /// A desired motion that threads can share.
 pub(crate) type SharedTrajectory = rbd_sim::trajectory::SharedTrajectory;
 
-/// The scenario's trajectory starting at `start` (the tip's position rows at q₀), as
+/// The scenario's trajectory starting at `start_pose` (the tip's world pose at q₀; the
+/// position rows from its translation) with the orientation path of `orientation`, as
 /// `rbd_sim::Prepared` builds it.
 pub(crate) fn trajectory(
-    spec: &TrajectorySpec,
-    start: Vec<f64>,
+    scenario: &Scenario,
+    start_pose: &rbd_core::Pose,
 ) -> Result<SharedTrajectory, String> {
-    rbd_sim::trajectory::from_spec(spec, start).map(|(trajectory, _)| trajectory)
+    let start = scenario
+        .task
+        .iter()
+        .filter(|r| !r.is_angular())
+        .map(|r| start_pose.translation[r.index()])
+        .collect();
+    let (trajectory, _) = rbd_sim::trajectory::from_spec(&scenario.trajectory, start)?;
+    rbd_sim::trajectory::with_orientation(
+        trajectory,
+        scenario.orientation.as_ref(),
+        &start_pose.rotation,
+        &scenario.task,
+    )
 }
 
 /// The minors `rbd-sim` records for an m-row task on n joints: the paper's cyclic order when

@@ -144,3 +144,25 @@ def test_simulate_equals_the_cli(tmp_path, method):
     table = np.array([[float(x) for x in line.split(",")] for line in lines])
     for k, name in enumerate(run.columns):
         assert np.array_equal(run.columns[name].astype(float), table[:, k]), name
+
+
+def test_controller_takes_an_orientation_path():
+    """The `orientation` argument is the scenario key: the controller built from arguments is
+    the one of scenarios/iiwa-pose-slerp.json, and its path changes the torque."""
+    path = SCENARIOS / "iiwa-pose-slerp.json"
+    spec = json.loads(path.read_text())
+    model = rbd.Model.from_urdf(str(ROBOTS / "iiwa.urdf"))
+    args = (model, spec["tip_frame"], spec["task"], "minimum-norm",
+            spec["gains"]["kp"], spec["gains"]["kv"], spec["trajectory"])
+    q0 = np.radians(spec["q0_deg"])
+    mine = rbd.Controller(*args, q0=q0, orientation=spec["orientation"])
+    held = rbd.Controller(*args, q0=q0)
+    theirs = rbd.Controller.from_scenario(path, "minimum-norm")
+    assert theirs.duration == 2.0
+    v = np.full(7, 0.1)
+    for t in (0.0, 0.5, 1.0, 1.5, 2.5):
+        assert np.array_equal(mine.torque(t, q0, v), theirs.torque(t, q0, v))
+    # the path moves at 0.5 s: the orientation rows' error and torque differ from holding
+    assert not np.allclose(mine.torque(0.5, q0, v), held.torque(0.5, q0, v), atol=1e-3)
+    with pytest.raises(ValueError, match="orientation.duration"):
+        rbd.Controller(*args, q0=q0, orientation={"goal_rpy_deg": [0, 180, 0]})

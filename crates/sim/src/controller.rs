@@ -4,7 +4,9 @@
 //!
 //! `ẍ_cmd = ẍ_d + K_v (ẋ_d − ẋ) + K_p (x_d − x)`, `r = ẍ_cmd − J̇q̇`, θ̈ from the strategy.
 //! Position rows track the trajectory; orientation rows (if any) hold the orientation the frame
-//! had at the start, their error being the rotation vector `log(R_target Rᵀ)`.
+//! had at the start, their error being the rotation vector `log(R_target Rᵀ)`, or, when the
+//! trajectory has an orientation path ([`Trajectory::sample_orientation`]), follow it:
+//! `ẍ_cmd = α_d + K_v (ω_d − ω) + K_p log(R_d Rᵀ)` on those rows (world axes).
 //! Every buffer is sized by [`ResolvedAcceleration::new`]; an evaluation allocates nothing.
 //!
 //! Two paths compute θ̈ and τ ([`ResolvePath`]): the dense one forms M (CRBA), its Cholesky
@@ -27,7 +29,7 @@ use rbd_resolve::{
 };
 
 use crate::articulated_inertia::ArticulatedInertia;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{OrientationSample, Trajectory};
 
 /// Joints from which [`ResolvePath::Auto`] takes the recursive path: measured with
 /// `rbd-sim bench --scaling` (see `docs/performance.md`), where the two paths of the
@@ -102,6 +104,10 @@ pub struct ResolvedAcceleration {
     target: Pose,
     /// For each position row of the task: (task row, world axis 0..3).
     position_rows: Vec<(usize, usize)>,
+    /// For each orientation row of the task: (task row, world axis 0..3).
+    angular_rows: Vec<(usize, usize)>,
+    /// The desired orientation of the last evaluation, when the trajectory has one.
+    orientation: OrientationSample,
     jacobian: Mat<f64>,
     bias: Vec<f64>,
     error: Vec<f64>,
@@ -133,6 +139,13 @@ impl ResolvedAcceleration {
             .filter(|(_, r)| !r.is_angular())
             .map(|(k, r)| (k, r.index()))
             .collect();
+        let angular_rows: Vec<(usize, usize)> = task
+            .rows()
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.is_angular())
+            .map(|(k, r)| (k, r.index() - 3))
+            .collect();
         let dim = position_rows.len();
         Self {
             strategy,
@@ -146,6 +159,8 @@ impl ResolvedAcceleration {
             kv,
             target: start_pose,
             position_rows,
+            angular_rows,
+            orientation: OrientationSample::default(),
             jacobian: Mat::zeros(m, n),
             bias: vec![0.0; m],
             error: vec![0.0; m],
@@ -178,6 +193,10 @@ impl ResolvedAcceleration {
         for (p, &(_, axis)) in self.position_rows.iter().enumerate() {
             self.target.translation[axis] = xd[p];
         }
+        let oriented = trajectory.sample_orientation(t, &mut self.orientation);
+        if oriented {
+            self.target.rotation = self.orientation.rotation;
+        }
         self.error
             .copy_from_slice(self.task.pose_error(model, data, &self.target)?);
         let velocity = self.task.velocity(model, data)?;
@@ -188,6 +207,16 @@ impl ResolvedAcceleration {
         }
         for (p, &(k, _)) in self.position_rows.iter().enumerate() {
             self.command[k] += ad[p] + self.kv[k] * vd[p];
+        }
+        if oriented {
+            // the orientation path's feed-forward α_d + K_v ω_d (world axes, as the rows)
+            let (omega, alpha) = (
+                &self.orientation.angular_velocity,
+                &self.orientation.angular_acceleration,
+            );
+            for &(k, axis) in &self.angular_rows {
+                self.command[k] += alpha[axis] + self.kv[k] * omega[axis];
+            }
         }
 
         // joint space: M (or its articulated-body factorisation), N, θ̈ and τ = Mθ̈ + N

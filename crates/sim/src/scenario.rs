@@ -10,6 +10,7 @@
 //!   "pointing": {"axis": [0, 0, 1], "direction": [0, 0, -1]},  // 2 more rows: tool axis (tip frame) along a world direction
 //!   "q0_deg": [180, -90, 0],                 // or "q0" in rad; "v0" (rad/s) defaults to rest
 //!   "trajectory": {"type": "bang-bang-line", "acceleration": [2, -1], "duration": 2.8},
+//!   "orientation": {"goal_rpy_deg": [180, 0, 90], "duration": 2}, // SLERP of the orientation rows
 //!   "gains": {"kp": 256, "kv": 32},          // a number (all rows) or one per task row
 //!   "step": 0.002,                           // s, RK4 step; default 0.002
 //!   "duration": 2.8,                         // s; default the trajectory's duration
@@ -31,11 +32,14 @@
 //! ```
 //!
 //! Trajectories run over the task's linear rows (their count is the trajectory's dimension);
-//! angular rows hold the start orientation. `bang-bang-line` takes `acceleration` (first half,
-//! m/s²) or `end` (m); `quintic-line` takes `end`. Both start where the tip frame is at q₀.
+//! angular rows hold the start orientation, or follow `orientation` (SLERP from the start
+//! orientation to `goal_rpy_deg` / `goal_quaternion` over `duration`, or through `waypoints`
+//! with one of `durations` each). `bang-bang-line` takes `acceleration` (first half, m/s²) or
+//! `end` (m); `quintic-line` takes `end`. Both start where the tip frame is at q₀.
 
 use std::path::{Path, PathBuf};
 
+use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion};
 use rbd_jacobian::TaskRow;
 use rbd_resolve::Strategy;
 use serde::{Deserialize, Serialize};
@@ -196,6 +200,7 @@ struct File {
     q0_deg: Option<Vec<f64>>,
     v0: Option<Vec<f64>>,
     trajectory: TrajectorySpec,
+    orientation: Option<OrientationFile>,
     gains: Gains,
     step: Option<f64>,
     duration: Option<f64>,
@@ -210,6 +215,179 @@ struct File {
     record_every: Option<u64>,
     control_period: Option<f64>,
     plant: Option<PlantFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OrientationFile {
+    goal_rpy_deg: Option<[f64; 3]>,
+    goal_quaternion: Option<[f64; 4]>,
+    duration: Option<f64>,
+    waypoints: Option<Vec<OrientationGoalFile>>,
+    durations: Option<Vec<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OrientationGoalFile {
+    rpy_deg: Option<[f64; 3]>,
+    quaternion: Option<[f64; 4]>,
+}
+
+/// An orientation path for the task's orientation rows (`orientation`): SLERP segments from
+/// the tip's orientation at q₀ through `goals`, segment k lasting `durations[k]` s
+/// ([`crate::trajectory::OrientationPath`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrientationSpec {
+    /// Goal orientations of the tip frame, `world_R_frame`.
+    pub goals: Vec<Matrix3<f64>>,
+    /// Duration of each segment, s (one per goal).
+    pub durations: Vec<f64>,
+    /// The key each goal came from (`orientation.goal_rpy_deg`, `orientation.waypoints[1]`).
+    pub keys: Vec<String>,
+}
+
+impl OrientationSpec {
+    /// The scenario key of goal `k`, in backquotes.
+    pub fn goal_key(&self, k: usize) -> String {
+        format!("`{}`", self.keys[k])
+    }
+
+    /// Duration of the whole path, s.
+    pub fn duration(&self) -> f64 {
+        self.durations.iter().sum()
+    }
+}
+
+/// A rotation from URDF roll-pitch-yaw in degrees (R = Rz(yaw) Ry(pitch) Rx(roll)) or a
+/// quaternion `[x, y, z, w]` (normalised); exactly one of them, the keys `rpy_name` and
+/// `quaternion_name` of the object `key`. Returns the rotation and the key it came from; the
+/// error names the key.
+fn rotation_of(
+    rpy_deg: Option<[f64; 3]>,
+    quaternion: Option<[f64; 4]>,
+    key: &str,
+    rpy_name: &str,
+    quaternion_name: &str,
+) -> Result<(Matrix3<f64>, String), String> {
+    match (rpy_deg, quaternion) {
+        (Some(rpy), None) => {
+            if rpy.iter().any(|x| !x.is_finite()) {
+                return Err(format!("`{key}.{rpy_name}`: every angle must be finite"));
+            }
+            let [r, p, y] = rpy.map(f64::to_radians);
+            Ok((
+                *Rotation3::from_euler_angles(r, p, y).matrix(),
+                format!("{key}.{rpy_name}"),
+            ))
+        }
+        (None, Some([x, y, z, w])) => {
+            let q = Quaternion::new(w, x, y, z);
+            let norm = q.norm();
+            if !(norm.is_finite() && norm > 1e-9) {
+                return Err(format!(
+                    "`{key}.{quaternion_name}`: expected a finite non-zero quaternion [x, y, z, w], \
+                     found {:?}",
+                    [x, y, z, w]
+                ));
+            }
+            let rotation = UnitQuaternion::from_quaternion(q).to_rotation_matrix();
+            Ok((*rotation.matrix(), format!("{key}.{quaternion_name}")))
+        }
+        _ => Err(format!(
+            "`{key}`: give exactly one of `{rpy_name}` (roll, pitch, yaw in degrees, world axes) \
+             or `{quaternion_name}` ([x, y, z, w])"
+        )),
+    }
+}
+
+/// `orientation` as the file gives it, checked; `task` the task rows.
+fn parse_orientation(f: OrientationFile, task: &[TaskRow]) -> Result<OrientationSpec, String> {
+    if !task.iter().any(|r| r.is_angular()) {
+        return Err(
+            "`orientation`: the task has no orientation row (rx, ry, rz) to follow it; use \
+             `task: \"pose\"` or add the rows"
+                .into(),
+        );
+    }
+    let positive = |key: &str, d: f64| {
+        if d.is_finite() && d > 0.0 {
+            Ok(d)
+        } else {
+            Err(format!(
+                "`{key}`: a segment must last a positive time (s), found {d}"
+            ))
+        }
+    };
+    let single = f.goal_rpy_deg.is_some() || f.goal_quaternion.is_some();
+    match (single, f.waypoints) {
+        (true, Some(_)) => Err(
+            "`orientation`: give either one goal (`goal_rpy_deg` or `goal_quaternion`, with \
+             `duration`) or `waypoints` (with `durations`), not both"
+                .into(),
+        ),
+        (true, None) => {
+            if f.durations.is_some() {
+                return Err(
+                    "`orientation.durations` goes with `waypoints`; one goal takes `duration`"
+                        .into(),
+                );
+            }
+            let (goal, key) = rotation_of(
+                f.goal_rpy_deg,
+                f.goal_quaternion,
+                "orientation",
+                "goal_rpy_deg",
+                "goal_quaternion",
+            )?;
+            let duration = f
+                .duration
+                .ok_or("`orientation.duration`: required with a goal (s)")?;
+            Ok(OrientationSpec {
+                goals: vec![goal],
+                durations: vec![positive("orientation.duration", duration)?],
+                keys: vec![key],
+            })
+        }
+        (false, Some(waypoints)) => {
+            if f.duration.is_some() {
+                return Err(
+                    "`orientation.duration` goes with one goal; `waypoints` take `durations`, \
+                     one per waypoint"
+                        .into(),
+                );
+            }
+            let durations = f.durations.unwrap_or_default();
+            if waypoints.is_empty() || waypoints.len() != durations.len() {
+                return Err(format!(
+                    "`orientation`: waypoints need one of `durations` per waypoint and at least \
+                     one waypoint ({} waypoints, {} durations)",
+                    waypoints.len(),
+                    durations.len()
+                ));
+            }
+            let mut spec = OrientationSpec {
+                goals: Vec::new(),
+                durations: Vec::new(),
+                keys: Vec::new(),
+            };
+            for (k, (w, d)) in waypoints.iter().zip(&durations).enumerate() {
+                let key = format!("orientation.waypoints[{k}]");
+                let (goal, _) =
+                    rotation_of(w.rpy_deg, w.quaternion, &key, "rpy_deg", "quaternion")?;
+                spec.goals.push(goal);
+                spec.durations
+                    .push(positive(&format!("orientation.durations[{k}]"), *d)?);
+                spec.keys.push(key);
+            }
+            Ok(spec)
+        }
+        (false, None) => Err(
+            "`orientation`: expected a goal (`goal_rpy_deg` or `goal_quaternion`, with \
+             `duration`) or `waypoints` with `durations`"
+                .into(),
+        ),
+    }
 }
 
 #[derive(Deserialize)]
@@ -311,6 +489,8 @@ pub struct Scenario {
     pub v0: Option<Vec<f64>>,
     /// The desired motion.
     pub trajectory: TrajectorySpec,
+    /// The orientation path of the orientation rows; `None`: they hold the start orientation.
+    pub orientation: Option<OrientationSpec>,
     /// Position gains K_p, one per task row, 1/s².
     pub kp: Gain,
     /// Velocity gains K_v, one per task row, 1/s.
@@ -462,6 +642,10 @@ impl Scenario {
             );
         }
         check_trajectory(&f.trajectory, linear_rows)?;
+        let orientation = f
+            .orientation
+            .map(|o| parse_orientation(o, &task))
+            .transpose()?;
         for (key, gain) in [("gains.kp", &f.gains.kp), ("gains.kv", &f.gains.kv)] {
             let values: &[f64] = match gain {
                 Gain::Scalar(g) => std::slice::from_ref(g),
@@ -485,7 +669,10 @@ impl Scenario {
                 "`step`: must be a positive number of seconds, found {step}"
             ));
         }
-        let duration = f.duration.unwrap_or(f.trajectory.duration());
+        let motion = orientation.as_ref().map_or(f.trajectory.duration(), |o| {
+            f.trajectory.duration().max(o.duration())
+        });
+        let duration = f.duration.unwrap_or(motion);
         if !(duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION) {
             return Err(format!(
                 "`duration`: must be in (0, {MAX_DURATION}] s, found {duration}"
@@ -604,6 +791,7 @@ impl Scenario {
             q0,
             v0: f.v0,
             trajectory: f.trajectory,
+            orientation,
             kp: f.gains.kp,
             kv: f.gains.kv,
             step,

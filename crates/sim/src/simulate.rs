@@ -77,7 +77,7 @@ pub struct Prepared {
     pub v0: Vec<f64>,
     /// World pose of the tip frame at q₀.
     pub start_pose: Pose,
-    /// Trajectory over the task's position rows.
+    /// Trajectory over the task's position rows, with the orientation path of `orientation`.
     pub trajectory: Box<dyn Trajectory>,
     /// Control steps of a run (`duration / control_period`; the RK4 steps when the control
     /// period is the step).
@@ -173,6 +173,13 @@ impl Prepared {
             .collect();
         let (trajectory, warning) =
             crate::trajectory::from_spec(&scenario.trajectory, start).map_err(setup)?;
+        let trajectory = crate::trajectory::with_orientation(
+            trajectory,
+            scenario.orientation.as_ref(),
+            &start_pose.rotation,
+            &scenario.task,
+        )
+        .map_err(setup)?;
         let trajectory: Box<dyn Trajectory> = trajectory;
         warnings.extend(warning);
         // a motion beyond f64 (a huge acceleration or end point) is refused, not run

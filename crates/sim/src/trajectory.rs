@@ -5,17 +5,26 @@
 //! (minimum jerk); [`Waypoints`] (minimum-jerk segments through points), [`Arc`] (circles and
 //! arcs) and [`Sampled`] (samples from a CSV file, quintic Hermite between them). After its
 //! duration a trajectory holds its end point at rest.
+//!
+//! The orientation rows of a task follow an [`OrientationPath`] (SLERP through goal
+//! orientations) when the trajectory carries one ([`Oriented`], built by [`with_orientation`]);
+//! otherwise they hold the start orientation ([`Trajectory::sample_orientation`] is `false`).
 
 mod arc;
 pub mod hermite;
 mod sampled;
+mod slerp;
 mod waypoints;
 
 pub use arc::Arc;
 pub use sampled::Sampled;
+pub use slerp::{HalfTurn, MAX_SEGMENT_ANGLE, OrientationPath, OrientationSample};
 pub use waypoints::Waypoints;
 
-use crate::scenario::TrajectorySpec;
+use nalgebra::Matrix3;
+use rbd_jacobian::TaskRow;
+
+use crate::scenario::{OrientationSpec, TrajectorySpec};
 
 /// A desired motion that threads can share.
 pub type SharedTrajectory = Box<dyn Trajectory + Send + Sync>;
@@ -78,6 +87,67 @@ pub fn from_spec(
     Ok((trajectory, None))
 }
 
+/// `trajectory` with the orientation path `spec` describes (`orientation` key) for the task
+/// `rows`, starting at the tip frame's rotation `start` (`world_R_frame` at q₀); `trajectory`
+/// itself without one. The error names the key: a goal the task's single orientation row
+/// cannot reach (not a turn about that row's world axis) or a segment of half a turn or more.
+pub fn with_orientation(
+    trajectory: SharedTrajectory,
+    spec: Option<&OrientationSpec>,
+    start: &Matrix3<f64>,
+    rows: &[TaskRow],
+) -> Result<SharedTrajectory, String> {
+    let Some(spec) = spec else {
+        return Ok(trajectory);
+    };
+    let path = OrientationPath::new(*start, &spec.goals, &spec.durations).map_err(|turn| {
+        format!(
+            "`orientation`: {} turns by {:.1}° from the {}, which is half a turn or \
+                 more and has no unique shortest rotation; add a waypoint between them",
+            spec.goal_key(turn.segment),
+            turn.angle.to_degrees(),
+            match turn.segment {
+                0 => "orientation of the tip at q0".to_owned(),
+                k => format!("previous goal {}", spec.goal_key(k - 1)),
+            }
+        )
+    })?;
+    let angular: Vec<usize> = rows
+        .iter()
+        .filter(|r| r.is_angular())
+        .map(|r| r.index() - 3)
+        .collect();
+    if let [axis] = angular[..] {
+        // one orientation row (a planar arm's rz): only turns about its world axis are reachable
+        for (k, phi) in path.turns().iter().enumerate() {
+            let off_axis = (0..3)
+                .filter(|&i| i != axis)
+                .map(|i| phi[i].abs())
+                .fold(0.0, f64::max);
+            if off_axis > 1e-6 {
+                return Err(format!(
+                    "`orientation`: {} is not a turn about the world {} axis from the {}, \
+                     the one orientation row of the task (`r{}`); the turn {:?} rad has \
+                     {off_axis:.3e} rad about other axes",
+                    spec.goal_key(k),
+                    ["x", "y", "z"][axis],
+                    if k == 0 {
+                        "orientation of the tip at q0".to_owned()
+                    } else {
+                        format!("previous goal {}", spec.goal_key(k - 1))
+                    },
+                    ["x", "y", "z"][axis],
+                    [phi.x, phi.y, phi.z],
+                ));
+            }
+        }
+    }
+    Ok(Box::new(Oriented {
+        position: trajectory,
+        orientation: path,
+    }))
+}
+
 /// A desired motion in task space: `dim()` coordinates (m or rad) over `[0, duration()]` s.
 pub trait Trajectory {
     /// Number of task coordinates.
@@ -86,6 +156,40 @@ pub trait Trajectory {
     fn duration(&self) -> f64;
     /// Desired position, velocity and acceleration at time `t` (s), each of length `dim()`.
     fn sample(&self, t: f64, position: &mut [f64], velocity: &mut [f64], acceleration: &mut [f64]);
+    /// Writes the desired orientation of the task frame at `t` (s) to `out` and returns `true`
+    /// when the trajectory has an orientation path; `false` (the default, `out` untouched)
+    /// when the orientation rows hold the start orientation.
+    fn sample_orientation(&self, _t: f64, _out: &mut OrientationSample) -> bool {
+        false
+    }
+}
+
+/// A position trajectory and an orientation path for the task's orientation rows, both from
+/// t = 0; it lasts as long as the longer of the two (the other holds its end at rest).
+pub struct Oriented {
+    /// The motion of the position rows.
+    pub position: SharedTrajectory,
+    /// The motion of the orientation rows.
+    pub orientation: OrientationPath,
+}
+
+impl Trajectory for Oriented {
+    fn dim(&self) -> usize {
+        self.position.dim()
+    }
+
+    fn duration(&self) -> f64 {
+        self.position.duration().max(self.orientation.duration())
+    }
+
+    fn sample(&self, t: f64, position: &mut [f64], velocity: &mut [f64], acceleration: &mut [f64]) {
+        self.position.sample(t, position, velocity, acceleration);
+    }
+
+    fn sample_orientation(&self, t: f64, out: &mut OrientationSample) -> bool {
+        self.orientation.sample(t, out);
+        true
+    }
 }
 
 /// A straight line from `start`, accelerating at `acceleration` for the first half of
@@ -212,6 +316,8 @@ impl Trajectory for QuinticLine {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
+    use rbd_jacobian::orientation_error;
 
     fn sample(t: &dyn Trajectory, at: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let n = t.dim();
@@ -380,6 +486,141 @@ mod tests {
             let e = Sampled::from_csv(bad, 1).unwrap_err();
             assert!(e.contains(why), "{e}");
         }
+    }
+
+    fn orientation(path: &OrientationPath, t: f64) -> OrientationSample {
+        let mut out = OrientationSample::default();
+        path.sample(t, &mut out);
+        out
+    }
+
+    /// ω_d = log(R(t+h) R(t−h)ᵀ) / 2h and α_d = (ω(t+h) − ω(t−h)) / 2h, at 400 times and at
+    /// the joins of the segments. At a join (and at both ends) the jerk steps from one
+    /// segment's to the next's (60 σ‴ / d³ per unit angle), so the central difference of ω is
+    /// off by at most `h · jerk` there: O(h), where a step in α would leave an O(1) error.
+    fn check_orientation_derivatives(path: &OrientationPath, joins: &[f64], kink: f64) {
+        let h = 1e-6;
+        let times = (0..=400)
+            .map(|k| path.duration() * k as f64 / 400.0)
+            .chain(joins.iter().copied());
+        for t in times {
+            let (p, m, c) = (
+                orientation(path, t + h),
+                orientation(path, t - h),
+                orientation(path, t),
+            );
+            let omega = orientation_error(&p.rotation, &m.rotation) / (2.0 * h);
+            let alpha = (p.angular_velocity - m.angular_velocity) / (2.0 * h);
+            assert!(
+                (omega - c.angular_velocity).norm() < 1e-8 * (1.0 + c.angular_velocity.norm()),
+                "ω at {t}: {omega} vs {}",
+                c.angular_velocity
+            );
+            assert!(
+                (alpha - c.angular_acceleration).norm()
+                    < 1e-6 * (1.0 + c.angular_acceleration.norm()) + h * kink,
+                "α at {t}: {alpha} vs {}",
+                c.angular_acceleration
+            );
+            // R_d stays a rotation
+            assert!((c.rotation * c.rotation.transpose() - Matrix3::identity()).norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn orientation_paths_have_their_derivatives_and_reach_their_goals() {
+        use nalgebra::Rotation3;
+        use rbd_jacobian::orientation_error;
+        let start = *Rotation3::from_euler_angles(0.3, -0.7, 2.0).matrix();
+        let goals = [
+            *Rotation3::from_euler_angles(0.0, std::f64::consts::PI, 0.0).matrix(),
+            *Rotation3::from_euler_angles(1.2, 0.4, -0.5).matrix(),
+            *Rotation3::from_euler_angles(-0.2, 0.1, 0.9).matrix(),
+        ];
+        let path = OrientationPath::new(start, &goals, &[0.8, 1.3, 0.5]).unwrap();
+        assert!((path.duration() - 2.6).abs() < 1e-15);
+        // the largest jerk step: 60 |φ| / d³ of the shortest, widest segment
+        let kink = path
+            .turns()
+            .iter()
+            .zip([0.8, 1.3, 0.5])
+            .map(|(phi, d): (&Vector3<f64>, f64)| 60.0 * phi.norm() / (d * d * d))
+            .fold(0.0, f64::max)
+            * 2.0;
+        check_orientation_derivatives(&path, &[0.8, 2.1, 0.8 - 1e-9, 2.1 + 1e-9], kink);
+        for (t, goal) in [
+            (0.0, start),
+            (0.8, goals[0]),
+            (2.1, goals[1]),
+            (2.6, goals[2]),
+        ] {
+            let s = orientation(&path, t);
+            assert!(
+                orientation_error(&goal, &s.rotation).norm() < 1e-14,
+                "goal at {t}"
+            );
+            assert!(s.angular_velocity.norm() < 1e-12, "rest at {t}");
+            assert!(s.angular_acceleration.norm() < 1e-9, "rest at {t}");
+        }
+        // mid-segment: ω_d is along the segment's fixed axis, the rotation between its ends
+        let axis = orientation_error(&goals[1], &goals[0]);
+        let w = orientation(&path, 1.1).angular_velocity;
+        assert!(w.cross(&axis).norm() < 1e-12 * w.norm() * axis.norm() && w.dot(&axis) > 0.0);
+        // held after the end and before the start
+        let after = orientation(&path, 5.0);
+        assert!(orientation_error(&goals[2], &after.rotation).norm() < 1e-14);
+        assert_eq!(after.angular_velocity, Vector3::zeros());
+        let before = orientation(&path, -1.0);
+        assert!(orientation_error(&start, &before.rotation).norm() < 1e-15);
+        // half a turn has no unique shortest rotation: refused, naming the segment
+        let yaw = |a: f64| *Rotation3::from_euler_angles(0.0, 0.0, a).matrix();
+        let e = OrientationPath::new(
+            Matrix3::identity(),
+            &[yaw(1.0), yaw(1.0 + std::f64::consts::PI)],
+            &[1.0; 2],
+        )
+        .unwrap_err();
+        assert_eq!(e.segment, 1);
+        assert!((e.angle - std::f64::consts::PI).abs() < 1e-9);
+    }
+
+    #[test]
+    fn oriented_trajectories_carry_both_motions() {
+        use nalgebra::Rotation3;
+        let line: SharedTrajectory = Box::new(QuinticLine::new(vec![0.0; 3], vec![1.0; 3], 1.0));
+        let goal = *Rotation3::from_euler_angles(0.0, 0.0, 0.5).matrix();
+        let spec = OrientationSpec {
+            goals: vec![goal],
+            durations: vec![2.0],
+            keys: vec!["orientation.goal_rpy_deg".into()],
+        };
+        let rows = [TaskRow::LinearX, TaskRow::LinearY, TaskRow::AngularZ];
+        let both = with_orientation(line, Some(&spec), &Matrix3::identity(), &rows).unwrap();
+        assert_eq!((both.dim(), both.duration()), (3, 2.0));
+        let mut out = OrientationSample::default();
+        assert!(both.sample_orientation(1.0, &mut out));
+        assert!((out.angular_velocity.z - 0.5 * 30.0 * 0.0625 / 2.0).abs() < 1e-15);
+        let (p, _, _) = sample(both.as_ref(), 1.0);
+        assert_eq!(p, vec![1.0; 3]);
+        // without the key, nothing changes; a single rz row cannot reach a tilt
+        let line: SharedTrajectory = Box::new(QuinticLine::new(vec![0.0; 3], vec![1.0; 3], 1.0));
+        assert!(
+            !with_orientation(line, None, &Matrix3::identity(), &rows)
+                .unwrap()
+                .sample_orientation(0.5, &mut out)
+        );
+        let tilt = OrientationSpec {
+            goals: vec![*Rotation3::from_euler_angles(0.1, 0.0, 0.5).matrix()],
+            ..spec
+        };
+        let line: SharedTrajectory = Box::new(QuinticLine::new(vec![0.0; 3], vec![1.0; 3], 1.0));
+        let e = with_orientation(line, Some(&tilt), &Matrix3::identity(), &rows)
+            .err()
+            .unwrap();
+        assert!(
+            e.contains("`orientation.goal_rpy_deg`") && e.contains("world z axis"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -129,3 +129,61 @@ fn a_controller_step_allocates_nothing() {
     }
     assert!(allocations() > 0, "the counter counts");
 }
+
+/// The same with an orientation path on the pose task: R_d, ω_d, α_d are sampled and fed
+/// forward without allocating.
+#[test]
+fn a_controller_step_with_an_orientation_path_allocates_nothing() {
+    use nalgebra::Rotation3;
+    use rbd_sim::trajectory::{OrientationPath, OrientationSample, Oriented};
+    let model = robot("iiwa.urdf");
+    let q = [0.1, 0.5, -0.2, -1.0, 0.3, 0.8, 0.1];
+    let v = [0.2, -0.1, 0.3, 0.1, -0.2, 0.1, 0.05];
+    for strategy in Strategy::all_default() {
+        let task = Task::full_pose(&model, "lbr_iiwa_link_7").unwrap();
+        let (mut ctl, line) = controller(&model, task, strategy, &q);
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &q);
+        let start = frame_placement(&model, &data, ctl.task().frame()).rotation;
+        let goals = [
+            Rotation3::from_euler_angles(0.3, 0.0, 0.2).matrix() * start,
+            Rotation3::from_euler_angles(0.0, -0.4, 0.1).matrix() * start,
+        ];
+        let trajectory = Oriented {
+            position: Box::new(line),
+            orientation: OrientationPath::new(start, &goals, &[0.5, 0.5]).unwrap(),
+        };
+        let mut sample = OrientationSample::default();
+        assert!(rbd_sim::Trajectory::sample_orientation(
+            &trajectory,
+            0.2,
+            &mut sample
+        ));
+        assert!(
+            sample.angular_velocity.norm() > 0.1,
+            "the path moves at t = 0.2 s"
+        );
+        ctl.torque(&model, &mut data, &trajectory, 0.1, &q, &v)
+            .unwrap();
+        let (count, _) = allocations_in(|| {
+            ctl.torque(&model, &mut data, &trajectory, 0.2, &q, &v)
+                .unwrap()
+        });
+        assert_eq!(count, 0, "{}: {count} allocations", strategy.name());
+        // and it is used: the torque differs from the held orientation's
+        let (mut held, line) = controller(
+            &model,
+            Task::full_pose(&model, "lbr_iiwa_link_7").unwrap(),
+            strategy,
+            &q,
+        );
+        let tau_held = held
+            .torque(&model, &mut data, &line, 0.2, &q, &v)
+            .unwrap()
+            .to_vec();
+        let tau = ctl
+            .torque(&model, &mut data, &trajectory, 0.2, &q, &v)
+            .unwrap();
+        assert!(tau.iter().zip(&tau_held).any(|(a, b)| (a - b).abs() > 1e-3));
+    }
+}

@@ -43,12 +43,7 @@ impl Trajectory for Waypoints {
     }
 
     fn sample(&self, t: f64, position: &mut [f64], velocity: &mut [f64], acceleration: &mut [f64]) {
-        // the segment holding t (the last one after the end, the first one before the start)
-        let segments = self.points.len() - 1;
-        let k = self.times[1..segments]
-            .iter()
-            .take_while(|&&end| t >= end)
-            .count();
+        let k = segment_at(&self.times, t);
         let (t0, t1) = (self.times[k], self.times[k + 1]);
         let (s, ds, dds) = minimum_jerk(t - t0, t1 - t0);
         let (from, to) = (&self.points[k], &self.points[k + 1]);
@@ -59,4 +54,14 @@ impl Trajectory for Waypoints {
             acceleration[i] = dds * delta;
         }
     }
+}
+
+/// The segment holding `t` among segments starting at `times[k]` (the end time last): the last
+/// one after the end, the first one before the start.
+pub(super) fn segment_at(times: &[f64], t: f64) -> usize {
+    let segments = times.len() - 1;
+    times[1..segments]
+        .iter()
+        .take_while(|&&end| t >= end)
+        .count()
 }
