@@ -16,6 +16,7 @@ pub mod articulated_inertia;
 pub mod bench;
 pub mod cli;
 pub mod controller;
+pub mod joint_control;
 pub mod noise;
 pub mod plant;
 pub mod plot;
@@ -31,6 +32,7 @@ pub use articulated_inertia::ArticulatedInertia;
 pub use controller::{
     ControlError, DAMPED_TORQUE_CROSSOVER, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration,
 };
+pub use joint_control::{JointComputedTorque, JointGoalError, joint_path};
 pub use plant::{Friction, Plant};
 pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;
