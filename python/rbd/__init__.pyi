@@ -14,6 +14,7 @@ __all__ = [
     "Controller",
     "Data",
     "DynamicsError",
+    "JointController",
     "Model",
     "ScenarioError",
     "SimResult",
@@ -155,6 +156,25 @@ def frame_jdot_qdot(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, fram
                     reference: _Reference = "local_world_aligned", *,
                     threads: int | None = None, out: _Array | None = None) -> _Array:
     """J̇ v of a frame, [linear m/s²; angular rad/s²], gravity excluded: (6,) or (B, 6)."""
+
+@final
+class JointController:
+    """Computed torque along a joint path through goal configurations (minimum-jerk segments,
+    at rest at each goal): τ = M θ̈ + N, θ̈ = q̈_d + K_v (q̇_d − q̇) + K_p (q_d − q)."""
+
+    def __new__(cls, model: Model, q0: Sequence[float], goals: Sequence[Sequence[float]],
+                durations: Sequence[float], kp: float | Sequence[float],
+                kv: float | Sequence[float]) -> JointController: ...
+    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike) -> _Array:
+        """τ (nv,), N·m, at time t (s) and state (q, v)."""
+    def desired(self, t: float) -> tuple[_Array, _Array, _Array]:
+        """Desired joint position, velocity, acceleration at t."""
+    @property
+    def error(self) -> _Array:
+        """q_d − q of the last torque() call."""
+    @property
+    def duration(self) -> float:
+        """Duration of the path, s."""
 
 @final
 class Controller:

@@ -16,6 +16,7 @@ mod batch;
 mod controller;
 mod dynamics;
 mod errors;
+mod joint_controller;
 mod model;
 mod scenario;
 mod simulate;
@@ -33,6 +34,7 @@ fn _rbd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::Model>()?;
     m.add_class::<model::Data>()?;
     m.add_class::<controller::Controller>()?;
+    m.add_class::<joint_controller::JointController>()?;
     m.add_class::<simulate::SimResult>()?;
     dynamics::register(m)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;

@@ -166,3 +166,30 @@ def test_controller_takes_an_orientation_path():
     assert not np.allclose(mine.torque(0.5, q0, v), held.torque(0.5, q0, v), atol=1e-3)
     with pytest.raises(ValueError, match="orientation.duration"):
         rbd.Controller(*args, q0=q0, orientation={"goal_rpy_deg": [0, 180, 0]})
+
+
+def test_joint_controller_reaches_its_goals():
+    """rbd.JointController in a Python RK4 loop on the iiwa: through two goals, at rest on the
+    last; a goal outside a joint's limits is refused naming the joint."""
+    model = rbd.Model.from_urdf(str(ROBOTS / "iiwa.urdf"))
+    data = model.create_data()
+    q0 = np.radians([0, 30, 0, -60, 0, 60, 0])
+    goals = [np.radians([40, 50, -20, -90, 30, 30, 60]).tolist(),
+             np.radians([-30, 20, 10, -40, -20, 80, -45]).tolist()]
+    ctrl = rbd.JointController(model, q0.tolist(), goals, [1.2, 0.8], kp=256.0, kv=32.0)
+    assert ctrl.duration == 2.0
+    qd, vd, ad = ctrl.desired(1.2)
+    assert np.allclose(qd, goals[0], atol=1e-12) and np.allclose(vd, 0.0, atol=1e-12)
+    q, v, dt = q0.copy(), np.zeros(7), 0.002
+    worst = 0.0
+    for k in range(1251):
+        tau = ctrl.torque(k * dt, q, v)
+        worst = max(worst, np.max(np.abs(ctrl.error)))
+        q, v = rk4_step(model, data, q, v, tau, dt)
+    assert worst < 1e-3
+    assert np.max(np.abs(q - goals[1])) < 1e-5 and np.max(np.abs(v)) < 1e-4
+    far = [goals[0][:3] + [np.radians(130)] + goals[0][4:]]
+    with pytest.raises(ValueError, match="lbr_iiwa_joint_4"):
+        rbd.JointController(model, q0.tolist(), far, [1.0], kp=1.0, kv=1.0)
+    with pytest.raises(ValueError, match="expected 7 values"):
+        rbd.JointController(model, q0.tolist(), [[0.0] * 6], [1.0], kp=1.0, kv=1.0)
