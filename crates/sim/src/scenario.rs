@@ -573,6 +573,23 @@ impl Scenario {
     /// Parses scenario JSON; `folder` resolves a relative URDF path, `default_name` names an
     /// unnamed scenario. The error names the key at fault.
     pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Scenario, String> {
+        // joint-space goals are a library feature (rbd_sim::joint_control): say so, rather
+        // than list the trajectory types
+        if let Ok(Value::Object(map)) = serde_json::from_str::<Value>(text)
+            && map
+                .get("trajectory")
+                .and_then(|t| t.get("type"))
+                .and_then(Value::as_str)
+                == Some("joint")
+        {
+            return Err(
+                "`trajectory.type`: joint-space goals are not a scenario trajectory (a \
+                 scenario's outputs are those of a task); track them with \
+                 rbd_sim::JointComputedTorque and rbd_sim::joint_path, or rbd.JointController \
+                 in Python"
+                    .into(),
+            );
+        }
         let mut f: File = serde_json::from_str(text).map_err(|e| match serde_json::from_str(text) {
             Ok(Value::Object(_)) | Err(_) => format!("invalid scenario: {e}"),
             Ok(other) => format!(
