@@ -10,7 +10,7 @@
 //!   "pointing": {"axis": [0, 0, 1], "direction": [0, 0, -1]},  // 2 more rows: tool axis (tip frame) along a world direction
 //!   "q0_deg": [180, -90, 0],                 // or "q0" in rad; "v0" (rad/s) defaults to rest
 //!   "trajectory": {"type": "bang-bang-line", "acceleration": [2, -1], "duration": 2.8},
-//!   "orientation": {"goal_rpy_deg": [180, 0, 90], "duration": 2}, // SLERP of the orientation rows
+//!   "orientation": {"goal_rpy_deg": [0, 180, 0], "duration": 2},  // with orientation rows in `task`: SLERP to a goal
 //!   "gains": {"kp": 256, "kv": 32},          // a number (all rows) or one per task row
 //!   "step": 0.002,                           // s, RK4 step; default 0.002
 //!   "duration": 2.8,                         // s; default the trajectory's duration
