@@ -2,7 +2,7 @@
 //! `scenarios/iiwa-pose-slerp.json` the feed-forward of the shipped path is the derivative of
 //! R_d, the arm follows the path about as closely as it holds a fixed orientation
 //! (`iiwa-pose`), the goals are reached (checked by forward kinematics, not by the
-//! controller's own error), and without the feed-forward the error grows tenfold; a planar
+//! controller's own error), and without the feed-forward the error grows a hundredfold; a planar
 //! arm's rz row follows a turn about z; bad `orientation` keys are refused by name.
 
 use std::path::Path;
@@ -169,7 +169,8 @@ fn a_pose_task_tracks_its_orientation_path() {
         s.final_orientation_error.unwrap() < at_end / 50.0 && miss < at_end / 50.0,
         "{s:?}, {miss} vs {at_end}"
     );
-    // without ω_d and α_d the rows lag the moving R_d: ten times the error at least
+    // without ω_d and α_d the rows lag the moving R_d: a hundred times the error at least
+    // (0.19 rad against 1.4e-4)
     let mut lagging = prepare(&scenario_json("iiwa-pose-slerp")).unwrap();
     let inner = std::mem::replace(
         &mut lagging.trajectory,
@@ -182,7 +183,7 @@ fn a_pose_task_tracks_its_orientation_path() {
         lag.max_orientation_error.unwrap(),
         with.max_orientation_error.unwrap(),
     );
-    assert!(lag_max > 10.0 * with_max, "{lag_max} vs {with_max}");
+    assert!(lag_max > 100.0 * with_max, "{lag_max} vs {with_max}");
 }
 
 #[test]
