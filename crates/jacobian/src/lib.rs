@@ -14,6 +14,8 @@
 //! - [`FullRowRankMinors`], [`manipulability`], [`determinant()`]: the minors δᵢ and
 //!   `w = √det(JJᵀ) = (Σ δᵢ²)^½` of paper Eq. 22, with a documented sign convention
 //!   (lexicographic, or the paper's cyclic `δ₃ = det[J³ J¹]`);
+//! - [`ManipulabilityGradient`]: `∇w(q)` from J̇ along unit joint velocities, for gradient
+//!   ascent in the null space of a task;
 //! - [`AspectTracker`]: sign changes of the minors along a motion (aspect switches).
 //!
 //! Conventions: 6D vectors and Jacobian rows are `[linear; angular]`, SI units, joint order
@@ -47,6 +49,7 @@ pub mod determinant;
 pub mod error;
 pub mod jacobian;
 pub mod jacobian_derivative;
+pub mod manipulability_gradient;
 pub mod minors;
 pub mod pointing;
 pub mod task;
@@ -57,6 +60,7 @@ pub use determinant::{MAX_MINOR_SIZE, determinant};
 pub use error::JacobianError;
 pub use jacobian::{ReferenceFrame, frame_id, frame_jacobian};
 pub use jacobian_derivative::frame_jacobian_time_derivative;
+pub use manipulability_gradient::ManipulabilityGradient;
 pub use minors::{
     FullRowRankMinors, MAX_MINOR_COUNT, MinorOrdering, binomial, manipulability,
     planar3_paper_minors,

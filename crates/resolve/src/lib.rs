@@ -30,11 +30,17 @@
 //! strategy that does not need M itself ([`OperatorResolver::supports`]). [`Pinv`] (SVD pseudoinverse with a relative rank tolerance, default
 //! [`DEFAULT_RELATIVE_TOLERANCE`] = 1e-12, and optional damped least squares) and
 //! [`WeightedPinv`] are usable on their own.
+//!
+//! Secondary objectives: after a resolve, `add_null_space_acceleration` adds a joint
+//! acceleration φ through the null space of J (`θ̈ ← θ̈ + s(I − J⁺J)φ`, [`null_space`]), with
+//! the joint-limit and posture costs of [`objectives`] to build φ from.
 
 #![warn(missing_docs)]
 
 mod error;
 pub mod jacobi;
+pub mod null_space;
+pub mod objectives;
 mod operator;
 mod operator_resolver;
 pub mod pinv;
@@ -44,6 +50,7 @@ pub mod switching;
 pub mod weighted;
 
 pub use error::{ParameterError, ResolveError};
+pub use null_space::secondary_scale;
 pub use operator::{DenseInertia, InertiaOperator};
 pub use operator_resolver::{OperatorInputs, OperatorResolver};
 pub use pinv::{DEFAULT_RELATIVE_TOLERANCE, Pinv, PinvSettings};

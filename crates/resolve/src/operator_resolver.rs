@@ -336,6 +336,12 @@ impl OperatorResolver {
         self.homogeneous_weight
     }
 
+    /// The SVD of J and θ̈ of the last call, for the secondary objectives
+    /// ([`crate::null_space`]).
+    pub(crate) fn null_space_parts(&mut self) -> (&mut Pinv, &mut [f64]) {
+        (&mut self.jpinv, &mut self.qdd)
+    }
+
     /// Forgets the memory of `hysteresis-switching`, as [`crate::Resolver::reset_switching`].
     pub fn reset_switching(&mut self) {
         self.hysteresis.reset();

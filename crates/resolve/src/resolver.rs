@@ -188,6 +188,12 @@ impl Resolver {
         self.homogeneous_weight
     }
 
+    /// The SVD of J and θ̈ of the last call, for the secondary objectives
+    /// ([`crate::null_space`]).
+    pub(crate) fn null_space_parts(&mut self) -> (&mut Pinv, &mut [f64]) {
+        (&mut self.jpinv, &mut self.qdd)
+    }
+
     /// Forgets the memory of `hysteresis-switching` (its branch and dwell counter), as a new
     /// run needs; the next call decides by Eq. 20. The other strategies keep no memory.
     pub fn reset_switching(&mut self) {

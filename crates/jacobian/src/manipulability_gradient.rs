@@ -1,0 +1,170 @@
+//! Gradient of the manipulability `w(q) = √det(J Jᵀ)` (Yoshikawa; paper Eq. 22) with respect
+//! to the joint positions, for gradient ascent in the null space of a task.
+//!
+//! With `A = (J Jᵀ)⁻¹ J` (m×n, the transpose of J⁺ at full row rank),
+//!
+//! ```text
+//! ∂w/∂qᵢ = ½ w tr((J Jᵀ)⁻¹ ∂(J Jᵀ)/∂qᵢ) = w Σ_ab A_ab (∂J/∂qᵢ)_ab
+//! ```
+//!
+//! and `∂J/∂qᵢ` is the Jacobian's time derivative along the joint velocity `q̇ = eᵢ`
+//! (`J̇ = Σₖ ∂J/∂qₖ q̇ₖ`), which [`crate::frame_jacobian_time_derivative`] gives exactly: n
+//! forward-kinematics passes with unit velocities and n derivatives, O(n·depth) per gradient,
+//! no finite differences. `w` itself is `Π Lₖₖ` from the Cholesky factor `J Jᵀ = L Lᵀ`.
+//!
+//! At a singularity (J Jᵀ not positive definite) `w = 0` is not differentiable; the gradient is
+//! then reported as zero (`compute` returns w = 0) and an ascent step makes no move from it.
+
+use faer::Mat;
+use rbd_core::{Data, Model, forward_kinematics, forward_kinematics_velocity};
+use rbd_dense::cholesky;
+
+use crate::error::JacobianError;
+use crate::jacobian::{ReferenceFrame, frame_id, frame_jacobian};
+use crate::jacobian_derivative::frame_jacobian_time_derivative;
+use crate::task::{Task, TaskRow};
+
+/// Workspace for `w(q)` and `∇w(q)` of the selected local-world-aligned rows of one frame's
+/// Jacobian; owns a [`Data`] of its own, so the caller's kinematics are left untouched. Sized
+/// by [`ManipulabilityGradient::new`]; [`compute`](Self::compute) allocates nothing.
+pub struct ManipulabilityGradient {
+    frame: usize,
+    rows: Vec<TaskRow>,
+    data: Data,
+    unit: Vec<f64>,
+    full: Mat<f64>,
+    jacobian: Mat<f64>,
+    weighted: Mat<f64>,
+    gram: Mat<f64>,
+    chol: Mat<f64>,
+    column: Vec<f64>,
+    gradient: Vec<f64>,
+}
+
+impl ManipulabilityGradient {
+    /// For the rows `rows` (1…6, the rows of [`Task`]) of the frame (URDF link) `frame`.
+    pub fn new(model: &Model, frame: &str, rows: &[TaskRow]) -> Result<Self, JacobianError> {
+        // `Task::new` checks the frame and the rows (none, or one twice)
+        Task::new(model, frame, rows)?;
+        let (m, n) = (rows.len(), model.nv());
+        if model.nq() != n {
+            return Err(JacobianError::Length {
+                what: "manipulability gradient: joint positions (nq = nv is needed)",
+                expected: n,
+                found: model.nq(),
+            });
+        }
+        Ok(Self {
+            frame: frame_id(model, frame)?,
+            rows: rows.to_vec(),
+            data: Data::new(model),
+            unit: vec![0.0; n],
+            full: Mat::zeros(6, n),
+            jacobian: Mat::zeros(m, n),
+            weighted: Mat::zeros(m, n),
+            gram: Mat::zeros(m, m),
+            chol: Mat::zeros(m, m),
+            column: vec![0.0; m],
+            gradient: vec![0.0; n],
+        })
+    }
+
+    /// For the frame rows of `task` (its pointing rows, if any, are not part of w: see
+    /// `docs/methods.md`); an error when the task has no frame row.
+    pub fn for_task(model: &Model, task: &Task) -> Result<Self, JacobianError> {
+        Self::new(model, task.frame_name(), task.rows())
+    }
+
+    /// Rows m of the Jacobian whose manipulability this is.
+    pub fn dim(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// `w(q)` (product of the rows' units, e.g. m³ per rad³ for a position task), and `∇w`
+    /// (read with [`gradient`](Self::gradient); per rad). Allocates nothing.
+    pub fn compute(&mut self, model: &Model, q: &[f64]) -> Result<f64, JacobianError> {
+        let (m, n) = (self.rows.len(), self.unit.len());
+        if q.len() != n {
+            return Err(JacobianError::Length {
+                what: "manipulability gradient: q",
+                expected: n,
+                found: q.len(),
+            });
+        }
+        if let Some(&value) = q.iter().find(|x| !x.is_finite()) {
+            return Err(JacobianError::NonFinite {
+                what: "manipulability gradient: q",
+                value,
+            });
+        }
+        forward_kinematics(model, &mut self.data, q);
+        frame_jacobian(
+            model,
+            &self.data,
+            self.frame,
+            ReferenceFrame::LocalWorldAligned,
+            self.full.as_mut(),
+        )?;
+        select_rows(&self.full, &self.rows, &mut self.jacobian);
+        // J Jᵀ = L Lᵀ: w = Π Lₖₖ;  A = (J Jᵀ)⁻¹ J column by column
+        for r in 0..m {
+            for c in 0..=r {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += self.jacobian[(r, k)] * self.jacobian[(c, k)];
+                }
+                self.gram[(r, c)] = s;
+                self.gram[(c, r)] = s;
+            }
+        }
+        if cholesky::factor(self.gram.as_ref(), &mut self.chol).is_err() {
+            self.gradient.fill(0.0);
+            return Ok(0.0);
+        }
+        let w: f64 = (0..m).map(|k| self.chol[(k, k)]).product();
+        for c in 0..n {
+            for r in 0..m {
+                self.column[r] = self.jacobian[(r, c)];
+            }
+            cholesky::solve_in_place(&self.chol, &mut self.column);
+            for r in 0..m {
+                self.weighted[(r, c)] = self.column[r];
+            }
+        }
+        // ∂w/∂qᵢ = w ⟨A, ∂J/∂qᵢ⟩, ∂J/∂qᵢ = J̇ along q̇ = eᵢ
+        for i in 0..n {
+            self.unit.fill(0.0);
+            self.unit[i] = 1.0;
+            forward_kinematics_velocity(model, &mut self.data, q, &self.unit);
+            frame_jacobian_time_derivative(
+                model,
+                &self.data,
+                self.frame,
+                ReferenceFrame::LocalWorldAligned,
+                self.full.as_mut(),
+            )?;
+            let mut inner = 0.0;
+            for (r, row) in self.rows.iter().enumerate() {
+                for c in 0..n {
+                    inner += self.weighted[(r, c)] * self.full[(row.index(), c)];
+                }
+            }
+            self.gradient[i] = w * inner;
+        }
+        Ok(w)
+    }
+
+    /// `∇w` (n, w's units per rad or m) of the last [`compute`](Self::compute).
+    pub fn gradient(&self) -> &[f64] {
+        &self.gradient
+    }
+}
+
+/// `out` (m×n) ← the rows `rows` of the 6×n `full`.
+fn select_rows(full: &Mat<f64>, rows: &[TaskRow], out: &mut Mat<f64>) {
+    for (r, row) in rows.iter().enumerate() {
+        for c in 0..full.ncols() {
+            out[(r, c)] = full[(row.index(), c)];
+        }
+    }
+}
