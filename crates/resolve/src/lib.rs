@@ -32,7 +32,7 @@
 //! [`WeightedPinv`] are usable on their own.
 //!
 //! Secondary objectives: after a resolve, `add_null_space_acceleration` adds a joint
-//! acceleration φ through the null space of J (`θ̈ ← θ̈ + s(I − J⁺J)φ`, [`null_space`]), with
+//! acceleration φ through the null space of J (`θ̈ ← θ̈ + (I − J⁺J)φ`, [`null_space`]), with
 //! the joint-limit and posture costs of [`objectives`] to build φ from.
 
 #![warn(missing_docs)]
@@ -50,7 +50,6 @@ pub mod switching;
 pub mod weighted;
 
 pub use error::{ParameterError, ResolveError};
-pub use null_space::secondary_scale;
 pub use operator::{DenseInertia, InertiaOperator};
 pub use operator_resolver::{OperatorInputs, OperatorResolver};
 pub use pinv::{DEFAULT_RELATIVE_TOLERANCE, Pinv, PinvSettings};

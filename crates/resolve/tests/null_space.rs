@@ -1,6 +1,6 @@
 //! Secondary objectives: the joint-limit and posture costs' gradients against central
 //! differences of the costs, and `add_null_space_acceleration` on both resolvers — the task is
-//! untouched (`J(θ̈' − θ̈) = 0` to round-off), the added part is `s(I − J⁺J)φ` against an
+//! untouched (`J(θ̈' − θ̈) = 0` to round-off), the added part is `(I − J⁺J)φ` against an
 //! independent projector on nalgebra, and the two resolvers agree for every strategy.
 
 mod common;
@@ -8,9 +8,7 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use rbd_resolve::objectives::{DEFAULT_LIMIT_MARGIN, joint_limit_barrier, mid_range, posture};
-use rbd_resolve::{
-    DenseInertia, OperatorInputs, OperatorResolver, Resolver, Strategy, secondary_scale,
-};
+use rbd_resolve::{DenseInertia, OperatorInputs, OperatorResolver, Resolver, Strategy};
 
 const H: f64 = 1e-6;
 
@@ -87,7 +85,7 @@ proptest! {
     }
 
     /// After `add_null_space_acceleration`: J θ̈' = J θ̈ to round-off, and θ̈' − θ̈ =
-    /// s(I − J⁺J)φ with the projector formed on nalgebra from (J Jᵀ)⁻¹; the operator resolver
+    /// (I − J⁺J)φ with the projector formed on nalgebra from (J Jᵀ)⁻¹; the operator resolver
     /// (through `DenseInertia`) gives the same θ̈'.
     #[test]
     fn secondary_acceleration_stays_in_the_null_space(
@@ -104,17 +102,16 @@ proptest! {
 
         let mut res = Resolver::new(c.m, c.n);
         let before = res.resolve(strategy, &c.inputs()).unwrap().0.to_vec();
-        let scale = secondary_scale(strategy, res.homogeneous_weight());
         let mut projected = phi.clone();
-        let after = res.add_null_space_acceleration(strategy, &mut projected).unwrap().to_vec();
+        let after = res.add_null_space_acceleration(&mut projected).unwrap().to_vec();
         prop_assert_eq!(res.acceleration(), &after[..]);
         let expected_projected = &proj * nv(&phi);
         prop_assert!(rel_err(&projected, expected_projected.as_slice()) < 1e-9);
         let delta: Vec<f64> = after.iter().zip(&before).map(|(a, b)| a - b).collect();
-        let expected_delta = scale * &expected_projected;
+        let expected_delta = &expected_projected;
         prop_assert!(
             delta.iter().zip(expected_delta.iter()).all(|(d, e)| (d - e).abs() <= 1e-9 * (1.0 + norm(&phi))),
-            "θ̈' − θ̈ is not s(I − J⁺J)φ"
+            "θ̈' − θ̈ is not (I − J⁺J)φ"
         );
         // the task does not see φ: J(θ̈' − θ̈) = 0 to round-off of ‖J‖‖φ‖
         let task_change = &j * nv(&delta);
@@ -132,33 +129,9 @@ proptest! {
             velocity: &c.velocity,
         };
         op.resolve(strategy, &inputs, &mut dense).unwrap();
-        prop_assert_eq!(secondary_scale(strategy, op.homogeneous_weight()), scale);
         let mut projected_op = phi.clone();
-        let after_op = op.add_null_space_acceleration(strategy, &mut projected_op).unwrap();
+        let after_op = op.add_null_space_acceleration(&mut projected_op).unwrap();
         prop_assert!(rel_err(after_op, &after) < 1e-7, "operator path off by {:e}", rel_err(after_op, &after));
-    }
-}
-
-#[test]
-fn which_strategies_take_the_secondary_term() {
-    for s in every_strategy() {
-        let switching = matches!(
-            s,
-            Strategy::StabilitySwitching
-                | Strategy::HysteresisSwitching { .. }
-                | Strategy::BlendedSwitching { .. }
-        );
-        assert_eq!(secondary_scale(s, 0.0), 1.0, "{s}");
-        assert_eq!(
-            secondary_scale(s, 1.0),
-            if switching { 0.0 } else { 1.0 },
-            "{s}"
-        );
-        assert_eq!(
-            secondary_scale(s, 0.25),
-            if switching { 0.75 } else { 1.0 },
-            "{s}"
-        );
     }
 }
 
@@ -209,13 +182,10 @@ fn a_wrong_length_is_an_error() {
     let mut res = Resolver::new(c.m, c.n);
     res.resolve(Strategy::MinimumNorm, &c.inputs()).unwrap();
     let err = res
-        .add_null_space_acceleration(Strategy::MinimumNorm, &mut vec![0.0; c.n + 1])
+        .add_null_space_acceleration(&mut vec![0.0; c.n + 1])
         .unwrap_err();
     assert!(err.to_string().contains("secondary acceleration"), "{err}");
     let mut nan = vec![0.0; c.n];
     nan[0] = f64::NAN;
-    assert!(
-        res.add_null_space_acceleration(Strategy::MinimumNorm, &mut nan)
-            .is_err()
-    );
+    assert!(res.add_null_space_acceleration(&mut nan).is_err());
 }

@@ -5,6 +5,8 @@
 //! `ẍ_cmd = ẍ_d + K_v (ẋ_d − ẋ) + K_p (x_d − x)`, `r = ẍ_cmd − J̇q̇`, θ̈ from the strategy.
 //! Position rows track the trajectory; orientation rows (if any) hold the orientation the frame
 //! had at the start, their error being the rotation vector `log(R_target Rᵀ)`.
+//! With secondary objectives ([`ResolvedAcceleration::set_secondary`], `crate::secondary`) the
+//! strategy's θ̈ gets `(I − J⁺J)φ` added before τ is formed, on either path.
 //! Every buffer is sized by [`ResolvedAcceleration::new`]; an evaluation allocates nothing.
 //!
 //! Two paths compute θ̈ and τ ([`ResolvePath`]): the dense one forms M (CRBA), its Cholesky
@@ -27,6 +29,7 @@ use rbd_resolve::{
 };
 
 use crate::articulated_inertia::ArticulatedInertia;
+use crate::secondary::{SecondaryCosts, SecondaryObjectives};
 use crate::trajectory::Trajectory;
 
 /// Joints from which [`ResolvePath::Auto`] takes the recursive path: measured with
@@ -109,6 +112,8 @@ pub struct ResolvedAcceleration {
     desired: [Vec<f64>; 3],
     tau: Vec<f64>,
     diagnostics: Option<Diagnostics>,
+    /// Secondary objectives added through the null space of J after the strategy, if any.
+    secondary: Option<SecondaryObjectives>,
 }
 
 impl ResolvedAcceleration {
@@ -153,6 +158,7 @@ impl ResolvedAcceleration {
             desired: [vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]],
             tau: vec![0.0; n],
             diagnostics: None,
+            secondary: None,
             task,
         }
     }
@@ -208,6 +214,10 @@ impl ResolvedAcceleration {
                 self.operator_resolver
                     .resolve(self.strategy, &inputs, &mut inertia)?;
             self.diagnostics = Some(diagnostics);
+            if let Some(secondary) = self.secondary.as_mut() {
+                let phi = secondary.acceleration(model, q, v)?;
+                self.operator_resolver.add_null_space_acceleration(phi)?;
+            }
             let tau = self.operator_resolver.torque(&mut inertia, &data.nle)?;
             self.tau.copy_from_slice(tau);
             return Ok(&self.tau);
@@ -221,7 +231,12 @@ impl ResolvedAcceleration {
             task_acceleration: &self.command,
             velocity: v,
         };
-        let (qdd, diagnostics) = self.resolver.resolve(self.strategy, &inputs)?;
+        let (_, diagnostics) = self.resolver.resolve(self.strategy, &inputs)?;
+        if let Some(secondary) = self.secondary.as_mut() {
+            let phi = secondary.acceleration(model, q, v)?;
+            self.resolver.add_null_space_acceleration(phi)?;
+        }
+        let qdd = self.resolver.acceleration();
         torque_into(data.mass_matrix.as_ref(), qdd, &data.nle, &mut self.tau);
         self.diagnostics = Some(diagnostics);
         Ok(&self.tau)
@@ -254,6 +269,18 @@ impl ResolvedAcceleration {
     /// The strategy's diagnostics from the last evaluation.
     pub fn diagnostics(&self) -> Option<Diagnostics> {
         self.diagnostics
+    }
+
+    /// Adds (or, with `None`, removes) secondary objectives: from the next evaluation on, θ̈
+    /// is the strategy's plus `(I − J⁺J)φ` (`rbd_resolve::null_space`),
+    /// on either path. `objectives` must be built for this controller's model and task.
+    pub fn set_secondary(&mut self, objectives: Option<SecondaryObjectives>) {
+        self.secondary = objectives;
+    }
+
+    /// The objectives' costs at the last evaluation; `None` without objectives.
+    pub fn secondary_costs(&self) -> Option<SecondaryCosts> {
+        self.secondary.as_ref().map(SecondaryObjectives::costs)
     }
 
     /// The task this controller drives.

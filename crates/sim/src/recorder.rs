@@ -375,6 +375,10 @@ pub struct Summary {
     pub simulated_time: f64,
     /// What this run could not report and why (e.g. minors not tracked).
     pub notes: Vec<String>,
+    /// The secondary objectives' costs (mean over the steps, last step); absent from the JSON
+    /// when the scenario has no `secondary` key.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub secondary_costs: Option<crate::secondary::SecondarySummary>,
 }
 
 /// Folds every step of a run into the summary numbers, as the run goes.
@@ -521,6 +525,7 @@ impl RunStats {
             steps: self.steps,
             simulated_time: tidy_time(self.last_time),
             notes,
+            secondary_costs: None,
         }
     }
 }

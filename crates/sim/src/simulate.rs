@@ -25,6 +25,7 @@ use crate::recorder::{
 };
 use crate::rk4::Rk4;
 use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario};
+use crate::secondary::{SecondaryObjectives, SecondaryStats};
 use crate::trajectory::Trajectory;
 
 /// A scenario that cannot be set up, or a run whose output could not be written.
@@ -162,6 +163,9 @@ impl Prepared {
             .map_err(|e| setup(format!("`tip_frame`: {e}")))?;
         task.check_pose_error()
             .map_err(|e| setup(format!("`task`: {e}")))?;
+        if let Some(spec) = &scenario.secondary {
+            SecondaryObjectives::new(&model, &task, spec, &q0).map_err(setup)?;
+        }
         let mut data = Data::new(&model);
         forward_kinematics(&model, &mut data, &q0);
         let start_pose = frame_placement(&model, &data, task.frame());
@@ -393,8 +397,21 @@ fn run_steps(
     let angular: Vec<bool> = (0..m).map(|k| scenario.row_is_orientation(k)).collect();
     let kp: Vec<f64> = (0..m).map(|k| scenario.kp.row(k)).collect();
     let kv: Vec<f64> = (0..m).map(|k| scenario.kv.row(k)).collect();
+    let secondary = match &scenario.secondary {
+        Some(spec) => Some(
+            SecondaryObjectives::new(model, &task, spec, &prepared.q0).map_err(|message| {
+                SimError::Setup {
+                    file: scenario.name.clone(),
+                    message,
+                }
+            })?,
+        ),
+        None => None,
+    };
+    let mut secondary_stats = SecondaryStats::default();
     let mut controller =
         ResolvedAcceleration::new(model, task, strategy, kp, kv, prepared.start_pose);
+    controller.set_secondary(secondary);
     let mut minors = prepared.minors();
     let minor_count = minors.as_ref().map_or(0, FullRowRankMinors::len);
     let mut aspects = AspectTracker::new(minor_count, ASPECT_TOLERANCE)?;
@@ -498,6 +515,9 @@ fn run_steps(
         }
 
         // recorder: this step's state, torque and diagnostics
+        if let Some(costs) = controller.secondary_costs() {
+            secondary_stats.add(costs);
+        }
         let diag = controller.diagnostics().expect("set by torque()");
         // ‖e‖ of the position rows (m) and of the orientation rows (rad), never added together
         let (mut position_sq, mut orientation_sq) = (0.0, 0.0);
@@ -668,6 +688,9 @@ fn run_steps(
         first_limit_violation: limits.first,
         notes: prepared.minors_note.iter().cloned().collect(),
     };
-    let summary = stats.finish(dt, &joint_names, end);
+    let mut summary = stats.finish(dt, &joint_names, end);
+    if scenario.secondary.is_some() {
+        summary.secondary_costs = Some(secondary_stats.finish());
+    }
     Ok(RunResult { summary, record })
 }
