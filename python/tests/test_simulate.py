@@ -1,8 +1,10 @@
 """rbd.simulate and rbd.compare: the simulator's runs from Python."""
 
 import json
+import re
 
 import numpy as np
+import pytest
 
 import rbd
 from conftest import ROBOTS, SCENARIOS
@@ -70,3 +72,27 @@ def test_overrides_and_dicts():
     # q0 replaces q0_deg
     moved = rbd.simulate(spec, "minimum-norm", duration=0.1, q0=np.radians([170.0, -80.0, 5.0]))
     assert moved.columns["q_joint1"][0] == np.radians(170.0)
+
+
+def test_secondary_objectives_through_the_scenario():
+    # scenarios/iiwa-limits.json: the joint-limit barrier keeps minimum-norm's self-motion inside
+    # the limits; with gain 0 and no damping its cost is measured and nothing else changes
+    spec = json.loads((SCENARIOS / "iiwa-limits.json").read_text())
+    spec["urdf"] = str(ROBOTS / "iiwa.urdf")
+    on = rbd.simulate(spec, "minimum-norm").summary
+    spec["secondary"] = {"joint_limits": 0, "damping": 0}
+    off = rbd.simulate(spec, "minimum-norm").summary
+    del spec["secondary"]
+    plain = rbd.simulate(spec, "minimum-norm").summary
+    assert "secondary_costs" not in plain
+    assert off.pop("secondary_costs")["mean"]["joint_limits"] > 1.0
+    assert off == plain
+    assert plain["limit_violations_by_kind"]["position"] > 500
+    assert on["limit_violations_by_kind"]["position"] == 0
+    costs = on["secondary_costs"]
+    assert costs["mean"]["joint_limits"] < 1e-2
+    assert costs["mean"]["posture"] is None and costs["last"]["manipulability"] is None
+    spec["secondary"] = {"posture": {"gain": 1, "q_deg": [0, 0]}}
+    expected = "`secondary.posture.q`: expected one position per joint (7), found 2"
+    with pytest.raises(rbd.ScenarioError, match=re.escape(expected)):
+        rbd.simulate(spec, "minimum-norm")
