@@ -9,7 +9,7 @@ use rbd_resolve::Strategy;
 use rbd_resolve::objectives::{joint_limit_barrier, posture};
 use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
 use rbd_sim::secondary::{
-    JointLimitObjective, PostureObjective, SecondaryObjectives, SecondarySpec,
+    JointLimitObjective, PostureObjective, RestPosture, SecondaryObjectives, SecondarySpec,
 };
 use rbd_sim::{QuinticLine, ResolvePath, ResolvedAcceleration};
 
@@ -53,7 +53,7 @@ fn secondary_objectives_allocate_nothing() {
         }),
         posture: Some(PostureObjective {
             gain: 4.0,
-            rest: None,
+            rest: RestPosture::MidRange,
         }),
         manipulability: Some(10.0),
         damping: 20.0,

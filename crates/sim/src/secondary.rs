@@ -129,6 +129,39 @@ impl SecondaryObjectives {
         if model.nq() != n {
             return Err("`secondary`: the objectives need one position per DOF (nq = nv)".into());
         }
+        // a spec built in code has not been through the scenario parser's checks
+        let gains = [
+            ("joint_limits.gain", spec.joint_limits.map(|o| o.gain)),
+            ("posture.gain", spec.posture.as_ref().map(|o| o.gain)),
+            ("manipulability", spec.manipulability),
+            ("damping", Some(spec.damping)),
+        ];
+        for (key, gain) in gains {
+            if let Some(g) = gain
+                && !(g.is_finite() && g >= 0.0)
+            {
+                return Err(format!(
+                    "`secondary.{key}`: expected a finite number ≥ 0, found {g}"
+                ));
+            }
+        }
+        if let Some(o) = spec.joint_limits
+            && !(o.margin > 0.0 && o.margin <= 0.5)
+        {
+            return Err(format!(
+                "`secondary.joint_limits.margin`: expected a fraction of the range in (0, 0.5], \
+                 found {}",
+                o.margin
+            ));
+        }
+        if let Some(PostureObjective {
+            rest: RestPosture::Given(r),
+            ..
+        }) = &spec.posture
+            && r.iter().any(|x| !x.is_finite())
+        {
+            return Err("`secondary.posture.q`: every value must be finite".into());
+        }
         let lower: Vec<f64> = model.joints().iter().map(|j| j.limits.lower).collect();
         let upper: Vec<f64> = model.joints().iter().map(|j| j.limits.upper).collect();
         let mut rest = vec![0.0; n];

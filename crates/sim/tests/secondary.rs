@@ -308,3 +308,60 @@ fn bad_secondary_keys_are_refused_naming_the_key() {
         assert_eq!(err.lines().count(), 1, "one line: {err}");
     }
 }
+
+#[test]
+fn objectives_built_in_code_are_checked_too() {
+    let model = rbd_core::Model::from_urdf_file(folder().join("../robots/iiwa.urdf")).unwrap();
+    let task = Task::position_3d(&model, "lbr_iiwa_link_7").unwrap();
+    let q0 = [0.0; 7];
+    let base = SecondarySpec {
+        joint_limits: Some(JointLimitObjective {
+            gain: 1.0,
+            margin: 0.1,
+        }),
+        ..SecondarySpec::default()
+    };
+    let bad = [
+        (
+            SecondarySpec {
+                damping: f64::NAN,
+                ..base.clone()
+            },
+            "`secondary.damping`",
+        ),
+        (
+            SecondarySpec {
+                joint_limits: Some(JointLimitObjective {
+                    gain: 1.0,
+                    margin: 0.0,
+                }),
+                ..base.clone()
+            },
+            "`secondary.joint_limits.margin`",
+        ),
+        (
+            SecondarySpec {
+                manipulability: Some(-1.0),
+                ..base.clone()
+            },
+            "`secondary.manipulability`",
+        ),
+        (
+            SecondarySpec {
+                posture: Some(PostureObjective {
+                    gain: 1.0,
+                    rest: RestPosture::Given(vec![f64::INFINITY; 7]),
+                }),
+                ..base.clone()
+            },
+            "`secondary.posture.q`",
+        ),
+    ];
+    for (spec, expected) in bad {
+        let err = SecondaryObjectives::new(&model, &task, &spec, &q0)
+            .err()
+            .expect("refused");
+        assert!(err.contains(expected), "{err}");
+    }
+    assert!(SecondaryObjectives::new(&model, &task, &base, &q0).is_ok());
+}
