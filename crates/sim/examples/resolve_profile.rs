@@ -6,7 +6,9 @@
 //! `valgrind --tool=callgrind target/release/examples/resolve_profile auto stability-switching robots/panda_arm.urdf 2000`
 //!
 //! ROBOT is a URDF file or a number n of joints (the generated chain of `rbd-sim bench
-//! --scaling`); PATH is `auto`, `dense` or `recursive`.
+//! --scaling`); PATH is `auto`, `dense` or `recursive`. A fifth argument `secondary` adds the
+//! three secondary objectives (joint limits, posture, manipulability; `rbd_sim::secondary`),
+//! `limits` the first two.
 
 use std::hint::black_box;
 
@@ -25,7 +27,8 @@ fn main() {
 
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: resolve_profile auto|dense|recursive STRATEGY URDF|N [CALLS]";
+    let usage =
+        "usage: resolve_profile auto|dense|recursive STRATEGY URDF|N [CALLS [secondary|limits]]";
     let (Some(path), Some(strategy), Some(robot)) = (args.get(1), args.get(2), args.get(3)) else {
         return Err(usage.to_owned());
     };
@@ -54,6 +57,26 @@ fn run() -> Result<(), String> {
     let mut controller =
         ResolvedAcceleration::new(&model, task, strategy, vec![256.0; 6], vec![32.0; 6], start);
     controller.path = path;
+    let mode = args.get(5).map(String::as_str);
+    if matches!(mode, Some("secondary" | "limits")) {
+        use rbd_sim::secondary::{
+            JointLimitObjective, PostureObjective, RestPosture, SecondaryObjectives, SecondarySpec,
+        };
+        let spec = SecondarySpec {
+            joint_limits: Some(JointLimitObjective {
+                gain: 400.0,
+                margin: 0.1,
+            }),
+            posture: Some(PostureObjective {
+                gain: 16.0,
+                rest: RestPosture::MidRange,
+            }),
+            manipulability: (mode == Some("secondary")).then_some(200.0),
+            damping: 40.0,
+        };
+        let objectives = SecondaryObjectives::new(&model, controller.task(), &spec, &states[0][0])?;
+        controller.set_secondary(Some(objectives));
+    }
     for c in 0..calls {
         let [q, v, _] = &states[c % states.len()];
         let t = 0.5 * (c % states.len()) as f64 / states.len() as f64;
