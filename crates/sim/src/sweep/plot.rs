@@ -11,7 +11,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use crate::plot::COLORS;
+use crate::plot::palette;
 use crate::sweep::spec::{Q0Draw, Spec};
 use crate::sweep::summary::{SweepSummary, floats, quantile, simulated, strings};
 use crate::sweep::table::Table;
@@ -167,11 +167,11 @@ fn cdf_figure(spec: &Spec, table: &Table, path: &Path) -> Result<()> {
         .y_desc("share of runs")
         .draw()
         .map_err(err)?;
-    for (k, (label, v)) in spec.methods.iter().zip(&peaks).enumerate() {
+    let colors = palette(spec.methods.len());
+    for ((label, v), &color) in spec.methods.iter().zip(&peaks).zip(&colors) {
         if v.is_empty() {
             continue;
         }
-        let color = COLORS[k % COLORS.len()];
         let n = v.len() as f64;
         let points = v
             .iter()
