@@ -2,7 +2,7 @@
 //! symlog axes for torques that span decades and log axes for the tracking error, tick labels
 //! in scientific notation, two arm views for a spatial arm and one for a planar arm, the
 //! shaded band beyond each distinct joint-limit pair, markers for limit violations and early
-//! stops, the minors reduced on a 7-DOF arm; no NaN, infinite or off-canvas coordinate, on
+//! stops, the minors reduced on a 7-DOF arm to those that switch aspect most; no NaN, infinite or off-canvas coordinate, on
 //! runs that complete, diverge or stop at a limit.
 
 use std::path::{Path, PathBuf};
@@ -272,7 +272,31 @@ fn a_diverged_spatial_run_has_two_views_limit_bands_markers_and_few_minors() {
         .filter(|(_, _, t)| t.starts_with('δ') && t.contains('('))
         .count();
     assert_eq!(drawn, MAX_MINORS_DRAWN);
-    assert!(svg.has_text_containing(&format!("the {MAX_MINORS_DRAWN} of 35 nearest zero")));
+    assert!(svg.has_text_containing(&format!("the {MAX_MINORS_DRAWN} of 35 that switch most")));
+    // those are the minors with the most aspect switches in the summary
+    let mut counts = [0usize; 35];
+    for a in result.summary.aspect_switches.as_ref().unwrap() {
+        counts[a.minor - 1] += 1;
+    }
+    let drawn: Vec<usize> = svg
+        .texts()
+        .iter()
+        .filter_map(|(_, _, t)| {
+            let number = t.strip_prefix('δ')?.split_once(" (")?.0;
+            number.parse::<usize>().ok().map(|i| i - 1)
+        })
+        .collect();
+    assert_eq!(drawn.len(), MAX_MINORS_DRAWN);
+    let least_drawn = drawn.iter().map(|&i| counts[i]).min().unwrap();
+    let most_left = (0..35)
+        .filter(|i| !drawn.contains(i))
+        .map(|i| counts[i])
+        .max()
+        .unwrap();
+    assert!(
+        least_drawn >= most_left && least_drawn > 0,
+        "{counts:?}, drawn {drawn:?}"
+    );
     let names: Vec<String> = iiwa.model.joint_names().map(str::to_owned).collect();
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     svg.assert_legends_beside_the_data(&names);

@@ -595,7 +595,13 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         .map_err(err)?;
     } else {
         let c = record.minor_count;
-        let (shown, zeros) = minors_drawn(record, MAX_MINORS_DRAWN);
+        let mut switches = vec![0; c];
+        for a in summary.aspect_switches.iter().flatten() {
+            if let Some(n) = switches.get_mut(a.minor.wrapping_sub(1)) {
+                *n += 1;
+            }
+        }
+        let (shown, zeros) = minors_drawn(record, &switches, MAX_MINORS_DRAWN);
         let plot_key = split_legend(cell, legend::COLUMN);
         let y = signed_axis(
             shown
@@ -605,7 +611,7 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         );
         let caption = if shown.len() + zeros < c {
             format!(
-                "minors δᵢ of J: the {} of {c} nearest zero (relative)",
+                "minors δᵢ of J: the {} of {c} that switch most or come nearest zero",
                 shown.len()
             )
         } else {
@@ -703,10 +709,10 @@ fn draw_crosses(
 
 /// The minors drawn, at most `max`, in their order, and how many were left out for being
 /// identically zero (|δ| ≤ [`ASPECT_TOLERANCE`] over the whole run: structural zeros, such as
-/// the minors of aligned joint axes, say nothing of the aspect). Among the others, those that
-/// come nearest zero relative to their own size (smallest min|δ| / max|δ|; 0 for one that
-/// changes sign) are drawn.
-fn minors_drawn(record: &Record, max: usize) -> (Vec<usize>, usize) {
+/// the minors of aligned joint axes, say nothing of the aspect). Among the others, first those
+/// with the most aspect switches (`switches[i]`: sign changes the run counted for minor i),
+/// then those nearest zero relative to their own size (smallest min|δ| / max|δ|).
+fn minors_drawn(record: &Record, switches: &[usize], max: usize) -> (Vec<usize>, usize) {
     let c = record.minor_count;
     let column = |i: usize| {
         (0..record.len())
@@ -730,8 +736,13 @@ fn minors_drawn(record: &Record, max: usize) -> (Vec<usize>, usize) {
             lo.abs().min(hi.abs()) / lo.abs().max(hi.abs())
         }
     };
+    let count = |i: usize| switches.get(i).copied().unwrap_or(0);
     let mut order = live;
-    order.sort_by(|&a, &b| nearness(a).total_cmp(&nearness(b)));
+    order.sort_by(|&a, &b| {
+        count(b)
+            .cmp(&count(a))
+            .then(nearness(a).total_cmp(&nearness(b)))
+    });
     order.truncate(max);
     order.sort_unstable();
     (order, zeros)
