@@ -195,6 +195,27 @@ fn the_summary_counts_the_rows() {
     ] {
         assert!(out.join(figure).exists(), "{figure}");
     }
+    // the legends sit in a column right of the 900 px plot area, never over a bar or a curve
+    for (figure, label) in [
+        ("status.svg", "completed"),
+        ("peak_torque_cdf.svg", "minimum-norm"),
+    ] {
+        let svg = std::fs::read_to_string(out.join(figure)).unwrap();
+        let at = svg
+            .find(&format!(">\n{label}\n</text>"))
+            .unwrap_or_else(|| panic!("{figure}: no legend label {label}"));
+        let tag = &svg[svg[..at].rfind("<text ").unwrap()..at];
+        let x: f64 = tag
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(x > 900.0, "{figure}: legend label {label} at x = {x}");
+    }
     let manifest: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["spec"]["seed"], 3);

@@ -50,6 +50,8 @@ pub enum Key {
     Cross(RGBColor),
     /// A shaded rectangle (the band beyond a limit).
     Band(RGBColor),
+    /// A filled rectangle (a bar's colour).
+    Fill(RGBColor),
 }
 
 /// One legend line.
@@ -123,6 +125,12 @@ pub fn draw<DB: DrawingBackend>(
                 .draw(&Rectangle::new(
                     [(x0, y - row / 3), (x1, y + row / 3)],
                     c.mix(0.25).filled(),
+                ))
+                .map_err(err)?,
+            Key::Fill(c) => area
+                .draw(&Rectangle::new(
+                    [(x0 + 6, y - row / 3), (x1 - 6, y + row / 3)],
+                    c.filled(),
                 ))
                 .map_err(err)?,
         }

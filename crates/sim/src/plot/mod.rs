@@ -7,7 +7,7 @@
 //! minors that span more than three decades get a symlog axis and errors a log axis
 //! ([`scale`]); the limits drawn are the model's (URDF) limits, the same ones the run checked.
 
-mod legend;
+pub(crate) mod legend;
 pub mod scale;
 
 use std::path::Path;

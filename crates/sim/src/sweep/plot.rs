@@ -2,7 +2,7 @@
 //! - `status.svg`: per method, the shares of completed, limit-reached, diverged and failed runs
 //!   among the reachable ones (the unreachable count is in the title);
 //! - `peak_torque_cdf.svg`: per method, the empirical CDF of the peak |τ| of the simulated runs
-//!   on a log axis;
+//!   on a log axis (decade ticks, `10³`);
 //! - `map_status.svg` and `map_peak_torque.svg`, when the grid has two numeric keys or the
 //!   start posture varies two joints only: per method a panel over those two, each point
 //!   coloured by its share of completed runs, or by the log of its median peak |τ|.
@@ -11,7 +11,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use crate::plot::legend::{self, Entry, Key};
 use crate::plot::palette;
+use crate::plot::scale::{Axis, Scale, tick_label};
 use crate::sweep::spec::{Q0Draw, Spec};
 use crate::sweep::summary::{SweepSummary, floats, quantile, simulated, strings};
 use crate::sweep::table::Table;
@@ -21,6 +23,9 @@ type Result<T> = std::result::Result<T, String>;
 fn err(e: impl std::fmt::Display) -> String {
     format!("cannot draw figure: {e}")
 }
+
+/// Width of the CDF's legend column, px (method labels carry their parameters).
+const CDF_LEGEND: u32 = 340;
 
 /// Colours of the statuses: completed, limit-reached, diverged, failed.
 const STATUS: [(&str, RGBColor); 4] = [
@@ -49,8 +54,10 @@ pub fn figures(spec: &Spec, table: &Table, summary: &SweepSummary, out: &Path) -
 fn status_figure(summary: &SweepSummary, path: &Path) -> Result<()> {
     let methods = &summary.by_method;
     let height = 120 + 40 * methods.len() as u32;
-    let root = SVGBackend::new(path, (900, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
+    let canvas = SVGBackend::new(path, (900 + legend::COLUMN, height)).into_drawing_area();
+    canvas.fill(&WHITE).map_err(err)?;
+    // the legend in a column of its own: over the plot it would hide the last method's bar
+    let (root, key) = canvas.split_horizontally(900);
     let unreachable: u64 = summary.unreachable_samples;
     let caption = format!(
         "{}: status of the reachable runs ({} runs, {} samples beyond reach not run)",
@@ -98,24 +105,12 @@ fn status_figure(summary: &SweepSummary, path: &Path) -> Result<()> {
             x += w;
         }
     }
-    for (name, color) in STATUS {
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(0.0, 0.0), (0.0, 0.0)],
-                color.filled(),
-            )))
-            .map_err(err)?
-            .label(name)
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 10, y + 5)], color.filled()));
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)
+    let entries: Vec<Entry> = STATUS
+        .iter()
+        .map(|&(name, color)| Entry::new(Key::Fill(color), name))
+        .collect();
+    legend::draw(&key, &entries)?;
+    canvas.present().map_err(err)
 }
 
 /// Peak torques of the simulated runs of each method, sorted.
@@ -149,8 +144,9 @@ fn cdf_figure(spec: &Spec, table: &Table, path: &Path) -> Result<()> {
     } else {
         (0.0, 1.0)
     };
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
+    let canvas = SVGBackend::new(path, (900 + CDF_LEGEND, 560)).into_drawing_area();
+    canvas.fill(&WHITE).map_err(err)?;
+    let (root, key) = canvas.split_horizontally(900);
     let mut chart = ChartBuilder::on(&root)
         .caption(
             format!("{}: CDF of the peak |τ| of the simulated runs", spec.name),
@@ -159,15 +155,24 @@ fn cdf_figure(spec: &Spec, table: &Table, path: &Path) -> Result<()> {
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(60)
-        .build_cartesian_2d(lo..hi, 0.0..1.0)
+        .build_cartesian_2d(
+            Axis {
+                scale: Scale::Log,
+                lo: 10f64.powf(lo),
+                hi: 10f64.powf(hi),
+            },
+            0.0..1.0,
+        )
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_desc("log10 peak |τ| [N·m]")
+        .x_desc("peak |τ| [N·m] (log scale)")
         .y_desc("share of runs")
+        .x_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(err)?;
     let colors = palette(spec.methods.len());
+    let mut entries = Vec::new();
     for ((label, v), &color) in spec.methods.iter().zip(&peaks).zip(&colors) {
         if v.is_empty() {
             continue;
@@ -176,21 +181,14 @@ fn cdf_figure(spec: &Spec, table: &Table, path: &Path) -> Result<()> {
         let points = v
             .iter()
             .enumerate()
-            .flat_map(|(i, p)| [(p.log10(), i as f64 / n), (p.log10(), (i + 1) as f64 / n)]);
+            .flat_map(|(i, &p)| [(p, i as f64 / n), (p, (i + 1) as f64 / n)]);
         chart
             .draw_series(LineSeries::new(points, color.stroke_width(2)))
-            .map_err(err)?
-            .label(label.as_str())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
+            .map_err(err)?;
+        entries.push(Entry::new(Key::Line(color), label.as_str()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)
+    legend::draw(&key, &entries)?;
+    canvas.present().map_err(err)
 }
 
 /// The two columns a map is drawn over, with their axis labels.
