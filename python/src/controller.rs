@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rbd_jacobian::FullRowRankMinors;
 use rbd_resolve::Strategy;
-use rbd_sim::{ResolvedAcceleration, Scenario};
+use rbd_sim::{ResolvedAcceleration, Scenario, SecondaryObjectives};
 use serde_json::json;
 
 use crate::batch::{Arg, Inputs};
@@ -70,7 +70,13 @@ impl Controller {
         let m = task.dim();
         let kp = (0..m).map(|k| scenario.kp.row(k)).collect();
         let kv = (0..m).map(|k| scenario.kv.row(k)).collect();
-        let control = ResolvedAcceleration::new(engine, task, strategy, kp, kv, start_pose);
+        let mut control = ResolvedAcceleration::new(engine, task, strategy, kp, kv, start_pose);
+        // the scenario's secondary objectives, as `rbd-sim` runs them
+        if let Some(spec) = &scenario.secondary {
+            let objectives = SecondaryObjectives::new(engine, control.task(), spec, &q0)
+                .map_err(PyValueError::new_err)?;
+            control.set_secondary(Some(objectives));
+        }
         Ok(Controller {
             minors: scenario::minors(m, n),
             model,

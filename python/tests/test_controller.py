@@ -144,3 +144,24 @@ def test_simulate_equals_the_cli(tmp_path, method):
     table = np.array([[float(x) for x in line.split(",")] for line in lines])
     for k, name in enumerate(run.columns):
         assert np.array_equal(run.columns[name].astype(float), table[:, k]), name
+
+
+def test_secondary_objectives_from_the_scenario_stay_in_the_null_space():
+    # Controller.from_scenario takes the scenario's `secondary` key: the torque changes by
+    # M (I − J⁺J) φ, which the task does not see (J M⁻¹ Δτ = 0)
+    spec = json.loads((SCENARIOS / "iiwa-limits.json").read_text())
+    spec["urdf"] = str(ROBOTS / "iiwa.urdf")
+    spec["secondary"] = {"joint_limits": 400, "posture": {"gain": 16, "rest": "mid-range"}, "manipulability": 50}
+    with_objectives = rbd.Controller.from_scenario(spec, "minimum-norm")
+    del spec["secondary"]
+    plain = rbd.Controller.from_scenario(spec, "minimum-norm")
+    model = plain.model
+    data = model.create_data()
+    q = np.radians([10.0, 100.0, -20.0, -110.0, 15.0, 60.0, 5.0])
+    v = np.array([0.3, -0.2, 0.4, 0.1, -0.5, 0.2, 0.3])
+    delta = with_objectives.torque(0.1, q, v) - plain.torque(0.1, q, v)
+    assert np.max(np.abs(delta)) > 1.0
+    m = rbd.crba(model, data, q)
+    j = rbd.frame_jacobian(model, data, q, "lbr_iiwa_link_7")[:3]
+    task_change = j @ np.linalg.solve(m, delta)
+    assert np.max(np.abs(task_change)) < 1e-9 * np.max(np.abs(np.linalg.solve(m, delta)))
