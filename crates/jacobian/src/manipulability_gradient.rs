@@ -8,20 +8,31 @@
 //! ```
 //!
 //! and `∂J/∂qᵢ` is the Jacobian's time derivative along the joint velocity `q̇ = eᵢ`
-//! (`J̇ = Σₖ ∂J/∂qₖ q̇ₖ`), which [`crate::frame_jacobian_time_derivative`] gives exactly: n
-//! forward-kinematics passes with unit velocities and n derivatives, O(n·depth) per gradient,
-//! no finite differences. `w` itself is `Π Lₖₖ` from the Cholesky factor `J Jᵀ = L Lᵀ`.
+//! (`J̇ = Σₖ ∂J/∂qₖ q̇ₖ`): with `Sₖ` the world column of joint k (`ReferenceFrame::World`, at the
+//! world origin) the body velocity along `eᵢ` is `Sᵢ` on every body joint i moves, so
+//! [`crate::frame_jacobian_time_derivative`]'s `Ṡₖ = v ×ₘ Sₖ` becomes
+//!
+//! ```text
+//! ∂Sₖ/∂qᵢ = Sᵢ ×ₘ Sₖ   (joint i an ancestor of joint k; else 0)
+//! ∂(Jₖ)_lin/∂qᵢ = ∂Sₖ,lin/∂qᵢ + ∂Sₖ,ang/∂qᵢ × p + Sₖ,ang × Jᵢ,lin,   ∂(Jₖ)_ang/∂qᵢ = ∂Sₖ,ang/∂qᵢ
+//! ```
+//!
+//! for the local-world-aligned columns `Jₖ = (Sₖ,lin + Sₖ,ang × p, Sₖ,ang)`, p the frame origin:
+//! one kinematics pass and n² motion cross products per gradient, no finite differences (the
+//! same formula as J̇ with a unit velocity, written out once for every i instead of n kinematics
+//! passes). `w` itself is `Π Lₖₖ` from the Cholesky factor `J Jᵀ = L Lᵀ`.
 //!
 //! At a singularity (J Jᵀ not positive definite) `w = 0` is not differentiable; the gradient is
 //! then reported as zero (`compute` returns w = 0) and an ascent step makes no move from it.
 
 use faer::Mat;
-use rbd_core::{Data, Model, forward_kinematics, forward_kinematics_velocity};
+use nalgebra::Vector3;
+use rbd_core::spatial::Motion;
+use rbd_core::{Data, Model, forward_kinematics, frame_placement};
 use rbd_dense::cholesky;
 
 use crate::error::JacobianError;
 use crate::jacobian::{ReferenceFrame, frame_id, frame_jacobian};
-use crate::jacobian_derivative::frame_jacobian_time_derivative;
 use crate::task::{Task, TaskRow};
 
 /// Workspace for `w(q)` and `∇w(q)` of the selected local-world-aligned rows of one frame's
@@ -31,7 +42,12 @@ pub struct ManipulabilityGradient {
     frame: usize,
     rows: Vec<TaskRow>,
     data: Data,
-    unit: Vec<f64>,
+    /// `moves[i * n + k]`: whether joint i is an ancestor of (or is) joint k.
+    moves: Vec<bool>,
+    /// World columns `Sₖ` (at the world origin) of the frame's joints, zero for the others.
+    world: Vec<Motion>,
+    /// Linear rows of the local-world-aligned columns, `∂p/∂qₖ`.
+    point: Vec<Vector3<f64>>,
     full: Mat<f64>,
     jacobian: Mat<f64>,
     weighted: Mat<f64>,
@@ -54,11 +70,19 @@ impl ManipulabilityGradient {
                 found: model.nq(),
             });
         }
+        let mut moves = vec![false; n * n];
+        for i in 0..n {
+            for k in 0..n {
+                moves[i * n + k] = model.is_ancestor(model.dof_body(i), model.dof_body(k));
+            }
+        }
         Ok(Self {
             frame: frame_id(model, frame)?,
             rows: rows.to_vec(),
             data: Data::new(model),
-            unit: vec![0.0; n],
+            moves,
+            world: vec![Motion::ZERO; n],
+            point: vec![Vector3::zeros(); n],
             full: Mat::zeros(6, n),
             jacobian: Mat::zeros(m, n),
             weighted: Mat::zeros(m, n),
@@ -83,7 +107,7 @@ impl ManipulabilityGradient {
     /// `w(q)` (product of the rows' units, e.g. m³ per rad³ for a position task), and `∇w`
     /// (read with [`gradient`](Self::gradient); per rad). Allocates nothing.
     pub fn compute(&mut self, model: &Model, q: &[f64]) -> Result<f64, JacobianError> {
-        let (m, n) = (self.rows.len(), self.unit.len());
+        let (m, n) = (self.rows.len(), self.world.len());
         if q.len() != n {
             return Err(JacobianError::Length {
                 what: "manipulability gradient: q",
@@ -102,9 +126,25 @@ impl ManipulabilityGradient {
             model,
             &self.data,
             self.frame,
-            ReferenceFrame::LocalWorldAligned,
+            ReferenceFrame::World,
             self.full.as_mut(),
         )?;
+        let p = frame_placement(model, &self.data, self.frame).translation;
+        for k in 0..n {
+            let column = |r: usize| {
+                Vector3::new(
+                    self.full[(r, k)],
+                    self.full[(r + 1, k)],
+                    self.full[(r + 2, k)],
+                )
+            };
+            self.world[k] = Motion::new(column(0), column(3));
+            self.point[k] = self.world[k].linear + self.world[k].angular.cross(&p);
+            // the local-world-aligned column (its rows are the task's)
+            for r in 0..3 {
+                self.full[(r, k)] = self.point[k][r];
+            }
+        }
         select_rows(&self.full, &self.rows, &mut self.jacobian);
         // J Jᵀ = L Lᵀ: w = Π Lₖₖ;  A = (J Jᵀ)⁻¹ J column by column
         for r in 0..m {
@@ -131,22 +171,22 @@ impl ManipulabilityGradient {
                 self.weighted[(r, c)] = self.column[r];
             }
         }
-        // ∂w/∂qᵢ = w ⟨A, ∂J/∂qᵢ⟩, ∂J/∂qᵢ = J̇ along q̇ = eᵢ
+        // ∂w/∂qᵢ = w ⟨A, ∂J/∂qᵢ⟩, column k of ∂J/∂qᵢ from Sᵢ ×ₘ Sₖ and ∂p/∂qᵢ
         for i in 0..n {
-            self.unit.fill(0.0);
-            self.unit[i] = 1.0;
-            forward_kinematics_velocity(model, &mut self.data, q, &self.unit);
-            frame_jacobian_time_derivative(
-                model,
-                &self.data,
-                self.frame,
-                ReferenceFrame::LocalWorldAligned,
-                self.full.as_mut(),
-            )?;
+            let (si, dp) = (self.world[i], self.point[i]);
             let mut inner = 0.0;
-            for (r, row) in self.rows.iter().enumerate() {
-                for c in 0..n {
-                    inner += self.weighted[(r, c)] * self.full[(row.index(), c)];
+            for k in 0..n {
+                let sk = &self.world[k];
+                let ds = if self.moves[i * n + k] {
+                    si.cross_motion(sk)
+                } else {
+                    Motion::ZERO
+                };
+                let lin = ds.linear + ds.angular.cross(&p) + sk.angular.cross(&dp);
+                for (r, row) in self.rows.iter().enumerate() {
+                    let x = row.index();
+                    let d = if x < 3 { lin[x] } else { ds.angular[x - 3] };
+                    inner += self.weighted[(r, k)] * d;
                 }
             }
             self.gradient[i] = w * inner;
