@@ -14,8 +14,8 @@
 //! - [`FullRowRankMinors`], [`manipulability`], [`determinant()`]: the minors δᵢ and
 //!   `w = √det(JJᵀ) = (Σ δᵢ²)^½` of paper Eq. 22, with a documented sign convention
 //!   (lexicographic, or the paper's cyclic `δ₃ = det[J³ J¹]`);
-//! - [`ManipulabilityGradient`]: `∇w(q)` from J̇ along unit joint velocities, for gradient
-//!   ascent in the null space of a task;
+//! - [`ManipulabilityGradient`]: `∇w(q)`, each ∂J/∂qᵢ being J̇ along the unit velocity eᵢ
+//!   (written out from one kinematics pass), for gradient ascent in the null space of a task;
 //! - [`AspectTracker`]: sign changes of the minors along a motion (aspect switches).
 //!
 //! Conventions: 6D vectors and Jacobian rows are `[linear; angular]`, SI units, joint order
