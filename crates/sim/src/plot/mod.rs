@@ -318,11 +318,55 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     for (cell, &(a, b)) in cells.iter().zip(&views) {
         arm_view(cell, (a, b), &sticks, &tip_path, &desired, t_end)?;
     }
+    let panels = RunPanels {
+        prepared,
+        result,
+        steps,
+        t_end,
+        events,
+        colors,
+        names,
+    };
     let mut cell = cells.iter().skip(arm_panels);
+    for draw in [
+        RunPanels::error,
+        RunPanels::positions,
+        RunPanels::torques,
+        RunPanels::index,
+        RunPanels::minors,
+    ] {
+        draw(&panels, cell.next().expect("laid out: five time panels"))?;
+    }
+    root.present().map_err(err)
+}
 
-    // tracking error, log scale
-    {
-        let plot_key = split_legend(cell.next().expect("laid out"), legend::COLUMN);
+/// What the time panels of one run's figure draw from.
+struct RunPanels<'r> {
+    prepared: &'r Prepared,
+    result: &'r RunResult,
+    /// The record's samples drawn (every `stride(len)`-th).
+    steps: Vec<usize>,
+    /// Last recorded time, s.
+    t_end: f64,
+    events: Events,
+    /// One colour per joint.
+    colors: Vec<RGBColor>,
+    names: Vec<String>,
+}
+
+impl RunPanels<'_> {
+    fn record(&self) -> &Record {
+        &self.result.record
+    }
+
+    /// The tracking error, log scale.
+    fn error(&self, cell: &Area) -> Result<()> {
+        let record = self.record();
+        let steps = &self.steps[..];
+        let t_end = self.t_end;
+        let events = &self.events;
+        let scenario = &self.prepared.scenario;
+        let plot_key = split_legend(cell, legend::COLUMN);
         let has_orientation = (0..scenario.task_dim()).any(|k| scenario.row_is_orientation(k));
         let values = steps.iter().map(|&k| record.position_error[k]).chain(
             steps
@@ -361,11 +405,20 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         }
         events.draw(&mut chart, y, &mut entries)?;
         legend::draw(&plot_key.1, &entries)?;
+        Ok(())
     }
 
-    // joint positions, the band beyond each limit shaded in the joint's colour
-    {
-        let plot_key = split_legend(cell.next().expect("laid out"), legend::COLUMN);
+    /// Joint positions, the band beyond each distinct limit pair shaded.
+    fn positions(&self, cell: &Area) -> Result<()> {
+        let record = self.record();
+        let steps = &self.steps[..];
+        let t_end = self.t_end;
+        let events = &self.events;
+        let model = &self.prepared.model;
+        let colors = &self.colors[..];
+        let names = &self.names[..];
+        let n = self.record().joints;
+        let plot_key = split_legend(cell, legend::COLUMN);
         let joints = model.joints();
         let limits: Vec<f64> = joints
             .iter()
@@ -424,13 +477,13 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
                     c.stroke_width(2),
                 ))
                 .map_err(err)?;
-            let out = violations(&steps, |k| !lim.contains(record.q[k * n + j]));
+            let out = violations(steps, |k| !lim.contains(record.q[k * n + j]));
             any_violation |= !out.is_empty();
             draw_crosses(
                 &mut chart,
                 y,
                 record,
-                &steps,
+                steps,
                 &out,
                 |k| record.q[k * n + j],
                 c,
@@ -448,11 +501,20 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         }
         events.draw(&mut chart, y, &mut entries)?;
         legend::draw(&plot_key.1, &entries)?;
+        Ok(())
     }
 
-    // joint torques, ± the effort limits dashed
-    {
-        let plot_key = split_legend(cell.next().expect("laid out"), legend::COLUMN);
+    /// Joint torques, ± the effort limits dashed.
+    fn torques(&self, cell: &Area) -> Result<()> {
+        let record = self.record();
+        let steps = &self.steps[..];
+        let t_end = self.t_end;
+        let events = &self.events;
+        let model = &self.prepared.model;
+        let colors = &self.colors[..];
+        let names = &self.names[..];
+        let n = self.record().joints;
+        let plot_key = split_legend(cell, legend::COLUMN);
         let joints = model.joints();
         let peak = record
             .tau
@@ -507,13 +569,13 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
                     c.stroke_width(1),
                 ))
                 .map_err(err)?;
-            let out = violations(&steps, |k| record.tau[k * n + j].abs() > effort);
+            let out = violations(steps, |k| record.tau[k * n + j].abs() > effort);
             any_violation |= !out.is_empty();
             draw_crosses(
                 &mut chart,
                 y,
                 record,
-                &steps,
+                steps,
                 &out,
                 |k| record.tau[k * n + j],
                 c,
@@ -537,11 +599,16 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         }
         events.draw(&mut chart, y, &mut entries)?;
         legend::draw(&plot_key.1, &entries)?;
+        Ok(())
     }
 
-    // stability index, with the homogeneous branch marked
-    {
-        let plot_key = split_legend(cell.next().expect("laid out"), legend::COLUMN);
+    /// The stability index, with the steps where the homogeneous term was applied marked.
+    fn index(&self, cell: &Area) -> Result<()> {
+        let record = self.record();
+        let steps = &self.steps[..];
+        let t_end = self.t_end;
+        let events = &self.events;
+        let plot_key = split_legend(cell, legend::COLUMN);
         let y = signed_axis(record.stability_index.iter().copied(), &[]);
         let mut chart = time_chart(
             &plot_key.0,
@@ -581,70 +648,78 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         }
         events.draw(&mut chart, y, &mut entries)?;
         legend::draw(&plot_key.1, &entries)?;
+        Ok(())
     }
 
-    // minors: all of them, or the few that come nearest zero
-    let cell = cell.next().expect("laid out");
-    if record.minor_count == 0 {
-        let note = summary.notes.first().map_or("", String::as_str);
-        cell.draw(&Text::new(
-            note.to_owned(),
-            (20, 40),
-            ("sans-serif", 14).into_font(),
-        ))
-        .map_err(err)?;
-    } else {
-        let c = record.minor_count;
-        let mut switches = vec![0; c];
-        for a in summary.aspect_switches.iter().flatten() {
-            if let Some(n) = switches.get_mut(a.minor.wrapping_sub(1)) {
-                *n += 1;
+    /// The minors: all of them, or the few that switch most or come nearest zero.
+    fn minors(&self, cell: &Area) -> Result<()> {
+        let record = self.record();
+        let steps = &self.steps[..];
+        let t_end = self.t_end;
+        let events = &self.events;
+        let prepared = self.prepared;
+        let summary = &self.result.summary;
+        if record.minor_count == 0 {
+            let note = summary.notes.first().map_or("", String::as_str);
+            cell.draw(&Text::new(
+                note.to_owned(),
+                (20, 40),
+                ("sans-serif", 14).into_font(),
+            ))
+            .map_err(err)?;
+        } else {
+            let c = record.minor_count;
+            let mut switches = vec![0; c];
+            for a in summary.aspect_switches.iter().flatten() {
+                if let Some(n) = switches.get_mut(a.minor.wrapping_sub(1)) {
+                    *n += 1;
+                }
             }
+            let (shown, zeros) = minors_drawn(record, &switches, MAX_MINORS_DRAWN);
+            let plot_key = split_legend(cell, legend::COLUMN);
+            let y = signed_axis(
+                shown
+                    .iter()
+                    .flat_map(|&i| steps.iter().map(move |&k| record.minors[k * c + i])),
+                &[],
+            );
+            let caption = if shown.len() + zeros < c {
+                format!(
+                    "minors δᵢ of J: the {} of {c} that switch most or come nearest zero",
+                    shown.len()
+                )
+            } else {
+                "full-row-rank minors δᵢ of J".to_owned()
+            };
+            let caption = if zeros > 0 {
+                format!("{caption}; {zeros} identically 0 not drawn")
+            } else {
+                caption
+            };
+            let mut chart = time_chart(&plot_key.0, &caption, "δ", t_end, y)?;
+            let minor_names = prepared.minor_names();
+            let colors = palette(shown.len());
+            let mut entries = Vec::new();
+            for (&i, &color) in shown.iter().zip(&colors) {
+                chart
+                    .draw_series(LineSeries::new(
+                        within(
+                            y,
+                            steps
+                                .iter()
+                                .map(|&k| (record.time[k], record.minors[k * c + i])),
+                        ),
+                        color.stroke_width(1),
+                    ))
+                    .map_err(err)?;
+                let name = minor_names.get(i).map_or("", String::as_str);
+                entries.push(Entry::new(Key::Line(color), format!("δ{} ({name})", i + 1)));
+            }
+            events.draw(&mut chart, y, &mut entries)?;
+            legend::draw(&plot_key.1, &entries)?;
         }
-        let (shown, zeros) = minors_drawn(record, &switches, MAX_MINORS_DRAWN);
-        let plot_key = split_legend(cell, legend::COLUMN);
-        let y = signed_axis(
-            shown
-                .iter()
-                .flat_map(|&i| steps.iter().map(move |&k| record.minors[k * c + i])),
-            &[],
-        );
-        let caption = if shown.len() + zeros < c {
-            format!(
-                "minors δᵢ of J: the {} of {c} that switch most or come nearest zero",
-                shown.len()
-            )
-        } else {
-            "full-row-rank minors δᵢ of J".to_owned()
-        };
-        let caption = if zeros > 0 {
-            format!("{caption}; {zeros} identically 0 not drawn")
-        } else {
-            caption
-        };
-        let mut chart = time_chart(&plot_key.0, &caption, "δ", t_end, y)?;
-        let minor_names = prepared.minor_names();
-        let colors = palette(shown.len());
-        let mut entries = Vec::new();
-        for (&i, &color) in shown.iter().zip(&colors) {
-            chart
-                .draw_series(LineSeries::new(
-                    within(
-                        y,
-                        steps
-                            .iter()
-                            .map(|&k| (record.time[k], record.minors[k * c + i])),
-                    ),
-                    color.stroke_width(1),
-                ))
-                .map_err(err)?;
-            let name = minor_names.get(i).map_or("", String::as_str);
-            entries.push(Entry::new(Key::Line(color), format!("δ{} ({name})", i + 1)));
-        }
-        events.draw(&mut chart, y, &mut entries)?;
-        legend::draw(&plot_key.1, &entries)?;
+        Ok(())
     }
-    root.present().map_err(err)
 }
 
 /// The second title line: peak torque, errors, how the run ended, events.
