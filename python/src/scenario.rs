@@ -81,6 +81,14 @@ pub(crate) fn load(
     let text = value.to_string();
     let scenario = Scenario::from_json(&text, &folder, &name)
         .map_err(|message| ScenarioError::new_err(format!("{file}: {message}")))?;
+    // rbd.Controller and rbd.simulate drive a task; joint-space goals have their own class
+    if scenario.is_joint_space() {
+        return Err(ScenarioError::new_err(format!(
+            "{file}: `trajectory.type` \"joint\": joint-space goals are tracked by \
+             rbd.JointController(model, q0, goals, durations, kp, kv), not by a task controller; \
+             `rbd-sim run` / `compare` run such a scenario"
+        )));
+    }
     Ok((scenario, file))
 }
 

@@ -96,3 +96,15 @@ def test_secondary_objectives_through_the_scenario():
     expected = "`secondary.posture.q`: expected one position per joint (7), found 2"
     with pytest.raises(rbd.ScenarioError, match=re.escape(expected)):
         rbd.simulate(spec, "minimum-norm")
+
+
+def test_joint_space_scenarios_are_referred_to_the_joint_controller():
+    # rbd-sim runs joint-space goals; the task controller of rbd.simulate does not
+    joint = SCENARIOS / "iiwa-joint-goals.json"
+    for call in (
+        lambda: rbd.simulate(joint),
+        lambda: rbd.compare(joint),
+        lambda: rbd.Controller.from_scenario(joint),
+    ):
+        with pytest.raises(rbd.ScenarioError, match=r"trajectory\.type.*rbd\.JointController"):
+            call()

@@ -60,6 +60,12 @@ Table columns:
   max ori rad    largest error of the task's orientation rows, rad ('-': no such rows)
   limits q/v/τ   steps outside the position / velocity / effort limits ('-': not checked)";
 
+/// The legend's lines for a joint-space run (`trajectory.type` "joint").
+pub const JOINT_TABLE_LEGEND: &str = concat!(
+    "  max q̃ rad      joint-space run: largest joint error ‖q_d − q‖, rad (in place of max pos m)\n",
+    "  n/a            does not apply: a joint-space run has no task, homogeneous term or minors"
+);
+
 /// Output options of the commands that run scenarios.
 #[derive(Args, Clone, Debug)]
 pub struct OutputArgs {
@@ -221,8 +227,27 @@ fn check_planar_three_joint(model: &Model, frame: &str, q0: &[f64]) -> Result<()
 pub fn run(args: &RunArgs) -> Result<(), String> {
     let mut scenario = Scenario::from_file(&args.scenario).map_err(|e| e.to_string())?;
     args.output.apply(&mut scenario);
-    let mut strategy = args.method.unwrap_or(scenario.methods[0]);
-    apply_overrides(&mut strategy, args.params)?;
+    // a joint-space scenario has one controller and no method to choose or tune
+    let strategy = if scenario.is_joint_space() {
+        let given = [
+            ("--method", args.method.is_some()),
+            ("--alpha", args.params.alpha.is_some()),
+            ("--beta", args.params.beta.is_some()),
+            ("--gamma", args.params.gamma.is_some()),
+        ];
+        if let Some((flag, _)) = given.iter().find(|(_, g)| *g) {
+            return Err(format!(
+                "{flag}: {} has joint-space goals, tracked by joint computed torque; there is \
+                 no redundancy-resolution method to choose or tune",
+                args.scenario.display()
+            ));
+        }
+        None
+    } else {
+        let mut strategy = args.method.unwrap_or(scenario.methods[0]);
+        apply_overrides(&mut strategy, args.params)?;
+        Some(strategy)
+    };
     let file = args.scenario.display().to_string();
     let prepared = Prepared::new(scenario, &file).map_err(|e| e.to_string())?;
     for w in &prepared.warnings {
@@ -253,6 +278,10 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
 /// Warns when the desired path leaves the arm's reach: every method would fail on it, which
 /// says nothing about the methods (see [`crate::sweep::reach`]).
 fn warn_unreachable(prepared: &Prepared) {
+    // a joint path's goals are checked against the joint limits instead
+    if prepared.scenario.is_joint_space() {
+        return;
+    }
     if let Err(why) = crate::sweep::reach::check(prepared) {
         eprintln!("warning: {why}; every method will fail to follow it");
     }
@@ -262,6 +291,13 @@ fn warn_unreachable(prepared: &Prepared) {
 pub fn compare(args: &CompareArgs) -> Result<(), String> {
     let mut scenario = Scenario::from_file(&args.scenario).map_err(|e| e.to_string())?;
     if !args.methods.is_empty() {
+        if scenario.is_joint_space() {
+            return Err(format!(
+                "--methods: {} has joint-space goals, tracked by joint computed torque; there \
+                 is no redundancy-resolution method to compare",
+                args.scenario.display()
+            ));
+        }
         check_distinct(&args.methods, "--methods")?;
         scenario.methods = args.methods.clone();
     }
@@ -301,15 +337,27 @@ fn compare_scenario(
 
 /// Runs every method of the prepared scenario and writes its files under `folder`: per method
 /// `<stem>.csv` (unless `csv` is false) and `<stem>.svg`, then `summary.json`, `summary.csv`
-/// and `torques.svg`. Returns the summaries, in the scenario's order.
+/// and `torques.svg`. Returns the summaries, in the scenario's order. A joint-space scenario
+/// has one run, `joint-computed-torque`.
 pub fn write_comparison(
     prepared: &Prepared,
     folder: &Path,
     csv: bool,
 ) -> Result<Vec<Summary>, String> {
     check_distinct(&prepared.scenario.methods, "methods")?;
-    let mut results = Vec::with_capacity(prepared.scenario.methods.len());
-    for &strategy in &prepared.scenario.methods {
+    let runs: Vec<Option<Strategy>> = if prepared.scenario.is_joint_space() {
+        vec![None]
+    } else {
+        prepared
+            .scenario
+            .methods
+            .iter()
+            .copied()
+            .map(Some)
+            .collect()
+    };
+    let mut results = Vec::with_capacity(runs.len());
+    for strategy in runs {
         let result = run_one(prepared, strategy, folder, csv)?;
         let figure = folder.join(format!("{}.svg", result.summary.file_stem));
         crate::plot::run_figure(prepared, &result, &figure)
@@ -325,27 +373,39 @@ pub fn write_comparison(
     Ok(summaries)
 }
 
-/// Runs one method, streaming its CSV to `folder/<stem>.csv` when `csv` is true.
+/// Runs one method (`None`: the joint controller of a joint-space scenario), streaming its CSV
+/// to `folder/<stem>.csv` when `csv` is true.
 fn run_one(
     prepared: &Prepared,
-    strategy: Strategy,
+    strategy: Option<Strategy>,
     folder: &Path,
     csv: bool,
 ) -> Result<RunResult, String> {
     fs::create_dir_all(folder)
         .map_err(|e| format!("{}: cannot create folder: {e}", folder.display()))?;
+    let go = |sink: Option<&mut CsvSink<Box<dyn Write>>>| match strategy {
+        Some(strategy) => simulate(prepared, strategy, sink, true),
+        None => crate::simulate::run_joint_space(prepared, sink, true),
+    };
     if !csv {
-        return simulate(prepared, strategy, None, true).map_err(|e| e.to_string());
+        return go(None).map_err(|e| e.to_string());
     }
-    let csv_path = folder.join(format!("{}.csv", file_stem(strategy)));
+    let stem = strategy.map_or_else(
+        || crate::simulate::JOINT_COMPUTED_TORQUE.to_owned(),
+        file_stem,
+    );
+    let csv_path = folder.join(format!("{stem}.csv"));
     let in_csv = |e: &dyn fmt::Display| format!("{}: {e}", csv_path.display());
     let file = fs::File::create(&csv_path).map_err(|e| in_csv(&e))?;
     let joint_names: Vec<String> = prepared.model.joint_names().map(str::to_owned).collect();
     let rows = prepared.scenario.row_names();
     let writer: Box<dyn Write> = Box::new(std::io::BufWriter::new(file));
-    let mut sink = CsvSink::new(writer, &joint_names, &rows, &prepared.minor_names())
-        .map_err(|e| in_csv(&e))?;
-    simulate(prepared, strategy, Some(&mut sink), true).map_err(|e| match e {
+    let sink = match strategy {
+        Some(_) => CsvSink::new(writer, &joint_names, &rows, &prepared.minor_names()),
+        None => CsvSink::joint_space(writer, &joint_names),
+    };
+    let mut sink = sink.map_err(|e| in_csv(&e))?;
+    go(Some(&mut sink)).map_err(|e| match e {
         SimError::Csv(_) | SimError::Io(_) => in_csv(&e),
         other => other.to_string(),
     })
@@ -401,6 +461,8 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
         "max_position_error",
         "final_orientation_error",
         "max_orientation_error",
+        "final_joint_error",
+        "max_joint_error",
         "diverged_at",
         "stop_reason",
         "joint_limits",
@@ -430,17 +492,19 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
             number(s.rms_torque),
             number(s.torque_squared_integral),
             number(s.torque_total_variation),
-            number(s.peak_stability_index),
-            number(s.positive_index_fraction),
-            s.branch_flips.to_string(),
+            opt(s.peak_stability_index),
+            opt(s.positive_index_fraction),
+            s.branch_flips.map(|f| f.to_string()).unwrap_or_default(),
             s.aspect_switches
                 .as_ref()
                 .map(|a| a.len().to_string())
                 .unwrap_or_default(),
-            number(s.final_position_error),
-            number(s.max_position_error),
+            opt(s.final_position_error),
+            opt(s.max_position_error),
             opt(s.final_orientation_error),
             opt(s.max_orientation_error),
+            opt(s.final_joint_error),
+            opt(s.max_joint_error),
             opt(s.diverged_at),
             s.stop_reason.clone().unwrap_or_default(),
             s.joint_limits.as_str().to_owned(),
@@ -462,12 +526,16 @@ fn write_summary_csv(path: &Path, summaries: &[Summary]) -> Result<(), String> {
 fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String> {
     let sc = &prepared.scenario;
     outln!(
-        "{} — {} ({} DOF), frame {}, {} task rows, {} s at {} ms{}, joint limits: {}",
+        "{} — {} ({} DOF), frame {}, {}, {} s at {} ms{}, joint limits: {}",
         sc.name,
         prepared.model.name(),
         prepared.model.nv(),
         sc.tip_frame,
-        sc.task_dim(),
+        if sc.is_joint_space() {
+            "joint-space goals".to_owned()
+        } else {
+            format!("{} task rows", sc.task_dim())
+        },
         sc.duration,
         crate::recorder::tidy_time(sc.step * 1e3),
         match sc.control_period {
@@ -487,6 +555,8 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
             .unwrap_or(0)
     };
     let method_width = width("method", &mut summaries.iter().map(|s| s.method.as_str()));
+    // a joint-space run's tracking error is ‖q_d − q‖ in rad, in its own column
+    let joint_space = summaries.iter().any(|s| s.max_joint_error.is_some());
     let joint_width = width(
         "joint",
         &mut summaries.iter().map(|s| s.peak_torque_joint.as_str()),
@@ -503,7 +573,11 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
         ("idx>0", 7, false),
         ("flips", 6, false),
         ("aspect", 6, false),
-        ("max pos m", 10, false),
+        if joint_space {
+            ("max q̃ rad", 10, false)
+        } else {
+            ("max pos m", 10, false)
+        },
         ("max ori rad", 11, false),
         ("limits q/v/τ", 12, false),
     ];
@@ -522,13 +596,19 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
             Some(t) => format!("{}@{t:.2}", &s.status.as_str()[..3]),
             None => s.status.as_str().to_owned(),
         };
-        let aspect = s
-            .aspect_switches
-            .as_ref()
-            .map_or("-".to_owned(), |a| a.len().to_string());
-        let orientation = s
-            .max_orientation_error
-            .map_or("-".to_owned(), |e| format!("{e:.3e}"));
+        // n/a: what a joint-space run has no task for
+        let na = || "n/a".to_owned();
+        let aspect = match &s.aspect_switches {
+            Some(a) => a.len().to_string(),
+            None if s.max_joint_error.is_some() => na(),
+            None => "-".to_owned(),
+        };
+        let orientation = match s.max_orientation_error {
+            Some(e) => format!("{e:.3e}"),
+            None if s.max_joint_error.is_some() => na(),
+            None => "-".to_owned(),
+        };
+
         let limits = if s.joint_limits == JointLimitPolicy::Ignore {
             "-".to_owned()
         } else {
@@ -542,11 +622,15 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
             format!("{:.3}", s.peak_torque_time),
             s.peak_torque_joint.clone(),
             format!("{:.4e}", s.rms_torque),
-            format!("{:.3e}", s.peak_stability_index),
-            format!("{:.1}%", 100.0 * s.positive_index_fraction),
-            s.branch_flips.to_string(),
+            s.peak_stability_index
+                .map_or_else(na, |x| format!("{x:.3e}")),
+            s.positive_index_fraction
+                .map_or_else(na, |x| format!("{:.1}%", 100.0 * x)),
+            s.branch_flips.map_or_else(na, |f| f.to_string()),
             aspect,
-            format!("{:.3e}", s.max_position_error),
+            s.max_position_error
+                .or(s.max_joint_error)
+                .map_or_else(na, |x| format!("{x:.3e}")),
             orientation,
             limits,
         ];
@@ -578,6 +662,9 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
         }
     }
     outln!("{TABLE_LEGEND}");
+    if joint_space {
+        outln!("{JOINT_TABLE_LEGEND}");
+    }
     Ok(())
 }
 

@@ -39,5 +39,5 @@ pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
 pub use rk4::Rk4;
 pub use scenario::{JointLimitPolicy, Scenario, ScenarioError};
 pub use secondary::{SecondaryObjectives, SecondarySpec};
-pub use simulate::{Prepared, RunResult, SimError, run};
+pub use simulate::{Prepared, RunResult, SimError, run, run_joint_space};
 pub use trajectory::{Arc, BangBangLine, QuinticLine, Sampled, Trajectory, Waypoints};

@@ -28,12 +28,17 @@ pub struct StepValues<'a> {
     pub tau: &'a [f64],
     /// Tip frame origin, world, m.
     pub tip: [f64; 3],
-    /// Task error x_d − x (m or rad per row).
+    /// Task error x_d − x (m or rad per row); in a joint-space run the joint error q_d − q
+    /// (rad or m per joint).
     pub error: &'a [f64],
-    /// ‖e‖ over the position rows of the task, m.
+    /// ‖e‖ over the position rows of the task, m (0 in a joint-space run, which has no task).
     pub position_error: f64,
     /// ‖e‖ over the orientation rows of the task, rad (0 when the task has none).
     pub orientation_error: f64,
+    /// ‖q_d − q‖ over every joint, rad (m for prismatic joints), in a joint-space run; `None`
+    /// in a task run. In a joint-space run the stability index, homogeneous flag, rank and
+    /// minors below do not apply (0, false, 0, empty) and nothing reports them.
+    pub joint_error: Option<f64>,
     /// θ̇_h·θ̈_h (Eq. 16).
     pub stability_index: f64,
     /// Whether the strategy applied a homogeneous term.
@@ -75,6 +80,8 @@ pub struct Record {
     pub position_error: Vec<f64>,
     /// Orientation error ‖e_ang‖ per kept step, rad.
     pub orientation_error: Vec<f64>,
+    /// Joint error ‖q_d − q‖ per kept step, rad (joint-space runs; empty otherwise).
+    pub joint_error: Vec<f64>,
     /// θ̇_h·θ̈_h per kept step.
     pub stability_index: Vec<f64>,
     /// Homogeneous term applied, per kept step.
@@ -142,6 +149,9 @@ impl Record {
         self.error.extend_from_slice(s.error);
         self.position_error.push(s.position_error);
         self.orientation_error.push(s.orientation_error);
+        if let Some(e) = s.joint_error {
+            self.joint_error.push(e);
+        }
         self.stability_index.push(s.stability_index);
         self.homogeneous_applied.push(s.homogeneous_applied);
         self.acceleration_norm.push(s.acceleration_norm);
@@ -165,12 +175,15 @@ pub fn tidy_time(t: f64) -> f64 {
 /// e_<row>…, position_error, [orientation_error,] stability_index, homogeneous_applied,
 /// acceleration_norm, rank, minor_<columns>…, manipulability` (SI units; columns 1-based in
 /// minor names; `orientation_error` only when the task has orientation rows, the minors and
-/// `manipulability` only when minors are tracked).
+/// `manipulability` only when minors are tracked). A joint-space run has `t, q_…, v_…, tau_…,
+/// tip_x, tip_y, tip_z, e_<joint>…, joint_error, acceleration_norm` instead
+/// ([`CsvSink::joint_space`]): the joint errors q_d − q and their norm, rad.
 pub struct CsvSink<W: Write> {
     writer: csv::Writer<W>,
     row: Vec<String>,
     orientation: bool,
     minors: bool,
+    joint_space: bool,
 }
 
 impl<W: Write> CsvSink<W> {
@@ -218,6 +231,29 @@ impl<W: Write> CsvSink<W> {
             row: Vec::with_capacity(header.len()),
             orientation,
             minors,
+            joint_space: false,
+        })
+    }
+
+    /// The CSV of a joint-space run: writes the header now. Its errors are per joint
+    /// (`e_<joint>`, rad or m) and their norm (`joint_error`); there is no task, so no task
+    /// error, stability index, homogeneous flag, rank or minors.
+    pub fn joint_space(out: W, joint_names: &[String]) -> csv::Result<Self> {
+        let mut writer = csv::Writer::from_writer(out);
+        let mut header = vec!["t".to_owned()];
+        for prefix in ["q", "v", "tau"] {
+            header.extend(joint_names.iter().map(|j| format!("{prefix}_{j}")));
+        }
+        header.extend(["tip_x", "tip_y", "tip_z"].map(String::from));
+        header.extend(joint_names.iter().map(|j| format!("e_{j}")));
+        header.extend(["joint_error", "acceleration_norm"].map(String::from));
+        writer.write_record(&header)?;
+        Ok(Self {
+            writer,
+            row: Vec::with_capacity(header.len()),
+            orientation: false,
+            minors: false,
+            joint_space: true,
         })
     }
 
@@ -234,6 +270,11 @@ impl<W: Write> CsvSink<W> {
                 .chain(s.error)
         {
             self.row.push(num(*x));
+        }
+        if self.joint_space {
+            self.row.push(num(s.joint_error.unwrap_or(f64::NAN)));
+            self.row.push(num(s.acceleration_norm));
+            return self.writer.write_record(&self.row);
         }
         self.row.push(num(s.position_error));
         if self.orientation {
@@ -341,22 +382,32 @@ pub struct Summary {
     /// joints, N·m: the torque steps an actuator has to follow (a chattering switch adds
     /// twice its jump per on/off cycle; a smooth profile adds its swing).
     pub torque_total_variation: f64,
-    /// Largest |θ̇_h·θ̈_h| over the run.
-    pub peak_stability_index: f64,
-    /// Fraction of steps with θ̇_h·θ̈_h > 0 (the homogeneous term would destabilise).
-    pub positive_index_fraction: f64,
-    /// Steps at which the homogeneous term went on or off (chattering of a switching method).
-    pub branch_flips: usize,
+    /// Largest |θ̇_h·θ̈_h| over the run; `null` in a joint-space run (no task, no homogeneous
+    /// term).
+    pub peak_stability_index: Option<f64>,
+    /// Fraction of steps with θ̇_h·θ̈_h > 0 (the homogeneous term would destabilise); `null` in
+    /// a joint-space run.
+    pub positive_index_fraction: Option<f64>,
+    /// Steps at which the homogeneous term went on or off (chattering of a switching method);
+    /// `null` in a joint-space run.
+    pub branch_flips: Option<usize>,
     /// Aspect switches; `null` when the minors are not tracked (see `notes`).
     pub aspect_switches: Option<Vec<AspectSwitchSummary>>,
-    /// ‖e‖ over the task's position rows at the last step, m.
-    pub final_position_error: f64,
-    /// Largest ‖e‖ over the position rows, m.
-    pub max_position_error: f64,
+    /// ‖e‖ over the task's position rows at the last step, m; `null` in a joint-space run.
+    pub final_position_error: Option<f64>,
+    /// Largest ‖e‖ over the position rows, m; `null` in a joint-space run.
+    pub max_position_error: Option<f64>,
     /// ‖e‖ over the task's orientation rows at the last step, rad; `null` without such rows.
     pub final_orientation_error: Option<f64>,
     /// Largest ‖e‖ over the orientation rows, rad; `null` without such rows.
     pub max_orientation_error: Option<f64>,
+    /// ‖q_d − q‖ over every joint at the last step, rad (m for prismatic joints): the
+    /// tracking error of a joint-space run; absent from the JSON in a task run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_joint_error: Option<f64>,
+    /// Largest ‖q_d − q‖, rad; absent from the JSON in a task run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_joint_error: Option<f64>,
     /// Time the run stopped early, s.
     pub diverged_at: Option<f64>,
     /// Why it stopped early.
@@ -385,6 +436,9 @@ pub struct Summary {
 #[derive(Clone, Debug)]
 pub struct RunStats {
     has_orientation: bool,
+    joint_space: bool,
+    final_joint_error: f64,
+    max_joint_error: f64,
     steps: usize,
     last_time: f64,
     peak_torque: f64,
@@ -410,6 +464,9 @@ impl RunStats {
     pub fn new(has_orientation: bool, joints: usize) -> Self {
         Self {
             has_orientation,
+            joint_space: false,
+            final_joint_error: 0.0,
+            max_joint_error: 0.0,
             steps: 0,
             last_time: 0.0,
             peak_torque: 0.0,
@@ -430,8 +487,21 @@ impl RunStats {
         }
     }
 
+    /// Empty statistics of a joint-space run on `joints` joints: the tracking error is the
+    /// joint error ([`StepValues::joint_error`]); the task's numbers are not reported.
+    pub fn joint_space(joints: usize) -> Self {
+        Self {
+            joint_space: true,
+            ..Self::new(false, joints)
+        }
+    }
+
     /// Adds one step.
     pub fn add(&mut self, s: &StepValues<'_>) {
+        if let Some(e) = s.joint_error {
+            self.final_joint_error = e;
+            self.max_joint_error = self.max_joint_error.max(e);
+        }
         if self.steps > 0 {
             for (now, before) in s.tau.iter().zip(&self.last_tau) {
                 self.total_variation += (now - before).abs();
@@ -479,6 +549,9 @@ impl RunStats {
             }
         };
         let orientation = |x: f64| self.has_orientation.then_some(x);
+        // a task run's numbers, `None` in a joint-space run; and the reverse
+        let task = |x: f64| (!self.joint_space).then_some(x);
+        let joint = |x: f64| self.joint_space.then_some(x);
         let mut notes = end.notes;
         if self.steps == 0 {
             notes.push(
@@ -508,14 +581,16 @@ impl RunStats {
             },
             torque_squared_integral: self.sum_sq * dt,
             torque_total_variation: self.total_variation,
-            peak_stability_index: self.peak_stability_index,
-            positive_index_fraction: per_step(self.positive_index),
-            branch_flips: self.flips,
+            peak_stability_index: task(self.peak_stability_index),
+            positive_index_fraction: task(per_step(self.positive_index)),
+            branch_flips: (!self.joint_space).then_some(self.flips),
             aspect_switches: end.aspect_switches,
-            final_position_error: self.final_position_error,
-            max_position_error: self.max_position_error,
+            final_position_error: task(self.final_position_error),
+            max_position_error: task(self.max_position_error),
             final_orientation_error: orientation(self.final_orientation_error),
             max_orientation_error: orientation(self.max_orientation_error),
+            final_joint_error: joint(self.final_joint_error),
+            max_joint_error: joint(self.max_joint_error),
             diverged_at,
             stop_reason,
             joint_limits: end.joint_limits,

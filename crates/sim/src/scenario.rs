@@ -37,6 +37,11 @@
 //! }
 //! ```
 //!
+//! A `"trajectory": {"type": "joint", "goals_deg": [[…], …], "durations": […]}` (or `goals` in
+//! rad) drives every joint instead: no `task`, `pointing`, `orientation`, `secondary` or
+//! `methods` (each refused by name), `gains` one number or one per joint, `tip_frame` the frame
+//! whose path is recorded.
+//!
 //! Trajectories run over the task's linear rows (their count is the trajectory's dimension);
 //! angular rows hold the start orientation, or follow `orientation` (SLERP from the start
 //! orientation to `goal_rpy_deg` / `goal_quaternion` over `duration`, or through `waypoints`
@@ -129,6 +134,20 @@ pub enum TrajectorySpec {
         /// Duration, s.
         duration: f64,
     },
+    /// Joint-space goals: minimum-jerk segments of every joint from q₀ through `goals`, at rest
+    /// at each, tracked by joint computed torque ([`crate::JointComputedTorque`]); the scenario
+    /// then has no task.
+    Joint {
+        /// Goal configurations, rad (or m), one value per joint each. After loading, this
+        /// holds every goal (those of `goals_deg` converted) and `goals_deg` is empty.
+        #[serde(default)]
+        goals: Vec<Vec<f64>>,
+        /// Goal configurations in degrees (alternative to `goals`).
+        #[serde(default)]
+        goals_deg: Vec<Vec<f64>>,
+        /// Duration of each segment, s (one per goal).
+        durations: Vec<f64>,
+    },
     /// Samples read from a CSV file (`t, p, v, a` per position row), interpolated.
     Csv {
         /// The file, relative to the scenario file.
@@ -147,7 +166,8 @@ impl TrajectorySpec {
             TrajectorySpec::BangBangLine { duration, .. }
             | TrajectorySpec::QuinticLine { duration, .. }
             | TrajectorySpec::Arc { duration, .. } => *duration,
-            TrajectorySpec::Waypoints { durations, .. } => durations.iter().sum(),
+            TrajectorySpec::Waypoints { durations, .. }
+            | TrajectorySpec::Joint { durations, .. } => durations.iter().sum(),
             TrajectorySpec::Csv { samples, .. } => samples.as_ref().map_or(0.0, |s| s.duration()),
         }
     }
@@ -202,7 +222,7 @@ struct File {
     description: Option<String>,
     urdf: String,
     tip_frame: String,
-    task: Value,
+    task: Option<Value>,
     pointing: Option<PointingFile>,
     q0: Option<Vec<f64>>,
     q0_deg: Option<Vec<f64>>,
@@ -584,23 +604,6 @@ impl Scenario {
     /// Parses scenario JSON; `folder` resolves a relative URDF path, `default_name` names an
     /// unnamed scenario. The error names the key at fault.
     pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Scenario, String> {
-        // joint-space goals are a library feature (rbd_sim::joint_control): say so, rather
-        // than list the trajectory types
-        if let Ok(Value::Object(map)) = serde_json::from_str::<Value>(text)
-            && map
-                .get("trajectory")
-                .and_then(|t| t.get("type"))
-                .and_then(Value::as_str)
-                == Some("joint")
-        {
-            return Err(
-                "`trajectory.type`: joint-space goals are not a scenario trajectory (a \
-                 scenario's outputs are those of a task); track them with \
-                 rbd_sim::JointComputedTorque and rbd_sim::joint_path, or rbd.JointController \
-                 in Python"
-                    .into(),
-            );
-        }
         let mut f: File = serde_json::from_str(text).map_err(|e| match serde_json::from_str(text) {
             Ok(Value::Object(_)) | Err(_) => format!("invalid scenario: {e}"),
             Ok(other) => format!(
@@ -608,6 +611,10 @@ impl Scenario {
                 json_kind(&other)
             ),
         })?;
+        let joint_space = matches!(f.trajectory, TrajectorySpec::Joint { .. });
+        if joint_space {
+            refuse_task_keys(&f)?;
+        }
         let name = match f.name {
             Some(name) => {
                 check_name(&name).map_err(|e| format!("`name`: {e}"))?;
@@ -620,7 +627,16 @@ impl Scenario {
                 default_name.to_owned()
             }
         };
-        let task = parse_task(&f.task)?;
+        let task = match &f.task {
+            Some(task) => parse_task(task)?,
+            None if joint_space => Vec::new(),
+            None => {
+                return Err(
+                    "`task`: required (\"planar\", \"position\", \"pose\" or a list of rows)"
+                        .into(),
+                );
+            }
+        };
         let pointing = match f.pointing {
             None => None,
             Some(p) => {
@@ -669,6 +685,27 @@ impl Scenario {
                     .map_err(|e| format!("`trajectory.file` {}: {e}", path.display()))?,
             );
         }
+        if let TrajectorySpec::Joint {
+            goals, goals_deg, ..
+        } = &mut f.trajectory
+        {
+            match (goals.is_empty(), goals_deg.is_empty()) {
+                (false, true) => {}
+                (true, false) => {
+                    *goals = goals_deg
+                        .drain(..)
+                        .map(|g| g.iter().map(|d| d.to_radians()).collect())
+                        .collect();
+                }
+                _ => {
+                    return Err(
+                        "`trajectory`: joint-space goals take exactly one of `goals` (rad) or \
+                         `goals_deg`, with one of `durations` per goal"
+                            .into(),
+                    );
+                }
+            }
+        }
         check_trajectory(&f.trajectory, linear_rows)?;
         let orientation = f
             .orientation
@@ -677,6 +714,8 @@ impl Scenario {
         for (key, gain) in [("gains.kp", &f.gains.kp), ("gains.kv", &f.gains.kv)] {
             let values: &[f64] = match gain {
                 Gain::Scalar(g) => std::slice::from_ref(g),
+                // one per joint: checked against the robot when it is loaded
+                Gain::PerRow(v) if joint_space => v,
                 Gain::PerRow(v) => {
                     if v.len() != rows {
                         return Err(format!(
@@ -720,6 +759,8 @@ impl Scenario {
             return Err("`record_every`: must be at least 1 (every step)".into());
         }
         let methods = match &f.methods {
+            // no method resolves anything: the run is the joint controller's
+            None if joint_space => Vec::new(),
             None => Strategy::all_default().to_vec(),
             Some(list) if list.is_empty() => return Err("`methods`: the list is empty".into()),
             Some(list) => list
@@ -1127,7 +1168,34 @@ fn json_kind(value: &Value) -> &'static str {
     }
 }
 
+/// The keys a joint-space trajectory contradicts, refused with one error naming the key: it
+/// drives every joint, so there is no task for `task`, `pointing`, `orientation` or a
+/// null space for `secondary`, and no redundancy for `methods` to resolve.
+fn refuse_task_keys(f: &File) -> Result<(), String> {
+    let given = [
+        ("task", f.task.is_some()),
+        ("pointing", f.pointing.is_some()),
+        ("orientation", f.orientation.is_some()),
+        ("secondary", f.secondary.is_some()),
+        ("methods", f.methods.is_some()),
+    ];
+    match given.iter().find(|(_, present)| *present) {
+        None => Ok(()),
+        Some((key, _)) => Err(format!(
+            "`{key}`: a joint-space trajectory (`trajectory.type` \"joint\") drives every joint \
+             by computed torque: there is no task, null space or redundancy-resolution method; \
+             remove `{key}`"
+        )),
+    }
+}
+
 impl Scenario {
+    /// Whether the trajectory is joint-space goals ([`TrajectorySpec::Joint`]): no task, no
+    /// methods; every joint tracks the joint path by computed torque.
+    pub fn is_joint_space(&self) -> bool {
+        matches!(self.trajectory, TrajectorySpec::Joint { .. })
+    }
+
     /// Task dimension m: the rows of `task`, plus two with `pointing`.
     pub fn task_dim(&self) -> usize {
         self.task.len() + if self.pointing.is_some() { 2 } else { 0 }
@@ -1315,6 +1383,26 @@ fn check_trajectory_keys(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
                     "`trajectory`: an arc needs 2 or 3 position rows, the task has {dim}"
                 )),
             }
+        }
+        // the goals' lengths, values and limits are checked against the robot
+        // (crate::joint_path); the durations' count and signs here
+        TrajectorySpec::Joint {
+            goals, durations, ..
+        } => {
+            if goals.len() != durations.len() {
+                return Err(format!(
+                    "`trajectory`: joint-space goals need one duration per goal and at least \
+                     one goal ({} goals, {} durations)",
+                    goals.len(),
+                    durations.len()
+                ));
+            }
+            if let Some(d) = durations.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
+                return Err(format!(
+                    "`trajectory.durations`: every segment must last a positive time, found {d}"
+                ));
+            }
+            Ok(())
         }
         TrajectorySpec::Csv { .. } => Ok(()),
     }

@@ -16,7 +16,8 @@ use rbd_core::{Data, Model, Pose, forward_kinematics, frame_placement};
 use rbd_jacobian::{AspectTracker, FullRowRankMinors, JacobianError, MinorOrdering};
 use rbd_resolve::Strategy;
 
-use crate::controller::ResolvedAcceleration;
+use crate::controller::{ControlError, ResolvedAcceleration};
+use crate::joint_control::{JointComputedTorque, joint_path};
 use crate::noise::SensorNoise;
 use crate::plant::{Friction, Plant, urdf_friction};
 use crate::recorder::{
@@ -24,7 +25,7 @@ use crate::recorder::{
     Summary, tidy_time,
 };
 use crate::rk4::Rk4;
-use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario};
+use crate::scenario::{FrictionSpec, Gain, JointLimitPolicy, Scenario, TrajectorySpec};
 use crate::secondary::{SecondaryObjectives, SecondaryStats};
 use crate::trajectory::Trajectory;
 
@@ -60,6 +61,15 @@ pub const ASPECT_TOLERANCE: f64 = 1e-9;
 /// the minors cost more than the rest of the step and fill the CSV with columns nobody reads,
 /// so the run goes on without them, with a note.
 pub const MAX_RECORDED_MINORS: usize = 1000;
+
+/// The label (`method`) and file stem of a joint-space run: joint computed torque, no
+/// redundancy-resolution method.
+pub const JOINT_COMPUTED_TORQUE: &str = "joint-computed-torque";
+
+/// The note every joint-space run's summary carries: what it does not report and why.
+pub const JOINT_SPACE_NOTE: &str = "joint-space goals tracked by joint computed torque: the \
+    tracking error is the joint error ‖q_d − q‖ in rad (final_joint_error, max_joint_error); \
+    there is no task, so no task error, stability index, branch flips, minors or aspects";
 
 /// Most steps kept in memory for the figures: a longer run keeps every k-th step, k the
 /// smallest stride that fits (the summary and the CSV still see every step).
@@ -158,34 +168,39 @@ impl Prepared {
                 ));
             }
         }
-        let task = scenario
-            .build_task(&model)
-            .map_err(|e| setup(format!("`tip_frame`: {e}")))?;
-        task.check_pose_error()
-            .map_err(|e| setup(format!("`task`: {e}")))?;
-        if let Some(spec) = &scenario.secondary {
-            SecondaryObjectives::new(&model, &task, spec, &q0).map_err(setup)?;
-        }
-        let mut data = Data::new(&model);
-        forward_kinematics(&model, &mut data, &q0);
-        let start_pose = frame_placement(&model, &data, task.frame());
-        let start: Vec<f64> = scenario
-            .task
-            .iter()
-            .filter(|r| !r.is_angular())
-            .map(|r| start_pose.translation[r.index()])
-            .collect();
-        let (trajectory, warning) =
-            crate::trajectory::from_spec(&scenario.trajectory, start).map_err(setup)?;
-        let trajectory = crate::trajectory::with_orientation(
-            trajectory,
-            scenario.orientation.as_ref(),
-            &start_pose.rotation,
-            &scenario.task,
-        )
-        .map_err(setup)?;
-        let trajectory: Box<dyn Trajectory> = trajectory;
-        warnings.extend(warning);
+        let (start_pose, trajectory) = if scenario.is_joint_space() {
+            joint_space_start(&scenario, &model, &q0).map_err(setup)?
+        } else {
+            let task = scenario
+                .build_task(&model)
+                .map_err(|e| setup(format!("`tip_frame`: {e}")))?;
+            task.check_pose_error()
+                .map_err(|e| setup(format!("`task`: {e}")))?;
+            if let Some(spec) = &scenario.secondary {
+                SecondaryObjectives::new(&model, &task, spec, &q0).map_err(setup)?;
+            }
+            let mut data = Data::new(&model);
+            forward_kinematics(&model, &mut data, &q0);
+            let start_pose = frame_placement(&model, &data, task.frame());
+            let start: Vec<f64> = scenario
+                .task
+                .iter()
+                .filter(|r| !r.is_angular())
+                .map(|r| start_pose.translation[r.index()])
+                .collect();
+            let (trajectory, warning) =
+                crate::trajectory::from_spec(&scenario.trajectory, start).map_err(setup)?;
+            let trajectory = crate::trajectory::with_orientation(
+                trajectory,
+                scenario.orientation.as_ref(),
+                &start_pose.rotation,
+                &scenario.task,
+            )
+            .map_err(setup)?;
+            let trajectory: Box<dyn Trajectory> = trajectory;
+            warnings.extend(warning);
+            (start_pose, trajectory)
+        };
         // a motion beyond f64 (a huge acceleration or end point) is refused, not run
         let dim = trajectory.dim();
         let (mut x, mut xd, mut xdd) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
@@ -199,8 +214,12 @@ impl Prepared {
                 )));
             }
         }
-        let minors_note = minor_workspace(m, n).err();
-        Ok(Prepared {
+        let minors_note = if scenario.is_joint_space() {
+            Some(JOINT_SPACE_NOTE.to_owned())
+        } else {
+            minor_workspace(m, n).err()
+        };
+        let prepared = Prepared {
             scenario,
             model,
             q0,
@@ -213,7 +232,27 @@ impl Prepared {
             friction,
             warnings,
             minors_note,
-        })
+        };
+        if prepared.scenario.is_joint_space() {
+            prepared.joint_controller().map_err(setup)?;
+        }
+        Ok(prepared)
+    }
+
+    /// The joint controller of a joint-space scenario, with its gains (one number or one per
+    /// joint); the error names `gains.kp` / `gains.kv`.
+    pub fn joint_controller(&self) -> Result<JointComputedTorque, String> {
+        let n = self.model.nv();
+        let per_joint = |g: &Gain| match g {
+            Gain::Scalar(x) => vec![*x; n],
+            Gain::PerRow(v) => v.clone(),
+        };
+        JointComputedTorque::new(
+            &self.model,
+            per_joint(&self.scenario.kp),
+            per_joint(&self.scenario.kv),
+        )
+        .map_err(|e| e.to_string())
     }
 
     /// Names of the recorded minors as `1-2`, `2-3`, … (1-based joint columns); empty when
@@ -236,6 +275,9 @@ impl Prepared {
     /// A workspace for the minors recorded (the paper's cyclic order when n = m + 1, else
     /// lexicographic), or `None` when they are not tracked ([`Self::minors_note`] says why).
     pub fn minors(&self) -> Option<FullRowRankMinors> {
+        if self.scenario.is_joint_space() {
+            return None;
+        }
         minor_workspace(self.scenario.task_dim(), self.model.nv()).ok()
     }
 }
@@ -329,6 +371,34 @@ fn plant_of(
     Ok((plant, friction))
 }
 
+/// The start pose of the tip frame and the joint path of a joint-space scenario (its goals
+/// checked against the joints' count and limits, its gains against the joints' count); the
+/// error names the key.
+fn joint_space_start(
+    scenario: &Scenario,
+    model: &Model,
+    q0: &[f64],
+) -> Result<(Pose, Box<dyn Trajectory>), String> {
+    let TrajectorySpec::Joint {
+        goals, durations, ..
+    } = &scenario.trajectory
+    else {
+        unreachable!("called on joint-space scenarios only");
+    };
+    let tip = model.frame_index(&scenario.tip_frame).ok_or_else(|| {
+        format!(
+            "`tip_frame`: the URDF has no link or frame '{}' (the frame whose path is recorded)",
+            scenario.tip_frame
+        )
+    })?;
+    let path = joint_path(model, q0, goals, durations, "trajectory.goals")
+        .map_err(|e| format!("`{e}"))
+        .map_err(|e| e.replacen(':', "`:", 1))?;
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q0);
+    Ok((frame_placement(model, &data, tip), Box::new(path)))
+}
+
 /// The minors of an m×n task Jacobian, or why they are not tracked.
 fn minor_workspace(m: usize, n: usize) -> Result<FullRowRankMinors, String> {
     let ordering = if n == m + 1 {
@@ -376,21 +446,81 @@ pub fn run(
     csv: Option<&mut CsvSink<Box<dyn Write>>>,
     progress: bool,
 ) -> Result<RunResult, SimError> {
-    run_steps(prepared, strategy, csv, progress, true)
+    run_steps(prepared, Law::Task(strategy), csv, progress, true)
+}
+
+/// Runs a joint-space scenario ([`Scenario::is_joint_space`]): every joint tracks the joint
+/// path by [`JointComputedTorque`], on the same plant, limits, noise, control period and
+/// recorder as [`run`]. Its summary's method is [`JOINT_COMPUTED_TORQUE`]; the CSV sink should
+/// be [`CsvSink::joint_space`]. A task scenario is refused.
+pub fn run_joint_space(
+    prepared: &Prepared,
+    csv: Option<&mut CsvSink<Box<dyn Write>>>,
+    progress: bool,
+) -> Result<RunResult, SimError> {
+    if !prepared.scenario.is_joint_space() {
+        return Err(SimError::Setup {
+            file: prepared.scenario.name.clone(),
+            message: "`trajectory`: not joint-space goals; run a task scenario with a method"
+                .into(),
+        });
+    }
+    run_steps(prepared, Law::Joint, csv, progress, true)
+}
+
+/// What computes the torque of a run.
+#[derive(Clone, Copy)]
+enum Law {
+    /// A task tracked by resolved acceleration with a redundancy-resolution strategy.
+    Task(Strategy),
+    /// Every joint tracking the joint path by computed torque.
+    Joint,
+}
+
+/// The controller of a run: the two laws behind one call for τ, the error and the
+/// diagnostics the recorder reads.
+enum Control {
+    Task(Box<ResolvedAcceleration>),
+    Joint(JointComputedTorque),
+}
+
+impl Control {
+    fn torque<'d>(
+        &'d mut self,
+        model: &Model,
+        data: &'d mut Data,
+        trajectory: &dyn Trajectory,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> Result<&'d [f64], ControlError> {
+        match self {
+            Control::Task(c) => c.torque(model, data, trajectory, t, q, v),
+            Control::Joint(c) => Ok(c.torque(model, data, trajectory, t, q, v)),
+        }
+    }
+
+    /// x_d − x of the task rows, or q_d − q of the joints.
+    fn error(&self) -> &[f64] {
+        match self {
+            Control::Task(c) => c.error(),
+            Control::Joint(c) => c.error(),
+        }
+    }
 }
 
 /// Runs `strategy` on a prepared scenario for its summary alone: the same run and the same
 /// summary as [`run`], without the in-memory record and the tip position that only the record
 /// and the CSV read (what a sweep row needs, at less cost per step).
 pub fn run_summary(prepared: &Prepared, strategy: Strategy) -> Result<Summary, SimError> {
-    run_steps(prepared, strategy, None, false, false).map(|r| r.summary)
+    run_steps(prepared, Law::Task(strategy), None, false, false).map(|r| r.summary)
 }
 
 /// The run loop of [`run`]; `keep_record`: whether the steps go to the returned record (else it
 /// is empty).
 fn run_steps(
     prepared: &Prepared,
-    strategy: Strategy,
+    law: Law,
     mut csv: Option<&mut CsvSink<Box<dyn Write>>>,
     progress: bool,
     keep_record: bool,
@@ -399,33 +529,57 @@ fn run_steps(
     let scenario = &prepared.scenario;
     let (m, n) = (scenario.task_dim(), model.nv());
     let mut data = Data::new(model);
-    let task = scenario.build_task(model)?;
-    let tip_frame = task.frame();
     let angular: Vec<bool> = (0..m).map(|k| scenario.row_is_orientation(k)).collect();
-    let kp: Vec<f64> = (0..m).map(|k| scenario.kp.row(k)).collect();
-    let kv: Vec<f64> = (0..m).map(|k| scenario.kv.row(k)).collect();
-    let secondary = match &scenario.secondary {
-        Some(spec) => Some(
-            SecondaryObjectives::new(model, &task, spec, &prepared.q0).map_err(|message| {
-                SimError::Setup {
-                    file: scenario.name.clone(),
-                    message,
-                }
-            })?,
+    let setup = |message: String| SimError::Setup {
+        file: scenario.name.clone(),
+        message,
+    };
+    let (mut controller, tip_frame) = match law {
+        Law::Task(strategy) => {
+            let task = scenario.build_task(model)?;
+            let tip_frame = task.frame();
+            let kp: Vec<f64> = (0..m).map(|k| scenario.kp.row(k)).collect();
+            let kv: Vec<f64> = (0..m).map(|k| scenario.kv.row(k)).collect();
+            let secondary = match &scenario.secondary {
+                Some(spec) => Some(
+                    SecondaryObjectives::new(model, &task, spec, &prepared.q0).map_err(setup)?,
+                ),
+                None => None,
+            };
+            let mut controller =
+                ResolvedAcceleration::new(model, task, strategy, kp, kv, prepared.start_pose);
+            controller.set_secondary(secondary);
+            (Control::Task(Box::new(controller)), tip_frame)
+        }
+        Law::Joint => {
+            let tip_frame = model
+                .frame_index(&scenario.tip_frame)
+                .ok_or_else(|| setup(format!("`tip_frame`: no frame '{}'", scenario.tip_frame)))?;
+            (
+                Control::Joint(prepared.joint_controller().map_err(setup)?),
+                tip_frame,
+            )
+        }
+    };
+    let (label, file_stem) = match law {
+        Law::Task(strategy) => (strategy.to_string(), crate::cli::file_stem(strategy)),
+        Law::Joint => (
+            JOINT_COMPUTED_TORQUE.to_owned(),
+            JOINT_COMPUTED_TORQUE.to_owned(),
         ),
-        None => None,
     };
     let mut secondary_stats = SecondaryStats::default();
-    let mut controller =
-        ResolvedAcceleration::new(model, task, strategy, kp, kv, prepared.start_pose);
-    controller.set_secondary(secondary);
     let mut minors = prepared.minors();
     let minor_count = minors.as_ref().map_or(0, FullRowRankMinors::len);
     let mut aspects = AspectTracker::new(minor_count, ASPECT_TOLERANCE)?;
     let steps = prepared.steps;
     let record_stride = (steps + 1).div_ceil(MAX_RECORDED_SAMPLES).max(1);
-    let mut record = Record::new(n, m, minor_count, record_stride);
-    let mut stats = RunStats::new(angular.contains(&true), n);
+    let error_rows = if matches!(law, Law::Joint) { n } else { m };
+    let mut record = Record::new(n, error_rows, minor_count, record_stride);
+    let mut stats = match law {
+        Law::Task(_) => RunStats::new(angular.contains(&true), n),
+        Law::Joint => RunStats::joint_space(n),
+    };
     let mut rk4 = Rk4::for_model(model);
     let trajectory = prepared.trajectory.as_ref();
     let policy = scenario.joint_limits;
@@ -441,7 +595,7 @@ fn run_steps(
     let (mut q_measured, mut v_measured) = (vec![0.0; n], vec![0.0; n]);
     let bar = (progress && std::io::stderr().is_terminal()).then(|| {
         let bar = indicatif::ProgressBar::new(steps as u64);
-        bar.set_message(strategy.name());
+        bar.set_message(label.clone());
         bar
     });
     let mut q = prepared.q0.clone();
@@ -521,11 +675,32 @@ fn run_steps(
             }
         }
 
-        // recorder: this step's state, torque and diagnostics
-        if let Some(costs) = controller.secondary_costs() {
-            secondary_stats.add(costs);
-        }
-        let diag = controller.diagnostics().expect("set by torque()");
+        // recorder: this step's state, torque and diagnostics; a joint-space run has no task,
+        // so no index, branch, rank or minors (StepValues::joint_error)
+        // (θ̇h·θ̈h, homogeneous term on, ‖θ̈‖, rank J, ‖q_d − q‖)
+        let (stability_index, homogeneous_applied, acceleration_norm, rank, joint_error) =
+            match &controller {
+                Control::Task(c) => {
+                    if let Some(costs) = c.secondary_costs() {
+                        secondary_stats.add(costs);
+                    }
+                    let diag = c.diagnostics().expect("set by torque()");
+                    (
+                        diag.stability_index,
+                        diag.homogeneous_applied,
+                        diag.acceleration_norm,
+                        diag.rank,
+                        None,
+                    )
+                }
+                Control::Joint(c) => (
+                    0.0,
+                    false,
+                    crate::recorder::norm(c.acceleration()),
+                    0,
+                    Some(crate::recorder::norm(c.error())),
+                ),
+            };
         // ‖e‖ of the position rows (m) and of the orientation rows (rad), never added together
         let (mut position_sq, mut orientation_sq) = (0.0, 0.0);
         for (e, is_angular) in controller.error().iter().zip(&angular) {
@@ -535,17 +710,19 @@ fn run_steps(
                 position_sq += e * e;
             }
         }
-        let (minor_values, manipulability) = match minors.as_mut() {
-            Some(minors) => {
-                let deltas = minors.compute(controller.jacobian())?;
+        let (minor_values, manipulability) = match (minors.as_mut(), &controller) {
+            (Some(minors), Control::Task(c)) => {
+                let deltas = minors.compute(c.jacobian())?;
                 aspects.record(t, deltas)?;
                 (minors.values(), minors.manipulability())
             }
-            None => (&[][..], 0.0),
+            _ => (&[][..], 0.0),
         };
         // the tip position is for the record and the CSV only, not the summary
         let tip = if keep_record || csv.is_some() {
-            if noise.is_some() {
+            // the task controller leaves the kinematics of the measured state in `data`; the
+            // joint controller's RNEA no frame placements
+            if noise.is_some() || matches!(controller, Control::Joint(_)) {
                 // the controller's kinematics are those of the measured state; record the
                 // true tip
                 forward_kinematics(model, &mut data, &q);
@@ -563,10 +740,11 @@ fn run_steps(
             error: controller.error(),
             position_error: position_sq.sqrt(),
             orientation_error: orientation_sq.sqrt(),
-            stability_index: diag.stability_index,
-            homogeneous_applied: diag.homogeneous_applied,
-            acceleration_norm: diag.acceleration_norm,
-            rank: diag.rank,
+            joint_error,
+            stability_index,
+            homogeneous_applied,
+            acceleration_norm,
+            rank,
             minors: minor_values,
             manipulability,
         };
@@ -685,8 +863,8 @@ fn run_steps(
     });
     let joint_names: Vec<String> = model.joint_names().map(str::to_owned).collect();
     let end = RunEnd {
-        method: strategy.to_string(),
-        file_stem: crate::cli::file_stem(strategy),
+        method: label,
+        file_stem,
         stop,
         aspect_switches,
         joint_limits: policy,

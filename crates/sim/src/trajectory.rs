@@ -65,6 +65,14 @@ pub fn from_spec(
             Arc::new(&start, center, *normal, *angle, *duration)
                 .ok_or("`trajectory`: the arc needs 2 or 3 position rows and a non-zero axis")?,
         ),
+        // a joint path starts at q₀, not at the tip: crate::joint_path builds it
+        TrajectorySpec::Joint { .. } => {
+            return Err(
+                "`trajectory`: joint-space goals are a joint path (rbd_sim::joint_path), not a \
+                 task-space trajectory"
+                    .into(),
+            );
+        }
         TrajectorySpec::Csv { samples, file } => {
             let samples = samples
                 .clone()

@@ -190,21 +190,3 @@ fn bad_joint_goals_are_refused_by_name() {
     );
     assert!(JointComputedTorque::new(&solo, vec![1.0; 18], vec![1.0; 18]).is_err());
 }
-
-#[test]
-fn a_scenario_asking_for_joint_goals_is_told_where_they_are() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenarios/iiwa-pose.json"
-    ))
-    .unwrap();
-    let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
-    value["trajectory"] =
-        serde_json::json!({"type": "joint", "goal_deg": [0, 0, 0, 0, 0, 0, 0], "duration": 1});
-    let e = rbd_sim::Scenario::from_json(&value.to_string(), std::path::Path::new("."), "x")
-        .unwrap_err();
-    assert!(
-        e.contains("`trajectory.type`") && e.contains("JointComputedTorque"),
-        "{e}"
-    );
-}

@@ -137,9 +137,9 @@ fn a_pose_task_tracks_its_orientation_path() {
         );
         assert!(last < 3e-4, "{method}: final {last}");
         assert!(
-            s.max_position_error < 1e-4,
+            s.max_position_error.unwrap() < 1e-4,
             "{method}: {}",
-            s.max_position_error
+            s.max_position_error.unwrap()
         );
         // forward kinematics at 1 s and at the end: the goals themselves
         let model = &slerp.model;

@@ -69,7 +69,10 @@ fn pointing_error_follows_the_critically_damped_response_and_vanishes() {
         let last = record.len() - 1;
         let theta_end = axis_angle(model, record.q_at(last), down);
         assert!(theta_end < 1e-4, "{method}: {theta_end} rad off at the end");
-        assert!(result.summary.max_position_error < 1e-3, "{method}");
+        assert!(
+            result.summary.max_position_error.unwrap() < 1e-3,
+            "{method}"
+        );
     }
 }
 

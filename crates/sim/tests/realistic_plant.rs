@@ -163,7 +163,7 @@ fn control_period_holds_the_torque_over_several_steps() {
         (held.summary.peak_torque - coarse.summary.peak_torque).abs()
             < 0.05 * coarse.summary.peak_torque
     );
-    assert!(held.summary.max_position_error < 1e-4);
+    assert!(held.summary.max_position_error.unwrap() < 1e-4);
     s["control_period"] = json!(0.0011);
     let e = prepare(&s).err().unwrap();
     assert!(e.contains("whole multiple of `step`"), "{e}");
@@ -185,9 +185,9 @@ fn a_plant_urdf_must_have_the_controllers_joints() {
     heavy["plant"] = json!({ "urdf": "../robots/iiwa-heavy.urdf" });
     let plant = run_with(&heavy, "minimum-norm").summary;
     assert!(
-        plant.max_position_error > 10.0 * model.max_position_error,
+        plant.max_position_error.unwrap() > 10.0 * model.max_position_error.unwrap(),
         "{} vs {}",
-        plant.max_position_error,
-        model.max_position_error
+        plant.max_position_error.unwrap(),
+        model.max_position_error.unwrap()
     );
 }

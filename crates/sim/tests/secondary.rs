@@ -51,12 +51,12 @@ fn mean_cost(s: &Summary) -> f64 {
 /// never the task: J(I − J⁺J)φ = 0) and stays below 0.5 mm on these motions.
 fn assert_tracking_kept(with: &Summary, without: &Summary) {
     assert!(
-        with.max_position_error <= 1.5 * without.max_position_error + 1e-6
-            && with.max_position_error < 5e-4,
+        with.max_position_error.unwrap() <= 1.5 * without.max_position_error.unwrap() + 1e-6
+            && with.max_position_error.unwrap() < 5e-4,
         "{}: max position error {:e} with the objective, {:e} without",
         with.method,
-        with.max_position_error,
-        without.max_position_error
+        with.max_position_error.unwrap(),
+        without.max_position_error.unwrap()
     );
     if let (Some(a), Some(b)) = (with.max_orientation_error, without.max_orientation_error) {
         assert!(

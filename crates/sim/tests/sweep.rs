@@ -243,11 +243,11 @@ proptest! {
                 prop_assert!(file.is_file(), "{} missing", file.display());
             }
             // numbers finite, fractions fractions, errors in their own units
-            for x in [s.peak_torque, s.rms_torque, s.torque_squared_integral, s.peak_stability_index,
-                      s.final_position_error, s.max_position_error, s.simulated_time] {
+            for x in [s.peak_torque, s.rms_torque, s.torque_squared_integral, s.peak_stability_index.unwrap(),
+                      s.final_position_error.unwrap(), s.max_position_error.unwrap(), s.simulated_time] {
                 prop_assert!(x.is_finite(), "{s:?}");
             }
-            prop_assert!((0.0..=1.0).contains(&s.positive_index_fraction));
+            prop_assert!((0.0..=1.0).contains(&s.positive_index_fraction.unwrap()));
             prop_assert_eq!(s.max_orientation_error.is_some(), has_orientation);
             prop_assert!(s.max_orientation_error.is_none_or(f64::is_finite));
             prop_assert!(s.steps <= prepared.steps + 1);

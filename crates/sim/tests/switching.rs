@@ -22,9 +22,9 @@ fn no_band_no_dwell_is_the_papers_switch() {
     let eq20 = summary(&paper, "stability-switching");
     let mut hysteresis = summary(&paper, "hysteresis-switching:band=0,dwell=0");
     assert!(
-        eq20.branch_flips > 100,
+        eq20.branch_flips.unwrap() > 100,
         "Eq. 20 chatters: {}",
-        eq20.branch_flips
+        eq20.branch_flips.unwrap()
     );
     hysteresis.method = eq20.method.clone();
     hysteresis.file_stem = eq20.file_stem.clone();
@@ -57,18 +57,26 @@ fn chatter_targets_on_the_papers_path() {
             eq20.torque_total_variation
         );
         assert!(
-            s.max_position_error <= 1.1 * eq20.max_position_error,
+            s.max_position_error.unwrap() <= 1.1 * eq20.max_position_error.unwrap(),
             "{method}: tracking {} vs {}",
-            s.max_position_error,
-            eq20.max_position_error
+            s.max_position_error.unwrap(),
+            eq20.max_position_error.unwrap()
         );
         assert!(s.aspect_switches.as_ref().unwrap().len() <= 2, "{method}");
     }
     let blend = summary(&paper, "blended-switching");
-    assert!(blend.branch_flips <= 10, "{}", blend.branch_flips);
+    assert!(
+        blend.branch_flips.unwrap() <= 10,
+        "{}",
+        blend.branch_flips.unwrap()
+    );
     let dwell = summary(&paper, "hysteresis-switching:band=0,dwell=100");
     // one on-switch per 101 calls at most: 1401 steps allow 28 flips
-    assert!(dwell.branch_flips <= 28, "{}", dwell.branch_flips);
+    assert!(
+        dwell.branch_flips.unwrap() <= 28,
+        "{}",
+        dwell.branch_flips.unwrap()
+    );
 }
 
 #[test]

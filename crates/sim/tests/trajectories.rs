@@ -55,9 +55,9 @@ fn shipped_trajectories_are_consistent_and_tracked() {
         let s = run(&p, Strategy::MinimumNorm, None, false).unwrap().summary;
         assert_eq!(s.status, Status::Completed, "{name}");
         assert!(
-            s.max_position_error < 1e-3,
+            s.max_position_error.unwrap() < 1e-3,
             "{name}: {}",
-            s.max_position_error
+            s.max_position_error.unwrap()
         );
     }
     // the waypoints are reached at rest, the circle closes, the CSV path starts at the tip

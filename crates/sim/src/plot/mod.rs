@@ -320,8 +320,28 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     }
     let mut cell = cells.iter().skip(arm_panels);
 
-    // tracking error, log scale
-    {
+    let joint_space = scenario.is_joint_space();
+    // tracking error, log scale: ‖q_d − q‖ of a joint-space run, in rad
+    if joint_space {
+        let plot_key = split_legend(cell.next().expect("laid out"), legend::COLUMN);
+        let y = log_axis(steps.iter().map(|&k| record.joint_error[k]), ERROR_DECADES);
+        let mut chart = time_chart(&plot_key.0, "tracking error", "‖q_d − q‖ [rad]", t_end, y)?;
+        let color = palette(1)[0];
+        chart
+            .draw_series(LineSeries::new(
+                within(
+                    y,
+                    steps
+                        .iter()
+                        .map(|&k| (record.time[k], record.joint_error[k])),
+                ),
+                color.stroke_width(2),
+            ))
+            .map_err(err)?;
+        let mut entries = vec![Entry::new(Key::Line(color), "joint ‖q_d − q‖ [rad]")];
+        events.draw(&mut chart, y, &mut entries)?;
+        legend::draw(&plot_key.1, &entries)?;
+    } else {
         let plot_key = split_legend(cell.next().expect("laid out"), legend::COLUMN);
         let has_orientation = (0..scenario.task_dim()).any(|k| scenario.row_is_orientation(k));
         let values = steps.iter().map(|&k| record.position_error[k]).chain(
@@ -539,8 +559,13 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         legend::draw(&plot_key.1, &entries)?;
     }
 
-    // stability index, with the homogeneous branch marked
-    {
+    // stability index, with the homogeneous branch marked; a joint-space run has neither
+    if joint_space {
+        draw_note(
+            cell.next().expect("laid out"),
+            "stability index θ̇h·θ̈h: n/a (joint-space goals: no task, no homogeneous term)",
+        )?;
+    } else {
         let plot_key = split_legend(cell.next().expect("laid out"), legend::COLUMN);
         let y = signed_axis(record.stability_index.iter().copied(), &[]);
         let mut chart = time_chart(
@@ -585,7 +610,12 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
 
     // minors: all of them, or the few that come nearest zero
     let cell = cell.next().expect("laid out");
-    if record.minor_count == 0 {
+    if joint_space {
+        draw_note(
+            cell,
+            "minors δᵢ and aspects: n/a (joint-space goals: no task Jacobian)",
+        )?;
+    } else if record.minor_count == 0 {
         let note = summary.notes.first().map_or("", String::as_str);
         cell.draw(&Text::new(
             note.to_owned(),
@@ -647,6 +677,16 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     root.present().map_err(err)
 }
 
+/// A panel that does not apply: its note in place of the chart.
+fn draw_note(cell: &Area, note: &str) -> Result<()> {
+    cell.draw(&Text::new(
+        note.to_owned(),
+        (20, 40),
+        ("sans-serif", 14).into_font(),
+    ))
+    .map_err(err)
+}
+
 /// The second title line: peak torque, errors, how the run ended, events.
 fn subtitle(result: &RunResult) -> String {
     let s = &result.summary;
@@ -656,10 +696,12 @@ fn subtitle(result: &RunResult) -> String {
         s.peak_torque_joint,
         tick_label(s.peak_torque_time)
     )];
-    parts.push(format!(
-        "max position error {} m",
-        tick_label(s.max_position_error)
-    ));
+    if let Some(e) = s.max_position_error {
+        parts.push(format!("max position error {} m", tick_label(e)));
+    }
+    if let Some(e) = s.max_joint_error {
+        parts.push(format!("max joint error ‖q_d − q‖ {} rad", tick_label(e)));
+    }
     if let Some(e) = s.max_orientation_error {
         parts.push(format!("max orientation error {} rad", tick_label(e)));
     }
@@ -752,6 +794,9 @@ fn minors_drawn(record: &Record, switches: &[usize], max: usize) -> (Vec<usize>,
 /// free.
 fn desired_path(prepared: &Prepared, axes_of_rows: &[usize]) -> Vec<(f64, [f64; 3])> {
     let trajectory = prepared.trajectory.as_ref();
+    if prepared.scenario.is_joint_space() {
+        return desired_tip_of_joint_path(prepared);
+    }
     let dim = trajectory.dim();
     if dim != axes_of_rows.len() {
         return Vec::new();
@@ -768,6 +813,27 @@ fn desired_path(prepared: &Prepared, axes_of_rows: &[usize]) -> Vec<(f64, [f64; 
                 p[a] = *v;
             }
             (t, p)
+        })
+        .collect()
+}
+
+/// The tip path a joint path q_d(t) makes: the tip frame's origin at q_d, world axes.
+fn desired_tip_of_joint_path(prepared: &Prepared) -> Vec<(f64, [f64; 3])> {
+    let (model, trajectory) = (&prepared.model, prepared.trajectory.as_ref());
+    let Some(tip) = model.frame_index(&prepared.scenario.tip_frame) else {
+        return Vec::new();
+    };
+    let n = trajectory.dim();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut data = Data::new(model);
+    let end = trajectory.duration().min(prepared.scenario.duration);
+    let samples = 400;
+    (0..=samples)
+        .map(|i| {
+            let t = end * i as f64 / samples as f64;
+            trajectory.sample(t, &mut q, &mut qd, &mut qdd);
+            forward_kinematics(model, &mut data, &q);
+            (t, frame_placement(model, &data, tip).translation.into())
         })
         .collect()
 }

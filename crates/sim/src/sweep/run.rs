@@ -133,9 +133,9 @@ impl Row {
         row.peak_torque_time = Some(s.peak_torque_time);
         row.peak_torque_joint = Some(s.peak_torque_joint.clone());
         row.rms_torque = Some(s.rms_torque);
-        row.max_position_error = Some(s.max_position_error);
+        row.max_position_error = s.max_position_error;
         row.max_orientation_error = s.max_orientation_error;
-        row.branch_flips = count(s.branch_flips);
+        row.branch_flips = s.branch_flips.and_then(count);
         row.aspect_switches = s.aspect_switches.as_ref().and_then(|a| count(a.len()));
         row.limit_violations = count(s.limit_violations);
         row.position_limit_steps = count(s.limit_violations_by_kind.position);

@@ -309,6 +309,14 @@ impl Spec {
                 Some(_) if e.contains("`methods") => e,
                 _ => in_scenario(e),
             })?;
+        // a sweep compares redundancy-resolution methods: a joint-space scenario has none
+        if scenario.is_joint_space() {
+            return Err(in_scenario(
+                "`trajectory.type` \"joint\": a sweep compares methods on a task; a \
+                 joint-space scenario has none (run it with `rbd-sim run` or `compare`)"
+                    .into(),
+            ));
+        }
         let methods: Vec<String> = scenario.methods.iter().map(|m| m.to_string()).collect();
         if f.samples == 0 {
             return Err("`samples`: must be at least 1".into());
