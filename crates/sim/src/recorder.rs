@@ -58,7 +58,8 @@ pub struct StepValues<'a> {
 pub struct Record {
     /// Joints n.
     pub joints: usize,
-    /// Task rows m.
+    /// Task rows m: the stride of `error` (the joints n in a joint-space run, whose error is
+    /// one value per joint).
     pub task_rows: usize,
     /// Number of minors (0 when minors are not tracked).
     pub minor_count: usize,
@@ -74,7 +75,7 @@ pub struct Record {
     pub tau: Vec<f64>,
     /// Tip position, stride 3.
     pub tip: Vec<f64>,
-    /// Task error, stride `task_rows`.
+    /// Task error (joint error in a joint-space run), stride `task_rows`.
     pub error: Vec<f64>,
     /// Position error ‖e_lin‖ per kept step, m.
     pub position_error: Vec<f64>,

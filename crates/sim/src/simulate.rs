@@ -17,7 +17,7 @@ use rbd_jacobian::{AspectTracker, FullRowRankMinors, JacobianError, MinorOrderin
 use rbd_resolve::Strategy;
 
 use crate::controller::{ControlError, ResolvedAcceleration};
-use crate::joint_control::{JointComputedTorque, joint_path};
+use crate::joint_control::{JointComputedTorque, JointGoalError, joint_path};
 use crate::noise::SensorNoise;
 use crate::plant::{Friction, Plant, urdf_friction};
 use crate::recorder::{
@@ -391,9 +391,16 @@ fn joint_space_start(
             scenario.tip_frame
         )
     })?;
-    let path = joint_path(model, q0, goals, durations, "trajectory.goals")
-        .map_err(|e| format!("`{e}"))
-        .map_err(|e| e.replacen(':', "`:", 1))?;
+    let path = joint_path(model, q0, goals, durations, "trajectory.goals").map_err(|mut e| {
+        // the key in backquotes, as every scenario error writes it
+        match &mut e {
+            JointGoalError::Length { what, .. }
+            | JointGoalError::Value { what, .. }
+            | JointGoalError::OutsideLimits { what, .. } => *what = format!("`{what}`"),
+            JointGoalError::FloatingBase { .. } => {}
+        }
+        e.to_string()
+    })?;
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, q0);
     Ok((frame_placement(model, &data, tip), Box::new(path)))
