@@ -2,7 +2,8 @@
 //! shipped `scenarios/iiwa-joint-goals.json` reaches its goals under joint computed torque;
 //! its summary reports the joint error in rad and `null` for what needs a task; its CSV has
 //! the joint-space columns; its figure is drawn; the keys a joint-space trajectory contradicts
-//! are refused by name, on load and on the command line; every shipped scenario loads.
+//! are refused by name, on load, on the command line and by a sweep; every shipped scenario
+//! loads.
 
 mod common;
 
@@ -299,4 +300,21 @@ fn every_shipped_scenario_loads_and_prepares() {
         }
     }
     assert!(count >= 18, "{count}");
+}
+
+#[test]
+fn a_sweep_refuses_a_joint_space_scenario() {
+    let dir = PathBuf::from(common::out_dir("joint-sweep"));
+    let path = dir.join("spec.json");
+    let spec = json!({
+        "scenario": scenarios().join(FILE).display().to_string(),
+        "samples": 2, "seed": 1,
+        "q0": {"around_deg": [0, 30, 0, -60, 0, 60, 0], "spread_deg": 5}
+    });
+    std::fs::write(&path, spec.to_string()).unwrap();
+    let e = rbd_sim::sweep::Spec::from_file(&path).err().unwrap();
+    assert!(
+        e.contains("`trajectory.type` \"joint\": a sweep compares methods"),
+        "{e}"
+    );
 }
