@@ -359,8 +359,12 @@ impl RunPanels<'_> {
         &self.result.record
     }
 
-    /// The tracking error, log scale.
+    /// The tracking error, log scale: ‖e‖ of the task rows, or ‖q_d − q‖ (rad) of a
+    /// joint-space run.
     fn error(&self, cell: &Area) -> Result<()> {
+        if self.prepared.scenario.is_joint_space() {
+            return self.joint_error(cell);
+        }
         let record = self.record();
         let steps = &self.steps[..];
         let t_end = self.t_end;
@@ -602,8 +606,45 @@ impl RunPanels<'_> {
         Ok(())
     }
 
-    /// The stability index, with the steps where the homogeneous term was applied marked.
+    /// ‖q_d − q‖ of a joint-space run, rad, log scale.
+    fn joint_error(&self, cell: &Area) -> Result<()> {
+        let record = self.record();
+        let steps = &self.steps[..];
+        let plot_key = split_legend(cell, legend::COLUMN);
+        let y = log_axis(steps.iter().map(|&k| record.joint_error[k]), ERROR_DECADES);
+        let mut chart = time_chart(
+            &plot_key.0,
+            "tracking error",
+            "‖q_d − q‖ [rad]",
+            self.t_end,
+            y,
+        )?;
+        let color = palette(1)[0];
+        chart
+            .draw_series(LineSeries::new(
+                within(
+                    y,
+                    steps
+                        .iter()
+                        .map(|&k| (record.time[k], record.joint_error[k])),
+                ),
+                color.stroke_width(2),
+            ))
+            .map_err(err)?;
+        let mut entries = vec![Entry::new(Key::Line(color), "joint ‖q_d − q‖ [rad]")];
+        self.events.draw(&mut chart, y, &mut entries)?;
+        legend::draw(&plot_key.1, &entries)
+    }
+
+    /// The stability index, with the steps where the homogeneous term was applied marked; a
+    /// joint-space run has neither.
     fn index(&self, cell: &Area) -> Result<()> {
+        if self.prepared.scenario.is_joint_space() {
+            return draw_note(
+                cell,
+                "stability index θ̇h·θ̈h: n/a (joint-space goals: no task, no homogeneous term)",
+            );
+        }
         let record = self.record();
         let steps = &self.steps[..];
         let t_end = self.t_end;
@@ -659,14 +700,13 @@ impl RunPanels<'_> {
         let events = &self.events;
         let prepared = self.prepared;
         let summary = &self.result.summary;
-        if record.minor_count == 0 {
-            let note = summary.notes.first().map_or("", String::as_str);
-            cell.draw(&Text::new(
-                note.to_owned(),
-                (20, 40),
-                ("sans-serif", 14).into_font(),
-            ))
-            .map_err(err)?;
+        if prepared.scenario.is_joint_space() {
+            draw_note(
+                cell,
+                "minors δᵢ and aspects: n/a (joint-space goals: no task Jacobian)",
+            )?;
+        } else if record.minor_count == 0 {
+            draw_note(cell, summary.notes.first().map_or("", String::as_str))?;
         } else {
             let c = record.minor_count;
             let mut switches = vec![0; c];
@@ -722,6 +762,16 @@ impl RunPanels<'_> {
     }
 }
 
+/// A panel that does not apply: its note in place of the chart.
+fn draw_note(cell: &Area, note: &str) -> Result<()> {
+    cell.draw(&Text::new(
+        note.to_owned(),
+        (20, 40),
+        ("sans-serif", 14).into_font(),
+    ))
+    .map_err(err)
+}
+
 /// The second title line: peak torque, errors, how the run ended, events.
 fn subtitle(result: &RunResult) -> String {
     let s = &result.summary;
@@ -731,10 +781,12 @@ fn subtitle(result: &RunResult) -> String {
         s.peak_torque_joint,
         tick_label(s.peak_torque_time)
     )];
-    parts.push(format!(
-        "max position error {} m",
-        tick_label(s.max_position_error)
-    ));
+    if let Some(e) = s.max_position_error {
+        parts.push(format!("max position error {} m", tick_label(e)));
+    }
+    if let Some(e) = s.max_joint_error {
+        parts.push(format!("max joint error ‖q_d − q‖ {} rad", tick_label(e)));
+    }
     if let Some(e) = s.max_orientation_error {
         parts.push(format!("max orientation error {} rad", tick_label(e)));
     }
@@ -827,6 +879,9 @@ fn minors_drawn(record: &Record, switches: &[usize], max: usize) -> (Vec<usize>,
 /// free.
 fn desired_path(prepared: &Prepared, axes_of_rows: &[usize]) -> Vec<(f64, [f64; 3])> {
     let trajectory = prepared.trajectory.as_ref();
+    if prepared.scenario.is_joint_space() {
+        return desired_tip_of_joint_path(prepared);
+    }
     let dim = trajectory.dim();
     if dim != axes_of_rows.len() {
         return Vec::new();
@@ -843,6 +898,27 @@ fn desired_path(prepared: &Prepared, axes_of_rows: &[usize]) -> Vec<(f64, [f64; 
                 p[a] = *v;
             }
             (t, p)
+        })
+        .collect()
+}
+
+/// The tip path a joint path q_d(t) makes: the tip frame's origin at q_d, world axes.
+fn desired_tip_of_joint_path(prepared: &Prepared) -> Vec<(f64, [f64; 3])> {
+    let (model, trajectory) = (&prepared.model, prepared.trajectory.as_ref());
+    let Some(tip) = model.frame_index(&prepared.scenario.tip_frame) else {
+        return Vec::new();
+    };
+    let n = trajectory.dim();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut data = Data::new(model);
+    let end = trajectory.duration().min(prepared.scenario.duration);
+    let samples = 400;
+    (0..=samples)
+        .map(|i| {
+            let t = end * i as f64 / samples as f64;
+            trajectory.sample(t, &mut q, &mut qd, &mut qdd);
+            forward_kinematics(model, &mut data, &q);
+            (t, frame_placement(model, &data, tip).translation.into())
         })
         .collect()
 }
