@@ -31,6 +31,29 @@ impl<'a, 'py> Arg<'a, 'py> {
     }
 }
 
+/// A controller's inputs: time `t` (s, finite) and one state (q (nq,), v (nv,), 1-D; a batch
+/// is refused, since a controller keeps state between calls).
+pub(crate) fn controller_state<'py>(
+    model: &rbd_core::Model,
+    t: f64,
+    q: &Bound<'py, PyAny>,
+    v: &Bound<'py, PyAny>,
+) -> PyResult<Inputs<'py>> {
+    let args = [Arg::new("q", q, model.nq()), Arg::new("v", v, model.nv())];
+    let inputs = Inputs::read(&args)?;
+    if inputs.batch.is_some() {
+        return Err(PyValueError::new_err(
+            "torque: takes one state (q and v 1-D); a controller keeps state between calls",
+        ));
+    }
+    if !t.is_finite() {
+        return Err(PyValueError::new_err(format!(
+            "t: must be finite, found {t}"
+        )));
+    }
+    Ok(inputs)
+}
+
 /// Most inputs a kernel takes (q, v and a or tau).
 pub(crate) const MAX_INPUTS: usize = 3;
 

@@ -10,7 +10,7 @@ use rbd_resolve::Strategy;
 use rbd_sim::{ResolvedAcceleration, Scenario, SecondaryObjectives};
 use serde_json::json;
 
-use crate::batch::{Arg, Inputs};
+use crate::batch::controller_state;
 use crate::errors::{ControlError, ScenarioError};
 use crate::model::Model;
 use crate::scenario::{self, SharedTrajectory};
@@ -188,18 +188,7 @@ impl Controller {
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let model = self.model.bind(py).get();
-        let args = [Arg::new("q", q, model.nq()), Arg::new("v", v, model.nv())];
-        let inputs = Inputs::read(&args)?;
-        if inputs.batch.is_some() {
-            return Err(PyValueError::new_err(
-                "torque: takes one state (q and v 1-D); a controller keeps state between calls",
-            ));
-        }
-        if !t.is_finite() {
-            return Err(PyValueError::new_err(format!(
-                "t: must be finite, found {t}"
-            )));
-        }
+        let inputs = controller_state(&model.inner, t, q, v)?;
         let x = inputs.slices();
         let tau = self
             .control

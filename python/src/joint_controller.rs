@@ -5,7 +5,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::batch::{Arg, Inputs};
+use crate::batch::controller_state;
 use crate::model::Model;
 
 /// A 1-D numpy array.
@@ -76,29 +76,7 @@ impl JointController {
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let model = self.model.bind(py).get();
-        let args = [
-            Arg {
-                name: "q",
-                value: q,
-                width: model.nq(),
-            },
-            Arg {
-                name: "v",
-                value: v,
-                width: model.nv(),
-            },
-        ];
-        let inputs = Inputs::read(&args)?;
-        if inputs.batch.is_some() {
-            return Err(PyValueError::new_err(
-                "torque: takes one state (q and v 1-D)",
-            ));
-        }
-        if !t.is_finite() {
-            return Err(PyValueError::new_err(format!(
-                "t: must be finite, found {t}"
-            )));
-        }
+        let inputs = controller_state(&model.inner, t, q, v)?;
         let x = inputs.slices();
         let tau = self
             .control
