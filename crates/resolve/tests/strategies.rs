@@ -92,9 +92,13 @@ proptest! {
         let expected = &rf.jp * &rf.r;
         prop_assert!(rel_err(&q, expected.as_slice()) < 1e-10);
         prop_assert!(!d.homogeneous_applied && d.inner_rank.is_none());
-        // orthogonal to the null space, so every other solution θ̈ + Pz is longer
-        let pq = &rf.proj * nv(&q);
-        prop_assert!(pq.norm() < 1e-12 * (1.0 + norm(&q)));
+        // orthogonal to the null space, so every other solution θ̈ + Pz is longer: θ̈ lies in
+        // J's row space, spanned by its right singular vectors (a basis good to ε·κ; the
+        // reference I − Jᵀ(JJᵀ)⁻¹J is good to ε·κ² only, 1e-10 at κ ≈ 600)
+        let vt = na(c.jacobian.as_ref()).svd(false, true).v_t.expect("V asked for");
+        let qv = nv(&q);
+        let pq = &qv - vt.transpose() * (&vt * &qv);
+        prop_assert!(pq.norm() < 1e-12 * (1.0 + norm(&q)), "‖Pθ̈‖ = {:e}", pq.norm());
         let z = &rf.proj * nv(&w[..c.n]);
         let other = nv(&q) + &z;
         prop_assert!(other.norm() >= norm(&q) - 1e-12);
