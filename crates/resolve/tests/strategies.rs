@@ -181,9 +181,11 @@ proptest! {
         let (kn, _) = run(&c, Strategy::InertiaWeighted);
         let (mn, _) = run(&c, Strategy::MinimumNorm);
         let nu = norm(&kn);
-        let mm = na(c.inertia.as_ref());
-        let jb = weighted_inverse(&(mm.transpose() * &mm), &na(c.jacobian.as_ref()));
-        let jb_r = &jb * &rf.r;
+        // J_B⁺ r = M⁻¹ (J M⁻¹)⁺ r (least ‖Mθ̈‖ with Jθ̈ = r) by nalgebra's Cholesky and SVD:
+        // the textbook B⁻¹Jᵀ(JB⁻¹Jᵀ)⁻¹ squares κ(M) and misses 1e-9 on some drawn cases
+        let chol = na(c.inertia.as_ref()).cholesky().expect("M SPD");
+        let a = chol.solve(&na(c.jacobian.as_ref()).transpose()).transpose();
+        let jb_r = chol.solve(&(a.pseudo_inverse(0.0).expect("SVD converges") * &rf.r));
         // the null-space term of Eq. 9 must be visible for the branch test to mean anything
         prop_assume!(rel_err(&kn, jb_r.as_slice()) > 1e-6 && rel_err(&kn, &mn) > 1e-6);
         for fallback in [NormFallback::WeightedParticular, NormFallback::Pseudoinverse] {
