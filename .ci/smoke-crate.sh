@@ -27,6 +27,7 @@ rbd-core = { path = "$packages/rbd-core-$version" }
 rbd-dense = { path = "$packages/rbd-dense-$version" }
 rbd-jacobian = { path = "$packages/rbd-jacobian-$version" }
 rbd-resolve = { path = "$packages/rbd-resolve-$version" }
+rbd-control = { path = "$packages/rbd-control-$version" }
 TOML
 cp "$packages/rbd-$version/robots/planar3.urdf" "$work/planar3.urdf"
 cat > "$work/src/main.rs" <<'RUST'

@@ -18,7 +18,7 @@ struct States {
 
 /// The states `rbd-sim bench` times (q within limits, v and a in [−2, 2]).
 fn states(model: &Model) -> States {
-    let all = rbd_sim::bench::random_states(model, STATES, 20241212);
+    let all = rbd_sim::workload::random_states(model, STATES, 20241212);
     let (mut q, mut v, mut a) = (Vec::new(), Vec::new(), Vec::new());
     for [qi, vi, ai] in all {
         q.push(qi);

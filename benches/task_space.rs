@@ -20,7 +20,7 @@ const STATES: usize = 1000;
 
 /// The states `rbd-sim bench` times: (q, v) with q within limits and v in [−2, 2].
 fn states(model: &Model) -> Vec<(Vec<f64>, Vec<f64>)> {
-    rbd_sim::bench::random_states(model, STATES, 0x2545_F491)
+    rbd_sim::workload::random_states(model, STATES, 0x2545_F491)
         .into_iter()
         .map(|[q, v, _]| (q, v))
         .collect()

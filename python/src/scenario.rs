@@ -108,8 +108,8 @@ pub(crate) fn trajectory(
         .filter(|r| !r.is_angular())
         .map(|r| start_pose.translation[r.index()])
         .collect();
-    let (trajectory, _) = rbd_sim::trajectory::from_spec(&scenario.trajectory, start)?;
-    rbd_sim::trajectory::with_orientation(
+    let (trajectory, _) = rbd_sim::scenario::from_spec(&scenario.trajectory, start)?;
+    rbd_sim::scenario::with_orientation(
         trajectory,
         scenario.orientation.as_ref(),
         &start_pose.rotation,

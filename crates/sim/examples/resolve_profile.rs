@@ -15,7 +15,7 @@ use std::hint::black_box;
 use rbd_core::{Data, Model, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::Strategy;
-use rbd_sim::bench::random_states;
+use rbd_sim::workload::random_states;
 use rbd_sim::{QuinticLine, ResolvePath, ResolvedAcceleration};
 
 fn main() {
@@ -41,7 +41,7 @@ fn run() -> Result<(), String> {
     };
     let strategy: Strategy = strategy.parse().map_err(|e| format!("{e}"))?;
     let model = match robot.parse::<usize>() {
-        Ok(n) => rbd_sim::scaling::scaling_chain(n)?,
+        Ok(n) => rbd_sim::workload::scaling_chain(n).map_err(|e| e.to_string())?,
         Err(_) => Model::from_urdf_file(robot).map_err(|e| format!("{robot}: {e}"))?,
     };
     let frame = model.frames().len() - 1;

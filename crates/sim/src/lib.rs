@@ -1,43 +1,49 @@
 //! # rbd-sim
 //!
-//! What a user runs: desired task-space trajectories, the resolved-acceleration controller of
-//! the paper on any URDF arm, an RK4 plant integrating ABA forward dynamics, a recorder and
-//! scenario files, and the `rbd-sim` command line.
+//! Closed-loop simulation of the controllers of `rbd-control` on any URDF arm: an RK4 plant
+//! integrating ABA forward dynamics (friction, armature, a plant model of its own, sensor
+//! noise), joint limits, a recorder and scenario files.
 //!
 //! Data flows `Scenario → Prepared → run() → RunResult { Summary, Record }`: the summary is
 //! folded from every step as the run goes, the CSV is streamed (every `record_every`-th step),
 //! and the record kept in memory for the figures is decimated on long runs, so memory does not
-//! grow with the run. [`cli`] holds the work and the argument structs of every subcommand.
+//! grow with the run. SVG figures ([`plot`]) and parameter sweeps ([`sweep`]) are behind the
+//! features `figures` and `sweep`; the `rbd-sim` command line is the package `rbd-cli`.
 
 #![warn(missing_docs)]
 
 pub mod alloc_count;
-pub mod articulated_inertia;
-pub mod bench;
-pub mod cli;
-pub mod controller;
-pub mod joint_control;
+pub mod error;
+pub mod limits;
 pub mod noise;
 pub mod plant;
+#[cfg(feature = "figures")]
 pub mod plot;
+pub mod prepared;
 pub mod recorder;
 pub mod rk4;
-pub mod scaling;
 pub mod scenario;
-pub mod secondary;
 pub mod simulate;
+#[cfg(feature = "sweep")]
 pub mod sweep;
-pub mod trajectory;
+pub mod time;
+pub mod workload;
 
-pub use articulated_inertia::ArticulatedInertia;
-pub use controller::{
-    ControlError, DAMPED_TORQUE_CROSSOVER, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration,
-};
-pub use joint_control::{JointComputedTorque, JointGoalError, joint_path};
+pub use error::SimError;
+pub use limits::JointLimitPolicy;
 pub use plant::{Friction, Plant};
-pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary};
+pub use prepared::Prepared;
+pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary, file_stem};
 pub use rk4::Rk4;
-pub use scenario::{JointLimitPolicy, Scenario, ScenarioError};
-pub use secondary::{SecondaryObjectives, SecondarySpec};
-pub use simulate::{Prepared, RunResult, SimError, run, run_joint_space};
-pub use trajectory::{Arc, BangBangLine, QuinticLine, Sampled, Trajectory, Waypoints};
+pub use scenario::{Scenario, ScenarioError};
+pub use simulate::{RunResult, run, run_joint_space};
+
+// The controllers moved to rbd-control; re-exported here for one release.
+pub use rbd_control::{
+    self as control, ArticulatedInertia, ControlError, DAMPED_TORQUE_CROSSOVER,
+    JointComputedTorque, JointGoalError, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration,
+    SecondaryObjectives, SecondarySpec, joint_path,
+};
+pub use rbd_control::{
+    Arc, BangBangLine, QuinticLine, Sampled, Trajectory, Waypoints, secondary, trajectory,
+};

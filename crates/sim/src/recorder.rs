@@ -11,9 +11,12 @@
 
 use std::io::Write;
 
+use rbd_control::SecondaryCosts;
+use rbd_resolve::Strategy;
 use serde::Serialize;
 
-use crate::scenario::JointLimitPolicy;
+use crate::limits::JointLimitPolicy;
+use crate::time::tidy_time;
 
 /// One step's values, borrowed from the simulator.
 pub struct StepValues<'a> {
@@ -164,12 +167,6 @@ impl Record {
 /// Euclidean norm.
 pub fn norm(x: &[f64]) -> f64 {
     x.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-/// `t` rounded to 12 significant digits: `k · dt` without its float noise
-/// (`206 × 0.002 = 0.41200000000000003` is reported as `0.412`).
-pub fn tidy_time(t: f64) -> f64 {
-    format!("{t:.11e}").parse().unwrap_or(t)
 }
 
 /// Streams steps as CSV rows: `t, q_<joint>…, v_<joint>…, tau_<joint>…, tip_x, tip_y, tip_z,
@@ -430,7 +427,7 @@ pub struct Summary {
     /// The secondary objectives' costs (mean over the steps, last step); absent from the JSON
     /// when the scenario has no `secondary` key.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub secondary_costs: Option<crate::secondary::SecondarySummary>,
+    pub secondary_costs: Option<SecondarySummary>,
 }
 
 /// Folds every step of a run into the summary numbers, as the run goes.
@@ -650,4 +647,58 @@ mod tests {
             );
         }
     }
+}
+
+/// Mean of each cost over the control steps of a run (the summary's `secondary_costs`).
+#[derive(Clone, Debug, Default)]
+pub struct SecondaryStats {
+    sums: [f64; 3],
+    last: SecondaryCosts,
+    steps: usize,
+}
+
+/// What a run reports of its objectives: each cost's mean over the control steps and its value
+/// at the last step (`null` for an objective not asked).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SecondarySummary {
+    /// Means over the steps.
+    pub mean: SecondaryCosts,
+    /// At the last step.
+    pub last: SecondaryCosts,
+}
+
+impl SecondaryStats {
+    /// Adds one step's costs.
+    pub fn add(&mut self, c: SecondaryCosts) {
+        for (s, x) in self
+            .sums
+            .iter_mut()
+            .zip([c.joint_limits, c.posture, c.manipulability])
+        {
+            *s += x.unwrap_or(0.0);
+        }
+        self.last = c;
+        self.steps += 1;
+    }
+
+    /// The summary of the steps added.
+    pub fn finish(&self) -> SecondarySummary {
+        let mean = |s: f64, present: Option<f64>| present.map(|_| s / self.steps.max(1) as f64);
+        SecondarySummary {
+            mean: SecondaryCosts {
+                joint_limits: mean(self.sums[0], self.last.joint_limits),
+                posture: mean(self.sums[1], self.last.posture),
+                manipulability: mean(self.sums[2], self.last.manipulability),
+            },
+            last: self.last,
+        }
+    }
+}
+
+/// The file stem of a run's CSV, SVG and JSON files: the method as [`Strategy`]'s `Display`
+/// writes it (every parameter, so that two parameter sets never share a file), with `:` and
+/// `,` replaced by `_`: `minimum-norm`, `damped-torque_beta=0.1`,
+/// `norm-switching_alpha=20_fallback=weighted`.
+pub fn file_stem(strategy: Strategy) -> String {
+    strategy.to_string().replace([':', ','], "_")
 }

@@ -9,10 +9,10 @@ use std::path::PathBuf;
 use rbd_core::{Data, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::Strategy;
-use rbd_sim::bench::random_states;
 use rbd_sim::secondary::{
     JointLimitObjective, PostureObjective, RestPosture, SecondaryObjectives, SecondarySpec,
 };
+use rbd_sim::workload::random_states;
 use rbd_sim::{Prepared, QuinticLine, ResolvePath, ResolvedAcceleration, Scenario, Summary, run};
 use serde_json::{Value, json};
 

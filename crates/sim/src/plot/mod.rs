@@ -20,8 +20,9 @@ pub use legend::palette;
 use legend::{Entry, Key};
 use scale::{Axis, log_axis, signed_axis, tick_label};
 
+use crate::prepared::{ASPECT_TOLERANCE, Prepared};
 use crate::recorder::{Record, Status};
-use crate::simulate::{ASPECT_TOLERANCE, Prepared, RunResult};
+use crate::simulate::RunResult;
 
 type Result<T> = std::result::Result<T, String>;
 type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;

@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use rbd_core::{Data, JointKind, Model, forward_kinematics, frame_placement};
 use rbd_jacobian::{ReferenceFrame, frame_jacobian};
 
-use crate::simulate::Prepared;
+use crate::prepared::Prepared;
 
 /// Points of the path checked, evenly spaced in time, the end included.
 pub const PATH_POINTS: usize = 16;

@@ -14,8 +14,9 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde_json::Value;
 
+use crate::prepared::Prepared;
 use crate::recorder::Summary;
-use crate::simulate::{Prepared, run_summary};
+use crate::simulate::run_summary;
 use crate::sweep::reach;
 use crate::sweep::spec::{Spec, Unit};
 use crate::sweep::table::{Table, Values};

@@ -12,14 +12,15 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use rbd_core::{Data, Model, aba, crba, forward_kinematics, frame_placement, rnea};
+use rbd_core::{Data, aba, crba, forward_kinematics, frame_placement, rnea};
 use rbd_jacobian::{ReferenceFrame, Task, frame_jacobian};
 use rbd_resolve::{OperatorResolver, Strategy};
 use serde::Serialize;
 
-use crate::bench::{random_states, time_batches};
-use crate::controller::{ResolvePath, ResolvedAcceleration};
-use crate::trajectory::QuinticLine;
+use rbd_control::{QuinticLine, ResolvePath, ResolvedAcceleration};
+use rbd_sim::workload::{random_states, scaling_chain};
+
+use crate::bench::time_batches;
 
 /// The chain sizes of the issue's table.
 pub const DEFAULT_SIZES: [usize; 4] = [7, 25, 100, 400];
@@ -67,32 +68,6 @@ pub struct ChainTimings {
     pub steps: Vec<StepTimings>,
 }
 
-/// A spatial chain of `n` revolute joints for the scaling runs: link k is a 1 kg, 0.1 m
-/// cylinder-like body (inertia of a slender rod plus a small symmetric part) whose joint turns
-/// about z, y, x in turn, so that the arm is fully spatial; each joint sits 0.1 m along the
-/// previous link. Limits ±π. The tip frame is link `l{n}`.
-pub fn scaling_chain(n: usize) -> Result<Model, String> {
-    use std::fmt::Write;
-    let mut s = format!("<robot name=\"chain{n}\">\n<link name=\"l0\"/>\n");
-    let axes = ["0 0 1", "0 1 0", "1 0 0"];
-    for k in 1..=n {
-        let _ = write!(
-            s,
-            "<link name=\"l{k}\"><inertial><origin xyz=\"0 0 0.05\"/><mass value=\"1\"/>\
-             <inertia ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\" iyz=\"0\" izz=\"0.0004\"/>\
-             </inertial></link>\n\
-             <joint name=\"j{k}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{k}\"/>\
-             <origin xyz=\"0 0 {}\"/><axis xyz=\"{}\"/>\
-             <limit lower=\"-3.14159\" upper=\"3.14159\" effort=\"100\" velocity=\"10\"/></joint>\n",
-            k - 1,
-            if k == 1 { 0.0 } else { 0.1 },
-            axes[(k - 1) % 3],
-        );
-    }
-    s.push_str("</robot>\n");
-    Model::from_urdf_str(&s).map_err(|e| format!("scaling chain of {n} joints: {e}"))
-}
-
 /// Times `f` in batches of about [`BATCH_NS`]: one untimed call sizes the batch.
 fn time(allocations: &dyn Fn() -> usize, mut f: impl FnMut(usize)) -> Timing {
     let start = Instant::now();
@@ -117,7 +92,7 @@ pub fn scaling(
 }
 
 fn chain_timings(n: usize, allocations: &dyn Fn() -> usize) -> Result<ChainTimings, String> {
-    let model = scaling_chain(n)?;
+    let model = scaling_chain(n).map_err(|e| format!("scaling chain of {n} joints: {e}"))?;
     let states = random_states(&model, SCALING_STATES, 0x5CA1E);
     let mut data = Data::new(&model);
     let frame = model.frames().len() - 1;

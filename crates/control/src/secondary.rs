@@ -18,7 +18,6 @@
 use rbd_core::Model;
 use rbd_jacobian::{JacobianError, ManipulabilityGradient, Task};
 use rbd_resolve::objectives::{joint_limit_barrier, mid_range, posture};
-use serde::Serialize;
 
 /// Joint-limit avoidance (`secondary.joint_limits`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,7 +92,8 @@ impl SecondarySpec {
 }
 
 /// The costs of the objectives at one instant (`null` for an objective not asked).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SecondaryCosts {
     /// Joint-limit barrier `½ Σ d²`, rad².
     pub joint_limits: Option<f64>,
@@ -250,51 +250,5 @@ impl SecondaryObjectives {
 fn add_scaled(y: &mut [f64], a: f64, x: &[f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += a * xi;
-    }
-}
-
-/// Mean of each cost over the control steps of a run (the summary's `secondary_costs`).
-#[derive(Clone, Debug, Default)]
-pub struct SecondaryStats {
-    sums: [f64; 3],
-    last: SecondaryCosts,
-    steps: usize,
-}
-
-/// What a run reports of its objectives: each cost's mean over the control steps and its value
-/// at the last step (`null` for an objective not asked).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct SecondarySummary {
-    /// Means over the steps.
-    pub mean: SecondaryCosts,
-    /// At the last step.
-    pub last: SecondaryCosts,
-}
-
-impl SecondaryStats {
-    /// Adds one step's costs.
-    pub fn add(&mut self, c: SecondaryCosts) {
-        for (s, x) in self
-            .sums
-            .iter_mut()
-            .zip([c.joint_limits, c.posture, c.manipulability])
-        {
-            *s += x.unwrap_or(0.0);
-        }
-        self.last = c;
-        self.steps += 1;
-    }
-
-    /// The summary of the steps added.
-    pub fn finish(&self) -> SecondarySummary {
-        let mean = |s: f64, present: Option<f64>| present.map(|_| s / self.steps.max(1) as f64);
-        SecondarySummary {
-            mean: SecondaryCosts {
-                joint_limits: mean(self.sums[0], self.last.joint_limits),
-                posture: mean(self.sums[1], self.last.posture),
-                manipulability: mean(self.sums[2], self.last.manipulability),
-            },
-            last: self.last,
-        }
     }
 }

@@ -10,8 +10,8 @@ use rbd_core::{Data, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::{OperatorResolver, Strategy};
 use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
-use rbd_sim::bench::random_states;
-use rbd_sim::scaling::scaling_chain;
+use rbd_sim::workload::random_states;
+use rbd_sim::workload::scaling_chain;
 use rbd_sim::{QuinticLine, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration};
 
 #[global_allocator]

@@ -10,7 +10,8 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{fails_with, rbd_sim, stdout_json, stdout_text};
-use rbd_sim::simulate::{JOINT_COMPUTED_TORQUE, JOINT_SPACE_NOTE, run_joint_space};
+use rbd_sim::prepared::{JOINT_COMPUTED_TORQUE, JOINT_SPACE_NOTE};
+use rbd_sim::simulate::run_joint_space;
 use rbd_sim::{CsvSink, Prepared, Scenario, Status};
 use serde_json::{Value, json};
 

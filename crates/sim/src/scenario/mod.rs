@@ -48,15 +48,20 @@
 //! with one of `durations` each). `bang-bang-line` takes `acceleration` (first half, m/s²) or
 //! `end` (m); `quintic-line` takes `end`. Both start where the tip frame is at q₀.
 
+mod motion;
+
+pub use motion::{from_spec, with_orientation};
+
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion};
 use rbd_jacobian::TaskRow;
 use rbd_resolve::Strategy;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use serde_json::Value;
 
-use crate::secondary::{JointLimitObjective, PostureObjective, RestPosture, SecondarySpec};
+pub use crate::limits::JointLimitPolicy;
+use rbd_control::secondary::{JointLimitObjective, PostureObjective, RestPosture, SecondarySpec};
 
 /// A scenario that failed to load: the file and what is wrong.
 #[derive(Debug, thiserror::Error)]
@@ -66,34 +71,6 @@ pub struct ScenarioError {
     pub file: String,
     /// What is wrong, naming the key at fault.
     pub message: String,
-}
-
-/// What a run does when it leaves the joint position, velocity or effort limits of the URDF.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum JointLimitPolicy {
-    /// Do not check.
-    Ignore,
-    /// Count the steps outside the limits, by kind, and report the first time (default).
-    Report,
-    /// Stop the run at the first step outside a limit (status `limit-reached`).
-    Stop,
-    /// The plant applies the commanded torque clamped to ±effort (an actuator that
-    /// saturates); the steps at which it clamps are counted as effort violations, and
-    /// position and velocity limits are reported as under `Report`.
-    Saturate,
-}
-
-impl JointLimitPolicy {
-    /// `ignore`, `report`, `stop` or `saturate` (the JSON spelling).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            JointLimitPolicy::Ignore => "ignore",
-            JointLimitPolicy::Report => "report",
-            JointLimitPolicy::Stop => "stop",
-            JointLimitPolicy::Saturate => "saturate",
-        }
-    }
 }
 
 /// A desired motion as the file gives it.
@@ -154,14 +131,14 @@ pub enum TrajectorySpec {
         file: String,
         /// The samples, read when the scenario is loaded.
         #[serde(skip)]
-        samples: Option<crate::trajectory::Sampled>,
+        samples: Option<rbd_control::trajectory::Sampled>,
     },
 }
 
 impl TrajectorySpec {
     /// Duration of the motion, s.
     pub fn duration(&self) -> f64 {
-        use crate::trajectory::Trajectory;
+        use rbd_control::trajectory::Trajectory;
         match self {
             TrajectorySpec::BangBangLine { duration, .. }
             | TrajectorySpec::QuinticLine { duration, .. }
@@ -681,7 +658,7 @@ impl Scenario {
             let text = std::fs::read_to_string(&path)
                 .map_err(|e| format!("`trajectory.file`: cannot read {}: {e}", path.display()))?;
             *samples = Some(
-                crate::trajectory::Sampled::from_csv(&text, linear_rows)
+                rbd_control::trajectory::Sampled::from_csv(&text, linear_rows)
                     .map_err(|e| format!("`trajectory.file` {}: {e}", path.display()))?,
             );
         }
@@ -901,7 +878,7 @@ impl Scenario {
             return Err(format!(
                 "`step` ({step} s) does not divide `duration` ({duration} s) into whole steps \
                  ({ratio:.4} steps): the run would end early at {} s; choose a step that divides it",
-                crate::recorder::tidy_time(ratio.floor() * step)
+                crate::time::tidy_time(ratio.floor() * step)
             ));
         }
         Ok(steps as u64)

@@ -17,9 +17,10 @@ use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use rbd_resolve::Strategy;
 use serde::{Deserialize, Serialize};
 
-use crate::recorder::{CsvSink, Summary};
-use crate::scenario::{JointLimitPolicy, Scenario, check_distinct};
-use crate::simulate::{Prepared, RunResult, SimError, run as simulate};
+use rbd_sim::recorder::{CsvSink, Summary, file_stem};
+use rbd_sim::scenario::{JointLimitPolicy, Scenario, check_distinct};
+use rbd_sim::simulate::{RunResult, run as simulate};
+use rbd_sim::{Prepared, SimError};
 
 /// Writes one line on stdout; an error is returned, except a closed pipe: `rbd-sim … | head`
 /// has already given its reader what it wanted, so exiting 0 is right, and the rest of the
@@ -261,7 +262,7 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
         &result.summary,
     )?;
     let figure = folder.join(format!("{}.svg", result.summary.file_stem));
-    crate::plot::run_figure(&prepared, &result, &figure)
+    rbd_sim::plot::run_figure(&prepared, &result, &figure)
         .map_err(|e| format!("{}: {e}", figure.display()))?;
     if args.json {
         outln!(
@@ -276,13 +277,13 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
 }
 
 /// Warns when the desired path leaves the arm's reach: every method would fail on it, which
-/// says nothing about the methods (see [`crate::sweep::reach`]).
+/// says nothing about the methods (see [`rbd_sim::sweep::reach`]).
 fn warn_unreachable(prepared: &Prepared) {
     // a joint path's goals are checked against the joint limits instead
     if prepared.scenario.is_joint_space() {
         return;
     }
-    if let Err(why) = crate::sweep::reach::check(prepared) {
+    if let Err(why) = rbd_sim::sweep::reach::check(prepared) {
         eprintln!("warning: {why}; every method will fail to follow it");
     }
 }
@@ -360,7 +361,7 @@ pub fn write_comparison(
     for strategy in runs {
         let result = run_one(prepared, strategy, folder, csv)?;
         let figure = folder.join(format!("{}.svg", result.summary.file_stem));
-        crate::plot::run_figure(prepared, &result, &figure)
+        rbd_sim::plot::run_figure(prepared, &result, &figure)
             .map_err(|e| format!("{}: {e}", figure.display()))?;
         results.push(result);
     }
@@ -368,7 +369,7 @@ pub fn write_comparison(
     write_json(&folder.join("summary.json"), &summaries)?;
     write_summary_csv(&folder.join("summary.csv"), &summaries)?;
     let figure = folder.join("torques.svg");
-    crate::plot::comparison_figure(prepared, &results, &figure)
+    rbd_sim::plot::comparison_figure(prepared, &results, &figure)
         .map_err(|e| format!("{}: {e}", figure.display()))?;
     Ok(summaries)
 }
@@ -385,13 +386,13 @@ fn run_one(
         .map_err(|e| format!("{}: cannot create folder: {e}", folder.display()))?;
     let go = |sink: Option<&mut CsvSink<Box<dyn Write>>>| match strategy {
         Some(strategy) => simulate(prepared, strategy, sink, true),
-        None => crate::simulate::run_joint_space(prepared, sink, true),
+        None => rbd_sim::simulate::run_joint_space(prepared, sink, true),
     };
     if !csv {
         return go(None).map_err(|e| e.to_string());
     }
     let stem = strategy.map_or_else(
-        || crate::simulate::JOINT_COMPUTED_TORQUE.to_owned(),
+        || rbd_sim::prepared::JOINT_COMPUTED_TORQUE.to_owned(),
         file_stem,
     );
     let csv_path = folder.join(format!("{stem}.csv"));
@@ -409,14 +410,6 @@ fn run_one(
         SimError::Csv(_) | SimError::Io(_) => in_csv(&e),
         other => other.to_string(),
     })
-}
-
-/// The file stem of a run's CSV, SVG and JSON files: the method as [`Strategy`]'s `Display`
-/// writes it (every parameter, so that two parameter sets never share a file), with `:` and
-/// `,` replaced by `_`: `minimum-norm`, `damped-torque_beta=0.1`,
-/// `norm-switching_alpha=20_fallback=weighted`.
-pub fn file_stem(strategy: Strategy) -> String {
-    strategy.to_string().replace([':', ','], "_")
 }
 
 fn apply_overrides(strategy: &mut Strategy, o: MethodParams) -> Result<(), String> {
@@ -537,11 +530,11 @@ fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<(), String>
             format!("{} task rows", sc.task_dim())
         },
         sc.duration,
-        crate::recorder::tidy_time(sc.step * 1e3),
+        rbd_sim::time::tidy_time(sc.step * 1e3),
         match sc.control_period {
             Some(period) => format!(
                 " (control every {} ms)",
-                crate::recorder::tidy_time(period * 1e3)
+                rbd_sim::time::tidy_time(period * 1e3)
             ),
             None => String::new(),
         },
@@ -1373,7 +1366,7 @@ pub struct SweepArgs {
     pub threads: Option<u64>,
     /// Run only part I of K (0 ≤ I < K): chunk k belongs to part k mod K.
     #[arg(long, value_name = "I/K")]
-    pub shard: Option<crate::sweep::Shard>,
+    pub shard: Option<rbd_sim::sweep::Shard>,
     /// Print summary.json on stdout.
     #[arg(long)]
     pub json: bool,
@@ -1381,19 +1374,19 @@ pub struct SweepArgs {
 
 /// `rbd-sim sweep --spec FILE --out DIR`.
 pub fn sweep(args: &SweepArgs) -> Result<(), String> {
-    let spec = crate::sweep::Spec::from_file(&args.spec)?;
-    let shard = args.shard.unwrap_or(crate::sweep::Shard::ALL);
+    let spec = rbd_sim::sweep::Spec::from_file(&args.spec)?;
+    let shard = args.shard.unwrap_or(rbd_sim::sweep::Shard::ALL);
     let threads = args
         .threads
         .map(|n| usize::try_from(n).unwrap_or(usize::MAX));
-    let progress = crate::sweep::sweep(&spec, &args.out, shard, threads, true)?;
+    let progress = rbd_sim::sweep::sweep(&spec, &args.out, shard, threads, true)?;
     if progress.skipped > 0 {
         eprintln!(
             "skipped {} of {} chunks already written",
             progress.skipped, progress.chunks
         );
     }
-    let summary = crate::sweep::finish(&spec, &args.out)?;
+    let summary = rbd_sim::sweep::finish(&spec, &args.out)?;
     if args.json {
         outln!(
             "{}",

@@ -134,6 +134,8 @@ pub struct JointComputedTorque {
     desired: [Vec<f64>; 3],
     error: Vec<f64>,
     acceleration: Vec<f64>,
+    /// τ of the last evaluation, for [`crate::Controller`] (whose torque borrows the controller).
+    tau: Vec<f64>,
 }
 
 impl JointComputedTorque {
@@ -156,6 +158,7 @@ impl JointComputedTorque {
             desired: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             error: vec![0.0; n],
             acceleration: vec![0.0; n],
+            tau: vec![0.0; n],
         })
     }
 
@@ -179,6 +182,22 @@ impl JointComputedTorque {
         }
         // τ = M θ̈ + N in one pass
         rnea(model, data, q, v, &self.acceleration)
+    }
+
+    /// [`Self::torque`], with τ copied into the controller (what [`crate::Controller`]
+    /// returns). Allocates nothing.
+    pub fn torque_held(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        trajectory: &dyn Trajectory,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> &[f64] {
+        let tau = self.torque(model, data, trajectory, t, q, v);
+        self.tau.copy_from_slice(tau);
+        &self.tau
     }
 
     /// `q_d − q` of the last evaluation (rad or m, joint order).

@@ -17,8 +17,8 @@ use rbd_jacobian::{ReferenceFrame, Task, frame_bias_acceleration, frame_jacobian
 use rbd_resolve::{Pinv, Strategy};
 use serde::Serialize;
 
-use crate::controller::ResolvedAcceleration;
-use crate::trajectory::QuinticLine;
+use rbd_control::{QuinticLine, ResolvedAcceleration};
+use rbd_sim::workload::random_states;
 
 /// States prepared in advance.
 pub const STATES: usize = 1000;
@@ -55,50 +55,6 @@ pub struct BenchReport {
     pub results: std::collections::BTreeMap<String, f64>,
     /// Heap allocations counted inside each timed loop (must be 0).
     pub allocations: std::collections::BTreeMap<String, usize>,
-}
-
-/// Deterministic uniform numbers in [0, 1) (splitmix64).
-struct Uniform(u64);
-
-impl Uniform {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
-
-/// `count` deterministic states `[q, v, a]`: q uniform within the joint limits (clamped to
-/// ±π, so unlimited joints sample a full turn; a floating base anywhere in [−1, 1]³ m with a
-/// unit quaternion drawn in the 4-cube and normalised), v and a uniform in [−2, 2]. The same
-/// `seed` gives the same states on every machine.
-pub fn random_states(model: &Model, count: usize, seed: u64) -> Vec<[Vec<f64>; 3]> {
-    let mut rng = Uniform(seed);
-    (0..count)
-        .map(|_| {
-            let mut q = Vec::with_capacity(model.nq());
-            for j in model.joints() {
-                if j.kind == rbd_core::JointKind::FreeFlyer {
-                    q.extend((0..3).map(|_| rng.range(-1.0, 1.0)));
-                    let quat: Vec<f64> = (0..4).map(|_| rng.range(-1.0, 1.0)).collect();
-                    let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-3);
-                    q.extend(quat.iter().map(|x| x / norm));
-                    continue;
-                }
-                let lo = j.limits.lower.max(-std::f64::consts::PI);
-                let hi = j.limits.upper.min(std::f64::consts::PI);
-                q.push(rng.range(lo, hi));
-            }
-            let v = (0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect();
-            let a = (0..model.nv()).map(|_| rng.range(-2.0, 2.0)).collect();
-            [q, v, a]
-        })
-        .collect()
 }
 
 /// Times `f(state index)`; returns (median ns per call, allocations during the timed batches).

@@ -1,13 +1,13 @@
 //! `rbd-sim`: run the paper's comparison and other scenarios, evaluate dynamics, inspect URDFs.
 //!
 //! Errors are one line on stderr and a non-zero exit; nothing here panics on user input. The
-//! argument structs live in `rbd_sim::cli`, next to the code that uses them.
+//! argument structs live in `commands`, next to the code that uses them.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use rbd_cli::commands::{self as cli, TABLE_LEGEND};
 use rbd_sim::alloc_count::{CountingAllocator, allocations};
-use rbd_sim::cli::{self, TABLE_LEGEND};
 
 /// Dynamics and redundancy resolution for robot arms.
 ///

@@ -8,8 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::{rbd_sim, root};
 use proptest::prelude::*;
+use rbd_cli::commands::{EvalArgs, evaluate_states, write_comparison};
 use rbd_resolve::Strategy as Method;
-use rbd_sim::cli::{EvalArgs, evaluate_states, file_stem, write_comparison};
+use rbd_sim::file_stem;
 use rbd_sim::{Prepared, Scenario, Status};
 use serde_json::Value;
 

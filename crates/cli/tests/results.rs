@@ -566,7 +566,7 @@ fn a_long_run_keeps_a_bounded_record() {
     assert_eq!(result.summary.steps, 56_001);
     assert_eq!(result.record.stride, 3);
     assert_eq!(result.record.len(), 18_667);
-    assert!(result.record.len() <= rbd_sim::simulate::MAX_RECORDED_SAMPLES);
+    assert!(result.record.len() <= rbd_sim::prepared::MAX_RECORDED_SAMPLES);
     // the finer step reproduces the paper's pseudoinverse peak (≈1400 N·m near the end)
     assert!(
         (1000.0..2000.0).contains(&result.summary.peak_torque),
@@ -879,7 +879,7 @@ fn the_table_is_aligned_explained_and_clean() {
         &dir,
     ]));
     let lines: Vec<&str> = table.lines().collect();
-    let width = rbd_sim::cli::display_width;
+    let width = rbd_cli::commands::display_width;
     // heading and the eight rows: every column ends where its heading ends
     let heading = lines[1];
     let ends = |line: &str| -> Vec<usize> {

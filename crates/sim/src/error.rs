@@ -1,0 +1,28 @@
+//! What can go wrong when a scenario is set up or a run is written.
+
+use rbd_jacobian::JacobianError;
+
+/// A scenario that cannot be set up, or a run whose output could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The robot did not load.
+    #[error(transparent)]
+    Urdf(#[from] rbd_core::UrdfError),
+    /// The scenario does not fit the robot (sizes, frame, limits).
+    #[error("{file}: {message}")]
+    Setup {
+        /// Scenario (or URDF) file.
+        file: String,
+        /// What does not fit, naming the key.
+        message: String,
+    },
+    /// The task could not be evaluated.
+    #[error(transparent)]
+    Task(#[from] JacobianError),
+    /// Writing the CSV stream failed (the caller knows the file's name).
+    #[error("cannot write the CSV: {0}")]
+    Csv(#[from] csv::Error),
+    /// Flushing the CSV stream failed.
+    #[error("cannot write the CSV: {0}")]
+    Io(#[from] std::io::Error),
+}

@@ -1,0 +1,388 @@
+//! A scenario made ready to run: the robot and the plant loaded, the start state checked
+//! against the model, the trajectory built and anchored at the tip's start pose. Every
+//! scenario error is found here, before a run starts; the errors name the key.
+
+use nalgebra::Vector3;
+use rbd_control::{
+    JointComputedTorque, JointGoalError, SecondaryObjectives, Trajectory, joint_path,
+};
+use rbd_core::{Data, Model, Pose, forward_kinematics, frame_placement};
+use rbd_jacobian::{FullRowRankMinors, MinorOrdering};
+
+use crate::error::SimError;
+use crate::plant::{Friction, urdf_friction};
+use crate::scenario::{FrictionSpec, Gain, Scenario, TrajectorySpec};
+
+/// Sign changes of minors smaller than this (in the minors' units, m^m) are not counted.
+pub const ASPECT_TOLERANCE: f64 = 1e-9;
+
+/// Most minors recorded per step. Beyond it (a pose task on a 14-DOF arm has C(14, 6) = 3003)
+/// the minors cost more than the rest of the step and fill the CSV with columns nobody reads,
+/// so the run goes on without them, with a note.
+pub const MAX_RECORDED_MINORS: usize = 1000;
+
+/// The label (`method`) and file stem of a joint-space run: joint computed torque, no
+/// redundancy-resolution method.
+pub const JOINT_COMPUTED_TORQUE: &str = "joint-computed-torque";
+
+/// The note every joint-space run's summary carries: what it does not report and why.
+pub const JOINT_SPACE_NOTE: &str = "joint-space goals tracked by joint computed torque: the \
+    tracking error is the joint error ‖q_d − q‖ in rad (final_joint_error, max_joint_error); \
+    there is no task, so no task error, stability index, branch flips, minors or aspects";
+
+/// Most steps kept in memory for the figures: a longer run keeps every k-th step, k the
+/// smallest stride that fits (the summary and the CSV still see every step).
+pub const MAX_RECORDED_SAMPLES: usize = 20_000;
+
+/// A scenario made ready to run: robot loaded, start state checked, trajectory anchored at the
+/// tip's start position.
+pub struct Prepared {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The robot, with the scenario's gravity.
+    pub model: Model,
+    /// Start joint positions.
+    pub q0: Vec<f64>,
+    /// Start joint velocities.
+    pub v0: Vec<f64>,
+    /// World pose of the tip frame at q₀.
+    pub start_pose: Pose,
+    /// Trajectory over the task's position rows, with the orientation path of `orientation`.
+    pub trajectory: Box<dyn Trajectory>,
+    /// Control steps of a run (`duration / control_period`; the RK4 steps when the control
+    /// period is the step).
+    pub steps: usize,
+    /// RK4 steps per control period.
+    pub substeps: usize,
+    /// The simulated arm's model (the controller's unless `plant.urdf` is given).
+    pub plant_model: Model,
+    /// The simulated arm's joint friction.
+    pub friction: Friction,
+    /// Warnings met while preparing (q₀ outside limits, model warnings).
+    pub warnings: Vec<String>,
+    /// Why the minors and aspects are not tracked on this scenario, if they are not.
+    pub minors_note: Option<String>,
+}
+
+impl Prepared {
+    /// Loads the robot and checks the scenario against it.
+    pub fn new(scenario: Scenario, scenario_file: &str) -> Result<Prepared, SimError> {
+        let setup = |message: String| SimError::Setup {
+            file: scenario_file.to_owned(),
+            message,
+        };
+        let steps = scenario.control_steps().map_err(setup)?;
+        let steps = usize::try_from(steps)
+            .map_err(|_| setup(format!("{steps} steps do not fit this machine")))?;
+        let substeps = usize::try_from(scenario.substeps())
+            .map_err(|_| setup("`control_period`: too many steps per period".into()))?;
+        let mut model = Model::from_urdf_file(&scenario.urdf)?;
+        if let Some(g) = scenario.gravity {
+            model.set_gravity(Vector3::from(g));
+        }
+        if let Some(armature) = &scenario.armature {
+            let values = armature.values(model.nv(), "armature").map_err(setup)?;
+            model
+                .set_armature(&values)
+                .map_err(|e| setup(format!("`armature`: {e}")))?;
+        }
+        // the controller and the limit checks index q by joint: a floating base (nq ≠ nv) is
+        // integrated by Rk4::step_on, but not driven by a scenario's task controller
+        if model.has_floating_base() {
+            return Err(SimError::Setup {
+                file: scenario.urdf.display().to_string(),
+                message: "cannot simulate: the URDF's root joint is floating; scenarios drive                           fixed-base robots (integrate a floating base with rbd_sim::Rk4::step_on)"
+                    .to_owned(),
+            });
+        }
+        let (plant_model, friction) = plant_of(&scenario, &model, scenario_file)?;
+        // the plant integrates ABA: a joint whose subtree has no inertia makes it undefined
+        model
+            .check_forward_dynamics()
+            .map_err(|e| SimError::Setup {
+                file: scenario.urdf.display().to_string(),
+                message: format!("cannot simulate: {e}"),
+            })?;
+        let n = model.nv();
+        let m = scenario.task_dim();
+        if m > n {
+            return Err(setup(format!(
+                "`task`: the task has {m} rows and the arm {n} DOF; a task can have at most \
+                 as many rows as the arm has joints"
+            )));
+        }
+        let q0 = scenario.q0.clone().unwrap_or_else(|| vec![0.0; n]);
+        let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
+        for (key, x) in [("`q0`", &q0), ("`v0`", &v0)] {
+            model
+                .check_vector(key, x)
+                .map_err(|e| setup(e.to_string()))?;
+        }
+        let mut warnings: Vec<String> = model.warnings().iter().map(|w| w.to_string()).collect();
+        for (j, (joint, q)) in model.joints().iter().zip(&q0).enumerate() {
+            if !joint.limits.contains(*q) {
+                warnings.push(format!(
+                    "`q0[{j}]` = {q} rad is outside the limits [{}, {}] of joint '{}'",
+                    joint.limits.lower, joint.limits.upper, joint.name
+                ));
+            }
+        }
+        let (start_pose, trajectory) = if scenario.is_joint_space() {
+            joint_space_start(&scenario, &model, &q0).map_err(setup)?
+        } else {
+            let task = scenario
+                .build_task(&model)
+                .map_err(|e| setup(format!("`tip_frame`: {e}")))?;
+            task.check_pose_error()
+                .map_err(|e| setup(format!("`task`: {e}")))?;
+            if let Some(spec) = &scenario.secondary {
+                SecondaryObjectives::new(&model, &task, spec, &q0).map_err(setup)?;
+            }
+            let mut data = Data::new(&model);
+            forward_kinematics(&model, &mut data, &q0);
+            let start_pose = frame_placement(&model, &data, task.frame());
+            let start: Vec<f64> = scenario
+                .task
+                .iter()
+                .filter(|r| !r.is_angular())
+                .map(|r| start_pose.translation[r.index()])
+                .collect();
+            let (trajectory, warning) =
+                crate::scenario::from_spec(&scenario.trajectory, start).map_err(setup)?;
+            let trajectory = crate::scenario::with_orientation(
+                trajectory,
+                scenario.orientation.as_ref(),
+                &start_pose.rotation,
+                &scenario.task,
+            )
+            .map_err(setup)?;
+            let trajectory: Box<dyn Trajectory> = trajectory;
+            warnings.extend(warning);
+            (start_pose, trajectory)
+        };
+        // a motion beyond f64 (a huge acceleration or end point) is refused, not run
+        let dim = trajectory.dim();
+        let (mut x, mut xd, mut xdd) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
+        let end = trajectory.duration();
+        for t in [0.0, 0.5 * end, end] {
+            trajectory.sample(t, &mut x, &mut xd, &mut xdd);
+            if x.iter().chain(&xd).chain(&xdd).any(|v| !v.is_finite()) {
+                return Err(setup(format!(
+                    "`trajectory`: the desired motion is not finite at t = {t} s (positions, \
+                     speeds or accelerations beyond f64)"
+                )));
+            }
+        }
+        let minors_note = if scenario.is_joint_space() {
+            Some(JOINT_SPACE_NOTE.to_owned())
+        } else {
+            minor_workspace(m, n).err()
+        };
+        let prepared = Prepared {
+            scenario,
+            model,
+            q0,
+            v0,
+            start_pose,
+            trajectory,
+            steps,
+            substeps,
+            plant_model,
+            friction,
+            warnings,
+            minors_note,
+        };
+        if prepared.scenario.is_joint_space() {
+            prepared.joint_controller().map_err(setup)?;
+        }
+        Ok(prepared)
+    }
+
+    /// The joint controller of a joint-space scenario, with its gains (one number or one per
+    /// joint); the error names `gains.kp` / `gains.kv`.
+    pub fn joint_controller(&self) -> Result<JointComputedTorque, String> {
+        let n = self.model.nv();
+        let per_joint = |g: &Gain| match g {
+            Gain::Scalar(x) => vec![*x; n],
+            Gain::PerRow(v) => v.clone(),
+        };
+        JointComputedTorque::new(
+            &self.model,
+            per_joint(&self.scenario.kp),
+            per_joint(&self.scenario.kv),
+        )
+        .map_err(|e| e.to_string())
+    }
+
+    /// Names of the recorded minors as `1-2`, `2-3`, … (1-based joint columns); empty when
+    /// minors are not tracked.
+    pub fn minor_names(&self) -> Vec<String> {
+        let Some(minors) = self.minors() else {
+            return Vec::new();
+        };
+        minors
+            .iter()
+            .map(|(cols, _)| {
+                cols.iter()
+                    .map(|c| (c + 1).to_string())
+                    .collect::<Vec<_>>()
+                    .join("-")
+            })
+            .collect()
+    }
+
+    /// A workspace for the minors recorded (the paper's cyclic order when n = m + 1, else
+    /// lexicographic), or `None` when they are not tracked ([`Self::minors_note`] says why).
+    pub fn minors(&self) -> Option<FullRowRankMinors> {
+        if self.scenario.is_joint_space() {
+            return None;
+        }
+        minor_workspace(self.scenario.task_dim(), self.model.nv()).ok()
+    }
+}
+
+/// The plant's model (the controller's, or `plant.urdf` with the same joints) and friction.
+fn plant_of(
+    scenario: &Scenario,
+    model: &Model,
+    scenario_file: &str,
+) -> Result<(Model, Friction), SimError> {
+    let setup = |message: String| SimError::Setup {
+        file: scenario_file.to_owned(),
+        message,
+    };
+    let (plant, path) = match &scenario.plant.urdf {
+        None => (model.clone(), &scenario.urdf),
+        Some(path) => {
+            let mut plant = Model::from_urdf_file(path)?;
+            plant.set_gravity(model.gravity());
+            plant
+                .check_forward_dynamics()
+                .map_err(|e| SimError::Setup {
+                    file: path.display().to_string(),
+                    message: format!("cannot simulate: {e}"),
+                })?;
+            let names: Vec<&str> = model.joint_names().collect();
+            let plant_names: Vec<&str> = plant.joint_names().collect();
+            if names != plant_names {
+                let at = names
+                    .iter()
+                    .zip(&plant_names)
+                    .position(|(a, b)| a != b)
+                    .unwrap_or(names.len().min(plant_names.len()));
+                return Err(setup(format!(
+                    "`plant.urdf`: the plant's joints must be the controller's, in order; \
+                     joint {at} is '{}' in the plant and '{}' in the controller ({} and {} \
+                     joints)",
+                    plant_names.get(at).unwrap_or(&"none"),
+                    names.get(at).unwrap_or(&"none"),
+                    plant_names.len(),
+                    names.len()
+                )));
+            }
+            // the rotor inertia is the motors', which the plant's URDF does not describe
+            plant
+                .set_armature(model.armature())
+                .map_err(|e| setup(format!("`armature` on the plant: {e}")))?;
+            (plant, path)
+        }
+    };
+    let n = plant.nv();
+    let from_urdf = || -> Result<Friction, SimError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Setup {
+            file: path.display().to_string(),
+            message: format!("cannot read file: {e}"),
+        })?;
+        urdf_friction(&text, &plant).map_err(|message| SimError::Setup {
+            file: path.display().to_string(),
+            message,
+        })
+    };
+    let per_joint = |key: &str, gain: &Gain| -> Result<Vec<f64>, SimError> {
+        match gain {
+            Gain::Scalar(x) => Ok(vec![*x; n]),
+            Gain::PerRow(v) if v.len() == n => Ok(v.clone()),
+            Gain::PerRow(v) => Err(setup(format!(
+                "`plant.friction.{key}`: expected one value per joint ({n}), found {}",
+                v.len()
+            ))),
+        }
+    };
+    let friction = match &scenario.plant.friction {
+        FrictionSpec::None => Friction::none(n),
+        FrictionSpec::Urdf => from_urdf()?,
+        FrictionSpec::Given {
+            viscous,
+            coulomb,
+            smoothing,
+        } => {
+            let mut friction = from_urdf()?;
+            if let Some(g) = viscous {
+                friction.viscous = per_joint("viscous", g)?;
+            }
+            if let Some(g) = coulomb {
+                friction.coulomb = per_joint("coulomb", g)?;
+            }
+            friction.smoothing = *smoothing;
+            friction
+        }
+    };
+    Ok((plant, friction))
+}
+
+/// The start pose of the tip frame and the joint path of a joint-space scenario (its goals
+/// checked against the joints' count and limits, its gains against the joints' count); the
+/// error names the key.
+fn joint_space_start(
+    scenario: &Scenario,
+    model: &Model,
+    q0: &[f64],
+) -> Result<(Pose, Box<dyn Trajectory>), String> {
+    let TrajectorySpec::Joint {
+        goals, durations, ..
+    } = &scenario.trajectory
+    else {
+        unreachable!("called on joint-space scenarios only");
+    };
+    let tip = model.frame_index(&scenario.tip_frame).ok_or_else(|| {
+        format!(
+            "`tip_frame`: the URDF has no link or frame '{}' (the frame whose path is recorded)",
+            scenario.tip_frame
+        )
+    })?;
+    let path = joint_path(model, q0, goals, durations, "trajectory.goals").map_err(|mut e| {
+        // the key in backquotes, as every scenario error writes it
+        match &mut e {
+            JointGoalError::Length { what, .. }
+            | JointGoalError::Value { what, .. }
+            | JointGoalError::OutsideLimits { what, .. } => *what = format!("`{what}`"),
+            JointGoalError::FloatingBase { .. } => {}
+        }
+        e.to_string()
+    })?;
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q0);
+    Ok((frame_placement(model, &data, tip), Box::new(path)))
+}
+
+/// The minors of an m×n task Jacobian, or why they are not tracked.
+fn minor_workspace(m: usize, n: usize) -> Result<FullRowRankMinors, String> {
+    let ordering = if n == m + 1 {
+        MinorOrdering::Cyclic
+    } else {
+        MinorOrdering::Lexicographic
+    };
+    let not_tracked = |why: String| format!("minors and aspects not tracked: {why}");
+    let count = rbd_jacobian::binomial(n, m).unwrap_or(usize::MAX);
+    if count > MAX_RECORDED_MINORS {
+        return Err(not_tracked(format!(
+            "a {m}-row task on {n} joints has C({n}, {m}) = {} minors, more than the {MAX_RECORDED_MINORS} recorded",
+            if count == usize::MAX {
+                "too many".to_owned()
+            } else {
+                count.to_string()
+            }
+        )));
+    }
+    FullRowRankMinors::new(m, n, ordering).map_err(|e| not_tracked(e.to_string()))
+}
