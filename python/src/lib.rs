@@ -20,6 +20,7 @@ mod joint_controller;
 mod model;
 mod scenario;
 mod simulate;
+mod simulation;
 mod sweep;
 
 /// The extension module `rbd._rbd`.
@@ -36,6 +37,7 @@ fn _rbd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::Controller>()?;
     m.add_class::<joint_controller::JointController>()?;
     m.add_class::<simulate::SimResult>()?;
+    m.add_class::<simulation::Simulation>()?;
     dynamics::register(m)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::compare, m)?)?;

@@ -2,16 +2,13 @@
 //! compare` (same engine, same summary keys, the CSV's columns as numpy arrays), with the GIL
 //! released while they run.
 
-use std::io::Write;
-use std::sync::{Arc, Mutex};
-
 use numpy::PyArray1;
 use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 use rbd_resolve::Strategy;
-use rbd_sim::{CsvSink, Prepared, Scenario};
+use rbd_sim::{Columns, Layout, Prepared, Scenario, Summary};
 use serde_json::Value;
 
 use crate::batch::thread_count;
@@ -49,28 +46,10 @@ impl SimResult {
     }
 }
 
-/// A `Write` into a buffer the caller keeps a handle on.
-#[derive(Clone, Default)]
-struct Buffer(Arc<Mutex<Vec<u8>>>);
-
-impl Write for Buffer {
-    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
-        let mut buffer = self
-            .0
-            .lock()
-            .map_err(|_| std::io::Error::other("poisoned"))?;
-        buffer.extend_from_slice(bytes);
-        Ok(bytes.len())
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        Ok(())
-    }
-}
-
-/// A run's summary as JSON text and its CSV text.
-struct Finished {
-    summary: String,
-    csv: String,
+/// A run's summary and its recorded columns.
+pub(crate) struct Finished {
+    pub(crate) summary: Summary,
+    pub(crate) columns: Columns,
 }
 
 /// Prepares and runs one method (no Python involved: runs with the GIL released).
@@ -87,42 +66,21 @@ fn run_one(
         .iter()
         .map(|r| scenario::row_name(*r).to_owned())
         .collect();
-    let buffer = Buffer::default();
-    let writer: Box<dyn Write> = Box::new(buffer.clone());
-    let mut sink = CsvSink::new(writer, &joint_names, &rows, &prepared.minor_names())
-        .map_err(|e| e.to_string())?;
-    let result = rbd_sim::run(&prepared, strategy, Some(&mut sink), false)
+    let mut columns = Columns::new(Layout::task(&joint_names, &rows, &prepared.minor_names()));
+    let result = rbd_sim::run(&prepared, strategy, Some(&mut columns), None)
         .map_err(|e| format!("controller failed: {e}"))?;
-    drop(sink);
-    let csv = buffer
-        .0
-        .lock()
-        .map(|b| String::from_utf8_lossy(&b).into_owned())
-        .map_err(|_| "the recorder failed".to_owned())?;
-    let summary = serde_json::to_string(&result.summary).map_err(|e| e.to_string())?;
-    Ok((Finished { summary, csv }, prepared.warnings))
+    let finished = Finished {
+        summary: result.summary,
+        columns,
+    };
+    Ok((finished, prepared.warnings))
 }
 
-/// The CSV text as a dict of numpy arrays by column.
-fn columns<'py>(py: Python<'py>, csv_text: &str) -> PyResult<Bound<'py, PyDict>> {
-    let mut reader = csv::Reader::from_reader(csv_text.as_bytes());
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| PyValueError::new_err(e.to_string()))?
-        .iter()
-        .map(str::to_owned)
-        .collect();
-    let mut values: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
-    for record in reader.records() {
-        let record = record.map_err(|e| PyValueError::new_err(e.to_string()))?;
-        for (column, field) in values.iter_mut().zip(record.iter()) {
-            column.push(field.parse::<f64>().map_err(|e| {
-                PyValueError::new_err(format!("recorder column value '{field}': {e}"))
-            })?);
-        }
-    }
+/// The recorded columns as a dict of numpy arrays by name (the flag as bool, the rank as int).
+fn columns<'py>(py: Python<'py>, columns: Columns) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    for (name, column) in header.into_iter().zip(values) {
+    let (names, values) = columns.into_parts();
+    for (name, column) in names.into_iter().zip(values) {
         let array = PyArray1::from_vec(py, column);
         let array = match name.as_str() {
             "homogeneous_applied" => array.call_method1("astype", ("bool",))?,
@@ -134,7 +92,11 @@ fn columns<'py>(py: Python<'py>, csv_text: &str) -> PyResult<Bound<'py, PyDict>>
     Ok(out)
 }
 
-fn result_of(py: Python<'_>, finished: Finished, warnings: &[String]) -> PyResult<SimResult> {
+pub(crate) fn result_of(
+    py: Python<'_>,
+    finished: Finished,
+    warnings: &[String],
+) -> PyResult<SimResult> {
     for w in warnings {
         PyErr::warn(
             py,
@@ -143,19 +105,21 @@ fn result_of(py: Python<'_>, finished: Finished, warnings: &[String]) -> PyResul
             1,
         )?;
     }
-    let summary = scenario::from_json(py, &finished.summary)?;
+    let summary = serde_json::to_value(&finished.summary)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let summary = scenario::from_value(py, &summary)?;
     let method = summary
         .get_item("method")
         .and_then(|m| m.extract::<String>())
         .unwrap_or_default();
     Ok(SimResult {
         summary: summary.unbind(),
-        columns: columns(py, &finished.csv)?.unbind(),
+        columns: columns(py, finished.columns)?.unbind(),
         method,
     })
 }
 
-fn strategy_of(name: &str) -> PyResult<Strategy> {
+pub(crate) fn strategy_of(name: &str) -> PyResult<Strategy> {
     rbd_sim::scenario::parse_method(&Value::String(name.trim().to_owned()))
         .map_err(|e| PyValueError::new_err(format!("method '{name}': {e}")))
 }

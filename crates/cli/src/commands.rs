@@ -4,7 +4,7 @@
 
 use std::fmt;
 use std::fs;
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -17,7 +17,7 @@ use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use rbd_resolve::Strategy;
 use serde::{Deserialize, Serialize};
 
-use rbd_sim::recorder::{CsvSink, Summary, file_stem};
+use rbd_sim::recorder::{CsvSink, Sink, Summary, file_stem};
 use rbd_sim::scenario::{JointLimitPolicy, Scenario, check_distinct};
 use rbd_sim::simulate::{RunResult, run as simulate};
 use rbd_sim::{Prepared, SimError};
@@ -374,6 +374,16 @@ pub fn write_comparison(
     Ok(summaries)
 }
 
+/// A progress bar of `steps` control periods labelled `label` on stderr, when stderr is a
+/// terminal.
+fn progress_bar(steps: usize, label: String) -> Option<indicatif::ProgressBar> {
+    std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(steps as u64);
+        bar.set_message(label);
+        bar
+    })
+}
+
 /// Runs one method (`None`: the joint controller of a joint-space scenario), streaming its CSV
 /// to `folder/<stem>.csv` when `csv` is true.
 fn run_one(
@@ -384,9 +394,25 @@ fn run_one(
 ) -> Result<RunResult, String> {
     fs::create_dir_all(folder)
         .map_err(|e| format!("{}: cannot create folder: {e}", folder.display()))?;
-    let go = |sink: Option<&mut CsvSink<Box<dyn Write>>>| match strategy {
-        Some(strategy) => simulate(prepared, strategy, sink, true),
-        None => rbd_sim::simulate::run_joint_space(prepared, sink, true),
+    let go = |sink: Option<&mut dyn Sink>| {
+        let label = strategy.map_or_else(
+            || rbd_sim::prepared::JOINT_COMPUTED_TORQUE.to_owned(),
+            |s| s.to_string(),
+        );
+        let bar = progress_bar(prepared.steps, label);
+        let mut tick = |done: usize, _steps: usize| {
+            if let Some(bar) = &bar {
+                bar.set_position(done as u64);
+            }
+        };
+        let result = match strategy {
+            Some(strategy) => simulate(prepared, strategy, sink, Some(&mut tick)),
+            None => rbd_sim::simulate::run_joint_space(prepared, sink, Some(&mut tick)),
+        };
+        if let Some(bar) = bar {
+            bar.finish_and_clear();
+        }
+        result
     };
     if !csv {
         return go(None).map_err(|e| e.to_string());

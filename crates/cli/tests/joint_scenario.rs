@@ -55,7 +55,7 @@ fn the_shipped_joint_scenario_reaches_its_goals() {
     let file: Box<dyn std::io::Write> = Box::new(std::fs::File::create(&csv_path).unwrap());
     let names: Vec<String> = prepared.model.joint_names().map(str::to_owned).collect();
     let mut sink = CsvSink::joint_space(file, &names).unwrap();
-    let result = run_joint_space(&prepared, Some(&mut sink), false).unwrap();
+    let result = run_joint_space(&prepared, Some(&mut sink), None).unwrap();
     let s = &result.summary;
     assert_eq!(s.status, Status::Completed);
     assert_eq!(s.method, JOINT_COMPUTED_TORQUE);
@@ -160,8 +160,8 @@ fn the_joint_controller_obeys_the_plant_settings() {
     // goes (a continuous-time controller on its own model tracks exactly, up to RK4)
     let mut value = shipped();
     value["controller_in_rk4_stages"] = json!(true);
-    let held = run_joint_space(&prepare(&shipped()).unwrap(), None, false).unwrap();
-    let staged = run_joint_space(&prepare(&value).unwrap(), None, false).unwrap();
+    let held = run_joint_space(&prepare(&shipped()).unwrap(), None, None).unwrap();
+    let staged = run_joint_space(&prepare(&value).unwrap(), None, None).unwrap();
     let (held, staged) = (
         held.summary.max_joint_error.unwrap(),
         staged.summary.max_joint_error.unwrap(),
@@ -170,7 +170,7 @@ fn the_joint_controller_obeys_the_plant_settings() {
     // viscous friction on the plant, which the model leaves out
     let mut value = shipped();
     value["plant"] = json!({"friction": "urdf"});
-    let r = run_joint_space(&prepare(&value).unwrap(), None, false).unwrap();
+    let r = run_joint_space(&prepare(&value).unwrap(), None, None).unwrap();
     assert_eq!(r.summary.status, Status::Completed);
     assert!(r.summary.max_joint_error.unwrap() > 10.0 * held);
 }

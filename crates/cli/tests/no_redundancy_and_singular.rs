@@ -259,7 +259,7 @@ fn the_planar_rz_row_converges_at_the_designed_rate() {
         &prepared,
         rbd_resolve::Strategy::StabilitySwitching,
         None,
-        false,
+        None,
     )
     .unwrap();
     let record = &result.record;

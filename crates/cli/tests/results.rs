@@ -562,7 +562,7 @@ fn a_long_run_keeps_a_bounded_record() {
     let mut sc = rbd_sim::Scenario::from_file(root().join("scenarios/paper.json")).unwrap();
     sc.step = 0.00005; // 56,000 steps
     let prepared = rbd_sim::Prepared::new(sc, "paper.json").unwrap();
-    let result = rbd_sim::run(&prepared, rbd_resolve::Strategy::MinimumNorm, None, false).unwrap();
+    let result = rbd_sim::run(&prepared, rbd_resolve::Strategy::MinimumNorm, None, None).unwrap();
     assert_eq!(result.summary.steps, 56_001);
     assert_eq!(result.record.stride, 3);
     assert_eq!(result.record.len(), 18_667);

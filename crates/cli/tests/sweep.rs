@@ -260,6 +260,8 @@ proptest! {
                     prop_assert!(s.stop_reason.is_none() && s.diverged_at.is_none());
                     prop_assert!((s.simulated_time - prepared.scenario.duration).abs() < 1e-9);
                 }
+                // a sweep never stops a run by hand
+                Status::Stopped => prop_assert!(false, "a sweep run stopped by hand: {s:?}"),
                 Status::Diverged | Status::LimitReached => {
                     prop_assert!(s.stop_reason.as_deref().is_some_and(|r| !r.is_empty()), "{s:?}");
                     prop_assert!(s.diverged_at.is_some());

@@ -451,7 +451,7 @@ fn a_summary_only_run_gives_the_full_runs_summary() {
     for (name, sc) in cases {
         let prepared = Prepared::new(sc, &name).unwrap();
         for &method in &prepared.scenario.methods {
-            let full = run(&prepared, method, None, false).unwrap();
+            let full = run(&prepared, method, None, None).unwrap();
             assert!(!full.record.is_empty(), "{name}, {method}: no record");
             let lean = run_summary(&prepared, method).unwrap();
             assert_eq!(lean, full.summary, "{name}, {method}");

@@ -31,7 +31,7 @@ fn main() {
         };
         let mut steps = 0;
         for &m in &methods {
-            match run(&prepared, m, None, false) {
+            match run(&prepared, m, None, None) {
                 Ok(r) => steps += r.summary.steps,
                 Err(e) => {
                     eprintln!("error: {e}");

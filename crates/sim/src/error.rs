@@ -25,4 +25,7 @@ pub enum SimError {
     /// Flushing the CSV stream failed.
     #[error("cannot write the CSV: {0}")]
     Io(#[from] std::io::Error),
+    /// A sink of one's own failed ([`crate::recorder::Sink`]).
+    #[error("cannot record the step: {0}")]
+    Sink(Box<dyn std::error::Error + Send + Sync>),
 }

@@ -24,6 +24,7 @@ pub mod recorder;
 pub mod rk4;
 pub mod scenario;
 pub mod simulate;
+pub mod simulation;
 #[cfg(feature = "sweep")]
 pub mod sweep;
 pub mod time;
@@ -33,10 +34,14 @@ pub use error::SimError;
 pub use limits::JointLimitPolicy;
 pub use plant::{Friction, Plant};
 pub use prepared::Prepared;
-pub use recorder::{CsvSink, LimitCounts, Record, Status, Stop, Summary, file_stem};
+pub use recorder::{
+    Columns, CsvSink, Layout, LimitCounts, Record, Sink, Status, StepValues, Stop, Summary,
+    file_stem,
+};
 pub use rk4::Rk4;
 pub use scenario::{Scenario, ScenarioError};
-pub use simulate::{RunResult, run, run_joint_space};
+pub use simulate::{run, run_joint_space, run_summary};
+pub use simulation::{RunResult, Simulation};
 
 // The controllers moved to rbd-control; re-exported here for one release.
 pub use rbd_control::{

@@ -1,7 +1,10 @@
 //! Joint limits in a run: what a run does when the arm leaves its URDF position, velocity or
 //! effort limits.
 
+use rbd_core::Model;
 use serde::{Deserialize, Serialize};
+
+use crate::plant::Plant;
 
 /// What a run does when it leaves the joint position, velocity or effort limits of the URDF.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
@@ -28,5 +31,72 @@ impl JointLimitPolicy {
             JointLimitPolicy::Stop => "stop",
             JointLimitPolicy::Saturate => "saturate",
         }
+    }
+}
+
+/// Steps outside the joint limits, by kind. A step counts once per kind however many joints
+/// are outside.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct LimitCounts {
+    /// Steps with some q outside [lower, upper].
+    pub position: usize,
+    /// Steps with some |q̇| above the velocity limit.
+    pub velocity: usize,
+    /// Steps with some commanded |τ| above the effort limit (under `saturate`: steps at which
+    /// the torque was clamped).
+    pub effort: usize,
+}
+
+/// Steps outside the joint limits, counted as a run goes.
+#[derive(Clone, Debug, Default)]
+pub struct LimitLog {
+    /// Steps at which some joint was outside some limit.
+    pub any: usize,
+    /// The same steps by kind.
+    pub by_kind: LimitCounts,
+    /// Time of the first such step, s.
+    pub first: Option<f64>,
+}
+
+impl LimitLog {
+    /// Checks the state (`q`, `v`) and the commanded torque `tau` at time `t` against the
+    /// model's limits under `policy` (under `saturate`, `tau` is clamped to ±effort by the
+    /// plant and a clamp counts as an effort violation); counts what is outside and returns
+    /// the first joint outside and the kind (`position`, `velocity`, `effort`), if any.
+    #[allow(clippy::too_many_arguments)]
+    pub fn check(
+        &mut self,
+        model: &Model,
+        policy: JointLimitPolicy,
+        plant: &mut Plant,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        tau: &mut [f64],
+    ) -> Option<(usize, &'static str)> {
+        if policy == JointLimitPolicy::Ignore {
+            return None;
+        }
+        let n = model.nv();
+        let joints = model.joints();
+        let position = (0..n).find(|&j| !joints[j].limits.contains(q[j]));
+        let velocity = (0..n).find(|&j| v[j].abs() > joints[j].limits.velocity);
+        let effort = if policy == JointLimitPolicy::Saturate {
+            plant.saturate(tau)
+        } else {
+            (0..n).find(|&j| tau[j].abs() > joints[j].limits.effort)
+        };
+        self.by_kind.position += usize::from(position.is_some());
+        self.by_kind.velocity += usize::from(velocity.is_some());
+        self.by_kind.effort += usize::from(effort.is_some());
+        let outside = position
+            .map(|j| (j, "position"))
+            .or(velocity.map(|j| (j, "velocity")))
+            .or(effort.map(|j| (j, "effort")));
+        if outside.is_some() {
+            self.any += 1;
+            self.first.get_or_insert(t);
+        }
+        outside
     }
 }

@@ -15,7 +15,9 @@ use rbd_control::SecondaryCosts;
 use rbd_resolve::Strategy;
 use serde::Serialize;
 
+use crate::error::SimError;
 use crate::limits::JointLimitPolicy;
+pub use crate::limits::LimitCounts;
 use crate::time::tidy_time;
 
 /// One step's values, borrowed from the simulator.
@@ -164,6 +166,38 @@ impl Record {
     }
 }
 
+/// Where a simulation sends its steps as they are computed: every `record_every`-th step of
+/// the scenario and the last one ([`crate::Simulation::step`]). [`CsvSink`] writes CSV rows,
+/// [`Record`] keeps them in memory; a sink of one's own can do anything else (an error from it
+/// ends the run as an error, [`SimError::Sink`]).
+pub trait Sink {
+    /// Receives one step's values (borrowed: copy what must outlive the call).
+    fn record(&mut self, step: &StepValues<'_>) -> Result<(), SimError>;
+
+    /// Called once when the run is over (flush buffered output). Default: nothing.
+    fn flush(&mut self) -> Result<(), SimError> {
+        Ok(())
+    }
+}
+
+impl Sink for Record {
+    /// Keeps every step it is given (the stride applies to [`Record::offer`] only).
+    fn record(&mut self, step: &StepValues<'_>) -> Result<(), SimError> {
+        self.push(step);
+        Ok(())
+    }
+}
+
+impl<W: Write> Sink for CsvSink<W> {
+    fn record(&mut self, step: &StepValues<'_>) -> Result<(), SimError> {
+        Ok(self.write(step)?)
+    }
+
+    fn flush(&mut self) -> Result<(), SimError> {
+        Ok(CsvSink::flush(self)?)
+    }
+}
+
 /// Euclidean norm.
 pub fn norm(x: &[f64]) -> f64 {
     x.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -178,10 +212,8 @@ pub fn norm(x: &[f64]) -> f64 {
 /// ([`CsvSink::joint_space`]): the joint errors q_d − q and their norm, rad.
 pub struct CsvSink<W: Write> {
     writer: csv::Writer<W>,
+    layout: Layout,
     row: Vec<String>,
-    orientation: bool,
-    minors: bool,
-    joint_space: bool,
 }
 
 impl<W: Write> CsvSink<W> {
@@ -194,21 +226,85 @@ impl<W: Write> CsvSink<W> {
         task_rows: &[String],
         minor_names: &[String],
     ) -> csv::Result<Self> {
+        Self::with_layout(out, Layout::task(joint_names, task_rows, minor_names))
+    }
+
+    /// The CSV of a joint-space run: writes the header now. Its errors are per joint
+    /// (`e_<joint>`, rad or m) and their norm (`joint_error`); there is no task, so no task
+    /// error, stability index, homogeneous flag, rank or minors.
+    pub fn joint_space(out: W, joint_names: &[String]) -> csv::Result<Self> {
+        Self::with_layout(out, Layout::joint_space(joint_names))
+    }
+
+    /// The CSV of the columns `layout` names: writes the header now.
+    pub fn with_layout(out: W, layout: Layout) -> csv::Result<Self> {
         let mut writer = csv::Writer::from_writer(out);
+        writer.write_record(layout.names())?;
+        Ok(Self {
+            writer,
+            row: Vec::with_capacity(layout.names().len()),
+            layout,
+        })
+    }
+
+    /// Writes one step.
+    pub fn write(&mut self, s: &StepValues<'_>) -> csv::Result<()> {
+        self.row.clear();
+        let row = &mut self.row;
+        self.layout.cells(s, |cell| {
+            row.push(match cell {
+                Cell::Number(x) => format!("{x:e}"),
+                Cell::Flag(b) => u8::from(b).to_string(),
+                Cell::Count(k) => k.to_string(),
+            })
+        });
+        self.writer.write_record(&self.row)
+    }
+
+    /// Flushes what was written, and the writer under it.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.writer.flush()
+    }
+}
+
+/// The columns of a run's steps, as the CSV ([`CsvSink`]) and [`Columns`] name and fill them:
+/// `t, q_<joint>…, v_<joint>…, tau_<joint>…, tip_x, tip_y, tip_z, e_<row>…, position_error,
+/// [orientation_error,] stability_index, homogeneous_applied, acceleration_norm, rank,
+/// minor_<columns>…, manipulability` for a task run, `t, q_…, v_…, tau_…, tip_…, e_<joint>…,
+/// joint_error, acceleration_norm` for a joint-space run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    names: Vec<String>,
+    orientation: bool,
+    minors: bool,
+    joint_space: bool,
+}
+
+/// One value of a row: a number, the homogeneous flag (0/1) or the rank.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cell {
+    /// A number in SI units.
+    Number(f64),
+    /// A flag, written 0 or 1.
+    Flag(bool),
+    /// A count, written as an integer.
+    Count(usize),
+}
+
+impl Layout {
+    /// The columns of a task run; `task_rows` are the row names (`x`, …, `rz`, `point_…`),
+    /// `minor_names` the recorded minors (`1-2`, …; none when minors are not tracked).
+    pub fn task(joint_names: &[String], task_rows: &[String], minor_names: &[String]) -> Self {
         let orientation = task_rows
             .iter()
             .any(|r| r.starts_with('r') || r.starts_with("point"));
-        let mut header = vec!["t".to_owned()];
-        for prefix in ["q", "v", "tau"] {
-            header.extend(joint_names.iter().map(|j| format!("{prefix}_{j}")));
-        }
-        header.extend(["tip_x", "tip_y", "tip_z"].map(String::from));
-        header.extend(task_rows.iter().map(|r| format!("e_{r}")));
-        header.push("position_error".to_owned());
+        let mut names = Self::state_names(joint_names);
+        names.extend(task_rows.iter().map(|r| format!("e_{r}")));
+        names.push("position_error".to_owned());
         if orientation {
-            header.push("orientation_error".to_owned());
+            names.push("orientation_error".to_owned());
         }
-        header.extend(
+        names.extend(
             [
                 "stability_index",
                 "homogeneous_applied",
@@ -217,49 +313,52 @@ impl<W: Write> CsvSink<W> {
             ]
             .map(String::from),
         );
-        header.extend(minor_names.iter().map(|m| format!("minor_{m}")));
+        names.extend(minor_names.iter().map(|m| format!("minor_{m}")));
         // without minors (not tracked) there is no manipulability from them either
         let minors = !minor_names.is_empty();
         if minors {
-            header.push("manipulability".to_owned());
+            names.push("manipulability".to_owned());
         }
-        writer.write_record(&header)?;
-        Ok(Self {
-            writer,
-            row: Vec::with_capacity(header.len()),
+        Self {
+            names,
             orientation,
             minors,
             joint_space: false,
-        })
+        }
     }
 
-    /// The CSV of a joint-space run: writes the header now. Its errors are per joint
-    /// (`e_<joint>`, rad or m) and their norm (`joint_error`); there is no task, so no task
-    /// error, stability index, homogeneous flag, rank or minors.
-    pub fn joint_space(out: W, joint_names: &[String]) -> csv::Result<Self> {
-        let mut writer = csv::Writer::from_writer(out);
-        let mut header = vec!["t".to_owned()];
-        for prefix in ["q", "v", "tau"] {
-            header.extend(joint_names.iter().map(|j| format!("{prefix}_{j}")));
-        }
-        header.extend(["tip_x", "tip_y", "tip_z"].map(String::from));
-        header.extend(joint_names.iter().map(|j| format!("e_{j}")));
-        header.extend(["joint_error", "acceleration_norm"].map(String::from));
-        writer.write_record(&header)?;
-        Ok(Self {
-            writer,
-            row: Vec::with_capacity(header.len()),
+    /// The columns of a joint-space run.
+    pub fn joint_space(joint_names: &[String]) -> Self {
+        let mut names = Self::state_names(joint_names);
+        names.extend(joint_names.iter().map(|j| format!("e_{j}")));
+        names.extend(["joint_error", "acceleration_norm"].map(String::from));
+        Self {
+            names,
             orientation: false,
             minors: false,
             joint_space: true,
-        })
+        }
     }
 
-    /// Writes one step.
-    pub fn write(&mut self, s: &StepValues<'_>) -> csv::Result<()> {
-        self.row.clear();
-        let num = |x: f64| format!("{x:e}");
-        self.row.push(num(tidy_time(s.time)));
+    /// `t, q_<joint>…, v_<joint>…, tau_<joint>…, tip_x, tip_y, tip_z`.
+    fn state_names(joint_names: &[String]) -> Vec<String> {
+        let mut names = vec!["t".to_owned()];
+        for prefix in ["q", "v", "tau"] {
+            names.extend(joint_names.iter().map(|j| format!("{prefix}_{j}")));
+        }
+        names.extend(["tip_x", "tip_y", "tip_z"].map(String::from));
+        names
+    }
+
+    /// The column names, in order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Calls `cell` with each value of step `s`, in column order (the time tidied,
+    /// [`tidy_time`]).
+    pub fn cells(&self, s: &StepValues<'_>, mut cell: impl FnMut(Cell)) {
+        cell(Cell::Number(tidy_time(s.time)));
         for x in
             s.q.iter()
                 .chain(s.v)
@@ -267,33 +366,74 @@ impl<W: Write> CsvSink<W> {
                 .chain(&s.tip)
                 .chain(s.error)
         {
-            self.row.push(num(*x));
+            cell(Cell::Number(*x));
         }
         if self.joint_space {
-            self.row.push(num(s.joint_error.unwrap_or(f64::NAN)));
-            self.row.push(num(s.acceleration_norm));
-            return self.writer.write_record(&self.row);
+            cell(Cell::Number(s.joint_error.unwrap_or(f64::NAN)));
+            cell(Cell::Number(s.acceleration_norm));
+            return;
         }
-        self.row.push(num(s.position_error));
+        cell(Cell::Number(s.position_error));
         if self.orientation {
-            self.row.push(num(s.orientation_error));
+            cell(Cell::Number(s.orientation_error));
         }
-        self.row.push(num(s.stability_index));
-        self.row.push(u8::from(s.homogeneous_applied).to_string());
-        self.row.push(num(s.acceleration_norm));
-        self.row.push(s.rank.to_string());
+        cell(Cell::Number(s.stability_index));
+        cell(Cell::Flag(s.homogeneous_applied));
+        cell(Cell::Number(s.acceleration_norm));
+        cell(Cell::Count(s.rank));
         for x in s.minors {
-            self.row.push(num(*x));
+            cell(Cell::Number(*x));
         }
         if self.minors {
-            self.row.push(num(s.manipulability));
+            cell(Cell::Number(s.manipulability));
         }
-        self.writer.write_record(&self.row)
+    }
+}
+
+/// The steps a sink received as one column of numbers per [`Layout`] column (the flag as
+/// 0/1, the rank as a number): the CSV's content without the text, for numpy or a dataframe.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Columns {
+    layout: Layout,
+    values: Vec<Vec<f64>>,
+}
+
+impl Columns {
+    /// Empty columns of `layout`.
+    pub fn new(layout: Layout) -> Self {
+        let values = vec![Vec::new(); layout.names().len()];
+        Self { layout, values }
     }
 
-    /// Flushes what was written, and the writer under it.
-    pub fn flush(&mut self) -> std::io::Result<()> {
-        self.writer.flush()
+    /// The column names, in order.
+    pub fn names(&self) -> &[String] {
+        self.layout.names()
+    }
+
+    /// Each column's values, in the order of [`Self::names`].
+    pub fn values(&self) -> &[Vec<f64>] {
+        &self.values
+    }
+
+    /// The names and the columns.
+    pub fn into_parts(self) -> (Vec<String>, Vec<Vec<f64>>) {
+        (self.layout.names, self.values)
+    }
+}
+
+impl Sink for Columns {
+    fn record(&mut self, step: &StepValues<'_>) -> Result<(), SimError> {
+        let mut column = self.values.iter_mut();
+        self.layout.cells(step, |cell| {
+            if let Some(column) = column.next() {
+                column.push(match cell {
+                    Cell::Number(x) => x,
+                    Cell::Flag(b) => f64::from(u8::from(b)),
+                    Cell::Count(k) => k as f64,
+                });
+            }
+        });
+        Ok(())
     }
 }
 
@@ -307,15 +447,18 @@ pub enum Status {
     Diverged,
     /// Stopped at a joint limit, as the scenario asked.
     LimitReached,
+    /// Stopped by the caller before its end ([`crate::Simulation::stop`]).
+    Stopped,
 }
 
 impl Status {
-    /// `completed`, `diverged` or `limit-reached` (the JSON and CSV spelling).
+    /// `completed`, `diverged`, `limit-reached` or `stopped` (the JSON and CSV spelling).
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Completed => "completed",
             Status::Diverged => "diverged",
             Status::LimitReached => "limit-reached",
+            Status::Stopped => "stopped",
         }
     }
 }
@@ -323,7 +466,7 @@ impl Status {
 /// Why and when a run stopped before its end.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stop {
-    /// `Diverged` or `LimitReached`.
+    /// `Diverged`, `LimitReached` or `Stopped`.
     pub status: Status,
     /// Simulated time of the stop, s.
     pub time: f64,
@@ -340,19 +483,6 @@ pub struct AspectSwitchSummary {
     pub columns: Vec<usize>,
     /// Time of the first sample of the new sign, s.
     pub time: f64,
-}
-
-/// Steps outside the joint limits, by kind. A step counts once per kind however many joints
-/// are outside.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct LimitCounts {
-    /// Steps with some q outside [lower, upper].
-    pub position: usize,
-    /// Steps with some |q̇| above the velocity limit.
-    pub velocity: usize,
-    /// Steps with some commanded |τ| above the effort limit (under `saturate`: steps at which
-    /// the torque was clamped).
-    pub effort: usize,
 }
 
 /// The numbers that compare methods. JSON keys are a stable contract; SI units; `null` where

@@ -1,491 +1,67 @@
-//! Closed-loop runs: the controller computes τ, the plant integrates ABA forward dynamics with
-//! RK4 at a fixed step; every step goes to the summary statistics and, as asked, to the CSV and
-//! to the in-memory record (decimated on long runs, see [`MAX_RECORDED_SAMPLES`]).
-//!
-//! By default the torque is computed once per step and held over it (zero-order hold, as a
-//! digital controller applies it); `controller_in_rk4_stages` re-evaluates the controller at
-//! every RK4 stage instead (a continuous-time controller). A run that produces a non-finite
-//! state or torque, or a torque beyond the scenario's threshold, stops with status `diverged`:
-//! a result, not an error. Minors and aspects are diagnostics: where they cannot be computed
-//! (see [`Prepared::minors_note`]) the run goes on without them and the summary says so.
+//! Whole runs of a prepared scenario: a [`Simulation`] stepped to its end, its steps streamed
+//! to an optional [`Sink`] (the CLI's CSV file), the progress reported to an optional callback.
 
-use std::io::{IsTerminal, Write};
-
-use nalgebra::Vector3;
-use rbd_control::{
-    ControlError, JointComputedTorque, ResolvedAcceleration, SecondaryObjectives, Trajectory,
-};
-use rbd_core::{Data, Model, forward_kinematics, frame_placement};
-use rbd_jacobian::{AspectTracker, FullRowRankMinors};
 use rbd_resolve::Strategy;
 
 use crate::error::SimError;
-use crate::limits::JointLimitPolicy;
-use crate::noise::SensorNoise;
-use crate::plant::Plant;
-use crate::prepared::{ASPECT_TOLERANCE, JOINT_COMPUTED_TORQUE, MAX_RECORDED_SAMPLES, Prepared};
-use crate::recorder::{
-    AspectSwitchSummary, CsvSink, LimitCounts, Record, RunEnd, RunStats, SecondaryStats, Status,
-    StepValues, Stop, Summary, file_stem,
-};
-use crate::rk4::Rk4;
-use crate::time::tidy_time;
+use crate::prepared::Prepared;
+use crate::recorder::{Sink, Summary};
+pub use crate::simulation::{RunResult, Simulation};
 
-/// A finished run: its summary and the steps kept for the figures.
-pub struct RunResult {
-    /// The comparison numbers, over every step.
-    pub summary: Summary,
-    /// Every `record.stride`-th step.
-    pub record: Record,
-}
+/// Called after each control period with the periods done so far and the run's total.
+pub type Progress<'a> = &'a mut dyn FnMut(usize, usize);
 
-/// Steps outside the joint limits, counted as the run goes.
-#[derive(Default)]
-struct LimitLog {
-    any: usize,
-    by_kind: LimitCounts,
-    first: Option<f64>,
-}
-
-/// Runs `strategy` on a prepared scenario. `csv` receives every `record_every`-th step as it is
-/// computed (and the last scheduled one); a write error ends the run as an error.
-/// `progress` shows a progress bar on stderr when stderr is a terminal.
+/// Runs `strategy` on a prepared task scenario. `sink` receives every `record_every`-th step
+/// as it is computed (and the last scheduled one) and is flushed at the end; a sink error ends
+/// the run as an error. `progress` is called after each control period.
 pub fn run(
     prepared: &Prepared,
     strategy: Strategy,
-    csv: Option<&mut CsvSink<Box<dyn Write>>>,
-    progress: bool,
+    sink: Option<&mut dyn Sink>,
+    progress: Option<Progress<'_>>,
 ) -> Result<RunResult, SimError> {
-    run_steps(prepared, Law::Task(strategy), csv, progress, true)
+    to_end(Simulation::new(prepared, strategy)?, sink, progress)
 }
 
-/// Runs a joint-space scenario ([`Scenario::is_joint_space`]): every joint tracks the joint
-/// path by [`JointComputedTorque`], on the same plant, limits, noise, control period and
-/// recorder as [`run`]. Its summary's method is [`JOINT_COMPUTED_TORQUE`]; the CSV sink should
-/// be [`CsvSink::joint_space`]. A task scenario is refused.
+/// Runs a joint-space scenario ([`crate::Scenario::is_joint_space`]): every joint tracks the
+/// joint path by joint computed torque, on the same plant, limits, noise, control period and
+/// recorder as [`run`]. Its summary's method is [`crate::prepared::JOINT_COMPUTED_TORQUE`]; the
+/// CSV sink should be [`crate::CsvSink::joint_space`]. A task scenario is refused.
 pub fn run_joint_space(
     prepared: &Prepared,
-    csv: Option<&mut CsvSink<Box<dyn Write>>>,
-    progress: bool,
+    sink: Option<&mut dyn Sink>,
+    progress: Option<Progress<'_>>,
 ) -> Result<RunResult, SimError> {
-    if !prepared.scenario.is_joint_space() {
-        return Err(SimError::Setup {
-            file: prepared.scenario.name.clone(),
-            message: "`trajectory`: not joint-space goals; run a task scenario with a method"
-                .into(),
-        });
-    }
-    run_steps(prepared, Law::Joint, csv, progress, true)
-}
-
-/// What computes the torque of a run.
-#[derive(Clone, Copy)]
-enum Law {
-    /// A task tracked by resolved acceleration with a redundancy-resolution strategy.
-    Task(Strategy),
-    /// Every joint tracking the joint path by computed torque.
-    Joint,
-}
-
-/// The controller of a run: the two laws behind one call for τ, the error and the
-/// diagnostics the recorder reads.
-enum Control {
-    Task(Box<ResolvedAcceleration>),
-    Joint(JointComputedTorque),
-}
-
-impl Control {
-    fn torque<'d>(
-        &'d mut self,
-        model: &Model,
-        data: &'d mut Data,
-        trajectory: &dyn Trajectory,
-        t: f64,
-        q: &[f64],
-        v: &[f64],
-    ) -> Result<&'d [f64], ControlError> {
-        match self {
-            Control::Task(c) => c.torque(model, data, trajectory, t, q, v),
-            Control::Joint(c) => Ok(c.torque(model, data, trajectory, t, q, v)),
-        }
-    }
-
-    /// x_d − x of the task rows, or q_d − q of the joints.
-    fn error(&self) -> &[f64] {
-        match self {
-            Control::Task(c) => c.error(),
-            Control::Joint(c) => c.error(),
-        }
-    }
+    to_end(Simulation::joint_space(prepared)?, sink, progress)
 }
 
 /// Runs `strategy` on a prepared scenario for its summary alone: the same run and the same
 /// summary as [`run`], without the in-memory record and the tip position that only the record
 /// and the CSV read (what a sweep row needs, at less cost per step).
 pub fn run_summary(prepared: &Prepared, strategy: Strategy) -> Result<Summary, SimError> {
-    run_steps(prepared, Law::Task(strategy), None, false, false).map(|r| r.summary)
+    let mut simulation = Simulation::new(prepared, strategy)?;
+    simulation.keep_record(false);
+    Ok(to_end(simulation, None, None)?.summary)
 }
 
-/// The run loop of [`run`]; `keep_record`: whether the steps go to the returned record (else it
-/// is empty).
-fn run_steps(
-    prepared: &Prepared,
-    law: Law,
-    mut csv: Option<&mut CsvSink<Box<dyn Write>>>,
-    progress: bool,
-    keep_record: bool,
+/// Steps `simulation` to its end.
+fn to_end(
+    mut simulation: Simulation<'_>,
+    mut sink: Option<&mut dyn Sink>,
+    mut progress: Option<Progress<'_>>,
 ) -> Result<RunResult, SimError> {
-    let model = &prepared.model;
-    let scenario = &prepared.scenario;
-    let (m, n) = (scenario.task_dim(), model.nv());
-    let mut data = Data::new(model);
-    let angular: Vec<bool> = (0..m).map(|k| scenario.row_is_orientation(k)).collect();
-    let setup = |message: String| SimError::Setup {
-        file: scenario.name.clone(),
-        message,
-    };
-    let (mut controller, tip_frame) = match law {
-        Law::Task(strategy) => {
-            let task = scenario.build_task(model)?;
-            let tip_frame = task.frame();
-            let kp: Vec<f64> = (0..m).map(|k| scenario.kp.row(k)).collect();
-            let kv: Vec<f64> = (0..m).map(|k| scenario.kv.row(k)).collect();
-            let secondary = match &scenario.secondary {
-                Some(spec) => Some(
-                    SecondaryObjectives::new(model, &task, spec, &prepared.q0).map_err(setup)?,
-                ),
-                None => None,
-            };
-            let mut controller =
-                ResolvedAcceleration::new(model, task, strategy, kp, kv, prepared.start_pose);
-            controller.set_secondary(secondary);
-            (Control::Task(Box::new(controller)), tip_frame)
-        }
-        Law::Joint => {
-            let tip_frame = model
-                .frame_index(&scenario.tip_frame)
-                .ok_or_else(|| setup(format!("`tip_frame`: no frame '{}'", scenario.tip_frame)))?;
-            (
-                Control::Joint(prepared.joint_controller().map_err(setup)?),
-                tip_frame,
-            )
-        }
-    };
-    let (label, file_stem) = match law {
-        Law::Task(strategy) => (strategy.to_string(), file_stem(strategy)),
-        Law::Joint => (
-            JOINT_COMPUTED_TORQUE.to_owned(),
-            JOINT_COMPUTED_TORQUE.to_owned(),
-        ),
-    };
-    let mut secondary_stats = SecondaryStats::default();
-    let mut minors = prepared.minors();
-    let minor_count = minors.as_ref().map_or(0, FullRowRankMinors::len);
-    let mut aspects = AspectTracker::new(minor_count, ASPECT_TOLERANCE)?;
-    let steps = prepared.steps;
-    let record_stride = (steps + 1).div_ceil(MAX_RECORDED_SAMPLES).max(1);
-    let error_rows = if matches!(law, Law::Joint) { n } else { m };
-    let mut record = Record::new(n, error_rows, minor_count, record_stride);
-    let mut stats = match law {
-        Law::Task(_) => RunStats::new(angular.contains(&true), n),
-        Law::Joint => RunStats::joint_space(n),
-    };
-    let mut rk4 = Rk4::for_model(model);
-    let trajectory = prepared.trajectory.as_ref();
-    let policy = scenario.joint_limits;
-    let csv_every = usize::try_from(scenario.record_every).unwrap_or(usize::MAX);
-    let joint_name = |j: usize| model.joints()[j].name.as_str();
-
-    // the controller runs every control period dt; the plant integrates `substeps` RK4 steps
-    // of h = step in between, the torque held
-    let dt = scenario.control_period();
-    let (substeps, h) = (prepared.substeps, scenario.step);
-    let mut plant = Plant::new(prepared.plant_model.clone(), prepared.friction.clone());
-    let mut noise = scenario.plant.sensor_noise.map(SensorNoise::new);
-    let (mut q_measured, mut v_measured) = (vec![0.0; n], vec![0.0; n]);
-    let bar = (progress && std::io::stderr().is_terminal()).then(|| {
-        let bar = indicatif::ProgressBar::new(steps as u64);
-        bar.set_message(label.clone());
-        bar
-    });
-    let mut q = prepared.q0.clone();
-    let mut v = prepared.v0.clone();
-    let mut held = vec![0.0; n];
-    let mut stop: Option<Stop> = None;
-    let mut limits = LimitLog::default();
-
-    for k in 0..=steps {
-        let t = k as f64 * dt;
-        let stop_here = |status, reason: String| {
-            Some(Stop {
-                status,
-                time: t,
-                reason,
-            })
-        };
-        // controller: τ for this step, from the state as the sensors read it
-        let (q_read, v_read) = match noise.as_mut() {
-            Some(noise) => {
-                noise.measure(&q, &v, &mut q_measured, &mut v_measured);
-                (&q_measured[..], &v_measured[..])
-            }
-            None => (&q[..], &v[..]),
-        };
-        match controller.torque(model, &mut data, trajectory, t, q_read, v_read) {
-            Ok(tau) => held.copy_from_slice(tau),
-            Err(e) => {
-                stop = stop_here(Status::Diverged, format!("controller failed: {e}"));
-                break;
-            }
-        }
-        if let Some(i) = held.iter().position(|x| !x.is_finite()) {
-            stop = stop_here(
-                Status::Diverged,
-                format!("non-finite torque at joint {}", joint_name(i)),
-            );
-            break;
-        }
-        if let Some(i) = held
-            .iter()
-            .position(|x| x.abs() > scenario.divergence_torque)
-        {
-            stop = stop_here(
-                Status::Diverged,
-                format!(
-                    "|τ| = {:.3e} at joint {} exceeds {:e}",
-                    held[i].abs(),
-                    joint_name(i),
-                    scenario.divergence_torque
-                ),
-            );
-            break;
-        }
-
-        // joint limits: positions, speeds and the commanded effort (clamped under `saturate`)
-        let mut outside: Option<(usize, &str)> = None;
-        if policy != JointLimitPolicy::Ignore {
-            let joints = model.joints();
-            let position = (0..n).find(|&j| !joints[j].limits.contains(q[j]));
-            let velocity = (0..n).find(|&j| v[j].abs() > joints[j].limits.velocity);
-            let effort = if policy == JointLimitPolicy::Saturate {
-                plant.saturate(&mut held)
-            } else {
-                (0..n).find(|&j| held[j].abs() > joints[j].limits.effort)
-            };
-            limits.by_kind.position += usize::from(position.is_some());
-            limits.by_kind.velocity += usize::from(velocity.is_some());
-            limits.by_kind.effort += usize::from(effort.is_some());
-            outside = position
-                .map(|j| (j, "position"))
-                .or(velocity.map(|j| (j, "velocity")))
-                .or(effort.map(|j| (j, "effort")));
-            if outside.is_some() {
-                limits.any += 1;
-                limits.first.get_or_insert(t);
-            }
-        }
-
-        // recorder: this step's state, torque and diagnostics; a joint-space run has no task,
-        // so no index, branch, rank or minors (StepValues::joint_error)
-        // (θ̇h·θ̈h, homogeneous term on, ‖θ̈‖, rank J, ‖q_d − q‖)
-        let (stability_index, homogeneous_applied, acceleration_norm, rank, joint_error) =
-            match &controller {
-                Control::Task(c) => {
-                    if let Some(costs) = c.secondary_costs() {
-                        secondary_stats.add(costs);
-                    }
-                    let diag = c.diagnostics().expect("set by torque()");
-                    (
-                        diag.stability_index,
-                        diag.homogeneous_applied,
-                        diag.acceleration_norm,
-                        diag.rank,
-                        None,
-                    )
-                }
-                Control::Joint(c) => (
-                    0.0,
-                    false,
-                    crate::recorder::norm(c.acceleration()),
-                    0,
-                    Some(crate::recorder::norm(c.error())),
-                ),
-            };
-        // ‖e‖ of the position rows (m) and of the orientation rows (rad), never added together
-        let (mut position_sq, mut orientation_sq) = (0.0, 0.0);
-        for (e, is_angular) in controller.error().iter().zip(&angular) {
-            if *is_angular {
-                orientation_sq += e * e;
-            } else {
-                position_sq += e * e;
-            }
-        }
-        let (minor_values, manipulability) = match (minors.as_mut(), &controller) {
-            (Some(minors), Control::Task(c)) => {
-                let deltas = minors.compute(c.jacobian())?;
-                aspects.record(t, deltas)?;
-                (minors.values(), minors.manipulability())
-            }
-            _ => (&[][..], 0.0),
-        };
-        // the tip position is for the record and the CSV only, not the summary
-        let tip = if keep_record || csv.is_some() {
-            // the task controller leaves the kinematics of the measured state in `data`; the
-            // joint controller's RNEA no frame placements
-            if noise.is_some() || matches!(controller, Control::Joint(_)) {
-                // the controller's kinematics are those of the measured state; record the
-                // true tip
-                forward_kinematics(model, &mut data, &q);
-            }
-            frame_placement(model, &data, tip_frame).translation
-        } else {
-            Vector3::zeros()
-        };
-        let step = StepValues {
-            time: t,
-            q: &q,
-            v: &v,
-            tau: &held,
-            tip: [tip.x, tip.y, tip.z],
-            error: controller.error(),
-            position_error: position_sq.sqrt(),
-            orientation_error: orientation_sq.sqrt(),
-            joint_error,
-            stability_index,
-            homogeneous_applied,
-            acceleration_norm,
-            rank,
-            minors: minor_values,
-            manipulability,
-        };
-        stats.add(&step);
-        if keep_record {
-            record.offer(k, &step);
-        }
-        if let Some(sink) = csv.as_deref_mut()
-            && (k.is_multiple_of(csv_every) || k == steps)
-        {
-            sink.write(&step)?;
-        }
-        if policy == JointLimitPolicy::Stop
-            && let Some((j, kind)) = outside
-        {
-            stop = stop_here(
-                Status::LimitReached,
-                format!(
-                    "joint '{}' left its {kind} limit (q = {}, q̇ = {}, τ = {})",
-                    joint_name(j),
-                    q[j],
-                    v[j],
-                    held[j]
-                ),
-            );
-            break;
-        }
-        if k == steps {
-            break;
-        }
-
-        // plant: RK4 steps of its forward dynamics over the control period (a singular stage
-        // stops the run)
-        let mut stage_failure = None;
-        let mut plant_error = None;
-        let mut forward_dynamics =
-            |plant: &mut Plant, qs: &[f64], vs: &[f64], tau: &[f64], out: &mut [f64]| {
-                if let Err(e) = plant.acceleration(qs, vs, tau, out) {
-                    out.fill(f64::NAN);
-                    plant_error.get_or_insert(e);
-                }
-            };
-        if scenario.controller_in_rk4_stages {
-            rk4.step_on(model, t, dt, &mut q, &mut v, |ts, qs, vs, out| {
-                // the first stage is the step's own state, whose torque is already in `held`
-                if ts != t {
-                    match controller.torque(model, &mut data, trajectory, ts, qs, vs) {
-                        Ok(tau) => held.copy_from_slice(tau),
-                        Err(e) => {
-                            // the state goes non-finite below; keep the cause for the stop reason
-                            held.fill(f64::NAN);
-                            stage_failure.get_or_insert_with(|| format!("{e} (at t = {ts} s)"));
-                        }
-                    }
-                    if policy == JointLimitPolicy::Saturate {
-                        plant.saturate(&mut held);
-                    }
-                }
-                forward_dynamics(&mut plant, qs, vs, &held, out);
-            });
-        } else {
-            for sub in 0..substeps {
-                let ts = if sub == 0 { t } else { t + sub as f64 * h };
-                rk4.step_on(model, ts, h, &mut q, &mut v, |_, qs, vs, out| {
-                    forward_dynamics(&mut plant, qs, vs, &held, out);
-                });
-            }
-        }
-        let failure = match (stage_failure, plant_error) {
-            (Some(e), _) => Some(format!("controller failed in an RK4 stage: {e}")),
-            (None, Some(e)) => Some(format!("plant: {e}")),
-            (None, None) => None,
-        };
-        if let Some(reason) = failure {
-            stop = Some(Stop {
-                status: Status::Diverged,
-                time: t,
-                reason,
-            });
-            break;
-        }
-        if q.iter().chain(&v).any(|x| !x.is_finite()) {
-            stop = Some(Stop {
-                status: Status::Diverged,
-                time: t + dt,
-                reason: "non-finite joint state".into(),
-            });
-            break;
-        }
-        if let Some(bar) = &bar {
-            bar.inc(1);
+    let steps = simulation.steps();
+    // a reborrow of the sink for each step (`&mut **s` shortens the trait object's lifetime)
+    while simulation.step(match sink {
+        Some(ref mut s) => Some(&mut **s),
+        None => None,
+    })? {
+        if let Some(progress) = progress.as_deref_mut() {
+            progress(simulation.step_index(), steps);
         }
     }
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
-    if let Some(sink) = csv {
+    if let Some(sink) = sink {
         sink.flush()?;
     }
-
-    let aspect_switches = minors.as_ref().map(|minors| {
-        aspects
-            .switches()
-            .iter()
-            .map(|s| AspectSwitchSummary {
-                minor: s.minor + 1,
-                columns: minors
-                    .columns(s.minor)
-                    .unwrap_or(&[])
-                    .iter()
-                    .map(|c| c + 1)
-                    .collect(),
-                time: tidy_time(s.time),
-            })
-            .collect()
-    });
-    let joint_names: Vec<String> = model.joint_names().map(str::to_owned).collect();
-    let end = RunEnd {
-        method: label,
-        file_stem,
-        stop,
-        aspect_switches,
-        joint_limits: policy,
-        limit_violations: limits.any,
-        limits_by_kind: limits.by_kind,
-        first_limit_violation: limits.first,
-        notes: prepared.minors_note.iter().cloned().collect(),
-    };
-    let mut summary = stats.finish(dt, &joint_names, end);
-    if scenario.secondary.is_some() {
-        summary.secondary_costs = Some(secondary_stats.finish());
-    }
-    Ok(RunResult { summary, record })
+    Ok(simulation.finish())
 }

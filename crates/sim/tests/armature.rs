@@ -27,8 +27,8 @@ fn armature_reaches_the_model_and_changes_the_torques() {
     assert_eq!(bare.model.armature(), [0.0; 3]);
 
     // the same task motion needs more torque with rotors to accelerate (τ gains armature q̈)
-    let with = run(&scalar, Strategy::MinimumNorm, None, false).unwrap();
-    let without = run(&bare, Strategy::MinimumNorm, None, false).unwrap();
+    let with = run(&scalar, Strategy::MinimumNorm, None, None).unwrap();
+    let without = run(&bare, Strategy::MinimumNorm, None, None).unwrap();
     let n = with.record.tau.len().min(without.record.tau.len());
     let largest = (0..n)
         .map(|k| (with.record.tau[k] - without.record.tau[k]).abs())

@@ -186,7 +186,7 @@ impl Svg {
 fn planar_paper_figures_have_one_view_log_error_and_symlog_torques_when_they_spike() {
     let paper = prepared("paper.json", ("", ""));
     // Hollerbach–Suh's spikes reach 10⁵ N·m over a median of tens: symlog
-    let spiky = run(&paper, Strategy::HollerbachSuh, None, false).unwrap();
+    let spiky = run(&paper, Strategy::HollerbachSuh, None, None).unwrap();
     let svg = figure(&paper, &spiky, "paper-hs");
     svg.assert_coordinates_on_canvas();
     assert!(svg.has_text("arm motion, x–y view"));
@@ -207,7 +207,7 @@ fn planar_paper_figures_have_one_view_log_error_and_symlog_torques_when_they_spi
 
     // the pseudoinverse stays within a decade or two: linear torques, and no limit band on
     // continuous joints
-    let smooth = run(&paper, Strategy::MinimumNorm, None, false).unwrap();
+    let smooth = run(&paper, Strategy::MinimumNorm, None, None).unwrap();
     let svg = figure(&paper, &smooth, "paper-mn");
     svg.assert_coordinates_on_canvas();
     assert!(svg.has_text("joint torques"));
@@ -229,7 +229,7 @@ fn planar_paper_figures_have_one_view_log_error_and_symlog_torques_when_they_spi
 #[test]
 fn a_diverged_spatial_run_has_two_views_limit_bands_markers_and_few_minors() {
     let iiwa = prepared("iiwa-position.json", ("", ""));
-    let result = run(&iiwa, method("damped-null-space"), None, false).unwrap();
+    let result = run(&iiwa, method("damped-null-space"), None, None).unwrap();
     assert_eq!(
         result.summary.status,
         Status::Diverged,
@@ -308,13 +308,13 @@ fn a_run_stopped_at_a_limit_and_the_comparison_draw_without_panicking() {
         "iiwa-position.json",
         (r#""joint_limits": "report""#, r#""joint_limits": "stop""#),
     );
-    let stopped = run(&iiwa, method("unweighted-null-space"), None, false).unwrap();
+    let stopped = run(&iiwa, method("unweighted-null-space"), None, None).unwrap();
     assert_eq!(stopped.summary.status, Status::LimitReached);
     let svg = figure(&iiwa, &stopped, "iiwa-stopped");
     svg.assert_coordinates_on_canvas();
     assert!(svg.has_text("stopped at a limit"));
 
-    let completed = run(&iiwa, Strategy::MinimumNorm, None, false).unwrap();
+    let completed = run(&iiwa, Strategy::MinimumNorm, None, None).unwrap();
     let dir = std::env::temp_dir().join(format!("rbd-figures-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("torques.svg");

@@ -31,7 +31,7 @@ fn prepare(value: &Value) -> Result<Prepared, String> {
 }
 
 fn run_summary(prepared: &Prepared, method: &str) -> (Summary, rbd_sim::Record) {
-    let result = run(prepared, method.parse::<Strategy>().unwrap(), None, false).unwrap();
+    let result = run(prepared, method.parse::<Strategy>().unwrap(), None, None).unwrap();
     (result.summary, result.record)
 }
 

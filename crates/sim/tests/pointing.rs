@@ -24,7 +24,7 @@ fn run_with(value: &Value, method: &str) -> (Prepared, RunResult) {
     let folder = root().join("scenarios");
     let scenario = Scenario::from_json(&value.to_string(), &folder, "test").unwrap();
     let prepared = Prepared::new(scenario, "test.json").unwrap();
-    let result = run(&prepared, method.parse::<Strategy>().unwrap(), None, false).unwrap();
+    let result = run(&prepared, method.parse::<Strategy>().unwrap(), None, None).unwrap();
     (prepared, result)
 }
 

@@ -27,7 +27,7 @@ fn prepare(value: &Value) -> Result<Prepared, String> {
 
 fn run_with(value: &Value, method: &str) -> RunResult {
     let prepared = prepare(value).unwrap();
-    run(&prepared, method.parse::<Strategy>().unwrap(), None, false).unwrap()
+    run(&prepared, method.parse::<Strategy>().unwrap(), None, None).unwrap()
 }
 
 #[test]

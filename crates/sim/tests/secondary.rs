@@ -37,7 +37,7 @@ fn prepared(name: &str, secondary: Value) -> Prepared {
 
 fn summary(p: &Prepared, method: &str) -> Summary {
     let strategy: Strategy = method.parse().unwrap();
-    run(p, strategy, None, false).unwrap().summary
+    run(p, strategy, None, None).unwrap().summary
 }
 
 /// Mean cost of the one objective of a run.

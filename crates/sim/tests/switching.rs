@@ -13,7 +13,7 @@ fn scenario(name: &str) -> Prepared {
 
 fn summary(prepared: &Prepared, method: &str) -> Summary {
     let strategy: Strategy = method.parse().unwrap();
-    run(prepared, strategy, None, false).unwrap().summary
+    run(prepared, strategy, None, None).unwrap().summary
 }
 
 #[test]

@@ -52,7 +52,7 @@ fn shipped_trajectories_are_consistent_and_tracked() {
     for name in ["paper-waypoints", "paper-figure-eight", "iiwa-circle"] {
         let p = prepared(name);
         feed_forward_is_the_derivative(p.trajectory.as_ref());
-        let s = run(&p, Strategy::MinimumNorm, None, false).unwrap().summary;
+        let s = run(&p, Strategy::MinimumNorm, None, None).unwrap().summary;
         assert_eq!(s.status, Status::Completed, "{name}");
         assert!(
             s.max_position_error.unwrap() < 1e-3,
