@@ -110,7 +110,7 @@ def main():
     src = ("a clean `git archive` of that commit" if m["rbd_src"] == "head" else
            f"the working tree, {m['rbd_dirty_files']} uncommitted file(s) under crates/ or the root "
            f"manifests at build time")
-    p(f"- rbd: commit {m['rbd_git']}, built from {src}: `cargo build --release -p rbd-sim` "
+    p(f"- rbd: commit {m['rbd_git']}, built from {src}: `cargo build --release -p rbd-cli` "
       f"(fat LTO, codegen-units = 1, generic x86-64), {m['rustc']}")
     p(f"- Pinocchio {m['pinocchio']} (PyPI `pin` wheel headers + libraries), `bench.cpp` built with "
       f"`{m['pin_flags']}`; median of 5 × {int(m['pin_iters']):,} calls")

@@ -101,8 +101,8 @@ if [ "${SKIP_BUILD:-0}" != 1 ]; then
     DIRTY=$(git -C "$REPO" status --porcelain -- crates Cargo.toml Cargo.lock | wc -l)
   fi
   printf 'rbd_src=%s\nrbd_git=%s\nrbd_dirty_files=%s\n' "$RBD_SRC" "$(git -C "$REPO" rev-parse --short "$REV")" "$DIRTY" > "$WORK/bin/rbd-sim.info.new"
-  log "building rbd-sim from $RBD_DIR (cargo build --release -p rbd-sim, fat LTO; 1-4 min, ~6 min from scratch) -> $WORK/build/rbd-build.log"
-  ( cd "$RBD_DIR" && CARGO_TARGET_DIR=$RBD_TARGET cargo build --release -p rbd-sim > "$WORK/build/rbd-build.log" 2>&1 \
+  log "building rbd-sim from $RBD_DIR (cargo build --release -p rbd-cli, fat LTO; 1-4 min, ~6 min from scratch) -> $WORK/build/rbd-build.log"
+  ( cd "$RBD_DIR" && CARGO_TARGET_DIR=$RBD_TARGET cargo build --release -p rbd-cli > "$WORK/build/rbd-build.log" 2>&1 \
     && cp "$RBD_TARGET/release/rbd-sim" "$RBD_BIN" && mv "$WORK/bin/rbd-sim.info.new" "$WORK/bin/rbd-sim.info" \
     && echo "rbd_build	$(( $(date +%s) - t ))" >> "$STEPS" ) &
   pids+=($!)

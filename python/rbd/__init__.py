@@ -3,8 +3,8 @@
 Pinocchio's names in snake case, rbd's conventions: SI units, joint-space vectors in
 ``model.joint_names`` order (depth-first over the URDF tree, children in file order), 6D
 vectors and Jacobian rows ``[linear; angular]``. Positions q have ``model.nq`` entries;
-velocities, accelerations and torques ``model.nv`` (equal today; a floating base will make
-them differ).
+velocities, accelerations and torques ``model.nv`` (they differ on a floating base, whose
+q holds the base position and unit quaternion, 7 entries for its 6 velocities).
 
 Every dynamics function takes one state (1-D arrays) or a batch (2-D C-contiguous float64
 arrays, one state per row). A batch runs with the GIL released on ``threads`` worker threads
@@ -30,6 +30,7 @@ from ._rbd import (
     Model,
     ScenarioError,
     SimResult,
+    Simulation,
     UrdfError,
     aba,
     compare,
@@ -56,6 +57,7 @@ __all__ = [
     "Model",
     "ScenarioError",
     "SimResult",
+    "Simulation",
     "UrdfError",
     "aba",
     "compare",

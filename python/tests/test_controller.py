@@ -124,7 +124,7 @@ def cli():
         path = ROOT / "target" / profile / "rbd-sim"
         if path.exists():
             return path
-    pytest.skip("no rbd-sim binary: build it (cargo build -p rbd-sim) or set RBD_SIM")
+    pytest.skip("no rbd-sim binary: build it (cargo build -p rbd-cli) or set RBD_SIM")
 
 
 @pytest.mark.parametrize("method", ["stability-switching", "norm-switching:alpha=20"])
