@@ -26,8 +26,10 @@
 //!
 //! Usage: size a [`Resolver`] once for (m, n), then call [`Resolver::resolve`] every step; it
 //! allocates nothing. [`OperatorResolver`] resolves the same instant from an [`InertiaOperator`]
-//! (`M⁻¹x`, `Mx`) instead of M — O(n) per step with an articulated-body operator — for every
-//! strategy that does not need M itself ([`OperatorResolver::supports`]). [`Pinv`] (SVD pseudoinverse with a relative rank tolerance, default
+//! (`M⁻¹x`, `Mx`) instead of M — O(n) per step with an articulated-body operator. Both are one
+//! [`Resolution`]: the strategies are written once over an [`InertiaOperator`] (the dense path's
+//! is [`DenseInertia`], M's Cholesky factor), and each path supplies its own forms of
+//! `[M(I − J⁺J)]⁺` and of damped torque's `J_W⁺`. [`Pinv`] (SVD pseudoinverse with a relative rank tolerance, default
 //! [`DEFAULT_RELATIVE_TOLERANCE`] = 1e-12, and optional damped least squares) and
 //! [`WeightedPinv`] are usable on their own.
 //!
@@ -44,6 +46,7 @@ pub mod objectives;
 mod operator;
 mod operator_resolver;
 pub mod pinv;
+mod resolution;
 mod resolver;
 mod strategy;
 pub mod switching;
@@ -51,8 +54,9 @@ pub mod weighted;
 
 pub use error::{ParameterError, ResolveError};
 pub use operator::{DenseInertia, InertiaOperator};
-pub use operator_resolver::{OperatorInputs, OperatorResolver};
+pub use operator_resolver::{OperatorPath, OperatorResolver};
 pub use pinv::{DEFAULT_RELATIVE_TOLERANCE, Pinv, PinvSettings};
-pub use resolver::{Diagnostics, Inputs, Resolver, torque_into};
+pub use resolution::{Diagnostics, OperatorInputs, Resolution};
+pub use resolver::{DensePath, Inputs, Resolver, torque_into};
 pub use strategy::{NormFallback, Strategy};
 pub use weighted::{Weight, WeightedPinv};

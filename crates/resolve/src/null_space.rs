@@ -19,41 +19,22 @@
 //! (`docs/methods.md`, "Secondary objectives").
 
 use crate::error::{ResolveError, check_vector};
-use crate::operator_resolver::OperatorResolver;
-use crate::pinv::Pinv;
-use crate::resolver::Resolver;
+use crate::resolution::Resolution;
 
-/// `phi ← (I − J⁺J) phi`, then `qdd ← qdd + phi`, with the J factored in `jpinv`.
-fn add_projected(jpinv: &mut Pinv, qdd: &mut [f64], phi: &mut [f64]) {
-    jpinv.project_null_in_place(phi);
-    for (q, p) in qdd.iter_mut().zip(phi.iter()) {
-        *q += p;
-    }
-}
-
-impl Resolver {
-    /// Adds the secondary acceleration `phi` (n, rad/s²) to the θ̈ of the last
-    /// [`resolve`](Self::resolve) through the null space of that call's J:
-    /// `θ̈ ← θ̈ + (I − J⁺J)φ`, whatever the strategy.
-    /// `phi` is overwritten with `(I − J⁺J)φ`; returns the new θ̈, which
-    /// [`torque`](Self::torque) then uses. The [`crate::Diagnostics`] of the call stay those of
-    /// the strategy's own θ̈. Allocates nothing.
+impl<P> Resolution<P> {
+    /// Adds the secondary acceleration `phi` (n, rad/s²) to the θ̈ of the last `resolve`
+    /// through the null space of that call's J: `θ̈ ← θ̈ + (I − J⁺J)φ`, whatever the strategy
+    /// and the path (the projector comes from the same SVD of J and needs no product with M).
+    /// `phi` is overwritten with `(I − J⁺J)φ`; returns the new θ̈, which `torque` then uses.
+    /// The [`crate::Diagnostics`] of the call stay those of the strategy's own θ̈. Allocates
+    /// nothing.
     pub fn add_null_space_acceleration(&mut self, phi: &mut [f64]) -> Result<&[f64], ResolveError> {
         check_vector("secondary acceleration", phi, self.dof())?;
-        let (jpinv, qdd) = self.null_space_parts();
-        add_projected(jpinv, qdd, phi);
-        Ok(self.acceleration())
-    }
-}
-
-impl OperatorResolver {
-    /// As [`Resolver::add_null_space_acceleration`], for the θ̈ of the last
-    /// [`resolve`](Self::resolve): the projector comes from the same SVD of J and needs no
-    /// product with M. Allocates nothing.
-    pub fn add_null_space_acceleration(&mut self, phi: &mut [f64]) -> Result<&[f64], ResolveError> {
-        check_vector("secondary acceleration", phi, self.dof())?;
-        let (jpinv, qdd) = self.null_space_parts();
-        add_projected(jpinv, qdd, phi);
-        Ok(self.acceleration())
+        let work = &mut self.work;
+        work.jpinv.project_null_in_place(phi);
+        for (q, p) in work.qdd.iter_mut().zip(phi.iter()) {
+            *q += p;
+        }
+        Ok(&work.qdd)
     }
 }

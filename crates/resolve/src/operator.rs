@@ -24,6 +24,14 @@ pub trait InertiaOperator {
     fn solve_in_place(&mut self, x: &mut [f64]);
     /// `out = M x`: accelerations in, torques out.
     fn apply(&mut self, x: &[f64], out: &mut [f64]);
+    /// `out = M x + b` (Eq. 3 with b = N): [`apply`](Self::apply), then b added. An
+    /// implementation may fuse the two (the dense one accumulates onto b, as `torque_into`).
+    fn apply_add(&mut self, x: &[f64], b: &[f64], out: &mut [f64]) {
+        self.apply(x, out);
+        for (o, b) in out.iter_mut().zip(b) {
+            *o += b;
+        }
+    }
     /// Prepares solves with the damped squared-torque weight `W = (1 − β)I + βMᵀM`, β in
     /// [0, 1] (dimensionless; checked by the caller); fails if the operator cannot (or W is not
     /// positive definite).
@@ -60,12 +68,25 @@ impl DenseInertia {
     pub fn factor(&mut self, inertia: MatRef<'_, f64>) -> Result<(), ResolveError> {
         let n = self.zero.len();
         check_matrix("inertia", inertia, n, n)?;
+        self.factor_unchecked(inertia)
+    }
+
+    /// [`factor`](Self::factor) of an M already checked (n×n, finite).
+    pub(crate) fn factor_unchecked(
+        &mut self,
+        inertia: MatRef<'_, f64>,
+    ) -> Result<(), ResolveError> {
         self.matrix.copy_from(inertia);
         cholesky::factor(inertia, &mut self.chol).map_err(|e| ResolveError::NotPositiveDefinite {
             matrix: "inertia",
             column: e.column,
             pivot: e.pivot,
         })
+    }
+
+    /// M of the last [`factor`](Self::factor), n×n.
+    pub(crate) fn matrix(&self) -> MatRef<'_, f64> {
+        self.matrix.as_ref()
     }
 }
 
@@ -80,6 +101,11 @@ impl InertiaOperator for DenseInertia {
 
     fn apply(&mut self, x: &[f64], out: &mut [f64]) {
         mul_add_into(self.matrix.as_ref(), x, &self.zero, out);
+    }
+
+    /// `Mx + b` accumulated onto b, the operation order of [`crate::torque_into`].
+    fn apply_add(&mut self, x: &[f64], b: &[f64], out: &mut [f64]) {
+        mul_add_into(self.matrix.as_ref(), x, b, out);
     }
 
     /// `W = (1 − β)I + βMᵀM` formed (n³) and factored (n³/6), as the dense resolver does.

@@ -14,6 +14,11 @@
 //! Cholesky of `AAᵀ`; for a J known to have full row rank, falls back to the SVD if a pivot is
 //! exactly zero); [`WeightedPinv::compute`] always uses the SVD pseudoinverse of A with the
 //! configured rank tolerance. Allocates nothing after [`WeightedPinv::new`].
+//!
+//! The resolvers build `J_B⁺` through an [`InertiaOperator`] instead (`InertiaWeightedPinv`:
+//! the same factor F = M, its Cholesky solves become operator solves, so on [`crate::DenseInertia`]
+//! it is this `Weight::InertiaSquared` path operation for operation); damped torque's `J_W⁺`
+//! is this type on the dense path.
 
 use faer::{Mat, MatRef};
 use rbd_dense::cholesky;
@@ -21,6 +26,7 @@ use rbd_dense::products::gram_lower_into;
 use rbd_dense::qr::HouseholderQr;
 
 use crate::error::{ParameterError, ResolveError, check_matrix};
+use crate::operator::InertiaOperator;
 use crate::pinv::{Pinv, PinvSettings};
 
 /// The SPD weight W of a weighted inverse, built from the inertia matrix M.
@@ -228,5 +234,77 @@ impl WeightedPinv {
         self.unit = unit;
         self.tmp_n = column;
         self.matrix.as_ref()
+    }
+}
+
+/// `J_B⁺ = B⁻¹Jᵀ(JB⁻¹Jᵀ)⁻¹` with `B = MᵀM` through an [`InertiaOperator`]: `B = FᵀF` with F = M,
+/// so `J_B⁺ = M⁻¹A⁺` with `A = J M⁻¹` (as [`WeightedPinv`] with [`Weight::InertiaSquared`],
+/// whose Cholesky solves become operator solves).
+pub(crate) struct InertiaWeightedPinv {
+    /// `Aᵀ = M⁻¹Jᵀ` (M symmetric), n×m: one solve per task row.
+    at: Mat<f64>,
+    /// Householder QR of `Aᵀ` when J has full row rank: `A⁺ = Q R⁻ᵀ`.
+    qr: HouseholderQr,
+    /// SVD of A otherwise (or when a QR pivot is exactly zero).
+    pinv: Pinv,
+    use_qr: bool,
+}
+
+impl InertiaWeightedPinv {
+    pub(crate) fn new(m: usize, n: usize) -> Self {
+        Self {
+            at: Mat::zeros(n, m),
+            qr: HouseholderQr::new(n, m),
+            pinv: Pinv::new(m, n),
+            use_qr: false,
+        }
+    }
+
+    /// Sets the tolerance of the SVD path (damping is ignored: always 0 here).
+    pub(crate) fn set_settings(&mut self, settings: PinvSettings) -> Result<(), ParameterError> {
+        self.pinv.set_settings(PinvSettings {
+            damping: 0.0,
+            ..settings
+        })
+    }
+
+    /// Forms `Aᵀ = M⁻¹Jᵀ` and factors it; returns rank(A). `full_rank`: J is known to have
+    /// full row rank, so the QR is tried first.
+    pub(crate) fn factor<I: InertiaOperator + ?Sized>(
+        &mut self,
+        inertia: &mut I,
+        jac: MatRef<'_, f64>,
+        full_rank: bool,
+    ) -> Result<usize, ResolveError> {
+        let m = jac.nrows();
+        for i in 0..m {
+            let col = self.at.col_as_slice_mut(i);
+            for (l, x) in col.iter_mut().enumerate() {
+                *x = jac[(i, l)];
+            }
+            inertia.solve_in_place(col);
+        }
+        if full_rank && self.qr.factor(self.at.as_ref()) {
+            self.use_qr = true;
+            return Ok(m);
+        }
+        self.use_qr = false;
+        self.pinv
+            .factor_unchecked(self.at.as_ref().transpose(), "weighted jacobian")
+    }
+
+    /// `x = J_B⁺ b = M⁻¹ A⁺ b` (b length m, x length n).
+    pub(crate) fn apply<I: InertiaOperator + ?Sized>(
+        &mut self,
+        inertia: &mut I,
+        b: &[f64],
+        x: &mut [f64],
+    ) {
+        if self.use_qr {
+            self.qr.solve_transpose_min_norm(b, x);
+        } else {
+            self.pinv.apply(b, x);
+        }
+        inertia.solve_in_place(x);
     }
 }
