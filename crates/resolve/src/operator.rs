@@ -3,7 +3,8 @@
 //!
 //! [`InertiaOperator`] is that contract, with the inverse of the damped squared-torque weight
 //! `(1 − β)I + βMᵀM` as a third operation; [`DenseInertia`] implements it from an explicit M
-//! (Cholesky factors: O(n³) once, O(n²) per vector), and a recursive implementation on the
+//! (Cholesky factors: O(n³) once, O(n²) per vector; the dense [`crate::Resolver`] resolves
+//! through it), and a recursive implementation on the
 //! articulated-body factorisation (O(n) once and per vector) lives where the robot model is
 //! known (`rbd_core::ArticulatedSolver` and `ShiftedSolver`, wrapped by
 //! `rbd_sim::ArticulatedInertia`). This crate does not depend on the model: M may come from

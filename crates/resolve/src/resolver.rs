@@ -1,6 +1,6 @@
 //! The dense path: [`Resolver`] takes M itself (from the CRBA), factors it once per call
 //! ([`DenseInertia`]: the Cholesky factor `M = LLᵀ`, `M⁻¹x` and `Mx` in O(n²)) and runs the
-//! strategies of [`crate::resolution`] on it, with the two forms only an explicit M allows:
+//! strategies of `resolution.rs` on it, with the two forms only an explicit M allows:
 //!
 //! - Hollerbach–Suh and damped null-space: the projector `P = I − J⁺J` formed, the n×n `M P`
 //!   and its SVD pseudoinverse `[M P]⁺` (with the relative rank tolerance, which cuts its m
