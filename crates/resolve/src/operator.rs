@@ -77,7 +77,16 @@ impl DenseInertia {
         &mut self,
         inertia: MatRef<'_, f64>,
     ) -> Result<(), ResolveError> {
-        self.matrix.copy_from(inertia);
+        // column by column: a slice copy for column-major M (CRBA's), faer's copy otherwise
+        for j in 0..inertia.ncols() {
+            match inertia.col(j).try_as_col_major() {
+                Some(col) => self
+                    .matrix
+                    .col_as_slice_mut(j)
+                    .copy_from_slice(col.as_slice()),
+                None => self.matrix.col_mut(j).copy_from(inertia.col(j)),
+            }
+        }
         cholesky::factor(inertia, &mut self.chol).map_err(|e| ResolveError::NotPositiveDefinite {
             matrix: "inertia",
             column: e.column,
