@@ -69,7 +69,7 @@ impl Controller {
         // the scenario's secondary objectives, as `rbd-sim` runs them
         if let Some(spec) = &scenario.secondary {
             let objectives = SecondaryObjectives::new(engine, control.task(), spec, &q0)
-                .map_err(PyValueError::new_err)?;
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
             control.set_secondary(Some(objectives));
         }
         Ok(Controller {

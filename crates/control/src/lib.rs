@@ -51,8 +51,8 @@ pub use joint_control::{JointComputedTorque, JointGoalError, joint_path};
 pub use resolved_acceleration::{
     ControlError, DAMPED_TORQUE_CROSSOVER, RECURSIVE_CROSSOVER, ResolvePath, ResolvedAcceleration,
 };
-pub use secondary::{SecondaryCosts, SecondaryObjectives, SecondarySpec};
+pub use secondary::{SecondaryCosts, SecondaryError, SecondaryObjectives, SecondarySpec};
 pub use trajectory::{
     Arc, BangBangLine, OrientationPath, OrientationSample, Oriented, QuinticLine, Sampled,
-    SharedTrajectory, Trajectory, Waypoints,
+    SampledError, SharedTrajectory, Trajectory, Waypoints,
 };

@@ -116,6 +116,47 @@ pub struct SecondaryObjectives {
     costs: SecondaryCosts,
 }
 
+/// Objectives that do not fit the model or the task; the message names the `secondary` key.
+#[derive(Debug, thiserror::Error)]
+pub enum SecondaryError {
+    /// q has more entries than v (a floating base).
+    #[error("`secondary`: the objectives need one position per DOF (nq = nv)")]
+    FloatingBase,
+    /// A gain is negative or not finite.
+    #[error("`secondary.{key}`: expected a finite number ≥ 0, found {value}")]
+    Gain {
+        /// The key under `secondary`.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The joint-limit margin is outside (0, 0.5].
+    #[error(
+        "`secondary.joint_limits.margin`: expected a fraction of the range in (0, 0.5], found {0}"
+    )]
+    Margin(f64),
+    /// A given rest posture has a value that is not finite.
+    #[error("`secondary.posture.q`: every value must be finite")]
+    RestNotFinite,
+    /// A given rest posture has the wrong length.
+    #[error("`secondary.posture.q`: expected one position per joint ({expected}), found {found}")]
+    RestLength {
+        /// Joints.
+        expected: usize,
+        /// Values given.
+        found: usize,
+    },
+    /// Manipulability asked of a task with only pointing rows.
+    #[error(
+        "`secondary.manipulability`: the task has no position or orientation row (the pointing \
+         rows are not part of w)"
+    )]
+    NoFrameRows,
+    /// The manipulability gradient cannot be set up for the task.
+    #[error("`secondary.manipulability`: {0}")]
+    Manipulability(JacobianError),
+}
+
 impl SecondaryObjectives {
     /// The objectives of `spec` for `task` on `model`, `q0` (rad) filling the rest
     /// configuration of joints without limits. Errors name the `secondary` key at fault.
@@ -124,10 +165,10 @@ impl SecondaryObjectives {
         task: &Task,
         spec: &SecondarySpec,
         q0: &[f64],
-    ) -> Result<Self, String> {
+    ) -> Result<Self, SecondaryError> {
         let n = model.nv();
         if model.nq() != n {
-            return Err("`secondary`: the objectives need one position per DOF (nq = nv)".into());
+            return Err(SecondaryError::FloatingBase);
         }
         // a spec built in code has not been through the scenario parser's checks
         let gains = [
@@ -140,19 +181,13 @@ impl SecondaryObjectives {
             if let Some(g) = gain
                 && !(g.is_finite() && g >= 0.0)
             {
-                return Err(format!(
-                    "`secondary.{key}`: expected a finite number ≥ 0, found {g}"
-                ));
+                return Err(SecondaryError::Gain { key, value: g });
             }
         }
         if let Some(o) = spec.joint_limits
             && !(o.margin > 0.0 && o.margin <= 0.5)
         {
-            return Err(format!(
-                "`secondary.joint_limits.margin`: expected a fraction of the range in (0, 0.5], \
-                 found {}",
-                o.margin
-            ));
+            return Err(SecondaryError::Margin(o.margin));
         }
         if let Some(PostureObjective {
             rest: RestPosture::Given(r),
@@ -160,7 +195,7 @@ impl SecondaryObjectives {
         }) = &spec.posture
             && r.iter().any(|x| !x.is_finite())
         {
-            return Err("`secondary.posture.q`: every value must be finite".into());
+            return Err(SecondaryError::RestNotFinite);
         }
         let lower: Vec<f64> = model.joints().iter().map(|j| j.limits.lower).collect();
         let upper: Vec<f64> = model.joints().iter().map(|j| j.limits.upper).collect();
@@ -168,10 +203,10 @@ impl SecondaryObjectives {
         if let Some(p) = &spec.posture {
             match &p.rest {
                 RestPosture::Given(r) if r.len() != n => {
-                    return Err(format!(
-                        "`secondary.posture.q`: expected one position per joint ({n}), found {}",
-                        r.len()
-                    ));
+                    return Err(SecondaryError::RestLength {
+                        expected: n,
+                        found: r.len(),
+                    });
                 }
                 RestPosture::Given(r) => rest.copy_from_slice(r),
                 RestPosture::Start => rest.copy_from_slice(q0),
@@ -181,15 +216,11 @@ impl SecondaryObjectives {
         let manipulability = match spec.manipulability {
             None => None,
             Some(_) if task.rows().is_empty() => {
-                return Err(
-                    "`secondary.manipulability`: the task has no position or orientation row \
-                     (the pointing rows are not part of w)"
-                        .into(),
-                );
+                return Err(SecondaryError::NoFrameRows);
             }
             Some(_) => Some(
                 ManipulabilityGradient::for_task(model, task)
-                    .map_err(|e| format!("`secondary.manipulability`: {e}"))?,
+                    .map_err(SecondaryError::Manipulability)?,
             ),
         };
         Ok(Self {

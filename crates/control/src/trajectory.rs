@@ -17,7 +17,7 @@ mod slerp;
 mod waypoints;
 
 pub use arc::Arc;
-pub use sampled::Sampled;
+pub use sampled::{Sampled, SampledError};
 pub use slerp::{HalfTurn, MAX_SEGMENT_ANGLE, OrientationPath, OrientationSample};
 pub use waypoints::Waypoints;
 
@@ -360,7 +360,7 @@ mod tests {
             ("", "empty"),
         ] {
             let e = Sampled::from_csv(bad, 1).unwrap_err();
-            assert!(e.contains(why), "{e}");
+            assert!(e.to_string().contains(why), "{e}");
         }
     }
 

@@ -74,7 +74,8 @@ fn run() -> Result<(), String> {
             manipulability: (mode == Some("secondary")).then_some(200.0),
             damping: 40.0,
         };
-        let objectives = SecondaryObjectives::new(&model, controller.task(), &spec, &states[0][0])?;
+        let objectives = SecondaryObjectives::new(&model, controller.task(), &spec, &states[0][0])
+            .map_err(|e| e.to_string())?;
         controller.set_secondary(Some(objectives));
     }
     for c in 0..calls {

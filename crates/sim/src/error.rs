@@ -16,6 +16,14 @@ pub enum SimError {
         /// What does not fit, naming the key.
         message: String,
     },
+    /// The scenario's secondary objectives do not fit the robot or the task.
+    #[error("{file}: {source}")]
+    Secondary {
+        /// Scenario file.
+        file: String,
+        /// What does not fit, naming the `secondary` key.
+        source: rbd_control::SecondaryError,
+    },
     /// The task could not be evaluated.
     #[error(transparent)]
     Task(#[from] JacobianError),

@@ -136,7 +136,12 @@ impl Prepared {
             task.check_pose_error()
                 .map_err(|e| setup(format!("`task`: {e}")))?;
             if let Some(spec) = &scenario.secondary {
-                SecondaryObjectives::new(&model, &task, spec, &q0).map_err(setup)?;
+                SecondaryObjectives::new(&model, &task, spec, &q0).map_err(|source| {
+                    SimError::Secondary {
+                        file: scenario_file.to_owned(),
+                        source,
+                    }
+                })?;
             }
             let mut data = Data::new(&model);
             forward_kinematics(&model, &mut data, &q0);

@@ -132,8 +132,12 @@ impl<'p> Simulation<'p> {
         let kv: Vec<f64> = (0..m).map(|k| scenario.kv.row(k)).collect();
         let secondary = match &scenario.secondary {
             Some(spec) => Some(
-                SecondaryObjectives::new(model, &task, spec, &prepared.q0)
-                    .map_err(|message| setup(&prepared, message))?,
+                SecondaryObjectives::new(model, &task, spec, &prepared.q0).map_err(|source| {
+                    SimError::Secondary {
+                        file: prepared.scenario.name.clone(),
+                        source,
+                    }
+                })?,
             ),
             None => None,
         };

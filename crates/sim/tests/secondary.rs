@@ -361,7 +361,7 @@ fn objectives_built_in_code_are_checked_too() {
         let err = SecondaryObjectives::new(&model, &task, &spec, &q0)
             .err()
             .expect("refused");
-        assert!(err.contains(expected), "{err}");
+        assert!(err.to_string().contains(expected), "{err}");
     }
     assert!(SecondaryObjectives::new(&model, &task, &base, &q0).is_ok());
 }

@@ -16,25 +16,93 @@ pub struct Sampled {
     knots: Vec<Knot>,
 }
 
+/// A CSV of samples that cannot be read; the message names the line (1-based, the header
+/// being line 1).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SampledError {
+    /// No header line.
+    #[error("the file is empty (expected a header and rows t, p, v, a, …)")]
+    Empty,
+    /// The header has the wrong number of columns.
+    #[error(
+        "line 1: expected {columns} columns (t, then p, v, a for each of the {dim} position rows \
+         of the task), found {found}"
+    )]
+    Header {
+        /// Columns expected, 1 + 3 · dim.
+        columns: usize,
+        /// Position rows of the task.
+        dim: usize,
+        /// Columns found.
+        found: usize,
+    },
+    /// A value is not a number.
+    #[error("line {line}: expected {columns} numbers")]
+    NotNumbers {
+        /// Line number.
+        line: usize,
+        /// Columns expected.
+        columns: usize,
+    },
+    /// A row has the wrong number of values.
+    #[error("line {line}: expected {columns} numbers, found {found}")]
+    Count {
+        /// Line number.
+        line: usize,
+        /// Columns expected.
+        columns: usize,
+        /// Values found.
+        found: usize,
+    },
+    /// A value is infinite or NaN.
+    #[error("line {line}: every value must be finite")]
+    NotFinite {
+        /// Line number.
+        line: usize,
+    },
+    /// The first sample is not at t = 0.
+    #[error("line {line}: the first time must be 0, found {t}")]
+    FirstTime {
+        /// Line number.
+        line: usize,
+        /// The time found, s.
+        t: f64,
+    },
+    /// Times do not increase strictly.
+    #[error("line {line}: times must increase strictly ({t} after {last})")]
+    Times {
+        /// Line number.
+        line: usize,
+        /// The time found, s.
+        t: f64,
+        /// The previous time, s.
+        last: f64,
+    },
+    /// Fewer than two samples.
+    #[error("expected at least two rows of samples")]
+    TooFew,
+}
+
 impl Sampled {
     /// Reads CSV text: a header line, then rows `t, p₁, v₁, a₁, p₂, v₂, a₂, …` with `dim`
     /// coordinates (SI units); times strictly increasing, the first 0, at least two rows. The
     /// error names the line.
-    pub fn from_csv(text: &str, dim: usize) -> Result<Self, String> {
+    pub fn from_csv(text: &str, dim: usize) -> Result<Self, SampledError> {
         let mut lines = text
             .lines()
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty());
         let Some((_, header)) = lines.next() else {
-            return Err("the file is empty (expected a header and rows t, p, v, a, …)".into());
+            return Err(SampledError::Empty);
         };
         let columns = 1 + 3 * dim;
         let found = header.split(',').count();
         if found != columns {
-            return Err(format!(
-                "line 1: expected {columns} columns (t, then p, v, a for each of the {dim} \
-                 position rows of the task), found {found}"
-            ));
+            return Err(SampledError::Header {
+                columns,
+                dim,
+                found,
+            });
         }
         let (mut times, mut knots) = (Vec::new(), Vec::new());
         for (index, line) in lines {
@@ -43,27 +111,31 @@ impl Sampled {
                 .split(',')
                 .map(|v| v.trim().parse::<f64>())
                 .collect::<Result<_, _>>()
-                .map_err(|_| format!("line {number}: expected {columns} numbers"))?;
+                .map_err(|_| SampledError::NotNumbers {
+                    line: number,
+                    columns,
+                })?;
             if values.len() != columns {
-                return Err(format!(
-                    "line {number}: expected {columns} numbers, found {}",
-                    values.len()
-                ));
+                return Err(SampledError::Count {
+                    line: number,
+                    columns,
+                    found: values.len(),
+                });
             }
             if values.iter().any(|v| !v.is_finite()) {
-                return Err(format!("line {number}: every value must be finite"));
+                return Err(SampledError::NotFinite { line: number });
             }
             let t = values[0];
             match times.last() {
                 None if t != 0.0 => {
-                    return Err(format!(
-                        "line {number}: the first time must be 0, found {t}"
-                    ));
+                    return Err(SampledError::FirstTime { line: number, t });
                 }
                 Some(&last) if t <= last => {
-                    return Err(format!(
-                        "line {number}: times must increase strictly ({t} after {last})"
-                    ));
+                    return Err(SampledError::Times {
+                        line: number,
+                        t,
+                        last,
+                    });
                 }
                 _ => {}
             }
@@ -75,7 +147,7 @@ impl Sampled {
             }));
         }
         if times.len() < 2 {
-            return Err("expected at least two rows of samples".into());
+            return Err(SampledError::TooFew);
         }
         Ok(Self { dim, times, knots })
     }
