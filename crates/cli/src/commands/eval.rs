@@ -1,0 +1,359 @@
+//! `rbd-sim eval`: the dynamics (RNEA, CRBA, N, g, ABA) and a frame's placement, Jacobian and
+//! J̇q̇ at one state or a batch of states.
+
+use std::fs;
+use std::path::PathBuf;
+
+use clap::Args;
+use nalgebra::Vector3;
+use rbd_core::{
+    Data, Model, aba, crba, forward_kinematics_velocity, frame_placement, gravity_torque,
+    nonlinear_effects, rnea,
+};
+use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
+use serde::{Deserialize, Serialize};
+
+use super::model_args::{FloatingBaseArg, JointOrderArg, load_model_with};
+
+/// Arguments of `rbd-sim eval`.
+#[derive(Args, Debug, Default)]
+pub struct EvalArgs {
+    /// URDF file.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: PathBuf,
+    /// Joint positions, comma-separated, rad or m, in joint order.
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Joint velocities (default zero).
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
+    pub v: Option<String>,
+    /// Joint accelerations (default zero).
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
+    pub a: Option<String>,
+    /// Joint torques: also report ABA forward dynamics.
+    #[arg(long, value_name = "TAU", allow_hyphen_values = true)]
+    pub tau: Option<String>,
+    /// Frame for placement, Jacobian and J̇q̇ (default: the last link of the file's tree walk).
+    #[arg(long, value_name = "NAME")]
+    pub frame: Option<String>,
+    /// Gravity gx,gy,gz in m/s² (default 0,0,-9.81).
+    #[arg(long, value_name = "G", allow_hyphen_values = true)]
+    pub gravity: Option<String>,
+    /// A JSON array of {"q", "v", "a", "tau"} objects to evaluate in a batch.
+    #[arg(long, value_name = "FILE", conflicts_with = "q")]
+    pub states: Option<PathBuf>,
+    /// Sibling joint order (`--joint-order`).
+    #[command(flatten)]
+    pub joint_order: JointOrderArg,
+    /// A floating base (`--floating-base`).
+    #[command(flatten)]
+    pub floating_base: FloatingBaseArg,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct State {
+    q: Vec<f64>,
+    v: Option<Vec<f64>>,
+    a: Option<Vec<f64>>,
+    tau: Option<Vec<f64>>,
+}
+
+/// Parses a comma-separated vector; `what` names the flag in errors.
+pub fn parse_vector(what: &str, text: &str) -> Result<Vec<f64>, String> {
+    text.split(',')
+        .map(|x| {
+            let x = x.trim();
+            x.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("{what}: `{x}` is not a finite number"))
+        })
+        .collect()
+}
+
+/// Everything `rbd-sim eval` reports for one state (SI units, joint order). Every number is
+/// finite: a state whose results overflow is an error naming the quantity.
+#[derive(Clone, Debug, Serialize)]
+pub struct Evaluation {
+    /// Joint names, in the order of every vector.
+    pub joint_names: Vec<String>,
+    /// The name of each velocity coordinate (the joint's, with `[k]` for the floating base's
+    /// six), for messages.
+    #[serde(skip)]
+    pub dof_names: Vec<String>,
+    /// Inverse dynamics τ = M a + C v + g (RNEA), N·m or N.
+    pub tau: Vec<f64>,
+    /// Joint-space inertia M(q) (CRBA), rows.
+    pub mass_matrix: Vec<Vec<f64>>,
+    /// Nonlinear effects N = C v + g.
+    pub nonlinear_effects: Vec<f64>,
+    /// Gravity torque g(q).
+    pub gravity_torque: Vec<f64>,
+    /// Forward dynamics (ABA) under the given τ, rad/s² or m/s²; absent without `--tau`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ddq: Option<Vec<f64>>,
+    /// The frame of the quantities below.
+    pub frame: String,
+    /// World rotation of the frame, rows.
+    pub rotation: [[f64; 3]; 3],
+    /// World position of the frame origin, m.
+    pub translation: [f64; 3],
+    /// 6×n frame Jacobian, LocalWorldAligned, `[linear; angular]` rows.
+    pub jacobian: Vec<Vec<f64>>,
+    /// J̇q̇ of the frame, LocalWorldAligned, `[linear; angular]`.
+    pub jdot_qdot: [f64; 6],
+}
+
+impl Evaluation {
+    /// The first non-finite number, named by quantity and joint (or by index for the frame's
+    /// quantities), with its value.
+    fn first_non_finite(&self) -> Option<(String, f64)> {
+        let names = &self.dof_names;
+        let per_joint = |what: &str, x: &[f64]| {
+            let i = x.iter().position(|x| !x.is_finite())?;
+            Some((format!("{what} at joint '{}'", names[i]), x[i]))
+        };
+        let indexed = |what: &str, x: &[f64]| {
+            let i = x.iter().position(|x| !x.is_finite())?;
+            Some((format!("{what}[{i}]"), x[i]))
+        };
+        let mass = self.mass_matrix.iter().enumerate().find_map(|(i, row)| {
+            let j = row.iter().position(|x| !x.is_finite())?;
+            Some((
+                format!("mass_matrix at joints '{}', '{}'", names[i], names[j]),
+                row[j],
+            ))
+        });
+        let rows = |what: &str, rows: &[Vec<f64>]| {
+            rows.iter()
+                .enumerate()
+                .find_map(|(i, r)| indexed(&format!("{what}[{i}]"), r))
+        };
+        let rotation: Vec<Vec<f64>> = self.rotation.iter().map(|r| r.to_vec()).collect();
+        per_joint("tau", &self.tau)
+            .or(mass)
+            .or_else(|| per_joint("nonlinear_effects", &self.nonlinear_effects))
+            .or_else(|| per_joint("gravity_torque", &self.gravity_torque))
+            .or_else(|| self.ddq.as_ref().and_then(|d| per_joint("ddq", d)))
+            .or_else(|| rows("rotation", &rotation))
+            .or_else(|| indexed("translation", &self.translation))
+            .or_else(|| rows("jacobian", &self.jacobian))
+            .or_else(|| indexed("jdot_qdot", &self.jdot_qdot))
+    }
+}
+
+/// Evaluates the states `rbd-sim eval` was given: the model (with `--gravity`), the frame and
+/// one [`Evaluation`] per state. An input or a result that is not finite is an error.
+pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), String> {
+    let mut model = load_model_with(&args.urdf, args.joint_order, args.floating_base)?;
+    if let Some(g) = &args.gravity {
+        let g = parse_vector("--gravity", g)?;
+        if g.len() != 3 {
+            return Err(format!(
+                "--gravity: expected 3 values gx,gy,gz, found {}",
+                g.len()
+            ));
+        }
+        model.set_gravity(Vector3::new(g[0], g[1], g[2]));
+    }
+    for w in model.warnings() {
+        eprintln!("warning: {}: {w}", args.urdf.display());
+    }
+    let frame = match &args.frame {
+        Some(name) => model
+            .frame_index(name)
+            .ok_or_else(|| format!("{}: --frame: no link named '{name}'", args.urdf.display()))?,
+        None => model.frames().len() - 1,
+    };
+    let batch = args.states.is_some();
+    let states: Vec<State> = match (&args.states, &args.q) {
+        (Some(path), _) => {
+            let text = fs::read_to_string(path)
+                .map_err(|e| format!("{}: cannot read file: {e}", path.display()))?;
+            serde_json::from_str(&text).map_err(|e| {
+                format!(
+                    "{}: expected a JSON array of {{\"q\", \"v\", \"a\", \"tau\"}} objects: {e}",
+                    path.display()
+                )
+            })?
+        }
+        (None, Some(q)) => vec![State {
+            q: parse_vector("--q", q)?,
+            v: args
+                .v
+                .as_deref()
+                .map(|v| parse_vector("--v", v))
+                .transpose()?,
+            a: args
+                .a
+                .as_deref()
+                .map(|a| parse_vector("--a", a))
+                .transpose()?,
+            tau: args
+                .tau
+                .as_deref()
+                .map(|t| parse_vector("--tau", t))
+                .transpose()?,
+        }],
+        (None, None) => return Err("eval needs --q (or --states FILE)".into()),
+    };
+    if let (Some(path), true) = (&args.states, states.is_empty()) {
+        return Err(format!(
+            "{}: no states to evaluate (the array is empty)",
+            path.display()
+        ));
+    }
+    let mut data = Data::new(&model);
+    let mut out = Vec::with_capacity(states.len());
+    for (k, s) in states.iter().enumerate() {
+        let at = |what: &str| {
+            if batch {
+                format!("state {k}: `{what}`")
+            } else {
+                format!("--{what}")
+            }
+        };
+        let zeros = vec![0.0; model.nv()];
+        let v = s.v.as_deref().unwrap_or(&zeros);
+        let a = s.a.as_deref().unwrap_or(&zeros);
+        model
+            .check_configuration(&at("q"), &s.q)
+            .map_err(|e| e.to_string())?;
+        for (what, x) in [("v", Some(v)), ("a", Some(a)), ("tau", s.tau.as_deref())] {
+            if let Some(x) = x {
+                model
+                    .check_vector(&at(what), x)
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        // an algorithm that refuses the state (ABA on a subtree without inertia) names it
+        let evaluation = evaluate(&model, &mut data, frame, &s.q, v, a, s.tau.as_deref())
+            .map_err(|e| format!("{}: {}: {e}", args.urdf.display(), at("tau")))?;
+        if let Some((what, value)) = evaluation.first_non_finite() {
+            let state = if batch {
+                format!("state {k}: ")
+            } else {
+                String::new()
+            };
+            return Err(format!(
+                "{state}{what} is {value}, not a finite number: the inputs overflow f64 \
+                 arithmetic, or the model cannot be evaluated there"
+            ));
+        }
+        out.push(evaluation);
+    }
+    Ok((model, out))
+}
+
+/// `rbd-sim eval`.
+pub fn eval(args: &EvalArgs) -> Result<(), String> {
+    let (model, out) = evaluate_states(args)?;
+    if args.json {
+        let text = if args.states.is_some() {
+            serde_json::to_string(&out)
+        } else {
+            serde_json::to_string(&out[0])
+        };
+        outln!("{}", text.map_err(|e| e.to_string())?);
+        return Ok(());
+    }
+    outln!(
+        "{} ({} DOF), frame {}; joints: {}",
+        model.name(),
+        model.nv(),
+        out.first().map_or("", |e| e.frame.as_str()),
+        model.joint_names().collect::<Vec<_>>().join(", ")
+    );
+    // numbers as --json writes them (shortest round-trip form); all are finite by now
+    let list = |x: &[f64]| serde_json::to_string(x).unwrap_or_default();
+    for (k, e) in out.iter().enumerate() {
+        if out.len() > 1 {
+            outln!("state {k}:");
+        }
+        outln!("  {:<18} {}", "tau", list(&e.tau));
+        outln!(
+            "  {:<18} {}",
+            "nonlinear_effects",
+            list(&e.nonlinear_effects)
+        );
+        outln!("  {:<18} {}", "gravity_torque", list(&e.gravity_torque));
+        if let Some(ddq) = &e.ddq {
+            outln!("  {:<18} {}", "ddq", list(ddq));
+        }
+        outln!("  {:<18} {}", "translation", list(&e.translation));
+        outln!("  {:<18} {}", "jdot_qdot", list(&e.jdot_qdot));
+        for (what, rows) in [
+            ("mass_matrix", &e.mass_matrix),
+            ("rotation", &e.rotation.iter().map(|r| r.to_vec()).collect()),
+            ("jacobian", &e.jacobian),
+        ] {
+            outln!("  {what}:");
+            for r in rows {
+                outln!("    {}", list(r));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn rows_of(m: faer::MatRef<'_, f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+fn evaluate(
+    model: &Model,
+    data: &mut Data,
+    frame: usize,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    tau: Option<&[f64]>,
+) -> Result<Evaluation, String> {
+    let n = model.nv();
+    let inverse = rnea(model, data, q, v, a).to_vec();
+    let mass_matrix = rows_of(crba(model, data, q).as_ref());
+    let nle = nonlinear_effects(model, data, q, v).to_vec();
+    let gravity = gravity_torque(model, data, q).to_vec();
+    let ddq = match tau {
+        Some(tau) => Some(
+            aba(model, data, q, v, tau)
+                .map_err(|e| e.to_string())?
+                .to_vec(),
+        ),
+        None => None,
+    };
+    forward_kinematics_velocity(model, data, q, v);
+    let pose = frame_placement(model, data, frame);
+    let r = pose.rotation;
+    let mut j = faer::Mat::zeros(6, n);
+    frame_jacobian(
+        model,
+        data,
+        frame,
+        ReferenceFrame::LocalWorldAligned,
+        j.as_mut(),
+    )
+    .map_err(|e| format!("jacobian: {e}"))?;
+    let bias =
+        frame_bias_acceleration(model, data, frame).map_err(|e| format!("jdot_qdot: {e}"))?;
+    Ok(Evaluation {
+        joint_names: model.joint_names().map(str::to_owned).collect(),
+        dof_names: (0..n).map(|k| model.dof_name(k)).collect(),
+        tau: inverse,
+        mass_matrix,
+        nonlinear_effects: nle,
+        gravity_torque: gravity,
+        ddq,
+        frame: model.frames()[frame].name.clone(),
+        rotation: [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]),
+        translation: [pose.translation.x, pose.translation.y, pose.translation.z],
+        jacobian: rows_of(j.as_ref()),
+        jdot_qdot: bias.to_array(),
+    })
+}

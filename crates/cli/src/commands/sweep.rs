@@ -1,0 +1,62 @@
+//! `rbd-sim sweep`: a sweep spec run (or resumed) into Parquet rows, then summarised.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+/// Arguments of `rbd-sim sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Sweep spec JSON file (docs/sweeps.md).
+    #[arg(long, value_name = "FILE")]
+    pub spec: PathBuf,
+    /// Output folder: rows/chunk-*.parquet, summary.json, manifest.json, figures.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub threads: Option<u64>,
+    /// Run only part I of K (0 ≤ I < K): chunk k belongs to part k mod K.
+    #[arg(long, value_name = "I/K")]
+    pub shard: Option<rbd_sim::sweep::Shard>,
+    /// Print summary.json on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `rbd-sim sweep --spec FILE --out DIR`.
+pub fn sweep(args: &SweepArgs) -> Result<(), String> {
+    let spec = rbd_sim::sweep::Spec::from_file(&args.spec)?;
+    let shard = args.shard.unwrap_or(rbd_sim::sweep::Shard::ALL);
+    let threads = args
+        .threads
+        .map(|n| usize::try_from(n).unwrap_or(usize::MAX));
+    let progress = rbd_sim::sweep::sweep(&spec, &args.out, shard, threads, true)?;
+    if progress.skipped > 0 {
+        eprintln!(
+            "skipped {} of {} chunks already written",
+            progress.skipped, progress.chunks
+        );
+    }
+    let summary = rbd_sim::sweep::finish(&spec, &args.out)?;
+    if args.json {
+        outln!(
+            "{}",
+            serde_json::to_string(&summary).map_err(|e| e.to_string())?
+        );
+    } else {
+        eprintln!(
+            "{} runs in {} ({} of {} chunks present); files: {}",
+            progress.runs,
+            if progress.ran == 1 {
+                "1 chunk".to_owned()
+            } else {
+                format!("{} chunks", progress.ran)
+            },
+            summary.chunks_found,
+            summary.chunks,
+            args.out.display()
+        );
+    }
+    Ok(())
+}
