@@ -8,7 +8,8 @@ use rbd_control::trajectory::{
 };
 use rbd_jacobian::TaskRow;
 
-use super::{OrientationSpec, TrajectorySpec};
+use super::orientation::OrientationSpec;
+use super::trajectory::TrajectorySpec;
 
 /// The trajectory a scenario describes, starting at `start` (the tip's position rows at q₀;
 /// a `csv` path starts at its first sample), and a warning when a `csv` path starts more than
