@@ -1,0 +1,100 @@
+//! The drawing every figure shares: the SVG area and chart types, the error message, the
+//! point stride, the legend column, a time panel's chart, and curves kept within their axis.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::scale::{Axis, tick_label};
+use crate::recorder::Record;
+
+pub(super) type Result<T> = std::result::Result<T, String>;
+pub(super) type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
+pub(super) type TimeChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<Axis, Axis>>;
+
+/// A drawing error as the figure's message.
+pub(super) fn err(e: impl std::fmt::Display) -> String {
+    format!("cannot draw figure: {e}")
+}
+
+/// Stride through a record so a figure draws at most ~2000 points per line.
+pub(super) fn stride(len: usize) -> usize {
+    (len / 2000).max(1)
+}
+
+/// A cell split into its plot area and, at its right, its legend column.
+pub(super) fn split_legend<'b>(cell: &Area<'b>, column: u32) -> (Area<'b>, Area<'b>) {
+    let (w, _) = cell.dim_in_pixel();
+    cell.split_horizontally(w.saturating_sub(column))
+}
+
+/// A time panel on `plot`: 0..`t_end` s against the value axis `y`, its mesh drawn with
+/// tick labels from [`tick_label`].
+pub(super) fn time_chart<'a, 'b>(
+    plot: &'a Area<'b>,
+    caption: &str,
+    y_desc: &str,
+    t_end: f64,
+    y: Axis,
+) -> Result<TimeChart<'a, 'b>> {
+    let mut chart = ChartBuilder::on(plot)
+        .caption(format!("{caption}{}", y.describe()), ("sans-serif", 15))
+        .margin(8)
+        .x_label_area_size(35)
+        .y_label_area_size(70)
+        .build_cartesian_2d(Axis::linear(0.0, t_end), y)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(y_desc)
+        .y_label_formatter(&|v| tick_label(*v))
+        .x_label_formatter(&|v| tick_label(*v))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
+/// The points of a curve brought within the axis (non-finite values dropped).
+pub(super) fn within(y: Axis, points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
+    points
+        .filter_map(|(t, v)| Some((t, y.clamp(v)?)))
+        .filter(|(t, _)| t.is_finite())
+        .collect()
+}
+
+/// A panel that does not apply: its note in place of the chart.
+pub(super) fn draw_note(cell: &Area, note: &str) -> Result<()> {
+    cell.draw(&Text::new(
+        note.to_owned(),
+        (20, 40),
+        ("sans-serif", 14).into_font(),
+    ))
+    .map_err(err)
+}
+
+/// Crosses at the samples `out` (indices into `steps`), at most ~60 per curve.
+pub(super) fn draw_crosses(
+    chart: &mut TimeChart,
+    y: Axis,
+    record: &Record,
+    steps: &[usize],
+    out: &[usize],
+    value: impl Fn(usize) -> f64,
+    color: RGBColor,
+) -> Result<()> {
+    let every = out.len().div_ceil(60).max(1);
+    let points = within(
+        y,
+        out.iter()
+            .step_by(every)
+            .map(|&i| (record.time[steps[i]], value(steps[i]))),
+    );
+    chart
+        .draw_series(
+            points
+                .into_iter()
+                .map(|p| Cross::new(p, 4, color.stroke_width(2))),
+        )
+        .map_err(err)?;
+    Ok(())
+}
