@@ -5,8 +5,10 @@
 //! Data flow: [`Spec`] → units (grid point × sample) → chunks of units → per chunk, each unit's
 //! scenario parsed by the scenario parser, prepared, checked for reach ([`reach`]), run once
 //! per method through [`crate::simulate::run_summary`] (no record: only the summary) → rows →
-//! one Parquet file per chunk ([`table`]) → [`summary::finish`] reads every chunk file back.
+//! one Parquet file per chunk ([`table`]) → [`finish`](finish()) reads every chunk file back,
+//! writes `summary.json` ([`summary`]) and draws the figures ([`plot`]).
 
+pub mod finish;
 pub mod manifest;
 pub mod plot;
 pub mod reach;
@@ -16,6 +18,7 @@ pub mod spec;
 pub mod summary;
 pub mod table;
 
+pub use finish::finish;
 pub use run::{Progress, Row, Shard, run_chunk, sweep};
 pub use spec::Spec;
-pub use summary::{SweepSummary, finish};
+pub use summary::SweepSummary;

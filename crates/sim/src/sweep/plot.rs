@@ -15,8 +15,8 @@ use crate::plot::legend::{self, Entry, Key};
 use crate::plot::palette;
 use crate::plot::scale::{Axis, Scale, tick_label};
 use crate::sweep::spec::{Q0Draw, Spec};
-use crate::sweep::summary::{SweepSummary, floats, quantile, simulated, strings};
-use crate::sweep::table::Table;
+use crate::sweep::summary::{SweepSummary, quantile, simulated};
+use crate::sweep::table::{Table, floats, strings};
 
 type Result<T> = std::result::Result<T, String>;
 

@@ -12,7 +12,8 @@ use serde::Serialize;
 
 use crate::sweep::run::UNREACHABLE;
 use crate::sweep::spec::Spec;
-use crate::sweep::table::{Table, Values};
+use crate::sweep::table::Table;
+pub use crate::sweep::table::{floats, strings};
 
 /// Counts and peak-torque statistics of one method.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -86,23 +87,6 @@ pub fn read_rows(spec: &Spec, out: &Path) -> Result<(Table, u64), String> {
     Ok((table, files))
 }
 
-/// String column `name` (empty strings for nulls).
-pub fn strings<'a>(table: &'a Table, name: &str) -> Vec<&'a str> {
-    match table.column(name) {
-        Some(Values::Str(v)) => v.iter().map(|s| s.as_deref().unwrap_or("")).collect(),
-        _ => vec![""; table.rows()],
-    }
-}
-
-/// Float column `name` (`None` for nulls, or when there is no such float column).
-pub fn floats(table: &Table, name: &str) -> Vec<Option<f64>> {
-    match table.column(name) {
-        Some(Values::F64(v)) => v.clone(),
-        Some(Values::I64(v)) => v.iter().map(|x| x.map(|x| x as f64)).collect(),
-        _ => vec![None; table.rows()],
-    }
-}
-
 /// Whether a run with this status was simulated.
 pub fn simulated(status: &str) -> bool {
     matches!(status, "completed" | "diverged" | "limit-reached")
@@ -153,16 +137,6 @@ pub fn summarise(spec: &Spec, table: &Table, chunks_found: u64) -> SweepSummary 
         unreachable_samples: units.len() as u64,
         by_method,
     }
-}
-
-/// Reads the rows in `out`, writes `summary.json` and the figures, returns the summary.
-pub fn finish(spec: &Spec, out: &Path) -> Result<SweepSummary, String> {
-    let (table, files) = read_rows(spec, out)?;
-    let summary = summarise(spec, &table, files);
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
-    crate::sweep::manifest::write_atomic(&out.join("summary.json"), &(text + "\n"))?;
-    crate::sweep::plot::figures(spec, &table, &summary, out)?;
-    Ok(summary)
 }
 
 #[cfg(test)]

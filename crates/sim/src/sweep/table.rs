@@ -186,6 +186,23 @@ impl Table {
     }
 }
 
+/// String column `name` (empty strings for nulls).
+pub fn strings<'a>(table: &'a Table, name: &str) -> Vec<&'a str> {
+    match table.column(name) {
+        Some(Values::Str(v)) => v.iter().map(|s| s.as_deref().unwrap_or("")).collect(),
+        _ => vec![""; table.rows()],
+    }
+}
+
+/// Float column `name` (`None` for nulls, or when there is no such float column).
+pub fn floats(table: &Table, name: &str) -> Vec<Option<f64>> {
+    match table.column(name) {
+        Some(Values::F64(v)) => v.clone(),
+        Some(Values::I64(v)) => v.iter().map(|x| x.map(|x| x as f64)).collect(),
+        _ => vec![None; table.rows()],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
