@@ -3,7 +3,7 @@
 //!
 //! Building an error allocates (names are `String`s); the success paths never do.
 
-use crate::task::TaskRow;
+use crate::task_row::TaskRow;
 
 /// Something handed to this crate that does not fit the model or the operation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

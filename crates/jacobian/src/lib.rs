@@ -53,6 +53,7 @@ pub mod manipulability_gradient;
 pub mod minors;
 pub mod pointing;
 pub mod task;
+pub mod task_row;
 
 pub use aspect::{AspectSwitch, AspectTracker, Sign};
 pub use bias_acceleration::frame_bias_acceleration;
@@ -66,4 +67,5 @@ pub use minors::{
     planar3_paper_minors,
 };
 pub use pointing::Pointing;
-pub use task::{Task, TaskRow, orientation_error};
+pub use task::{Task, orientation_error};
+pub use task_row::TaskRow;
