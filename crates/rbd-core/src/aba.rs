@@ -5,29 +5,9 @@
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
 use crate::joint::JointKind;
-use crate::joint::update_joint_poses;
-use crate::model::Model;
+use crate::joint_poses::update_joint_poses;
+use crate::model::{Model, no_inertia};
 use crate::spatial::Motion;
-
-/// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of any body's
-/// spatial inertia is round-off, not inertia: the bodies below the joint have none along its
-/// motion. 64 ε, far below any physical ratio (a 1 g, 1 mm sphere beside a 1000 kg body is
-/// 1e-13); a point mass on a revolute axis gives ~1e-30.
-const SINGULAR_PIVOT: f64 = 64.0 * f64::EPSILON;
-
-/// [`SINGULAR_PIVOT`] times the model's inertia scale, computed once by [`Data::new`] (so the
-/// test costs one comparison per body).
-pub(crate) fn singular_pivot(model: &Model) -> f64 {
-    let scale = model
-        .bodies()
-        .map(|i| {
-            let inertia = &model.inertias[i];
-            let rotational = inertia.rotational.diagonal().max();
-            inertia.mass.max(rotational)
-        })
-        .fold(0.0, f64::max);
-    SINGULAR_PIVOT * scale
-}
 
 /// Joint accelerations (rad/s² or m/s²) produced by joint torques `tau` (N·m or N) at state
 /// (`q`, `v`); all of length `nv`.
@@ -172,15 +152,4 @@ fn free_flyer_backward(
         data.bias_forces[parent] += x * pa;
     }
     Ok(())
-}
-
-/// The error for body `body`'s joint (built only on failure: it allocates the names).
-#[cold]
-pub(crate) fn no_inertia(model: &Model, body: usize, pivot: f64) -> DynamicsError {
-    let joint = &model.joints[body - 1];
-    DynamicsError::NoInertia {
-        joint: joint.name.clone(),
-        link: joint.child_link.clone(),
-        pivot,
-    }
 }

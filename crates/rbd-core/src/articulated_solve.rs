@@ -26,11 +26,12 @@
 
 use nalgebra::{Matrix6, Vector6};
 
-use crate::aba::no_inertia;
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
-use crate::joint::{JointKind, update_joint_poses};
+use crate::joint::JointKind;
+use crate::joint_poses::update_joint_poses;
 use crate::model::Model;
+use crate::model::no_inertia;
 use crate::spatial::{Force, Motion, Pose};
 
 /// The articulated-body factorisation of M(q) at one configuration, and the buffers of its

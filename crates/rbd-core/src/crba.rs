@@ -9,7 +9,8 @@
 use faer::Mat;
 
 use crate::data::{Data, check_inputs};
-use crate::joint::{JointKind, update_joint_poses};
+use crate::joint::JointKind;
+use crate::joint_poses::update_joint_poses;
 use crate::model::Model;
 
 /// Joint-space inertia matrix M(q), nv × nv, kg·m² (kg for prismatic pairs, kg·m mixed).

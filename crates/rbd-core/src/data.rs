@@ -102,7 +102,7 @@ impl Data {
             aba_u: vec![Vector6::zeros(); nb],
             aba_d: vec![0.0; nb],
             aba_torque: vec![0.0; nb],
-            aba_singular_pivot: crate::aba::singular_pivot(model),
+            aba_singular_pivot: singular_pivot(model),
             aba_block_inverse: Matrix6::zeros(),
             aba_block_torque: Vector6::zeros(),
             aba_bias_accelerations: vec![Motion::ZERO; nb],
@@ -180,4 +180,24 @@ fn length_mismatch(algorithm: &str, model: &Model, name: &str, found: usize, exp
         model.nv(),
         model.nq()
     )
+}
+
+/// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of any body's
+/// spatial inertia is round-off, not inertia: the bodies below the joint have none along its
+/// motion. 64 ε, far below any physical ratio (a 1 g, 1 mm sphere beside a 1000 kg body is
+/// 1e-13); a point mass on a revolute axis gives ~1e-30.
+const SINGULAR_PIVOT: f64 = 64.0 * f64::EPSILON;
+
+/// [`SINGULAR_PIVOT`] times the model's inertia scale, computed once by [`Data::new`] (so ABA's
+/// test costs one comparison per body).
+pub(crate) fn singular_pivot(model: &Model) -> f64 {
+    let scale = model
+        .bodies()
+        .map(|i| {
+            let inertia = &model.inertias[i];
+            let rotational = inertia.rotational.diagonal().max();
+            inertia.mass.max(rotational)
+        })
+        .fold(0.0, f64::max);
+    SINGULAR_PIVOT * scale
 }

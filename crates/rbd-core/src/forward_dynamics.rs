@@ -4,11 +4,11 @@
 
 use rbd_dense::cholesky;
 
-use crate::aba::no_inertia;
 use crate::crba::crba;
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
 use crate::model::Model;
+use crate::model::no_inertia;
 use crate::rnea::nonlinear_effects;
 
 /// Joint accelerations produced by torques `tau` at (`q`, `v`), solving `M q̈ = τ − N`.

@@ -4,7 +4,7 @@
 //! contributes comes from the joint model ([`crate::joint`]).
 
 use crate::data::{Data, check_inputs};
-use crate::joint::update_joint_poses;
+use crate::joint_poses::update_joint_poses;
 use crate::model::Model;
 use crate::spatial::{Motion, Pose};
 

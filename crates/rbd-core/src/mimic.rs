@@ -306,7 +306,7 @@ impl MimicReduction {
         self.crba(model, data, q);
         self.nonlinear_effects(model, data, q, v);
         crate::cholesky::factor(self.mass.as_ref(), &mut self.cholesky).map_err(|e| {
-            crate::aba::no_inertia(model, model.dof_body(self.independent[e.column]), e.pivot)
+            crate::model::no_inertia(model, model.dof_body(self.independent[e.column]), e.pivot)
         })?;
         for (d, (t, n)) in self.ddq.iter_mut().zip(tau.iter().zip(&self.nle)) {
             *d = t - n;

@@ -12,7 +12,7 @@
 
 use nalgebra::Vector3;
 
-use crate::error::Warning;
+use crate::error::{DynamicsError, Warning};
 pub use crate::joint::JointKind;
 use crate::spatial::{Inertia, Pose};
 
@@ -459,7 +459,7 @@ impl Model {
     pub fn check_forward_dynamics(&self) -> Result<(), crate::DynamicsError> {
         match self.joints_without_inertia().first() {
             None => Ok(()),
-            Some(&j) => Err(crate::aba::no_inertia(self, j + 1, 0.0)),
+            Some(&j) => Err(no_inertia(self, j + 1, 0.0)),
         }
     }
 
@@ -516,5 +516,16 @@ impl Model {
             }
         }
         Ok(())
+    }
+}
+
+/// The error for body `body`'s joint (built only on failure: it allocates the names).
+#[cold]
+pub(crate) fn no_inertia(model: &Model, body: usize, pivot: f64) -> DynamicsError {
+    let joint = &model.joints[body - 1];
+    DynamicsError::NoInertia {
+        joint: joint.name.clone(),
+        link: joint.child_link.clone(),
+        pivot,
     }
 }

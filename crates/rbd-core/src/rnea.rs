@@ -3,7 +3,7 @@
 //! allocates nothing.
 
 use crate::data::{Data, check_inputs};
-use crate::joint::update_joint_poses;
+use crate::joint_poses::update_joint_poses;
 use crate::model::Model;
 use crate::spatial::Motion;
 
