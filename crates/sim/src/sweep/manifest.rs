@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use crate::sweep::run::rows_folder;
+use crate::sweep::folder::rows_folder;
 use crate::sweep::spec::Spec;
 
 /// The manifest of `spec`.

@@ -9,6 +9,7 @@
 //! writes `summary.json` ([`summary`]) and draws the figures ([`plot`]).
 
 pub mod finish;
+pub mod folder;
 pub mod manifest;
 pub mod plot;
 pub mod reach;

@@ -7,7 +7,7 @@
 //! renamed into place only once complete: a rerun skips the chunks whose file exists, and an
 //! interrupted write leaves only a temporary file, which is ignored and overwritten.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -17,6 +17,7 @@ use serde_json::Value;
 use crate::prepared::Prepared;
 use crate::recorder::Summary;
 use crate::simulate::run_summary;
+pub use crate::sweep::folder::{chunk_path, rows_folder};
 use crate::sweep::reach;
 use crate::sweep::spec::{Spec, Unit};
 use crate::sweep::table::{Table, Values};
@@ -251,16 +252,6 @@ pub fn to_table(spec: &Spec, rows: &[Row]) -> Table {
     push("steps", i64s(&|r| r.steps));
     push("wall_time", f64s(&|r| Some(r.wall_time)));
     t
-}
-
-/// Folder of the chunk files.
-pub fn rows_folder(out: &Path) -> PathBuf {
-    out.join("rows")
-}
-
-/// The file of chunk `k`.
-pub fn chunk_path(out: &Path, k: u64) -> PathBuf {
-    rows_folder(out).join(format!("chunk-{k:06}.parquet"))
 }
 
 /// Runs chunk `k` and writes its rows atomically (a temporary file in the same folder, then a

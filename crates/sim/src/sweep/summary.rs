@@ -76,7 +76,7 @@ pub fn read_rows(spec: &Spec, out: &Path) -> Result<(Table, u64), String> {
     let mut table = Table::default();
     let mut files = 0;
     for k in 0..spec.chunks() {
-        let path = crate::sweep::run::chunk_path(out, k);
+        let path = crate::sweep::folder::chunk_path(out, k);
         if path.exists() {
             table
                 .append(Table::read_parquet(&path)?)
