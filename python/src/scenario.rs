@@ -54,9 +54,27 @@ pub(crate) fn from_value<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<
     })
 }
 
-/// A scenario from a path or a dict, with `overrides` replacing top-level keys; and the label
-/// that errors use for it (the path, or `<dict>`).
+/// A task scenario from a path or a dict, with `overrides` replacing top-level keys; and the
+/// label that errors use for it (the path, or `<dict>`). Joint-space goals are refused (they
+/// have their own class).
 pub(crate) fn load(
+    scenario: &Bound<'_, PyAny>,
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<(Scenario, String)> {
+    let (scenario, file) = load_any(scenario, overrides)?;
+    // rbd.Controller and rbd.simulate drive a task; joint-space goals have their own class
+    if scenario.is_joint_space() {
+        return Err(ScenarioError::new_err(format!(
+            "{file}: `trajectory.type` \"joint\": joint-space goals are tracked by \
+             rbd.JointController(model, q0, goals, durations, kp, kv), not by a task controller; \
+             `rbd-sim run` / `compare` run such a scenario"
+        )));
+    }
+    Ok((scenario, file))
+}
+
+/// [`load`] of any scenario, joint-space goals included.
+pub(crate) fn load_any(
     scenario: &Bound<'_, PyAny>,
     overrides: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<(Scenario, String)> {
@@ -105,14 +123,6 @@ pub(crate) fn load(
     let text = value.to_string();
     let scenario = Scenario::from_json(&text, &folder, &name)
         .map_err(|message| ScenarioError::new_err(format!("{file}: {message}")))?;
-    // rbd.Controller and rbd.simulate drive a task; joint-space goals have their own class
-    if scenario.is_joint_space() {
-        return Err(ScenarioError::new_err(format!(
-            "{file}: `trajectory.type` \"joint\": joint-space goals are tracked by \
-             rbd.JointController(model, q0, goals, durations, kp, kv), not by a task controller; \
-             `rbd-sim run` / `compare` run such a scenario"
-        )));
-    }
     Ok((scenario, file))
 }
 

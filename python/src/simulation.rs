@@ -36,7 +36,7 @@ impl Simulation {
         method: Option<&str>,
         overrides: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let (scenario, file) = scenario::load(scenario, overrides)?;
+        let (scenario, file) = scenario::load_any(scenario, overrides)?;
         let joint_space = scenario.is_joint_space();
         let strategy = match (method, joint_space) {
             (Some(_), true) => {
