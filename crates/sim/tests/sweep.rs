@@ -209,7 +209,10 @@ fn scenario_text() -> impl Strategy<Value = String> {
 static CASE: AtomicUsize = AtomicUsize::new(0);
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    // 64 accepted scenarios: a refused one is rejected, not passed, and more than 1024 refusals
+    // fail the test (about 30 % of the drawn texts are accepted, 64 in ~210 draws), so a parser
+    // that refused everything could not keep it green
+    #![proptest_config(ProptestConfig { cases: 64, max_global_rejects: 1024, ..ProptestConfig::default() })]
 
     /// A scenario is refused, or every method runs and writes its own files, and each summary
     /// carries its method's label and finite numbers, and says why a run stopped early.
@@ -218,10 +221,10 @@ proptest! {
         let robots = root().join("robots");
         // a refusal is an answer; what is checked below is what is accepted
         let Ok(scenario) = Scenario::from_json(&text, &robots, "sweep") else {
-            return Ok(());
+            return Err(TestCaseError::reject("scenario refused"));
         };
         let Ok(prepared) = Prepared::new(scenario, "sweep.json") else {
-            return Ok(());
+            return Err(TestCaseError::reject("scenario refused when prepared"));
         };
         let folder = std::env::temp_dir().join(format!(
             "rbd-sim-sweep-{}-{}",
