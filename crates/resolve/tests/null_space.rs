@@ -53,7 +53,16 @@ proptest! {
         let mut g = vec![0.0; 7];
         let cost = |x: &[f64]| joint_limit_barrier(x, &lower, &upper, margin, &mut [0.0; 7]);
         let h = joint_limit_barrier(&q, &lower, &upper, margin, &mut g);
-        prop_assert!(h >= 0.0);
+        // H = ½ Σ dᵢ², dᵢ the distance beyond the threshold μRᵢ inside each limit
+        let beyond: f64 = (0..7)
+            .filter(|&i| !unlimited[i])
+            .map(|i| {
+                let m = margin * (upper[i] - lower[i]);
+                let d = (q[i] - (upper[i] - m)).max(0.0) + (q[i] - (lower[i] + m)).min(0.0);
+                0.5 * d * d
+            })
+            .sum();
+        prop_assert!((h - beyond).abs() <= 1e-12 * (1.0 + beyond), "H = {h}, ½ Σ d² = {beyond}");
         let fd = central_difference(&q, cost);
         for i in 0..7 {
             prop_assert!((g[i] - fd[i]).abs() < 1e-6, "joint {i}: {} vs {}", g[i], fd[i]);
@@ -131,7 +140,8 @@ proptest! {
         op.resolve(strategy, &inputs, &mut dense).unwrap();
         let mut projected_op = phi.clone();
         let after_op = op.add_null_space_acceleration(&mut projected_op).unwrap();
-        prop_assert!(rel_err(after_op, &after) < 1e-7, "operator path off by {:e}", rel_err(after_op, &after));
+        // 1e-10 as the other operator-against-dense checks (worst of 4000 cases: 4e-15)
+        prop_assert!(rel_err(after_op, &after) < 1e-10, "operator path off by {:e}", rel_err(after_op, &after));
     }
 }
 
