@@ -244,6 +244,14 @@ fn dense_and_recursive_paths_agree_with_objectives() {
             );
             torques.push(with);
         }
+        // worst measured: 3e-11 for Hollerbach–Suh (the recursive path's least-squares form of
+        // [M(I − J⁺J)]⁺ against the dense pseudoinverse, conditioned as M(I − J⁺J)), 2e-15 for
+        // the others
+        let limit = if strategy == Strategy::HollerbachSuh {
+            1e-10
+        } else {
+            1e-13
+        };
         for (a, b) in torques[0].iter().zip(&torques[1]) {
             let scale = a.iter().fold(1.0f64, |m, x| m.max(x.abs()));
             let err = a
@@ -252,7 +260,7 @@ fn dense_and_recursive_paths_agree_with_objectives() {
                 .map(|(x, y)| (x - y).abs())
                 .fold(0.0, f64::max);
             assert!(
-                err < 1e-8 * scale,
+                err < limit * scale,
                 "{strategy}: dense and recursive τ differ by {err:e}"
             );
         }
