@@ -9,13 +9,23 @@ mod common;
 use common::{assert_close, fixture_path, load_reference, mat_rows, nested};
 use faer::Mat;
 use rbd_core::{
-    Data, JointOrder, LoadOptions, MimicError, MimicReduction, Model, forward_kinematics,
+    Data, JointOrder, LoadOptions, MimicError, MimicReduction, Model, crba, forward_kinematics,
     forward_kinematics_velocity, frame_placement, kinetic_energy, potential_energy,
 };
 use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_id, frame_jacobian};
 use serde_json::Value;
 
 const REL: f64 = 1e-9;
+
+/// ∂q_full/∂q of mimic_below.urdf (joints j1…j5, q = (j1, j2, j4)): j3 = −0.7 j2 + 0.2,
+/// j5 = 1.5 j4.
+const G: [[f64; 3]; 5] = [
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, -0.7, 0.0],
+    [0.0, 0.0, 1.0],
+    [0.0, 0.0, 1.5],
+];
 
 fn load(file: &str) -> Model {
     let options = LoadOptions::default().with_joint_order(JointOrder::Pinocchio);
@@ -258,7 +268,9 @@ fn the_panda_gripper_matches_pinocchio_mimic() {
         let ddq = r
             .forward_dynamics(&model, &mut data, &s.q, &s.v, &s.tau_test)
             .unwrap();
-        assert_close(&at("forward dynamics"), ddq, &s.ddq_aba, 1e-8);
+        // the fixture's ddq is numpy's solve(M, τ − nle) (Pinocchio's aba refuses mimic
+        // joints); ours, by Cholesky of the same M, agrees to 1e-15 relative
+        assert_close(&at("forward dynamics"), ddq, &s.ddq_aba, REL);
         let (qf, vf) = r.load_state(&s.q, Some(&s.v));
         let (qf, vf) = (qf.to_vec(), vf.to_vec());
         forward_kinematics_velocity(&model, &mut data, &qf, &vf);
@@ -282,8 +294,9 @@ fn the_panda_gripper_matches_pinocchio_mimic() {
 /// With a mimic joint below other joints (mimic_below.urdf), Pinocchio 4.1's mimic model is not
 /// self-consistent: its rnea differs from crba·a + nonLinearEffects, and
 /// getFrameJacobianTimeVariation·v from the derivative of J v (its classical acceleration is
-/// right). Ours follows the finite differences (checked above); here the disagreement is
-/// measured so that the documented difference stays true.
+/// right), and its crba from Gᵀ M G of the unreduced model, which ours equals. Ours follows the
+/// finite differences (checked above); here the disagreement is measured so that the
+/// documented difference stays true.
 #[test]
 fn where_pinocchio_mimic_is_wrong_we_follow_the_finite_differences() {
     let text = std::fs::read_to_string(fixture_path("mimic_below.json")).unwrap();
@@ -334,6 +347,21 @@ fn where_pinocchio_mimic_is_wrong_we_follow_the_finite_differences() {
             .iter()
             .flat_map(&numbers)
             .collect();
+        // ours is Gᵀ M_full G of the unreduced model, G = ∂q_full/∂q from the URDF's tags
+        let m_full = crba(&model, &mut data, &qf).clone();
+        let gtmg: Vec<f64> = (0..9)
+            .map(|k| {
+                let (i, j) = (k / 3, k % 3);
+                (0..5)
+                    .map(|a| {
+                        (0..5)
+                            .map(|b| G[a][i] * m_full[(a, b)] * G[b][j])
+                            .sum::<f64>()
+                    })
+                    .sum()
+            })
+            .collect();
+        assert_close("reduced M = Gᵀ M_full G", &m, &gtmg, 1e-12);
         worst_m = worst_m.max(
             m.iter()
                 .zip(&theirs)
@@ -347,6 +375,11 @@ fn where_pinocchio_mimic_is_wrong_we_follow_the_finite_differences() {
     assert!(
         worst_djv > 1e-2,
         "Pinocchio's dJ·v agrees now ({worst_djv:e}): update docs/urdf-support.md"
+    );
+    // ours equals Gᵀ M_full G (above), so the difference (3.5 in the 20 samples) is Pinocchio's
+    assert!(
+        worst_m > 1.0,
+        "Pinocchio's M agrees now ({worst_m:e}): update docs/conventions.md"
     );
 }
 
