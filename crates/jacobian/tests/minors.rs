@@ -84,8 +84,15 @@ fn rank_deficient_matrix_has_zero_minors_and_manipulability() {
             .iter()
             .all(|&d| d.abs() <= 1e-12)
     );
-    assert_eq!(minors.manipulability(), minors.manipulability().abs());
     assert!(minors.manipulability() <= 1e-12);
+    // 1e-9 off the singularity (J₁₀ + 1e-9): δ₀ⱼ = −1e-9 (1 + j), the rest 0, so w = 1e-9 √54,
+    // which the minors route resolves to round-off of the products (ε ‖J‖² ≈ 5e-14 here)
+    let near = Mat::from_fn(2, 5, |r, c| {
+        j[(r, c)] + if (r, c) == (1, 0) { 1e-9 } else { 0.0 }
+    });
+    minors.compute(near.as_ref()).unwrap();
+    let w = minors.manipulability();
+    assert!((w - 1e-9 * 54f64.sqrt()).abs() <= 1e-13, "w = {w:e}");
     // √det(JJᵀ) squares the conditioning: rounding of det(JJᵀ) ≈ ε‖JJᵀ‖² ≈ 5e-11 here, so only
     // w ≲ 1e-5 can be promised; the minors route above is the accurate one near singularities
     assert!(manipulability(j.as_ref()).unwrap() <= 1e-5);
