@@ -31,7 +31,8 @@ def test_paper_comparison_from_python():
         assert run.summary["method"] == label
     paper = runs["stability-switching"].summary
     # the paper's method holds the peak near 130 N·m; the pseudoinverse needs ≈1400 N·m
-    assert 100 < paper["peak_torque"] < 160 and paper["status"] == "completed"
+    # (the band of docs/paper-reproduction.md and the Rust tests: [100, 170) N·m)
+    assert 100 <= paper["peak_torque"] < 170 and paper["status"] == "completed"
     assert 1000 < runs["minimum-norm"].summary["peak_torque"] < 2000
     assert len(paper["aspect_switches"]) == 1
 

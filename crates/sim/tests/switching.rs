@@ -35,10 +35,18 @@ fn no_band_no_dwell_is_the_papers_switch() {
 fn chatter_targets_on_the_papers_path() {
     let paper = scenario("paper");
     let eq20 = summary(&paper, "stability-switching");
-    // the paper reports about 130 N·m; this repository's reproduction gives 131.3 N·m
+    // the reproduction check: the paper's "about 130 N·m" in the band of
+    // docs/paper-reproduction.md
+    assert!(
+        (100.0..170.0).contains(&eq20.peak_torque),
+        "{}",
+        eq20.peak_torque
+    );
+    // a regression pin, not a reproduction claim: this repository's own run gives 131.3 N·m,
+    // and a change of the plant, controller or integrator that moves it shows here
     assert!(
         (eq20.peak_torque - 131.0).abs() < 1.0,
-        "{}",
+        "regression pin: {}",
         eq20.peak_torque
     );
     for method in ["blended-switching", "hysteresis-switching:band=0,dwell=100"] {
