@@ -112,7 +112,17 @@ fn default_command_runs_the_paper_on_a_urdf() {
     ] {
         assert!(table.contains(name), "{name} in\n{table}");
     }
-    assert!(Path::new(&out).join("paper/summary.json").is_file());
+    // the paper's scenario, by its numbers: the pseudoinverse's and the proposed method's peaks
+    let text = std::fs::read_to_string(Path::new(&out).join("paper/summary.json")).unwrap();
+    let summaries: Value = serde_json::from_str(&text).unwrap();
+    let pinv = by_method(&summaries, "minimum-norm");
+    let (peak, at) = (num(pinv, "peak_torque"), num(pinv, "peak_torque_time"));
+    assert!(
+        (1000.0..2000.0).contains(&peak) && (2.5..=2.8).contains(&at),
+        "pinv {peak} N·m at {at} s"
+    );
+    let peak = num(by_method(&summaries, "stability-switching"), "peak_torque");
+    assert!((100.0..170.0).contains(&peak), "proposed peak {peak}");
 }
 
 #[test]
