@@ -2,6 +2,7 @@
 from this file's location)."""
 
 import json
+import os
 import pathlib
 
 import numpy as np
@@ -27,6 +28,23 @@ REFERENCES = [
     "solo12_floating_armature.json",
     "talos_floating.json",
 ]
+
+def rbd_sim_binary():
+    """The rbd-sim binary the tests compare with: `RBD_SIM`, else target/{debug,release}/rbd-sim.
+    Where `RBD_SIM` or `CI` is set (CI) a missing binary fails the test; elsewhere it skips."""
+    if "RBD_SIM" in os.environ:
+        path = pathlib.Path(os.environ["RBD_SIM"])
+        if not path.is_file():
+            pytest.fail(f"RBD_SIM={path} names no file")
+        return path
+    for profile in ("debug", "release"):
+        path = ROOT / "target" / profile / "rbd-sim"
+        if path.is_file():
+            return path
+    if os.environ.get("CI"):
+        pytest.fail("no rbd-sim binary: set RBD_SIM (CI is set, so this does not skip)")
+    pytest.skip("no rbd-sim binary: build it (cargo build --bin rbd-sim) or set RBD_SIM")
+
 
 # agreement promised against Pinocchio: 1e-9 relative to the size of each quantity
 REL = 1e-9

@@ -2,15 +2,13 @@
 scenario: same torques, states and diagnostics at every step."""
 
 import json
-import os
-import pathlib
 import subprocess
 
 import numpy as np
 import pytest
 
 import rbd
-from conftest import ROOT, ROBOTS, SCENARIOS
+from conftest import ROBOTS, SCENARIOS, rbd_sim_binary
 
 PAPER = SCENARIOS / "paper.json"
 
@@ -117,14 +115,8 @@ def test_diagnostics_describe_the_last_call(planar3):
 
 
 def cli():
-    """The rbd-sim binary CI built (`RBD_SIM`, else target/{debug,release}/rbd-sim)."""
-    if "RBD_SIM" in os.environ:
-        return pathlib.Path(os.environ["RBD_SIM"])
-    for profile in ("debug", "release"):
-        path = ROOT / "target" / profile / "rbd-sim"
-        if path.exists():
-            return path
-    pytest.skip("no rbd-sim binary: build it (cargo build -p rbd-sim) or set RBD_SIM")
+    """The rbd-sim binary CI built (conftest.rbd_sim_binary: fails in CI when missing)."""
+    return rbd_sim_binary()
 
 
 @pytest.mark.parametrize("method", ["stability-switching", "norm-switching:alpha=20"])

@@ -2,14 +2,13 @@
 on 127.0.0.1 with two workers), pandas reads them, and a bad spec is a ScenarioError."""
 
 import json
-import os
 import subprocess
 
 import pytest
 
 import rbd
 
-from conftest import ROOT, SCENARIOS
+from conftest import SCENARIOS, rbd_sim_binary
 
 SPEC = {
     "scenario": str(SCENARIOS / "paper.json"),
@@ -22,7 +21,7 @@ SPEC = {
 
 
 def rbd_sim():
-    return os.environ.get("RBD_SIM", str(ROOT / "target" / "debug" / "rbd-sim"))
+    return str(rbd_sim_binary())
 
 
 def rows(out):
@@ -35,12 +34,12 @@ def rows(out):
 
 @pytest.fixture(scope="module")
 def cli_rows(tmp_path_factory):
-    if not os.path.exists(rbd_sim()):
-        pytest.skip("the rbd-sim binary is not built (cargo build -p rbd-sim)")
+    # (a missing binary skips outside CI and fails where RBD_SIM or CI is set)
+    binary = rbd_sim()
     folder = tmp_path_factory.mktemp("cli")
     spec = folder / "spec.json"
     spec.write_text(json.dumps(SPEC))
-    subprocess.run([rbd_sim(), "sweep", "--spec", str(spec), "--out", str(folder / "out")],
+    subprocess.run([binary, "sweep", "--spec", str(spec), "--out", str(folder / "out")],
                    check=True, capture_output=True)
     return spec, rows(folder / "out"), json.loads((folder / "out" / "summary.json").read_text())
 
