@@ -5,7 +5,10 @@
 # Usage: .ci/smoke-crate.sh (after `cargo package --workspace --locked`).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-packages="$root/target/package"
+# shellcheck source=.ci/common.sh
+. "$root/.ci/common.sh"
+target="$(cd "$root" && ci_target_dir)"
+packages="$target/package"
 version="$(sed -n 's/^version = "\(.*\)"/\1/p' "$root/Cargo.toml" | head -1)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -22,12 +25,11 @@ publish = false
 rbd = "=$version"
 
 [patch.crates-io]
-rbd = { path = "$packages/rbd-$version" }
-rbd-core = { path = "$packages/rbd-core-$version" }
-rbd-dense = { path = "$packages/rbd-dense-$version" }
-rbd-jacobian = { path = "$packages/rbd-jacobian-$version" }
-rbd-resolve = { path = "$packages/rbd-resolve-$version" }
 TOML
+# every published package (those rbd does not use are ignored)
+for p in "${CI_PACKAGES[@]}"; do
+    echo "$p = { path = \"$packages/$p-$version\" }" >> "$work/Cargo.toml"
+done
 cp "$packages/rbd-$version/robots/planar3.urdf" "$work/planar3.urdf"
 cat > "$work/src/main.rs" <<'RUST'
 use rbd::core::{Data, Model, rnea};
@@ -49,5 +51,5 @@ cd "$work"
 # the versions the workspace was tested with, already in the local cargo cache; the workspace's
 # target directory, so that the third-party dependencies are not compiled again
 cp "$root/Cargo.lock" Cargo.lock
-CARGO_TARGET_DIR="$root/target" cargo run --quiet --offline
+CARGO_TARGET_DIR="$target" cargo run --quiet --offline
 echo "smoke test passed: rbd $version from its packages, outside the checkout"

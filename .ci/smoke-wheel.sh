@@ -6,7 +6,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 tools="$(cd "$1" && pwd)"
-dist="$root/target/dist"
+# shellcheck source=.ci/common.sh
+. "$root/.ci/common.sh"
+dist="$(cd "$root" && ci_target_dir)/dist"
 rm -rf "$dist"
 
 (cd "$root/python" && "$tools/bin/maturin" build --release --quiet --out "$dist")
