@@ -236,3 +236,25 @@ fn a_point_mass_on_the_axis_is_caught_by_aba_at_run_time() {
         "{e}"
     );
 }
+
+#[test]
+fn length_errors_say_nq_for_q_and_nv_for_the_rest() {
+    let model = Model::from_urdf_str(PLANAR3).unwrap();
+    let e = model.check_configuration("q", &[0.0; 2]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "q: expected 3 values (nq: one per position coordinate), found 2"
+    );
+    let e = model.check_vector("v", &[0.0; 4]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "v: expected 3 values (nv: one per degree of freedom), found 4"
+    );
+}
+
+#[test]
+fn no_moving_body_has_zero_mass_not_minus_zero() {
+    let model = Model::from_urdf_str("<robot name='bare'><link name='base'/></robot>").unwrap();
+    let mass = model.total_mass();
+    assert!(mass == 0.0 && mass.is_sign_positive(), "{mass:?}");
+}

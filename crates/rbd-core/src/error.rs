@@ -433,12 +433,22 @@ pub enum DynamicsError {
 /// A joint-space vector handed to the engine that does not fit the model.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum StateError {
-    /// Wrong number of entries.
+    /// Wrong number of entries of a velocity-like vector (v, a, τ, …).
     #[error("{what}: expected {expected} values (nv: one per degree of freedom), found {found}")]
     Length {
-        /// Which vector (`q`, `v`, `a`, `tau`, …).
+        /// Which vector (`v`, `a`, `tau`, …).
         what: String,
         /// `model.nv()`.
+        expected: usize,
+        /// Length given.
+        found: usize,
+    },
+    /// A configuration of the wrong length on a model without a floating base.
+    #[error("{what}: expected {expected} values (nq: one per position coordinate), found {found}")]
+    PositionLength {
+        /// Which vector (`q`, `q0`, …).
+        what: String,
+        /// `model.nq()`.
         expected: usize,
         /// Length given.
         found: usize,

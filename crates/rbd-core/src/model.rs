@@ -399,9 +399,11 @@ impl Model {
         Ok(())
     }
 
-    /// Total mass of the moving bodies, kg (the fixed base is not counted).
+    /// Total mass of the moving bodies, kg (the fixed base is not counted); 0 (not −0) with no
+    /// moving body.
     pub fn total_mass(&self) -> f64 {
-        self.bodies().map(|i| self.inertias[i].mass).sum()
+        // from +0: f64's `sum` starts at −0, the sum of nothing
+        self.bodies().fold(0.0, |m, i| m + self.inertias[i].mass)
     }
 
     /// Problems found while loading that did not stop the load (see [`Warning`]).
@@ -486,7 +488,11 @@ impl Model {
     /// error.
     pub fn check_configuration(&self, what: &str, q: &[f64]) -> Result<(), crate::StateError> {
         if q.len() != self.nq() && self.nq() == self.nv() {
-            return self.check_vector(what, q);
+            return Err(crate::StateError::PositionLength {
+                what: what.to_owned(),
+                expected: self.nq(),
+                found: q.len(),
+            });
         }
         if q.len() != self.nq() {
             return Err(crate::StateError::ConfigurationLength {

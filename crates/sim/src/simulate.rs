@@ -154,11 +154,10 @@ impl Prepared {
         }
         let q0 = scenario.q0.clone().unwrap_or_else(|| vec![0.0; n]);
         let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
-        for (key, x) in [("`q0`", &q0), ("`v0`", &v0)] {
-            model
-                .check_vector(key, x)
-                .map_err(|e| setup(e.to_string()))?;
-        }
+        model
+            .check_configuration("`q0`", &q0)
+            .and_then(|()| model.check_vector("`v0`", &v0))
+            .map_err(|e| setup(e.to_string()))?;
         let mut warnings: Vec<String> = model.warnings().iter().map(|w| w.to_string()).collect();
         for (j, (joint, q)) in model.joints().iter().zip(&q0).enumerate() {
             if !joint.limits.contains(*q) {

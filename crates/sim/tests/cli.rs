@@ -13,7 +13,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{by_method, num, out_dir, rbd_sim, root, stdout_json};
+use common::{by_method, num, out_dir, rbd_sim, root, stdout_json, stdout_text};
 use serde_json::Value;
 
 #[test]
@@ -371,6 +371,25 @@ fn info_describes_the_arms() {
     let text = rbd_sim(&["info", "--urdf", "robots/panda.urdf"]);
     assert!(text.status.success());
     assert!(String::from_utf8_lossy(&text.stdout).contains("panda_finger_joint2"));
+}
+
+#[test]
+fn info_of_a_robot_without_moving_mass_says_zero() {
+    let dir = out_dir("info-massless");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = Path::new(&dir).join("bare.urdf");
+    std::fs::write(&urdf, "<robot name='bare'><link name='base'/></robot>").unwrap();
+    let urdf = urdf.to_str().unwrap();
+    let text = stdout_text(&rbd_sim(&["info", "--urdf", urdf]));
+    assert!(
+        text.starts_with(&format!("bare ({urdf}): 0 DOF, moving mass 0.0000 kg\n")),
+        "{text}"
+    );
+    let json = stdout_json(&rbd_sim(&["info", "--urdf", urdf, "--json"]));
+    assert!(
+        json["total_mass"].as_f64().unwrap().is_sign_positive(),
+        "{json}"
+    );
 }
 
 /// Every user error: non-zero exit, one line on stderr naming what is wrong, no panic.

@@ -800,7 +800,7 @@ fn scenario_mistakes_get_one_clear_message() {
     );
     fails_with(
         &["run", "--scenario", &q0, "--out", &dir],
-        &format!("error: {q0}: `q0`: expected 7 values (nv: one per degree of freedom), found 3"),
+        &format!("error: {q0}: `q0`: expected 7 values (nq: one per position coordinate), found 3"),
     );
     let array = Path::new(&dir).join("array.json");
     std::fs::write(&array, "[]").unwrap();
@@ -838,7 +838,7 @@ fn scenario_mistakes_get_one_clear_message() {
     );
     fails_with(
         &["eval", "--urdf", "robots/planar3.urdf", "--q", "0,0"],
-        "error: --q: expected 3 values (nv: one per degree of freedom), found 2",
+        "error: --q: expected 3 values (nq: one per position coordinate), found 2",
     );
 }
 
