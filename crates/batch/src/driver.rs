@@ -1,0 +1,215 @@
+//! The one driver every batch function runs on: check the arguments' lengths against the
+//! model, split the B states into contiguous chunks (one worker's buffers each), and run a
+//! per-state kernel over each chunk, on rayon with the `parallel` feature.
+//!
+//! The chunks are split in halves recursively (`join`), so a call allocates nothing: no list
+//! of chunks, no per-state buffer. The first failing state of the batch is reported: a chunk
+//! stops at its first failure and the left half's failure (lower rows) wins.
+
+use rbd_core::Model;
+
+use crate::error::{BatchError, StateFailure};
+use crate::{BatchData, Workspace};
+
+/// A row-major (B, `width`) argument: its name for errors and its values.
+pub(crate) struct Rows<'a> {
+    pub(crate) name: &'static str,
+    pub(crate) values: &'a [f64],
+    pub(crate) width: usize,
+}
+
+/// A row-major (B, `width`) result, written by the call.
+pub(crate) struct RowsMut<'a> {
+    pub(crate) name: &'static str,
+    pub(crate) values: &'a mut [f64],
+    pub(crate) width: usize,
+}
+
+/// Shorthand for an input argument.
+pub(crate) fn rows<'a>(name: &'static str, values: &'a [f64], width: usize) -> Rows<'a> {
+    Rows {
+        name,
+        values,
+        width,
+    }
+}
+
+/// Shorthand for an output argument.
+pub(crate) fn rows_mut<'a>(name: &'static str, values: &'a mut [f64], width: usize) -> RowsMut<'a> {
+    RowsMut {
+        name,
+        values,
+        width,
+    }
+}
+
+/// Evaluates `kernel` on every state: its K input rows and M output rows, with one worker's
+/// buffers. Checks `data` and every length first.
+pub(crate) fn run<const K: usize, const M: usize, F>(
+    model: &Model,
+    data: &mut BatchData,
+    inputs: [Rows<'_>; K],
+    outputs: [RowsMut<'_>; M],
+    kernel: F,
+) -> Result<(), BatchError>
+where
+    F: Fn(&mut Workspace, [&[f64]; K], [&mut [f64]; M]) -> Result<(), StateFailure> + Sync,
+{
+    if !data.fits(model) {
+        return Err(BatchError::DataMismatch {
+            model: model.name().to_owned(),
+            expected: model.nv(),
+            found: data.nv(),
+        });
+    }
+    let lengths = inputs
+        .iter()
+        .map(|r| (r.name, r.values.len(), r.width))
+        .chain(outputs.iter().map(|r| (r.name, r.values.len(), r.width)));
+    let states = batch_size(lengths)?;
+    if states == 0 {
+        return Ok(());
+    }
+    let chunk = states.div_ceil(data.threads);
+    let workers = data.workers(model, states.div_ceil(chunk));
+    let plan = Plan {
+        in_widths: std::array::from_fn(|k| inputs[k].width),
+        out_widths: std::array::from_fn(|k| outputs[k].width),
+        inputs: inputs.map(|r| r.values),
+        chunk,
+        kernel,
+    };
+    plan.chunks(workers, outputs.map(|r| r.values), 0, states)
+        .map_err(|(state, failure)| failure.at(state))
+}
+
+/// B from the arguments' lengths: the first argument with a non-zero width gives it (its
+/// length must be a multiple of the width), every other must have B rows. With no non-zero
+/// width there is nothing to compute: B = 0.
+fn batch_size(
+    lengths: impl Iterator<Item = (&'static str, usize, usize)>,
+) -> Result<usize, BatchError> {
+    let mut states = None;
+    for (argument, found, width) in lengths {
+        if width == 0 && found == 0 {
+            continue;
+        }
+        let Some(states) = states else {
+            if width == 0 || found % width != 0 {
+                return Err(BatchError::Rows {
+                    argument,
+                    width,
+                    found,
+                });
+            }
+            states = Some(found / width);
+            continue;
+        };
+        if found != states * width {
+            return Err(BatchError::Length {
+                argument,
+                states,
+                width,
+                expected: states * width,
+                found,
+            });
+        }
+    }
+    Ok(states.unwrap_or(0))
+}
+
+/// What every chunk needs: the inputs, the widths and the kernel.
+struct Plan<'a, const K: usize, const M: usize, F> {
+    inputs: [&'a [f64]; K],
+    in_widths: [usize; K],
+    out_widths: [usize; M],
+    /// States per worker (the last may have fewer).
+    chunk: usize,
+    kernel: F,
+}
+
+impl<const K: usize, const M: usize, F> Plan<'_, K, M, F>
+where
+    F: Fn(&mut Workspace, [&[f64]; K], [&mut [f64]; M]) -> Result<(), StateFailure> + Sync,
+{
+    /// States `first..first + count` with `workers` (each but the last takes `chunk` states),
+    /// writing `outs` (those states' rows); halves the range until one worker is left.
+    fn chunks(
+        &self,
+        workers: &mut [Workspace],
+        outs: [&mut [f64]; M],
+        first: usize,
+        count: usize,
+    ) -> Result<(), (usize, StateFailure)> {
+        if let [worker] = workers {
+            return self.chunk_of(worker, outs, first, count);
+        }
+        let (left_workers, right_workers) = workers.split_at_mut(workers.len() / 2);
+        let left = left_workers.len() * self.chunk;
+        let (left_outs, right_outs) = split_rows(outs, &self.out_widths, left);
+        let (a, b) = join(
+            || self.chunks(left_workers, left_outs, first, left),
+            || self.chunks(right_workers, right_outs, first + left, count - left),
+        );
+        a.and(b)
+    }
+
+    /// States `first..first + count`, one after the other, with one worker's buffers.
+    fn chunk_of(
+        &self,
+        worker: &mut Workspace,
+        mut outs: [&mut [f64]; M],
+        first: usize,
+        count: usize,
+    ) -> Result<(), (usize, StateFailure)> {
+        for s in first..first + count {
+            let x = std::array::from_fn(|k| {
+                let w = self.in_widths[k];
+                &self.inputs[k][s * w..(s + 1) * w]
+            });
+            let y = std::array::from_fn(|k| {
+                let (row, rest) = std::mem::take(&mut outs[k]).split_at_mut(self.out_widths[k]);
+                outs[k] = rest;
+                row
+            });
+            (self.kernel)(worker, x, y).map_err(|e| (s, e))?;
+        }
+        Ok(())
+    }
+}
+
+/// The first `states` rows of each output, and the rest.
+fn split_rows<'o, const M: usize>(
+    outs: [&'o mut [f64]; M],
+    widths: &[usize; M],
+    states: usize,
+) -> ([&'o mut [f64]; M], [&'o mut [f64]; M]) {
+    let mut left: [&mut [f64]; M] = std::array::from_fn(|_| Default::default());
+    let mut right: [&mut [f64]; M] = std::array::from_fn(|_| Default::default());
+    for (k, out) in outs.into_iter().enumerate() {
+        (left[k], right[k]) = out.split_at_mut(states * widths[k]);
+    }
+    (left, right)
+}
+
+/// Both halves, on rayon's current pool.
+#[cfg(feature = "parallel")]
+fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB + Send,
+    RA: Send,
+    RB: Send,
+{
+    rayon::join(a, b)
+}
+
+/// Both halves, one after the other (no `parallel` feature).
+#[cfg(not(feature = "parallel"))]
+fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA,
+    B: FnOnce() -> RB,
+{
+    (a(), b())
+}

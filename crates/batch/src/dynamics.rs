@@ -1,0 +1,198 @@
+//! Batch dynamics: RNEA, nonlinear effects, gravity, CRBA, ABA, the Coriolis matrix and the
+//! energies, each the `rbd-core` function of the same name on every row.
+//!
+//! Shapes are row-major: q is (B, nq), v, a and τ are (B, nv); B is the number of states,
+//! given by the first argument. Joint order is [`rbd_core::Model::joint_names`]; units SI
+//! (rad, rad/s, rad/s², N·m, or m, m/s, m/s², N for prismatic joints).
+
+use rbd_core::Model;
+
+use crate::BatchData;
+use crate::driver::{rows, rows_mut, run};
+use crate::error::BatchError;
+
+/// Inverse dynamics τ = M(q) a + C(q, v) v + g(q) (RNEA) of every state: q (B, nq), v and a
+/// (B, nv) in; τ (B, nv) out, N·m or N.
+pub fn rnea(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    tau: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv) = (model.nq(), model.nv());
+    run(
+        model,
+        data,
+        [rows("q", q, nq), rows("v", v, nv), rows("a", a, nv)],
+        [rows_mut("tau", tau, nv)],
+        |w, [q, v, a], [tau]| {
+            tau.copy_from_slice(rbd_core::rnea(model, &mut w.data, q, v, a));
+            Ok(())
+        },
+    )
+}
+
+/// Nonlinear effects N = C(q, v) v + g(q) (RNEA at a = 0): q (B, nq), v (B, nv) in;
+/// N (B, nv) out, N·m or N.
+pub fn nonlinear_effects(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    v: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv) = (model.nq(), model.nv());
+    run(
+        model,
+        data,
+        [rows("q", q, nq), rows("v", v, nv)],
+        [rows_mut("out", out, nv)],
+        |w, [q, v], [out]| {
+            out.copy_from_slice(rbd_core::nonlinear_effects(model, &mut w.data, q, v));
+            Ok(())
+        },
+    )
+}
+
+/// Gravity torques g(q) in the model's gravity (RNEA at v = a = 0): q (B, nq) in; g (B, nv)
+/// out, N·m or N.
+pub fn gravity_torque(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv) = (model.nq(), model.nv());
+    run(
+        model,
+        data,
+        [rows("q", q, nq)],
+        [rows_mut("out", out, nv)],
+        |w, [q], [out]| {
+            out.copy_from_slice(rbd_core::gravity_torque(model, &mut w.data, q));
+            Ok(())
+        },
+    )
+}
+
+/// Joint-space inertia matrices M(q) (CRBA), full and symmetric: q (B, nq) in; M (B, nv, nv)
+/// out, each row-major, kg·m² (kg for prismatic rows).
+pub fn crba(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv) = (model.nq(), model.nv());
+    run(
+        model,
+        data,
+        [rows("q", q, nq)],
+        [rows_mut("out", out, nv * nv)],
+        |w, [q], [out]| {
+            // M is exactly symmetric (CRBA writes each entry and its mirror), so its columns
+            // are its rows: copy them whole
+            let mass = rbd_core::crba(model, &mut w.data, q);
+            for (c, row) in out.chunks_exact_mut(nv).enumerate() {
+                row.copy_from_slice(mass.col_as_slice(c));
+            }
+            Ok(())
+        },
+    )
+}
+
+/// Forward dynamics q̈ = M⁻¹(τ − N) (ABA) of every state: q (B, nq), v and τ (B, nv) in;
+/// q̈ (B, nv) out, rad/s² or m/s².
+///
+/// [`BatchError::Dynamics`] names the first state (row) whose mass matrix is singular and
+/// the joint whose bodies have no inertia along its motion.
+pub fn aba(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    ddq: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv) = (model.nq(), model.nv());
+    run(
+        model,
+        data,
+        [rows("q", q, nq), rows("v", v, nv), rows("tau", tau, nv)],
+        [rows_mut("ddq", ddq, nv)],
+        |w, [q, v, tau], [ddq]| {
+            ddq.copy_from_slice(rbd_core::aba(model, &mut w.data, q, v, tau)?);
+            Ok(())
+        },
+    )
+}
+
+/// Coriolis and centrifugal matrices C(q, v), with C v + g = N and Ṁ − 2C skew-symmetric:
+/// q (B, nq), v (B, nv) in; C (B, nv, nv) out, each row-major.
+pub fn coriolis_matrix(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    v: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv) = (model.nq(), model.nv());
+    run(
+        model,
+        data,
+        [rows("q", q, nq), rows("v", v, nv)],
+        [rows_mut("out", out, nv * nv)],
+        |w, [q, v], [out]| {
+            let c = rbd_core::coriolis_matrix(model, &mut w.data, q, v);
+            for (r, row) in out.chunks_exact_mut(nv).enumerate() {
+                for (k, x) in row.iter_mut().enumerate() {
+                    *x = c[(r, k)];
+                }
+            }
+            Ok(())
+        },
+    )
+}
+
+/// Kinetic energies ½ vᵀ M(q) v (bodies and rotors): q (B, nq), v (B, nv) in; (B,) out, J.
+pub fn kinetic_energy(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    v: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv) = (model.nq(), model.nv());
+    run(
+        model,
+        data,
+        [rows("q", q, nq), rows("v", v, nv)],
+        [rows_mut("out", out, 1)],
+        |w, [q, v], [out]| {
+            out[0] = rbd_core::kinetic_energy(model, &mut w.data, q, v);
+            Ok(())
+        },
+    )
+}
+
+/// Potential energies −Σ mᵢ g·cᵢ in the model's gravity, world origin as reference: q (B, nq)
+/// in; (B,) out, J.
+pub fn potential_energy(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    run(
+        model,
+        data,
+        [rows("q", q, model.nq())],
+        [rows_mut("out", out, 1)],
+        |w, [q], [out]| {
+            out[0] = rbd_core::potential_energy(model, &mut w.data, q);
+            Ok(())
+        },
+    )
+}

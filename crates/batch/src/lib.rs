@@ -1,0 +1,150 @@
+//! # rbd-batch
+//!
+//! Batch evaluation of `rbd-core`'s dynamics and `rbd-jacobian`'s frame kinematics: the same
+//! function on B states at once, each state a row of a row-major (B, n) slice, results written
+//! row-major into a caller's (B, …) slice. The layout is numpy's C order, so a (B, 7) float64
+//! array maps onto a slice without a copy.
+//!
+//! | function | inputs per state | output per state |
+//! |---|---|---|
+//! | [`rnea`] | q (nq), v, a (nv) | τ (nv), N·m or N |
+//! | [`nonlinear_effects`] | q, v | N = C v + g (nv) |
+//! | [`gravity_torque`] | q | g (nv) |
+//! | [`crba`] | q | M (nv × nv, row-major, full) |
+//! | [`aba`] | q, v, τ | q̈ (nv) |
+//! | [`coriolis_matrix`] | q, v | C (nv × nv, row-major) |
+//! | [`kinetic_energy`], [`potential_energy`] | q, v / q | one value, J |
+//! | [`frame_placement`] | q | translation (3), rotation (3 × 3, row-major) |
+//! | [`frame_jacobian`] | q | J (6 × nv, row-major) |
+//! | [`frame_jdot_qdot`] | q, v | J̇ v (6) |
+//!
+//! A [`BatchData`] holds one [`rbd_core::Data`] (and a 6 × nv scratch matrix) per worker,
+//! created once and reused by every call; a call splits its B states into at most
+//! [`BatchData::threads`] contiguous chunks, one worker each, and allocates nothing per state.
+//! With the `parallel` feature the chunks run on the current rayon pool (choose one with
+//! `ThreadPool::install`); without it, or with one thread, they run on the calling thread.
+//! Each state's result depends on its inputs alone, so **a batch equals the loop of one-state
+//! calls bit for bit, for every thread count**.
+//!
+//! Every argument's length is checked before any state is evaluated: a [`BatchError`] names
+//! the argument, the size it expected and the size it found; a state that fails (ABA at a
+//! singular mass matrix) is named by its row. No input can make a call panic.
+//!
+//! ```
+//! use rbd_batch::BatchData;
+//! use rbd_core::Model;
+//!
+//! let model = Model::from_urdf_str(include_str!("../../../robots/planar3.urdf")).unwrap();
+//! let mut data = BatchData::new(&model).with_threads(2).unwrap();
+//! let (b, n) = (5, model.nv());
+//! let q: Vec<f64> = (0..b * n).map(|k| 0.1 * k as f64).collect();
+//! let (v, a) = (vec![0.5; b * n], vec![1.0; b * n]);
+//! let mut tau = vec![0.0; b * n];
+//! rbd_batch::rnea(&model, &mut data, &q, &v, &a, &mut tau).unwrap();
+//! // row 3 is the one-state call on row 3
+//! let mut one = rbd_core::Data::new(&model);
+//! let row = 3 * n..4 * n;
+//! let expected = rbd_core::rnea(&model, &mut one, &q[row.clone()], &v[row.clone()], &a[row.clone()]);
+//! assert_eq!(&tau[row], expected);
+//! ```
+
+#![warn(missing_docs)]
+
+mod driver;
+pub mod dynamics;
+pub mod error;
+pub mod kinematics;
+
+pub use dynamics::{
+    aba, coriolis_matrix, crba, gravity_torque, kinetic_energy, nonlinear_effects,
+    potential_energy, rnea,
+};
+pub use error::BatchError;
+pub use kinematics::{frame_jacobian, frame_jdot_qdot, frame_placement};
+pub use rbd_jacobian::ReferenceFrame;
+
+use faer::Mat;
+use rbd_core::{Data, Model};
+
+/// One worker's buffers: the engine's `Data` and a 6 × nv scratch matrix (J̇).
+#[derive(Clone, Debug)]
+pub(crate) struct Workspace {
+    pub(crate) data: Data,
+    pub(crate) scratch: Mat<f64>,
+}
+
+impl Workspace {
+    fn new(model: &Model) -> Self {
+        Workspace {
+            data: Data::new(model),
+            scratch: Mat::zeros(6, model.nv()),
+        }
+    }
+
+    fn fits(&self, model: &Model) -> bool {
+        self.data.fits(model) && self.scratch.ncols() == model.nv()
+    }
+}
+
+/// The work space of batch calls on one model: a thread count and one set of buffers per
+/// worker thread, created when first needed and reused by every later call.
+///
+/// Not shared between calls that run at once (every call takes `&mut`); one per caller.
+#[derive(Clone, Debug)]
+pub struct BatchData {
+    workers: Vec<Workspace>,
+    threads: usize,
+}
+
+impl BatchData {
+    /// Buffers for `model`, one thread.
+    pub fn new(model: &Model) -> Self {
+        BatchData {
+            workers: vec![Workspace::new(model)],
+            threads: 1,
+        }
+    }
+
+    /// The same, splitting batches over `threads` workers; see [`BatchData::set_threads`].
+    pub fn with_threads(mut self, threads: usize) -> Result<Self, BatchError> {
+        self.set_threads(threads)?;
+        Ok(self)
+    }
+
+    /// Splits later batches into at most `threads` contiguous chunks (fewer when the batch has
+    /// fewer states), each evaluated by one worker's buffers; a worker's buffers are created
+    /// by the first call that needs them. With the `parallel` feature the chunks run on the
+    /// current rayon pool, so the cores used are at most the pool's size; without it they run
+    /// one after the other. Results do not depend on it. [`BatchError::Threads`] for 0.
+    pub fn set_threads(&mut self, threads: usize) -> Result<(), BatchError> {
+        if threads == 0 {
+            return Err(BatchError::Threads);
+        }
+        self.threads = threads;
+        Ok(())
+    }
+
+    /// The thread count batches are split over (at least 1).
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    /// Degrees of freedom (nv) of the model the buffers were created for.
+    pub fn nv(&self) -> usize {
+        self.workers[0].data.tau.len()
+    }
+
+    /// Whether these buffers were created for `model` (or one of the same sizes), as
+    /// [`rbd_core::Data::fits`].
+    pub fn fits(&self, model: &Model) -> bool {
+        self.workers.iter().all(|w| w.fits(model))
+    }
+
+    /// The buffers of `count` workers, creating the missing ones for `model`.
+    fn workers(&mut self, model: &Model, count: usize) -> &mut [Workspace] {
+        while self.workers.len() < count {
+            self.workers.push(Workspace::new(model));
+        }
+        &mut self.workers[..count]
+    }
+}
