@@ -26,6 +26,7 @@ rbd = { path = "$packages/rbd-$version" }
 rbd-core = { path = "$packages/rbd-core-$version" }
 rbd-dense = { path = "$packages/rbd-dense-$version" }
 rbd-jacobian = { path = "$packages/rbd-jacobian-$version" }
+rbd-batch = { path = "$packages/rbd-batch-$version" }
 rbd-resolve = { path = "$packages/rbd-resolve-$version" }
 TOML
 cp "$packages/rbd-$version/robots/planar3.urdf" "$work/planar3.urdf"

@@ -5,12 +5,15 @@
 //!
 //! - [`core`] (`rbd-core`): model from URDF, spatial algebra, FK, RNEA, CRBA, ABA, energies.
 //! - [`jacobian`] (`rbd-jacobian`): frame Jacobians, J̇q̇, tasks, full-row-rank minors, aspects.
+//! - [`batch`] (`rbd-batch`): the dynamics and frame kinematics above on (B, n) batches of
+//!   states, bit-identical to the one-state calls, on rayon with the `parallel` feature.
 //! - [`resolve`] (`rbd-resolve`): SVD pseudoinverses and the redundancy-resolution strategies.
 
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+pub use rbd_batch as batch;
 pub use rbd_core as core;
 pub use rbd_jacobian as jacobian;
 pub use rbd_resolve as resolve;
