@@ -1,11 +1,13 @@
-//! One state or a batch: checking numpy inputs against the model, allocating (or checking) the
-//! output, and running a per-state kernel, serially for one state and on rayon for a batch.
+//! One state or a batch, from numpy to `rbd-batch` and back: checking the inputs against the
+//! model, allocating (or checking) the outputs, and calling one `rbd_batch` function on the
+//! flat row-major slices ([`batched`]).
 //!
 //! Inputs: a float64 numpy array is used in place when it is C-contiguous and refused
 //! otherwise (no silent copy); a Python list (or a list of lists) is converted, which copies.
-//! A batch (2-D inputs, B rows) is split into `threads` contiguous chunks, each evaluated by
-//! one worker's buffers with the GIL released. A state's result depends on its inputs alone,
-//! so every thread count gives the same bits.
+//! One state (1-D inputs) is a batch of one row evaluated with the GIL held; a batch (2-D
+//! inputs, B rows) runs with the GIL released, split by `rbd-batch` into `threads` contiguous
+//! chunks, one worker's buffers each. A state's result depends on its inputs alone, so every
+//! thread count gives the same bits.
 
 use numpy::{
     IxDyn, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
@@ -13,9 +15,11 @@ use numpy::{
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use rayon::prelude::*;
+use pyo3::types::PyFloat;
+use rbd_batch::{BatchData, BatchError};
 
-use crate::model::{Data, Model, Worker};
+use crate::errors::DynamicsError;
+use crate::model::{Data, Model};
 
 /// One joint-space input: its name for messages, the Python object and the entries per state.
 pub(crate) struct Arg<'a, 'py> {
@@ -53,14 +57,6 @@ pub(crate) fn controller_state<'py>(
     }
     Ok(inputs)
 }
-
-/// Most inputs a kernel takes (q, v and a or tau).
-pub(crate) const MAX_INPUTS: usize = 3;
-
-/// A kernel: reads one state's inputs, writes its output (a row-major block), or says why not.
-pub(crate) type Kernel<'k> = dyn Fn(&rbd_core::Model, &mut Worker, &[&[f64]; MAX_INPUTS], &mut [f64]) -> Result<(), String>
-    + Sync
-    + 'k;
 
 /// The shape a caller should pass, for messages: `(7,)` or `(B, 7)`.
 fn expected_shape(width: usize) -> String {
@@ -278,22 +274,6 @@ impl<'py> Output<'py> {
     }
 }
 
-/// Why a state failed: which one (in a batch) and the engine's message.
-pub(crate) struct Failure {
-    pub(crate) state: Option<usize>,
-    pub(crate) message: String,
-}
-
-impl Failure {
-    /// The message, prefixed with the state's row in a batch.
-    pub(crate) fn text(&self) -> String {
-        match self.state {
-            None => self.message.clone(),
-            Some(s) => format!("state {s} of the batch: {}", self.message),
-        }
-    }
-}
-
 /// Worker threads for a batch of `batch` states: `threads`, or rayon's pool size, at most one
 /// per state.
 pub(crate) fn thread_count(threads: Option<usize>, batch: usize) -> PyResult<usize> {
@@ -305,98 +285,96 @@ pub(crate) fn thread_count(threads: Option<usize>, batch: usize) -> PyResult<usi
     Ok(wanted.min(batch).max(1))
 }
 
-/// Evaluates `kernel` on one state (with `data`'s own buffers) or on every row of a batch
-/// (with the GIL released, `threads` workers). `out` holds `out_width` values per state.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn evaluate(
-    py: Python<'_>,
-    model: &Model,
-    data: &mut Data,
-    inputs: &Inputs<'_>,
-    widths: &[usize],
-    out: &mut [f64],
-    out_width: usize,
+/// One result of a call: its shape per state (empty: one number, a float for one state) and
+/// the caller's `out=`, if any.
+pub(crate) type Returns<'a, 'py> = (&'a [usize], Option<&'a Bound<'py, PyAny>>);
+
+/// Calls the `rbd_batch` function `f` on `args` (one state or a batch) and returns its `M`
+/// results as numpy arrays (or `out=`): checks `data` against `model` and every input, makes
+/// (or checks) the outputs, and runs `f` with the GIL held for one state and released for a
+/// batch, with `threads` workers. A failing state raises `rbd.DynamicsError` (ABA) or
+/// ValueError, prefixed `state k of the batch:` in a batch.
+pub(crate) fn batched<'py, const K: usize, const M: usize>(
+    model: &Bound<'py, Model>,
+    data: &Bound<'py, Data>,
     threads: Option<usize>,
-    kernel: &Kernel<'_>,
-) -> PyResult<Result<(), Failure>> {
-    let slices = inputs.slices();
+    args: [Arg<'_, 'py>; K],
+    returns: [Returns<'_, 'py>; M],
+    f: impl FnOnce(
+        &rbd_core::Model,
+        &mut BatchData,
+        [&[f64]; K],
+        [&mut [f64]; M],
+    ) -> Result<(), BatchError>
+    + Send,
+) -> PyResult<[Bound<'py, PyAny>; M]> {
+    let py = model.py();
+    let model = model.get();
+    let mut data = data.try_borrow_mut().map_err(|_| {
+        PyValueError::new_err("data: in use by another call (give each thread its own Data)")
+    })?;
+    data.check(model)?;
+    let inputs = Inputs::read(&args)?;
+    let states = inputs.batch;
+    let batch = &mut data.batch;
+    batch
+        .set_threads(thread_count(threads, states.unwrap_or(1))?)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let engine = &model.inner;
-    let Some(batch) = inputs.batch else {
-        let x = state_inputs(&slices, widths, 0);
-        return Ok(
-            kernel(engine, &mut data.main, &x, out).map_err(|message| Failure {
-                state: None,
-                message,
-            }),
-        );
-    };
-    if batch == 0 {
-        return Ok(Ok(()));
+    let x: [&[f64]; K] = array(inputs.slices())?;
+    if states.is_none() && returns.iter().all(|(d, out)| d.is_empty() && out.is_none()) {
+        // one state of a scalar function: Python floats
+        let mut values = [[0.0]; M];
+        f(engine, batch, x, values.each_mut().map(|v| &mut v[..])).map_err(|e| raise(e, false))?;
+        return Ok(values.map(|[v]| PyFloat::new(py, v).into_any()));
     }
-    let threads = thread_count(threads, batch)?;
-    let chunk = batch.div_ceil(threads);
-    let workers = data.workers(engine, threads);
-    let result = py.detach(|| {
-        let run = |(c, (worker, out)): (usize, (&mut Worker, &mut [f64]))| {
-            chunk_of(
-                engine,
-                worker,
-                &slices,
-                widths,
-                c * chunk,
-                out,
-                out_width,
-                kernel,
-            )
-        };
-        if threads == 1 {
-            run((0, (&mut workers[0], out)))
+    let mut outputs = Vec::with_capacity(M);
+    for (dims, out) in returns {
+        let shape: Vec<usize> = states.into_iter().chain(dims.iter().copied()).collect();
+        outputs.push(Output::new(py, out, &shape, Some(&inputs))?);
+    }
+    let y: [&mut [f64]; M] = array(
+        outputs
+            .iter_mut()
+            .map(Output::values)
+            .collect::<PyResult<Vec<_>>>()?,
+    )?;
+    match states {
+        None => f(engine, batch, x, y),
+        Some(_) => py.detach(|| f(engine, batch, x, y)),
+    }
+    .map_err(|e| raise(e, states.is_some()))?;
+    array(
+        outputs
+            .into_iter()
+            .map(|o| o.into_array().into_any())
+            .collect(),
+    )
+}
+
+/// A list of the length the call fixed, as an array.
+fn array<T, const N: usize>(items: Vec<T>) -> PyResult<[T; N]> {
+    items
+        .try_into()
+        .map_err(|_| PyValueError::new_err("internal error: wrong number of arrays"))
+}
+
+/// The Python exception for a failed call; `batch` adds the state's row to the message.
+fn raise(error: BatchError, batch: bool) -> PyErr {
+    let prefix = |state: usize| {
+        if batch {
+            format!("state {state} of the batch: ")
         } else {
-            workers
-                .par_iter_mut()
-                .zip(out.par_chunks_mut(chunk * out_width))
-                .enumerate()
-                .map(run)
-                .collect::<Vec<_>>()
-                .into_iter()
-                .filter_map(Result::err)
-                .min_by_key(|(state, _)| *state)
-                .map_or(Ok(()), Err)
+            String::new()
         }
-    });
-    Ok(result.map_err(|(state, message)| Failure {
-        state: Some(state),
-        message,
-    }))
-}
-
-/// The inputs of state `s`: row `s` of each input.
-#[inline]
-fn state_inputs<'a>(slices: &[&'a [f64]], widths: &[usize], s: usize) -> [&'a [f64]; MAX_INPUTS] {
-    let mut x: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
-    for (k, (input, &w)) in slices.iter().zip(widths).enumerate() {
-        x[k] = &input[s * w..(s + 1) * w];
+    };
+    match error {
+        BatchError::Dynamics { state, source } => {
+            DynamicsError::new_err(format!("{}{source}", prefix(state)))
+        }
+        BatchError::Jacobian { state, source } => {
+            PyValueError::new_err(format!("{}{source}", prefix(state)))
+        }
+        other => PyValueError::new_err(other.to_string()),
     }
-    x
-}
-
-/// Runs the states `first..first + out.len() / out_width` with one worker; stops at the
-/// first failure.
-#[allow(clippy::too_many_arguments)]
-fn chunk_of(
-    model: &rbd_core::Model,
-    worker: &mut Worker,
-    slices: &[&[f64]],
-    widths: &[usize],
-    first: usize,
-    out: &mut [f64],
-    out_width: usize,
-    kernel: &Kernel<'_>,
-) -> Result<(), (usize, String)> {
-    for (k, out) in out.chunks_exact_mut(out_width).enumerate() {
-        let s = first + k;
-        let x = state_inputs(slices, widths, s);
-        kernel(model, worker, &x, out).map_err(|e| (s, e))?;
-    }
-    Ok(())
 }

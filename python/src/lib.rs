@@ -6,7 +6,8 @@
 //!
 //! Every dynamics function takes one state (1-D arrays of nq / nv entries) or a batch (2-D
 //! C-contiguous float64 arrays of shape (B, nq) / (B, nv)). A batch runs with the GIL released,
-//! split into `threads` contiguous chunks on rayon's pool, one [`rbd_core::Data`] per chunk.
+//! split by `rbd-batch` into `threads` contiguous chunks on rayon's pool, one
+//! [`rbd_core::Data`] per chunk.
 //! Inputs are checked here, before the engine sees them: the engine asserts its input
 //! contract, and a panic must never cross into Python.
 

@@ -374,42 +374,26 @@ impl Model {
     }
 }
 
-/// One worker's buffers: the engine's `Data` and a 6 × nv scratch matrix.
-pub(crate) struct Worker {
-    pub(crate) data: rbd_core::Data,
-    pub(crate) scratch: faer::Mat<f64>,
-}
-
-impl Worker {
-    pub(crate) fn new(model: &rbd_core::Model) -> Self {
-        Worker {
-            data: rbd_core::Data::new(model),
-            scratch: faer::Mat::zeros(6, model.nv()),
-        }
-    }
-}
-
 /// Work buffers for one `Model`, created by `model.create_data()` or `rbd.Data(model)`.
 ///
 /// A single-state call writes into it; a batch keeps one set of buffers per worker thread in
 /// it, created on first use and reused. Not shareable between threads that call at once.
 #[pyclass(module = "rbd", name = "Data")]
 pub struct Data {
-    pub(crate) main: Worker,
-    pub(crate) workers: Vec<Worker>,
+    /// `rbd-batch`'s buffers: one `rbd_core::Data` per worker (the first for one state too).
+    pub(crate) batch: rbd_batch::BatchData,
 }
 
 impl Data {
     fn new(model: &rbd_core::Model) -> Self {
         Data {
-            main: Worker::new(model),
-            workers: Vec::new(),
+            batch: rbd_batch::BatchData::new(model),
         }
     }
 
     /// Checks that this `Data` was created for `model`.
     pub(crate) fn check(&self, model: &Model) -> PyResult<()> {
-        if self.main.data.fits(&model.inner) {
+        if self.batch.fits(&model.inner) {
             Ok(())
         } else {
             Err(PyValueError::new_err(format!(
@@ -418,14 +402,6 @@ impl Data {
                 model.nv()
             )))
         }
-    }
-
-    /// At least `count` worker buffers for `model`.
-    pub(crate) fn workers(&mut self, model: &rbd_core::Model, count: usize) -> &mut [Worker] {
-        while self.workers.len() < count {
-            self.workers.push(Worker::new(model));
-        }
-        &mut self.workers[..count]
     }
 }
 
@@ -438,6 +414,6 @@ impl Data {
     }
 
     fn __repr__(&self) -> String {
-        format!("rbd.Data(nv={})", self.main.data.tau.len())
+        format!("rbd.Data(nv={})", self.batch.nv())
     }
 }

@@ -49,7 +49,7 @@ fn functions(model: &Model) -> Vec<Function> {
         Function {
             name: "rnea".into(),
             width: nv,
-            batch: Box::new(|m, d, q, v, a, o| rbd_batch::rnea(m, d, q, v, a, o)),
+            batch: Box::new(rbd_batch::rnea),
             one: Box::new(|m, d, q, v, a, o| o.copy_from_slice(rbd_core::rnea(m, d, q, v, a))),
         },
         Function {
@@ -75,7 +75,7 @@ fn functions(model: &Model) -> Vec<Function> {
         Function {
             name: "aba".into(),
             width: nv,
-            batch: Box::new(|m, d, q, v, a, o| rbd_batch::aba(m, d, q, v, a, o)),
+            batch: Box::new(rbd_batch::aba),
             one: Box::new(|m, d, q, v, a, o| {
                 o.copy_from_slice(rbd_core::aba(m, d, q, v, a).expect("inertia everywhere"))
             }),
