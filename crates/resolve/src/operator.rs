@@ -3,7 +3,8 @@
 //!
 //! [`InertiaOperator`] is that contract, with the inverse of the damped squared-torque weight
 //! `(1 − β)I + βMᵀM` as a third operation; [`DenseInertia`] implements it from an explicit M
-//! (Cholesky factors: O(n³) once, O(n²) per vector), and a recursive implementation on the
+//! (Cholesky factors: O(n³) once, O(n²) per vector; the dense [`crate::Resolver`] resolves
+//! through it), and a recursive implementation on the
 //! articulated-body factorisation (O(n) once and per vector) lives where the robot model is
 //! known (`rbd_core::ArticulatedSolver` and `ShiftedSolver`, wrapped by
 //! `rbd_sim::ArticulatedInertia`). This crate does not depend on the model: M may come from
@@ -24,6 +25,14 @@ pub trait InertiaOperator {
     fn solve_in_place(&mut self, x: &mut [f64]);
     /// `out = M x`: accelerations in, torques out.
     fn apply(&mut self, x: &[f64], out: &mut [f64]);
+    /// `out = M x + b` (Eq. 3 with b = N): [`apply`](Self::apply), then b added. An
+    /// implementation may fuse the two (the dense one accumulates onto b, as `torque_into`).
+    fn apply_add(&mut self, x: &[f64], b: &[f64], out: &mut [f64]) {
+        self.apply(x, out);
+        for (o, b) in out.iter_mut().zip(b) {
+            *o += b;
+        }
+    }
     /// Prepares solves with the damped squared-torque weight `W = (1 − β)I + βMᵀM`, β in
     /// [0, 1] (dimensionless; checked by the caller); fails if the operator cannot (or W is not
     /// positive definite).
@@ -60,12 +69,34 @@ impl DenseInertia {
     pub fn factor(&mut self, inertia: MatRef<'_, f64>) -> Result<(), ResolveError> {
         let n = self.zero.len();
         check_matrix("inertia", inertia, n, n)?;
-        self.matrix.copy_from(inertia);
+        self.factor_unchecked(inertia)
+    }
+
+    /// [`factor`](Self::factor) of an M already checked (n×n, finite).
+    pub(crate) fn factor_unchecked(
+        &mut self,
+        inertia: MatRef<'_, f64>,
+    ) -> Result<(), ResolveError> {
+        // column by column: a slice copy for column-major M (CRBA's), faer's copy otherwise
+        for j in 0..inertia.ncols() {
+            match inertia.col(j).try_as_col_major() {
+                Some(col) => self
+                    .matrix
+                    .col_as_slice_mut(j)
+                    .copy_from_slice(col.as_slice()),
+                None => self.matrix.col_mut(j).copy_from(inertia.col(j)),
+            }
+        }
         cholesky::factor(inertia, &mut self.chol).map_err(|e| ResolveError::NotPositiveDefinite {
             matrix: "inertia",
             column: e.column,
             pivot: e.pivot,
         })
+    }
+
+    /// M of the last [`factor`](Self::factor), n×n.
+    pub(crate) fn matrix(&self) -> MatRef<'_, f64> {
+        self.matrix.as_ref()
     }
 }
 
@@ -80,6 +111,11 @@ impl InertiaOperator for DenseInertia {
 
     fn apply(&mut self, x: &[f64], out: &mut [f64]) {
         mul_add_into(self.matrix.as_ref(), x, &self.zero, out);
+    }
+
+    /// `Mx + b` accumulated onto b, the operation order of [`crate::torque_into`].
+    fn apply_add(&mut self, x: &[f64], b: &[f64], out: &mut [f64]) {
+        mul_add_into(self.matrix.as_ref(), x, b, out);
     }
 
     /// `W = (1 − β)I + βMᵀM` formed (n³) and factored (n³/6), as the dense resolver does.

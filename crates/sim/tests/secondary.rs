@@ -9,10 +9,10 @@ use std::path::PathBuf;
 use rbd_core::{Data, forward_kinematics, frame_placement};
 use rbd_jacobian::Task;
 use rbd_resolve::Strategy;
-use rbd_sim::bench::random_states;
 use rbd_sim::secondary::{
     JointLimitObjective, PostureObjective, RestPosture, SecondaryObjectives, SecondarySpec,
 };
+use rbd_sim::workload::random_states;
 use rbd_sim::{Prepared, QuinticLine, ResolvePath, ResolvedAcceleration, Scenario, Summary, run};
 use serde_json::{Value, json};
 
@@ -37,7 +37,7 @@ fn prepared(name: &str, secondary: Value) -> Prepared {
 
 fn summary(p: &Prepared, method: &str) -> Summary {
     let strategy: Strategy = method.parse().unwrap();
-    run(p, strategy, None, false).unwrap().summary
+    run(p, strategy, None, None).unwrap().summary
 }
 
 /// Mean cost of the one objective of a run.
