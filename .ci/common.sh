@@ -12,7 +12,7 @@ ci_target_dir() {
 # `cargo package` (so that packaging verifies against this commit's packages), and
 # `.ci/smoke-crate.sh` patches the smoke project's crates-io dependencies to their packages. A
 # new published crate joins this list (`.ci/run` checks it against `cargo metadata`).
-CI_PACKAGES=(rbd rbd-core rbd-dense rbd-jacobian rbd-resolve rbd-control rbd-sim rbd-cli)
+CI_PACKAGES=(rbd rbd-core rbd-dense rbd-jacobian rbd-resolve rbd-batch rbd-control rbd-sim rbd-cli)
 
 # The published packages per `cargo metadata` (publish not false), one per line, sorted.
 ci_published_packages() {
