@@ -455,7 +455,7 @@ impl Model {
     }
 
     /// `Ok` when forward dynamics is defined for every state as far as the model's structure
-    /// tells; otherwise [`DynamicsError::NoInertia`](crate::DynamicsError::NoInertia) naming the
+    /// tells; otherwise [`DynamicsError::NoInertia`] naming the
     /// first joint of [`Model::joints_without_inertia`]. Simulations check this before they
     /// start; [`crate::aba()`] also detects configuration-dependent singularities.
     pub fn check_forward_dynamics(&self) -> Result<(), crate::DynamicsError> {

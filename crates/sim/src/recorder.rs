@@ -7,7 +7,7 @@
 //!   up to the last step whatever happens after it, and a long run needs no memory for it;
 //! - [`Record`] keeps every `stride`-th step in flat vectors (stride = joints, task rows or
 //!   minors) for the figures; the simulator picks the stride so that a record stays small
-//!   ([`crate::simulate::MAX_RECORDED_SAMPLES`]).
+//!   ([`crate::prepared::MAX_RECORDED_SAMPLES`]).
 
 use std::io::Write;
 
@@ -492,7 +492,7 @@ pub struct Summary {
     /// Strategy with every parameter, as `rbd-sim` accepts it back
     /// (`norm-switching:alpha=20,fallback=weighted`): the run's label in tables and legends.
     pub method: String,
-    /// File stem of the run's CSV, SVG and JSON files ([`crate::cli::file_stem`]).
+    /// File stem of the run's CSV, SVG and JSON files ([`file_stem`]).
     pub file_stem: String,
     /// `completed`, `diverged` or `limit-reached`.
     pub status: Status,

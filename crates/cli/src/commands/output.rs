@@ -61,7 +61,7 @@ impl OutputArgs {
 }
 
 /// Where figures and files go for a scenario under `out`: `out/<name>/` (the name is one safe
-/// path component, [`crate::scenario::check_name`]).
+/// path component, [`rbd_sim::scenario::check_name`]).
 pub fn scenario_folder(out: &Path, scenario: &Scenario) -> PathBuf {
     out.join(&scenario.name)
 }

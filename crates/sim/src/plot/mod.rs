@@ -7,7 +7,7 @@
 //! minors that span more than three decades get a symlog axis and errors a log axis
 //! ([`scale`]); the limits drawn are the model's (URDF) limits, the same ones the run checked.
 //!
-//! One module per job: [`run`](mod@run) lays out the figure of one run from its arm views
+//! One module per job: `run` lays out the figure of one run from its arm views
 //! (`arm`) and time panels (`panels`, with the `events` on each); `comparison` draws the
 //! torques of several methods; `draw` holds the drawing they share, [`scale`] the axes and
 //! `legend` the legends.

@@ -1,5 +1,5 @@
 //! The end of a sweep: the rows of every chunk file read back, `summary.json` written and the
-//! figures drawn. It sits above [`summary`](super::summary) and [`plot`](super::plot), which
+//! figures drawn. It sits above [`summary`] and `plot`, which
 //! both read the rows and neither of which calls the other.
 
 use std::path::Path;

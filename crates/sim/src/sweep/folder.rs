@@ -1,6 +1,6 @@
 //! The layout of a sweep folder: the chunk files under `rows/`, one Parquet file per chunk.
 //! `manifest.json` and `summary.json` sit beside `rows/` (see [`super::manifest`],
-//! [`super::finish`]).
+//! [`super::finish()`]).
 
 use std::path::{Path, PathBuf};
 
