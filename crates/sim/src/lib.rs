@@ -30,7 +30,7 @@ pub mod sweep;
 pub mod time;
 pub mod workload;
 
-pub use error::SimError;
+pub use error::{SetupError, SimError};
 pub use limits::JointLimitPolicy;
 pub use plant::{Friction, Plant};
 pub use prepared::Prepared;

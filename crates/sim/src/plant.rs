@@ -16,7 +16,15 @@
 //! commanded torque is what the controller holds. The plant owns its [`Data`]; nothing here
 //! allocates after [`Plant::new`].
 
-use rbd_core::{Data, DynamicsError, Model};
+use rbd_core::{Data, DynamicsError, Model, UrdfErrorKind};
+
+/// Why the plant's friction could not be read from its URDF.
+#[derive(Debug, thiserror::Error)]
+pub enum PlantError {
+    /// The URDF text does not parse (the error names the element at fault).
+    #[error(transparent)]
+    Urdf(#[from] UrdfErrorKind),
+}
 
 /// Default Coulomb smoothing speed v_s, rad/s (or m/s).
 pub const DEFAULT_COULOMB_SMOOTHING: f64 = 0.01;
@@ -127,8 +135,8 @@ impl Plant {
 
 /// Friction from the URDF's `<dynamics damping friction>` of each joint of `model` (0 where a
 /// joint has none); `text` is the URDF the model was built from.
-pub fn urdf_friction(text: &str, model: &Model) -> Result<Friction, String> {
-    let robot = rbd_core::urdf::read_robot(text).map_err(|e| e.to_string())?;
+pub fn urdf_friction(text: &str, model: &Model) -> Result<Friction, PlantError> {
+    let robot = rbd_core::urdf::read_robot(text)?;
     let mut friction = Friction::none(model.nv());
     for (j, joint) in model.joints().iter().enumerate() {
         if let Some(dynamics) = robot

@@ -9,7 +9,7 @@ use rbd_control::{
 use rbd_core::{Data, Model, Pose, forward_kinematics, frame_placement};
 use rbd_jacobian::{FullRowRankMinors, MinorOrdering};
 
-use crate::error::SimError;
+use crate::error::{SetupError, SimError};
 use crate::plant::{Friction, urdf_friction};
 use crate::scenario::{FrictionSpec, Gain, Scenario, TrajectorySpec};
 
@@ -67,32 +67,35 @@ pub struct Prepared {
 impl Prepared {
     /// Loads the robot and checks the scenario against it.
     pub fn new(scenario: Scenario, scenario_file: &str) -> Result<Prepared, SimError> {
-        let setup = |message: String| SimError::Setup {
+        let setup = |source: SetupError| SimError::Setup {
             file: scenario_file.to_owned(),
-            message,
+            source,
         };
-        let steps = scenario.control_steps().map_err(setup)?;
-        let steps = usize::try_from(steps)
-            .map_err(|_| setup(format!("{steps} steps do not fit this machine")))?;
-        let substeps = usize::try_from(scenario.substeps())
-            .map_err(|_| setup("`control_period`: too many steps per period".into()))?;
+        let steps = scenario
+            .control_steps()
+            .map_err(|e| setup(SetupError::Key(e)))?;
+        let steps =
+            usize::try_from(steps).map_err(|_| setup(SetupError::TooManySteps { steps }))?;
+        let substeps =
+            usize::try_from(scenario.substeps()).map_err(|_| setup(SetupError::TooManySubsteps))?;
         let mut model = Model::from_urdf_file(&scenario.urdf)?;
         if let Some(g) = scenario.gravity {
             model.set_gravity(Vector3::from(g));
         }
         if let Some(armature) = &scenario.armature {
-            let values = armature.values(model.nv(), "armature").map_err(setup)?;
+            let values = armature
+                .values(model.nv(), "armature")
+                .map_err(|e| setup(SetupError::Key(e)))?;
             model
                 .set_armature(&values)
-                .map_err(|e| setup(format!("`armature`: {e}")))?;
+                .map_err(|e| setup(SetupError::Armature(e)))?;
         }
         // the controller and the limit checks index q by joint: a floating base (nq ≠ nv) is
         // integrated by Rk4::step_on, but not driven by a scenario's task controller
         if model.has_floating_base() {
             return Err(SimError::Setup {
                 file: scenario.urdf.display().to_string(),
-                message: "cannot simulate: the URDF's root joint is floating; scenarios drive                           fixed-base robots (integrate a floating base with rbd_sim::Rk4::step_on)"
-                    .to_owned(),
+                source: SetupError::FloatingBase,
             });
         }
         let (plant_model, friction) = plant_of(&scenario, &model, scenario_file)?;
@@ -101,22 +104,19 @@ impl Prepared {
             .check_forward_dynamics()
             .map_err(|e| SimError::Setup {
                 file: scenario.urdf.display().to_string(),
-                message: format!("cannot simulate: {e}"),
+                source: SetupError::Dynamics(e),
             })?;
         let n = model.nv();
         let m = scenario.task_dim();
         if m > n {
-            return Err(setup(format!(
-                "`task`: the task has {m} rows and the arm {n} DOF; a task can have at most \
-                 as many rows as the arm has joints"
-            )));
+            return Err(setup(SetupError::TaskTooLong { rows: m, dof: n }));
         }
         let q0 = scenario.q0.clone().unwrap_or_else(|| vec![0.0; n]);
         let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
         for (key, x) in [("`q0`", &q0), ("`v0`", &v0)] {
             model
                 .check_vector(key, x)
-                .map_err(|e| setup(e.to_string()))?;
+                .map_err(|e| setup(SetupError::State(e)))?;
         }
         let mut warnings: Vec<String> = model.warnings().iter().map(|w| w.to_string()).collect();
         for (j, (joint, q)) in model.joints().iter().zip(&q0).enumerate() {
@@ -132,9 +132,9 @@ impl Prepared {
         } else {
             let task = scenario
                 .build_task(&model)
-                .map_err(|e| setup(format!("`tip_frame`: {e}")))?;
+                .map_err(|e| setup(SetupError::TipFrame(e)))?;
             task.check_pose_error()
-                .map_err(|e| setup(format!("`task`: {e}")))?;
+                .map_err(|e| setup(SetupError::Task(e)))?;
             if let Some(spec) = &scenario.secondary {
                 SecondaryObjectives::new(&model, &task, spec, &q0).map_err(|source| {
                     SimError::Secondary {
@@ -152,15 +152,15 @@ impl Prepared {
                 .filter(|r| !r.is_angular())
                 .map(|r| start_pose.translation[r.index()])
                 .collect();
-            let (trajectory, warning) =
-                crate::scenario::from_spec(&scenario.trajectory, start).map_err(setup)?;
+            let (trajectory, warning) = crate::scenario::from_spec(&scenario.trajectory, start)
+                .map_err(|e| setup(SetupError::Key(e)))?;
             let trajectory = crate::scenario::with_orientation(
                 trajectory,
                 scenario.orientation.as_ref(),
                 &start_pose.rotation,
                 &scenario.task,
             )
-            .map_err(setup)?;
+            .map_err(|e| setup(SetupError::Key(e)))?;
             let trajectory: Box<dyn Trajectory> = trajectory;
             warnings.extend(warning);
             (start_pose, trajectory)
@@ -172,16 +172,13 @@ impl Prepared {
         for t in [0.0, 0.5 * end, end] {
             trajectory.sample(t, &mut x, &mut xd, &mut xdd);
             if x.iter().chain(&xd).chain(&xdd).any(|v| !v.is_finite()) {
-                return Err(setup(format!(
-                    "`trajectory`: the desired motion is not finite at t = {t} s (positions, \
-                     speeds or accelerations beyond f64)"
-                )));
+                return Err(setup(SetupError::NotFinite { t }));
             }
         }
         let minors_note = if scenario.is_joint_space() {
             Some(JOINT_SPACE_NOTE.to_owned())
         } else {
-            minor_workspace(m, n).err()
+            minor_workspace(m, n).err().map(|e| e.to_string())
         };
         let prepared = Prepared {
             scenario,
@@ -198,14 +195,16 @@ impl Prepared {
             minors_note,
         };
         if prepared.scenario.is_joint_space() {
-            prepared.joint_controller().map_err(setup)?;
+            prepared
+                .joint_controller()
+                .map_err(|e| setup(SetupError::JointGoals(e)))?;
         }
         Ok(prepared)
     }
 
     /// The joint controller of a joint-space scenario, with its gains (one number or one per
     /// joint); the error names `gains.kp` / `gains.kv`.
-    pub fn joint_controller(&self) -> Result<JointComputedTorque, String> {
+    pub fn joint_controller(&self) -> Result<JointComputedTorque, JointGoalError> {
         let n = self.model.nv();
         let per_joint = |g: &Gain| match g {
             Gain::Scalar(x) => vec![*x; n],
@@ -216,7 +215,6 @@ impl Prepared {
             per_joint(&self.scenario.kp),
             per_joint(&self.scenario.kv),
         )
-        .map_err(|e| e.to_string())
     }
 
     /// Names of the recorded minors as `1-2`, `2-3`, … (1-based joint columns); empty when
@@ -252,9 +250,9 @@ fn plant_of(
     model: &Model,
     scenario_file: &str,
 ) -> Result<(Model, Friction), SimError> {
-    let setup = |message: String| SimError::Setup {
+    let setup = |source: SetupError| SimError::Setup {
         file: scenario_file.to_owned(),
-        message,
+        source,
     };
     let (plant, path) = match &scenario.plant.urdf {
         None => (model.clone(), &scenario.urdf),
@@ -265,7 +263,7 @@ fn plant_of(
                 .check_forward_dynamics()
                 .map_err(|e| SimError::Setup {
                     file: path.display().to_string(),
-                    message: format!("cannot simulate: {e}"),
+                    source: SetupError::Dynamics(e),
                 })?;
             let names: Vec<&str> = model.joint_names().collect();
             let plant_names: Vec<&str> = plant.joint_names().collect();
@@ -275,20 +273,18 @@ fn plant_of(
                     .zip(&plant_names)
                     .position(|(a, b)| a != b)
                     .unwrap_or(names.len().min(plant_names.len()));
-                return Err(setup(format!(
-                    "`plant.urdf`: the plant's joints must be the controller's, in order; \
-                     joint {at} is '{}' in the plant and '{}' in the controller ({} and {} \
-                     joints)",
-                    plant_names.get(at).unwrap_or(&"none"),
-                    names.get(at).unwrap_or(&"none"),
-                    plant_names.len(),
-                    names.len()
-                )));
+                return Err(setup(SetupError::PlantJoints {
+                    at,
+                    plant_joint: plant_names.get(at).unwrap_or(&"none").to_string(),
+                    controller_joint: names.get(at).unwrap_or(&"none").to_string(),
+                    plant_joints: plant_names.len(),
+                    controller_joints: names.len(),
+                }));
             }
             // the rotor inertia is the motors', which the plant's URDF does not describe
             plant
                 .set_armature(model.armature())
-                .map_err(|e| setup(format!("`armature` on the plant: {e}")))?;
+                .map_err(|e| setup(SetupError::PlantArmature(e)))?;
             (plant, path)
         }
     };
@@ -296,21 +292,22 @@ fn plant_of(
     let from_urdf = || -> Result<Friction, SimError> {
         let text = std::fs::read_to_string(path).map_err(|e| SimError::Setup {
             file: path.display().to_string(),
-            message: format!("cannot read file: {e}"),
+            source: SetupError::Read(e),
         })?;
-        urdf_friction(&text, &plant).map_err(|message| SimError::Setup {
+        urdf_friction(&text, &plant).map_err(|e| SimError::Setup {
             file: path.display().to_string(),
-            message,
+            source: SetupError::PlantFriction(e),
         })
     };
-    let per_joint = |key: &str, gain: &Gain| -> Result<Vec<f64>, SimError> {
+    let per_joint = |key: &'static str, gain: &Gain| -> Result<Vec<f64>, SimError> {
         match gain {
             Gain::Scalar(x) => Ok(vec![*x; n]),
             Gain::PerRow(v) if v.len() == n => Ok(v.clone()),
-            Gain::PerRow(v) => Err(setup(format!(
-                "`plant.friction.{key}`: expected one value per joint ({n}), found {}",
-                v.len()
-            ))),
+            Gain::PerRow(v) => Err(setup(SetupError::FrictionLength {
+                key,
+                expected: n,
+                found: v.len(),
+            })),
         }
     };
     let friction = match &scenario.plant.friction {
@@ -342,19 +339,18 @@ fn joint_space_start(
     scenario: &Scenario,
     model: &Model,
     q0: &[f64],
-) -> Result<(Pose, Box<dyn Trajectory>), String> {
+) -> Result<(Pose, Box<dyn Trajectory>), SetupError> {
     let TrajectorySpec::Joint {
         goals, durations, ..
     } = &scenario.trajectory
     else {
         unreachable!("called on joint-space scenarios only");
     };
-    let tip = model.frame_index(&scenario.tip_frame).ok_or_else(|| {
-        format!(
-            "`tip_frame`: the URDF has no link or frame '{}' (the frame whose path is recorded)",
-            scenario.tip_frame
-        )
-    })?;
+    let tip = model
+        .frame_index(&scenario.tip_frame)
+        .ok_or_else(|| SetupError::NoTipFrame {
+            frame: scenario.tip_frame.clone(),
+        })?;
     let path = joint_path(model, q0, goals, durations, "trajectory.goals").map_err(|mut e| {
         // the key in backquotes, as every scenario error writes it
         match &mut e {
@@ -363,31 +359,45 @@ fn joint_space_start(
             | JointGoalError::OutsideLimits { what, .. } => *what = format!("`{what}`"),
             JointGoalError::FloatingBase { .. } => {}
         }
-        e.to_string()
+        SetupError::JointGoals(e)
     })?;
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, q0);
     Ok((frame_placement(model, &data, tip), Box::new(path)))
 }
 
+/// Why the minors and aspects of a run are not tracked (the text of [`Prepared::minors_note`]).
+#[derive(Debug, thiserror::Error)]
+enum MinorsUntracked {
+    /// More minors than [`MAX_RECORDED_MINORS`]; `count` is `None` beyond `usize`.
+    #[error(
+        "minors and aspects not tracked: a {m}-row task on {n} joints has C({n}, {m}) = {} \
+         minors, more than the {MAX_RECORDED_MINORS} recorded",
+        count.map_or_else(|| "too many".to_owned(), |c| c.to_string())
+    )]
+    TooMany {
+        /// Task rows.
+        m: usize,
+        /// Joints.
+        n: usize,
+        /// C(n, m), if it fits.
+        count: Option<usize>,
+    },
+    /// The minors' workspace refused the sizes.
+    #[error("minors and aspects not tracked: {0}")]
+    Minors(#[source] rbd_jacobian::JacobianError),
+}
+
 /// The minors of an m×n task Jacobian, or why they are not tracked.
-fn minor_workspace(m: usize, n: usize) -> Result<FullRowRankMinors, String> {
+fn minor_workspace(m: usize, n: usize) -> Result<FullRowRankMinors, MinorsUntracked> {
     let ordering = if n == m + 1 {
         MinorOrdering::Cyclic
     } else {
         MinorOrdering::Lexicographic
     };
-    let not_tracked = |why: String| format!("minors and aspects not tracked: {why}");
-    let count = rbd_jacobian::binomial(n, m).unwrap_or(usize::MAX);
-    if count > MAX_RECORDED_MINORS {
-        return Err(not_tracked(format!(
-            "a {m}-row task on {n} joints has C({n}, {m}) = {} minors, more than the {MAX_RECORDED_MINORS} recorded",
-            if count == usize::MAX {
-                "too many".to_owned()
-            } else {
-                count.to_string()
-            }
-        )));
+    let count = rbd_jacobian::binomial(n, m);
+    if count.is_none_or(|c| c > MAX_RECORDED_MINORS) {
+        return Err(MinorsUntracked::TooMany { m, n, count });
     }
-    FullRowRankMinors::new(m, n, ordering).map_err(|e| not_tracked(e.to_string()))
+    FullRowRankMinors::new(m, n, ordering).map_err(MinorsUntracked::Minors)
 }

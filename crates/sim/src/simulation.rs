@@ -24,7 +24,7 @@ use rbd_core::{Data, Model, forward_kinematics, frame_placement};
 use rbd_jacobian::{AspectTracker, FullRowRankMinors};
 use rbd_resolve::Strategy;
 
-use crate::error::SimError;
+use crate::error::{SetupError, SimError};
 use crate::limits::{JointLimitPolicy, LimitLog};
 use crate::noise::SensorNoise;
 use crate::plant::Plant;
@@ -120,9 +120,7 @@ impl<'p> Simulation<'p> {
         if scenario.is_joint_space() {
             return Err(SimError::Setup {
                 file: scenario.name.clone(),
-                message: "`trajectory`: joint-space goals are run by joint computed torque, \
-                          not a method (Simulation::joint_space)"
-                    .into(),
+                source: SetupError::JointSpaceMethod,
             });
         }
         let model = &prepared.model;
@@ -163,8 +161,7 @@ impl<'p> Simulation<'p> {
         if !scenario.is_joint_space() {
             return Err(SimError::Setup {
                 file: scenario.name.clone(),
-                message: "`trajectory`: not joint-space goals; run a task scenario with a method"
-                    .into(),
+                source: SetupError::NotJointSpace,
             });
         }
         let tip_frame = prepared
@@ -173,12 +170,14 @@ impl<'p> Simulation<'p> {
             .ok_or_else(|| {
                 setup(
                     &prepared,
-                    format!("`tip_frame`: no frame '{}'", scenario.tip_frame),
+                    SetupError::NoFrame {
+                        frame: scenario.tip_frame.clone(),
+                    },
                 )
             })?;
         let controller = prepared
             .joint_controller()
-            .map_err(|message| setup(&prepared, message))?;
+            .map_err(|e| setup(&prepared, SetupError::JointGoals(e)))?;
         Self::with_controller_in(
             prepared,
             Box::new(controller),
@@ -604,9 +603,9 @@ impl<'p> Simulation<'p> {
     }
 }
 
-fn setup(prepared: &Prepared, message: String) -> SimError {
+fn setup(prepared: &Prepared, source: SetupError) -> SimError {
     SimError::Setup {
         file: prepared.scenario.name.clone(),
-        message,
+        source,
     }
 }
