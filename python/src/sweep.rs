@@ -11,7 +11,7 @@ use rbd_sim::sweep::{Shard, Spec};
 use crate::errors::ScenarioError;
 
 fn spec_of(path: &PathBuf) -> PyResult<Spec> {
-    Spec::from_file(path).map_err(ScenarioError::new_err)
+    Spec::from_file(path).map_err(|e| ScenarioError::new_err(e.to_string()))
 }
 
 /// The chunks of `shard_index`/`shard_count` still missing in `out`, with the runs of each,
@@ -30,7 +30,8 @@ pub fn sweep_plan(
             "shard {shard_index}/{shard_count}: expected 0 ≤ index < count"
         )));
     }
-    rbd_sim::sweep::manifest::prepare(&s, &out).map_err(ScenarioError::new_err)?;
+    rbd_sim::sweep::manifest::prepare(&s, &out)
+        .map_err(|e| ScenarioError::new_err(e.to_string()))?;
     let shard = Shard {
         index: shard_index,
         count: shard_count,
@@ -56,9 +57,9 @@ pub fn sweep_chunks(
         chunks
             .iter()
             .map(|&k| rbd_sim::sweep::run_chunk(&s, &out, k))
-            .sum::<Result<u64, String>>()
+            .sum::<Result<u64, rbd_sim::sweep::SweepError>>()
     })
-    .map_err(ScenarioError::new_err)
+    .map_err(|e| ScenarioError::new_err(e.to_string()))
 }
 
 /// Runs the whole spec (or one shard) on this machine's rayon pool, GIL released.
@@ -73,7 +74,7 @@ pub fn sweep_local(
     let s = spec_of(&spec)?;
     py.detach(|| rbd_sim::sweep::sweep(&s, &out, Shard::ALL, threads, false))
         .map(|p| p.runs)
-        .map_err(ScenarioError::new_err)
+        .map_err(|e| ScenarioError::new_err(e.to_string()))
 }
 
 /// Reads every chunk in `out`, writes `summary.json` and the figures; returns the summary as
@@ -84,6 +85,6 @@ pub fn sweep_finish(py: Python<'_>, spec: PathBuf, out: PathBuf) -> PyResult<Str
     let s = spec_of(&spec)?;
     let summary = py
         .detach(|| rbd_sim::sweep::finish(&s, &out))
-        .map_err(ScenarioError::new_err)?;
+        .map_err(|e| ScenarioError::new_err(e.to_string()))?;
     serde_json::to_string(&summary).map_err(|e| ScenarioError::new_err(e.to_string()))
 }

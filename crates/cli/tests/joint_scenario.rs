@@ -313,7 +313,10 @@ fn a_sweep_refuses_a_joint_space_scenario() {
         "q0": {"around_deg": [0, 30, 0, -60, 0, 60, 0], "spread_deg": 5}
     });
     std::fs::write(&path, spec.to_string()).unwrap();
-    let e = rbd_sim::sweep::Spec::from_file(&path).err().unwrap();
+    let e = rbd_sim::sweep::Spec::from_file(&path)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(
         e.contains("`trajectory.type` \"joint\": a sweep compares methods"),
         "{e}"

@@ -291,7 +291,9 @@ fn a_folder_of_another_spec_is_refused() {
     })
     .unwrap();
     let other = Spec::from_file(&path).unwrap();
-    let e = sweep(&other, &out, Shard::ALL, Some(1), false).unwrap_err();
+    let e = sweep(&other, &out, Shard::ALL, Some(1), false)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("another spec"), "{e}");
 }
 

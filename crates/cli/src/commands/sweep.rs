@@ -26,19 +26,20 @@ pub struct SweepArgs {
 
 /// `rbd-sim sweep --spec FILE --out DIR`.
 pub fn sweep(args: &SweepArgs) -> Result<(), String> {
-    let spec = rbd_sim::sweep::Spec::from_file(&args.spec)?;
+    let spec = rbd_sim::sweep::Spec::from_file(&args.spec).map_err(|e| e.to_string())?;
     let shard = args.shard.unwrap_or(rbd_sim::sweep::Shard::ALL);
     let threads = args
         .threads
         .map(|n| usize::try_from(n).unwrap_or(usize::MAX));
-    let progress = rbd_sim::sweep::sweep(&spec, &args.out, shard, threads, true)?;
+    let progress =
+        rbd_sim::sweep::sweep(&spec, &args.out, shard, threads, true).map_err(|e| e.to_string())?;
     if progress.skipped > 0 {
         eprintln!(
             "skipped {} of {} chunks already written",
             progress.skipped, progress.chunks
         );
     }
-    let summary = rbd_sim::sweep::finish(&spec, &args.out)?;
+    let summary = rbd_sim::sweep::finish(&spec, &args.out).map_err(|e| e.to_string())?;
     if args.json {
         outln!(
             "{}",

@@ -4,16 +4,17 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::FigureError;
 use super::scale::{Axis, tick_label};
 use crate::recorder::Record;
 
-pub(super) type Result<T> = std::result::Result<T, String>;
+pub(super) type Result<T> = std::result::Result<T, FigureError>;
 pub(super) type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
 pub(super) type TimeChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<Axis, Axis>>;
 
-/// A drawing error as the figure's message.
-pub(super) fn err(e: impl std::fmt::Display) -> String {
-    format!("cannot draw figure: {e}")
+/// A drawing error as the figure's error.
+pub(super) fn err(e: DrawingAreaErrorKind<std::io::Error>) -> FigureError {
+    FigureError::Draw(e)
 }
 
 /// Stride through a record so a figure draws at most ~2000 points per line.

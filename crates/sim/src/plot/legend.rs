@@ -4,7 +4,7 @@
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-type Result<T> = std::result::Result<T, String>;
+type Result<T> = std::result::Result<T, super::FigureError>;
 
 /// Ten colours that stay apart on white (up to ten series get these, in this order).
 const BASE: [RGBColor; 10] = [
@@ -77,14 +77,14 @@ pub const COLUMN: u32 = 190;
 
 /// Draws `entries` from the top of `area` (the legend column), one per row, rows shrunk to
 /// fit the column's height.
-pub fn draw<DB: DrawingBackend>(
+pub fn draw<DB: DrawingBackend<ErrorType = std::io::Error>>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     entries: &[Entry],
 ) -> Result<()> {
     if entries.is_empty() {
         return Ok(());
     }
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("cannot draw figure: {e}");
+    let err = super::FigureError::Draw;
     let (w, h) = area.dim_in_pixel();
     let (top, left) = (30i32, 6i32);
     let row = ((h as i32 - top - 10) / entries.len() as i32).clamp(8, 18);

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
+use crate::sweep::error::SweepError;
 use crate::sweep::folder::rows_folder;
 use crate::sweep::spec::Spec;
 
@@ -45,38 +46,49 @@ fn git_commit(folder: &Path) -> Option<String> {
 }
 
 /// Writes `text` to `path` through a temporary file and a rename.
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::write(&tmp, text).map_err(|source| SweepError::Io {
+        file: tmp.clone(),
+        source,
+    })?;
+    std::fs::rename(&tmp, path).map_err(|source| SweepError::Io {
+        file: path.to_owned(),
+        source,
+    })
 }
 
 /// Makes `out` ready for the rows of `spec`: creates it and `rows/`, writes the manifest if
 /// there is none, refuses a folder that holds another spec's sweep.
-pub fn prepare(spec: &Spec, out: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(rows_folder(out))
-        .map_err(|e| format!("{}: cannot create folder: {e}", out.display()))?;
+pub fn prepare(spec: &Spec, out: &Path) -> Result<(), SweepError> {
+    std::fs::create_dir_all(rows_folder(out)).map_err(|source| SweepError::CreateFolder {
+        folder: out.to_owned(),
+        source,
+    })?;
     let path = out.join("manifest.json");
     let hash = format!("{:016x}", spec.hash);
     if path.exists() {
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let old: Value =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = std::fs::read_to_string(&path).map_err(|source| SweepError::Io {
+            file: path.clone(),
+            source,
+        })?;
+        let old: Value = serde_json::from_str(&text).map_err(|source| SweepError::FileJson {
+            file: path.clone(),
+            source,
+        })?;
         return match old.get("spec_hash").and_then(Value::as_str) {
             Some(h) if h == hash => Ok(()),
-            other => Err(format!(
-                "{}: this folder holds the sweep of another spec (hash {}, this spec's is {hash}); \
-                 give another --out, or delete the folder to start over",
-                out.display(),
-                other.unwrap_or("unknown")
-            )),
+            other => Err(SweepError::OtherSpec {
+                folder: out.to_owned(),
+                found: other.unwrap_or("unknown").to_owned(),
+                hash,
+            }),
         };
     }
-    let text = serde_json::to_string_pretty(&manifest(spec)).map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&manifest(spec)).map_err(SweepError::Serialize)?;
     write_atomic(&path, &(text + "\n"))
 }

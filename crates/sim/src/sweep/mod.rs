@@ -8,6 +8,7 @@
 //! one Parquet file per chunk ([`table`]) → [`finish`](finish()) reads every chunk file back,
 //! writes `summary.json` ([`summary`]) and draws the figures ([`plot`]).
 
+pub mod error;
 pub mod finish;
 pub mod folder;
 pub mod manifest;
@@ -19,6 +20,7 @@ pub mod spec;
 pub mod summary;
 pub mod table;
 
+pub use error::SweepError;
 pub use finish::finish;
 pub use run::{Progress, Row, Shard, run_chunk, sweep};
 pub use spec::Spec;

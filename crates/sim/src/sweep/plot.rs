@@ -12,16 +12,17 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use crate::plot::legend::{self, Entry, Key};
-use crate::plot::palette;
 use crate::plot::scale::{Axis, Scale, tick_label};
+use crate::plot::{FigureError, palette};
+use crate::sweep::error::SweepError;
 use crate::sweep::spec::{Q0Draw, Spec};
 use crate::sweep::summary::{SweepSummary, quantile, simulated};
 use crate::sweep::table::{Table, floats, strings};
 
-type Result<T> = std::result::Result<T, String>;
+type Result<T> = std::result::Result<T, FigureError>;
 
-fn err(e: impl std::fmt::Display) -> String {
-    format!("cannot draw figure: {e}")
+fn err(e: DrawingAreaErrorKind<std::io::Error>) -> FigureError {
+    FigureError::Draw(e)
 }
 
 /// Width of the CDF's legend column, px (method labels carry their parameters).
@@ -36,16 +37,24 @@ const STATUS: [(&str, RGBColor); 4] = [
 ];
 
 /// Writes every figure that applies into `out`.
-pub fn figures(spec: &Spec, table: &Table, summary: &SweepSummary, out: &Path) -> Result<()> {
+pub fn figures(
+    spec: &Spec,
+    table: &Table,
+    summary: &SweepSummary,
+    out: &Path,
+) -> std::result::Result<(), SweepError> {
+    let named = |path: &Path| {
+        let file = path.to_owned();
+        move |source| SweepError::Figure { file, source }
+    };
     let path = out.join("status.svg");
-    status_figure(summary, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+    status_figure(summary, &path).map_err(named(&path))?;
     let path = out.join("peak_torque_cdf.svg");
-    cdf_figure(spec, table, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+    cdf_figure(spec, table, &path).map_err(named(&path))?;
     if let Some(axes) = map_axes(spec) {
         for (file, by_torque) in [("map_status.svg", false), ("map_peak_torque.svg", true)] {
             let path = out.join(file);
-            map_figure(spec, table, &axes, by_torque, &path)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
+            map_figure(spec, table, &axes, by_torque, &path).map_err(named(&path))?;
         }
     }
     Ok(())

@@ -68,8 +68,43 @@ pub fn reach_bound(model: &Model, frame: usize, q: &[f64]) -> Option<(f64, Vecto
     }
 }
 
+/// A point of the desired path beyond the arm's reach (the row's `unreachable` reason).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ReachError {
+    /// The point is farther from the first joint than the sum of the link lengths.
+    #[error(
+        "the path point {} m (t = {t:.3} s) is {distance:.3} m from the first joint, beyond \
+         the arm's reach of {radius:.3} m (sum of link lengths)",
+        format_point(point)
+    )]
+    BeyondRadius {
+        /// The point, m, over the task's position rows.
+        point: Vec<f64>,
+        /// Its time on the path, s.
+        t: f64,
+        /// Its distance from the first joint, m.
+        distance: f64,
+        /// The arm's reach bound, m.
+        radius: f64,
+    },
+    /// Inverse kinematics along the path stays away from the point.
+    #[error(
+        "the path point {} m (t = {t:.3} s) is beyond the arm's reach: IK stays {residual:.3} \
+         m away",
+        format_point(point)
+    )]
+    Ik {
+        /// The point, m, over the task's position rows.
+        point: Vec<f64>,
+        /// Its time on the path, s.
+        t: f64,
+        /// The distance IK leaves, m.
+        residual: f64,
+    },
+}
+
 /// Checks a prepared scenario's desired path: `Err` names the first point beyond reach.
-pub fn check(prepared: &Prepared) -> Result<(), String> {
+pub fn check(prepared: &Prepared) -> Result<(), ReachError> {
     let model = &prepared.model;
     let scenario = &prepared.scenario;
     let Some(frame) = model.frame_index(&scenario.tip_frame) else {
@@ -99,12 +134,13 @@ pub fn check(prepared: &Prepared) -> Result<(), String> {
             .map(|(&r, xi)| (xi - centre[r]).powi(2))
             .sum::<f64>()
             .sqrt();
-        let at = format_point(&x);
         if distance > radius {
-            return Err(format!(
-                "the path point {at} m (t = {t:.3} s) is {distance:.3} m from the first joint, \
-                 beyond the arm's reach of {radius:.3} m (sum of link lengths)"
-            ));
+            return Err(ReachError::BeyondRadius {
+                point: x.clone(),
+                t,
+                distance,
+                radius,
+            });
         }
         loose |= distance > IK_FRACTION * radius;
         points.push((t, x.clone()));
@@ -127,10 +163,11 @@ pub fn check(prepared: &Prepared) -> Result<(), String> {
             &mut jacobian,
         );
         if residual > IK_TOLERANCE {
-            return Err(format!(
-                "the path point {} m (t = {t:.3} s) is beyond the arm's reach: IK stays {residual:.3} m away",
-                format_point(&target)
-            ));
+            return Err(ReachError::Ik {
+                point: target,
+                t,
+                residual,
+            });
         }
     }
     Ok(())

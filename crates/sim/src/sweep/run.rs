@@ -17,6 +17,7 @@ use serde_json::Value;
 use crate::prepared::Prepared;
 use crate::recorder::Summary;
 use crate::simulate::run_summary;
+use crate::sweep::error::SweepError;
 pub use crate::sweep::folder::{chunk_path, rows_folder};
 use crate::sweep::reach;
 use crate::sweep::spec::{Spec, Unit};
@@ -160,7 +161,7 @@ pub fn run_unit(spec: &Spec, u: u64) -> Vec<Row> {
     };
     let scenario = match &unit.scenario {
         Ok(s) => s.clone(),
-        Err(e) => return all(FAILED, e),
+        Err(e) => return all(FAILED, &e.to_string()),
     };
     let file = spec.scenario_file.display().to_string();
     let prepared = match Prepared::new(scenario, &file) {
@@ -168,7 +169,7 @@ pub fn run_unit(spec: &Spec, u: u64) -> Vec<Row> {
         Err(e) => return all(FAILED, &e.to_string()),
     };
     if let Err(why) = reach::check(&prepared) {
-        return all(UNREACHABLE, &why);
+        return all(UNREACHABLE, &why.to_string());
     }
     prepared
         .scenario
@@ -256,7 +257,7 @@ pub fn to_table(spec: &Spec, rows: &[Row]) -> Table {
 
 /// Runs chunk `k` and writes its rows atomically (a temporary file in the same folder, then a
 /// rename). Returns the number of runs.
-pub fn run_chunk(spec: &Spec, out: &Path, k: u64) -> Result<u64, String> {
+pub fn run_chunk(spec: &Spec, out: &Path, k: u64) -> Result<u64, SweepError> {
     run_chunk_with(spec, out, k, &|_| ())
 }
 
@@ -265,9 +266,12 @@ fn run_chunk_with(
     out: &Path,
     k: u64,
     on_unit: &(dyn Fn(u64) + Sync),
-) -> Result<u64, String> {
+) -> Result<u64, SweepError> {
     if k >= spec.chunks() {
-        return Err(format!("chunk {k}: the spec has {} chunks", spec.chunks()));
+        return Err(SweepError::Chunk {
+            chunk: k,
+            chunks: spec.chunks(),
+        });
     }
     let mut rows = Vec::new();
     for u in spec.chunk_units(k) {
@@ -277,8 +281,7 @@ fn run_chunk_with(
     let path = chunk_path(out, k);
     let tmp = rows_folder(out).join(format!(".chunk-{k:06}.parquet.{}.tmp", std::process::id()));
     to_table(spec, &rows).write_parquet(&tmp)?;
-    std::fs::rename(&tmp, &path)
-        .map_err(|e| format!("{}: cannot rename into place: {e}", path.display()))?;
+    std::fs::rename(&tmp, &path).map_err(|source| SweepError::Rename { file: path, source })?;
     Ok(rows.len() as u64)
 }
 
@@ -302,9 +305,11 @@ impl Shard {
 }
 
 impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Shard, String> {
-        let bad = || format!("--shard: expected I/K with 0 ≤ I < K (e.g. 0/4), found {s:?}");
+    type Err = SweepError;
+    fn from_str(s: &str) -> Result<Shard, SweepError> {
+        let bad = || SweepError::Shard {
+            found: s.to_owned(),
+        };
         let (i, k) = s.split_once('/').ok_or_else(bad)?;
         let (index, count) = (
             i.trim().parse::<u64>().map_err(|_| bad())?,
@@ -345,7 +350,7 @@ pub fn sweep(
     shard: Shard,
     threads: Option<usize>,
     progress: bool,
-) -> Result<Progress, String> {
+) -> Result<Progress, SweepError> {
     crate::sweep::manifest::prepare(spec, out)?;
     let chunks = (0..spec.chunks()).filter(|&k| shard.holds(k)).count() as u64;
     let todo = missing_chunks(spec, out, shard);
@@ -375,10 +380,8 @@ pub fn sweep(
     if let Some(n) = threads {
         builder = builder.num_threads(n);
     }
-    let pool = builder
-        .build()
-        .map_err(|e| format!("cannot start the thread pool: {e}"))?;
-    let results: Vec<Result<u64, String>> = pool.install(|| {
+    let pool = builder.build().map_err(SweepError::ThreadPool)?;
+    let results: Vec<Result<u64, SweepError>> = pool.install(|| {
         todo.par_iter()
             .map(|&k| run_chunk_with(spec, out, k, &on_unit))
             .collect()

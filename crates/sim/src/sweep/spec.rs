@@ -25,6 +25,7 @@ use serde::Deserialize;
 use serde_json::{Map, Value};
 
 use crate::scenario::{Scenario, TrajectorySpec};
+use crate::sweep::error::SweepError;
 use crate::sweep::rng::{SplitMix64, fnv1a};
 
 /// Default runs per chunk: the unit of atomic writes, of resumption and of a Ray task.
@@ -122,7 +123,7 @@ pub struct Spec {
 }
 
 /// One (grid point, sample): a scenario ready to parse and what was drawn for it.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Unit {
     /// Grid point index.
     pub grid_point: u64,
@@ -135,18 +136,32 @@ pub struct Unit {
     /// Path length, m (`None` when the path is the scenario's).
     pub path_length: Option<f64>,
     /// The scenario, or why it could not be made.
-    pub scenario: Result<Scenario, String>,
+    pub scenario: Result<Scenario, SweepError>,
 }
 
-fn number(v: &Value, key: &str) -> Result<f64, String> {
+/// A spec key that breaks a fixed rule.
+fn rule(key: &str, rule: &'static str) -> SweepError {
+    SweepError::Rule {
+        key: key.to_owned(),
+        rule,
+    }
+}
+
+fn number(v: &Value, key: &str) -> Result<f64, SweepError> {
     v.as_f64()
         .filter(|x| x.is_finite())
-        .ok_or_else(|| format!("`{key}`: expected a finite number, found {v}"))
+        .ok_or_else(|| SweepError::NotANumber {
+            key: key.to_owned(),
+            found: v.clone(),
+        })
 }
 
-fn numbers(v: &Value, key: &str) -> Result<Vec<f64>, String> {
+fn numbers(v: &Value, key: &str) -> Result<Vec<f64>, SweepError> {
     v.as_array()
-        .ok_or_else(|| format!("`{key}`: expected a list of numbers"))?
+        .ok_or_else(|| SweepError::Expected {
+            key: key.to_owned(),
+            expected: "a list of numbers",
+        })?
         .iter()
         .enumerate()
         .map(|(k, x)| number(x, &format!("{key}[{k}]")))
@@ -154,20 +169,25 @@ fn numbers(v: &Value, key: &str) -> Result<Vec<f64>, String> {
 }
 
 /// The keys of an object, refusing any not in `allowed`.
-fn object<'a>(v: &'a Value, key: &str, allowed: &[&str]) -> Result<&'a Map<String, Value>, String> {
-    let map = v
-        .as_object()
-        .ok_or_else(|| format!("`{key}`: expected an object"))?;
+fn object<'a>(
+    v: &'a Value,
+    key: &str,
+    allowed: &[&str],
+) -> Result<&'a Map<String, Value>, SweepError> {
+    let map = v.as_object().ok_or_else(|| SweepError::Expected {
+        key: key.to_owned(),
+        expected: "an object",
+    })?;
     if let Some(k) = map.keys().find(|k| !allowed.contains(&k.as_str())) {
-        return Err(format!(
-            "`{key}.{k}`: unknown key (expected {})",
-            allowed.join(", ")
-        ));
+        return Err(SweepError::UnknownKey {
+            key: format!("{key}.{k}"),
+            allowed: allowed.join(", "),
+        });
     }
     Ok(map)
 }
 
-fn parse_q0(v: &Value, nq: usize) -> Result<Q0Draw, String> {
+fn parse_q0(v: &Value, nq: usize) -> Result<Q0Draw, SweepError> {
     let map = object(
         v,
         "q0",
@@ -176,28 +196,33 @@ fn parse_q0(v: &Value, nq: usize) -> Result<Q0Draw, String> {
     match (map.get("around_deg"), map.get("within_limits")) {
         (Some(around), None) => {
             if map.contains_key("margin_deg") {
-                return Err("`q0.margin_deg`: goes with `within_limits`, not `around_deg`".into());
+                return Err(rule(
+                    "q0.margin_deg",
+                    "goes with `within_limits`, not `around_deg`",
+                ));
             }
             let around = numbers(around, "q0.around_deg")?;
             if around.len() != nq {
-                return Err(format!(
-                    "`q0.around_deg`: expected {nq} values (one per joint), found {}",
-                    around.len()
-                ));
+                return Err(SweepError::Count {
+                    key: "q0.around_deg".into(),
+                    expected: format!("{nq} values (one per joint)"),
+                    found: around.len(),
+                });
             }
             let spread = match map.get("spread_deg") {
-                None => return Err("`q0.spread_deg`: missing (the half-width of the box)".into()),
+                None => return Err(rule("q0.spread_deg", "missing (the half-width of the box)")),
                 Some(Value::Array(_)) => numbers(&map["spread_deg"], "q0.spread_deg")?,
                 Some(s) => vec![number(s, "q0.spread_deg")?; nq],
             };
             if spread.len() != nq {
-                return Err(format!(
-                    "`q0.spread_deg`: expected a number or {nq} values, found {}",
-                    spread.len()
-                ));
+                return Err(SweepError::Count {
+                    key: "q0.spread_deg".into(),
+                    expected: format!("a number or {nq} values"),
+                    found: spread.len(),
+                });
             }
             if spread.iter().any(|s| *s < 0.0) {
-                return Err("`q0.spread_deg`: must be ≥ 0".into());
+                return Err(rule("q0.spread_deg", "must be ≥ 0"));
             }
             Ok(Q0Draw::Around {
                 around: around.iter().map(|d| d.to_radians()).collect(),
@@ -206,52 +231,57 @@ fn parse_q0(v: &Value, nq: usize) -> Result<Q0Draw, String> {
         }
         (None, Some(w)) => {
             if w != &Value::Bool(true) {
-                return Err("`q0.within_limits`: expected true".into());
+                return Err(SweepError::Expected {
+                    key: "q0.within_limits".into(),
+                    expected: "true",
+                });
             }
             if map.contains_key("spread_deg") {
-                return Err("`q0.spread_deg`: goes with `around_deg`, not `within_limits`".into());
+                return Err(rule(
+                    "q0.spread_deg",
+                    "goes with `around_deg`, not `within_limits`",
+                ));
             }
             let margin = match map.get("margin_deg") {
                 None => 0.0,
                 Some(m) => number(m, "q0.margin_deg")?,
             };
             if margin < 0.0 {
-                return Err("`q0.margin_deg`: must be ≥ 0".into());
+                return Err(rule("q0.margin_deg", "must be ≥ 0"));
             }
             Ok(Q0Draw::WithinLimits {
                 margin: margin.to_radians(),
             })
         }
-        _ => Err("`q0`: give either `around_deg` (with `spread_deg`) or `within_limits`".into()),
+        _ => Err(SweepError::Q0Kind),
     }
 }
 
-fn parse_path(v: &Value) -> Result<PathDraw, String> {
+fn parse_path(v: &Value) -> Result<PathDraw, SweepError> {
     let map = object(v, "path", &["length"])?;
     let length = map
         .get("length")
-        .ok_or("`path.length`: missing ([shortest, longest] in m)")?;
+        .ok_or_else(|| rule("path.length", "missing ([shortest, longest] in m)"))?;
     let l = numbers(length, "path.length")?;
     match l[..] {
         [lo, hi] if 0.0 <= lo && lo <= hi => Ok(PathDraw::Line { lo, hi }),
-        _ => Err(format!(
-            "`path.length`: expected [shortest, longest] with 0 ≤ shortest ≤ longest, m, found {length}"
-        )),
+        _ => Err(SweepError::PathLength {
+            found: length.clone(),
+        }),
     }
 }
 
 /// Sets the dotted key `key` (`gains.kp`) of a JSON object to `value`; the objects on the way
 /// must exist, the last key may be new (the parser refuses it if the scenario has no such key).
-pub fn set_dotted(root: &mut Value, key: &str, value: Value) -> Result<(), String> {
+pub fn set_dotted(root: &mut Value, key: &str, value: Value) -> Result<(), SweepError> {
     let mut node = root;
     let parts: Vec<&str> = key.split('.').collect();
     for (k, part) in parts.iter().enumerate() {
-        let map = node.as_object_mut().ok_or_else(|| {
-            format!(
-                "`{}` is not an object in the scenario",
-                parts[..k].join(".")
-            )
-        })?;
+        let map = node
+            .as_object_mut()
+            .ok_or_else(|| SweepError::NotAnObject {
+                path: parts[..k].join("."),
+            })?;
         if k + 1 == parts.len() {
             map.insert((*part).to_owned(), value);
             return Ok(());
@@ -268,61 +298,66 @@ const RESERVED: [&str; 4] = ["urdf", "tip_frame", "methods", "name"];
 
 impl Spec {
     /// Reads and validates a spec file; errors are one line, naming the file and the key.
-    pub fn from_file(path: impl AsRef<Path>) -> Result<Spec, String> {
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Spec, SweepError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: cannot read file: {e}", path.display()))?;
+        let text = std::fs::read_to_string(path).map_err(|source| SweepError::Read {
+            file: path.to_owned(),
+            source,
+        })?;
         let folder = path.parent().unwrap_or(Path::new("."));
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        Self::from_json(&text, folder, &stem).map_err(|e| format!("{}: {e}", path.display()))
+        Self::from_json(&text, folder, &stem).map_err(|e| SweepError::InFile {
+            file: path.to_owned(),
+            source: Box::new(e),
+        })
     }
 
     /// Parses spec JSON; `folder` resolves the scenario path.
-    pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Spec, String> {
-        let json: Value =
-            serde_json::from_str(text).map_err(|e| format!("invalid sweep spec: {e}"))?;
-        let f: File =
-            serde_json::from_value(json.clone()).map_err(|e| format!("invalid sweep spec: {e}"))?;
+    pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Spec, SweepError> {
+        let json: Value = serde_json::from_str(text).map_err(SweepError::Json)?;
+        let f: File = serde_json::from_value(json.clone()).map_err(SweepError::Json)?;
         let name = f.name.unwrap_or_else(|| default_name.to_owned());
-        crate::scenario::check_name(&name).map_err(|e| format!("`name`: {e}"))?;
+        crate::scenario::check_name(&name).map_err(SweepError::Name)?;
         let scenario_file = {
             let p = PathBuf::from(&f.scenario);
             if p.is_absolute() { p } else { folder.join(p) }
         };
-        let scenario_text = std::fs::read_to_string(&scenario_file)
-            .map_err(|e| format!("`scenario`: cannot read {}: {e}", scenario_file.display()))?;
+        let scenario_text =
+            std::fs::read_to_string(&scenario_file).map_err(|source| SweepError::ScenarioRead {
+                file: scenario_file.clone(),
+                source,
+            })?;
+        let in_scenario = |e: SweepError| SweepError::InScenario {
+            file: scenario_file.clone(),
+            source: Box::new(e),
+        };
         let mut base: Value = serde_json::from_str(&scenario_text)
-            .map_err(|e| format!("`scenario` {}: {e}", scenario_file.display()))?;
+            .map_err(|e| in_scenario(SweepError::ScenarioJson(e)))?;
         let scenario_folder = scenario_file.parent().unwrap_or(Path::new(".")).to_owned();
         if let Some(methods) = &f.methods {
             set_dotted(&mut base, "methods", Value::Array(methods.clone()))?;
         }
         set_dotted(&mut base, "name", Value::String(name.clone()))?;
-        let in_scenario = |e: String| format!("`scenario` {}: {e}", scenario_file.display());
         let scenario =
             Scenario::from_json(&base.to_string(), &scenario_folder, &name).map_err(|e| match f
                 .methods
             {
-                Some(_) if e.contains("`methods") => e,
-                _ => in_scenario(e),
+                Some(_) if e.contains("`methods") => SweepError::Scenario(e),
+                _ => in_scenario(SweepError::Scenario(e)),
             })?;
         // a sweep compares redundancy-resolution methods: a joint-space scenario has none
         if scenario.is_joint_space() {
-            return Err(in_scenario(
-                "`trajectory.type` \"joint\": a sweep compares methods on a task; a \
-                 joint-space scenario has none (run it with `rbd-sim run` or `compare`)"
-                    .into(),
-            ));
+            return Err(in_scenario(SweepError::JointSpace));
         }
         let methods: Vec<String> = scenario.methods.iter().map(|m| m.to_string()).collect();
         if f.samples == 0 {
-            return Err("`samples`: must be at least 1".into());
+            return Err(rule("samples", "must be at least 1"));
         }
         let mut model =
-            Model::from_urdf_file(&scenario.urdf).map_err(|e| in_scenario(e.to_string()))?;
+            Model::from_urdf_file(&scenario.urdf).map_err(|e| in_scenario(SweepError::Urdf(e)))?;
         if let Some(g) = scenario.gravity {
             model.set_gravity(nalgebra::Vector3::from(g));
         }
@@ -335,10 +370,11 @@ impl Spec {
             for joint in model.joints() {
                 let l = joint.limits;
                 if l.lower.is_finite() && l.lower + margin > l.upper - margin {
-                    return Err(format!(
-                        "`q0.margin_deg`: joint '{}' has limits [{}, {}] rad, narrower than twice the margin",
-                        joint.name, l.lower, l.upper
-                    ));
+                    return Err(SweepError::NarrowLimits {
+                        joint: joint.name.clone(),
+                        lower: l.lower,
+                        upper: l.upper,
+                    });
                 }
             }
         }
@@ -350,24 +386,31 @@ impl Spec {
         for (key, values) in f.grid.iter().flatten() {
             let first = key.split('.').next().unwrap_or_default();
             if RESERVED.contains(&first) {
-                return Err(format!(
-                    "`grid.{key}`: a sweep runs one arm, task frame and method list; write one spec per arm, and list methods in `methods`"
+                return Err(rule(
+                    &format!("grid.{key}"),
+                    "a sweep runs one arm, task frame and method list; write one spec per arm, \
+                     and list methods in `methods`",
                 ));
             }
             if (first == "q0" || first == "q0_deg") && q0 != Q0Draw::Fixed {
-                return Err(format!(
-                    "`grid.{key}`: the spec's `q0` draws the start posture"
+                return Err(rule(
+                    &format!("grid.{key}"),
+                    "the spec's `q0` draws the start posture",
                 ));
             }
             if first == "trajectory" && path != PathDraw::Fixed && key != "trajectory.duration" {
-                return Err(format!(
-                    "`grid.{key}`: the spec's `path` draws the path (only `trajectory.duration` can be a grid key)"
+                return Err(rule(
+                    &format!("grid.{key}"),
+                    "the spec's `path` draws the path (only `trajectory.duration` can be a grid \
+                     key)",
                 ));
             }
-            let list = values
-                .as_array()
-                .filter(|l| !l.is_empty())
-                .ok_or_else(|| format!("`grid.{key}`: expected a non-empty list of values"))?;
+            let list = values.as_array().filter(|l| !l.is_empty()).ok_or_else(|| {
+                SweepError::Expected {
+                    key: format!("grid.{key}"),
+                    expected: "a non-empty list of values",
+                }
+            })?;
             grid_keys.push(key.clone());
             grid_values.push(list.clone());
         }
@@ -376,20 +419,17 @@ impl Spec {
             .checked_mul(grid_points)
             .and_then(|r| r.checked_mul(methods.len() as u64))
             .filter(|r| *r <= MAX_RUNS)
-            .ok_or_else(|| {
-                format!("`samples`: samples × grid points × methods is more than {MAX_RUNS} runs")
-            })?;
+            .ok_or(SweepError::TooManyRuns { max: MAX_RUNS })?;
         let chunk_runs = f.chunk_runs.unwrap_or(DEFAULT_CHUNK_RUNS);
         if chunk_runs == 0 {
-            return Err("`chunk_runs`: must be at least 1".into());
+            return Err(rule("chunk_runs", "must be at least 1"));
         }
         let canonical = serde_json::to_string(&json).expect("a Value serialises");
         let hash = fnv1a(&[canonical.as_bytes(), b"\0", scenario_text.as_bytes()]);
         if model.frame_index(&scenario.tip_frame).is_none() {
-            return Err(in_scenario(format!(
-                "`tip_frame`: no link named '{}'",
-                scenario.tip_frame
-            )));
+            return Err(in_scenario(SweepError::NoTipLink {
+                frame: scenario.tip_frame.clone(),
+            }));
         }
         let spec = Spec {
             name,
@@ -419,8 +459,12 @@ impl Spec {
         for g in 0..spec.grid_points() {
             let mut value = spec.base.clone();
             spec.apply_grid(&mut value, g)?;
-            Scenario::from_json(&value.to_string(), &scenario_folder, &spec.name)
-                .map_err(|e| format!("grid point {}: {e}", Value::Object(spec.grid_point(g))))?;
+            Scenario::from_json(&value.to_string(), &scenario_folder, &spec.name).map_err(|e| {
+                SweepError::GridPoint {
+                    point: Value::Object(spec.grid_point(g)),
+                    source: Box::new(SweepError::Scenario(e)),
+                }
+            })?;
         }
         Ok(spec)
     }
@@ -478,9 +522,12 @@ impl Spec {
         map
     }
 
-    fn apply_grid(&self, value: &mut Value, g: u64) -> Result<(), String> {
+    fn apply_grid(&self, value: &mut Value, g: u64) -> Result<(), SweepError> {
         for (key, v) in self.grid_point(g) {
-            set_dotted(value, &key, v).map_err(|e| format!("`grid.{key}`: {e}"))?;
+            set_dotted(value, &key, v).map_err(|e| SweepError::Grid {
+                key: key.clone(),
+                source: Box::new(e),
+            })?;
         }
         Ok(())
     }
@@ -510,7 +557,7 @@ impl Spec {
             q0: Vec::new(),
             path_end: None,
             path_length: None,
-            scenario: Err(String::new()),
+            scenario: Err(SweepError::Scenario(String::new())),
         };
         if let Err(e) = self.apply_grid(&mut value, grid_point) {
             unit.scenario = Err(e);
@@ -520,7 +567,7 @@ impl Spec {
         let plain = match Scenario::from_json(&value.to_string(), scenario_folder, &self.name) {
             Ok(s) => s,
             Err(e) => {
-                unit.scenario = Err(e);
+                unit.scenario = Err(SweepError::Scenario(e));
                 return unit;
             }
         };
@@ -587,7 +634,8 @@ impl Spec {
             unit.path_length = Some(length);
         }
         unit.q0 = q0;
-        unit.scenario = Scenario::from_json(&value.to_string(), scenario_folder, &self.name);
+        unit.scenario = Scenario::from_json(&value.to_string(), scenario_folder, &self.name)
+            .map_err(SweepError::Scenario);
         unit
     }
 }
@@ -609,6 +657,7 @@ mod tests {
         assert!(
             set_dotted(&mut s, "step.x", Value::from(1))
                 .unwrap_err()
+                .to_string()
                 .contains("step")
         );
     }

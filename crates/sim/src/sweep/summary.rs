@@ -10,6 +10,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use crate::sweep::error::SweepError;
+
 use crate::sweep::run::UNREACHABLE;
 use crate::sweep::spec::Spec;
 use crate::sweep::table::Table;
@@ -72,7 +74,7 @@ pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
 
 /// The rows of every chunk file in `out` that belongs to `spec` (chunk index below its count),
 /// in chunk order, and the number of files.
-pub fn read_rows(spec: &Spec, out: &Path) -> Result<(Table, u64), String> {
+pub fn read_rows(spec: &Spec, out: &Path) -> Result<(Table, u64), SweepError> {
     let mut table = Table::default();
     let mut files = 0;
     for k in 0..spec.chunks() {
@@ -80,7 +82,10 @@ pub fn read_rows(spec: &Spec, out: &Path) -> Result<(Table, u64), String> {
         if path.exists() {
             table
                 .append(Table::read_parquet(&path)?)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
+                .map_err(|e| SweepError::InFile {
+                    file: path.clone(),
+                    source: Box::new(e),
+                })?;
             files += 1;
         }
     }

@@ -7,6 +7,8 @@ use std::fs::File;
 use std::path::Path;
 use std::sync::Arc;
 
+use crate::sweep::error::SweepError;
+
 use parquet::basic::{LogicalType, Repetition, Type as PhysicalType};
 use parquet::column::writer::ColumnWriter;
 use parquet::data_type::ByteArray;
@@ -44,8 +46,18 @@ pub struct Table {
     pub columns: Vec<(String, Values)>,
 }
 
-fn parquet_error(path: &Path, e: impl std::fmt::Display) -> String {
-    format!("{}: {e}", path.display())
+fn parquet_error(path: &Path, source: parquet::errors::ParquetError) -> SweepError {
+    SweepError::Parquet {
+        file: path.to_owned(),
+        source,
+    }
+}
+
+fn io_error(path: &Path, source: std::io::Error) -> SweepError {
+    SweepError::Io {
+        file: path.to_owned(),
+        source,
+    }
 }
 
 /// Definition levels of an optional column (1 present, 0 null) and its present values.
@@ -66,28 +78,28 @@ impl Table {
     }
 
     /// Appends the rows of `other`, whose columns must be the same.
-    pub fn append(&mut self, other: Table) -> Result<(), String> {
+    pub fn append(&mut self, other: Table) -> Result<(), SweepError> {
         if self.columns.is_empty() {
             *self = other;
             return Ok(());
         }
         let names = |t: &Table| t.columns.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
         if names(self) != names(&other) {
-            return Err("chunks with different columns (written by different specs?)".into());
+            return Err(SweepError::Columns);
         }
         for ((_, a), (_, b)) in self.columns.iter_mut().zip(other.columns) {
             match (a, b) {
                 (Values::F64(a), Values::F64(b)) => a.extend(b),
                 (Values::I64(a), Values::I64(b)) => a.extend(b),
                 (Values::Str(a), Values::Str(b)) => a.extend(b),
-                _ => return Err("chunks with different column types".into()),
+                _ => return Err(SweepError::ColumnTypes),
             }
         }
         Ok(())
     }
 
     /// Writes the table to `path` as one Parquet row group.
-    pub fn write_parquet(&self, path: &Path) -> Result<(), String> {
+    pub fn write_parquet(&self, path: &Path) -> Result<(), SweepError> {
         let fail = |e: parquet::errors::ParquetError| parquet_error(path, e);
         let fields = self
             .columns
@@ -111,7 +123,7 @@ impl Table {
             .with_fields(fields)
             .build()
             .map_err(fail)?;
-        let file = File::create(path).map_err(|e| parquet_error(path, e))?;
+        let file = File::create(path).map_err(|e| io_error(path, e))?;
         let props = Arc::new(WriterProperties::builder().build());
         let mut writer = SerializedFileWriter::new(file, Arc::new(schema), props).map_err(fail)?;
         let mut group = writer.next_row_group().map_err(fail)?;
@@ -145,9 +157,9 @@ impl Table {
     }
 
     /// Reads a file written by [`Table::write_parquet`].
-    pub fn read_parquet(path: &Path) -> Result<Table, String> {
+    pub fn read_parquet(path: &Path) -> Result<Table, SweepError> {
         let fail = |e: parquet::errors::ParquetError| parquet_error(path, e);
-        let file = File::open(path).map_err(|e| parquet_error(path, e))?;
+        let file = File::open(path).map_err(|e| io_error(path, e))?;
         let reader = SerializedFileReader::new(file).map_err(fail)?;
         let schema = reader.metadata().file_metadata().schema_descr_ptr();
         let mut columns: Vec<(String, Values)> = schema
@@ -158,10 +170,10 @@ impl Table {
                     PhysicalType::DOUBLE => Ok(Values::F64(Vec::new())),
                     PhysicalType::INT64 => Ok(Values::I64(Vec::new())),
                     PhysicalType::BYTE_ARRAY => Ok(Values::Str(Vec::new())),
-                    other => Err(parquet_error(
-                        path,
-                        format!("unexpected column type {other}"),
-                    )),
+                    other => Err(SweepError::ColumnType {
+                        file: path.to_owned(),
+                        found: other.to_string(),
+                    }),
                 };
                 values.map(|v| (c.name().to_owned(), v))
             })
@@ -177,7 +189,10 @@ impl Table {
                     (Values::I64(v), Field::Null) => v.push(None),
                     (Values::Str(v), Field::Null) => v.push(None),
                     (_, other) => {
-                        return Err(parquet_error(path, format!("unexpected value {other}")));
+                        return Err(SweepError::Value {
+                            file: path.to_owned(),
+                            found: other.to_string(),
+                        });
                     }
                 }
             }
