@@ -60,8 +60,8 @@ impl Controller {
         let mut data = rbd_core::Data::new(engine);
         rbd_core::forward_kinematics(engine, &mut data, &q0);
         let start_pose = rbd_core::frame_placement(engine, &data, task.frame());
-        let trajectory =
-            scenario::trajectory(&scenario, &start_pose).map_err(PyValueError::new_err)?;
+        let trajectory = scenario::trajectory(&scenario, &start_pose)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let m = task.dim();
         let kp = (0..m).map(|k| scenario.kp.row(k)).collect();
         let kv = (0..m).map(|k| scenario.kv.row(k)).collect();

@@ -125,7 +125,7 @@ pub(crate) type SharedTrajectory = rbd_sim::trajectory::SharedTrajectory;
 pub(crate) fn trajectory(
     scenario: &Scenario,
     start_pose: &rbd_core::Pose,
-) -> Result<SharedTrajectory, String> {
+) -> Result<SharedTrajectory, rbd_sim::scenario::KeyError> {
     let start = scenario
         .task
         .iter()

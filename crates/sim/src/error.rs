@@ -47,9 +47,9 @@ pub enum SimError {
 #[derive(Debug, thiserror::Error)]
 pub enum SetupError {
     /// A value the scenario's own checks refused (step count, per-DOF values, trajectory,
-    /// orientation), with the scenario module's message naming the key.
-    #[error("{0}")]
-    Key(String),
+    /// orientation), naming the key.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::KeyError),
     /// The run has more control steps than this machine's `usize` holds.
     #[error("{steps} steps do not fit this machine")]
     TooManySteps {

@@ -73,7 +73,7 @@ impl Prepared {
         };
         let steps = scenario
             .control_steps()
-            .map_err(|e| setup(SetupError::Key(e)))?;
+            .map_err(|e| setup(SetupError::Scenario(e)))?;
         let steps =
             usize::try_from(steps).map_err(|_| setup(SetupError::TooManySteps { steps }))?;
         let substeps =
@@ -85,7 +85,7 @@ impl Prepared {
         if let Some(armature) = &scenario.armature {
             let values = armature
                 .values(model.nv(), "armature")
-                .map_err(|e| setup(SetupError::Key(e)))?;
+                .map_err(|e| setup(SetupError::Scenario(e)))?;
             model
                 .set_armature(&values)
                 .map_err(|e| setup(SetupError::Armature(e)))?;
@@ -153,14 +153,14 @@ impl Prepared {
                 .map(|r| start_pose.translation[r.index()])
                 .collect();
             let (trajectory, warning) = crate::scenario::from_spec(&scenario.trajectory, start)
-                .map_err(|e| setup(SetupError::Key(e)))?;
+                .map_err(|e| setup(SetupError::Scenario(e)))?;
             let trajectory = crate::scenario::with_orientation(
                 trajectory,
                 scenario.orientation.as_ref(),
                 &start_pose.rotation,
                 &scenario.task,
             )
-            .map_err(|e| setup(SetupError::Key(e)))?;
+            .map_err(|e| setup(SetupError::Scenario(e)))?;
             let trajectory: Box<dyn Trajectory> = trajectory;
             warnings.extend(warning);
             (start_pose, trajectory)

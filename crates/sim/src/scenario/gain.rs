@@ -36,14 +36,15 @@ pub enum PerDof {
 impl PerDof {
     /// The values for a model of `nv` DOF; an error naming `key` when a list has another
     /// length.
-    pub fn values(&self, nv: usize, key: &str) -> Result<Vec<f64>, String> {
+    pub fn values(&self, nv: usize, key: &str) -> Result<Vec<f64>, super::KeyError> {
         match self {
             PerDof::Scalar(x) => Ok(vec![*x; nv]),
             PerDof::PerDof(v) if v.len() == nv => Ok(v.clone()),
-            PerDof::PerDof(v) => Err(format!(
-                "`{key}`: expected one value per DOF ({nv}), found {}",
-                v.len()
-            )),
+            PerDof::PerDof(v) => Err(super::KeyError::PerDofLength {
+                key: key.to_owned(),
+                expected: nv,
+                found: v.len(),
+            }),
         }
     }
 }

@@ -55,6 +55,7 @@
 //! which checks the file's values across keys, how its time divides into steps and control
 //! periods, and its task rows.
 
+mod error;
 mod file;
 mod gain;
 mod method;
@@ -65,6 +66,7 @@ mod secondary;
 mod task;
 mod trajectory;
 
+pub use error::{KeyError, NameError};
 pub use gain::{Gain, PerDof};
 pub use method::{check_distinct, parse_method};
 pub use motion::{from_spec, with_orientation};
@@ -169,7 +171,7 @@ pub const MAX_NAME_LENGTH: usize = 64;
 /// Checks that a scenario name can be the output folder `out/<name>/`: one path component of
 /// 1 to [`MAX_NAME_LENGTH`] ASCII letters, digits, `-`, `_` or `.`, starting with a letter or
 /// a digit (so not `.`, `..`, a hidden name, an absolute path or a path with separators).
-pub fn check_name(name: &str) -> Result<(), String> {
+pub fn check_name(name: &str) -> Result<(), NameError> {
     let safe = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
     let starts_well = name
         .chars()
@@ -178,10 +180,9 @@ pub fn check_name(name: &str) -> Result<(), String> {
     if starts_well && name.len() <= MAX_NAME_LENGTH && name.chars().all(safe) {
         Ok(())
     } else {
-        Err(format!(
-            "{name:?} is not a safe folder name: use 1 to {MAX_NAME_LENGTH} letters, digits, \
-             `-`, `_` or `.`, starting with a letter or a digit"
-        ))
+        Err(NameError {
+            name: name.to_owned(),
+        })
     }
 }
 
@@ -478,32 +479,33 @@ impl Scenario {
             plant,
             secondary: f.secondary.as_ref().map(parse_secondary).transpose()?,
         };
-        scenario.step_count()?;
-        scenario.control_steps()?;
+        scenario.step_count().map_err(|e| e.to_string())?;
+        scenario.control_steps().map_err(|e| e.to_string())?;
         Ok(scenario)
     }
 
     /// The number of RK4 steps, `duration / step`. Refused when the step does not divide the
     /// duration (the run would end early without saying so) or when there are more than
     /// `max_steps`.
-    pub fn step_count(&self) -> Result<u64, String> {
+    pub fn step_count(&self) -> Result<u64, KeyError> {
         let (step, duration) = (self.step, self.duration);
         let ratio = duration / step;
         if ratio > self.max_steps as f64 + 0.5 {
-            return Err(format!(
-                "`duration` {duration} s at `step` {step} s is {ratio:.4e} steps, more than the \
-                 limit of {} steps; raise it with `max_steps` in the scenario or --max-steps N \
-                 (the run needs memory and time in proportion), or take a longer `step`",
-                self.max_steps
-            ));
+            return Err(KeyError::TooManySteps {
+                duration,
+                step,
+                ratio,
+                limit: self.max_steps,
+            });
         }
         let steps = ratio.round();
         if (ratio - steps).abs() > 1e-6 {
-            return Err(format!(
-                "`step` ({step} s) does not divide `duration` ({duration} s) into whole steps \
-                 ({ratio:.4} steps): the run would end early at {} s; choose a step that divides it",
-                crate::time::tidy_time(ratio.floor() * step)
-            ));
+            return Err(KeyError::StepNotWhole {
+                step,
+                duration,
+                ratio,
+                ends_at: crate::time::tidy_time(ratio.floor() * step),
+            });
         }
         Ok(steps as u64)
     }
@@ -525,15 +527,14 @@ impl Scenario {
 
     /// Controller evaluations of a run, `duration / control_period`; refused when the control
     /// period does not divide the duration.
-    pub fn control_steps(&self) -> Result<u64, String> {
+    pub fn control_steps(&self) -> Result<u64, KeyError> {
         let steps = self.step_count()?;
         let k = self.substeps();
         if !steps.is_multiple_of(k) {
-            return Err(format!(
-                "`control_period` ({} s) does not divide `duration` ({} s) into whole periods",
-                self.control_period(),
-                self.duration
-            ));
+            return Err(KeyError::PeriodNotWhole {
+                period: self.control_period(),
+                duration: self.duration,
+            });
         }
         Ok(steps / k)
     }

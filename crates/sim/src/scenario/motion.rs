@@ -8,6 +8,7 @@ use rbd_control::trajectory::{
 };
 use rbd_jacobian::TaskRow;
 
+use super::KeyError;
 use super::orientation::OrientationSpec;
 use super::trajectory::TrajectorySpec;
 
@@ -17,7 +18,7 @@ use super::trajectory::TrajectorySpec;
 pub fn from_spec(
     spec: &TrajectorySpec,
     start: Vec<f64>,
-) -> Result<(SharedTrajectory, Option<String>), String> {
+) -> Result<(SharedTrajectory, Option<String>), KeyError> {
     let trajectory: SharedTrajectory = match spec {
         TrajectorySpec::BangBangLine {
             acceleration: Some(a),
@@ -30,7 +31,9 @@ pub fn from_spec(
             ..
         } => Box::new(BangBangLine::from_end(start, e, *duration)),
         TrajectorySpec::BangBangLine { .. } => {
-            return Err("`trajectory`: needs `acceleration` or `end`".into());
+            return Err(KeyError::Trajectory {
+                rule: "needs `acceleration` or `end`",
+            });
         }
         TrajectorySpec::QuinticLine { end, duration } => {
             Box::new(QuinticLine::new(start, end.clone(), *duration))
@@ -43,22 +46,22 @@ pub fn from_spec(
             angle,
             normal,
             duration,
-        } => Box::new(
-            Arc::new(&start, center, *normal, *angle, *duration)
-                .ok_or("`trajectory`: the arc needs 2 or 3 position rows and a non-zero axis")?,
-        ),
+        } => Box::new(Arc::new(&start, center, *normal, *angle, *duration).ok_or(
+            KeyError::Trajectory {
+                rule: "the arc needs 2 or 3 position rows and a non-zero axis",
+            },
+        )?),
         // a joint path starts at q₀, not at the tip: crate::joint_path builds it
         TrajectorySpec::Joint { .. } => {
-            return Err(
-                "`trajectory`: joint-space goals are a joint path (rbd_sim::joint_path), not a \
-                 task-space trajectory"
-                    .into(),
-            );
+            return Err(KeyError::Trajectory {
+                rule: "joint-space goals are a joint path (rbd_sim::joint_path), not a \
+                       task-space trajectory",
+            });
         }
         TrajectorySpec::Csv { samples, file } => {
             let samples = samples
                 .clone()
-                .ok_or_else(|| format!("`trajectory.file` {file}: not read"))?;
+                .ok_or_else(|| KeyError::SamplesNotRead { file: file.clone() })?;
             let gap = samples
                 .start()
                 .iter()
@@ -86,21 +89,17 @@ pub fn with_orientation(
     spec: Option<&OrientationSpec>,
     start: &Matrix3<f64>,
     rows: &[TaskRow],
-) -> Result<SharedTrajectory, String> {
+) -> Result<SharedTrajectory, KeyError> {
     let Some(spec) = spec else {
         return Ok(trajectory);
     };
+    let previous = |k: usize| k.checked_sub(1).map(|p| spec.keys[p].clone());
     let path = OrientationPath::new(*start, &spec.goals, &spec.durations).map_err(|turn| {
-        format!(
-            "`orientation`: {} turns by {:.1}° from the {}, which is half a turn or \
-                 more and has no unique shortest rotation; add a waypoint between them",
-            spec.goal_key(turn.segment),
-            turn.angle.to_degrees(),
-            match turn.segment {
-                0 => "orientation of the tip at q0".to_owned(),
-                k => format!("previous goal {}", spec.goal_key(k - 1)),
-            }
-        )
+        KeyError::HalfTurn {
+            goal: spec.keys[turn.segment].clone(),
+            degrees: turn.angle.to_degrees(),
+            previous: previous(turn.segment),
+        }
     })?;
     let angular: Vec<usize> = rows
         .iter()
@@ -115,20 +114,13 @@ pub fn with_orientation(
                 .map(|i| phi[i].abs())
                 .fold(0.0, f64::max);
             if off_axis > 1e-6 {
-                return Err(format!(
-                    "`orientation`: {} is not a turn about the world {} axis from the {}, \
-                     the one orientation row of the task (`r{}`); the turn {:?} rad has \
-                     {off_axis:.3e} rad about other axes",
-                    spec.goal_key(k),
-                    ["x", "y", "z"][axis],
-                    if k == 0 {
-                        "orientation of the tip at q0".to_owned()
-                    } else {
-                        format!("previous goal {}", spec.goal_key(k - 1))
-                    },
-                    ["x", "y", "z"][axis],
-                    [phi.x, phi.y, phi.z],
-                ));
+                return Err(KeyError::OffAxis {
+                    goal: spec.keys[k].clone(),
+                    axis: ["x", "y", "z"][axis],
+                    previous: previous(k),
+                    turn: [phi.x, phi.y, phi.z],
+                    off_axis,
+                });
             }
         }
     }
@@ -183,6 +175,8 @@ mod tests {
         let e = with_orientation(line, Some(&tilt), &Matrix3::identity(), &rows)
             .err()
             .unwrap();
+        assert!(matches!(&e, KeyError::OffAxis { axis: "z", .. }), "{e}");
+        let e = e.to_string();
         assert!(
             e.contains("`orientation.goal_rpy_deg`") && e.contains("world z axis"),
             "{e}"

@@ -134,7 +134,7 @@ pub enum SweepError {
     Json(serde_json::Error),
     /// `name` is not a safe folder name.
     #[error("`name`: {0}")]
-    Name(String),
+    Name(#[source] crate::scenario::NameError),
     /// The scenario file could not be read.
     #[error("`scenario`: cannot read {}: {source}", file.display())]
     ScenarioRead {

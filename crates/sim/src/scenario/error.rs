@@ -1,0 +1,126 @@
+//! What a parsed scenario refuses when its run is counted or its motion built: each variant
+//! names the scenario key at fault in backquotes, as every scenario error does.
+
+/// A scenario name that cannot be an output folder ([`super::check_name`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "{name:?} is not a safe folder name: use 1 to {max} letters, digits, `-`, `_` or `.`, \
+     starting with a letter or a digit",
+    max = super::MAX_NAME_LENGTH
+)]
+pub struct NameError {
+    /// The name refused.
+    pub name: String,
+}
+
+/// A scenario value refused once the scenario is parsed: its step count, a per-DOF list, its
+/// motion or its orientation path.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum KeyError {
+    /// `duration / step` is more than `max_steps`.
+    #[error(
+        "`duration` {duration} s at `step` {step} s is {ratio:.4e} steps, more than the limit \
+         of {limit} steps; raise it with `max_steps` in the scenario or --max-steps N (the run \
+         needs memory and time in proportion), or take a longer `step`"
+    )]
+    TooManySteps {
+        /// Simulated time, s.
+        duration: f64,
+        /// RK4 step, s.
+        step: f64,
+        /// `duration / step`.
+        ratio: f64,
+        /// `max_steps`.
+        limit: u64,
+    },
+    /// `step` does not divide `duration`.
+    #[error(
+        "`step` ({step} s) does not divide `duration` ({duration} s) into whole steps \
+         ({ratio:.4} steps): the run would end early at {ends_at} s; choose a step that \
+         divides it"
+    )]
+    StepNotWhole {
+        /// RK4 step, s.
+        step: f64,
+        /// Simulated time, s.
+        duration: f64,
+        /// `duration / step`.
+        ratio: f64,
+        /// When the run would end, s.
+        ends_at: f64,
+    },
+    /// `control_period` does not divide `duration`.
+    #[error(
+        "`control_period` ({period} s) does not divide `duration` ({duration} s) into whole \
+         periods"
+    )]
+    PeriodNotWhole {
+        /// Control period, s.
+        period: f64,
+        /// Simulated time, s.
+        duration: f64,
+    },
+    /// A per-DOF list (`armature`) has not one value per DOF.
+    #[error("`{key}`: expected one value per DOF ({expected}), found {found}")]
+    PerDofLength {
+        /// The key.
+        key: String,
+        /// DOF of the model.
+        expected: usize,
+        /// Values given.
+        found: usize,
+    },
+    /// A `trajectory` that cannot be built as a task-space trajectory; `rule` says why.
+    #[error("`trajectory`: {rule}")]
+    Trajectory {
+        /// Why (fixed text).
+        rule: &'static str,
+    },
+    /// A `csv` trajectory whose samples were not read (a spec not made by the parser).
+    #[error("`trajectory.file` {file}: not read")]
+    SamplesNotRead {
+        /// The `trajectory.file` value.
+        file: String,
+    },
+    /// An orientation segment of half a turn or more.
+    #[error(
+        "`orientation`: `{goal}` turns by {degrees:.1}° from the {}, which is half a turn or \
+         more and has no unique shortest rotation; add a waypoint between them",
+        from_goal(previous.as_deref())
+    )]
+    HalfTurn {
+        /// The key of the goal.
+        goal: String,
+        /// The turn, degrees.
+        degrees: f64,
+        /// The key of the previous goal (`None`: the tip's orientation at q0).
+        previous: Option<String>,
+    },
+    /// A goal off the world axis of the task's one orientation row.
+    #[error(
+        "`orientation`: `{goal}` is not a turn about the world {axis} axis from the {}, the \
+         one orientation row of the task (`r{axis}`); the turn {turn:?} rad has \
+         {off_axis:.3e} rad about other axes",
+        from_goal(previous.as_deref())
+    )]
+    OffAxis {
+        /// The key of the goal.
+        goal: String,
+        /// The row's axis, `x`, `y` or `z`.
+        axis: &'static str,
+        /// The key of the previous goal (`None`: the tip's orientation at q0).
+        previous: Option<String>,
+        /// The turn, rad (rotation vector).
+        turn: [f64; 3],
+        /// Its largest component about other axes, rad.
+        off_axis: f64,
+    },
+}
+
+/// Where an orientation segment starts, as the messages say it.
+fn from_goal(previous: Option<&str>) -> String {
+    match previous {
+        None => "orientation of the tip at q0".to_owned(),
+        Some(key) => format!("previous goal `{key}`"),
+    }
+}
