@@ -49,7 +49,7 @@ pub fn paper(args: &PaperArgs) -> Result<(), String> {
     scenario.urdf = urdf.clone();
     scenario.tip_frame = args.frame.clone();
     if !args.methods.is_empty() {
-        check_distinct(&args.methods, "--methods")?;
+        check_distinct(&args.methods, "--methods").map_err(|e| e.to_string())?;
         scenario.methods = args.methods.clone();
     }
     args.output.apply(&mut scenario);

@@ -145,7 +145,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
                 args.scenario.display()
             ));
         }
-        check_distinct(&args.methods, "--methods")?;
+        check_distinct(&args.methods, "--methods").map_err(|e| e.to_string())?;
         scenario.methods = args.methods.clone();
     }
     args.output.apply(&mut scenario);
@@ -193,7 +193,7 @@ pub fn write_comparison(
     folder: &Path,
     csv: bool,
 ) -> Result<Vec<Summary>, String> {
-    check_distinct(&prepared.scenario.methods, "methods")?;
+    check_distinct(&prepared.scenario.methods, "methods").map_err(|e| e.to_string())?;
     let runs: Vec<Option<Strategy>> = if prepared.scenario.is_joint_space() {
         vec![None]
     } else {

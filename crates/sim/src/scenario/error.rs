@@ -117,6 +117,72 @@ pub enum KeyError {
     },
 }
 
+/// A `task` value the parser refuses ([`super::parse_task`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TaskError {
+    /// A row name that is not `x`, `y`, `z`, `rx`, `ry` or `rz`.
+    #[error("`task`: unknown row `{name}` (expected x, y, z, rx, ry, rz)")]
+    UnknownRow {
+        /// The name given.
+        name: String,
+    },
+    /// A task name that is not `planar`, `position` or `pose`.
+    #[error("`task`: unknown task `{name}` (expected planar, position, pose or a list of rows)")]
+    UnknownTask {
+        /// The name given.
+        name: String,
+    },
+    /// A row given twice.
+    #[error("`task`: row `{row}` given twice")]
+    RowTwice {
+        /// The row's name.
+        row: &'static str,
+    },
+    /// A task breaking one of the rules (`rows must be strings`, `no rows`, …; fixed text).
+    #[error("`task`: {rule}")]
+    Rule {
+        /// The rule it breaks.
+        rule: &'static str,
+    },
+}
+
+/// A `methods` entry the parser refuses ([`super::parse_method`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MethodError {
+    /// The name or a parameter is not one of the method's (the resolver's message).
+    #[error(transparent)]
+    Strategy(#[from] rbd_resolve::ParameterError),
+    /// An object without a `name` string.
+    #[error("expected a `name` string")]
+    NoName,
+    /// A parameter that is neither a number nor a string.
+    #[error("parameter `{key}`: expected a number or a string")]
+    Parameter {
+        /// The parameter's key.
+        key: String,
+    },
+    /// Neither a string nor an object.
+    #[error("expected a method name or an object with a `name`")]
+    Kind,
+}
+
+/// The same method with the same parameters listed twice ([`super::check_distinct`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "`{list}`: {method} is given twice (entries {first} and {second}); each method and \
+     parameter set runs once"
+)]
+pub struct DuplicateMethod {
+    /// The list (`methods`, `--methods`).
+    pub list: String,
+    /// The method.
+    pub method: rbd_resolve::Strategy,
+    /// Its first entry, 0-based.
+    pub first: usize,
+    /// The entry that repeats it.
+    pub second: usize,
+}
+
 /// Where an orientation segment starts, as the messages say it.
 fn from_goal(previous: Option<&str>) -> String {
     match previous {

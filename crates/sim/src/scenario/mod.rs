@@ -66,7 +66,7 @@ mod secondary;
 mod task;
 mod trajectory;
 
-pub use error::{KeyError, NameError};
+pub use error::{DuplicateMethod, KeyError, MethodError, NameError, TaskError};
 pub use gain::{Gain, PerDof};
 pub use method::{check_distinct, parse_method};
 pub use motion::{from_spec, with_orientation};
@@ -230,7 +230,7 @@ impl Scenario {
             }
         };
         let task = match &f.task {
-            Some(task) => parse_task(task)?,
+            Some(task) => parse_task(task).map_err(|e| e.to_string())?,
             None if joint_space => Vec::new(),
             None => {
                 return Err(
@@ -371,7 +371,7 @@ impl Scenario {
                 .map(|(k, v)| parse_method(v).map_err(|e| format!("`methods[{k}]`: {e}")))
                 .collect::<Result<_, _>>()?,
         };
-        check_distinct(&methods, "methods")?;
+        check_distinct(&methods, "methods").map_err(|e| e.to_string())?;
         if let Some(g) = f.gravity
             && g.iter().any(|x| !x.is_finite())
         {

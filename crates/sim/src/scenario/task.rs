@@ -4,6 +4,8 @@
 use rbd_jacobian::TaskRow;
 use serde_json::Value;
 
+use super::TaskError;
+
 /// A pointing objective (`pointing`): the tool axis kept along a world direction, two task
 /// rows after the position rows ([`rbd_jacobian::Pointing`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -23,9 +25,9 @@ pub fn row_name(row: TaskRow) -> &'static str {
 }
 
 /// Task rows from `"planar"`, `"position"`, `"pose"` or a list of `x y z rx ry rz`.
-pub fn parse_task(value: &Value) -> Result<Vec<TaskRow>, String> {
+pub fn parse_task(value: &Value) -> Result<Vec<TaskRow>, TaskError> {
     use TaskRow::*;
-    let row = |name: &str| -> Result<TaskRow, String> {
+    let row = |name: &str| -> Result<TaskRow, TaskError> {
         Ok(match name {
             "x" => LinearX,
             "y" => LinearY,
@@ -34,9 +36,9 @@ pub fn parse_task(value: &Value) -> Result<Vec<TaskRow>, String> {
             "ry" => AngularY,
             "rz" => AngularZ,
             _ => {
-                return Err(format!(
-                    "`task`: unknown row `{name}` (expected x, y, z, rx, ry, rz)"
-                ));
+                return Err(TaskError::UnknownRow {
+                    name: name.to_owned(),
+                });
             }
         })
     };
@@ -46,31 +48,39 @@ pub fn parse_task(value: &Value) -> Result<Vec<TaskRow>, String> {
             "position" => vec![LinearX, LinearY, LinearZ],
             "pose" => TaskRow::ALL.to_vec(),
             other => {
-                return Err(format!(
-                    "`task`: unknown task `{other}` (expected planar, position, pose or a list of rows)"
-                ));
+                return Err(TaskError::UnknownTask {
+                    name: other.to_owned(),
+                });
             }
         },
         Value::Array(items) => items
             .iter()
             .map(|v| {
                 v.as_str()
-                    .ok_or("`task`: rows must be strings".to_owned())
+                    .ok_or(TaskError::Rule {
+                        rule: "rows must be strings",
+                    })
                     .and_then(row)
             })
             .collect::<Result<Vec<_>, _>>()?,
-        _ => return Err("`task`: expected a string or a list of rows".into()),
+        _ => {
+            return Err(TaskError::Rule {
+                rule: "expected a string or a list of rows",
+            });
+        }
     };
     if rows.is_empty() {
-        return Err("`task`: no rows".into());
+        return Err(TaskError::Rule { rule: "no rows" });
     }
     for (k, r) in rows.iter().enumerate() {
         if rows[..k].contains(r) {
-            return Err(format!("`task`: row `{}` given twice", row_name(*r)));
+            return Err(TaskError::RowTwice { row: row_name(*r) });
         }
     }
     if rows.iter().all(|r| r.is_angular()) {
-        return Err("`task`: needs at least one position row (x, y or z)".into());
+        return Err(TaskError::Rule {
+            rule: "needs at least one position row (x, y or z)",
+        });
     }
     Ok(rows)
 }
