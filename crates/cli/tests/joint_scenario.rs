@@ -26,7 +26,8 @@ fn shipped() -> Value {
 }
 
 fn prepare(value: &Value) -> Result<Prepared, String> {
-    let scenario = Scenario::from_json(&value.to_string(), &scenarios(), "test")?;
+    let scenario =
+        Scenario::from_json(&value.to_string(), &scenarios(), "test").map_err(|e| e.to_string())?;
     Prepared::new(scenario, FILE).map_err(|e| e.to_string())
 }
 

@@ -13,7 +13,7 @@ fn scenarios() -> PathBuf {
 fn paper_with(extra: &str) -> Result<Prepared, String> {
     let text = std::fs::read_to_string(scenarios().join("paper.json")).unwrap();
     let text = text.replacen('{', &format!("{{ {extra}"), 1);
-    let scenario = Scenario::from_json(&text, &scenarios(), "paper")?;
+    let scenario = Scenario::from_json(&text, &scenarios(), "paper").map_err(|e| e.to_string())?;
     Prepared::new(scenario, "paper.json").map_err(|e| e.to_string())
 }
 

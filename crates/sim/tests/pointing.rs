@@ -8,6 +8,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 use rbd_core::{Data, Model, forward_kinematics, frame_placement};
 use rbd_resolve::Strategy;
+use rbd_sim::scenario::KeyError;
 use rbd_sim::{Prepared, RunResult, Scenario, run};
 use serde_json::{Value, json};
 
@@ -102,7 +103,16 @@ fn pointing_key_errors_name_the_key() {
         Scenario::from_json(&value.to_string(), &folder, "test").unwrap_err()
     };
     let e = error(&|v| v["pointing"]["axis"] = json!([0, 0, 0]));
-    assert!(e.contains("`pointing.axis`"), "{e}");
+    assert!(
+        matches!(&e, KeyError::Expected { key, .. } if key == "pointing.axis"),
+        "{e}"
+    );
+    let e = error(&|v| v["task"] = json!(["x", "y", "z", "rz"]));
+    assert!(
+        matches!(e, KeyError::PointingOrientation { row: "rz" }),
+        "{e}"
+    );
+    let error = |edit: &dyn Fn(&mut Value)| error(edit).to_string();
     let e = error(&|v| v["task"] = json!(["x", "y", "z", "rz"]));
     assert!(e.contains("`pointing`") && e.contains("rz"), "{e}");
     let e = error(&|v| v["pointing"] = json!({ "axis": [0, 0, 1] }));

@@ -21,7 +21,8 @@ fn scenario_json(name: &str) -> Value {
 
 fn prepare(value: &Value) -> Result<Prepared, String> {
     let folder = root().join("scenarios");
-    let scenario = Scenario::from_json(&value.to_string(), &folder, "test")?;
+    let scenario =
+        Scenario::from_json(&value.to_string(), &folder, "test").map_err(|e| e.to_string())?;
     Prepared::new(scenario, "test.json").map_err(|e| e.to_string())
 }
 

@@ -301,6 +301,7 @@ fn bad_secondary_keys_are_refused_naming_the_key() {
         let mut file: Value = serde_json::from_str(&text).unwrap();
         file["secondary"] = secondary.clone();
         let err = Scenario::from_json(&file.to_string(), &folder(), "x")
+            .map_err(|e| e.to_string())
             .and_then(|s| Prepared::new(s, "x").map(|_| ()).map_err(|e| e.to_string()))
             .map(|_| ())
             .expect_err(&format!("{secondary} must be refused"));

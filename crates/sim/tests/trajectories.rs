@@ -104,7 +104,9 @@ fn bad_trajectories_name_the_key() {
     ] {
         let mut s = base.clone();
         s["trajectory"] = trajectory;
-        let e = Scenario::from_json(&s.to_string(), &folder, "t").unwrap_err();
+        let e = Scenario::from_json(&s.to_string(), &folder, "t")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(why), "{e}");
     }
 }

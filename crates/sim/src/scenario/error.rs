@@ -13,10 +13,176 @@ pub struct NameError {
     pub name: String,
 }
 
-/// A scenario value refused once the scenario is parsed: its step count, a per-DOF list, its
-/// motion or its orientation path.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+/// A scenario refused: by the parser (the JSON, a key's value, keys that do not go together)
+/// or once parsed (its step count, a per-DOF list, its motion or its orientation path). Every
+/// variant names the key at fault; most carry what was expected and what was found.
+#[derive(Debug, thiserror::Error)]
 pub enum KeyError {
+    /// The scenario file could not be read.
+    #[error("cannot read file: {0}")]
+    Read(#[source] std::io::Error),
+    /// The text is not JSON, or not a scenario's shape (serde's message names the field).
+    #[error("invalid scenario: {0}")]
+    Json(serde_json::Error),
+    /// The JSON is not an object.
+    #[error("invalid scenario: expected a JSON object {{\"urdf\": …, \"task\": …}}, found {found}")]
+    NotAnObject {
+        /// The kind of JSON value found (`a list`, `a number`, …).
+        found: &'static str,
+    },
+    /// `name` is not a safe folder name.
+    #[error("`name`: {0}")]
+    Name(#[source] NameError),
+    /// No `name`, and the file name is not a safe folder name.
+    #[error("no `name`, and the file name {0}; give the scenario a `name`")]
+    FileName(#[source] NameError),
+    /// `task` is refused.
+    #[error(transparent)]
+    Task(#[from] TaskError),
+    /// An entry of `methods` is refused.
+    #[error("`methods[{index}]`: {source}")]
+    Method {
+        /// The entry, 0-based.
+        index: usize,
+        /// Why.
+        source: MethodError,
+    },
+    /// A method listed twice in `methods`.
+    #[error(transparent)]
+    Duplicate(#[from] DuplicateMethod),
+    /// The `trajectory.file` of a `csv` trajectory could not be read.
+    #[error("`trajectory.file`: cannot read {}: {source}", file.display())]
+    ReadSamples {
+        /// The file.
+        file: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The `trajectory.file` of a `csv` trajectory is not a table of samples.
+    #[error("`trajectory.file` {}: {source}", file.display())]
+    Samples {
+        /// The file.
+        file: std::path::PathBuf,
+        /// What is wrong, with the line.
+        source: rbd_control::trajectory::SampledError,
+    },
+    /// A key breaks a rule of its own (`required`, `must be at least 1`, …; fixed text).
+    #[error("`{key}`: {rule}")]
+    Rule {
+        /// The key.
+        key: String,
+        /// The rule.
+        rule: &'static str,
+    },
+    /// A key's value is not what it must be.
+    #[error("`{key}`: expected {expected}, found {found}")]
+    Expected {
+        /// The key.
+        key: String,
+        /// What it must be.
+        expected: String,
+        /// What was found (the value, a count or the kind of JSON value).
+        found: String,
+    },
+    /// A key's value breaks a rule (`must be positive`, …; fixed text).
+    #[error("`{key}`: {rule}, found {found}")]
+    Invalid {
+        /// The key.
+        key: String,
+        /// The rule.
+        rule: &'static str,
+        /// The value found.
+        found: String,
+    },
+    /// An object with a key it does not take.
+    #[error("`{key}`: unknown key `{found}`, expected {expected}")]
+    UnknownKey {
+        /// The object's key.
+        key: String,
+        /// The key found.
+        found: String,
+        /// The keys it takes, in backquotes.
+        expected: String,
+    },
+    /// A list of segments without one duration per item.
+    #[error("`{key}`: {rule} ({items} {noun}, {durations} durations)")]
+    Durations {
+        /// The key.
+        key: &'static str,
+        /// The rule (fixed text).
+        rule: &'static str,
+        /// Items given.
+        items: usize,
+        /// What the items are (`points`, `goals`, `waypoints`).
+        noun: &'static str,
+        /// Durations given.
+        durations: usize,
+    },
+    /// Keys that do not go together, or a refusal explained in one sentence (fixed text).
+    #[error("{0}")]
+    Refused(&'static str),
+    /// A key a joint-space trajectory contradicts.
+    #[error(
+        "`{key}`: a joint-space trajectory (`trajectory.type` \"joint\") drives every joint by \
+         computed torque: there is no task, null space or redundancy-resolution method; remove \
+         `{key}`"
+    )]
+    JointSpaceKey {
+        /// The key.
+        key: &'static str,
+    },
+    /// `pointing` with an orientation row in the task.
+    #[error(
+        "`pointing`: the task has the orientation row `{row}`; a pointing task takes position \
+         rows only (orientation rows would control the same rotation)"
+    )]
+    PointingOrientation {
+        /// The orientation row.
+        row: &'static str,
+    },
+    /// An arc on a task with neither 2 nor 3 position rows.
+    #[error("`trajectory`: an arc needs 2 or 3 position rows, the task has {rows}")]
+    ArcRows {
+        /// Position rows of the task.
+        rows: usize,
+    },
+    /// A rotation given neither or both ways.
+    #[error(
+        "`{key}`: give exactly one of `{rpy}` (roll, pitch, yaw in degrees, world axes) or \
+         `{quaternion}` ([x, y, z, w])"
+    )]
+    RotationKeys {
+        /// The object.
+        key: String,
+        /// The roll-pitch-yaw key.
+        rpy: &'static str,
+        /// The quaternion key.
+        quaternion: &'static str,
+    },
+    /// `duration` outside (0, [`super::MAX_DURATION`]].
+    #[error("`duration`: must be in (0, {max}] s, found {found}")]
+    Duration {
+        /// Longest duration, s.
+        max: f64,
+        /// The duration given, s.
+        found: f64,
+    },
+    /// `step` longer than `duration`.
+    #[error("`step` ({step} s) is longer than `duration` ({duration} s)")]
+    StepLonger {
+        /// RK4 step, s.
+        step: f64,
+        /// Simulated time, s.
+        duration: f64,
+    },
+    /// `control_period` not a whole multiple of `step`.
+    #[error("`control_period` ({period} s) must be a whole multiple of `step` ({step} s)")]
+    PeriodNotMultiple {
+        /// Control period, s.
+        period: f64,
+        /// RK4 step, s.
+        step: f64,
+    },
     /// `duration / step` is more than `max_steps`.
     #[error(
         "`duration` {duration} s at `step` {step} s is {ratio:.4e} steps, more than the limit \
@@ -181,6 +347,42 @@ pub struct DuplicateMethod {
     pub first: usize,
     /// The entry that repeats it.
     pub second: usize,
+}
+
+impl KeyError {
+    /// `key` breaks `rule`.
+    pub(crate) fn rule(key: impl Into<String>, rule: &'static str) -> Self {
+        KeyError::Rule {
+            key: key.into(),
+            rule,
+        }
+    }
+
+    /// `key` must be `expected`; `found` was given.
+    pub(crate) fn expected(
+        key: impl Into<String>,
+        expected: impl Into<String>,
+        found: impl ToString,
+    ) -> Self {
+        KeyError::Expected {
+            key: key.into(),
+            expected: expected.into(),
+            found: found.to_string(),
+        }
+    }
+
+    /// `key`'s value `found` breaks `rule`.
+    pub(crate) fn invalid(
+        key: impl Into<String>,
+        rule: &'static str,
+        found: impl ToString,
+    ) -> Self {
+        KeyError::Invalid {
+            key: key.into(),
+            rule,
+            found: found.to_string(),
+        }
+    }
 }
 
 /// Where an orientation segment starts, as the messages say it.

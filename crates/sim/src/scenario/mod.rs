@@ -92,12 +92,12 @@ use trajectory::check_trajectory;
 
 /// A scenario that failed to load: the file and what is wrong.
 #[derive(Debug, thiserror::Error)]
-#[error("{file}: {message}")]
+#[error("{file}: {source}")]
 pub struct ScenarioError {
     /// The scenario file.
     pub file: String,
     /// What is wrong, naming the key at fault.
-    pub message: String,
+    pub source: KeyError,
 }
 
 /// A validated scenario. The robot is referenced by path; [`crate::simulate`] loads it.
@@ -193,67 +193,63 @@ impl Scenario {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
             file: file.clone(),
-            message: format!("cannot read file: {e}"),
+            source: KeyError::Read(e),
         })?;
         let folder = path.parent().unwrap_or(Path::new("."));
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        Self::from_json(&text, folder, &stem).map_err(|message| ScenarioError { file, message })
+        Self::from_json(&text, folder, &stem).map_err(|source| ScenarioError { file, source })
     }
 
     /// Parses scenario JSON; `folder` resolves a relative URDF path, `default_name` names an
     /// unnamed scenario. The error names the key at fault.
-    pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Scenario, String> {
-        let mut f: File = serde_json::from_str(text).map_err(|e| match serde_json::from_str(text) {
-            Ok(Value::Object(_)) | Err(_) => format!("invalid scenario: {e}"),
-            Ok(other) => format!(
-                "invalid scenario: expected a JSON object {{\"urdf\": …, \"task\": …}}, found {}",
-                json_kind(&other)
-            ),
-        })?;
+    pub fn from_json(text: &str, folder: &Path, default_name: &str) -> Result<Scenario, KeyError> {
+        let mut f: File =
+            serde_json::from_str(text).map_err(|e| match serde_json::from_str(text) {
+                Ok(Value::Object(_)) | Err(_) => KeyError::Json(e),
+                Ok(other) => KeyError::NotAnObject {
+                    found: json_kind(&other),
+                },
+            })?;
         let joint_space = matches!(f.trajectory, TrajectorySpec::Joint { .. });
         if joint_space {
             refuse_task_keys(&f)?;
         }
         let name = match f.name {
             Some(name) => {
-                check_name(&name).map_err(|e| format!("`name`: {e}"))?;
+                check_name(&name).map_err(KeyError::Name)?;
                 name
             }
             None => {
-                check_name(default_name).map_err(|e| {
-                    format!("no `name`, and the file name {e}; give the scenario a `name`")
-                })?;
+                check_name(default_name).map_err(KeyError::FileName)?;
                 default_name.to_owned()
             }
         };
         let task = match &f.task {
-            Some(task) => parse_task(task).map_err(|e| e.to_string())?,
+            Some(task) => parse_task(task)?,
             None if joint_space => Vec::new(),
             None => {
-                return Err(
-                    "`task`: required (\"planar\", \"position\", \"pose\" or a list of rows)"
-                        .into(),
-                );
+                return Err(KeyError::rule(
+                    "task",
+                    "required (\"planar\", \"position\", \"pose\" or a list of rows)",
+                ));
             }
         };
         let pointing = match f.pointing {
             None => None,
             Some(p) => {
                 if let Some(r) = task.iter().find(|r| r.is_angular()) {
-                    return Err(format!(
-                        "`pointing`: the task has the orientation row `{}`; a pointing task takes \
-                         position rows only (orientation rows would control the same rotation)",
-                        row_name(*r)
-                    ));
+                    return Err(KeyError::PointingOrientation { row: row_name(*r) });
                 }
                 for (key, v) in [("axis", p.axis), ("direction", p.direction)] {
                     let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
                     if !(norm.is_finite() && norm > 1e-9) {
-                        return Err(format!(
-                            "`pointing.{key}`: expected a finite non-zero vector, found {v:?}"
+                        return Err(KeyError::expected(
+                            format!("pointing.{key}"),
+                            "a finite non-zero vector",
+                            format!("{v:?}"),
                         ));
                     }
                 }
@@ -265,7 +261,11 @@ impl Scenario {
         };
         let rows = task.len() + if pointing.is_some() { 2 } else { 0 };
         let q0 = match (f.q0, f.q0_deg) {
-            (Some(_), Some(_)) => return Err("give either `q0` (rad) or `q0_deg`, not both".into()),
+            (Some(_), Some(_)) => {
+                return Err(KeyError::Refused(
+                    "give either `q0` (rad) or `q0_deg`, not both",
+                ));
+            }
             (Some(q), None) => Some(q),
             (None, Some(q)) => Some(q.iter().map(|d| d.to_radians()).collect()),
             (None, None) => None,
@@ -274,17 +274,23 @@ impl Scenario {
             if let Some(v) = v
                 && v.iter().any(|x| !x.is_finite())
             {
-                return Err(format!("`{key}`: every value must be finite"));
+                return Err(KeyError::rule(key, "every value must be finite"));
             }
         }
         let linear_rows = task.iter().filter(|r| !r.is_angular()).count();
         if let TrajectorySpec::Csv { file, samples } = &mut f.trajectory {
             let path = folder.join(&*file);
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("`trajectory.file`: cannot read {}: {e}", path.display()))?;
+            let text = std::fs::read_to_string(&path).map_err(|source| KeyError::ReadSamples {
+                file: path.clone(),
+                source,
+            })?;
             *samples = Some(
-                rbd_control::trajectory::Sampled::from_csv(&text, linear_rows)
-                    .map_err(|e| format!("`trajectory.file` {}: {e}", path.display()))?,
+                rbd_control::trajectory::Sampled::from_csv(&text, linear_rows).map_err(
+                    |source| KeyError::Samples {
+                        file: path.clone(),
+                        source,
+                    },
+                )?,
             );
         }
         if let TrajectorySpec::Joint {
@@ -300,11 +306,11 @@ impl Scenario {
                         .collect();
                 }
                 _ => {
-                    return Err(
-                        "`trajectory`: joint-space goals take exactly one of `goals` (rad) or \
-                         `goals_deg`, with one of `durations` per goal"
-                            .into(),
-                    );
+                    return Err(KeyError::rule(
+                        "trajectory",
+                        "joint-space goals take exactly one of `goals` (rad) or `goals_deg`, \
+                         with one of `durations` per goal",
+                    ));
                 }
             }
         }
@@ -320,22 +326,25 @@ impl Scenario {
                 Gain::PerRow(v) if joint_space => v,
                 Gain::PerRow(v) => {
                     if v.len() != rows {
-                        return Err(format!(
-                            "`{key}`: expected one gain per task row ({rows}), found {}",
-                            v.len()
+                        return Err(KeyError::expected(
+                            key,
+                            format!("one gain per task row ({rows})"),
+                            v.len(),
                         ));
                     }
                     v
                 }
             };
             if values.iter().any(|g| !(g.is_finite() && *g >= 0.0)) {
-                return Err(format!("`{key}`: gains must be finite and ≥ 0"));
+                return Err(KeyError::rule(key, "gains must be finite and ≥ 0"));
             }
         }
         let step = f.step.unwrap_or(DEFAULT_STEP);
         if !(step.is_finite() && step > 0.0) {
-            return Err(format!(
-                "`step`: must be a positive number of seconds, found {step}"
+            return Err(KeyError::invalid(
+                "step",
+                "must be a positive number of seconds",
+                step,
             ));
         }
         let motion = orientation.as_ref().map_or(f.trajectory.duration(), |o| {
@@ -343,39 +352,45 @@ impl Scenario {
         });
         let duration = f.duration.unwrap_or(motion);
         if !(duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION) {
-            return Err(format!(
-                "`duration`: must be in (0, {MAX_DURATION}] s, found {duration}"
-            ));
+            return Err(KeyError::Duration {
+                max: MAX_DURATION,
+                found: duration,
+            });
         }
         if step > duration {
-            return Err(format!(
-                "`step` ({step} s) is longer than `duration` ({duration} s)"
-            ));
+            return Err(KeyError::StepLonger { step, duration });
         }
         let max_steps = f.max_steps.unwrap_or(MAX_STEPS);
         if max_steps == 0 {
-            return Err("`max_steps`: must be at least 1".into());
+            return Err(KeyError::rule("max_steps", "must be at least 1"));
         }
         let record_every = f.record_every.unwrap_or(1);
         if record_every == 0 {
-            return Err("`record_every`: must be at least 1 (every step)".into());
+            return Err(KeyError::rule(
+                "record_every",
+                "must be at least 1 (every step)",
+            ));
         }
         let methods = match &f.methods {
             // no method resolves anything: the run is the joint controller's
             None if joint_space => Vec::new(),
             None => Strategy::all_default().to_vec(),
-            Some(list) if list.is_empty() => return Err("`methods`: the list is empty".into()),
+            Some(list) if list.is_empty() => {
+                return Err(KeyError::rule("methods", "the list is empty"));
+            }
             Some(list) => list
                 .iter()
                 .enumerate()
-                .map(|(k, v)| parse_method(v).map_err(|e| format!("`methods[{k}]`: {e}")))
+                .map(|(k, v)| {
+                    parse_method(v).map_err(|source| KeyError::Method { index: k, source })
+                })
                 .collect::<Result<_, _>>()?,
         };
-        check_distinct(&methods, "methods").map_err(|e| e.to_string())?;
+        check_distinct(&methods, "methods")?;
         if let Some(g) = f.gravity
             && g.iter().any(|x| !x.is_finite())
         {
-            return Err("`gravity`: every value must be finite".into());
+            return Err(KeyError::rule("gravity", "every value must be finite"));
         }
         let armature_values: &[f64] = match &f.armature {
             Some(PerDof::Scalar(a)) => std::slice::from_ref(a),
@@ -386,12 +401,17 @@ impl Scenario {
             .iter()
             .any(|a| !(a.is_finite() && *a >= 0.0))
         {
-            return Err("`armature`: every value must be finite and ≥ 0".into());
+            return Err(KeyError::rule(
+                "armature",
+                "every value must be finite and ≥ 0",
+            ));
         }
         let divergence_torque = f.divergence_torque.unwrap_or(DEFAULT_DIVERGENCE_TORQUE);
         if divergence_torque.is_nan() || divergence_torque <= 0.0 {
-            return Err(format!(
-                "`divergence_torque`: must be a positive torque, found {divergence_torque}"
+            return Err(KeyError::invalid(
+                "divergence_torque",
+                "must be a positive torque",
+                divergence_torque,
             ));
         }
         let resolve = |path: &str| {
@@ -408,17 +428,16 @@ impl Scenario {
             if !(control_period.is_finite() && ratio >= 1.0 - 1e-9)
                 || (ratio - ratio.round()).abs() > 1e-6
             {
-                return Err(format!(
-                    "`control_period` ({control_period} s) must be a whole multiple of `step` \
-                     ({step} s)"
-                ));
+                return Err(KeyError::PeriodNotMultiple {
+                    period: control_period,
+                    step,
+                });
             }
             if f.controller_in_rk4_stages && ratio.round() > 1.0 {
-                return Err(
-                    "`control_period` longer than `step` holds the torque over several \
-                            steps; it cannot be combined with `controller_in_rk4_stages`"
-                        .into(),
-                );
+                return Err(KeyError::Refused(
+                    "`control_period` longer than `step` holds the torque over several steps; it \
+                     cannot be combined with `controller_in_rk4_stages`",
+                ));
             }
         }
         let plant = match f.plant {
@@ -431,17 +450,18 @@ impl Scenario {
                     Some(n) => {
                         for (key, x) in [("q", n.q), ("v", n.v)] {
                             if !(x.is_finite() && x >= 0.0) {
-                                return Err(format!(
-                                    "`plant.sensor_noise.{key}`: a standard deviation must be \
-                                     finite and ≥ 0, found {x}"
+                                return Err(KeyError::invalid(
+                                    format!("plant.sensor_noise.{key}"),
+                                    "a standard deviation must be finite and ≥ 0",
+                                    x,
                                 ));
                             }
                         }
                         if f.controller_in_rk4_stages {
-                            return Err("`plant.sensor_noise` samples the state once per \
-                                        control period; it cannot be combined with \
-                                        `controller_in_rk4_stages`"
-                                .into());
+                            return Err(KeyError::Refused(
+                                "`plant.sensor_noise` samples the state once per control \
+                                 period; it cannot be combined with `controller_in_rk4_stages`",
+                            ));
                         }
                         Some(crate::noise::NoiseLevel {
                             position: n.q,
@@ -479,8 +499,8 @@ impl Scenario {
             plant,
             secondary: f.secondary.as_ref().map(parse_secondary).transpose()?,
         };
-        scenario.step_count().map_err(|e| e.to_string())?;
-        scenario.control_steps().map_err(|e| e.to_string())?;
+        scenario.step_count()?;
+        scenario.control_steps()?;
         Ok(scenario)
     }
 
@@ -585,7 +605,7 @@ impl Scenario {
 /// The keys a joint-space trajectory contradicts, refused with one error naming the key: it
 /// drives every joint, so there is no task for `task`, `pointing`, `orientation` or a
 /// null space for `secondary`, and no redundancy for `methods` to resolve.
-fn refuse_task_keys(f: &File) -> Result<(), String> {
+fn refuse_task_keys(f: &File) -> Result<(), KeyError> {
     let given = [
         ("task", f.task.is_some()),
         ("pointing", f.pointing.is_some()),
@@ -595,11 +615,7 @@ fn refuse_task_keys(f: &File) -> Result<(), String> {
     ];
     match given.iter().find(|(_, present)| *present) {
         None => Ok(()),
-        Some((key, _)) => Err(format!(
-            "`{key}`: a joint-space trajectory (`trajectory.type` \"joint\") drives every joint \
-             by computed torque: there is no task, null space or redundancy-resolution method; \
-             remove `{key}`"
-        )),
+        Some((key, _)) => Err(KeyError::JointSpaceKey { key }),
     }
 }
 
@@ -615,7 +631,7 @@ mod tests {
     }"#;
 
     fn parse(text: &str) -> Result<Scenario, String> {
-        Scenario::from_json(text, Path::new("/s"), "x")
+        Scenario::from_json(text, Path::new("/s"), "x").map_err(|e| e.to_string())
     }
 
     #[test]

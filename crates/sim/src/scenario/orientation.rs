@@ -4,6 +4,7 @@
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion};
 use rbd_jacobian::TaskRow;
 
+use super::KeyError;
 use super::file::OrientationFile;
 
 /// An orientation path for the task's orientation rows (`orientation`): SLERP segments from
@@ -39,13 +40,16 @@ fn rotation_of(
     rpy_deg: Option<[f64; 3]>,
     quaternion: Option<[f64; 4]>,
     key: &str,
-    rpy_name: &str,
-    quaternion_name: &str,
-) -> Result<(Matrix3<f64>, String), String> {
+    rpy_name: &'static str,
+    quaternion_name: &'static str,
+) -> Result<(Matrix3<f64>, String), KeyError> {
     match (rpy_deg, quaternion) {
         (Some(rpy), None) => {
             if rpy.iter().any(|x| !x.is_finite()) {
-                return Err(format!("`{key}.{rpy_name}`: every angle must be finite"));
+                return Err(KeyError::rule(
+                    format!("{key}.{rpy_name}"),
+                    "every angle must be finite",
+                ));
             }
             let [r, p, y] = rpy.map(f64::to_radians);
             Ok((
@@ -57,19 +61,20 @@ fn rotation_of(
             let q = Quaternion::new(w, x, y, z);
             let norm = q.norm();
             if !(norm.is_finite() && norm > 1e-9) {
-                return Err(format!(
-                    "`{key}.{quaternion_name}`: expected a finite non-zero quaternion [x, y, z, w], \
-                     found {:?}",
-                    [x, y, z, w]
+                return Err(KeyError::expected(
+                    format!("{key}.{quaternion_name}"),
+                    "a finite non-zero quaternion [x, y, z, w]",
+                    format!("{:?}", [x, y, z, w]),
                 ));
             }
             let rotation = UnitQuaternion::from_quaternion(q).to_rotation_matrix();
             Ok((*rotation.matrix(), format!("{key}.{quaternion_name}")))
         }
-        _ => Err(format!(
-            "`{key}`: give exactly one of `{rpy_name}` (roll, pitch, yaw in degrees, world axes) \
-             or `{quaternion_name}` ([x, y, z, w])"
-        )),
+        _ => Err(KeyError::RotationKeys {
+            key: key.to_owned(),
+            rpy: rpy_name,
+            quaternion: quaternion_name,
+        }),
     }
 }
 
@@ -77,36 +82,37 @@ fn rotation_of(
 pub(super) fn parse_orientation(
     f: OrientationFile,
     task: &[TaskRow],
-) -> Result<OrientationSpec, String> {
+) -> Result<OrientationSpec, KeyError> {
     if !task.iter().any(|r| r.is_angular()) {
-        return Err(
-            "`orientation`: the task has no orientation row (rx, ry, rz) to follow it; use \
-             `task: \"pose\"` or add the rows"
-                .into(),
-        );
+        return Err(KeyError::rule(
+            "orientation",
+            "the task has no orientation row (rx, ry, rz) to follow it; use `task: \"pose\"` or \
+             add the rows",
+        ));
     }
     let positive = |key: &str, d: f64| {
         if d.is_finite() && d > 0.0 {
             Ok(d)
         } else {
-            Err(format!(
-                "`{key}`: a segment must last a positive time (s), found {d}"
+            Err(KeyError::invalid(
+                key,
+                "a segment must last a positive time (s)",
+                d,
             ))
         }
     };
     let single = f.goal_rpy_deg.is_some() || f.goal_quaternion.is_some();
     match (single, f.waypoints) {
-        (true, Some(_)) => Err(
-            "`orientation`: give either one goal (`goal_rpy_deg` or `goal_quaternion`, with \
-             `duration`) or `waypoints` (with `durations`), not both"
-                .into(),
-        ),
+        (true, Some(_)) => Err(KeyError::rule(
+            "orientation",
+            "give either one goal (`goal_rpy_deg` or `goal_quaternion`, with `duration`) or \
+             `waypoints` (with `durations`), not both",
+        )),
         (true, None) => {
             if f.durations.is_some() {
-                return Err(
-                    "`orientation.durations` goes with `waypoints`; one goal takes `duration`"
-                        .into(),
-                );
+                return Err(KeyError::Refused(
+                    "`orientation.durations` goes with `waypoints`; one goal takes `duration`",
+                ));
             }
             let (goal, key) = rotation_of(
                 f.goal_rpy_deg,
@@ -115,9 +121,9 @@ pub(super) fn parse_orientation(
                 "goal_rpy_deg",
                 "goal_quaternion",
             )?;
-            let duration = f
-                .duration
-                .ok_or("`orientation.duration`: required with a goal (s)")?;
+            let duration = f.duration.ok_or_else(|| {
+                KeyError::rule("orientation.duration", "required with a goal (s)")
+            })?;
             Ok(OrientationSpec {
                 goals: vec![goal],
                 durations: vec![positive("orientation.duration", duration)?],
@@ -126,20 +132,21 @@ pub(super) fn parse_orientation(
         }
         (false, Some(waypoints)) => {
             if f.duration.is_some() {
-                return Err(
+                return Err(KeyError::Refused(
                     "`orientation.duration` goes with one goal; `waypoints` take `durations`, \
-                     one per waypoint"
-                        .into(),
-                );
+                     one per waypoint",
+                ));
             }
             let durations = f.durations.unwrap_or_default();
             if waypoints.is_empty() || waypoints.len() != durations.len() {
-                return Err(format!(
-                    "`orientation`: waypoints need one of `durations` per waypoint and at least \
-                     one waypoint ({} waypoints, {} durations)",
-                    waypoints.len(),
-                    durations.len()
-                ));
+                return Err(KeyError::Durations {
+                    key: "orientation",
+                    rule: "waypoints need one of `durations` per waypoint and at least one \
+                           waypoint",
+                    items: waypoints.len(),
+                    noun: "waypoints",
+                    durations: durations.len(),
+                });
             }
             let mut spec = OrientationSpec {
                 goals: Vec::new(),
@@ -157,10 +164,10 @@ pub(super) fn parse_orientation(
             }
             Ok(spec)
         }
-        (false, None) => Err(
-            "`orientation`: expected a goal (`goal_rpy_deg` or `goal_quaternion`, with \
-             `duration`) or `waypoints` with `durations`"
-                .into(),
-        ),
+        (false, None) => Err(KeyError::rule(
+            "orientation",
+            "expected a goal (`goal_rpy_deg` or `goal_quaternion`, with `duration`) or \
+             `waypoints` with `durations`",
+        )),
     }
 }

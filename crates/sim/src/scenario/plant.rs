@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use serde_json::Value;
 
+use super::KeyError;
 use super::gain::Gain;
 
 /// Where the plant's joint friction comes from (`plant.friction`).
@@ -48,25 +49,30 @@ impl Default for PlantSpec {
 }
 
 /// `plant.friction`: `"none"`, `"urdf"` or `{"viscous": …, "coulomb": …, "smoothing": …}`.
-pub(super) fn parse_friction(value: Option<&Value>) -> Result<FrictionSpec, String> {
-    let gain = |map: &serde_json::Map<String, Value>, key: &str| -> Result<Option<Gain>, String> {
-        let Some(v) = map.get(key) else {
-            return Ok(None);
+pub(super) fn parse_friction(value: Option<&Value>) -> Result<FrictionSpec, KeyError> {
+    let gain =
+        |map: &serde_json::Map<String, Value>, key: &str| -> Result<Option<Gain>, KeyError> {
+            let Some(v) = map.get(key) else {
+                return Ok(None);
+            };
+            let g: Gain = serde_json::from_value(v.clone()).map_err(|_| {
+                KeyError::rule(
+                    format!("plant.friction.{key}"),
+                    "expected a number or one number per joint",
+                )
+            })?;
+            let values: &[f64] = match &g {
+                Gain::Scalar(x) => std::slice::from_ref(x),
+                Gain::PerRow(v) => v,
+            };
+            if values.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+                return Err(KeyError::rule(
+                    format!("plant.friction.{key}"),
+                    "coefficients must be finite and ≥ 0",
+                ));
+            }
+            Ok(Some(g))
         };
-        let g: Gain = serde_json::from_value(v.clone()).map_err(|_| {
-            format!("`plant.friction.{key}`: expected a number or one number per joint")
-        })?;
-        let values: &[f64] = match &g {
-            Gain::Scalar(x) => std::slice::from_ref(x),
-            Gain::PerRow(v) => v,
-        };
-        if values.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
-            return Err(format!(
-                "`plant.friction.{key}`: coefficients must be finite and ≥ 0"
-            ));
-        }
-        Ok(Some(g))
-    };
     match value {
         None => Ok(FrictionSpec::None),
         Some(Value::String(s)) if s == "none" => Ok(FrictionSpec::None),
@@ -76,19 +82,21 @@ pub(super) fn parse_friction(value: Option<&Value>) -> Result<FrictionSpec, Stri
                 .keys()
                 .find(|k| !["viscous", "coulomb", "smoothing"].contains(&k.as_str()))
             {
-                return Err(format!(
-                    "`plant.friction`: unknown key `{key}`, expected `viscous`, `coulomb` or \
-                     `smoothing`"
-                ));
+                return Err(KeyError::UnknownKey {
+                    key: "plant.friction".into(),
+                    found: key.clone(),
+                    expected: "`viscous`, `coulomb` or `smoothing`".into(),
+                });
             }
             let smoothing = match map.get("smoothing") {
                 None => crate::plant::DEFAULT_COULOMB_SMOOTHING,
                 Some(v) => match v.as_f64() {
                     Some(x) if x.is_finite() && x > 0.0 => x,
                     _ => {
-                        return Err(
-                            "`plant.friction.smoothing`: expected a speed > 0 (rad/s)".into()
-                        );
+                        return Err(KeyError::rule(
+                            "plant.friction.smoothing",
+                            "expected a speed > 0 (rad/s)",
+                        ));
                     }
                 },
             };
@@ -98,10 +106,10 @@ pub(super) fn parse_friction(value: Option<&Value>) -> Result<FrictionSpec, Stri
                 smoothing,
             })
         }
-        Some(_) => Err(
-            "`plant.friction`: expected \"none\", \"urdf\" or an object {\"viscous\": …, \
-             \"coulomb\": …, \"smoothing\": …}"
-                .into(),
-        ),
+        Some(_) => Err(KeyError::rule(
+            "plant.friction",
+            "expected \"none\", \"urdf\" or an object {\"viscous\": …, \"coulomb\": …, \
+             \"smoothing\": …}",
+        )),
     }
 }

@@ -4,6 +4,8 @@
 
 use serde::Deserialize;
 
+use super::KeyError;
+
 /// A desired motion as the file gives it.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
@@ -82,12 +84,14 @@ impl TrajectorySpec {
 }
 
 /// Checks the keys of `t` against `dim` position rows, and that its duration is positive.
-pub(super) fn check_trajectory(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
+pub(super) fn check_trajectory(t: &TrajectorySpec, dim: usize) -> Result<(), KeyError> {
     check_trajectory_keys(t, dim)?;
     let duration = t.duration();
     if !(duration.is_finite() && duration > 0.0) {
-        return Err(format!(
-            "`trajectory.duration`: must be positive, found {duration}"
+        return Err(KeyError::invalid(
+            "trajectory.duration",
+            "must be positive",
+            duration,
         ));
     }
     Ok(())
@@ -95,16 +99,20 @@ pub(super) fn check_trajectory(t: &TrajectorySpec, dim: usize) -> Result<(), Str
 
 /// The keys of `t`: their lengths against `dim` position rows, finite values, positive
 /// segment durations, one of two alternative keys.
-fn check_trajectory_keys(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
+fn check_trajectory_keys(t: &TrajectorySpec, dim: usize) -> Result<(), KeyError> {
     let check = |key: &str, v: &Vec<f64>| {
         if v.len() != dim {
-            return Err(format!(
-                "`trajectory.{key}`: expected {dim} values (one per position row of the task), found {}",
-                v.len()
+            return Err(KeyError::expected(
+                format!("trajectory.{key}"),
+                format!("{dim} values (one per position row of the task)"),
+                v.len(),
             ));
         }
         if v.iter().any(|x| !x.is_finite()) {
-            return Err(format!("`trajectory.{key}`: every value must be finite"));
+            return Err(KeyError::rule(
+                format!("trajectory.{key}"),
+                "every value must be finite",
+            ));
         }
         Ok(())
     };
@@ -114,24 +122,27 @@ fn check_trajectory_keys(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
         } => match (acceleration, end) {
             (Some(a), None) => check("acceleration", a),
             (None, Some(e)) => check("end", e),
-            _ => Err(
-                "`trajectory`: a bang-bang-line takes exactly one of `acceleration` or `end`"
-                    .into(),
-            ),
+            _ => Err(KeyError::rule(
+                "trajectory",
+                "a bang-bang-line takes exactly one of `acceleration` or `end`",
+            )),
         },
         TrajectorySpec::QuinticLine { end, .. } => check("end", end),
         TrajectorySpec::Waypoints { points, durations } => {
             if points.is_empty() || points.len() != durations.len() {
-                return Err(format!(
-                    "`trajectory`: waypoints need one duration per point and at least one \
-                     point ({} points, {} durations)",
-                    points.len(),
-                    durations.len()
-                ));
+                return Err(KeyError::Durations {
+                    key: "trajectory",
+                    rule: "waypoints need one duration per point and at least one point",
+                    items: points.len(),
+                    noun: "points",
+                    durations: durations.len(),
+                });
             }
             if let Some(d) = durations.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
-                return Err(format!(
-                    "`trajectory.durations`: every segment must last a positive time, found {d}"
+                return Err(KeyError::invalid(
+                    "trajectory.durations",
+                    "every segment must last a positive time",
+                    d,
                 ));
             }
             for (k, p) in points.iter().enumerate() {
@@ -147,26 +158,22 @@ fn check_trajectory_keys(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
         } => {
             check("center", center)?;
             if !angle.is_finite() {
-                return Err("`trajectory.angle`: must be finite (rad)".into());
+                return Err(KeyError::rule("trajectory.angle", "must be finite (rad)"));
             }
             match (dim, normal) {
                 (2, None) => Ok(()),
-                (2, Some(_)) => Err(
-                    "`trajectory.normal`: a planar arc (2 position rows) turns about the \
-                     plane's z; give no normal"
-                        .into(),
-                ),
+                (2, Some(_)) => Err(KeyError::rule(
+                    "trajectory.normal",
+                    "a planar arc (2 position rows) turns about the plane's z; give no normal",
+                )),
                 (3, Some(n)) if n.iter().all(|x| x.is_finite()) && n.iter().any(|x| *x != 0.0) => {
                     Ok(())
                 }
-                (3, _) => Err(
-                    "`trajectory.normal`: an arc in space needs a finite, non-zero rotation \
-                     axis [nx, ny, nz]"
-                        .into(),
-                ),
-                _ => Err(format!(
-                    "`trajectory`: an arc needs 2 or 3 position rows, the task has {dim}"
+                (3, _) => Err(KeyError::rule(
+                    "trajectory.normal",
+                    "an arc in space needs a finite, non-zero rotation axis [nx, ny, nz]",
                 )),
+                _ => Err(KeyError::ArcRows { rows: dim }),
             }
         }
         // the goals' lengths, values and limits are checked against the robot
@@ -175,16 +182,19 @@ fn check_trajectory_keys(t: &TrajectorySpec, dim: usize) -> Result<(), String> {
             goals, durations, ..
         } => {
             if goals.len() != durations.len() {
-                return Err(format!(
-                    "`trajectory`: joint-space goals need one duration per goal and at least \
-                     one goal ({} goals, {} durations)",
-                    goals.len(),
-                    durations.len()
-                ));
+                return Err(KeyError::Durations {
+                    key: "trajectory",
+                    rule: "joint-space goals need one duration per goal and at least one goal",
+                    items: goals.len(),
+                    noun: "goals",
+                    durations: durations.len(),
+                });
             }
             if let Some(d) = durations.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
-                return Err(format!(
-                    "`trajectory.durations`: every segment must last a positive time, found {d}"
+                return Err(KeyError::invalid(
+                    "trajectory.durations",
+                    "every segment must last a positive time",
+                    d,
                 ));
             }
             Ok(())

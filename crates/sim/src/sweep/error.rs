@@ -154,10 +154,10 @@ pub enum SweepError {
     /// The scenario file is not JSON.
     #[error(transparent)]
     ScenarioJson(serde_json::Error),
-    /// The scenario (with the spec's methods or a grid point applied) does not parse; the
-    /// scenario parser's message names the key.
-    #[error("{0}")]
-    Scenario(String),
+    /// The scenario (with the spec's methods or a grid point applied) is refused; the error
+    /// names the key.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::KeyError),
     /// The scenario is joint-space: it has no methods to compare.
     #[error(
         "`trajectory.type` \"joint\": a sweep compares methods on a task; a joint-space \

@@ -24,7 +24,7 @@ use rbd_core::{Data, Model, forward_kinematics, frame_placement};
 use serde::Deserialize;
 use serde_json::{Map, Value};
 
-use crate::scenario::{Scenario, TrajectorySpec};
+use crate::scenario::{KeyError, Scenario, TrajectorySpec};
 use crate::sweep::error::SweepError;
 use crate::sweep::rng::{SplitMix64, fnv1a};
 
@@ -137,6 +137,16 @@ pub struct Unit {
     pub path_length: Option<f64>,
     /// The scenario, or why it could not be made.
     pub scenario: Result<Scenario, SweepError>,
+}
+
+/// Whether a scenario error is about its `methods` (which a spec's `methods` replaces).
+fn is_about_methods(e: &KeyError) -> bool {
+    match e {
+        KeyError::Method { .. } | KeyError::Duplicate(_) => true,
+        KeyError::JointSpaceKey { key } => *key == "methods",
+        KeyError::Rule { key, .. } => key == "methods",
+        _ => false,
+    }
 }
 
 /// A spec key that breaks a fixed rule.
@@ -345,7 +355,8 @@ impl Spec {
             Scenario::from_json(&base.to_string(), &scenario_folder, &name).map_err(|e| match f
                 .methods
             {
-                Some(_) if e.contains("`methods") => SweepError::Scenario(e),
+                // the spec's own `methods` is at fault, not the scenario file
+                Some(_) if is_about_methods(&e) => SweepError::Scenario(e),
                 _ => in_scenario(SweepError::Scenario(e)),
             })?;
         // a sweep compares redundancy-resolution methods: a joint-space scenario has none
@@ -551,26 +562,23 @@ impl Spec {
         let (grid_point, sample) = (u / self.samples, u % self.samples);
         let mut value = self.base.clone();
         let scenario_folder = self.scenario_file.parent().unwrap_or(Path::new("."));
-        let mut unit = Unit {
+        let failed = |e: SweepError| Unit {
             grid_point,
             sample,
             q0: Vec::new(),
             path_end: None,
             path_length: None,
-            scenario: Err(SweepError::Scenario(String::new())),
+            scenario: Err(e),
         };
         if let Err(e) = self.apply_grid(&mut value, grid_point) {
-            unit.scenario = Err(e);
-            return unit;
+            return failed(e);
         }
         // the grid-applied scenario, for its q₀ and trajectory
         let plain = match Scenario::from_json(&value.to_string(), scenario_folder, &self.name) {
             Ok(s) => s,
-            Err(e) => {
-                unit.scenario = Err(SweepError::Scenario(e));
-                return unit;
-            }
+            Err(e) => return failed(SweepError::Scenario(e)),
         };
+        let (mut path_end, mut path_length) = (None, None);
         // the draws depend on the seed and the sample only: every grid point and method sees
         // the same start posture and path of a sample
         let mut rng = SplitMix64::new(fnv1a(&[&self.seed.to_le_bytes(), &sample.to_le_bytes()]));
@@ -630,13 +638,18 @@ impl Spec {
                 "type": kind, "end": end, "duration": plain.trajectory.duration()
             });
             let _ = set_dotted(&mut value, "trajectory", trajectory);
-            unit.path_end = Some(end);
-            unit.path_length = Some(length);
+            path_end = Some(end);
+            path_length = Some(length);
         }
-        unit.q0 = q0;
-        unit.scenario = Scenario::from_json(&value.to_string(), scenario_folder, &self.name)
-            .map_err(SweepError::Scenario);
-        unit
+        Unit {
+            grid_point,
+            sample,
+            q0,
+            path_end,
+            path_length,
+            scenario: Scenario::from_json(&value.to_string(), scenario_folder, &self.name)
+                .map_err(SweepError::Scenario),
+        }
     }
 }
 
