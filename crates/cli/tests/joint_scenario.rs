@@ -26,7 +26,8 @@ fn shipped() -> Value {
 }
 
 fn prepare(value: &Value) -> Result<Prepared, String> {
-    let scenario = Scenario::from_json(&value.to_string(), &scenarios(), "test")?;
+    let scenario =
+        Scenario::from_json(&value.to_string(), &scenarios(), "test").map_err(|e| e.to_string())?;
     Prepared::new(scenario, FILE).map_err(|e| e.to_string())
 }
 
@@ -313,7 +314,10 @@ fn a_sweep_refuses_a_joint_space_scenario() {
         "q0": {"around_deg": [0, 30, 0, -60, 0, 60, 0], "spread_deg": 5}
     });
     std::fs::write(&path, spec.to_string()).unwrap();
-    let e = rbd_sim::sweep::Spec::from_file(&path).err().unwrap();
+    let e = rbd_sim::sweep::Spec::from_file(&path)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(
         e.contains("`trajectory.type` \"joint\": a sweep compares methods"),
         "{e}"
