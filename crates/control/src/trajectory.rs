@@ -12,33 +12,16 @@
 
 mod arc;
 pub mod hermite;
+mod motion;
 mod sampled;
 mod slerp;
 mod waypoints;
 
 pub use arc::Arc;
+pub use motion::{OrientationSample, SharedTrajectory, Trajectory};
 pub use sampled::{Sampled, SampledError};
-pub use slerp::{HalfTurn, MAX_SEGMENT_ANGLE, OrientationPath, OrientationSample};
+pub use slerp::{HalfTurn, MAX_SEGMENT_ANGLE, OrientationPath};
 pub use waypoints::Waypoints;
-
-/// A desired motion that threads can share.
-pub type SharedTrajectory = Box<dyn Trajectory + Send + Sync>;
-
-/// A desired motion in task space: `dim()` coordinates (m or rad) over `[0, duration()]` s.
-pub trait Trajectory {
-    /// Number of task coordinates.
-    fn dim(&self) -> usize;
-    /// Duration of the motion, s.
-    fn duration(&self) -> f64;
-    /// Desired position, velocity and acceleration at time `t` (s), each of length `dim()`.
-    fn sample(&self, t: f64, position: &mut [f64], velocity: &mut [f64], acceleration: &mut [f64]);
-    /// Writes the desired orientation of the task frame at `t` (s) to `out` and returns `true`
-    /// when the trajectory has an orientation path; `false` (the default, `out` untouched)
-    /// when the orientation rows hold the start orientation.
-    fn sample_orientation(&self, _t: f64, _out: &mut OrientationSample) -> bool {
-        false
-    }
-}
 
 /// A position trajectory and an orientation path for the task's orientation rows, both from
 /// t = 0; it lasts as long as the longer of the two (the other holds its end at rest).

@@ -13,16 +13,21 @@ pub enum ParameterError {
         /// The value given.
         found: f64,
     },
-    /// The strategy name is not one of [`crate::Strategy::NAMES`] or
-    /// [`crate::Strategy::SWITCHING_VARIANT_NAMES`].
+    /// The strategy name is not one of the names the parser knows (`Strategy::NAMES` and
+    /// `Strategy::SWITCHING_VARIANT_NAMES`, carried here so that this module needs nothing of
+    /// the strategies').
     #[error(
         "unknown strategy `{found}`; expected one of {}, {}",
-        crate::Strategy::NAMES.join(", "),
-        crate::Strategy::SWITCHING_VARIANT_NAMES.join(", ")
+        names.join(", "),
+        variants.join(", ")
     )]
     UnknownStrategy {
         /// The name given.
         found: String,
+        /// The paper's strategies' names.
+        names: &'static [&'static str],
+        /// The switching variants' names.
+        variants: &'static [&'static str],
     },
     /// A `key=value` pair names a parameter the strategy does not have.
     #[error("strategy `{strategy}` has no parameter `{key}` (expected {expected})")]

@@ -314,6 +314,8 @@ impl FromStr for Strategy {
         let mut strategy =
             Strategy::from_name(name).ok_or_else(|| ParameterError::UnknownStrategy {
                 found: name.to_string(),
+                names: &Strategy::NAMES,
+                variants: &Strategy::SWITCHING_VARIANT_NAMES,
             })?;
         let sname = strategy.name();
         for pair in params

@@ -8,8 +8,8 @@
 
 use nalgebra::{Rotation3, Unit, Vector3};
 
-use super::Trajectory;
 use super::hermite::minimum_jerk;
+use super::motion::Trajectory;
 
 /// An arc from `start` about `center`, through `angle` rad over `duration` s.
 #[derive(Clone, Debug, PartialEq)]

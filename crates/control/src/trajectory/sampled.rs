@@ -4,8 +4,8 @@
 //! exact derivative of the interpolated x_d, and the file's velocities and accelerations are
 //! met at the samples.
 
-use super::Trajectory;
 use super::hermite::{Knot, quintic};
+use super::motion::Trajectory;
 
 /// Samples `(t, [p, v, a] per coordinate)`, times strictly increasing from 0.
 #[derive(Clone, Debug, PartialEq)]

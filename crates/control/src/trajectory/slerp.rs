@@ -16,33 +16,12 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use rbd_jacobian::orientation_error;
 
 use super::hermite::minimum_jerk;
+use super::motion::OrientationSample;
 use super::waypoints::segment_at;
 
 /// Largest angle of one segment, rad: at π the shortest rotation has two opposite axes, and
 /// just below it the path would flip under a rounding error of the goal.
 pub const MAX_SEGMENT_ANGLE: f64 = std::f64::consts::PI - 1e-6;
-
-/// The desired orientation at one instant: `world_R_frame`, and its angular velocity (rad/s)
-/// and acceleration (rad/s²) in world axes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct OrientationSample {
-    /// Desired rotation of the task frame, frame axes in world coordinates.
-    pub rotation: Matrix3<f64>,
-    /// Desired angular velocity ω_d, world axes, rad/s.
-    pub angular_velocity: Vector3<f64>,
-    /// Desired angular acceleration α_d, world axes, rad/s².
-    pub angular_acceleration: Vector3<f64>,
-}
-
-impl Default for OrientationSample {
-    fn default() -> Self {
-        Self {
-            rotation: Matrix3::identity(),
-            angular_velocity: Vector3::zeros(),
-            angular_acceleration: Vector3::zeros(),
-        }
-    }
-}
 
 /// SLERP segments start → `goals[0]` → `goals[1]` → …, segment k lasting `durations[k]` s.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,8 +5,8 @@
 //! the waypoints: each segment is then the straight line between its points (no overshoot
 //! between waypoints, which a spline has), and a segment's duration alone sets its speed.
 
-use super::Trajectory;
 use super::hermite::minimum_jerk;
+use super::motion::Trajectory;
 
 /// Straight minimum-jerk segments start → `points[0]` → `points[1]` → …, segment k lasting
 /// `durations[k]` s.

@@ -6,9 +6,10 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::errors::Errors;
+use super::options::{JointOrder, LoadOptions, MAX_LINKS};
 use super::parse::{Parsed, parse_urdf};
 use super::validate::{link_inertia, movable_joint, pose};
-use super::{Errors, JointOrder, LoadOptions, MAX_LINKS};
 use crate::error::{UrdfErrorKind, Warning};
 use crate::model::{DEFAULT_GRAVITY, Frame, Joint, JointKind, JointLimits, Model};
 use crate::spatial::{Inertia, Pose};

@@ -21,7 +21,7 @@ use urdf_rs::{
     Mass, Mimic, Pose, Robot, SafetyController, Vec3,
 };
 
-use super::Errors;
+use super::errors::Errors;
 use crate::error::UrdfErrorKind;
 
 /// What the reader gives besides the [`Robot`]: what `urdf-rs`'s types cannot say.

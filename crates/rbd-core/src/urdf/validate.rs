@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use super::{AXIS_TOLERANCE, MAX_LENGTH, MAX_MAGNITUDE, MIN_LINK_SIZE};
+use super::options::{AXIS_TOLERANCE, MAX_LENGTH, MAX_MAGNITUDE, MIN_LINK_SIZE};
 use crate::error::{UrdfErrorKind, Warning};
 use crate::model::{Joint, JointKind, JointLimits, Mimic};
 use crate::spatial::{Inertia, Pose};
