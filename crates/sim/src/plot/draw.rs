@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::FigureError;
+use super::error::FigureError;
 use super::scale::{Axis, tick_label};
 use crate::recorder::Record;
 

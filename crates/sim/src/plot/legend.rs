@@ -4,7 +4,7 @@
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-type Result<T> = std::result::Result<T, super::FigureError>;
+type Result<T> = std::result::Result<T, super::error::FigureError>;
 
 /// Ten colours that stay apart on white (up to ten series get these, in this order).
 const BASE: [RGBColor; 10] = [
@@ -84,7 +84,7 @@ pub fn draw<DB: DrawingBackend<ErrorType = std::io::Error>>(
     if entries.is_empty() {
         return Ok(());
     }
-    let err = super::FigureError::Draw;
+    let err = super::error::FigureError::Draw;
     let (w, h) = area.dim_in_pixel();
     let (top, left) = (30i32, 6i32);
     let row = ((h as i32 - top - 10) / entries.len() as i32).clamp(8, 18);

@@ -12,17 +12,10 @@
 //! torques of several methods; `draw` holds the drawing they share, [`scale`] the axes and
 //! `legend` the legends.
 
-/// Why a figure could not be drawn (the caller knows the file's name).
-#[derive(Debug, thiserror::Error)]
-pub enum FigureError {
-    /// plotters failed to lay out or draw a part of the figure, or to write the SVG file.
-    #[error("cannot draw figure: {0}")]
-    Draw(#[from] plotters::drawing::DrawingAreaErrorKind<std::io::Error>),
-}
-
 mod arm;
 mod comparison;
 mod draw;
+mod error;
 mod events;
 pub(crate) mod legend;
 mod panels;
@@ -30,6 +23,7 @@ mod run;
 pub mod scale;
 
 pub use comparison::comparison_figure;
+pub use error::FigureError;
 pub use events::MAX_ASPECT_LINES;
 pub use legend::palette;
 pub use panels::{BAND_OPACITY, MAX_MINORS_DRAWN};

@@ -1,12 +1,15 @@
 //! What a parsed scenario refuses when its run is counted or its motion built: each variant
 //! names the scenario key at fault in backquotes, as every scenario error does.
 
+/// Longest scenario name, characters.
+pub const MAX_NAME_LENGTH: usize = 64;
+
 /// A scenario name that cannot be an output folder ([`super::check_name`]).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error(
     "{name:?} is not a safe folder name: use 1 to {max} letters, digits, `-`, `_` or `.`, \
      starting with a letter or a digit",
-    max = super::MAX_NAME_LENGTH
+    max = MAX_NAME_LENGTH
 )]
 pub struct NameError {
     /// The name refused.

@@ -165,8 +165,7 @@ pub const MAX_DURATION: f64 = 3600.0;
 /// Default bound on the RK4 steps of a run (`duration / step`): 10⁷, about a minute of work
 /// per method on a 7-DOF arm. Raise it with the scenario key `max_steps` or `--max-steps`.
 pub const MAX_STEPS: u64 = 10_000_000;
-/// Longest scenario name, characters.
-pub const MAX_NAME_LENGTH: usize = 64;
+pub use error::MAX_NAME_LENGTH;
 
 /// Checks that a scenario name can be the output folder `out/<name>/`: one path component of
 /// 1 to [`MAX_NAME_LENGTH`] ASCII letters, digits, `-`, `_` or `.`, starting with a letter or
