@@ -7,7 +7,7 @@ mod common;
 use rbd_core::{
     Data, LoadOptions, Model, aba, coriolis_matrix, crba, difference, forward_dynamics_cholesky,
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
-    frame_placement, gravity_torque, integrate, kinetic_energy, nonlinear_effects,
+    frame_placement, gravity_torque, integrate, kinetic_energy, minverse, nonlinear_effects,
     potential_energy, rnea,
 };
 use rbd_sim::Rk4;
@@ -77,6 +77,9 @@ fn dynamics_allocate_nothing() {
         });
         check("aba", &mut |d| {
             aba(&model, d, &q, &v, &a).unwrap();
+        });
+        check("minverse", &mut |d| {
+            minverse(&model, d, &q).unwrap();
         });
         check("forward_dynamics_cholesky", &mut |d| {
             forward_dynamics_cholesky(&model, d, &q, &v, &a).unwrap();

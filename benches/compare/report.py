@@ -25,6 +25,7 @@ ROWS = [
     ("jdot_qdot ↔ J̇ (6×n)", "jdot_qdot", "dJ_frame", "dJ"),
     ("pinv", "pinv", "pinv_svd", None),
     ("resolve_step ↔ ctrl_step", "resolve_step", "ctrl_step", None),
+    ("minv", "minv", "minv", None),
 ]
 
 

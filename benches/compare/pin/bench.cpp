@@ -136,7 +136,8 @@ int main(int argc, char **argv) {
   }
   if (const char *e = std::getenv("BENCH_ITERS")) ITERS = std::atoi(e);
   const std::vector<std::string> algs = {"fk_pos", "rnea", "crba", "nle", "gravity", "aba",
-                                         "jac_frame", "dJ_frame", "dJv_frame", "pinv_svd", "ctrl_step"};
+                                         "jac_frame", "dJ_frame", "dJv_frame", "pinv_svd", "ctrl_step",
+                                         "minv"};
   json::object out{{"label", argv[1]}, {"iters", ITERS}, {"reps", REPS}, {"nstates", NSTATES}};
   json::object robots;
   bool ok = true;
@@ -208,6 +209,11 @@ int main(int argc, char **argv) {
     bench("nle", [&](const State &s) { escape(pin::nonLinearEffects(m, d, s.q, s.v)); });
     bench("gravity", [&](const State &s) { escape(pin::computeGeneralizedGravity(m, d, s.q)); });
     bench("aba", [&](const State &s) { escape(pin::aba(m, d, s.q, s.v, s.tau)); });
+    bench("minv", [&](const State &s) {  // with the lower triangle filled, as rbd's minverse
+      pin::computeMinverse(m, d, s.q);
+      d.Minv.triangularView<Eigen::StrictlyLower>() = d.Minv.transpose().triangularView<Eigen::StrictlyLower>();
+      escape(d.Minv);
+    });
     bench("jac_frame", [&](const State &s) {
       pin::computeJointJacobians(m, d, s.q);
       pin::getFrameJacobian(m, d, fid, LWA, J);

@@ -10,8 +10,8 @@ use std::time::Instant;
 
 use faer::Mat;
 use rbd_core::{
-    Data, Model, aba, crba, forward_kinematics, forward_kinematics_velocity, nonlinear_effects,
-    rnea,
+    Data, Model, aba, crba, forward_kinematics, forward_kinematics_velocity, minverse,
+    nonlinear_effects, rnea,
 };
 use rbd_jacobian::{ReferenceFrame, Task, frame_bias_acceleration, frame_jacobian};
 use rbd_resolve::{Pinv, Strategy};
@@ -28,11 +28,12 @@ pub const BATCH: usize = 2000;
 pub const REPEATS: usize = 21;
 
 /// The algorithms timed, in report order (the keys of `results`).
-pub const KEYS: [&str; 9] = [
+pub const KEYS: [&str; 10] = [
     "fk",
     "rnea",
     "crba",
     "aba",
+    "minv",
     "nle",
     "jacobian",
     "jdot_qdot",
@@ -149,6 +150,12 @@ pub fn bench(
                 black_box(v),
                 black_box(a),
             ));
+        }),
+    );
+    record(
+        "minv",
+        time(allocations, |k| {
+            let _ = black_box(minverse(model, &mut data, black_box(&states[k][0])));
         }),
     );
     record(

@@ -74,6 +74,24 @@ pub struct Data {
     pub world_velocities: Vec<Motion>,
     /// Per-DOF force scratch, length nv (of `coriolis_matrix`).
     pub scratch_forces: Vec<Force>,
+    /// M(q)⁻¹ from [`crate::minverse()`] (full and symmetric), 1/(kg·m²).
+    pub minv: Mat<f64>,
+    /// `minverse`: each body's articulated inertia in world coordinates (6×6,
+    /// `[linear; angular]`, about the world origin).
+    pub minv_inertias: Vec<Matrix6<f64>>,
+    /// `minverse`: each velocity coordinate's motion-subspace column in world coordinates
+    /// (length nv).
+    pub minv_subspaces: Vec<Vector6<f64>>,
+    /// `minverse`: `U = Iᴬ S` of each velocity coordinate, world coordinates (length nv).
+    pub minv_u: Vec<Vector6<f64>>,
+    /// `minverse`: `D⁻¹` of each body's joint (its nvⱼ × nvⱼ top-left block).
+    pub minv_pivots: Vec<Matrix6<f64>>,
+    /// `minverse`: per body, 6 × nv columns (entry `body * nv + column`): the forces its
+    /// subtree's unit torques exert on it (backward pass), then its accelerations (forward).
+    pub minv_forces: Vec<Vector6<f64>>,
+    /// `minverse`: per body, one past the last velocity coordinate of its subtree (its joint's
+    /// and every descendant's; contiguous in the model's depth-first order).
+    pub minv_subtree_end: Vec<usize>,
 }
 
 impl Data {
@@ -111,6 +129,13 @@ impl Data {
             world_subspaces: vec![Motion::ZERO; nv],
             world_velocities: vec![Motion::ZERO; nb],
             scratch_forces: vec![Force::ZERO; nv],
+            minv: Mat::zeros(nv, nv),
+            minv_inertias: vec![Matrix6::zeros(); nb],
+            minv_subspaces: vec![Vector6::zeros(); nv],
+            minv_u: vec![Vector6::zeros(); nv],
+            minv_pivots: vec![Matrix6::zeros(); nb],
+            minv_forces: vec![Vector6::zeros(); nb * nv],
+            minv_subtree_end: subtree_ends(model),
         }
     }
 
@@ -180,6 +205,19 @@ fn length_mismatch(algorithm: &str, model: &Model, name: &str, found: usize, exp
         model.nv(),
         model.nq()
     )
+}
+
+/// Per body, one past the last velocity coordinate of its subtree: its own joint's coordinates,
+/// then every descendant's (leaves first, so each child has its final value when it is read).
+fn subtree_ends(model: &Model) -> Vec<usize> {
+    let mut ends = vec![0; model.nbodies()];
+    for i in model.bodies().rev() {
+        let own = model.idx_v(i) + model.joint_kind(i).nv();
+        ends[i] = ends[i].max(own);
+        let parent = model.parent(i);
+        ends[parent] = ends[parent].max(ends[i]);
+    }
+    ends
 }
 
 /// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of any body's

@@ -37,6 +37,7 @@ pub mod joint;
 mod joint_poses;
 pub mod kinematics;
 pub mod mimic;
+pub mod minverse;
 pub mod model;
 pub mod rnea;
 mod se3;
@@ -60,6 +61,7 @@ pub use kinematics::{
     frame_placement, world_motion_subspace,
 };
 pub use mimic::{MimicError, MimicReduction};
+pub use minverse::minverse;
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
 pub use shifted_solve::ShiftedSolver;
