@@ -24,6 +24,7 @@ __all__ = [
     "compare",
     "coriolis_matrix",
     "crba",
+    "minverse",
     "frame_jacobian",
     "frame_jdot_qdot",
     "frame_placement",
@@ -137,6 +138,9 @@ def crba(model: Model, data: Data, q: _ArrayLike, *,
 def aba(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike, *,
         threads: int | None = None, out: _Array | None = None) -> _Array:
     """Forward dynamics a = M⁻¹(τ − N), rad/s²: (nv,) or (B, nv). Raises DynamicsError."""
+def minverse(model: Model, data: Data, q: _ArrayLike, *,
+             threads: int | None = None, out: _Array | None = None) -> _Array:
+    """M(q)⁻¹ by the O(n²) recursion, full and symmetric: (nv, nv) or (B, nv, nv). Raises DynamicsError."""
 def coriolis_matrix(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, *,
                     threads: int | None = None, out: _Array | None = None) -> _Array:
     """C(q, v) with C v + g = N, Ṁ − 2C skew: (nv, nv) or (B, nv, nv)."""

@@ -17,6 +17,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gravity_torque, m)?)?;
     m.add_function(wrap_pyfunction!(crba, m)?)?;
     m.add_function(wrap_pyfunction!(aba, m)?)?;
+    m.add_function(wrap_pyfunction!(minverse, m)?)?;
     m.add_function(wrap_pyfunction!(coriolis_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(kinetic_energy, m)?)?;
     m.add_function(wrap_pyfunction!(potential_energy, m)?)?;
@@ -182,6 +183,32 @@ fn aba<'py>(
         |m, d, [q, v, tau], [o]| rbd_batch::aba(m, d, q, v, tau, o),
     )?;
     Ok(ddq)
+}
+
+/// Inverse joint-space inertia matrix M(q)⁻¹ by the O(n²) recursion (not by inverting
+/// `crba`): (nv, nv) or (B, nv, nv), full and symmetric, armature included. Raises
+/// `rbd.DynamicsError` naming the joint when M is singular. Pinocchio:
+/// `pin.computeMinverse(model, data, q)` (upper triangle only).
+#[pyfunction]
+#[pyo3(signature = (model, data, q, *, threads=None, out=None))]
+fn minverse<'py>(
+    model: &Bound<'py, Model>,
+    data: &Bound<'py, Data>,
+    q: &Bound<'py, PyAny>,
+    threads: Option<usize>,
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (nq, nv) = sizes(model);
+    let args = [Arg::new("q", q, nq)];
+    let [minv] = batched(
+        model,
+        data,
+        threads,
+        args,
+        [(&[nv, nv], out)],
+        |m, d, [q], [o]| rbd_batch::minverse(m, d, q, o),
+    )?;
+    Ok(minv)
 }
 
 /// Coriolis and centrifugal matrix C(q, v) with C v + g = N and Ṁ − 2C skew-symmetric,

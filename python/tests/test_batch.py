@@ -16,6 +16,7 @@ CALLS = {
     "gravity_torque": lambda m, d, q, v, a, **kw: rbd.gravity_torque(m, d, q, **kw),
     "crba": lambda m, d, q, v, a, **kw: rbd.crba(m, d, q, **kw),
     "aba": lambda m, d, q, v, a, **kw: rbd.aba(m, d, q, v, a, **kw),
+    "minverse": lambda m, d, q, v, a, **kw: rbd.minverse(m, d, q, **kw),
     "coriolis_matrix": lambda m, d, q, v, a, **kw: rbd.coriolis_matrix(m, d, q, v, **kw),
     "kinetic_energy": lambda m, d, q, v, a, **kw: rbd.kinetic_energy(m, d, q, v, **kw),
     "potential_energy": lambda m, d, q, v, a, **kw: rbd.potential_energy(m, d, q, **kw),
@@ -29,6 +30,7 @@ CALLS = {
 
 SHAPES = {
     "rnea": (7,), "nonlinear_effects": (7,), "gravity_torque": (7,), "crba": (7, 7), "aba": (7,),
+    "minverse": (7, 7),
     "coriolis_matrix": (7, 7), "kinetic_energy": (), "potential_energy": (),
     "frame_jacobian_lwa": (6, 7), "frame_jacobian_world": (6, 7), "frame_jacobian_local": (6, 7),
     "frame_jdot_qdot_lwa": (6,), "frame_jdot_qdot_world": (6,), "frame_jdot_qdot_local": (6,),

@@ -1,11 +1,13 @@
 """rbd through Python against Pinocchio 4.1's values (tests/fixtures/*.json), one state at a
 time and as one batch of all 20 states of a robot."""
 
+import json
+
 import numpy as np
 import pytest
 
 import rbd
-from conftest import REFERENCES, assert_close, load_reference, reference_model
+from conftest import FIXTURES, REFERENCES, assert_close, load_reference, reference_model
 
 
 @pytest.mark.parametrize("name", REFERENCES)
@@ -118,3 +120,18 @@ def test_coriolis_and_potential_energy_identities(panda):
             ]
         )
         assert_close("∂U/∂q = g", grad, g, rel=1e-7)
+
+
+def test_minverse_matches_pinocchio():
+    """`rbd.minverse` against `pin.computeMinverse` (tests/fixtures/minv.json), one state at a
+    time and as one batch per robot."""
+    fixture = json.loads((FIXTURES / "minv.json").read_text())
+    assert len(fixture["sources"]) == 4
+    for source in fixture["sources"]:
+        model = reference_model(load_reference(source["fixture"]))
+        data = model.create_data()
+        qs = np.array([s["q"] for s in source["samples"]])
+        expected = np.array([s["Minv"] for s in source["samples"]])
+        for k in range(len(qs)):
+            assert_close(f"{source['fixture']}[{k}] minv", rbd.minverse(model, data, qs[k]), expected[k])
+        assert_close(f"{source['fixture']} minv batch", rbd.minverse(model, data, qs), expected)

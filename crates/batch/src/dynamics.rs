@@ -103,6 +103,34 @@ pub fn crba(
     )
 }
 
+/// Inverse joint-space inertia matrices M(q)⁻¹ ([`rbd_core::minverse()`], the O(n²)
+/// recursion), full and symmetric: q (B, nq) in; M⁻¹ (B, nv, nv) out, each row-major.
+///
+/// [`BatchError::Dynamics`] names the first state (row) whose mass matrix is singular and
+/// the joint whose bodies have no inertia along its motion.
+pub fn minverse(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv) = (model.nq(), model.nv());
+    run(
+        model,
+        data,
+        [rows("q", q, nq)],
+        [rows_mut("out", out, nv * nv)],
+        |w, [q], [out]| {
+            // exactly symmetric (the lower triangle is a copy): its columns are its rows
+            let minv = rbd_core::minverse(model, &mut w.data, q)?;
+            for (c, row) in out.chunks_exact_mut(nv).enumerate() {
+                row.copy_from_slice(minv.col_as_slice(c));
+            }
+            Ok(())
+        },
+    )
+}
+
 /// Forward dynamics q̈ = M⁻¹(τ − N) (ABA) of every state: q (B, nq), v and τ (B, nv) in;
 /// q̈ (B, nv) out, rad/s² or m/s².
 ///

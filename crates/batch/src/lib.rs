@@ -12,6 +12,7 @@
 //! | [`gravity_torque`] | q | g (nv) |
 //! | [`crba`] | q | M (nv × nv, row-major, full) |
 //! | [`aba`] | q, v, τ | q̈ (nv) |
+//! | [`minverse`] | q | M⁻¹ (nv × nv, row-major, full) |
 //! | [`coriolis_matrix`] | q, v | C (nv × nv, row-major) |
 //! | [`kinetic_energy`], [`potential_energy`] | q, v / q | one value, J |
 //! | [`frame_placement`] | q | translation (3), rotation (3 × 3, row-major) |
@@ -56,7 +57,7 @@ pub mod error;
 pub mod kinematics;
 
 pub use dynamics::{
-    aba, coriolis_matrix, crba, gravity_torque, kinetic_energy, nonlinear_effects,
+    aba, coriolis_matrix, crba, gravity_torque, kinetic_energy, minverse, nonlinear_effects,
     potential_energy, rnea,
 };
 pub use error::BatchError;

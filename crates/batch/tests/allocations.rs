@@ -74,6 +74,7 @@ impl Call {
         rbd_batch::gravity_torque(model, data, q, &mut out[..b * nv]).unwrap();
         rbd_batch::crba(model, data, q, &mut out[..b * nv * nv]).unwrap();
         rbd_batch::aba(model, data, q, v, a, &mut out[..b * nv]).unwrap();
+        rbd_batch::minverse(model, data, q, &mut out[..b * nv * nv]).unwrap();
         rbd_batch::coriolis_matrix(model, data, q, v, &mut out[..b * nv * nv]).unwrap();
         rbd_batch::kinetic_energy(model, data, q, v, &mut out[..b]).unwrap();
         rbd_batch::potential_energy(model, data, q, &mut out[..b]).unwrap();

@@ -81,6 +81,14 @@ fn functions(model: &Model) -> Vec<Function> {
             }),
         },
         Function {
+            name: "minverse".into(),
+            width: nv * nv,
+            batch: Box::new(|m, d, q, _, _, o| rbd_batch::minverse(m, d, q, o)),
+            one: Box::new(|m, d, q, _, _, o| {
+                row_major(rbd_core::minverse(m, d, q).expect("inertia everywhere"), o)
+            }),
+        },
+        Function {
             name: "coriolis_matrix".into(),
             width: nv * nv,
             batch: Box::new(|m, d, q, v, _, o| rbd_batch::coriolis_matrix(m, d, q, v, o)),
