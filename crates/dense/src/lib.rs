@@ -11,7 +11,9 @@
 //! - [`qr`]: Householder QR of a tall matrix and the minimum-norm solve `Aᵀ⁺ b` it gives;
 //! - [`determinant`]: LU determinants of m×m blocks (m ≤ [`determinant::MAX_SIZE`]) on the
 //!   stack;
-//! - [`products`]: dot products, norms, `y = A x + b`, the lower triangle of `AᵀA`.
+//! - [`products`]: dot products, norms, `y = A x + b`, the lower triangle of `AᵀA`;
+//! - [`qp`]: a dense convex quadratic program with equalities and inequalities, by the dual
+//!   active-set method of Goldfarb and Idnani.
 //!
 //! Every function works in caller-owned storage and allocates nothing. The crate depends on
 //! faer alone, so `rbd-resolve` uses it without pulling in the URDF reader.
@@ -21,6 +23,7 @@
 pub mod cholesky;
 pub mod determinant;
 pub mod products;
+pub mod qp;
 pub mod qr;
 
 pub use cholesky::NotPositiveDefinite;
