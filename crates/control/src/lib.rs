@@ -43,7 +43,9 @@ pub mod controller;
 pub mod joint_control;
 pub mod resolved_acceleration;
 pub mod secondary;
+pub mod torque_qp;
 pub mod trajectory;
+pub mod viability;
 
 pub use articulated_inertia::ArticulatedInertia;
 pub use controller::Controller;

@@ -208,7 +208,7 @@ impl DualActiveSet {
             self.load_normal(problem, i);
             self.update_directions(count);
             let zn = crate::products::dot(&self.z, &self.normal);
-            let step = if crate::products::dot(&self.z, &self.z) > f64::EPSILON {
+            let step = if self.has_primal_direction(count) {
                 (problem.eq_rhs[i] - crate::products::dot(&self.normal, &self.x)) / zn
             } else {
                 0.0
@@ -272,7 +272,7 @@ impl DualActiveSet {
                         }
                     }
                     let zn = crate::products::dot(&self.z, &self.normal);
-                    let primal_step = if crate::products::dot(&self.z, &self.z) > f64::EPSILON {
+                    let primal_step = if self.has_primal_direction(count) {
                         -self.slack[chosen] / zn
                     } else {
                         f64::INFINITY
@@ -364,6 +364,18 @@ impl DualActiveSet {
             }
             self.r_step[i] = s / self.r[(i, i)];
         }
+    }
+
+    /// Whether the last [`update_directions`](Self::update_directions) found a primal
+    /// direction: `d₂ = J₂ᵀ n` (the normal's coordinates beyond the active ones, `zᵀn = ‖d₂‖²`)
+    /// not round-off relative to the whole `d`. QuadProg++ tests `zᵀz > ε` instead, which
+    /// depends on the scale of H: a weight of 10⁸ on a variable makes a genuine direction look
+    /// like zero (its J has entries of 10⁻⁴).
+    fn has_primal_direction(&self, count: usize) -> bool {
+        let tail: f64 = self.d[count..].iter().map(|x| x * x).sum();
+        let whole: f64 = self.d.iter().map(|x| x * x).sum();
+        let relative = 100.0 * f64::EPSILON;
+        tail > relative * relative * whole && tail > 0.0
     }
 
     /// `x += t z`, the multipliers along `−t r` and the candidate's (slot `count`) by `t`, the

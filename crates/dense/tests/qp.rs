@@ -368,3 +368,54 @@ fn the_iteration_limit_is_reported() {
     let mut limited = DualActiveSet::new(6, 0, 30).with_max_iterations(needed - 1);
     assert_eq!(limited.solve(&problem.view()), QpStatus::IterationLimit);
 }
+
+#[test]
+fn a_badly_scaled_hessian_keeps_its_directions() {
+    // minimise ½x² + ½ 10⁸ s² with x − s = 10 and x ≤ 3: the task slack of a relaxed QP. The
+    // Hessian's scale once made a genuine primal direction look like zero (QuadProg++'s
+    // absolute test zᵀz > ε), and the problem was reported infeasible.
+    for weight in [1.0, 1e4, 1e8, 1e12] {
+        let mut h = Mat::<f64>::zeros(2, 2);
+        h[(0, 0)] = 1.0;
+        h[(1, 1)] = weight;
+        let problem = Problem {
+            h,
+            g: vec![0.0, 0.0],
+            a: Mat::from_fn(1, 2, |_, j| [1.0, -1.0][j]),
+            b: vec![10.0],
+            c: Mat::from_fn(1, 2, |_, j| [1.0, 0.0][j]),
+            d: vec![3.0],
+        };
+        let mut solver = DualActiveSet::new(2, 1, 1);
+        assert_eq!(
+            solver.solve(&problem.view()),
+            QpStatus::Solved,
+            "weight {weight}"
+        );
+        let x = solver.solution();
+        assert!(
+            (x[0] - 3.0).abs() < 1e-9 && (x[1] + 7.0).abs() < 1e-9,
+            "weight {weight}: {x:?}"
+        );
+        assert_kkt(&problem, &solver, 1e-9, &format!("weight {weight}"));
+    }
+    // random problems with the variables scaled over six orders of magnitude
+    let mut rng = Rng(5);
+    for round in 0..20 {
+        let (n, p, m) = (8, 2, 24);
+        let mut problem = random_problem(&mut rng, n, p, m);
+        let scale: Vec<f64> = (0..n).map(|_| 10f64.powf(3.0 * rng.next())).collect();
+        for i in 0..n {
+            for j in 0..n {
+                problem.h[(i, j)] *= scale[i] * scale[j];
+            }
+        }
+        let mut solver = DualActiveSet::new(n, p, m);
+        assert_eq!(
+            solver.solve(&problem.view()),
+            QpStatus::Solved,
+            "round {round}"
+        );
+        assert_kkt(&problem, &solver, 1e-7, &format!("scaled round {round}"));
+    }
+}
