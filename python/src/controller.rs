@@ -66,8 +66,19 @@ impl Controller {
         let kp = (0..m).map(|k| scenario.kp.row(k)).collect();
         let kv = (0..m).map(|k| scenario.kv.row(k)).collect();
         let mut control = ResolvedAcceleration::new(engine, task, strategy, kp, kv, start_pose);
+        // a torque QP: the limits and the control period, as `rbd-sim` runs it (without the
+        // scenario's secondary objectives: the QP keeps the limits by constraints)
+        if strategy.is_torque_qp() {
+            let limits = rbd_sim::qp_limits::torque_qp_limits(engine, &q0, &v0, strategy)
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            control = control.with_torque_qp(limits, scenario.control_period(), &q0);
+        }
         // the scenario's secondary objectives, as `rbd-sim` runs them
-        if let Some(spec) = &scenario.secondary {
+        if let Some(spec) = scenario
+            .secondary
+            .as_ref()
+            .filter(|_| !strategy.is_torque_qp())
+        {
             let objectives = SecondaryObjectives::new(engine, control.task(), spec, &q0)
                 .map_err(|e| PyValueError::new_err(e.to_string()))?;
             control.set_secondary(Some(objectives));

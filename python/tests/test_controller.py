@@ -56,7 +56,9 @@ def joint_columns(columns, prefix, model):
     return np.stack([columns[f"{prefix}_{j}"] for j in model.joint_names], axis=1)
 
 
-@pytest.mark.parametrize("method", ["stability-switching", "minimum-norm", "damped-null-space"])
+@pytest.mark.parametrize(
+    "method", ["stability-switching", "minimum-norm", "damped-null-space", "stability-qp", "tsid-qp"]
+)
 def test_python_loop_reproduces_the_simulator(method):
     controller = rbd.Controller.from_scenario(PAPER, method)
     assert controller.method.split(":")[0] == method
@@ -119,7 +121,7 @@ def cli():
     return rbd_sim_binary()
 
 
-@pytest.mark.parametrize("method", ["stability-switching", "norm-switching:alpha=20"])
+@pytest.mark.parametrize("method", ["stability-switching", "norm-switching:alpha=20", "stability-qp"])
 def test_simulate_equals_the_cli(tmp_path, method):
     binary = cli()
     out = subprocess.run(

@@ -51,6 +51,12 @@ pub trait Controller {
         None
     }
 
+    /// How the last evaluation's torque QP ended (`stability-qp`, `tsid-qp`); `None` for a
+    /// law that solves none.
+    fn torque_qp_outcome(&self) -> Option<crate::torque_qp::QpOutcome> {
+        None
+    }
+
     /// The secondary objectives' costs at the last evaluation; `None` without objectives.
     fn secondary_costs(&self) -> Option<SecondaryCosts> {
         None
@@ -84,6 +90,10 @@ impl Controller for ResolvedAcceleration {
 
     fn task_jacobian(&self) -> Option<MatRef<'_, f64>> {
         Some(self.jacobian())
+    }
+
+    fn torque_qp_outcome(&self) -> Option<crate::torque_qp::QpOutcome> {
+        ResolvedAcceleration::torque_qp_outcome(self)
     }
 
     fn secondary_costs(&self) -> Option<SecondaryCosts> {

@@ -32,6 +32,9 @@ use rbd_resolve::{
 
 use crate::articulated_inertia::ArticulatedInertia;
 use crate::secondary::{SecondaryCosts, SecondaryObjectives};
+use crate::torque_qp::{
+    QpInputs, QpLimits, QpMethod, QpOutcome, TorqueQp, TorqueQpError, TsidWeights,
+};
 use crate::trajectory::{OrientationSample, Trajectory};
 
 /// Joints from which [`ResolvePath::Auto`] takes the recursive path: measured with
@@ -86,6 +89,23 @@ pub enum ControlError {
     /// The articulated-body factorisation of M failed (a joint moves no inertia).
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
+    /// A torque QP could not be set up (M not positive definite, the Jacobian's SVD failed).
+    #[error(transparent)]
+    TorqueQp(#[from] TorqueQpError),
+    /// A torque-QP strategy on a controller without its limits and control period.
+    #[error(
+        "strategy `{strategy}` is a torque QP: give the controller the joint limits and the control period (ResolvedAcceleration::with_torque_qp)"
+    )]
+    TorqueQpNotConfigured {
+        /// The strategy's name.
+        strategy: &'static str,
+    },
+    /// Secondary objectives with a torque QP (they would need a term of the QP's objective).
+    #[error("strategy `{strategy}` takes no secondary objectives")]
+    SecondaryWithTorqueQp {
+        /// The strategy's name.
+        strategy: &'static str,
+    },
 }
 
 /// Resolved-acceleration control of one task with one strategy.
@@ -120,6 +140,13 @@ pub struct ResolvedAcceleration {
     diagnostics: Option<Diagnostics>,
     /// Secondary objectives added through the null space of J after the strategy, if any.
     secondary: Option<SecondaryObjectives>,
+    /// The torque QP of the `stability-qp` and `tsid-qp` strategies, with its limits.
+    torque_qp: Option<TorqueQp>,
+    /// `q_ref` of tsid-qp's posture task (the start configuration given to
+    /// [`with_torque_qp`](ResolvedAcceleration::with_torque_qp)).
+    posture_reference: Vec<f64>,
+    /// `r = ẍ_cmd − J̇q̇` of the last torque-QP evaluation.
+    task_target: Vec<f64>,
 }
 
 impl ResolvedAcceleration {
@@ -174,7 +201,44 @@ impl ResolvedAcceleration {
             tau: vec![0.0; n],
             diagnostics: None,
             secondary: None,
+            torque_qp: None,
+            posture_reference: vec![0.0; n],
+            task_target: vec![0.0; m],
             task,
+        }
+    }
+
+    /// Gives the controller what the torque QPs (`stability-qp`, `tsid-qp`) need: the joint
+    /// limits (one entry per DOF), the control period (s) and the posture reference `q_ref`
+    /// of tsid-qp (nq = nv: a fixed-base model). The other strategies ignore it.
+    ///
+    /// # Panics
+    ///
+    /// If `limits` or `posture_reference` does not have one entry per DOF, or `period` is not
+    /// positive.
+    pub fn with_torque_qp(
+        mut self,
+        limits: QpLimits,
+        period: f64,
+        posture_reference: &[f64],
+    ) -> Self {
+        let (m, n) = (self.task.dim(), self.tau.len());
+        assert_eq!(
+            posture_reference.len(),
+            n,
+            "posture reference: one entry per DOF"
+        );
+        self.posture_reference.copy_from_slice(posture_reference);
+        self.torque_qp = Some(TorqueQp::new(n, m, limits, period));
+        self
+    }
+
+    /// How the last torque-QP step ended (`None` for the other strategies or before one).
+    pub fn torque_qp_outcome(&self) -> Option<QpOutcome> {
+        if self.strategy.is_torque_qp() {
+            self.torque_qp.as_ref().map(TorqueQp::outcome)
+        } else {
+            None
         }
     }
 
@@ -227,6 +291,9 @@ impl ResolvedAcceleration {
 
         // joint space: M (or its articulated-body factorisation), N, θ̈ and τ = Mθ̈ + N
         nonlinear_effects(model, data, q, v);
+        if self.strategy.is_torque_qp() {
+            return self.torque_qp_step(model, data, q, v);
+        }
         self.recursive = self.path.is_recursive(self.strategy, model.nv());
         if self.recursive {
             self.solver.factor(model, data, q)?;
@@ -271,6 +338,74 @@ impl ResolvedAcceleration {
         Ok(&self.tau)
     }
 
+    /// The torque-QP strategies' step, after the task-space state and N: M, r, the QP, τ.
+    fn torque_qp_step(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        v: &[f64],
+    ) -> Result<&[f64], ControlError> {
+        let strategy = self.strategy;
+        let Some(qp) = self.torque_qp.as_mut() else {
+            return Err(ControlError::TorqueQpNotConfigured {
+                strategy: strategy.name(),
+            });
+        };
+        if self.secondary.is_some() {
+            return Err(ControlError::SecondaryWithTorqueQp {
+                strategy: strategy.name(),
+            });
+        }
+        strategy.validate().map_err(ResolveError::from)?;
+        self.recursive = false;
+        crba(model, data, q);
+        for ((r, c), b) in self
+            .task_target
+            .iter_mut()
+            .zip(&self.command)
+            .zip(&self.bias)
+        {
+            *r = c - b;
+        }
+        let method = match strategy {
+            Strategy::TsidQp {
+                task,
+                posture,
+                torque,
+                kp,
+                kd,
+            } => QpMethod::Tsid(TsidWeights {
+                task,
+                posture,
+                torque,
+                kp,
+                kd: kd.unwrap_or(2.0 * kp.sqrt()),
+            }),
+            _ => QpMethod::Stability,
+        };
+        let inputs = QpInputs {
+            inertia: data.mass_matrix.as_ref(),
+            nonlinear: &data.nle,
+            jacobian: self.jacobian.as_ref(),
+            task_acceleration: &self.task_target,
+            position: q,
+            velocity: v,
+            posture_reference: &self.posture_reference,
+        };
+        let qdd = qp.solve(method, &inputs)?;
+        let acceleration_norm = qdd.iter().map(|x| x * x).sum::<f64>().sqrt();
+        self.tau.copy_from_slice(qp.torque());
+        self.diagnostics = Some(Diagnostics {
+            stability_index: qp.stability_index(),
+            homogeneous_applied: qp.rank() < qp.dof(),
+            acceleration_norm,
+            rank: qp.rank(),
+            inner_rank: None,
+        });
+        Ok(&self.tau)
+    }
+
     /// The task Jacobian of the last evaluation (m × n).
     pub fn jacobian(&self) -> faer::MatRef<'_, f64> {
         self.jacobian.as_ref()
@@ -283,6 +418,11 @@ impl ResolvedAcceleration {
 
     /// The joint accelerations θ̈ the strategy returned last (n).
     pub fn acceleration(&self) -> &[f64] {
+        if self.strategy.is_torque_qp()
+            && let Some(qp) = &self.torque_qp
+        {
+            return qp.acceleration();
+        }
         if self.recursive {
             self.operator_resolver.acceleration()
         } else {

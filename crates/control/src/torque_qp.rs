@@ -30,7 +30,9 @@
 //! Allocation-free after [`TorqueQp::new`].
 
 use faer::{Mat, MatRef};
-use rbd_dense::qp::{DualActiveSet, QpProblem, QpStatus};
+/// How a QP ended (rbd-dense's, re-exported for the outcome's readers).
+pub use rbd_dense::qp::QpStatus;
+use rbd_dense::qp::{DualActiveSet, QpProblem};
 use rbd_resolve::Pinv;
 
 use crate::viability::{JointBounds, acceleration_bounds};
@@ -163,6 +165,7 @@ pub struct TorqueQp {
     homogeneous_velocity: Vec<f64>,
     acceleration: Vec<f64>,
     torque: Vec<f64>,
+    rank: usize,
     outcome: QpOutcome,
 }
 
@@ -215,6 +218,7 @@ impl TorqueQp {
             homogeneous_velocity: vec![0.0; n],
             acceleration: vec![0.0; n],
             torque: vec![0.0; n],
+            rank: m,
             outcome: QpOutcome {
                 status: QpStatus::Solved,
                 task_relaxed: false,
@@ -247,6 +251,30 @@ impl TorqueQp {
     /// How the last step's QP ended.
     pub fn outcome(&self) -> QpOutcome {
         self.outcome
+    }
+
+    /// Joints n.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// The rank of J found by the last step's SVD.
+    pub fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// The paper's stability index `θ̇_h·θ̈_h` (Eq. 16) of the unweighted homogeneous term
+    /// `θ̈_h = −P M⁻¹N` at the last step, rad²/s³, whatever the method (as the resolvers'
+    /// diagnostics): positive where Eq. 20 would switch the term off and stability-qp's row is
+    /// active.
+    pub fn stability_index(&self) -> f64 {
+        // θ̇_h = P q̇ lies in the null space, and P is symmetric and idempotent
+        -self
+            .homogeneous_velocity
+            .iter()
+            .zip(&self.minv_n)
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
     }
 
     /// Solves one control step's QP; returns θ̈ (n). Allocates nothing.
@@ -376,13 +404,15 @@ impl TorqueQp {
         inputs: &QpInputs<'_>,
     ) -> Result<bool, TorqueQpError> {
         let n = self.n;
+        // θ̇_h = P q̇: the stability row of stability-qp, and the paper's index for both
+        self.rank = self
+            .pinv
+            .factor(inputs.jacobian)
+            .map_err(|_| TorqueQpError::Singular)?;
+        self.homogeneous_velocity.copy_from_slice(inputs.velocity);
+        self.pinv
+            .project_null_in_place(&mut self.homogeneous_velocity);
         if matches!(method, QpMethod::Stability) {
-            self.pinv
-                .factor(inputs.jacobian)
-                .map_err(|_| TorqueQpError::Singular)?;
-            self.homogeneous_velocity.copy_from_slice(inputs.velocity);
-            self.pinv
-                .project_null_in_place(&mut self.homogeneous_velocity);
             for k in 0..n {
                 self.ineq_matrix[(0, k)] = self.homogeneous_velocity[k];
             }

@@ -17,9 +17,10 @@ pub enum ParameterError {
     /// `Strategy::SWITCHING_VARIANT_NAMES`, carried here so that this module needs nothing of
     /// the strategies').
     #[error(
-        "unknown strategy `{found}`; expected one of {}, {}",
+        "unknown strategy `{found}`; expected one of {}, {}, {}",
         names.join(", "),
-        variants.join(", ")
+        variants.join(", "),
+        qps.join(", ")
     )]
     UnknownStrategy {
         /// The name given.
@@ -28,6 +29,8 @@ pub enum ParameterError {
         names: &'static [&'static str],
         /// The switching variants' names.
         variants: &'static [&'static str],
+        /// The torque QPs' names.
+        qps: &'static [&'static str],
     },
     /// A `key=value` pair names a parameter the strategy does not have.
     #[error("strategy `{strategy}` has no parameter `{key}` (expected {expected})")]
@@ -108,6 +111,16 @@ pub enum ResolveError {
         "strategy `{strategy}` needs a solve the inertia operator does not provide (use the dense resolver, or an operator with the damped-torque weight)"
     )]
     NeedsInertiaMatrix {
+        /// The strategy's kebab-case name.
+        strategy: &'static str,
+    },
+    /// A torque QP ([`crate::Strategy::is_torque_qp`]) given to a resolver: it needs the
+    /// state, the limits and the control period, which the controller has (rbd-control's
+    /// `ResolvedAcceleration` with its torque QP).
+    #[error(
+        "strategy `{strategy}` is a torque QP: the controller solves it with the joint limits and the control period, not a resolver"
+    )]
+    NeedsController {
         /// The strategy's kebab-case name.
         strategy: &'static str,
     },

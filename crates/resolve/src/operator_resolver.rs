@@ -97,7 +97,8 @@ impl<I: InertiaOperator + ?Sized> Forms<I> for OperatorPath {
 }
 
 impl OperatorResolver {
-    /// Whether `strategy` has an operator form (resolves here): every strategy. (Kept for
+    /// Whether `strategy` has an operator form (resolves here): every strategy but the torque
+    /// QPs, which the controller solves on a dense M. (Kept for
     /// callers that choose a path per strategy; an operator may still refuse damped torque
     /// when it has no solve with its weight, see [`InertiaOperator::factor_damped_weight`].)
     pub fn supports(strategy: Strategy) -> bool {
@@ -112,6 +113,7 @@ impl OperatorResolver {
             | Strategy::HollerbachSuh
             | Strategy::DampedNullSpace { .. }
             | Strategy::DampedTorque { .. } => true,
+            Strategy::StabilityQp | Strategy::TsidQp { .. } => false,
         }
     }
 
@@ -136,6 +138,11 @@ impl OperatorResolver {
         inertia: &mut dyn InertiaOperator,
     ) -> Result<(&[f64], Diagnostics), ResolveError> {
         strategy.validate()?;
+        if strategy.is_torque_qp() {
+            return Err(ResolveError::NeedsController {
+                strategy: strategy.name(),
+            });
+        }
         if !Self::supports(strategy) {
             return Err(ResolveError::NeedsInertiaMatrix {
                 strategy: strategy.name(),

@@ -327,6 +327,12 @@ impl Workspace {
         let mut inner_rank = None;
         let mut switching = None;
         let applied = match strategy {
+            // the resolvers refuse them before any work (Resolver::resolve)
+            Strategy::StabilityQp | Strategy::TsidQp { .. } => {
+                return Err(ResolveError::NeedsController {
+                    strategy: strategy.name(),
+                });
+            }
             Strategy::MinimumNorm => {
                 self.qdd.copy_from_slice(&self.qdd_m);
                 false

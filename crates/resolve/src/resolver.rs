@@ -130,6 +130,11 @@ impl Resolver {
         inputs: &Inputs<'_>,
     ) -> Result<(&[f64], Diagnostics), ResolveError> {
         strategy.validate()?;
+        if strategy.is_torque_qp() {
+            return Err(ResolveError::NeedsController {
+                strategy: strategy.name(),
+            });
+        }
         let n = self.dof();
         check_matrix("inertia", inputs.inertia, n, n)?;
         let instant = OperatorInputs {

@@ -105,6 +105,28 @@ pub enum Strategy {
         /// ahead is ≤ 0. Default [`Strategy::DEFAULT_HORIZON`].
         horizon: f64,
     },
+    /// `stability-qp`: per control step, minimise `½‖θ̈ + M⁻¹N‖²` subject to `Jθ̈ = r`, the
+    /// stability condition `θ̇_hᵀθ̈ ≤ 0` and the joint limits. A torque QP: it needs the state,
+    /// the limits and the control period, so the controller solves it (rbd-control's
+    /// `torque_qp`); a [`crate::Resolver`] refuses it ([`crate::ResolveError::NeedsController`]).
+    StabilityQp,
+    /// `tsid-qp`: per control step, minimise
+    /// `½[w_t‖Jθ̈ − r‖² + w_p‖θ̈ − θ̈_post‖² + w_τ‖τ‖²]` subject to the joint limits, with
+    /// `θ̈_post = k_p(q₀ − q) − k_d q̇`. A torque QP, solved by the controller as
+    /// [`Strategy::StabilityQp`].
+    TsidQp {
+        /// Task weight w_t ≥ 0 (`wt`). Default 1.
+        task: f64,
+        /// Posture weight w_p ≥ 0 (`wp`). Default 1e-2.
+        posture: f64,
+        /// Torque weight w_τ ≥ 0 (`wtau`); w_p or w_τ must be > 0 (a positive definite
+        /// Hessian). Default 1e-4.
+        torque: f64,
+        /// Posture stiffness k_p ≥ 0, 1/s² (`kp`). Default 10.
+        kp: f64,
+        /// Posture damping k_d ≥ 0, 1/s (`kd`); `None`: 2√k_p (critical damping).
+        kd: Option<f64>,
+    },
 }
 
 impl Default for Strategy {
@@ -144,6 +166,27 @@ impl Strategy {
     /// paper's methods of [`Strategy::NAMES`].
     pub const SWITCHING_VARIANT_NAMES: [&'static str; 2] =
         ["hysteresis-switching", "blended-switching"];
+
+    /// The torque QPs (docs/methods.md), solved by the controller with the joint limits as
+    /// constraints.
+    pub const QP_NAMES: [&'static str; 2] = ["stability-qp", "tsid-qp"];
+
+    /// Default weights and gains of [`Strategy::TsidQp`]: w_t = 1, w_p = 1e-2, w_τ = 1e-4,
+    /// k_p = 10 /s² (k_d = 2√k_p): the task dominates, the posture settles the null space in
+    /// about a second, and the torque term regularises without pulling the task off.
+    pub const DEFAULT_TSID: Strategy = Strategy::TsidQp {
+        task: 1.0,
+        posture: 1e-2,
+        torque: 1e-4,
+        kp: 10.0,
+        kd: None,
+    };
+
+    /// Whether this is a torque QP ([`Strategy::StabilityQp`], [`Strategy::TsidQp`]): solved by
+    /// the controller, which has the state, the limits and the control period.
+    pub fn is_torque_qp(&self) -> bool {
+        matches!(self, Strategy::StabilityQp | Strategy::TsidQp { .. })
+    }
 
     /// Default band of [`Strategy::HysteresisSwitching`]: 0 (never applied with a positive
     /// index, Eq. 20's guarantee kept exactly).
@@ -217,6 +260,8 @@ impl Strategy {
             Strategy::StabilitySwitching => "stability-switching",
             Strategy::HysteresisSwitching { .. } => "hysteresis-switching",
             Strategy::BlendedSwitching { .. } => "blended-switching",
+            Strategy::StabilityQp => "stability-qp",
+            Strategy::TsidQp { .. } => "tsid-qp",
         }
     }
 
@@ -240,14 +285,48 @@ impl Strategy {
                     found: horizon,
                 })
             }
+            Strategy::TsidQp {
+                task,
+                posture,
+                torque,
+                kp,
+                kd,
+            } => {
+                for (name, value) in [
+                    ("wt", task),
+                    ("wp", posture),
+                    ("wtau", torque),
+                    ("kp", kp),
+                    ("kd", kd.unwrap_or(0.0)),
+                ] {
+                    if !(value.is_finite() && value >= 0.0) {
+                        return Err(ParameterError::OutOfRange {
+                            name,
+                            expected: "finite and >= 0",
+                            found: value,
+                        });
+                    }
+                }
+                if posture == 0.0 && torque == 0.0 {
+                    return Err(ParameterError::OutOfRange {
+                        name: "wp",
+                        expected: "> 0 when wtau = 0 (the Hessian must be positive definite)",
+                        found: posture,
+                    });
+                }
+                Ok(())
+            }
             _ => Ok(()),
         }
     }
 
     /// The strategy named `name` (one of [`Strategy::NAMES`] or
-    /// [`Strategy::SWITCHING_VARIANT_NAMES`]) with default parameters, if the name is known.
+    /// [`Strategy::SWITCHING_VARIANT_NAMES`] or [`Strategy::QP_NAMES`]) with default
+    /// parameters, if the name is known.
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
+            "stability-qp" => Some(Strategy::StabilityQp),
+            "tsid-qp" => Some(Self::DEFAULT_TSID),
             "hysteresis-switching" => Some(Strategy::HysteresisSwitching {
                 band: Self::DEFAULT_BAND,
                 dwell: Self::DEFAULT_DWELL,
@@ -283,6 +362,23 @@ impl fmt::Display for Strategy {
             Strategy::BlendedSwitching { horizon } => {
                 write!(f, "{}:horizon={horizon}", self.name())
             }
+            Strategy::TsidQp {
+                task,
+                posture,
+                torque,
+                kp,
+                kd,
+            } => {
+                write!(
+                    f,
+                    "{}:wt={task},wp={posture},wtau={torque},kp={kp}",
+                    self.name()
+                )?;
+                match kd {
+                    Some(kd) => write!(f, ",kd={kd}"),
+                    None => Ok(()),
+                }
+            }
             _ => f.write_str(self.name()),
         }
     }
@@ -305,7 +401,7 @@ impl FromStr for Strategy {
     /// Parses `name` or `name:key=value[,key=value]`: keys `alpha`, `fallback`
     /// (`weighted`|`pseudoinverse`) for `norm-switching`, `beta` for `damped-torque`, `gamma`
     /// for `damped-null-space`, `band` and `dwell` for `hysteresis-switching`, `horizon` for
-    /// `blended-switching`. Missing keys keep their defaults; values are validated.
+    /// `blended-switching`, `wt`, `wp`, `wtau`, `kp`, `kd` for `tsid-qp`. Missing keys keep their defaults; values are validated.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let (name, params) = match s.split_once(':') {
             Some((n, p)) => (n.trim(), Some(p)),
@@ -316,6 +412,7 @@ impl FromStr for Strategy {
                 found: name.to_string(),
                 names: &Strategy::NAMES,
                 variants: &Strategy::SWITCHING_VARIANT_NAMES,
+                qps: &Strategy::QP_NAMES,
             })?;
         let sname = strategy.name();
         for pair in params
@@ -355,6 +452,17 @@ impl FromStr for Strategy {
                 (Strategy::BlendedSwitching { horizon }, "horizon") => {
                     *horizon = parse_number(sname, "horizon", value)?
                 }
+                (Strategy::TsidQp { task, .. }, "wt") => *task = parse_number(sname, "wt", value)?,
+                (Strategy::TsidQp { posture, .. }, "wp") => {
+                    *posture = parse_number(sname, "wp", value)?
+                }
+                (Strategy::TsidQp { torque, .. }, "wtau") => {
+                    *torque = parse_number(sname, "wtau", value)?
+                }
+                (Strategy::TsidQp { kp, .. }, "kp") => *kp = parse_number(sname, "kp", value)?,
+                (Strategy::TsidQp { kd, .. }, "kd") => {
+                    *kd = Some(parse_number(sname, "kd", value)?)
+                }
                 _ => {
                     let expected = match strategy {
                         Strategy::NormSwitching { .. } => "`alpha`, `fallback`",
@@ -362,6 +470,7 @@ impl FromStr for Strategy {
                         Strategy::DampedNullSpace { .. } => "`gamma`",
                         Strategy::HysteresisSwitching { .. } => "`band`, `dwell`",
                         Strategy::BlendedSwitching { .. } => "`horizon`",
+                        Strategy::TsidQp { .. } => "`wt`, `wp`, `wtau`, `kp`, `kd`",
                         _ => "no parameters",
                     };
                     return Err(ParameterError::UnknownParameter {
@@ -388,6 +497,41 @@ mod tests {
             assert_eq!(name.parse::<Strategy>().unwrap(), *s);
             assert_eq!(s.to_string().parse::<Strategy>().unwrap(), *s);
         }
+    }
+
+    #[test]
+    fn torque_qps_round_trip_and_validate() {
+        for name in Strategy::QP_NAMES {
+            let s = Strategy::from_name(name).unwrap();
+            assert!(s.is_torque_qp());
+            assert_eq!(s.name(), name);
+            assert_eq!(s.to_string().parse::<Strategy>().unwrap(), s);
+        }
+        let s: Strategy = "tsid-qp:wt=2,wp=0.1,wtau=0,kp=4,kd=1".parse().unwrap();
+        assert_eq!(
+            s,
+            Strategy::TsidQp {
+                task: 2.0,
+                posture: 0.1,
+                torque: 0.0,
+                kp: 4.0,
+                kd: Some(1.0)
+            }
+        );
+        assert_eq!(s.to_string().parse::<Strategy>().unwrap(), s);
+        let e = "tsid-qp:wp=0,wtau=0".parse::<Strategy>().unwrap_err();
+        assert!(
+            matches!(e, ParameterError::OutOfRange { name: "wp", .. }),
+            "{e}"
+        );
+        let e = "tsid-qp:kp=-1".parse::<Strategy>().unwrap_err();
+        assert!(
+            matches!(e, ParameterError::OutOfRange { name: "kp", .. }),
+            "{e}"
+        );
+        let e = "stability-qp:x=1".parse::<Strategy>().unwrap_err();
+        assert!(matches!(e, ParameterError::UnknownParameter { .. }), "{e}");
+        assert!(!Strategy::StabilitySwitching.is_torque_qp());
     }
 
     #[test]

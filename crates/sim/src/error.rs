@@ -125,6 +125,27 @@ pub enum SetupError {
          (Simulation::joint_space)"
     )]
     JointSpaceMethod,
+    /// A torque QP (`stability-qp`, `tsid-qp`) starting where a joint cannot stop before its
+    /// position limit at its maximum deceleration (or outside its limits).
+    #[error(
+        "method `{method}`: joint '{joint}' starts outside its viable set (q = {q}, q̇ = {qd}, limits [{lower}, {upper}], maximum deceleration {max_deceleration}): it is outside its limits or cannot stop before them"
+    )]
+    NotViable {
+        /// The method.
+        method: String,
+        /// The joint.
+        joint: String,
+        /// Its start position.
+        q: f64,
+        /// Its start velocity.
+        qd: f64,
+        /// Its lower position limit.
+        lower: f64,
+        /// Its upper position limit.
+        upper: f64,
+        /// Its maximum deceleration.
+        max_deceleration: f64,
+    },
     /// A task scenario was run as joint-space.
     #[error("`trajectory`: not joint-space goals; run a task scenario with a method")]
     NotJointSpace,

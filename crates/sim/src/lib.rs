@@ -20,6 +20,8 @@ pub mod plant;
 #[cfg(feature = "figures")]
 pub mod plot;
 pub mod prepared;
+pub mod qp_limits;
+pub mod qp_stats;
 pub mod recorder;
 pub mod rk4;
 pub mod scenario;

@@ -558,6 +558,10 @@ pub struct Summary {
     /// when the scenario has no `secondary` key.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub secondary_costs: Option<SecondarySummary>,
+    /// The torque QPs' outcomes (`stability-qp`, `tsid-qp`); absent from the JSON for the
+    /// other methods.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_qp: Option<crate::qp_stats::QpSummary>,
 }
 
 /// Folds every step of a run into the summary numbers, as the run goes.
@@ -729,6 +733,7 @@ impl RunStats {
             simulated_time: tidy_time(self.last_time),
             notes,
             secondary_costs: None,
+            torque_qp: None,
         }
     }
 }

@@ -29,6 +29,8 @@ use crate::limits::{JointLimitPolicy, LimitLog};
 use crate::noise::SensorNoise;
 use crate::plant::Plant;
 use crate::prepared::{ASPECT_TOLERANCE, JOINT_COMPUTED_TORQUE, MAX_RECORDED_SAMPLES, Prepared};
+use crate::qp_limits::torque_qp_limits;
+use crate::qp_stats::QpStats;
 use crate::recorder::{
     AspectSwitchSummary, Record, RunEnd, RunStats, SecondaryStats, Sink, Status, StepValues, Stop,
     Summary, file_stem, norm,
@@ -95,6 +97,11 @@ pub struct Simulation<'p> {
     record: Record,
     stats: RunStats,
     secondary_stats: SecondaryStats,
+    qp_stats: QpStats,
+    /// Notes of this run beyond the prepared scenario's (the summary's `notes`).
+    notes: Vec<String>,
+    /// Whether the scenario's secondary objectives were left out (a torque QP).
+    secondary_ignored: bool,
     limits: LimitLog,
     rk4: Rk4,
     plant: Plant,
@@ -128,7 +135,10 @@ impl<'p> Simulation<'p> {
         let task = scenario.build_task(model)?;
         let kp: Vec<f64> = (0..m).map(|k| scenario.kp.row(k)).collect();
         let kv: Vec<f64> = (0..m).map(|k| scenario.kv.row(k)).collect();
+        // the torque QPs keep the limits by constraints; the scenario's secondary objectives
+        // (a limit barrier, a posture, manipulability) are not theirs (the run's notes say so)
         let secondary = match &scenario.secondary {
+            Some(_) if strategy.is_torque_qp() => None,
             Some(spec) => Some(
                 SecondaryObjectives::new(model, &task, spec, &prepared.q0).map_err(|source| {
                     SimError::Secondary {
@@ -139,17 +149,32 @@ impl<'p> Simulation<'p> {
             ),
             None => None,
         };
+        let ignores_secondary = strategy.is_torque_qp() && scenario.secondary.is_some();
         let tip_frame = task.frame();
         let mut controller =
             ResolvedAcceleration::new(model, task, strategy, kp, kv, prepared.start_pose);
         controller.set_secondary(secondary);
-        Self::with_controller_in(
+        if strategy.is_torque_qp() {
+            let limits = torque_qp_limits(model, &prepared.q0, &prepared.v0, strategy)
+                .map_err(|source| setup(&prepared, source))?;
+            let period = scenario.control_period();
+            controller = controller.with_torque_qp(limits, period, &prepared.q0);
+        }
+        let mut simulation = Self::with_controller_in(
             prepared,
             Box::new(controller),
             &strategy.to_string(),
             &file_stem(strategy),
             tip_frame,
-        )
+        )?;
+        if ignores_secondary {
+            simulation.secondary_ignored = true;
+            simulation.notes.push(
+                "secondary: not applied; a torque QP keeps the joint limits as constraints"
+                    .to_owned(),
+            );
+        }
+        Ok(simulation)
     }
 
     /// A run of a joint-space scenario ([`crate::Scenario::is_joint_space`]): every joint
@@ -240,6 +265,9 @@ impl<'p> Simulation<'p> {
             record: Record::new(n, error_rows, minor_count, record_stride),
             stats,
             secondary_stats: SecondaryStats::default(),
+            qp_stats: QpStats::default(),
+            notes: Vec::new(),
+            secondary_ignored: false,
             limits: LimitLog::default(),
             rk4: Rk4::for_model(model),
             plant: Plant::new(prepared.plant_model.clone(), prepared.friction.clone()),
@@ -389,6 +417,9 @@ impl<'p> Simulation<'p> {
         let controller = self.controller.as_ref();
         if let Some(costs) = controller.secondary_costs() {
             self.secondary_stats.add(costs);
+        }
+        if let Some(outcome) = controller.torque_qp_outcome() {
+            self.qp_stats.add(&outcome);
         }
         let (stability_index, homogeneous_applied, acceleration_norm, rank, joint_error) =
             match controller.diagnostics() {
@@ -589,13 +620,19 @@ impl<'p> Simulation<'p> {
             limit_violations: self.limits.any,
             limits_by_kind: self.limits.by_kind,
             first_limit_violation: self.limits.first,
-            notes: prepared.minors_note.iter().cloned().collect(),
+            notes: prepared
+                .minors_note
+                .iter()
+                .cloned()
+                .chain(self.notes.iter().cloned())
+                .collect(),
         };
         let dt = prepared.scenario.control_period();
         let mut summary = self.stats.finish(dt, &joint_names, end);
-        if prepared.scenario.secondary.is_some() {
+        if prepared.scenario.secondary.is_some() && !self.secondary_ignored {
             summary.secondary_costs = Some(self.secondary_stats.finish());
         }
+        summary.torque_qp = self.qp_stats.finish();
         RunResult {
             summary,
             record: self.record,
