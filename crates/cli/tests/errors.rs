@@ -106,7 +106,7 @@ fn scenario_errors_name_the_key_at_fault() {
         (
             "\"minimum-norm\",",
             "\"fastest\",",
-            "`methods[0]`: unknown strategy `fastest`; expected one of minimum-norm, hollerbach-suh, inertia-weighted, norm-switching, damped-torque, damped-null-space, unweighted-null-space, stability-switching, hysteresis-switching, blended-switching",
+            "`methods[0]`: unknown strategy `fastest`; expected one of minimum-norm, hollerbach-suh, inertia-weighted, norm-switching, damped-torque, damped-null-space, unweighted-null-space, stability-switching, hysteresis-switching, blended-switching, stability-qp, tsid-qp",
         ),
         (
             "\"minimum-norm\",",

@@ -385,7 +385,7 @@ fn methods_are_whole_values_of_a_repeatable_flag() {
     );
     let names = "expected one of minimum-norm, hollerbach-suh, inertia-weighted, norm-switching, \
                  damped-torque, damped-null-space, unweighted-null-space, stability-switching, \
-                 hysteresis-switching, blended-switching";
+                 hysteresis-switching, blended-switching, stability-qp, tsid-qp";
     fails_with(
         &[
             "compare",
