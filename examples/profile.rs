@@ -7,11 +7,12 @@
 use std::hint::black_box;
 
 use rbd::core::{Data, Model, aba, crba, forward_kinematics, nonlinear_effects, rnea};
+use rbd::jacobian::{ReferenceFrame, frame_jacobian};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let (Some(algorithm), Some(urdf)) = (args.get(1), args.get(2)) else {
-        eprintln!("usage: profile fk|rnea|crba|aba|nle URDF [CALLS]");
+        eprintln!("usage: profile fk|rnea|crba|aba|nle|jacobian URDF [CALLS]");
         std::process::exit(2);
     };
     let calls: usize = args.get(3).and_then(|c| c.parse().ok()).unwrap_or(10_000);
@@ -31,6 +32,9 @@ fn main() {
         })
         .collect();
     let mut data = Data::new(&model);
+    // the Jacobian of the last frame (the tool of a chain), after forward kinematics
+    let frame = model.frames().len() - 1;
+    let mut jacobian = faer::Mat::<f64>::zeros(6, n);
     for c in 0..calls {
         let x = black_box(&states[c % states.len()]);
         match algorithm.as_str() {
@@ -46,6 +50,16 @@ fn main() {
             }
             "nle" => {
                 black_box(nonlinear_effects(&model, &mut data, x, x));
+            }
+            "jacobian" => {
+                forward_kinematics(&model, &mut data, x);
+                let _ = black_box(frame_jacobian(
+                    &model,
+                    &data,
+                    frame,
+                    ReferenceFrame::LocalWorldAligned,
+                    jacobian.as_mut(),
+                ));
             }
             other => {
                 eprintln!("unknown algorithm {other}");

@@ -141,15 +141,14 @@ fn a_floating_root_joint_in_the_urdf_is_a_floating_base() {
     let tau_urdf = rnea(&from_urdf, &mut Data::new(&from_urdf), &q, &v, &a).to_vec();
     assert_close("same dynamics", &tau_urdf, &tau_option, 1e-12);
 
-    // a floating joint plus the option, or a second moving joint on the root, is refused
+    // a floating joint plus the option is a free flyer below the root free flyer (as in
+    // Pinocchio); a second moving joint on the world makes it one joint block among others
     let options = LoadOptions::default().with_floating_base(true);
-    let err = Model::from_urdf_str_with(&with_world, options)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.contains("base_free") && err.contains("floating base already"),
-        "{err}"
-    );
+    let both = Model::from_urdf_str_with(&with_world, options).unwrap();
+    assert!(both.has_floating_base());
+    assert_eq!(both.joints()[0].name, "root_joint");
+    assert_eq!(both.joints()[1].name, "base_free");
+    assert_eq!((both.nq(), both.nv()), (26, 24));
     let two = with_world.replacen(
         "<link name=\"world\"/>",
         "<link name=\"world\"/><link name=\"pole\"><inertial><mass value=\"1\"/>\
@@ -157,11 +156,9 @@ fn a_floating_root_joint_in_the_urdf_is_a_floating_base() {
          <joint name=\"pole_joint\" type=\"continuous\"><parent link=\"world\"/><child link=\"pole\"/></joint>",
         1,
     );
-    let err = Model::from_urdf_str(&two).unwrap_err().to_string();
-    assert!(
-        err.contains("base_free") && err.contains("another moving joint"),
-        "{err}"
-    );
+    let two = Model::from_urdf_str(&two).unwrap();
+    assert!(!two.has_floating_base() && two.has_free_flyer());
+    assert_eq!((two.nq(), two.nv()), (20, 19));
 }
 
 #[test]

@@ -172,8 +172,14 @@ fn expectations() -> Vec<(&'static str, Outcome)> {
         ),
         refused!("zero-axis.urdf", K::ZeroAxis(j) if j == "j1", ["j1"]),
         // joint types
-        refused!("floating-joint.urdf", K::FloatingJointNotAtRoot { joint, .. } if joint == "j1", ["j1", "floating", "link0"]),
-        refused!("planar-joint.urdf", K::UnsupportedJoint { joint, kind } if joint == "j1" && kind == "planar", ["j1", "planar"]),
+        // a floating joint below a moving one is a joint block (nv 1 + 6), as in Pinocchio
+        loads!("floating-joint.urdf", nv = 7),
+        // a planar joint's axis is ignored, as Pinocchio's parser does, with a warning if not z
+        loads!(
+            "planar-joint.urdf",
+            Warning::PlanarAxisIgnored { joints } if joints == &[("j1".to_owned(), [1.0, 0.0, 0.0])],
+            nv = 3
+        ),
         refused!("spherical-joint.urdf", K::UnsupportedJoint { joint, kind } if joint == "j1" && kind == "spherical", ["j1", "spherical"]),
         refused!("unknown-joint-type.urdf", K::UnsupportedJoint { joint, kind } if joint == "j1" && kind == "hinge", ["j1", "hinge"]),
         // limits and mimic

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- joint j1 type='floating' below a moving joint: 6-DOF joints inside the tree are not modelled (a floating root joint is) -->
+<!-- joint j1 type='floating' below a moving joint: loads, a 6-DOF joint block inside the tree (as in Pinocchio) -->
 <robot name="defect">
   <link name="base"/>
   <link name="link0">

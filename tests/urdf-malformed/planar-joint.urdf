@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- joint j1 type='planar' -->
+<!-- joint j1 type='planar' with an axis that is not z: loads, the axis ignored with a warning (as Pinocchio ignores it) -->
 <robot name="defect">
   <link name="base"/>
   <link name="link1">
@@ -13,6 +13,6 @@
     <parent link="base"/>
     <child link="link1"/>
     <origin xyz="1 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <axis xyz="1 0 0"/>
   </joint>
 </robot>

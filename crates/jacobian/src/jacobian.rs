@@ -127,11 +127,11 @@ pub fn frame_jacobian(
     jacobian.fill(0.0);
     let world_m_frame = frame_placement(model, data, frame);
     // walk from the frame's body to the base: each supporting joint contributes ⁰X_i S_i
-    let floating = model.has_floating_base();
+    let multi = model.has_multi_dof_joints();
     let mut i = f.body;
     while i > 0 {
-        // on a fixed base every joint has one DOF, at i − 1: no index table read
-        let (dof, nv) = if floating {
+        // with one-coordinate joints joint i's DOF is i − 1: no index table read
+        let (dof, nv) = if multi {
             (model.idx_v(i), model.joint_kind(i).nv())
         } else {
             (model.idx_v_as::<false>(i), 1)

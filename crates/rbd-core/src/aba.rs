@@ -1,10 +1,11 @@
 //! Articulated-body algorithm: forward dynamics q̈ = M⁻¹(τ − C q̇ − g) in O(n).
-//! RBDA Table 7.1, body-frame form: one-DOF joints with scalar pivots, a free flyer (floating
-//! base) with a 6×6 pivot block. Writes `data.ddq`; allocates nothing.
+//! RBDA Table 7.1, body-frame form: one-DOF joints with scalar pivots, joints of several
+//! coordinates (planar, free flyer, anywhere in the tree) with an nv×nv pivot block
+//! ([`crate::joint_block`]). Writes `data.ddq`; allocates nothing.
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
-use crate::joint::JointKind;
+use crate::joint_block;
 use crate::joint_poses::update_joint_poses;
 use crate::model::{Model, no_inertia};
 use crate::spatial::Motion;
@@ -23,7 +24,7 @@ pub fn aba<'d>(
     tau: &[f64],
 ) -> Result<&'d [f64], DynamicsError> {
     check_inputs("aba", model, data, Some(q), &[("v", v), ("tau", tau)]);
-    if model.has_floating_base() {
+    if model.has_multi_dof_joints() {
         articulated_body::<true>(model, data, q, v, tau)?;
     } else {
         articulated_body::<false>(model, data, q, v, tau)?;
@@ -33,7 +34,7 @@ pub fn aba<'d>(
 
 /// [`aba()`] for one model shape (see [`Model::idx_v_as`]); the inputs are checked.
 #[inline(always)]
-fn articulated_body<const FLOATING: bool>(
+fn articulated_body<const MULTI: bool>(
     model: &Model,
     data: &mut Data,
     q: &[f64],
@@ -42,15 +43,15 @@ fn articulated_body<const FLOATING: bool>(
 ) -> Result<(), DynamicsError> {
     data.velocities[0] = Motion::ZERO;
     update_joint_poses(model, data, q);
-    let nv = model.nv_as::<FLOATING>();
+    let nv = model.nv_as::<MULTI>();
     let (v, tau) = (&v[..nv], &tau[..nv]);
 
     // forward pass: velocities, velocity-product accelerations, rigid inertias and bias forces
     for i in model.bodies() {
         let parent = model.parents[i];
         let kind = model.kinds[i];
-        let start = model.idx_v_as::<FLOATING>(i);
-        let vj = &v[start..start + kind.nv_as::<FLOATING>()];
+        let start = model.idx_v_as::<MULTI>(i);
+        let vj = &v[start..start + kind.nv_as::<MULTI>()];
         let pose = &data.joint_poses[i];
         let vi = pose.inv_act_motion(&data.velocities[parent]) + kind.motion(vj);
         let inertia = &model.inertias[i];
@@ -63,8 +64,8 @@ fn articulated_body<const FLOATING: bool>(
     // backward pass: articulated inertias and bias forces, each handed to the parent
     for i in model.bodies().rev() {
         let kind = model.kinds[i];
-        if FLOATING && kind == JointKind::FreeFlyer {
-            free_flyer_backward(model, data, i, tau)?;
+        if MULTI && !kind.is_unit() {
+            block_backward(model, data, i, tau)?;
             continue;
         }
         // S = e_k selects one row/column (JointKind::subspace_rows): U = Iᴬ S is column k and
@@ -73,11 +74,11 @@ fn articulated_body<const FLOATING: bool>(
         let u_vec = data.articulated_inertias[i].column(k).into_owned();
         // the rotor (Model::armature) is joint-space inertia: τ = Sᵀ f + armature q̈, so it adds
         // to the pivot D and not to U = Iᴬ S (the parent sees it only through 1/D)
-        let d = u_vec[k] + model.armature[model.idx_v_as::<FLOATING>(i)];
+        let d = u_vec[k] + model.armature[model.idx_v_as::<MULTI>(i)];
         if d <= data.aba_singular_pivot {
             return Err(no_inertia(model, i, d));
         }
-        let u = tau[model.idx_v_as::<FLOATING>(i)] - data.bias_forces[i][k];
+        let u = tau[model.idx_v_as::<MULTI>(i)] - data.bias_forces[i][k];
         data.aba_u[i] = u_vec;
         data.aba_d[i] = d;
         data.aba_torque[i] = u;
@@ -99,54 +100,57 @@ fn articulated_body<const FLOATING: bool>(
         let parent = model.parents[i];
         let a_in = data.joint_poses[i].inv_act_motion(&data.accelerations_gravity[parent])
             + data.aba_bias_accelerations[i];
-        if FLOATING && model.kinds[i] == JointKind::FreeFlyer {
-            // S = I: q̈ = D⁻¹ (u − Uᵀ a), U = Iᴬ symmetric
+        let kind = model.kinds[i];
+        if MULTI && !kind.is_unit() {
+            // a joint block: q̈ = D⁻¹ (u − Uᵀ a), then a += S q̈
             let a = a_in.to_vector6();
-            let ddq =
-                data.aba_block_inverse * (data.aba_block_torque - data.articulated_inertias[i] * a);
-            ddq_out[model.idx_v(i)..][..6].copy_from_slice(ddq.as_slice());
-            data.accelerations_gravity[i] = Motion::from_vector6(&(a + ddq));
+            let ddq = data.aba_block_inverse[i]
+                * (data.aba_block_torque[i] - data.aba_block_u[i].tr_mul(&a));
+            ddq_out[model.idx_v(i)..][..kind.nv()].copy_from_slice(&ddq.as_slice()[..kind.nv()]);
+            let a = a + joint_block::expand(kind, &ddq);
+            data.accelerations_gravity[i] = Motion::from_vector6(&a);
             continue;
         }
         let ddq = (data.aba_torque[i] - data.aba_u[i].dot(&a_in.to_vector6())) / data.aba_d[i];
         data.accelerations_gravity[i] = a_in + model.kinds[i].motion(&[ddq]);
-        ddq_out[model.idx_v_as::<FLOATING>(i)] = ddq;
+        ddq_out[model.idx_v_as::<MULTI>(i)] = ddq;
     }
     Ok(())
 }
 
-/// The backward step of a free flyer (S = I₆, body `i`): `U = Iᴬ`, `D = Iᴬ + diag(armature)`
-/// (6×6, inverted by Cholesky), `u = τ − pᴬ`, kept in `data.aba_block_*` (a model has one
-/// free flyer, its root joint). A root's parent is the world and needs nothing; below the root
-/// the parent would receive `Iᴬ − U D⁻¹ Uᵀ` and `pᴬ + Iᵃ c + U D⁻¹ u`.
-fn free_flyer_backward(
+/// The backward step of a joint block (body `i`, a joint of nv > 1 coordinates): `U = Iᴬ S`,
+/// `D = Sᵀ Iᴬ S + diag(armature)` (nv×nv, inverted by Cholesky), `u = τ − Sᵀ pᴬ`, kept per body
+/// in `data.aba_block_*`; the parent receives `Iᴬ − U D⁻¹ Uᵀ` and `pᴬ + Iᵃ c + U D⁻¹ u`.
+fn block_backward(
     model: &Model,
     data: &mut Data,
     i: usize,
     tau: &[f64],
 ) -> Result<(), DynamicsError> {
-    let dofs = model.idx_v(i)..model.idx_v(i) + 6;
+    let kind = model.kinds[i];
+    let dofs = model.idx_v(i)..model.idx_v(i) + kind.nv();
     let inertia = data.articulated_inertias[i];
-    let mut d = inertia;
-    for (k, armature) in model.armature[dofs.clone()].iter().enumerate() {
-        d[(k, k)] += armature;
+    let d_inv = joint_block::inverse(
+        kind,
+        &inertia,
+        &model.armature[dofs.clone()],
+        data.aba_singular_pivot,
+    )
+    .map_err(|pivot| no_inertia(model, i, pivot))?;
+    let u_block = joint_block::columns(kind, &inertia);
+    let mut u = -joint_block::select(kind, &data.bias_forces[i]);
+    for (k, t) in tau[dofs].iter().enumerate() {
+        u[k] += t;
     }
-    let Some(cholesky) = d.cholesky() else {
-        return Err(no_inertia(model, i, d.diagonal().min()));
-    };
-    let pivot = cholesky.l_dirty().diagonal().min();
-    if pivot * pivot <= data.aba_singular_pivot {
-        return Err(no_inertia(model, i, pivot * pivot));
-    }
-    let d_inv = cholesky.inverse();
-    let u = nalgebra::Vector6::from_column_slice(&tau[dofs]) - data.bias_forces[i];
-    data.aba_block_inverse = d_inv;
-    data.aba_block_torque = u;
+    data.aba_block_u[i] = u_block;
+    data.aba_block_inverse[i] = d_inv;
+    data.aba_block_torque[i] = u;
     let parent = model.parents[i];
     if parent != 0 {
         let c = data.aba_bias_accelerations[i].to_vector6();
-        let ia = inertia - inertia * d_inv * inertia;
-        let pa = data.bias_forces[i] + ia * c + inertia * (d_inv * u);
+        let u_d_inv = u_block * d_inv;
+        let ia = inertia - u_d_inv * u_block.transpose();
+        let pa = data.bias_forces[i] + ia * c + u_d_inv * u;
         let x = data.joint_poses[i].force_matrix();
         data.articulated_inertias[parent] += x * ia * x.transpose();
         data.bias_forces[parent] += x * pa;

@@ -17,8 +17,9 @@
 //! `(Mx)ᵢ = Sᵢᵀfᵢ`, `f_λ(i) += ᵢX_λᵀfᵢ` backward.
 //!
 //! The rotor inertia ([`Model::armature`]) is joint-space inertia: it adds to each pivot D
-//! (and to `(Mx)ᵢ` as `armatureᵢ xᵢ`), as in [`crate::aba()`]. A free-flyer root (floating
-//! base, S = I₆) has a 6×6 pivot block `D = Iᴬ + diag(armature)`, inverted once by Cholesky.
+//! (and to `(Mx)ᵢ` as `armatureᵢ xᵢ`), as in [`crate::aba()`]. A joint of several coordinates
+//! (planar, free flyer, anywhere in the tree) has an nv×nv pivot block
+//! `D = Sᵀ Iᴬ S + diag(armature)`, inverted once by Cholesky ([`crate::joint_block`]).
 //!
 //! Costs, n bodies: factor ≈ one ABA (two 6×6 products per body), a solve or a product ≈ one
 //! RNEA without velocities (a few 6-vector transforms per body). Allocates nothing after
@@ -28,7 +29,7 @@ use nalgebra::{Matrix6, Vector6};
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
-use crate::joint::JointKind;
+use crate::joint_block;
 use crate::joint_poses::update_joint_poses;
 use crate::model::Model;
 use crate::model::no_inertia;
@@ -53,8 +54,10 @@ pub struct ArticulatedSolver {
     motions: Vec<Motion>,
     /// Per-DOF scratch `u = x − Sᵀpᴬ`.
     torque: Vec<f64>,
-    /// `D⁻¹` of the free-flyer root's 6×6 pivot block (a model has at most one free flyer).
-    block_inverse: Matrix6<f64>,
+    /// Per joint block (nv > 1), `U = Iᴬ S` in its first nv columns.
+    block_u: Vec<Matrix6<f64>>,
+    /// Per joint block, `D⁻¹` in its leading nv×nv block.
+    block_inverse: Vec<Matrix6<f64>>,
     /// Whether [`factor`](Self::factor) succeeded since the last change of q.
     factored: bool,
 }
@@ -71,7 +74,8 @@ impl ArticulatedSolver {
             forces: vec![Force::ZERO; nb],
             motions: vec![Motion::ZERO; nb],
             torque: vec![0.0; model.nv()],
-            block_inverse: Matrix6::zeros(),
+            block_u: vec![Matrix6::zeros(); nb],
+            block_inverse: vec![Matrix6::zeros(); nb],
             factored: false,
         }
     }
@@ -110,24 +114,19 @@ impl ArticulatedSolver {
         for i in model.bodies().rev() {
             let kind = model.kinds[i];
             let parent = model.parents[i];
-            if kind == JointKind::FreeFlyer {
-                // S = I₆: U = Iᴬ, D = Iᴬ + diag(armature), the parent sees Iᴬ − Iᴬ D⁻¹ Iᴬ
+            if !kind.is_unit() {
+                // a joint block: U = Iᴬ S, D = Sᵀ Iᴬ S + diag(armature), the parent sees
+                // Iᴬ − U D⁻¹ Uᵀ
                 let inertia = self.articulated[i];
-                let mut d = inertia;
-                let dofs = model.idx_v(i)..model.idx_v(i) + 6;
-                for (k, armature) in model.armature()[dofs].iter().enumerate() {
-                    d[(k, k)] += armature;
-                }
-                let Some(cholesky) = d.cholesky() else {
-                    return Err(no_inertia(model, i, d.diagonal().min()));
-                };
-                let pivot = cholesky.l_dirty().diagonal().min();
-                if pivot * pivot <= data.aba_singular_pivot {
-                    return Err(no_inertia(model, i, pivot * pivot));
-                }
-                self.block_inverse = cholesky.inverse();
+                let dofs = model.idx_v(i)..model.idx_v(i) + kind.nv();
+                let armature = &model.armature()[dofs];
+                self.block_inverse[i] =
+                    joint_block::inverse(kind, &inertia, armature, data.aba_singular_pivot)
+                        .map_err(|pivot| no_inertia(model, i, pivot))?;
+                self.block_u[i] = joint_block::columns(kind, &inertia);
                 if parent != 0 {
-                    let ia = inertia - inertia * self.block_inverse * inertia;
+                    let u = self.block_u[i];
+                    let ia = inertia - u * self.block_inverse[i] * u.transpose();
                     let x = self.poses[i].force_matrix();
                     self.articulated[parent] += x * ia * x.transpose();
                 }
@@ -164,14 +163,18 @@ impl ArticulatedSolver {
         for i in model.bodies().rev() {
             let kind = model.kinds[i];
             let dof = model.idx_v(i);
-            if kind == JointKind::FreeFlyer {
-                // u = x − pᴬ (6 entries); the parent receives pᴬ + Iᴬ D⁻¹ u
-                let u = Vector6::from_column_slice(&x[dof..dof + 6]) - self.forces[i].to_vector6();
-                self.torque[dof..dof + 6].copy_from_slice(u.as_slice());
+            if !kind.is_unit() {
+                // u = x − Sᵀ pᴬ (nv entries); the parent receives pᴬ + U D⁻¹ u
+                let nv = kind.nv();
+                let mut u = -joint_block::select(kind, &self.forces[i].to_vector6());
+                for (uk, xk) in u.iter_mut().zip(&x[dof..dof + nv]) {
+                    *uk += xk;
+                }
+                self.torque[dof..dof + nv].copy_from_slice(&u.as_slice()[..nv]);
                 let parent = model.parents[i];
                 if parent != 0 {
-                    let pa = self.forces[i].to_vector6()
-                        + self.articulated[i] * (self.block_inverse * u);
+                    let pa =
+                        self.forces[i].to_vector6() + self.block_u[i] * (self.block_inverse[i] * u);
                     let moved = self.poses[i].act_force(&Force::from_vector6(&pa));
                     self.forces[parent] += moved;
                 }
@@ -192,13 +195,15 @@ impl ArticulatedSolver {
             let kind = model.kinds[i];
             let dof = model.idx_v(i);
             let a = self.poses[i].inv_act_motion(&self.motions[model.parents[i]]);
-            if kind == JointKind::FreeFlyer {
-                // ẍ = D⁻¹ (u − Iᴬ a)
+            if !kind.is_unit() {
+                // ẍ = D⁻¹ (u − Uᵀ a), a += S ẍ
+                let nv = kind.nv();
                 let a6 = a.to_vector6();
-                let u = Vector6::from_column_slice(&self.torque[dof..dof + 6]);
-                let xdd = self.block_inverse * (u - self.articulated[i] * a6);
-                self.motions[i] = Motion::from_vector6(&(a6 + xdd));
-                x[dof..dof + 6].copy_from_slice(xdd.as_slice());
+                let mut u = Vector6::zeros();
+                u.as_mut_slice()[..nv].copy_from_slice(&self.torque[dof..dof + nv]);
+                let xdd = self.block_inverse[i] * (u - self.block_u[i].tr_mul(&a6));
+                self.motions[i] = Motion::from_vector6(&(a6 + joint_block::expand(kind, &xdd)));
+                x[dof..dof + nv].copy_from_slice(&xdd.as_slice()[..nv]);
                 continue;
             }
             let xdd = (self.torque[dof] - a.dot(&self.u[i])) / self.d[i];
@@ -225,12 +230,7 @@ impl ArticulatedSolver {
         // backward: project onto each joint, hand the rest to the parent
         for i in model.bodies().rev() {
             let (kind, dof) = (model.kinds[i], model.idx_v(i));
-            if kind == JointKind::FreeFlyer {
-                let f = self.forces[i].to_vector6();
-                out[dof..dof + 6].copy_from_slice(f.as_slice());
-            } else {
-                out[dof] = kind.project_row(&self.forces[i], 0);
-            }
+            kind.project(&self.forces[i], &mut out[dof..dof + kind.nv()]);
             // the rotor's torque, armature · ẍ, is joint-space only: not handed to the parent
             for (o, (xk, armature)) in out[dof..dof + kind.nv()]
                 .iter_mut()

@@ -1,8 +1,9 @@
 //! Composite rigid-body algorithm: the joint-space inertia matrix M(q), rotor inertias
 //! ([`Model::armature`]) included.
-//! RBDA Table 6.2, body-frame form. The body frames put every joint axis on local z, so
-//! `Iᶜⱼ Sⱼ` is a column of the composite inertia and `Sᵢᵀ F` one component of a force
-//! ([`crate::joint`]): the work is the composite-inertia transforms and carrying F up the chain. Writes
+//! RBDA Table 6.2, body-frame form. The body frames put every joint axis on local z, and every
+//! S is a selection of rows of I₆, so `Iᶜⱼ Sⱼ` is a column of the composite inertia and
+//! `Sᵢᵀ F` components of a force ([`crate::joint`]); a joint block of nv coordinates owns nv
+//! columns and nv rows: the work is the composite-inertia transforms and carrying F up the chain. Writes
 //! `data.mass_matrix` (full and symmetric), `data.composite_inertias` (body frames) and
 //! `data.joint_poses`; allocates nothing.
 
@@ -17,7 +18,7 @@ use crate::model::Model;
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     // the unchecked writes below rely on it (a Data built for another model would break it)
     check_inputs("crba", model, data, Some(q), &[]);
-    if model.has_floating_base() {
+    if model.has_multi_dof_joints() {
         composite_rigid_body::<true>(model, data, q);
     } else {
         composite_rigid_body::<false>(model, data, q);
@@ -27,9 +28,9 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
 
 /// [`crba`] for one model shape (see [`Model::idx_v_as`]); the inputs are checked.
 #[inline(always)]
-fn composite_rigid_body<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
+fn composite_rigid_body<const MULTI: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     let nb = model.nbodies();
-    let nv = model.nv_as::<FLOATING>();
+    let nv = model.nv_as::<MULTI>();
     // forward pass: joint placements; each composite inertia starts as the body's own
     update_joint_poses(model, data, q);
     // Every per-body array sliced to exactly nb entries: indexing by j < nb needs no check.
@@ -44,8 +45,8 @@ fn composite_rigid_body<const FLOATING: bool>(model: &Model, data: &mut Data, q:
     // backward pass: accumulate composite inertias; F = Iᶜⱼ Sⱼ walks up to fill j's columns
     for j in (1..nb).rev() {
         let kind_j = kinds[j];
-        for k in 0..kind_j.nv_as::<FLOATING>() {
-            let column = model.idx_v_as::<FLOATING>(j) + k;
+        for k in 0..kind_j.nv_as::<MULTI>() {
+            let column = model.idx_v_as::<MULTI>(j) + k;
             let mut force = kind_j.inertia_column(&composite[j], k);
             // M[rows of ancestor i, column] = Sᵢᵀ F
             let write = |mass: &mut Mat<f64>, row: usize, m_ij: f64| {
@@ -57,20 +58,22 @@ fn composite_rigid_body<const FLOATING: bool>(model: &Model, data: &mut Data, q:
                     *mass.get_mut_unchecked(column, row) = m_ij;
                 }
             };
-            // a free flyer's rows are the whole force (S = I₆), in its body frame
-            let write_all = |mass: &mut Mat<f64>, first: usize, f: &crate::spatial::Force| {
-                for (r, m_ij) in f.to_vector6().iter().enumerate() {
-                    write(mass, first + r, *m_ij);
-                }
-            };
+            // a joint block's rows are the force's components at its rows of I₆
+            let write_block =
+                |mass: &mut Mat<f64>, kind: JointKind, first: usize, f: &crate::spatial::Force| {
+                    let f = f.to_vector6();
+                    for r in 0..kind.nv() {
+                        write(mass, first + r, f[kind.subspace_row(r)]);
+                    }
+                };
             let (mut i, mut kind_i) = (j, kind_j);
             loop {
-                if FLOATING && kind_i == JointKind::FreeFlyer {
-                    write_all(mass, model.idx_v_as::<FLOATING>(i), &force);
+                if MULTI && !kind_i.is_unit() {
+                    write_block(mass, kind_i, model.idx_v_as::<MULTI>(i), &force);
                 } else {
-                    for r in 0..kind_i.nv_as::<FLOATING>() {
+                    for r in 0..kind_i.nv_as::<MULTI>() {
                         let m_ij = kind_i.project_row(&force, r);
-                        write(mass, model.idx_v_as::<FLOATING>(i) + r, m_ij);
+                        write(mass, model.idx_v_as::<MULTI>(i) + r, m_ij);
                     }
                 }
                 let parent = parents[i];
@@ -79,15 +82,15 @@ fn composite_rigid_body<const FLOATING: bool>(model: &Model, data: &mut Data, q:
                 }
                 kind_i = kinds[parent];
                 // the last ancestor reads its rows of the moved force: project it directly
-                if FLOATING && parents[parent] == 0 && kind_i == JointKind::FreeFlyer {
+                if MULTI && parents[parent] == 0 && !kind_i.is_unit() {
                     let moved = poses[i].act_force(&force);
-                    write_all(mass, model.idx_v_as::<FLOATING>(parent), &moved);
+                    write_block(mass, kind_i, model.idx_v_as::<MULTI>(parent), &moved);
                     break;
                 }
                 if parents[parent] == 0 {
-                    for r in 0..kind_i.nv_as::<FLOATING>() {
+                    for r in 0..kind_i.nv_as::<MULTI>() {
                         let m_ij = kind_i.project_moved_row(&poses[i], &force, r);
-                        write(mass, model.idx_v_as::<FLOATING>(parent) + r, m_ij);
+                        write(mass, model.idx_v_as::<MULTI>(parent) + r, m_ij);
                     }
                     break;
                 }

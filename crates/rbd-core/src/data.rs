@@ -57,10 +57,15 @@ pub struct Data {
     /// the joint have none along its motion): 64 ε times the largest diagonal entry of any
     /// body's spatial inertia (kg or kg·m²), far below any physical pivot of the model.
     pub aba_singular_pivot: f64,
-    /// ABA: `D⁻¹ = (Sᵀ Iᴬ S + armature)⁻¹` of the free-flyer root joint (6×6), if any.
-    pub aba_block_inverse: Matrix6<f64>,
-    /// ABA: `u = τ − pᴬ` of the free-flyer root joint (6), if any.
-    pub aba_block_torque: Vector6<f64>,
+    /// ABA, per body whose joint has several coordinates (a joint block, nv > 1; the entries
+    /// of one-coordinate joints are unused, they keep `aba_u`, `aba_d`): `U = Iᴬ S`, 6 × nv in
+    /// the first nv columns (see [`crate::joint_block`]).
+    pub aba_block_u: Vec<Matrix6<f64>>,
+    /// ABA, per joint block: `D⁻¹ = (Sᵀ Iᴬ S + diag(armature))⁻¹`, nv × nv in the leading
+    /// block, zero elsewhere.
+    pub aba_block_inverse: Vec<Matrix6<f64>>,
+    /// ABA, per joint block: `u = τ − Sᵀ pᴬ`, nv entries then zeros.
+    pub aba_block_torque: Vec<Vector6<f64>>,
     /// ABA: velocity-product acceleration `v × S q̇` per body.
     pub aba_bias_accelerations: Vec<Motion>,
     /// Lower Cholesky factor of M from [`crate::forward_dynamics_cholesky`].
@@ -103,8 +108,9 @@ impl Data {
             aba_d: vec![0.0; nb],
             aba_torque: vec![0.0; nb],
             aba_singular_pivot: singular_pivot(model),
-            aba_block_inverse: Matrix6::zeros(),
-            aba_block_torque: Vector6::zeros(),
+            aba_block_u: vec![Matrix6::zeros(); nb],
+            aba_block_inverse: vec![Matrix6::zeros(); nb],
+            aba_block_torque: vec![Vector6::zeros(); nb],
             aba_bias_accelerations: vec![Motion::ZERO; nb],
             mass_cholesky: Mat::zeros(nv, nv),
             coriolis: Mat::zeros(nv, nv),

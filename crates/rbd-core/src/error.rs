@@ -137,28 +137,16 @@ pub enum UrdfErrorKind {
     /// The joints form a cycle (no root, or links not reachable from the root).
     #[error("kinematic cycle through link '{0}'")]
     Cycle(String),
-    /// A joint type the engine does not support (floating, planar, spherical), or a type word
-    /// that URDF does not define.
+    /// A joint type the engine does not support (spherical), or a type word that URDF does
+    /// not define.
     #[error(
-        "joint '{joint}': type '{kind}' is not supported (fixed, revolute, continuous, prismatic and a floating root joint are)"
+        "joint '{joint}': type '{kind}' is not supported (fixed, revolute, continuous, prismatic, planar and floating are)"
     )]
     UnsupportedJoint {
         /// Joint name.
         joint: String,
         /// URDF type word.
         kind: String,
-    },
-    /// A `floating` joint that is not the root joint: its parent link is not the root link
-    /// (or welded to it), another moving joint hangs from the root too, or the model was
-    /// asked for a floating base already.
-    #[error(
-        "joint '{joint}': a floating joint must be the only moving joint on the root link {why}"
-    )]
-    FloatingJointNotAtRoot {
-        /// Joint name.
-        joint: String,
-        /// What is wrong.
-        why: String,
     },
     /// A joint axis of zero length.
     #[error("joint '{0}': <axis xyz> has zero length")]
@@ -288,6 +276,12 @@ pub enum Warning {
         /// Each link and its smallest principal moment, kg·m².
         links: Vec<(String, f64)>,
     },
+    /// `planar` joints whose `<axis>` is not z: the axis is ignored (as Pinocchio's URDF
+    /// parser does), the joint moves in its joint frame's x-y plane.
+    PlanarAxisIgnored {
+        /// Each joint and its `<axis xyz>` (normalised).
+        joints: Vec<(String, [f64; 3])>,
+    },
 }
 
 /// Names shown in one warning line before "and N more".
@@ -330,6 +324,9 @@ impl Warning {
             }
             (W::WeldedInertiaNotPsd { links }, W::WeldedInertiaNotPsd { links: more }) => {
                 links.extend(more);
+            }
+            (W::PlanarAxisIgnored { joints }, W::PlanarAxisIgnored { joints: more }) => {
+                joints.extend(more);
             }
             (_, other) => return Some(other),
         }
@@ -405,6 +402,13 @@ impl fmt::Display for Warning {
                  welded to the fixed base, it changes no quantity of the model",
                 noun("link", links.len()),
                 list(links, |(l, m)| format!("'{l}' ({m:e} kg·m²)"))
+            ),
+            Warning::PlanarAxisIgnored { joints } => write!(
+                f,
+                "planar {} {}: <axis> is not z and is ignored (as Pinocchio's parser does); the \
+                 joint moves in the x-y plane of its joint frame",
+                noun("joint", joints.len()),
+                list(joints, |(j, [x, y, z])| format!("'{j}' (axis {x} {y} {z})"))
             ),
         }
     }
@@ -489,6 +493,16 @@ pub enum StateError {
         /// Which vector.
         what: String,
         /// The floating joint.
+        joint: String,
+    },
+    /// A planar joint whose `(cos θ, sin θ)` is (nearly) zero: no rotation.
+    #[error(
+        "{what}: the (cos θ, sin θ) of planar joint '{joint}' is zero (its q is [x, y, cos θ, sin θ])"
+    )]
+    ZeroPlanarRotation {
+        /// Which vector.
+        what: String,
+        /// The planar joint.
         joint: String,
     },
     /// A joint name the model does not have.

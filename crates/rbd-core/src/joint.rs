@@ -3,17 +3,17 @@
 //!
 //! Each body carries one joint, whose kind answers the same short list (RBDA §4.4, Table 4.1):
 //!
-//! | question | method | revolute / continuous | prismatic | free flyer |
-//! |---|---|---|---|---|
-//! | position and velocity coordinates | [`JointKind::nq`], [`JointKind::nv`] | 1, 1 | 1, 1 | 7, 6 |
-//! | joint pose `parent_M_body(q)` | [`JointKind::pose`] | `X_T Rz(q)` | `X_T Tz(q)` | `X_T (R(quat), p)` |
-//! | motion subspace S (body frame) | [`JointKind::subspace_rows`], [`JointKind::subspace_column`] | `[0; e_z]` | `[e_z; 0]` | `I₆` |
-//! | joint velocity `v_J = S q̇` | [`JointKind::motion`] | | | `v` |
-//! | projection `Sᵀ f` | [`JointKind::project`], [`JointKind::project_moved_row`] | `n_z` | `f_z` | `f` |
-//! | `I S` (CRBA, ABA) | [`JointKind::inertia_column`] | | | `I` |
-//! | velocity product `v × v_J` (bias; `c_J = Ṡ q̇ = 0`) | [`JointKind::velocity_product`] | | | |
-//! | S in world coordinates (Jacobians) | [`JointKind::world_subspace_column`] | `(p × z, z)` | `(z, 0)` | `⁰X_i` |
-//! | `q̇ = G(q) v`, `q ⊕ v dt`, `q₁ ⊖ q₀` | [`JointKind::position_rate`], [`JointKind::integrate`], [`JointKind::difference`] | identity | identity | SE(3) exp / log |
+//! | question | method | revolute / continuous | prismatic | planar | free flyer |
+//! |---|---|---|---|---|---|
+//! | position and velocity coordinates | [`JointKind::nq`], [`JointKind::nv`] | 1, 1 | 1, 1 | 4, 3 | 7, 6 |
+//! | joint pose `parent_M_body(q)` | [`JointKind::pose`] | `X_T Rz(q)` | `X_T Tz(q)` | `X_T (Rz(θ), (x, y, 0))` | `X_T (R(quat), p)` |
+//! | motion subspace S (body frame): rows of I₆ | [`JointKind::subspace_rows`], [`JointKind::subspace_column`] | `[5]` | `[2]` | `[0, 1, 5]` | `[0..6]` |
+//! | joint velocity `v_J = S q̇` | [`JointKind::motion`] | | | | `v` |
+//! | projection `Sᵀ f` | [`JointKind::project`], [`JointKind::project_moved_row`] | `n_z` | `f_z` | `(f_x, f_y, n_z)` | `f` |
+//! | `I S` (CRBA, ABA) | [`JointKind::inertia_column`] | | | | `I` |
+//! | velocity product `v × v_J` (bias; `c_J = Ṡ q̇ = 0`) | [`JointKind::velocity_product`] | | | | |
+//! | S in world coordinates (Jacobians) | [`JointKind::world_subspace_column`] | `(p × z, z)` | `(z, 0)` | `⁰X_i e_rows` | `⁰X_i` |
+//! | `q̇ = G(q) v`, `q ⊕ v dt`, `q₁ ⊖ q₀` | [`JointKind::position_rate`], [`JointKind::integrate`], [`JointKind::difference`] | identity | identity | SE(2) exp / log | SE(3) exp / log |
 //!
 //! The body frame of a joint is its URDF joint frame turned so that the joint axis is local z
 //! (see [`crate::Model::joint_placement`]): S is then a selection of rows of the 6×6 identity
@@ -25,12 +25,18 @@
 //! [`crate::Model::idx_v`]: the joint of body `i` owns `q[idx_q(i)..idx_q(i) + nq]` and
 //! `v[idx_v(i)..idx_v(i) + nv]`. Every slice argument below is that joint's own slice.
 //!
-//! The free flyer (a floating base, Pinocchio's conventions: q = `[p; x, y, z, w]`, v the body
-//! twist `[linear; angular]` in the body frame) has S = I₆, constant in the body frame, so the
-//! same recursions hold; ABA factors its 6×6 pivot block ([`crate::aba()`]). Adding another
-//! kind (a spherical joint: nq = 4, nv = 3, S = `[0; I₃]`) is one more arm in each method here
-//! and, in ABA, a 3×3 pivot block. FK, RNEA, CRBA, the Coriolis matrix and the Jacobians loop
-//! over each joint's velocity coordinates through the model's index tables.
+//! A joint with several velocity coordinates (a planar joint, a free flyer: Pinocchio's
+//! conventions, v the body twist in the body frame) is a *joint block* of size nv: its S is
+//! still a constant selection of rows of I₆, so the recursions need nothing but
+//! [`subspace_rows`](JointKind::subspace_rows); ABA and the O(n) solvers factor an nv×nv pivot
+//! block `Sᵀ Iᴬ S + diag(armature)` ([`crate::joint_block`]), CRBA writes an nv×nv block per
+//! pair of joints, FK, RNEA, the Coriolis matrix and the Jacobians loop over each joint's
+//! velocity coordinates through the model's index tables. The products with S of every
+//! multi-coordinate kind are written once from its rows (the `block` module below), so adding
+//! a kind (a spherical joint: nq = 4, nv = 3, rows `[3, 4, 5]`) is its arm in `nq`, `nv`,
+//! `subspace_rows`, `subspace_row`, `pose` and the configuration maps (`position_rate`,
+//! `integrate`, `difference`, `local_rate`, `neutral`), here and nowhere else
+//! (docs/architecture.md, "Adding a joint kind").
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
@@ -48,8 +54,15 @@ pub enum JointKind {
     /// Six degrees of freedom (a floating base), Pinocchio's `JointModelFreeFlyer`: q is the
     /// position of the body in its parent (m) then a unit quaternion `x, y, z, w` (nq = 7); v
     /// the linear velocity of the body origin and the angular velocity, both in the body frame
-    /// (nv = 6, S = I₆). Only a model's root joint has this kind.
+    /// (nv = 6, S = I₆). The root joint of a floating base, or a URDF `floating` joint
+    /// anywhere in the tree.
     FreeFlyer,
+    /// Motion in the x-y plane of the joint frame, Pinocchio's `JointModelPlanar`: q is the
+    /// position `x, y` of the body origin in the joint frame (m) then `cos θ, sin θ` of the
+    /// rotation about the joint frame's z axis (nq = 4); v the linear velocity of the body
+    /// origin along the body's x and y axes (m/s) and the angular velocity about z (rad/s), in
+    /// the body frame (nv = 3, S = rows `[0, 1, 5]` of I₆).
+    Planar,
 }
 
 impl JointKind {
@@ -60,10 +73,12 @@ impl JointKind {
             JointKind::Continuous => "continuous",
             JointKind::Prismatic => "prismatic",
             JointKind::FreeFlyer => "floating",
+            JointKind::Planar => "planar",
         }
     }
 
-    /// Whether the joint rotates (revolute or continuous).
+    /// Whether the joint rotates (revolute, continuous, planar or free flyer: every kind but
+    /// prismatic).
     #[inline]
     pub fn is_rotational(self) -> bool {
         !matches!(self, JointKind::Prismatic)
@@ -75,6 +90,7 @@ impl JointKind {
         match self {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => 1,
             JointKind::FreeFlyer => 7,
+            JointKind::Planar => 4,
         }
     }
 
@@ -84,26 +100,38 @@ impl JointKind {
         match self {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => 1,
             JointKind::FreeFlyer => 6,
+            JointKind::Planar => 3,
         }
     }
 
-    /// [`nv`](Self::nv) with the model's shape fixed at compile time: 1 when `FLOATING` is
-    /// false (no free flyer in the model, see [`crate::Model::idx_v_as`]).
+    /// Whether the kind has one position and one velocity coordinate (revolute, continuous,
+    /// prismatic): the kinds of the scalar fast path (see [`crate::Model::idx_v_as`]).
     #[inline(always)]
-    pub const fn nv_as<const FLOATING: bool>(self) -> usize {
-        if FLOATING { self.nv() } else { 1 }
+    pub const fn is_unit(self) -> bool {
+        matches!(
+            self,
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic
+        )
     }
 
-    /// The kind itself, with the free flyer ruled out at compile time when `FLOATING` is false
-    /// (a fixed-base model has none, see [`crate::Model::idx_v_as`]). Matching on the result
-    /// then compiles to the one-DOF arms alone: without it every per-kind method keeps its
-    /// free-flyer arm, a call out of line around which the compiler gives up branchless
-    /// selects and keeps more values in memory (on the iiwa, 50 instructions more per RNEA).
+    /// [`nv`](Self::nv) with the model's shape fixed at compile time: 1 when `MULTI` is false
+    /// (every joint of the model has one coordinate, see [`crate::Model::idx_v_as`]).
     #[inline(always)]
-    pub const fn as_shape<const FLOATING: bool>(self) -> JointKind {
+    pub const fn nv_as<const MULTI: bool>(self) -> usize {
+        if MULTI { self.nv() } else { 1 }
+    }
+
+    /// The kind itself, with the multi-coordinate kinds ruled out at compile time when `MULTI`
+    /// is false (a model whose joints all have one coordinate, see
+    /// [`crate::Model::idx_v_as`]). Matching on the result then compiles to the one-DOF arms
+    /// alone: without it every per-kind method keeps its block arms, calls out of line around
+    /// which the compiler gives up branchless selects and keeps more values in memory (on the
+    /// iiwa, 50 instructions more per RNEA).
+    #[inline(always)]
+    pub const fn as_shape<const MULTI: bool>(self) -> JointKind {
         match self {
-            JointKind::FreeFlyer if !FLOATING => {
-                debug_assert!(false, "a free flyer in a model without a floating base");
+            JointKind::FreeFlyer | JointKind::Planar if !MULTI => {
+                debug_assert!(false, "a joint block in a model of one-coordinate joints");
                 JointKind::Revolute
             }
             kind => kind,
@@ -113,8 +141,8 @@ impl JointKind {
     /// [`nq`](Self::nq) with the model's shape fixed at compile time (see
     /// [`nv_as`](Self::nv_as)).
     #[inline(always)]
-    pub const fn nq_as<const FLOATING: bool>(self) -> usize {
-        if FLOATING { self.nq() } else { 1 }
+    pub const fn nq_as<const MULTI: bool>(self) -> usize {
+        if MULTI { self.nq() } else { 1 }
     }
 
     /// The rows of a body-frame spatial vector (`[linear; angular]`, 0..6) that S selects:
@@ -125,6 +153,7 @@ impl JointKind {
             JointKind::Revolute | JointKind::Continuous => &[5],
             JointKind::Prismatic => &[2],
             JointKind::FreeFlyer => &[0, 1, 2, 3, 4, 5],
+            JointKind::Planar => &[0, 1, 5],
         }
     }
 
@@ -135,6 +164,13 @@ impl JointKind {
             JointKind::Revolute | JointKind::Continuous => 5,
             JointKind::Prismatic => 2,
             JointKind::FreeFlyer => k,
+            JointKind::Planar => {
+                if k < 2 {
+                    k
+                } else {
+                    5
+                }
+            }
         }
     }
 
@@ -165,6 +201,7 @@ impl JointKind {
             }
             JointKind::Prismatic => Pose::new(*r, tree.translation + r.column(2) * q[0]),
             JointKind::FreeFlyer => tree.compose(&free_flyer_pose(q)),
+            JointKind::Planar => tree.compose(&planar_pose(q)),
         }
     }
 
@@ -178,7 +215,7 @@ impl JointKind {
                 Motion::new(Vector3::zeros(), Vector3::z())
             }
             JointKind::Prismatic => Motion::new(Vector3::z(), Vector3::zeros()),
-            JointKind::FreeFlyer => free_flyer::unit_motion(k),
+            JointKind::FreeFlyer | JointKind::Planar => block::unit_motion(self.subspace_row(k)),
         }
     }
 
@@ -191,7 +228,7 @@ impl JointKind {
                 Motion::new(Vector3::zeros(), Vector3::new(0.0, 0.0, v[0]))
             }
             JointKind::Prismatic => Motion::new(Vector3::new(0.0, 0.0, v[0]), Vector3::zeros()),
-            JointKind::FreeFlyer => free_flyer::motion(v),
+            JointKind::FreeFlyer | JointKind::Planar => block::motion(self, v),
         }
     }
 
@@ -211,7 +248,7 @@ impl JointKind {
         match self {
             JointKind::Revolute | JointKind::Continuous => f.angular.z,
             JointKind::Prismatic => f.linear.z,
-            JointKind::FreeFlyer => free_flyer::force_row(f, k),
+            JointKind::FreeFlyer | JointKind::Planar => block::force_row(f, self.subspace_row(k)),
         }
     }
 
@@ -233,7 +270,9 @@ impl JointKind {
             }
             // (R l)_z
             JointKind::Prismatic => r.m31 * l.x + r.m32 * l.y + r.m33 * l.z,
-            JointKind::FreeFlyer => free_flyer::moved_force_row(pose, f, k),
+            JointKind::FreeFlyer | JointKind::Planar => {
+                block::moved_force_row(pose, f, self.subspace_row(k))
+            }
         }
     }
 
@@ -253,7 +292,9 @@ impl JointKind {
                 Vector3::new(0.0, 0.0, inertia.mass),
                 Vector3::new(h.y, -h.x, 0.0),
             ),
-            JointKind::FreeFlyer => free_flyer::inertia_column(inertia, k),
+            JointKind::FreeFlyer | JointKind::Planar => {
+                block::inertia_column(inertia, self.subspace_row(k))
+            }
         }
     }
 
@@ -270,7 +311,7 @@ impl JointKind {
                 Motion::new(cross_z(&v.linear), cross_z(&v.angular))
             }
             JointKind::Prismatic => Motion::new(cross_z(&v.angular), Vector3::zeros()),
-            JointKind::FreeFlyer => free_flyer::velocity_product(v, qd),
+            JointKind::FreeFlyer | JointKind::Planar => block::velocity_product(self, v, qd),
         }
     }
 
@@ -287,13 +328,16 @@ impl JointKind {
                 Motion::new(world_m_body.translation.cross(&z), z)
             }
             JointKind::Prismatic => Motion::new(z, Vector3::zeros()),
-            JointKind::FreeFlyer => free_flyer::world_subspace_column(world_m_body, k),
+            JointKind::FreeFlyer | JointKind::Planar => {
+                block::world_subspace_column(world_m_body, self.subspace_row(k))
+            }
         }
     }
 
     /// `qdot = G(q) v`: the rate of the joint's position coordinates for velocity `v`
     /// (identity for every one-DOF kind; for a free flyer `ṗ = R v_lin` and the quaternion
-    /// rate `½ q ⊗ (ω, 0)`).
+    /// rate `½ q ⊗ (ω, 0)`; for a planar joint `(ẋ, ẏ) = R(θ) (v_x, v_y)` and
+    /// `(cos θ, sin θ)˙ = ω (−sin θ, cos θ)`).
     #[inline]
     pub fn position_rate(self, q: &[f64], v: &[f64], qdot: &mut [f64]) {
         match self {
@@ -306,12 +350,22 @@ impl JointKind {
                 qdot[..3].copy_from_slice(p_dot.as_slice());
                 qdot[3..7].copy_from_slice(&[quat_dot.i, quat_dot.j, quat_dot.k, quat_dot.w]);
             }
+            JointKind::Planar => {
+                let (c, s) = planar_cos_sin(q);
+                qdot[..4].copy_from_slice(&[
+                    c * v[0] - s * v[1],
+                    s * v[0] + c * v[1],
+                    -s * v[2],
+                    c * v[2],
+                ]);
+            }
         }
     }
 
     /// `out = q ⊕ v dt`: the position reached from `q` moving at constant velocity `v` for `dt`
     /// seconds (`q + v dt` for every one-DOF kind; for a free flyer `M(q) exp(v dt)` on SE(3),
-    /// as Pinocchio's `integrate`, the quaternion renormalised).
+    /// as Pinocchio's `integrate`, the quaternion renormalised; for a planar joint `M(q) exp(v dt)`
+    /// on SE(2), the planar twist's exponential on SE(3)).
     #[inline]
     pub fn integrate(self, q: &[f64], v: &[f64], dt: f64, out: &mut [f64]) {
         match self {
@@ -324,13 +378,26 @@ impl JointKind {
                 let p = Vector3::new(q[0], q[1], q[2]) + start * translation;
                 write_free_flyer(&(start * rotation), &p, out);
             }
+            JointKind::Planar => {
+                // a planar twist's exponential stays in the plane: a turn about z and an x-y shift
+                // (the turn of exp is Rz(ω dt), its translation V(ω dt) (v_x, v_y) dt)
+                let (_, translation) = crate::se3::exp6(&self.motion(v).scale(dt));
+                let (c0, s0) = planar_cos_sin(q);
+                let (s1, c1) = (v[2] * dt).sin_cos();
+                out[..4].copy_from_slice(&[
+                    q[0] + c0 * translation.x - s0 * translation.y,
+                    q[1] + s0 * translation.x + c0 * translation.y,
+                    c0 * c1 - s0 * s1,
+                    s0 * c1 + c0 * s1,
+                ]);
+            }
         }
     }
 
     /// `out = q1 ⊖ q0`: the constant velocity that goes from `q0` to `q1` in one second (the
     /// inverse of [`integrate`](Self::integrate): `q1 − q0` for every one-DOF kind, for a free
     /// flyer `log(M(q0)⁻¹ M(q1))` with a rotation angle in [0, π], as Pinocchio's
-    /// `difference`). Length nv.
+    /// `difference`; for a planar joint the SE(2) log, θ in [−π, π]). Length nv.
     #[inline]
     pub fn difference(self, q0: &[f64], q1: &[f64], out: &mut [f64]) {
         match self {
@@ -343,12 +410,24 @@ impl JointKind {
                 let twist = crate::se3::log6(&(r0.inverse() * r1), &(r0.inverse() * dp));
                 out[..6].copy_from_slice(&twist.to_array());
             }
+            JointKind::Planar => {
+                let (c0, s0) = planar_cos_sin(q0);
+                let (c1, s1) = planar_cos_sin(q1);
+                // M(q0)⁻¹ M(q1): the turn θ1 − θ0 and the shift in q0's body axes
+                let (dx, dy) = (q1[0] - q0[0], q1[1] - q0[1]);
+                let turn = (c0 * s1 - s0 * c1).atan2(c0 * c1 + s0 * s1);
+                let rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn);
+                let shift = Vector3::new(c0 * dx + s0 * dy, -s0 * dx + c0 * dy, 0.0);
+                let twist = crate::se3::log6(&rotation, &shift);
+                out[..3].copy_from_slice(&[twist.linear.x, twist.linear.y, twist.angular.z]);
+            }
         }
     }
 
     /// `out = ξ̇`: the rate of the local coordinates ξ of `q = q₀ ⊕ ξ` (length nv) when the joint
     /// moves at velocity `v`, to the order a fourth-order Runge–Kutta–Munthe-Kaas step needs
-    /// (`v` itself for every one-DOF kind; `dexp⁻¹_ξ v` on SE(3) for a free flyer).
+    /// (`v` itself for every one-DOF kind; `dexp⁻¹_ξ v` on SE(3) for a free flyer, on SE(2) —
+    /// the same map restricted to planar twists — for a planar joint).
     #[inline]
     pub fn local_rate(self, xi: &[f64], v: &[f64], out: &mut [f64]) {
         match self {
@@ -357,76 +436,104 @@ impl JointKind {
                 let rate = crate::se3::dexp_inv(&self.motion(xi), &self.motion(v));
                 out[..6].copy_from_slice(&rate.to_array());
             }
+            JointKind::Planar => {
+                let rate = crate::se3::dexp_inv(&self.motion(xi), &self.motion(v));
+                out[..3].copy_from_slice(&[rate.linear.x, rate.linear.y, rate.angular.z]);
+            }
         }
     }
 
     /// The joint's zero configuration (its `nq` coordinates): 0 for every one-DOF kind, the
     /// origin and the identity quaternion `(0, 0, 0, 1)` for a free flyer (Pinocchio's
-    /// `neutral`).
+    /// `neutral`), `(0, 0, 1, 0)` for a planar joint (θ = 0).
     #[inline]
     pub fn neutral(self, out: &mut [f64]) {
         match self {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => out[0] = 0.0,
             JointKind::FreeFlyer => out[..7].copy_from_slice(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]),
+            JointKind::Planar => out[..4].copy_from_slice(&[0.0, 0.0, 1.0, 0.0]),
         }
     }
 }
 
-/// The free flyer's arms of the per-kind methods, out of line: a model has at most one free
-/// flyer (its root), so the one-DOF arms that every other body takes stay small in the hot
-/// loops.
-mod free_flyer {
-    use nalgebra::Vector3;
+/// The arms of the per-kind methods for every kind with several velocity coordinates (a
+/// joint block), written once from the rows of I₆ its S selects
+/// ([`JointKind::subspace_row`]); out of line, so that the one-DOF arms that most bodies take
+/// stay small in the hot loops.
+mod block {
+    use nalgebra::Vector6;
 
+    use super::JointKind;
     use crate::spatial::{Force, Inertia, Motion, Pose};
 
-    /// Column `k` of the 6×6 identity as a motion (`[linear; angular]`).
+    /// Unit vector `row` (< 6) of a body-frame spatial vector, as a motion (`[linear; angular]`).
     #[inline]
-    pub(super) fn unit_motion(k: usize) -> Motion {
-        let mut e = nalgebra::Vector6::zeros();
-        e[k] = 1.0;
+    pub(super) fn unit_motion(row: usize) -> Motion {
+        let mut e = Vector6::zeros();
+        e[row] = 1.0;
         Motion::from_vector6(&e)
     }
 
-    #[cold]
+    /// `S v`: entry `k` of `v` at row `subspace_row(k)`.
     #[inline(never)]
-    pub(super) fn motion(v: &[f64]) -> Motion {
-        Motion::new(
-            Vector3::new(v[0], v[1], v[2]),
-            Vector3::new(v[3], v[4], v[5]),
-        )
+    pub(super) fn motion(kind: JointKind, v: &[f64]) -> Motion {
+        let mut m = Vector6::zeros();
+        for (k, vk) in v[..kind.nv()].iter().enumerate() {
+            m[kind.subspace_row(k)] = *vk;
+        }
+        Motion::from_vector6(&m)
     }
 
-    /// Component `k` of a force in `[linear; angular]` order.
-    #[cold]
+    /// Component `row` of a force in `[linear; angular]` order.
     #[inline(never)]
-    pub(super) fn force_row(f: &Force, k: usize) -> f64 {
-        if k < 3 { f.linear[k] } else { f.angular[k - 3] }
+    pub(super) fn force_row(f: &Force, row: usize) -> f64 {
+        if row < 3 {
+            f.linear[row]
+        } else {
+            f.angular[row - 3]
+        }
     }
 
-    #[cold]
     #[inline(never)]
-    pub(super) fn moved_force_row(pose: &Pose, f: &Force, k: usize) -> f64 {
-        force_row(&pose.act_force(f), k)
+    pub(super) fn moved_force_row(pose: &Pose, f: &Force, row: usize) -> f64 {
+        force_row(&pose.act_force(f), row)
     }
 
-    #[cold]
     #[inline(never)]
-    pub(super) fn inertia_column(inertia: &Inertia, k: usize) -> Force {
-        inertia.mul_motion(&unit_motion(k))
+    pub(super) fn inertia_column(inertia: &Inertia, row: usize) -> Force {
+        inertia.mul_motion(&unit_motion(row))
     }
 
-    #[cold]
     #[inline(never)]
-    pub(super) fn velocity_product(v: &Motion, qd: &[f64]) -> Motion {
-        v.cross_motion(&motion(qd))
+    pub(super) fn velocity_product(kind: JointKind, v: &Motion, qd: &[f64]) -> Motion {
+        v.cross_motion(&motion(kind, qd))
     }
 
-    #[cold]
     #[inline(never)]
-    pub(super) fn world_subspace_column(world_m_body: &Pose, k: usize) -> Motion {
-        world_m_body.act_motion(&unit_motion(k))
+    pub(super) fn world_subspace_column(world_m_body: &Pose, row: usize) -> Motion {
+        world_m_body.act_motion(&unit_motion(row))
     }
+}
+
+/// `(cos θ, sin θ)` of a planar configuration `[x, y, cos θ, sin θ]`, normalised (a q whose
+/// pair drifted off the unit circle still gives a rotation); `(1, 0)` for a zero pair.
+#[inline]
+fn planar_cos_sin(q: &[f64]) -> (f64, f64) {
+    let norm = q[2].hypot(q[3]);
+    if norm > 0.0 {
+        (q[2] / norm, q[3] / norm)
+    } else {
+        (1.0, 0.0)
+    }
+}
+
+/// The placement `parent_M_body` of a planar configuration: the turn θ about z, the origin at
+/// `(x, y, 0)`.
+#[inline]
+fn planar_pose(q: &[f64]) -> Pose {
+    let (c, s) = planar_cos_sin(q);
+    let rotation = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+    Pose::new(rotation, Vector3::new(q[0], q[1], 0.0))
 }
 
 /// The unit quaternion of a free-flyer configuration `[p; x, y, z, w]`, normalised (a q whose

@@ -11,7 +11,7 @@ use crate::sincos::sin_cos_into;
 /// ([`crate::sincos`]), then each joint's [`JointKind::pose`]. The first step of every
 /// recursion (the `jcalc` of all joints at once); allocates nothing.
 pub(crate) fn update_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
-    if model.has_floating_base() {
+    if model.has_multi_dof_joints() {
         joint_poses::<true>(model, data, q);
     } else {
         joint_poses::<false>(model, data, q);
@@ -20,10 +20,10 @@ pub(crate) fn update_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
 
 /// [`update_joint_poses`] for one model shape (see [`Model::idx_v_as`]).
 #[inline(always)]
-fn joint_poses<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
+fn joint_poses<const MULTI: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     let nb = model.nbodies();
     // on a fixed base nq = nv, written from the body count (the loop's indices need no check)
-    let nq = if FLOATING {
+    let nq = if MULTI {
         model.nq()
     } else {
         model.nv_as::<false>()
@@ -34,9 +34,9 @@ fn joint_poses<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) 
     let (kinds, trees) = (&model.kinds[..nb], &model.joint_placements[..nb]);
     let poses = &mut data.joint_poses[..nb];
     for i in 1..nb {
-        let kind = kinds[i].as_shape::<FLOATING>();
-        let start = model.idx_q_as::<FLOATING>(i);
-        let range = start..start + kind.nq_as::<FLOATING>();
+        let kind = kinds[i].as_shape::<MULTI>();
+        let start = model.idx_q_as::<MULTI>(i);
+        let range = start..start + kind.nq_as::<MULTI>();
         poses[i] = kind.pose(
             &trees[i],
             &q[range.clone()],

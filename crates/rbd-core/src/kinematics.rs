@@ -40,7 +40,7 @@ pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v:
         &[("v", v)],
     );
     update_joint_poses(model, data, q);
-    if model.has_floating_base() {
+    if model.has_multi_dof_joints() {
         body_velocities::<true>(model, data, v);
     } else {
         body_velocities::<false>(model, data, v);
@@ -50,13 +50,13 @@ pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v:
 /// The velocity pass of [`forward_kinematics_velocity`] for one model shape (see
 /// [`Model::idx_v_as`]), after the joint poses.
 #[inline(always)]
-fn body_velocities<const FLOATING: bool>(model: &Model, data: &mut Data, v: &[f64]) {
-    let v = &v[..model.nv_as::<FLOATING>()];
+fn body_velocities<const MULTI: bool>(model: &Model, data: &mut Data, v: &[f64]) {
+    let v = &v[..model.nv_as::<MULTI>()];
     // forward pass: v_i = ⁱX_λ v_λ + S_i q̇_i
     for i in model.bodies() {
         let parent = model.parents[i];
         let kind = model.kinds[i];
-        let vj = &v[model.idx_v_as::<FLOATING>(i)..][..kind.nv_as::<FLOATING>()];
+        let vj = &v[model.idx_v_as::<MULTI>(i)..][..kind.nv_as::<MULTI>()];
         let pose = &data.joint_poses[i];
         data.placements[i] = data.placements[parent].compose(pose);
         data.velocities[i] = pose.inv_act_motion(&data.velocities[parent]) + kind.motion(vj);

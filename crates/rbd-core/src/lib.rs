@@ -34,6 +34,7 @@ pub mod energy;
 pub mod error;
 pub mod forward_dynamics;
 pub mod joint;
+pub mod joint_block;
 mod joint_poses;
 pub mod kinematics;
 pub mod mimic;

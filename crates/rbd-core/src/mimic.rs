@@ -23,7 +23,6 @@ use faer::{Mat, MatMut, MatRef};
 use crate::crba::crba;
 use crate::data::Data;
 use crate::error::DynamicsError;
-use crate::joint::JointKind;
 use crate::model::Model;
 use crate::rnea::{gravity_torque, nonlinear_effects, rnea};
 
@@ -102,7 +101,7 @@ impl MimicReduction {
                     });
                 };
                 if joints[next].kind.is_rotational() != joints[at].kind.is_rotational()
-                    || joints[at].kind == JointKind::FreeFlyer
+                    || !joints[at].kind.is_unit()
                 {
                     return Err(MimicError::TypeMismatch {
                         joint: joints[at].name.clone(),

@@ -116,6 +116,9 @@ pub struct Model {
     pub(crate) dof_bodies: Vec<usize>,
     pub(crate) nq: usize,
     pub(crate) nv: usize,
+    /// Whether some joint has several coordinates (a joint block: planar, free flyer), kept by
+    /// [`Model::index_coordinates`]: the hot loops take the one-coordinate path otherwise.
+    pub(crate) multi_dof: bool,
     pub(crate) warnings: Vec<Warning>,
 }
 
@@ -143,10 +146,30 @@ impl Model {
         self.nq
     }
 
-    /// Whether the root joint is a free flyer ([`JointKind::FreeFlyer`], body 1).
-    #[inline]
+    /// Whether the model has a floating base: its root joint (body 1) is a free flyer
+    /// ([`JointKind::FreeFlyer`]) and the only joint on the world, so every body hangs from it.
+    /// A free flyer elsewhere (a `floating` joint below a link, or beside other joints on the
+    /// world) is a joint block like any other and does not make a floating base.
     pub fn has_floating_base(&self) -> bool {
         self.kinds.get(1) == Some(&JointKind::FreeFlyer)
+            && self.parents.iter().skip(2).all(|&p| p != 0)
+    }
+
+    /// Whether some joint is a free flyer (a floating base or a `floating` joint anywhere).
+    pub fn has_free_flyer(&self) -> bool {
+        self.kinds
+            .iter()
+            .skip(1)
+            .any(|&k| k == JointKind::FreeFlyer)
+    }
+
+    /// Whether some joint has several coordinates (a joint block: a planar joint, a free flyer
+    /// at the root or anywhere in the tree). When it is false every joint is revolute,
+    /// continuous or prismatic, `nq = nv` and the algorithms take their one-coordinate path
+    /// (see [`idx_v_as`](Self::idx_v_as)).
+    #[inline]
+    pub fn has_multi_dof_joints(&self) -> bool {
+        self.multi_dof
     }
 
     /// Index in q of the first position coordinate of body `body`'s joint (`body ≥ 1`). The
@@ -163,13 +186,14 @@ impl Model {
         self.idx_vs[body]
     }
 
-    /// [`idx_v`](Self::idx_v) with the model's shape fixed at compile time: with `FLOATING`
-    /// false the caller has checked [`has_floating_base`](Self::has_floating_base) is false, so
-    /// every joint has one coordinate and `idx_v(body) = body − 1` needs no table read. The
-    /// hot loops are compiled once per shape (the fixed-base one as before floating bases).
+    /// [`idx_v`](Self::idx_v) with the model's shape fixed at compile time: with `MULTI`
+    /// false the caller has checked [`has_multi_dof_joints`](Self::has_multi_dof_joints) is
+    /// false, so every joint has one coordinate and `idx_v(body) = body − 1` needs no table
+    /// read. The hot loops are compiled once per shape: `MULTI = false` is the scalar fast
+    /// path of one-coordinate joints, `MULTI = true` the general one with joint blocks.
     #[inline(always)]
-    pub fn idx_v_as<const FLOATING: bool>(&self, body: usize) -> usize {
-        if FLOATING {
+    pub fn idx_v_as<const MULTI: bool>(&self, body: usize) -> usize {
+        if MULTI {
             self.idx_vs[body]
         } else {
             debug_assert_eq!(self.idx_vs[body], body - 1);
@@ -178,12 +202,12 @@ impl Model {
     }
 
     /// [`nv`](Self::nv) with the model's shape fixed at compile time (see
-    /// [`idx_v_as`](Self::idx_v_as)): on a fixed base, the number of moving bodies, written
+    /// [`idx_v_as`](Self::idx_v_as)): with one-coordinate joints, the number of moving bodies, written
     /// from the body count so that the per-body loops (`1..nbodies()`) prove their
     /// joint-space indices in bounds without a check.
     #[inline(always)]
-    pub fn nv_as<const FLOATING: bool>(&self) -> usize {
-        if FLOATING {
+    pub fn nv_as<const MULTI: bool>(&self) -> usize {
+        if MULTI {
             self.nv
         } else {
             debug_assert_eq!(self.nv, self.parents.len() - 1);
@@ -194,8 +218,8 @@ impl Model {
     /// [`idx_q`](Self::idx_q) with the model's shape fixed at compile time (see
     /// [`idx_v_as`](Self::idx_v_as)).
     #[inline(always)]
-    pub fn idx_q_as<const FLOATING: bool>(&self, body: usize) -> usize {
-        if FLOATING {
+    pub fn idx_q_as<const MULTI: bool>(&self, body: usize) -> usize {
+        if MULTI {
             self.idx_qs[body]
         } else {
             debug_assert_eq!(self.idx_qs[body], body - 1);
@@ -222,8 +246,9 @@ impl Model {
         }
     }
 
-    /// The joint's zero configuration `q₀` (length nq): every joint at 0, a floating base at
-    /// the origin with the identity quaternion (Pinocchio's `neutral`).
+    /// The joint's zero configuration `q₀` (length nq): every joint at 0, a free flyer at the
+    /// origin with the identity quaternion, a planar joint at `(0, 0, cos 0, sin 0)`
+    /// (Pinocchio's `neutral`).
     pub fn neutral(&self) -> Vec<f64> {
         let mut q = vec![0.0; self.nq];
         for i in self.bodies() {
@@ -251,6 +276,7 @@ impl Model {
         }
         self.nq = nq;
         self.nv = nv;
+        self.multi_dof = self.kinds[1..].iter().any(|k| !k.is_unit());
         self.armature = vec![0.0; nv];
         self.any_armature = false;
     }
@@ -483,8 +509,8 @@ impl Model {
         Ok(())
     }
 
-    /// Checks that a configuration has `nq()` finite entries and that a floating base's
-    /// quaternion is not zero (it is normalised where it is read); `what` names it in the
+    /// Checks that a configuration has `nq()` finite entries and that no free flyer's
+    /// quaternion and no planar joint's `(cos θ, sin θ)` is zero (it is normalised where it is read); `what` names it in the
     /// error.
     pub fn check_configuration(&self, what: &str, q: &[f64]) -> Result<(), crate::StateError> {
         if q.len() != self.nq() && self.nq() == self.nv() {
@@ -519,6 +545,12 @@ impl Model {
                         joint: name(),
                     });
                 }
+            }
+            if kind == JointKind::Planar && coordinates[2].hypot(coordinates[3]) <= 1e-6 {
+                return Err(crate::StateError::ZeroPlanarRotation {
+                    what: what.to_owned(),
+                    joint: name(),
+                });
             }
         }
         Ok(())

@@ -34,7 +34,7 @@ pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d [
 /// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector. The callers
 /// checked the inputs ([`check_inputs`]).
 fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a: Option<&[f64]>) {
-    if model.has_floating_base() {
+    if model.has_multi_dof_joints() {
         newton_euler_as::<true>(model, data, q, v, a);
     } else {
         newton_euler_as::<false>(model, data, q, v, a);
@@ -43,7 +43,7 @@ fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a:
 
 /// [`newton_euler`] for one model shape (see [`Model::idx_v_as`]).
 #[inline(always)]
-fn newton_euler_as<const FLOATING: bool>(
+fn newton_euler_as<const MULTI: bool>(
     model: &Model,
     data: &mut Data,
     q: &[f64],
@@ -55,7 +55,7 @@ fn newton_euler_as<const FLOATING: bool>(
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
     let inertias = &model.inertias[..nb];
     update_joint_poses(model, data, q);
-    let nv = model.nv_as::<FLOATING>();
+    let nv = model.nv_as::<MULTI>();
     let v = v.map(|v| &v[..nv]);
     let a = a.map(|a| &a[..nv]);
     let velocities = &mut data.velocities[..nb];
@@ -71,10 +71,10 @@ fn newton_euler_as<const FLOATING: bool>(
     // forward pass: body velocities, accelerations and the net force each body needs
     for i in 1..nb {
         let parent = parents[i];
-        let kind = kinds[i].as_shape::<FLOATING>();
+        let kind = kinds[i].as_shape::<MULTI>();
         // this joint's velocity coordinates
-        let start = model.idx_v_as::<FLOATING>(i);
-        let dofs = start..start + kind.nv_as::<FLOATING>();
+        let start = model.idx_v_as::<MULTI>(i);
+        let dofs = start..start + kind.nv_as::<MULTI>();
         let pose = &joint_poses[i];
         let mut vi = pose.inv_act_motion(&velocities[parent]);
         let mut ai = pose.inv_act_motion(&accelerations[parent]);
@@ -95,9 +95,9 @@ fn newton_euler_as<const FLOATING: bool>(
     // backward pass: project forces onto joint axes, pass the rest to the parent
     for i in (1..nb).rev() {
         let parent = parents[i];
-        let kind = kinds[i].as_shape::<FLOATING>();
-        for r in 0..kind.nv_as::<FLOATING>() {
-            tau[model.idx_v_as::<FLOATING>(i) + r] = kind.project_row(&forces[i], r);
+        let kind = kinds[i].as_shape::<MULTI>();
+        for r in 0..kind.nv_as::<MULTI>() {
+            tau[model.idx_v_as::<MULTI>(i) + r] = kind.project_row(&forces[i], r);
         }
         if parent != 0 {
             let f = joint_poses[i].act_force(&forces[i]);

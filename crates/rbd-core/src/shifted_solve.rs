@@ -9,8 +9,9 @@
 //! only, so they keep their relative accuracy as μ → 0.
 //!
 //! The rotor inertia ([`Model::armature`]) adds to each pivot, `D = SᵀIᴬS + armature + iμ`, as in
-//! the real recursion; a free-flyer root has the complex 6×6 pivot block
-//! `D = Iᴬ + diag(armature) + iμI₆`, inverted once.
+//! the real recursion; a joint of several coordinates (planar, free flyer) has the complex
+//! nv×nv pivot block `D = Sᵀ Iᴬ S + diag(armature) + iμI`, inverted once (padded to 6×6 with
+//! the identity, as in [`crate::joint_block`]).
 //!
 //! This is the weight of the damped squared-torque method: `(1 − β)I + βMᵀM = β(M² + μ²I)` with
 //! `μ² = (1 − β)/β`. Costs about four real ABA inertia passes to factor, four RNEA-like passes per
@@ -19,7 +20,6 @@
 use nalgebra::{Complex, Matrix6, Vector6};
 
 use crate::articulated_solve::ArticulatedSolver;
-use crate::joint::JointKind;
 use crate::model::Model;
 
 type C = Complex<f64>;
@@ -40,8 +40,10 @@ pub struct ShiftedSolver {
     vectors: Vec<Vector6<C>>,
     /// Per-DOF scratch.
     torque: Vec<C>,
-    /// `D⁻¹` of a free-flyer root's 6×6 pivot block (a model has at most one free flyer).
-    block_inverse: Matrix6<C>,
+    /// Per joint block (nv > 1), `U = Iᴬ S` in its first nv columns.
+    block_u: Vec<Matrix6<C>>,
+    /// Per joint block, `D⁻¹` in its leading nv×nv block, zero elsewhere.
+    block_inverse: Vec<Matrix6<C>>,
     /// μ of the last factorisation (N·m·s²/rad: the units of M), NaN before the first.
     mu: f64,
 }
@@ -58,7 +60,8 @@ impl ShiftedSolver {
             d: vec![zero; nb],
             vectors: vec![Vector6::from_element(zero); nb],
             torque: vec![zero; model.nv()],
-            block_inverse: Matrix6::from_element(zero),
+            block_u: vec![Matrix6::from_element(zero); nb],
+            block_inverse: vec![Matrix6::from_element(zero); nb],
             mu: f64::NAN,
         }
     }
@@ -81,26 +84,39 @@ impl ShiftedSolver {
             "ShiftedSolver: factor the ArticulatedSolver of this model first"
         );
         self.mu = mu;
+        let zero = C::new(0.0, 0.0);
         for i in model.bodies() {
             self.transforms[i] = base.poses[i].force_matrix();
             self.articulated[i] = model.inertias[i].to_matrix().map(C::from);
         }
         for i in model.bodies().rev() {
             let parent = model.parents[i];
-            if model.kinds[i] == JointKind::FreeFlyer {
-                // S = I₆: U = Iᴬ, D = Iᴬ + diag(armature) + iμI; D is invertible since its
-                // imaginary part μI is definite
+            let kind = model.kinds[i];
+            if !kind.is_unit() {
+                // a joint block: U = Iᴬ S, D = Sᵀ Iᴬ S + diag(armature) + iμI (the identity in
+                // the padding); D is invertible since its imaginary part μI is definite
                 let ia = self.articulated[i];
-                let mut d = ia;
-                let dof = model.idx_v(i);
-                for k in 0..6 {
-                    d[(k, k)] += C::new(model.armature()[dof + k], mu);
+                let (nv, dof) = (kind.nv(), model.idx_v(i));
+                let mut u = Matrix6::from_element(zero);
+                let mut d = Matrix6::identity();
+                for a in 0..nv {
+                    u.set_column(a, &ia.column(kind.subspace_row(a)));
+                    for b in 0..nv {
+                        d[(a, b)] = ia[(kind.subspace_row(a), kind.subspace_row(b))];
+                    }
+                    d[(a, a)] += C::new(model.armature()[dof + a], mu);
                 }
-                self.block_inverse = d
+                let mut d_inv = d
                     .try_inverse()
-                    .expect("Iᴬ + iμI with Iᴬ real symmetric and μ > 0 is invertible");
+                    .expect("Sᵀ Iᴬ S + iμI with Iᴬ real symmetric and μ > 0 is invertible");
+                for k in nv..6 {
+                    d_inv.set_column(k, &Vector6::from_element(zero));
+                    d_inv.set_row(k, &Vector6::from_element(zero).transpose());
+                }
+                self.block_u[i] = u;
+                self.block_inverse[i] = d_inv;
                 if parent != 0 {
-                    let reduced = ia - ia * self.block_inverse * ia;
+                    let reduced = ia - u * d_inv * u.transpose();
                     let x = self.transforms[i].map(C::from);
                     self.articulated[parent] += x * reduced * x.transpose();
                 }
@@ -132,14 +148,15 @@ impl ShiftedSolver {
         for i in model.bodies().rev() {
             let dof = model.idx_v(i);
             let parent = model.parents[i];
-            if model.kinds[i] == JointKind::FreeFlyer {
+            let kind = model.kinds[i];
+            if !kind.is_unit() {
                 let mut u = Vector6::from_element(zero);
-                for k in 0..6 {
-                    u[k] = C::from(x[dof + k]) - self.vectors[i][k];
+                for k in 0..kind.nv() {
+                    u[k] = C::from(x[dof + k]) - self.vectors[i][kind.subspace_row(k)];
                     self.torque[dof + k] = u[k];
                 }
                 if parent != 0 {
-                    let pa = self.vectors[i] + self.articulated[i] * (self.block_inverse * u);
+                    let pa = self.vectors[i] + self.block_u[i] * (self.block_inverse[i] * u);
                     let moved = self.transforms[i].map(C::from) * pa;
                     self.vectors[parent] += moved;
                 }
@@ -161,13 +178,18 @@ impl ShiftedSolver {
             let dof = model.idx_v(i);
             let parent = model.parents[i];
             let mut a = self.transforms[i].transpose().map(C::from) * self.vectors[parent];
-            if model.kinds[i] == JointKind::FreeFlyer {
-                let u = Vector6::from_iterator(self.torque[dof..dof + 6].iter().copied());
-                let xdd = self.block_inverse * (u - self.articulated[i] * a);
-                self.vectors[i] = a + xdd;
-                for k in 0..6 {
+            let kind = model.kinds[i];
+            if !kind.is_unit() {
+                let mut u = Vector6::from_element(zero);
+                for k in 0..kind.nv() {
+                    u[k] = self.torque[dof + k];
+                }
+                let xdd = self.block_inverse[i] * (u - self.block_u[i].transpose() * a);
+                for k in 0..kind.nv() {
+                    a[kind.subspace_row(k)] += xdd[k];
                     x[dof + k] = -xdd[k].im / self.mu;
                 }
+                self.vectors[i] = a;
                 continue;
             }
             let k = model.kinds[i].subspace_row(0);

@@ -75,10 +75,6 @@ pub(super) fn build(text: &str, options: LoadOptions) -> Result<Model, Errors> {
     let Some(tree) = tree.filter(|_| errors.is_empty()) else {
         return Err(errors);
     };
-    check_floating_joints(robot, &tree, &joints, options, &mut errors);
-    if !errors.is_empty() {
-        return Err(errors);
-    }
     let mut model = walk(robot, &tree, &link_inertias, joints, options.floating_base);
 
     // A joint whose whole subtree has no inertia gives M a zero row.
@@ -248,44 +244,6 @@ fn validate(
     (inertias, joints)
 }
 
-/// A `floating` joint is a floating base: the one moving joint on the root link (or a link
-/// welded to it), and not on a model that gets a floating base from [`LoadOptions`] already.
-/// Anywhere else it would be a 6-DOF joint inside the tree, which the engine does not model.
-fn check_floating_joints(
-    robot: &urdf_rs::Robot,
-    tree: &Tree<'_>,
-    joints: &[(Pose, Option<Joint>)],
-    options: LoadOptions,
-    errors: &mut Errors,
-) {
-    let on_base =
-        |j: usize| tree.welded_to_base[tree.link_index[robot.joints[j].parent.link.as_str()]];
-    let moving_on_base = (0..joints.len())
-        .filter(|&j| joints[j].1.is_some() && on_base(j))
-        .count();
-    for (j, (_, joint)) in joints.iter().enumerate() {
-        let Some(joint) = joint.as_ref().filter(|j| j.kind == JointKind::FreeFlyer) else {
-            continue;
-        };
-        let why = if !on_base(j) {
-            format!(
-                "(its parent '{}' moves: 6-DOF joints inside the tree are not supported)",
-                robot.joints[j].parent.link
-            )
-        } else if options.floating_base {
-            "(the model was loaded with a floating base already: load it without one)".to_owned()
-        } else if moving_on_base > 1 {
-            "(another moving joint hangs from the root link too)".to_owned()
-        } else {
-            continue;
-        };
-        errors.push(UrdfErrorKind::FloatingJointNotAtRoot {
-            joint: joint.name.clone(),
-            why,
-        });
-    }
-}
-
 /// Per link, its extent for [`inertia_tolerance`](super::inertia_tolerance): the largest
 /// distance from its origin to its centre of mass or to a joint attached to it (m).
 fn link_sizes(robot: &urdf_rs::Robot, link_index: Option<&HashMap<&str, usize>>) -> Vec<f64> {
@@ -337,6 +295,7 @@ fn walk(
         dof_bodies: Vec::new(),
         nq: 0,
         nv: 0,
+        multi_dof: false,
         warnings: Vec::new(),
     };
     // Stack of joints still to walk: (joint, body of its parent link, parent link in that body).

@@ -24,7 +24,7 @@ pub(super) fn movable_joint(
         T::Revolute => JointKind::Revolute,
         T::Continuous => JointKind::Continuous,
         T::Prismatic => JointKind::Prismatic,
-        // six DOF, no axis and no limits; the tree check keeps it to the root (build.rs)
+        // six DOF, no axis and no limits, anywhere in the tree (as Pinocchio)
         T::Floating => {
             return Ok(Some(Joint {
                 name: joint.name.clone(),
@@ -35,7 +35,33 @@ pub(super) fn movable_joint(
                 mimic: None,
             }));
         }
-        T::Planar | T::Spherical => {
+        // three DOF in the joint frame's x-y plane, no scalar limits (as a free flyer); the
+        // axis is ignored, as Pinocchio's parser ignores it
+        T::Planar => {
+            let axis = finite3(joint.axis.xyz.0, &|| {
+                format!("joint '{}' <axis xyz>", joint.name)
+            })?;
+            let norm = axis.amax();
+            let direction = if norm > 0.0 {
+                axis / axis.norm()
+            } else {
+                Vector3::z()
+            };
+            if (direction - Vector3::z()).amax() > AXIS_TOLERANCE {
+                warnings.push(Warning::PlanarAxisIgnored {
+                    joints: vec![(joint.name.clone(), direction.into())],
+                });
+            }
+            return Ok(Some(Joint {
+                name: joint.name.clone(),
+                kind: JointKind::Planar,
+                child_link: joint.child.link.clone(),
+                axis: Vector3::z(),
+                limits: JointLimits::NONE,
+                mimic: None,
+            }));
+        }
+        T::Spherical => {
             return Err(UrdfErrorKind::UnsupportedJoint {
                 joint: joint.name.clone(),
                 kind: format!("{:?}", joint.joint_type).to_lowercase(),
