@@ -1,11 +1,12 @@
 //! A counting global allocator proves that the dynamics algorithms allocate nothing once
-//! `Data::new` has sized the buffers, on fixed and floating bases (with armature), and so do
-//! `integrate`, `difference` and the RK4 step on the manifold.
+//! `Data::new` has sized the buffers, on fixed and floating bases and on trees with joint blocks
+//! (planar joints, floating joints below links; with armature), and so do `integrate`,
+//! `difference`, the O(n) articulated and shifted solvers and the RK4 step on the manifold.
 
 mod common;
 
 use rbd_core::{
-    Data, LoadOptions, Model, aba, coriolis_matrix, crba, difference, forward_dynamics_cholesky,
+    ArticulatedSolver, Data, JointKind, LoadOptions, Model, ShiftedSolver, aba, coriolis_matrix, crba, difference, forward_dynamics_cholesky,
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
     frame_placement, gravity_torque, integrate, kinetic_energy, nonlinear_effects,
     potential_energy, rnea,
@@ -24,23 +25,34 @@ fn the_counter_sees_allocations() {
 
 #[test]
 fn dynamics_allocate_nothing() {
-    for (file, floating) in [
-        ("panda_arm.urdf", false),
-        ("panda.urdf", false),
-        ("planar3.urdf", false),
-        ("solo12.urdf", true),
-        ("talos_reduced.urdf", true),
+    for (path, floating) in [
+        (common::robot_path("panda_arm.urdf"), false),
+        (common::robot_path("panda.urdf"), false),
+        (common::robot_path("planar3.urdf"), false),
+        (common::robot_path("solo12.urdf"), true),
+        (common::robot_path("talos_reduced.urdf"), true),
+        // joint blocks below links: a planar base under an arm, a free body and a planar puck
+        (common::fixture_path("urdf/planar_base_arm.urdf"), false),
+        (common::fixture_path("urdf/arm_floating_body.urdf"), false),
     ] {
+        let file = path.file_name().unwrap().to_string_lossy().into_owned();
         let options = LoadOptions::default().with_floating_base(floating);
-        let mut model = Model::from_urdf_file_with(common::robot_path(file), options).unwrap();
+        let mut model = Model::from_urdf_file_with(&path, options).unwrap();
         model.set_armature(&vec![0.01; model.nv()]).unwrap();
         let mut data = Data::new(&model);
         let n = model.nv();
+        // every one-coordinate joint off zero, the joint blocks at their neutral placement
+        // turned a little (a planar joint's θ, a free flyer's quaternion)
         let mut q = model.neutral();
-        // past the floating base's position and quaternion, if any
-        let base = if floating { 7 } else { 0 };
-        for (i, x) in q.iter_mut().enumerate().skip(base) {
-            *x = 0.1 * i as f64;
+        for i in model.bodies() {
+            let start = model.idx_q(i);
+            match model.joint_kind(i) {
+                JointKind::FreeFlyer => {
+                    q[start..start + 7].copy_from_slice(&[0.1, -0.2, 0.3, 0.0, 0.6, 0.0, 0.8])
+                }
+                JointKind::Planar => q[start..start + 4].copy_from_slice(&[0.2, 0.1, 0.8, 0.6]),
+                _ => q[start] = 0.1 * i as f64,
+            }
         }
         let mut q_next = vec![0.0; model.nq()];
         let mut dq = vec![0.0; n];
@@ -92,6 +104,17 @@ fn dynamics_allocate_nothing() {
         check("integrate, difference", &mut |_| {
             integrate(&model, &q, &v, 0.01, &mut q_next);
             difference(&model, &q, &q_next, &mut dq);
+        });
+        let mut solver = ArticulatedSolver::new(&model);
+        let mut shifted = ShiftedSolver::new(&model);
+        let mut x = a.clone();
+        let mut mx = vec![0.0; n];
+        check("ArticulatedSolver, ShiftedSolver", &mut |d| {
+            solver.factor(&model, d, &q).unwrap();
+            solver.solve_in_place(&model, &mut x);
+            solver.apply(&model, &x, &mut mx);
+            shifted.factor(&model, &solver, 0.5);
+            shifted.solve_squared_in_place(&model, &mut x);
         });
         let mut rk4 = Rk4::for_model(&model);
         let (mut q1, mut v1) = (q.clone(), v.clone());

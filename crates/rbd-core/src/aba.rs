@@ -49,7 +49,7 @@ fn articulated_body<const MULTI: bool>(
     // forward pass: velocities, velocity-product accelerations, rigid inertias and bias forces
     for i in model.bodies() {
         let parent = model.parents[i];
-        let kind = model.kinds[i];
+        let kind = model.kinds[i].as_shape::<MULTI>();
         let start = model.idx_v_as::<MULTI>(i);
         let vj = &v[start..start + kind.nv_as::<MULTI>()];
         let pose = &data.joint_poses[i];
@@ -63,7 +63,7 @@ fn articulated_body<const MULTI: bool>(
 
     // backward pass: articulated inertias and bias forces, each handed to the parent
     for i in model.bodies().rev() {
-        let kind = model.kinds[i];
+        let kind = model.kinds[i].as_shape::<MULTI>();
         if MULTI && !kind.is_unit() {
             block_backward(model, data, i, tau)?;
             continue;
@@ -100,7 +100,7 @@ fn articulated_body<const MULTI: bool>(
         let parent = model.parents[i];
         let a_in = data.joint_poses[i].inv_act_motion(&data.accelerations_gravity[parent])
             + data.aba_bias_accelerations[i];
-        let kind = model.kinds[i];
+        let kind = model.kinds[i].as_shape::<MULTI>();
         if MULTI && !kind.is_unit() {
             // a joint block: q̈ = D⁻¹ (u − Uᵀ a), then a += S q̈
             let a = a_in.to_vector6();
@@ -112,7 +112,7 @@ fn articulated_body<const MULTI: bool>(
             continue;
         }
         let ddq = (data.aba_torque[i] - data.aba_u[i].dot(&a_in.to_vector6())) / data.aba_d[i];
-        data.accelerations_gravity[i] = a_in + model.kinds[i].motion(&[ddq]);
+        data.accelerations_gravity[i] = a_in + kind.motion(&[ddq]);
         ddq_out[model.idx_v_as::<MULTI>(i)] = ddq;
     }
     Ok(())

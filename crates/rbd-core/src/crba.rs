@@ -44,7 +44,7 @@ fn composite_rigid_body<const MULTI: bool>(model: &Model, data: &mut Data, q: &[
 
     // backward pass: accumulate composite inertias; F = Iᶜⱼ Sⱼ walks up to fill j's columns
     for j in (1..nb).rev() {
-        let kind_j = kinds[j];
+        let kind_j = kinds[j].as_shape::<MULTI>();
         for k in 0..kind_j.nv_as::<MULTI>() {
             let column = model.idx_v_as::<MULTI>(j) + k;
             let mut force = kind_j.inertia_column(&composite[j], k);
@@ -80,7 +80,7 @@ fn composite_rigid_body<const MULTI: bool>(model: &Model, data: &mut Data, q: &[
                 if parent == 0 {
                     break;
                 }
-                kind_i = kinds[parent];
+                kind_i = kinds[parent].as_shape::<MULTI>();
                 // the last ancestor reads its rows of the moved force: project it directly
                 if MULTI && parents[parent] == 0 && !kind_i.is_unit() {
                     let moved = poses[i].act_force(&force);

@@ -55,7 +55,7 @@ fn body_velocities<const MULTI: bool>(model: &Model, data: &mut Data, v: &[f64])
     // forward pass: v_i = ⁱX_λ v_λ + S_i q̇_i
     for i in model.bodies() {
         let parent = model.parents[i];
-        let kind = model.kinds[i];
+        let kind = model.kinds[i].as_shape::<MULTI>();
         let vj = &v[model.idx_v_as::<MULTI>(i)..][..kind.nv_as::<MULTI>()];
         let pose = &data.joint_poses[i];
         data.placements[i] = data.placements[parent].compose(pose);

@@ -19,6 +19,10 @@ pub enum RandomJoint {
     Prismatic,
     /// `fixed` (merged into its parent by the model build).
     Fixed,
+    /// `planar` (3 DOF in the joint frame's x-y plane; the axis is ignored).
+    Planar,
+    /// `floating` (a 6-DOF free flyer below its parent link).
+    Floating,
 }
 
 impl RandomJoint {
@@ -29,6 +33,8 @@ impl RandomJoint {
             RandomJoint::Continuous => "continuous",
             RandomJoint::Prismatic => "prismatic",
             RandomJoint::Fixed => "fixed",
+            RandomJoint::Planar => "planar",
+            RandomJoint::Floating => "floating",
         }
     }
 
@@ -215,6 +221,54 @@ pub fn model_and_state(
         let state = prop::collection::vec(-2.0..2.0f64, n);
         (Just(model), state.clone(), state.clone(), state)
     })
+}
+
+/// A random model (chain or tree) mixing every joint kind — revolute, continuous, prismatic,
+/// fixed, planar and floating joints anywhere — with a random state: one-coordinate joints and
+/// planar positions in [−2, 2], each planar angle's (cos θ, sin θ) and each free flyer's
+/// quaternion drawn in the square (cube) and normalised, v and a in [−2, 2]. At least one
+/// joint has several coordinates.
+pub fn mixed_model_and_state(
+    links: std::ops::Range<usize>,
+    tree: bool,
+) -> impl Strategy<Value = (rbd_core::Model, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let kinds = prop::collection::vec(0usize..6, links.end);
+    (random_links(links, tree), kinds).prop_flat_map(|(mut links, kinds)| {
+        // a quarter of the joints planar, a quarter floating, the first always one or the other
+        for (k, (link, kind)) in links.iter_mut().zip(kinds).enumerate() {
+            match kind {
+                0 => link.joint = RandomJoint::Planar,
+                1 => link.joint = RandomJoint::Floating,
+                _ if k == 0 => link.joint = RandomJoint::Planar,
+                _ => {}
+            }
+        }
+        let model = rbd_core::Model::from_urdf_str(&urdf(&links)).expect("generated URDF loads");
+        let (nq, nv) = (model.nq(), model.nv());
+        let shape = model.clone();
+        let q = prop::collection::vec(-2.0..2.0f64, nq)
+            .prop_map(move |q| valid_configuration(&shape, q));
+        let state = prop::collection::vec(-2.0..2.0f64, nv);
+        (Just(model), q, state.clone(), state)
+    })
+}
+
+/// `q` (length nq, entries in [−2, 2]) made a configuration of `model`: each free flyer's
+/// quaternion and each planar joint's `(cos θ, sin θ)` moved away from zero and normalised.
+pub fn valid_configuration(model: &rbd_core::Model, mut q: Vec<f64>) -> Vec<f64> {
+    for body in model.bodies() {
+        let start = model.idx_q(body);
+        let rotation = match model.joint_kind(body) {
+            rbd_core::JointKind::FreeFlyer => start + 3..start + 7,
+            rbd_core::JointKind::Planar => start + 2..start + 4,
+            _ => continue,
+        };
+        let last = rotation.end - 1;
+        q[last] = if q[last] >= 0.0 { q[last] + 0.5 } else { q[last] - 0.5 };
+        let norm = q[rotation.clone()].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[rotation].iter_mut().for_each(|x| *x /= norm);
+    }
+    q
 }
 
 /// Random joint positions within ±3.1 rad (±1 m for prismatic joints) and velocities in
