@@ -6,10 +6,10 @@
 mod common;
 
 use rbd_core::{
-    ArticulatedSolver, Data, JointKind, LoadOptions, Model, ShiftedSolver, aba, coriolis_matrix, crba, difference, forward_dynamics_cholesky,
-    forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
-    frame_placement, gravity_torque, integrate, kinetic_energy, nonlinear_effects,
-    potential_energy, rnea,
+    ArticulatedSolver, Data, JointKind, LoadOptions, Model, ShiftedSolver, aba, coriolis_matrix,
+    crba, difference, forward_dynamics_cholesky, forward_kinematics,
+    forward_kinematics_acceleration, forward_kinematics_velocity, frame_placement, gravity_torque,
+    integrate, kinetic_energy, nonlinear_effects, potential_energy, rnea,
 };
 use rbd_sim::Rk4;
 use rbd_sim::alloc_count::{CountingAllocator, allocations_in};

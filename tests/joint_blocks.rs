@@ -17,9 +17,9 @@ use common::random_robot::mixed_model_and_state;
 use faer::Mat;
 use proptest::prelude::*;
 use rbd_core::{
-    Data, JointKind, Model, aba, crba, difference, forward_kinematics,
-    forward_kinematics_velocity, frame_placement, gravity_torque, integrate, kinetic_energy,
-    nonlinear_effects, potential_energy, rnea,
+    Data, JointKind, Model, aba, crba, difference, forward_kinematics, forward_kinematics_velocity,
+    frame_placement, gravity_torque, integrate, kinetic_energy, nonlinear_effects,
+    potential_energy, rnea,
 };
 use rbd_jacobian::{
     ReferenceFrame, frame_bias_acceleration, frame_id, frame_jacobian,
@@ -47,7 +47,11 @@ fn vector(v: &Value) -> Vec<f64> {
 
 /// Row-major entries of a nested list of rows.
 fn rows(v: &Value) -> Vec<f64> {
-    v.as_array().expect("rows").iter().flat_map(|r| vector(r)).collect()
+    v.as_array()
+        .expect("rows")
+        .iter()
+        .flat_map(|r| vector(r))
+        .collect()
 }
 
 fn mat_rows(m: &Mat<f64>) -> Vec<f64> {
@@ -81,7 +85,10 @@ fn layout_matches_pinocchio() {
         assert_eq!(names, want, "{name}: joint order");
         assert_eq!(model.nq() as u64, fixture["nq"].as_u64().unwrap(), "{name}");
         assert_eq!(model.nv() as u64, fixture["nv"].as_u64().unwrap(), "{name}");
-        assert!(model.has_multi_dof_joints() && !model.has_floating_base(), "{name}");
+        assert!(
+            model.has_multi_dof_joints() && !model.has_floating_base(),
+            "{name}"
+        );
         for (j, joint) in model.joints().iter().enumerate() {
             let pin = fixture["joint_types"][j].as_str().unwrap();
             let ours = match joint.kind {
@@ -129,7 +136,12 @@ fn dynamics_match_pinocchio() {
             assert_close(&at("aba"), &ddq, &vector(&s["ddq_aba"]), REL);
             let ke = kinetic_energy(&model, &mut data, &q, &v);
             let pe = potential_energy(&model, &mut data, &q);
-            assert_close(&at("kinetic energy"), &[ke], &[s["kinetic_energy"].as_f64().unwrap()], REL);
+            assert_close(
+                &at("kinetic energy"),
+                &[ke],
+                &[s["kinetic_energy"].as_f64().unwrap()],
+                REL,
+            );
             assert_close(
                 &at("potential energy"),
                 &[pe],
@@ -212,6 +224,50 @@ fn frames_and_jacobians_match_pinocchio() {
     }
 }
 
+/// A planar joint's `(cos θ, sin θ)` and a free flyer's quaternion are checked by name; one
+/// off the unit circle (sphere) reads as its direction.
+#[test]
+fn configurations_are_checked_by_joint() {
+    let (_, model) = load("arm_floating_body");
+    let q = model.neutral();
+    model.check_configuration("q", &q).unwrap();
+    let planar = model.idx_q(model.joint_index("puck_planar").unwrap() + 1);
+    let mut zero = q.clone();
+    zero[planar + 2] = 0.0;
+    let err = model
+        .check_configuration("q", &zero)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("puck_planar") && err.contains("(cos θ, sin θ)"),
+        "{err}"
+    );
+    let free = model.idx_q(model.joint_index("object_free").unwrap() + 1);
+    let mut zero = q.clone();
+    zero[free + 6] = 0.0;
+    let err = model
+        .check_configuration("q", &zero)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("object_free") && err.contains("quaternion"),
+        "{err}"
+    );
+    // scaled rotation coordinates give the same dynamics
+    let mut scaled = q.clone();
+    scaled[planar + 2] = 2.5;
+    scaled[free + 6] = 0.3;
+    let v: Vec<f64> = (0..model.nv()).map(|k| 0.3 - 0.1 * k as f64).collect();
+    let mut data = Data::new(&model);
+    let want = rnea(&model, &mut data, &q, &v, &v).to_vec();
+    assert_close(
+        "scaled rotation coordinates",
+        rnea(&model, &mut data, &scaled, &v, &v),
+        &want,
+        1e-14,
+    );
+}
+
 /// The position of frame `frame` and its LocalWorldAligned Jacobian's J v and J̇ v against
 /// central differences along q ⊕ t v, on a random mixed tree.
 fn check_jacobians_by_finite_differences(model: &Model, q: &[f64], v: &[f64]) {
@@ -220,13 +276,21 @@ fn check_jacobians_by_finite_differences(model: &Model, q: &[f64], v: &[f64]) {
     let mut j = Mat::<f64>::zeros(6, n);
     let h = 1e-6;
     let times = |j: &Mat<f64>, x: &[f64]| -> Vec<f64> {
-        (0..6).map(|r| (0..n).map(|c| j[(r, c)] * x[c]).sum()).collect()
+        (0..6)
+            .map(|r| (0..n).map(|c| j[(r, c)] * x[c]).sum())
+            .collect()
     };
     for frame in 0..model.frames().len() {
         let mut jacobian_at = |s: f64, j: &mut Mat<f64>| {
             forward_kinematics(model, &mut data, &step(model, q, v, s));
-            frame_jacobian(model, &data, frame, ReferenceFrame::LocalWorldAligned, j.as_mut())
-                .unwrap();
+            frame_jacobian(
+                model,
+                &data,
+                frame,
+                ReferenceFrame::LocalWorldAligned,
+                j.as_mut(),
+            )
+            .unwrap();
             frame_placement(model, &data, frame)
         };
         let (plus, minus) = (jacobian_at(h, &mut j), jacobian_at(-h, &mut j));
@@ -236,12 +300,26 @@ fn check_jacobians_by_finite_differences(model: &Model, q: &[f64], v: &[f64]) {
         jacobian_at(0.0, &mut j);
         let jv = times(&j, v);
         let dp = (plus.translation - minus.translation) / (2.0 * h);
-        assert_close("J v (linear) vs finite differences", &jv[..3], dp.as_slice(), 1e-7);
+        assert_close(
+            "J v (linear) vs finite differences",
+            &jv[..3],
+            dp.as_slice(),
+            1e-7,
+        );
         // ω: the rotation's rate, R(+h) R(−h)ᵀ ≈ I + 2h [ω]×
         let dr = plus.rotation * minus.rotation.transpose();
-        let omega = [dr[(2, 1)] - dr[(1, 2)], dr[(0, 2)] - dr[(2, 0)], dr[(1, 0)] - dr[(0, 1)]]
-            .map(|x| x / (4.0 * h));
-        assert_close("J v (angular) vs finite differences", &jv[3..], &omega, 1e-7);
+        let omega = [
+            dr[(2, 1)] - dr[(1, 2)],
+            dr[(0, 2)] - dr[(2, 0)],
+            dr[(1, 0)] - dr[(0, 1)],
+        ]
+        .map(|x| x / (4.0 * h));
+        assert_close(
+            "J v (angular) vs finite differences",
+            &jv[3..],
+            &omega,
+            1e-7,
+        );
         forward_kinematics_velocity(model, &mut data, q, v);
         frame_jacobian_time_derivative(
             model,

@@ -495,15 +495,16 @@ pub enum StateError {
         /// The floating joint.
         joint: String,
     },
-    /// A planar joint whose `(cos θ, sin θ)` is (nearly) zero: no rotation.
-    #[error(
-        "{what}: the (cos θ, sin θ) of planar joint '{joint}' is zero (its q is [x, y, cos θ, sin θ])"
-    )]
-    ZeroPlanarRotation {
+    /// A joint whose unit coordinates (a planar joint's `(cos θ, sin θ)`, see
+    /// [`crate::JointKind::unit_coordinates`]) are (nearly) zero: no rotation.
+    #[error("{what}: the {coordinates} of joint '{joint}' is zero")]
+    ZeroRotation {
         /// Which vector.
         what: String,
-        /// The planar joint.
+        /// The joint.
         joint: String,
+        /// Which coordinates.
+        coordinates: &'static str,
     },
     /// A joint name the model does not have.
     #[error("no joint named '{0}' in the model")]

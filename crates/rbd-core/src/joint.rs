@@ -174,6 +174,18 @@ impl JointKind {
         }
     }
 
+    /// The position coordinates (a range within the joint's nq) that form a unit vector, read
+    /// normalised — a free flyer's quaternion `3..7`, a planar joint's `(cos θ, sin θ)` `2..4` —
+    /// with their name for messages; `None` for the kinds whose q is free.
+    #[inline]
+    pub fn unit_coordinates(self) -> Option<(std::ops::Range<usize>, &'static str)> {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => None,
+            JointKind::FreeFlyer => Some((3..7, "quaternion (qx, qy, qz, qw)")),
+            JointKind::Planar => Some((2..4, "(cos θ, sin θ)")),
+        }
+    }
+
     /// Placement `parent_M_body` of the joint at position `q` (its `nq` coordinates, rad or
     /// m), given the zero-position placement `tree` and `sin q`, `cos q` (computed for the
     /// whole model in one vectorised pass): `tree` composed with the turn about (or travel
@@ -589,36 +601,83 @@ mod tests {
         Pose::from_xyz_rpy([0.3, -0.1, 0.7], [0.4, -1.1, 2.0])
     }
 
-    /// Every written-out product equals the general spatial operation on S.
+    /// Every written-out product equals the general spatial operation on S, for every kind
+    /// (the joint blocks' products are written once from their rows).
     #[test]
     fn written_out_products_match_the_general_operations() {
         let (f, x, i) = (force(), pose(), inertia());
         let v = Motion::new(Vector3::new(0.2, -0.7, 1.1), Vector3::new(-0.3, 0.9, 0.4));
-        for kind in KINDS {
+        let all = [
+            JointKind::Revolute,
+            JointKind::Continuous,
+            JointKind::Prismatic,
+            JointKind::Planar,
+            JointKind::FreeFlyer,
+        ];
+        for kind in all {
             assert_eq!(kind.subspace_rows().len(), kind.nv());
+            assert_eq!(kind.is_unit(), kind.nv() == 1 && kind.nq() == 1);
+            let speeds: Vec<f64> = (0..kind.nv()).map(|k| 0.7 - 0.3 * k as f64).collect();
+            let mut projected = vec![0.0; kind.nv()];
+            kind.project(&f, &mut projected);
+            let mut sum = Motion::ZERO;
             for k in 0..kind.nv() {
                 let s = kind.subspace_column(k);
                 let row = kind.subspace_rows()[k];
                 assert_eq!(kind.subspace_row(k), row);
                 assert_eq!(s.to_vector6()[row], 1.0);
                 assert_eq!(s.to_vector6().norm(), 1.0);
-                let mut out = [0.0];
-                kind.project(&f, &mut out);
-                assert_eq!(out[0], s.dot(&f));
-                assert_eq!(kind.project_row(&f, k), out[k]);
+                assert_eq!(projected[k], s.dot(&f));
+                assert_eq!(kind.project_row(&f, k), projected[k]);
                 let moved = kind.project_moved_row(&x, &f, k);
                 assert!((moved - s.dot(&x.act_force(&f))).abs() < 1e-14);
                 let is = kind.inertia_column(&i, k);
                 assert!((is.to_vector6() - i.mul_motion(&s).to_vector6()).norm() < 1e-15);
-                assert_eq!(kind.motion(&[0.7]).to_vector6(), s.scale(0.7).to_vector6());
-                let vp = kind.velocity_product(&v, &[0.7]);
-                assert!(
-                    (vp.to_vector6() - v.cross_motion(&s.scale(0.7)).to_vector6()).norm() < 1e-15
-                );
                 let world = kind.world_subspace_column(&x, k);
                 assert!((world.to_vector6() - x.act_motion(&s).to_vector6()).norm() < 1e-15);
+                sum += s.scale(speeds[k]);
             }
+            assert_eq!(kind.motion(&speeds).to_vector6(), sum.to_vector6());
+            let vp = kind.velocity_product(&v, &speeds);
+            assert!((vp.to_vector6() - v.cross_motion(&sum).to_vector6()).norm() < 1e-15);
         }
+    }
+
+    /// A planar joint: its pose turns about z and shifts in x-y; `position_rate` is the
+    /// derivative of `integrate`; `difference` inverts `integrate`; a (cos, sin) pair off the
+    /// unit circle reads as its direction.
+    #[test]
+    fn planar_pose_and_configuration_maps() {
+        let kind = JointKind::Planar;
+        let theta: f64 = 2.3;
+        let q = [0.4, -0.7, theta.cos(), theta.sin()];
+        let moved = kind.pose(&Pose::IDENTITY, &q, &[0.0; 4], &[0.0; 4]);
+        let want = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), theta);
+        assert!((moved.rotation - want.matrix()).norm() < 1e-15);
+        assert_eq!(moved.translation, Vector3::new(0.4, -0.7, 0.0));
+        let scaled = [0.4, -0.7, 3.0 * theta.cos(), 3.0 * theta.sin()];
+        let same = kind.pose(&Pose::IDENTITY, &scaled, &[0.0; 4], &[0.0; 4]);
+        assert!((same.rotation - moved.rotation).norm() < 1e-15);
+        let v = [0.3, -1.2, 0.8];
+        let (mut rate, mut plus, mut minus) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        kind.position_rate(&q, &v, &mut rate);
+        let h = 1e-6;
+        kind.integrate(&q, &v, h, &mut plus);
+        kind.integrate(&q, &v, -h, &mut minus);
+        for k in 0..4 {
+            assert!(((plus[k] - minus[k]) / (2.0 * h) - rate[k]).abs() < 1e-9);
+        }
+        let mut q1 = [0.0; 4];
+        kind.integrate(&q, &v, 1.7, &mut q1);
+        let mut back = [0.0; 3];
+        kind.difference(&q, &q1, &mut back);
+        for k in 0..3 {
+            assert!((back[k] - 1.7 * v[k]).abs() < 1e-13);
+        }
+        let mut neutral = [9.0; 4];
+        kind.neutral(&mut neutral);
+        assert_eq!(neutral, [0.0, 0.0, 1.0, 0.0]);
+        assert_eq!(kind.unit_coordinates().map(|(r, _)| r), Some(2..4));
     }
 
     /// Each joint's coordinates are one contiguous block, in body order, covering q and v

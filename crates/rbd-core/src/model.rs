@@ -537,20 +537,22 @@ impl Model {
                     joint: name(),
                 });
             }
-            if kind == JointKind::FreeFlyer {
-                let norm = coordinates[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if let Some((unit, coordinates_name)) = kind.unit_coordinates() {
+                let norm = coordinates[unit].iter().map(|x| x * x).sum::<f64>().sqrt();
                 if norm.is_nan() || norm <= 1e-6 {
-                    return Err(crate::StateError::ZeroQuaternion {
-                        what: what.to_owned(),
-                        joint: name(),
+                    return Err(if kind == JointKind::FreeFlyer {
+                        crate::StateError::ZeroQuaternion {
+                            what: what.to_owned(),
+                            joint: name(),
+                        }
+                    } else {
+                        crate::StateError::ZeroRotation {
+                            what: what.to_owned(),
+                            joint: name(),
+                            coordinates: coordinates_name,
+                        }
                     });
                 }
-            }
-            if kind == JointKind::Planar && coordinates[2].hypot(coordinates[3]) <= 1e-6 {
-                return Err(crate::StateError::ZeroPlanarRotation {
-                    what: what.to_owned(),
-                    joint: name(),
-                });
             }
         }
         Ok(())

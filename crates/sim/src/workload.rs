@@ -21,8 +21,9 @@ impl Uniform {
 }
 
 /// `count` deterministic states `[q, v, a]`: q uniform within the joint limits (clamped to
-/// ±π, so unlimited joints sample a full turn; a floating base anywhere in [−1, 1]³ m with a
-/// unit quaternion drawn in the 4-cube and normalised), v and a uniform in [−2, 2]. The same
+/// ±π, so unlimited joints sample a full turn; a free flyer anywhere in [−1, 1]³ m with a
+/// unit quaternion drawn in the 4-cube and normalised, a planar joint anywhere in [−1, 1]² m
+/// at an angle uniform in [−π, π]), v and a uniform in [−2, 2]. The same
 /// `seed` gives the same states on every machine.
 pub fn random_states(model: &Model, count: usize, seed: u64) -> Vec<[Vec<f64>; 3]> {
     let mut rng = Uniform(seed);
@@ -35,6 +36,14 @@ pub fn random_states(model: &Model, count: usize, seed: u64) -> Vec<[Vec<f64>; 3
                     let quat: Vec<f64> = (0..4).map(|_| rng.range(-1.0, 1.0)).collect();
                     let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-3);
                     q.extend(quat.iter().map(|x| x / norm));
+                    continue;
+                }
+                if j.kind == rbd_core::JointKind::Planar {
+                    q.extend((0..2).map(|_| rng.range(-1.0, 1.0)));
+                    let (s, c) = rng
+                        .range(-std::f64::consts::PI, std::f64::consts::PI)
+                        .sin_cos();
+                    q.extend([c, s]);
                     continue;
                 }
                 let lo = j.limits.lower.max(-std::f64::consts::PI);

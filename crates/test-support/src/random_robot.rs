@@ -258,14 +258,21 @@ pub fn mixed_model_and_state(
 pub fn valid_configuration(model: &rbd_core::Model, mut q: Vec<f64>) -> Vec<f64> {
     for body in model.bodies() {
         let start = model.idx_q(body);
-        let rotation = match model.joint_kind(body) {
-            rbd_core::JointKind::FreeFlyer => start + 3..start + 7,
-            rbd_core::JointKind::Planar => start + 2..start + 4,
-            _ => continue,
+        let Some((unit, _)) = model.joint_kind(body).unit_coordinates() else {
+            continue;
         };
+        let rotation = start + unit.start..start + unit.end;
         let last = rotation.end - 1;
-        q[last] = if q[last] >= 0.0 { q[last] + 0.5 } else { q[last] - 0.5 };
-        let norm = q[rotation.clone()].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[last] = if q[last] >= 0.0 {
+            q[last] + 0.5
+        } else {
+            q[last] - 0.5
+        };
+        let norm = q[rotation.clone()]
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt();
         q[rotation].iter_mut().for_each(|x| *x /= norm);
     }
     q
