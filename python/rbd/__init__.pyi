@@ -77,9 +77,11 @@ class Model:
     def create_data(self) -> Data:
         """Work buffers sized for this model."""
     def neutral(self) -> _Array:
-        """The zero configuration (nq,): a floating base at the origin, quaternion (0, 0, 0, 1)."""
+        """The zero configuration (nq,): a free flyer at the origin with quaternion (0, 0, 0, 1), a
+        planar joint at (x, y, cos θ, sin θ) = (0, 0, 1, 0)."""
     def integrate(self, q: _ArrayLike, v: _ArrayLike, dt: float = 1.0) -> _Array:
-        """q ⊕ v dt (nq,), on the manifold for a floating base (pin.integrate)."""
+        """q ⊕ v dt (nq,), on the manifold for free flyers (SE(3)) and planar joints (SE(2))
+        (pin.integrate)."""
     def difference(self, q0: _ArrayLike, q1: _ArrayLike) -> _Array:
         """q1 ⊖ q0 (nv,): the velocity that takes q0 to q1 in one second (pin.difference)."""
     @property
@@ -103,7 +105,8 @@ class Model:
         """Gravity, world coordinates, m/s², shape (3,)."""
     @property
     def floating_base(self) -> bool:
-        """Whether the root joint is a free flyer (nq = nv + 1)."""
+        """Whether the root joint is a free flyer carrying every other body (a floating base); a
+        `floating` joint below a link or beside others on the root is not one."""
     @property
     def armature(self) -> _Array:
         """Rotor inertia per velocity coordinate, kg·m² or kg, shape (nv,)."""

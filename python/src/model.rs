@@ -298,21 +298,23 @@ impl Model {
         (PyArray1::from_vec(py, lower), PyArray1::from_vec(py, upper))
     }
 
-    /// Whether the root joint is a 6-DOF free flyer (nq = nv + 1).
+    /// Whether the root joint is a 6-DOF free flyer carrying every other body (a floating base);
+    /// a `floating` joint below a link or beside others on the root is not one.
     #[getter]
     fn floating_base(&self) -> bool {
         self.inner.has_floating_base()
     }
 
-    /// The zero configuration (nq,): every joint at 0, a floating base at the origin with the
-    /// identity quaternion (0, 0, 0, 1) (Pinocchio's `pin.neutral`).
+    /// The zero configuration (nq,): every joint at 0, a free flyer at the origin with the
+    /// identity quaternion (0, 0, 0, 1), a planar joint at (0, 0, cos 0, sin 0) (Pinocchio's
+    /// `pin.neutral`).
     fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_vec(py, self.inner.neutral())
     }
 
     /// q ⊕ v dt: the configuration (nq,) reached from q (nq,) at the constant velocity v (nv,)
-    /// for dt seconds, on the manifold for a floating base (Pinocchio's `pin.integrate(model,
-    /// q, v * dt)`).
+    /// for dt seconds, on the manifold for free flyers (SE(3)) and planar joints (SE(2))
+    /// (Pinocchio's `pin.integrate(model, q, v * dt)`).
     #[pyo3(signature = (q, v, dt=1.0))]
     fn integrate<'py>(
         &self,

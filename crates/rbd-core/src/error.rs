@@ -475,10 +475,9 @@ pub enum StateError {
         /// The value given.
         value: f64,
     },
-    /// A configuration of the wrong length on a model with a floating base (nq ≠ nv).
-    #[error(
-        "{what}: expected {expected} values (nq: the floating base's position and quaternion x, y, z, w, then one per joint), found {found}"
-    )]
+    /// A configuration of the wrong length on a model with joints of several coordinates
+    /// (nq ≠ nv: a floating base, free flyers, planar joints).
+    #[error("{what}: expected {expected} values (nq: {layout}), found {found}")]
     ConfigurationLength {
         /// Which vector.
         what: String,
@@ -486,6 +485,9 @@ pub enum StateError {
         expected: usize,
         /// Length given.
         found: usize,
+        /// What the coordinates are: those of each joint with several, then one per other
+        /// joint.
+        layout: String,
     },
     /// A floating base whose quaternion `(x, y, z, w)` is (nearly) zero: no rotation.
     #[error("{what}: the quaternion of joint '{joint}' is zero (q = [x, y, z, qx, qy, qz, qw, …])")]

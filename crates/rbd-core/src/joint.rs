@@ -174,6 +174,16 @@ impl JointKind {
         }
     }
 
+    /// The joint's position coordinates in order, for messages: `q` for the one-coordinate
+    /// kinds, `x, y, z, qx, qy, qz, qw` for a free flyer, `x, y, cos θ, sin θ` for a planar joint.
+    pub fn q_layout(self) -> &'static str {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => "q",
+            JointKind::FreeFlyer => "x, y, z, qx, qy, qz, qw",
+            JointKind::Planar => "x, y, cos θ, sin θ",
+        }
+    }
+
     /// The position coordinates (a range within the joint's nq) that form a unit vector, read
     /// normalised — a free flyer's quaternion `3..7`, a planar joint's `(cos θ, sin θ)` `2..4` —
     /// with their name for messages; `None` for the kinds whose q is free.

@@ -509,6 +509,19 @@ impl Model {
         Ok(())
     }
 
+    /// What q holds, for messages: the coordinates of each joint with several (a floating
+    /// base's position and quaternion, a planar joint's x, y, cos θ, sin θ), then one per joint.
+    fn configuration_layout(&self) -> String {
+        let mut parts: Vec<String> = self
+            .joints
+            .iter()
+            .filter(|j| !j.kind.is_unit())
+            .map(|j| format!("{} of {} '{}'", j.kind.q_layout(), j.kind.urdf_name(), j.name))
+            .collect();
+        parts.push("one per other joint".to_owned());
+        parts.join(", ")
+    }
+
     /// Checks that a configuration has `nq()` finite entries and that no free flyer's
     /// quaternion and no planar joint's `(cos θ, sin θ)` is zero (it is normalised where it is read); `what` names it in the
     /// error.
@@ -525,6 +538,7 @@ impl Model {
                 what: what.to_owned(),
                 expected: self.nq(),
                 found: q.len(),
+                layout: self.configuration_layout(),
             });
         }
         for i in self.bodies() {
