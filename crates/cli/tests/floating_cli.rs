@@ -185,3 +185,69 @@ fn a_scenario_on_a_floating_base_is_refused_in_one_line() {
         "{err}"
     );
 }
+
+/// `rbd-sim info|eval` on URDF planar joints and floating joints below links: the kinds listed,
+/// q sized by nq, and eval against Pinocchio 4.1 (tests/fixtures/arm_floating_body.json and
+/// planar_base_arm.json: three frames each).
+#[test]
+fn eval_with_joint_blocks_matches_pinocchio() {
+    for name in ["planar_base_arm", "arm_floating_body"] {
+        let text =
+            std::fs::read_to_string(root().join(format!("tests/fixtures/{name}.json"))).unwrap();
+        let reference: Value = serde_json::from_str(&text).unwrap();
+        let urdf = format!(
+            "tests/fixtures/urdf/{}",
+            reference["urdf"].as_str().unwrap()
+        );
+        let info = rbd_sim(&["info", "--urdf", &urdf]);
+        assert!(info.status.success());
+        let listing = String::from_utf8_lossy(&info.stdout);
+        assert!(listing.contains("planar"), "{listing}");
+        for s in reference["samples"].as_array().unwrap()[..2].iter() {
+            let get = |key: &str| numbers(&s[key]);
+            for frame in reference["frames"].as_array().unwrap() {
+                let frame = frame.as_str().unwrap();
+                let out = rbd_sim(&[
+                    "eval",
+                    "--urdf",
+                    &urdf,
+                    "--q",
+                    &list(&get("q")),
+                    "--v",
+                    &list(&get("v")),
+                    "--a",
+                    &list(&get("a")),
+                    "--tau",
+                    &list(&get("tau_test")),
+                    "--frame",
+                    frame,
+                    "--json",
+                ]);
+                assert!(
+                    out.status.success(),
+                    "{}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+                let e: Value = serde_json::from_slice(&out.stdout).unwrap();
+                let want = &s["frames"][frame];
+                close("tau", &numbers(&e["tau"]), &get("tau"));
+                close("M", &numbers(&e["mass_matrix"]), &get("M"));
+                close("nle", &numbers(&e["nonlinear_effects"]), &get("nle"));
+                close("g", &numbers(&e["gravity_torque"]), &get("g"));
+                close("ddq", &numbers(&e["ddq"]), &get("ddq_aba"));
+                close("J", &numbers(&e["jacobian"]), &numbers(&want["J_lwa"]));
+                close("J̇q̇", &numbers(&e["jdot_qdot"]), &numbers(&want["dJv_lwa"]));
+                close(
+                    "p",
+                    &numbers(&e["translation"]),
+                    &numbers(&want["translation"]),
+                );
+            }
+        }
+        // q has nq entries: one per coordinate, the error says which
+        let short = rbd_sim(&["eval", "--urdf", &urdf, "--q", "0,0,0"]);
+        assert!(!short.status.success());
+        let err = String::from_utf8_lossy(&short.stderr);
+        assert!(err.contains("x, y, cos θ, sin θ of planar"), "{err}");
+    }
+}

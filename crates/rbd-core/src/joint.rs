@@ -175,11 +175,11 @@ impl JointKind {
     }
 
     /// The joint's position coordinates in order, for messages: `q` for the one-coordinate
-    /// kinds, `x, y, z, qx, qy, qz, qw` for a free flyer, `x, y, cos θ, sin θ` for a planar joint.
+    /// kinds, `x, y, z, quaternion qx, qy, qz, qw` for a free flyer, `x, y, cos θ, sin θ` for a planar joint.
     pub fn q_layout(self) -> &'static str {
         match self {
             JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => "q",
-            JointKind::FreeFlyer => "x, y, z, qx, qy, qz, qw",
+            JointKind::FreeFlyer => "x, y, z, quaternion qx, qy, qz, qw",
             JointKind::Planar => "x, y, cos θ, sin θ",
         }
     }

@@ -516,7 +516,14 @@ impl Model {
             .joints
             .iter()
             .filter(|j| !j.kind.is_unit())
-            .map(|j| format!("{} of {} '{}'", j.kind.q_layout(), j.kind.urdf_name(), j.name))
+            .map(|j| {
+                format!(
+                    "{} of {} '{}'",
+                    j.kind.q_layout(),
+                    j.kind.urdf_name(),
+                    j.name
+                )
+            })
             .collect();
         parts.push("one per other joint".to_owned());
         parts.join(", ")
