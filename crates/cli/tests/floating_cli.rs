@@ -251,3 +251,37 @@ fn eval_with_joint_blocks_matches_pinocchio() {
         assert!(err.contains("x, y, cos θ, sin θ of planar"), "{err}");
     }
 }
+
+/// A scenario on a robot with a joint block (here a planar mobile base) is refused in one line
+/// naming the URDF and the joint, before anything indexes q by joint.
+#[test]
+fn a_scenario_with_a_planar_joint_is_refused_in_one_line() {
+    let dir = std::env::temp_dir().join(format!("rbd-sim-planar-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = root().join("tests/fixtures/urdf/planar_base_arm.urdf");
+    let scenario = format!(
+        r#"{{"name": "planar", "urdf": "{}", "tip_frame": "tool", "task": "position",
+        "trajectory": {{"type": "bang-bang-line", "end": [0.9, 0.8, 0.9], "duration": 0.1}},
+        "gains": {{"kp": 100, "kv": 20}}, "methods": ["minimum-norm"]}}"#,
+        urdf.display()
+    );
+    let path = dir.join("planar.json");
+    std::fs::write(&path, scenario).unwrap();
+    let out = rbd_sim(&[
+        "run",
+        "--scenario",
+        path.to_str().unwrap(),
+        "--method",
+        "minimum-norm",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("planar_base_arm.urdf") && err.contains("'base_planar' is planar"),
+        "{err}"
+    );
+}

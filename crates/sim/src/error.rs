@@ -70,6 +70,24 @@ pub enum SetupError {
         "cannot simulate: the URDF's root joint is floating; scenarios drive                           fixed-base robots (integrate a floating base with rbd_sim::Rk4::step_on)"
     )]
     FloatingBase,
+    /// A joint with several coordinates (a planar joint, a free flyer below a link): the
+    /// scenario machinery (limits, friction, noise, the recorder's columns) indexes q and v by
+    /// joint, so it drives robots whose joints all have one coordinate (the file is the URDF).
+    #[error(
+        "cannot simulate: joint '{joint}' is {kind} ({nq} position and {nv} velocity coordinates); \
+         scenarios drive robots whose joints all have one coordinate (the dynamics, rbd-sim eval \
+         and Python take it)"
+    )]
+    JointBlock {
+        /// The first such joint.
+        joint: String,
+        /// Its URDF type word.
+        kind: &'static str,
+        /// Its position coordinates.
+        nq: usize,
+        /// Its velocity coordinates.
+        nv: usize,
+    },
     /// Forward dynamics is undefined on the robot (the file is the URDF).
     #[error("cannot simulate: {0}")]
     Dynamics(#[source] DynamicsError),

@@ -98,6 +98,17 @@ impl Prepared {
                 source: SetupError::FloatingBase,
             });
         }
+        if let Some(joint) = model.joints().iter().find(|j| !j.kind.is_unit()) {
+            return Err(SimError::Setup {
+                file: scenario.urdf.display().to_string(),
+                source: SetupError::JointBlock {
+                    joint: joint.name.clone(),
+                    kind: joint.kind.urdf_name(),
+                    nq: joint.kind.nq(),
+                    nv: joint.kind.nv(),
+                },
+            });
+        }
         let (plant_model, friction) = plant_of(&scenario, &model, scenario_file)?;
         // the plant integrates ABA: a joint whose subtree has no inertia makes it undefined
         model
