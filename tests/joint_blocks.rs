@@ -50,7 +50,7 @@ fn rows(v: &Value) -> Vec<f64> {
     v.as_array()
         .expect("rows")
         .iter()
-        .flat_map(|r| vector(r))
+        .flat_map(vector)
         .collect()
 }
 
@@ -215,7 +215,7 @@ fn frames_and_jacobians_match_pinocchio() {
                 let bias = frame_bias_acceleration(&model, &data, frame).unwrap();
                 assert_close(
                     &at("dJv_lwa"),
-                    &bias.to_vector6().as_slice().to_vec(),
+                    bias.to_vector6().as_slice(),
                     &vector(&want["dJv_lwa"]),
                     REL,
                 );
