@@ -268,6 +268,49 @@ fn configurations_are_checked_by_joint() {
     );
 }
 
+/// Mimic joints on a model with joint blocks: the planar base stays independent (its 4 position
+/// and 3 velocity coordinates pass through the reduction), `arm_pitch` mimics `arm_yaw`; the
+/// reduced τ is `Gᵀ τ_full` and equals the reduced `M a + N`, forward dynamics inverts it. A
+/// mimic of the planar joint itself is refused.
+#[test]
+fn mimic_reduction_keeps_joint_blocks_independent() {
+    let path = common::fixture_path("urdf/planar_base_arm.urdf");
+    let text = std::fs::read_to_string(path).unwrap();
+    let coupled = text.replacen(
+        "<limit lower=\"-1.9\"",
+        "<mimic joint=\"arm_yaw\" multiplier=\"-0.6\" offset=\"0.2\"/><limit lower=\"-1.9\"",
+        1,
+    );
+    assert_ne!(coupled, text);
+    let model = Model::from_urdf_str(&coupled).unwrap();
+    let mut mimic = rbd_core::MimicReduction::new(&model).unwrap();
+    assert_eq!((mimic.nq(), mimic.nv()), (model.nq() - 1, model.nv() - 1));
+    let mut data = Data::new(&model);
+    let theta: f64 = 0.9;
+    let q = [0.3, -0.4, theta.cos(), theta.sin(), 0.5, -0.7, 0.05];
+    let v = [0.4, -0.3, 0.8, -1.1, 0.6, 0.2];
+    let a = [-0.5, 0.7, 0.3, 0.9, -0.4, 1.2];
+    let tau = mimic.rnea(&model, &mut data, &q, &v, &a).to_vec();
+    let nle = mimic.nonlinear_effects(&model, &mut data, &q, &v).to_vec();
+    let m = mimic.crba(&model, &mut data, &q).clone();
+    let ma_n: Vec<f64> = (0..6)
+        .map(|i| (0..6).map(|j| m[(i, j)] * a[j]).sum::<f64>() + nle[i])
+        .collect();
+    assert_close("reduced rnea = M a + N", &tau, &ma_n, 1e-12);
+    let ddq = mimic.forward_dynamics(&model, &mut data, &q, &v, &tau).unwrap();
+    assert_close("reduced forward dynamics", ddq, &a, 1e-10);
+    let (q_full, _) = mimic.full_state();
+    assert_eq!(q_full[..4], q[..4]);
+    assert!((q_full[5] - (-0.6 * q[4] + 0.2)).abs() < 1e-15);
+    let on_planar = text.replacen(
+        "<limit lower=\"-2.8\"",
+        "<mimic joint=\"base_planar\"/><limit lower=\"-2.8\"",
+        1,
+    );
+    let model = Model::from_urdf_str(&on_planar).unwrap();
+    assert!(rbd_core::MimicReduction::new(&model).is_err());
+}
+
 /// The position of frame `frame` and its LocalWorldAligned Jacobian's J v and J̇ v against
 /// central differences along q ⊕ t v, on a random mixed tree.
 fn check_jacobians_by_finite_differences(model: &Model, q: &[f64], v: &[f64]) {
