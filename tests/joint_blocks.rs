@@ -297,7 +297,9 @@ fn mimic_reduction_keeps_joint_blocks_independent() {
         .map(|i| (0..6).map(|j| m[(i, j)] * a[j]).sum::<f64>() + nle[i])
         .collect();
     assert_close("reduced rnea = M a + N", &tau, &ma_n, 1e-12);
-    let ddq = mimic.forward_dynamics(&model, &mut data, &q, &v, &tau).unwrap();
+    let ddq = mimic
+        .forward_dynamics(&model, &mut data, &q, &v, &tau)
+        .unwrap();
     assert_close("reduced forward dynamics", ddq, &a, 1e-10);
     let (q_full, _) = mimic.full_state();
     assert_eq!(q_full[..4], q[..4]);

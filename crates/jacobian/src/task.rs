@@ -333,7 +333,8 @@ impl Task {
 /// Whether the angular rows among `rows` have a position-level error on frame `frame`: none or
 /// all three, or one row about the world axis that every revolute joint moving the frame turns
 /// about (at q = 0, which then holds at every q: turning about that axis keeps the others
-/// parallel to it). Prismatic joints do not turn the frame.
+/// parallel to it). Prismatic joints do not turn the frame; a planar joint turns it about its z
+/// axis as a revolute one does; a free flyer about any axis, so no single row has an error.
 fn orientation_rows_have_an_error(model: &Model, frame: usize, rows: &[TaskRow]) -> bool {
     let angular: Vec<usize> = rows
         .iter()
@@ -347,7 +348,15 @@ fn orientation_rows_have_an_error(model: &Model, frame: usize, rows: &[TaskRow])
             rbd_core::forward_kinematics(model, &mut data, &model.neutral());
             let mut body = model.frames()[frame].body;
             while body != 0 {
-                if model.joints()[body - 1].kind.is_rotational() {
+                // the angular rows of the joint's motion subspace: none (no turn), z alone (a
+                // turn about the body's z axis) or several (a free flyer turns about any axis)
+                let kind = model.joints()[body - 1].kind;
+                let mut turns = kind.subspace_rows().iter().filter(|&&r| r >= 3);
+                let first = turns.next();
+                if first.is_some() && (first != Some(&5) || turns.next().is_some()) {
+                    return false;
+                }
+                if first.is_some() {
                     // the body frame's z axis is the joint axis
                     let z = data.placements[body].rotation.column(2);
                     let off_axis = (0..3)

@@ -266,4 +266,22 @@ fn partial_orientation_rows_have_a_pose_error_only_on_a_planar_arm() {
     assert_eq!(e, [0.0, 0.0, 0.0]);
     let rx = Task::new(&planar, "tip", &[LinearX, AngularX]).unwrap();
     assert!(rx.check_pose_error().is_err());
+    // a planar joint (URDF `planar`) turns about its z as a revolute joint does; a floating
+    // joint about any axis, so a single angular row has no error on it
+    let body = |kind: &str| {
+        format!(
+            "<robot name=\"r\"><link name=\"world\"/><link name=\"tip\"><inertial><mass value=\"1\"/>\
+             <inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\
+             <joint name=\"j\" type=\"{kind}\"><parent link=\"world\"/><child link=\"tip\"/>\
+             <axis xyz=\"0 0 1\"/></joint></robot>"
+        )
+    };
+    let on_planar = Model::from_urdf_str(&body("planar")).unwrap();
+    let rz = Task::new(&on_planar, "tip", &[LinearX, LinearY, AngularZ]).unwrap();
+    assert!(rz.check_pose_error().is_ok());
+    let rx = Task::new(&on_planar, "tip", &[LinearX, AngularX]).unwrap();
+    assert!(rx.check_pose_error().is_err());
+    let on_free = Model::from_urdf_str(&body("floating")).unwrap();
+    let rz = Task::new(&on_free, "tip", &[LinearX, LinearY, AngularZ]).unwrap();
+    assert!(rz.check_pose_error().is_err());
 }
