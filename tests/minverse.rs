@@ -1,12 +1,13 @@
 //! M(q)⁻¹ by the O(n²) recursion (`rbd_core::minverse`): against Pinocchio 4.1's
 //! `computeMinverse` (tests/fixtures/minv.json: fixed base with armature, UR5, Solo-12 with
 //! armature and TALOS on floating bases), against CRBA on random chains and trees on fixed and
-//! floating bases with armature (M M⁻¹ = I to the round-off the product allows), symmetric, and
-//! refusing a singular M as ABA does.
+//! floating bases and with every joint kind (planar and floating joints anywhere), with armature
+//! (M M⁻¹ = I to the round-off the product allows), symmetric, and refusing a singular M as ABA
+//! does.
 
 mod common;
 
-use common::random_robot::{floating_model_and_state, model_and_state};
+use common::random_robot::{floating_model_and_state, mixed_model_and_state, model_and_state};
 use common::*;
 use proptest::prelude::*;
 use rbd_core::{Data, DynamicsError, Model, crba, minverse};
@@ -103,6 +104,12 @@ proptest! {
     #[test]
     fn minverse_inverts_crba_on_random_chains((model, q, _v, _a) in model_and_state(1..8, false)) {
         check_inverse(&model, &q);
+    }
+
+    #[test]
+    fn minverse_inverts_crba_on_random_trees_of_every_joint_kind((model, q, _v, _a) in mixed_model_and_state(1..9, true)) {
+        check_inverse(&model, &q);
+        check_inverse(&with_armature(model), &q);
     }
 
     #[test]

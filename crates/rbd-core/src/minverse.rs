@@ -47,7 +47,7 @@ pub fn minverse<'d>(
     q: &[f64],
 ) -> Result<&'d Mat<f64>, DynamicsError> {
     check_inputs("minverse", model, data, Some(q), &[]);
-    if model.has_floating_base() {
+    if model.has_multi_dof_joints() {
         inverse_inertia::<true>(model, data, q)?;
     } else {
         inverse_inertia::<false>(model, data, q)?;
@@ -57,24 +57,24 @@ pub fn minverse<'d>(
 
 /// [`minverse`] for one model shape (see [`Model::idx_v_as`]); the inputs are checked.
 #[inline(always)]
-fn inverse_inertia<const FLOATING: bool>(
+fn inverse_inertia<const MULTI: bool>(
     model: &Model,
     data: &mut Data,
     q: &[f64],
 ) -> Result<(), DynamicsError> {
     let nb = model.nbodies();
-    let nv = model.nv_as::<FLOATING>();
+    let nv = model.nv_as::<MULTI>();
     update_joint_poses(model, data, q);
 
     // forward pass: world placements, inertias and motion subspaces; the subtrees' force
     // columns start at zero
     for i in 1..nb {
         let parent = model.parents[i];
-        let kind = model.kinds[i].as_shape::<FLOATING>();
+        let kind = model.kinds[i].as_shape::<MULTI>();
         let placement = data.placements[parent].compose(&data.joint_poses[i]);
         data.minv_inertias[i] = model.inertias[i].transformed_by(&placement).to_matrix();
-        let start = model.idx_v_as::<FLOATING>(i);
-        for k in 0..kind.nv_as::<FLOATING>() {
+        let start = model.idx_v_as::<MULTI>(i);
+        for k in 0..kind.nv_as::<MULTI>() {
             let s = kind.world_subspace_column(&placement, k).to_vector6();
             data.minv_subspaces[start + k] = s;
         }
@@ -86,8 +86,8 @@ fn inverse_inertia<const FLOATING: bool>(
     // backward pass: pivots, the subtree's rows of M⁻¹, forces and inertias to the parent
     for i in (1..nb).rev() {
         let parent = model.parents[i];
-        let kind = model.kinds[i].as_shape::<FLOATING>();
-        let (start, dofs) = (model.idx_v_as::<FLOATING>(i), kind.nv_as::<FLOATING>());
+        let kind = model.kinds[i].as_shape::<MULTI>();
+        let (start, dofs) = (model.idx_v_as::<MULTI>(i), kind.nv_as::<MULTI>());
         let end = data.minv_subtree_end[i];
         let y = data.minv_inertias[i];
         // U = Y S and D = Sᵀ U + armature (nvᵢ × nvᵢ, kept in the top-left of a 6 × 6)
@@ -148,8 +148,8 @@ fn inverse_inertia<const FLOATING: bool>(
     // forward pass: the parent's accelerations corrected into the upper triangle's rows
     for i in 1..nb {
         let parent = model.parents[i];
-        let kind = model.kinds[i].as_shape::<FLOATING>();
-        let (start, dofs) = (model.idx_v_as::<FLOATING>(i), kind.nv_as::<FLOATING>());
+        let kind = model.kinds[i].as_shape::<MULTI>();
+        let (start, dofs) = (model.idx_v_as::<MULTI>(i), kind.nv_as::<MULTI>());
         let d_inv = data.minv_pivots[i];
         let minv = &mut data.minv;
         if parent != 0 {
@@ -189,9 +189,9 @@ fn inverse_inertia<const FLOATING: bool>(
     // the lower triangle from the upper (a joint block's own lower part included)
     let minv = &mut data.minv;
     for i in 1..nb {
-        let start = model.idx_v_as::<FLOATING>(i);
-        let kind = model.kinds[i].as_shape::<FLOATING>();
-        for r in start..start + kind.nv_as::<FLOATING>() {
+        let start = model.idx_v_as::<MULTI>(i);
+        let kind = model.kinds[i].as_shape::<MULTI>();
+        for r in start..start + kind.nv_as::<MULTI>() {
             for c in 0..r {
                 minv[(r, c)] = minv[(c, r)];
             }
