@@ -6,12 +6,15 @@
 
 use std::hint::black_box;
 
-use rbd::core::{Data, Model, aba, crba, forward_kinematics, nonlinear_effects, rnea};
+use rbd::core::{
+    Data, Force, Model, aba, aba_with_forces, crba, forward_kinematics, nonlinear_effects, rnea,
+    rnea_with_forces,
+};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let (Some(algorithm), Some(urdf)) = (args.get(1), args.get(2)) else {
-        eprintln!("usage: profile fk|rnea|crba|aba|nle URDF [CALLS]");
+        eprintln!("usage: profile fk|rnea|crba|aba|nle|rnea_fext|aba_fext URDF [CALLS]");
         std::process::exit(2);
     };
     let calls: usize = args.get(3).and_then(|c| c.parse().ok()).unwrap_or(10_000);
@@ -30,6 +33,13 @@ fn main() {
                 .collect()
         })
         .collect();
+    // one external force per joint, none of them zero (the `_fext` variants)
+    let fext: Vec<Force> = (0..model.joints().len())
+        .map(|j| {
+            let s = 1.0 + j as f64;
+            Force::new([s, -0.5 * s, 0.25].into(), [0.1, 0.2 * s, -0.3].into())
+        })
+        .collect();
     let mut data = Data::new(&model);
     for c in 0..calls {
         let x = black_box(&states[c % states.len()]);
@@ -43,6 +53,26 @@ fn main() {
             }
             "aba" => {
                 let _ = black_box(aba(&model, &mut data, x, x, x));
+            }
+            "rnea_fext" => {
+                black_box(rnea_with_forces(
+                    &model,
+                    &mut data,
+                    x,
+                    x,
+                    x,
+                    black_box(&fext),
+                ));
+            }
+            "aba_fext" => {
+                let _ = black_box(aba_with_forces(
+                    &model,
+                    &mut data,
+                    x,
+                    x,
+                    x,
+                    black_box(&fext),
+                ));
             }
             "nle" => {
                 black_box(nonlinear_effects(&model, &mut data, x, x));

@@ -5,10 +5,11 @@
 mod common;
 
 use rbd_core::{
-    Data, LoadOptions, Model, aba, coriolis_matrix, crba, difference, forward_dynamics_cholesky,
-    forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
-    frame_placement, gravity_torque, integrate, kinetic_energy, nonlinear_effects,
-    potential_energy, rnea,
+    ApplicationPoint, Data, Force, LoadOptions, Model, aba, aba_with_forces, add_world_wrench,
+    coriolis_matrix, crba, difference, forward_dynamics_cholesky, forward_kinematics,
+    forward_kinematics_acceleration, forward_kinematics_velocity, frame_placement, gravity_torque,
+    integrate, kinetic_energy, nonlinear_effects, nonlinear_effects_with_forces, potential_energy,
+    rnea, rnea_with_forces,
 };
 use rbd_sim::Rk4;
 use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
@@ -47,6 +48,9 @@ fn dynamics_allocate_nothing() {
         let v: Vec<f64> = (0..n).map(|i| 0.5 - 0.1 * i as f64).collect();
         let a: Vec<f64> = (0..n).map(|i| 0.2 * i as f64 - 0.3).collect();
         let ee = model.frames().len() - 1;
+        let mut fext: Vec<Force> = (0..model.joints().len())
+            .map(|j| Force::new([1.0, -2.0, 0.5 * j as f64].into(), [0.3, 0.1, -0.2].into()))
+            .collect();
         let mut check = |name: &str, f: &mut dyn FnMut(&mut Data)| {
             let (count, ()) = allocations_in(|| f(&mut data));
             assert_eq!(count, 0, "{file}: {name} allocated {count} times");
@@ -77,6 +81,21 @@ fn dynamics_allocate_nothing() {
         });
         check("aba", &mut |d| {
             aba(&model, d, &q, &v, &a).unwrap();
+        });
+        check("rnea_with_forces", &mut |d| {
+            rnea_with_forces(&model, d, &q, &v, &a, &fext);
+        });
+        check("nonlinear_effects_with_forces", &mut |d| {
+            nonlinear_effects_with_forces(&model, d, &q, &v, &fext);
+        });
+        check("aba_with_forces", &mut |d| {
+            aba_with_forces(&model, d, &q, &v, &a, &fext).unwrap();
+        });
+        check("add_world_wrench", &mut |d| {
+            forward_kinematics(&model, d, &q);
+            let (force, torque) = ([1.0, 2.0, 3.0].into(), [0.0, 0.5, 0.0].into());
+            let at = ApplicationPoint::InFrame([0.1, 0.0, 0.2].into());
+            add_world_wrench(&model, d, &mut fext, ee, &force, &torque, at);
         });
         check("forward_dynamics_cholesky", &mut |d| {
             forward_dynamics_cholesky(&model, d, &q, &v, &a).unwrap();

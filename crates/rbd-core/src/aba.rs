@@ -4,10 +4,11 @@
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
+use crate::external_force::{check_forces, joint_force_in_body};
 use crate::joint::JointKind;
 use crate::joint_poses::update_joint_poses;
 use crate::model::{Model, no_inertia};
-use crate::spatial::Motion;
+use crate::spatial::{Force, Motion};
 
 /// Joint accelerations (rad/s² or m/s²) produced by joint torques `tau` (N·m or N) at state
 /// (`q`, `v`); all of length `nv`.
@@ -23,10 +24,47 @@ pub fn aba<'d>(
     tau: &[f64],
 ) -> Result<&'d [f64], DynamicsError> {
     check_inputs("aba", model, data, Some(q), &[("v", v), ("tau", tau)]);
+    forward_dynamics(model, data, q, v, tau, None)
+}
+
+/// [`aba()`] with external forces: the joint accelerations produced by joint torques `tau`
+/// while `fext[j]` acts on the body joint `j` moves (one per joint of [`Model::joints`], no
+/// entry for the fixed base), `q̈ = M⁻¹(τ − N + Σ_j J_jᵀ fext[j])`; the inverse of
+/// [`crate::rnea::rnea_with_forces`] with the same forces. Each force is `[f; n]` (N, N·m) in
+/// the URDF joint frame, as there. Errors as [`aba()`]; panics if `fext` has not one entry per
+/// joint.
+pub fn aba_with_forces<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: &[Force],
+) -> Result<&'d [f64], DynamicsError> {
+    check_inputs(
+        "aba_with_forces",
+        model,
+        data,
+        Some(q),
+        &[("v", v), ("tau", tau)],
+    );
+    check_forces("aba_with_forces", model, fext);
+    forward_dynamics(model, data, q, v, tau, Some(fext))
+}
+
+/// ABA for either model shape, with or without external forces; the inputs are checked.
+fn forward_dynamics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Force]>,
+) -> Result<&'d [f64], DynamicsError> {
     if model.has_floating_base() {
-        articulated_body::<true>(model, data, q, v, tau)?;
+        articulated_body::<true>(model, data, q, v, tau, fext)?;
     } else {
-        articulated_body::<false>(model, data, q, v, tau)?;
+        articulated_body::<false>(model, data, q, v, tau, fext)?;
     }
     Ok(&data.ddq)
 }
@@ -39,6 +77,7 @@ fn articulated_body<const FLOATING: bool>(
     q: &[f64],
     v: &[f64],
     tau: &[f64],
+    fext: Option<&[Force]>,
 ) -> Result<(), DynamicsError> {
     data.velocities[0] = Motion::ZERO;
     update_joint_poses(model, data, q);
@@ -56,7 +95,12 @@ fn articulated_body<const FLOATING: bool>(
         let inertia = &model.inertias[i];
         data.aba_bias_accelerations[i] = kind.velocity_product(&vi, vj);
         data.articulated_inertias[i] = inertia.to_matrix();
-        data.bias_forces[i] = vi.cross_force(&inertia.mul_motion(&vi)).to_vector6();
+        let mut bias = vi.cross_force(&inertia.mul_motion(&vi));
+        // an external force on the body offsets its bias force (pᴬ_i = v × I v − f_ext,i)
+        if let Some(fext) = fext {
+            bias = bias - joint_force_in_body(model, i, &fext[i - 1]);
+        }
+        data.bias_forces[i] = bias.to_vector6();
         data.velocities[i] = vi;
     }
 

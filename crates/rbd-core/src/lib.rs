@@ -2,7 +2,7 @@
 //!
 //! Rigid-body dynamics of robot arms, trees and floating-base robots (legged, humanoid) loaded
 //! from URDF: forward kinematics,
-//! inverse dynamics (RNEA), the joint-space inertia matrix (CRBA), forward dynamics (ABA, and
+//! inverse dynamics (RNEA, with or without external forces), the joint-space inertia matrix (CRBA), forward dynamics (ABA, and
 //! CRBA + Cholesky as a cross-check), nonlinear effects, gravity torques, energies and the
 //! Coriolis matrix.
 //!
@@ -32,6 +32,7 @@ pub mod crba;
 pub mod data;
 pub mod energy;
 pub mod error;
+pub mod external_force;
 pub mod forward_dynamics;
 pub mod joint;
 mod joint_poses;
@@ -45,7 +46,7 @@ mod sincos;
 pub mod spatial;
 pub mod urdf;
 
-pub use aba::aba;
+pub use aba::{aba, aba_with_forces};
 pub use articulated_solve::ArticulatedSolver;
 pub use configuration::{difference, integrate, local_rate};
 pub use coriolis::coriolis_matrix;
@@ -53,6 +54,7 @@ pub use crba::crba;
 pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, StateError, UrdfError, UrdfErrorKind, Warning};
+pub use external_force::{ApplicationPoint, add_world_wrench, world_wrench_on_joint};
 pub use forward_dynamics::forward_dynamics_cholesky;
 pub use joint::JointKind;
 pub use kinematics::{
@@ -61,7 +63,9 @@ pub use kinematics::{
 };
 pub use mimic::{MimicError, MimicReduction};
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
-pub use rnea::{gravity_torque, nonlinear_effects, rnea};
+pub use rnea::{
+    gravity_torque, nonlinear_effects, nonlinear_effects_with_forces, rnea, rnea_with_forces,
+};
 pub use shifted_solve::ShiftedSolver;
 pub use spatial::{Force, Inertia, Motion, Pose};
 pub use urdf::{JointOrder, LoadOptions};

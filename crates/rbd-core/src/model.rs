@@ -10,7 +10,7 @@
 //! children in file order (or by joint name, as in Pinocchio:
 //! [`JointOrder`](crate::urdf::JointOrder)).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{DynamicsError, Warning};
 pub use crate::joint::JointKind;
@@ -98,6 +98,11 @@ pub struct Model {
     pub(crate) joint_placements: Vec<Pose>,
     pub(crate) kinds: Vec<JointKind>,
     pub(crate) inertias: Vec<Inertia>,
+    /// Per body, the rotation `body_R_joint` of its URDF joint frame (the frame external forces
+    /// are expressed in, [`crate::external_force`]) in its body frame; `None` where the two
+    /// coincide (a joint axis along the URDF z, a free flyer), which spares RNEA and ABA a
+    /// rotation per body. Entry 0 unused.
+    pub(crate) joint_frame_rotations: Vec<Option<nalgebra::Matrix3<f64>>>,
     pub(crate) joints: Vec<Joint>,
     pub(crate) frames: Vec<Frame>,
     pub(crate) gravity: Vector3<f64>,
@@ -253,6 +258,32 @@ impl Model {
         self.nv = nv;
         self.armature = vec![0.0; nv];
         self.any_armature = false;
+    }
+
+    /// Fills [`Model::joint_frame_rotations`] from the frames: the URDF joint frame of a
+    /// joint is its child link's frame, which the loader placed in the body at the inverse of
+    /// the axis turn. The model build calls it once the frames are known.
+    pub(crate) fn index_joint_frames(&mut self) {
+        let rotations = self.bodies().map(|body| {
+            let link = &self.joints[body - 1].child_link;
+            self.frames
+                .iter()
+                .find(|f| f.body == body && &f.name == link)
+                .map(|f| f.placement.rotation)
+                .filter(|r| *r != Matrix3::identity())
+        });
+        self.joint_frame_rotations = std::iter::once(None).chain(rotations).collect();
+    }
+
+    /// Placement `body_M_joint` of body `body`'s URDF joint frame (the frame its joint's
+    /// external force is expressed in, Pinocchio's joint frame; `body ≥ 1`) in the body frame:
+    /// a pure rotation, the identity when the URDF axis is z (see
+    /// [`Model::joint_placement`]).
+    pub fn joint_frame(&self, body: usize) -> Pose {
+        match self.joint_frame_rotations[body] {
+            Some(rotation) => Pose::new(rotation, Vector3::zeros()),
+            None => Pose::IDENTITY,
+        }
     }
 
     /// Kind of body `body`'s joint (`body ≥ 1`; the entry of the fixed base is a placeholder).

@@ -3,22 +3,74 @@
 //! allocates nothing.
 
 use crate::data::{Data, check_inputs};
+use crate::external_force::{check_forces, joint_force_in_body};
 use crate::joint_poses::update_joint_poses;
 use crate::model::Model;
-use crate::spatial::Motion;
+use crate::spatial::{Force, Motion};
 
 /// Joint torques (N·m or N) that give accelerations `a` at state (`q`, `v`); all of length `nv`.
 /// They include the rotors' `armature · a` ([`Model::armature`]).
 pub fn rnea<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], a: &[f64]) -> &'d [f64] {
     check_inputs("rnea", model, data, Some(q), &[("v", v), ("a", a)]);
-    newton_euler(model, data, q, Some(v), Some(a));
+    newton_euler(model, data, q, Some(v), Some(a), None);
+    &data.tau
+}
+
+/// [`rnea()`] with external forces: the joint torques (N·m or N) that give accelerations `a`
+/// at state (`q`, `v`) while `fext[j]` acts on the body joint `j` moves (one per joint of
+/// [`Model::joints`], no entry for the fixed base): `τ = M a + N − Σ_j J_jᵀ fext[j]`, with
+/// `J_j` the Jacobian of joint `j`'s frame in its own axes. Each force is `[f; n]` (N, N·m,
+/// the moment about the joint frame's origin), expressed in the URDF joint frame (Pinocchio's
+/// `fext` convention, see [`Model::joint_frame`]); [`crate::external_force`] builds them from
+/// world-frame forces. Writes `data.tau`. Panics if `fext` has not one entry per joint.
+pub fn rnea_with_forces<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    fext: &[Force],
+) -> &'d [f64] {
+    check_inputs(
+        "rnea_with_forces",
+        model,
+        data,
+        Some(q),
+        &[("v", v), ("a", a)],
+    );
+    check_forces("rnea_with_forces", model, fext);
+    newton_euler(model, data, q, Some(v), Some(a), Some(fext));
     &data.tau
 }
 
 /// Nonlinear effects `C(q, q̇) q̇ + g(q)` (the paper's N): RNEA at q̈ = 0. Writes `data.nle`.
 pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64]) -> &'d [f64] {
     check_inputs("nonlinear_effects", model, data, Some(q), &[("v", v)]);
-    newton_euler(model, data, q, Some(v), None);
+    newton_euler(model, data, q, Some(v), None, None);
+    data.nle.copy_from_slice(&data.tau);
+    &data.nle
+}
+
+/// [`nonlinear_effects`] with external forces (as in [`rnea_with_forces`]):
+/// `C(q, q̇) q̇ + g(q) − Σ_j J_jᵀ fext[j]`, the torque that holds the robot at q̈ = 0 against
+/// gravity, the velocity terms and the external forces. Writes `data.nle`. Panics if `fext`
+/// has not one entry per joint.
+pub fn nonlinear_effects_with_forces<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    fext: &[Force],
+) -> &'d [f64] {
+    check_inputs(
+        "nonlinear_effects_with_forces",
+        model,
+        data,
+        Some(q),
+        &[("v", v)],
+    );
+    check_forces("nonlinear_effects_with_forces", model, fext);
+    newton_euler(model, data, q, Some(v), None, Some(fext));
     data.nle.copy_from_slice(&data.tau);
     &data.nle
 }
@@ -26,18 +78,25 @@ pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[
 /// Gravity torques `g(q)`: RNEA at q̇ = q̈ = 0. Writes `data.gravity_torque`.
 pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d [f64] {
     check_inputs("gravity_torque", model, data, Some(q), &[]);
-    newton_euler(model, data, q, None, None);
+    newton_euler(model, data, q, None, None, None);
     data.gravity_torque.copy_from_slice(&data.tau);
     &data.gravity_torque
 }
 
-/// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector. The callers
-/// checked the inputs ([`check_inputs`]).
-fn newton_euler(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, a: Option<&[f64]>) {
+/// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector, or for no
+/// external force. The callers checked the inputs ([`check_inputs`], [`check_forces`]).
+fn newton_euler(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    fext: Option<&[Force]>,
+) {
     if model.has_floating_base() {
-        newton_euler_as::<true>(model, data, q, v, a);
+        newton_euler_as::<true>(model, data, q, v, a, fext);
     } else {
-        newton_euler_as::<false>(model, data, q, v, a);
+        newton_euler_as::<false>(model, data, q, v, a, fext);
     }
 }
 
@@ -49,6 +108,7 @@ fn newton_euler_as<const FLOATING: bool>(
     q: &[f64],
     v: Option<&[f64]>,
     a: Option<&[f64]>,
+    fext: Option<&[Force]>,
 ) {
     let nb = model.nbodies();
     // Every per-body array sliced to exactly nb entries: indexing by i < nb needs no check.
@@ -58,6 +118,7 @@ fn newton_euler_as<const FLOATING: bool>(
     let nv = model.nv_as::<FLOATING>();
     let v = v.map(|v| &v[..nv]);
     let a = a.map(|a| &a[..nv]);
+    let fext = fext.map(|f| &f[..nb - 1]);
     let velocities = &mut data.velocities[..nb];
     let accelerations = &mut data.accelerations_gravity[..nb];
     let forces = &mut data.forces[..nb];
@@ -87,7 +148,12 @@ fn newton_euler_as<const FLOATING: bool>(
             ai += kind.motion(&a[dofs]);
         }
         let inertia = &inertias[i];
-        forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        let mut fi = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        // an external force on the body supplies part of what the joint would (f_i −= f_ext,i)
+        if let Some(fext) = fext {
+            fi = fi - joint_force_in_body(model, i, &fext[i - 1]);
+        }
+        forces[i] = fi;
         velocities[i] = vi;
         accelerations[i] = ai;
     }

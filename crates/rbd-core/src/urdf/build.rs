@@ -327,6 +327,7 @@ fn walk(
         joint_placements: vec![Pose::IDENTITY],
         kinds: vec![JointKind::Revolute],
         inertias: vec![Inertia::ZERO],
+        joint_frame_rotations: Vec::new(),
         joints: Vec::new(),
         frames: Vec::with_capacity(robot.links.len()),
         gravity: DEFAULT_GRAVITY,
@@ -401,6 +402,7 @@ fn walk(
         }
     }
     model.index_coordinates();
+    model.index_joint_frames();
     model
 }
 
