@@ -1,11 +1,14 @@
 //! Batch dynamics: RNEA, nonlinear effects, gravity, CRBA, ABA, the Coriolis matrix and the
-//! energies, each the `rbd-core` function of the same name on every row.
+//! energies, each the `rbd-core` function of the same name on every row; RNEA, N and ABA also
+//! with external forces (`*_with_forces`).
 //!
-//! Shapes are row-major: q is (B, nq), v, a and τ are (B, nv); B is the number of states,
-//! given by the first argument. Joint order is [`rbd_core::Model::joint_names`]; units SI
+//! Shapes are row-major: q is (B, nq), v, a and τ are (B, nv), external forces (B, nj, 6)
+//! (nj = `model.joints().len()`, one `[f; n]` row per joint in its URDF joint frame, as
+//! [`rbd_core::rnea_with_forces`]); B is the number of states, given by the first argument. Joint order is [`rbd_core::Model::joint_names`]; units SI
 //! (rad, rad/s, rad/s², N·m, or m, m/s, m/s², N for prismatic joints).
 
-use rbd_core::Model;
+use rbd_core::nalgebra::Vector3;
+use rbd_core::{Force, Model};
 
 use crate::BatchData;
 use crate::driver::{rows, rows_mut, run};
@@ -192,6 +195,127 @@ pub fn potential_energy(
         [rows_mut("out", out, 1)],
         |w, [q], [out]| {
             out[0] = rbd_core::potential_energy(model, &mut w.data, q);
+            Ok(())
+        },
+    )
+}
+
+/// Reads one state's external forces, `nj` rows `[fx, fy, fz, nx, ny, nz]`, into the worker's
+/// `forces` (one per joint), without allocating.
+fn read_forces<'w>(forces: &'w mut [Force], rows: &[f64]) -> &'w [Force] {
+    for (f, r) in forces.iter_mut().zip(rows.chunks_exact(6)) {
+        *f = Force::new(
+            Vector3::new(r[0], r[1], r[2]),
+            Vector3::new(r[3], r[4], r[5]),
+        );
+    }
+    forces
+}
+
+/// Inverse dynamics with external forces ([`rbd_core::rnea_with_forces`]) of every state:
+/// q (B, nq), v and a (B, nv), fext (B, nj, 6) in; τ (B, nv) out, N·m or N.
+pub fn rnea_with_forces(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    fext: &[f64],
+    tau: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv, nj) = (model.nq(), model.nv(), model.joints().len());
+    run(
+        model,
+        data,
+        [
+            rows("q", q, nq),
+            rows("v", v, nv),
+            rows("a", a, nv),
+            rows("fext", fext, 6 * nj),
+        ],
+        [rows_mut("tau", tau, nv)],
+        |w, [q, v, a, fext], [tau]| {
+            let fext = read_forces(&mut w.forces, fext);
+            tau.copy_from_slice(rbd_core::rnea_with_forces(
+                model,
+                &mut w.data,
+                q,
+                v,
+                a,
+                fext,
+            ));
+            Ok(())
+        },
+    )
+}
+
+/// Nonlinear effects with external forces ([`rbd_core::nonlinear_effects_with_forces`],
+/// N − Σ Jᵀ f): q (B, nq), v (B, nv), fext (B, nj, 6) in; (B, nv) out, N·m or N.
+pub fn nonlinear_effects_with_forces(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    v: &[f64],
+    fext: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv, nj) = (model.nq(), model.nv(), model.joints().len());
+    run(
+        model,
+        data,
+        [
+            rows("q", q, nq),
+            rows("v", v, nv),
+            rows("fext", fext, 6 * nj),
+        ],
+        [rows_mut("out", out, nv)],
+        |w, [q, v, fext], [out]| {
+            let fext = read_forces(&mut w.forces, fext);
+            out.copy_from_slice(rbd_core::nonlinear_effects_with_forces(
+                model,
+                &mut w.data,
+                q,
+                v,
+                fext,
+            ));
+            Ok(())
+        },
+    )
+}
+
+/// Forward dynamics with external forces ([`rbd_core::aba_with_forces`]) of every state:
+/// q (B, nq), v and τ (B, nv), fext (B, nj, 6) in; q̈ (B, nv) out, rad/s² or m/s². Errors as
+/// [`aba`].
+pub fn aba_with_forces(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: &[f64],
+    ddq: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv, nj) = (model.nq(), model.nv(), model.joints().len());
+    run(
+        model,
+        data,
+        [
+            rows("q", q, nq),
+            rows("v", v, nv),
+            rows("tau", tau, nv),
+            rows("fext", fext, 6 * nj),
+        ],
+        [rows_mut("ddq", ddq, nv)],
+        |w, [q, v, tau, fext], [ddq]| {
+            let fext = read_forces(&mut w.forces, fext);
+            ddq.copy_from_slice(rbd_core::aba_with_forces(
+                model,
+                &mut w.data,
+                q,
+                v,
+                tau,
+                fext,
+            )?);
             Ok(())
         },
     )

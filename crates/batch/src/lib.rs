@@ -12,6 +12,7 @@
 //! | [`gravity_torque`] | q | g (nv) |
 //! | [`crba`] | q | M (nv × nv, row-major, full) |
 //! | [`aba`] | q, v, τ | q̈ (nv) |
+//! | [`rnea_with_forces`], [`nonlinear_effects_with_forces`], [`aba_with_forces`] | as without, and fext (nj × 6, one `[f; n]` per joint in its joint frame) | τ, N − Σ Jᵀ f, q̈ (nv) |
 //! | [`coriolis_matrix`] | q, v | C (nv × nv, row-major) |
 //! | [`kinetic_energy`], [`potential_energy`] | q, v / q | one value, J |
 //! | [`frame_placement`] | q | translation (3), rotation (3 × 3, row-major) |
@@ -56,8 +57,8 @@ pub mod error;
 pub mod kinematics;
 
 pub use dynamics::{
-    aba, coriolis_matrix, crba, gravity_torque, kinetic_energy, nonlinear_effects,
-    potential_energy, rnea,
+    aba, aba_with_forces, coriolis_matrix, crba, gravity_torque, kinetic_energy, nonlinear_effects,
+    nonlinear_effects_with_forces, potential_energy, rnea, rnea_with_forces,
 };
 pub use error::BatchError;
 pub use kinematics::{frame_jacobian, frame_jdot_qdot, frame_placement};
@@ -66,11 +67,13 @@ pub use rbd_jacobian::ReferenceFrame;
 use faer::Mat;
 use rbd_core::{Data, Model};
 
-/// One worker's buffers: the engine's `Data` and a 6 × nv scratch matrix (J̇).
+/// One worker's buffers: the engine's `Data`, a 6 × nv scratch matrix (J̇) and one external
+/// force per joint (a state's `fext` rows read into [`rbd_core::Force`]s).
 #[derive(Clone, Debug)]
 pub(crate) struct Workspace {
     pub(crate) data: Data,
     pub(crate) scratch: Mat<f64>,
+    pub(crate) forces: Vec<rbd_core::Force>,
 }
 
 impl Workspace {
@@ -78,11 +81,14 @@ impl Workspace {
         Workspace {
             data: Data::new(model),
             scratch: Mat::zeros(6, model.nv()),
+            forces: vec![rbd_core::Force::ZERO; model.joints().len()],
         }
     }
 
     fn fits(&self, model: &Model) -> bool {
-        self.data.fits(model) && self.scratch.ncols() == model.nv()
+        self.data.fits(model)
+            && self.scratch.ncols() == model.nv()
+            && self.forces.len() == model.joints().len()
     }
 }
 

@@ -44,6 +44,7 @@ struct Call {
     q: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
+    fext: Vec<f64>,
     out: Vec<f64>,
     rotation: Vec<f64>,
 }
@@ -52,10 +53,14 @@ impl Call {
     fn new(model: &Model, b: usize) -> Self {
         let (q, v, a) = common::states(model, b, 7);
         let nv = model.nv();
+        let fext = (0..b * 6 * model.joints().len())
+            .map(|k| (k % 11) as f64 - 5.0)
+            .collect();
         Call {
             q,
             v,
             a,
+            fext,
             out: vec![0.0; b * (6 * nv + nv * nv + 12)],
             rotation: vec![0.0; 9 * b],
         }
@@ -74,6 +79,11 @@ impl Call {
         rbd_batch::gravity_torque(model, data, q, &mut out[..b * nv]).unwrap();
         rbd_batch::crba(model, data, q, &mut out[..b * nv * nv]).unwrap();
         rbd_batch::aba(model, data, q, v, a, &mut out[..b * nv]).unwrap();
+        let fext = &self.fext[..];
+        rbd_batch::rnea_with_forces(model, data, q, v, a, fext, &mut out[..b * nv]).unwrap();
+        rbd_batch::nonlinear_effects_with_forces(model, data, q, v, fext, &mut out[..b * nv])
+            .unwrap();
+        rbd_batch::aba_with_forces(model, data, q, v, a, fext, &mut out[..b * nv]).unwrap();
         rbd_batch::coriolis_matrix(model, data, q, v, &mut out[..b * nv * nv]).unwrap();
         rbd_batch::kinetic_energy(model, data, q, v, &mut out[..b]).unwrap();
         rbd_batch::potential_energy(model, data, q, &mut out[..b]).unwrap();

@@ -43,6 +43,32 @@ fn tip(model: &Model) -> usize {
     model.frames().len() - 1
 }
 
+/// External forces drawn from a state's v and a (nj rows of 6, row-major), so that every state
+/// of a batch has its own.
+fn forces_of(model: &Model, v: &[f64], a: &[f64]) -> Vec<f64> {
+    let nv = model.nv();
+    (0..6 * model.joints().len())
+        .map(|k| 3.0 * v[k % nv] - 2.0 * a[(7 * k + 1) % nv])
+        .collect()
+}
+
+/// [`forces_of`] of every state of a batch: (B, nj, 6).
+fn batch_forces(model: &Model, v: &[f64], a: &[f64]) -> Vec<f64> {
+    let nv = model.nv();
+    v.chunks_exact(nv)
+        .zip(a.chunks_exact(nv))
+        .flat_map(|(v, a)| forces_of(model, v, a))
+        .collect()
+}
+
+/// The rows of [`forces_of`] as the engine's forces.
+fn one_state_forces(model: &Model, v: &[f64], a: &[f64]) -> Vec<rbd_core::Force> {
+    forces_of(model, v, a)
+        .chunks_exact(6)
+        .map(|r| rbd_core::Force::new([r[0], r[1], r[2]].into(), [r[3], r[4], r[5]].into()))
+        .collect()
+}
+
 fn functions(model: &Model) -> Vec<Function> {
     let nv = model.nv();
     let mut all = vec![
@@ -78,6 +104,40 @@ fn functions(model: &Model) -> Vec<Function> {
             batch: Box::new(rbd_batch::aba),
             one: Box::new(|m, d, q, v, a, o| {
                 o.copy_from_slice(rbd_core::aba(m, d, q, v, a).expect("inertia everywhere"))
+            }),
+        },
+        Function {
+            name: "rnea_with_forces".into(),
+            width: nv,
+            batch: Box::new(|m, d, q, v, a, o| {
+                rbd_batch::rnea_with_forces(m, d, q, v, a, &batch_forces(m, v, a), o)
+            }),
+            one: Box::new(|m, d, q, v, a, o| {
+                let f = one_state_forces(m, v, a);
+                o.copy_from_slice(rbd_core::rnea_with_forces(m, d, q, v, a, &f))
+            }),
+        },
+        Function {
+            name: "nonlinear_effects_with_forces".into(),
+            width: nv,
+            batch: Box::new(|m, d, q, v, a, o| {
+                rbd_batch::nonlinear_effects_with_forces(m, d, q, v, &batch_forces(m, v, a), o)
+            }),
+            one: Box::new(|m, d, q, v, a, o| {
+                let f = one_state_forces(m, v, a);
+                o.copy_from_slice(rbd_core::nonlinear_effects_with_forces(m, d, q, v, &f))
+            }),
+        },
+        Function {
+            name: "aba_with_forces".into(),
+            width: nv,
+            batch: Box::new(|m, d, q, v, a, o| {
+                rbd_batch::aba_with_forces(m, d, q, v, a, &batch_forces(m, v, a), o)
+            }),
+            one: Box::new(|m, d, q, v, a, o| {
+                let f = one_state_forces(m, v, a);
+                let ddq = rbd_core::aba_with_forces(m, d, q, v, a, &f).expect("inertia everywhere");
+                o.copy_from_slice(ddq)
             }),
         },
         Function {

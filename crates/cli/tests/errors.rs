@@ -190,7 +190,7 @@ fn flag_errors_name_the_flag() {
         (with(&[]), "error: eval needs --q (or --states FILE)".into()),
         (with(&["--states", empty]), format!("error: {empty}: no states to evaluate (the array is empty)")),
         (with(&["--states", missing]), format!("error: {missing}: cannot read file: No such file or directory (os error 2)")),
-        (with(&["--states", states]), format!("error: {states}: expected a JSON array of {{\"q\", \"v\", \"a\", \"tau\"}} objects: invalid type: map, expected a sequence at line 1 column 0")),
+        (with(&["--states", states]), format!("error: {states}: expected a JSON array of {{\"q\", \"v\", \"a\", \"tau\", \"fext\"}} objects: invalid type: map, expected a sequence at line 1 column 0")),
         (
             ["bench", "--urdf", "robots/planar3.urdf", "--frame", "hand"].map(String::from).to_vec(),
             "error: robots/planar3.urdf: --frame: no link named 'hand'".into(),

@@ -1,14 +1,15 @@
 //! `rbd-sim eval`: the dynamics (RNEA, CRBA, N, g, ABA) and a frame's placement, Jacobian and
 //! J̇q̇ at one state or a batch of states.
 
+use std::collections::BTreeMap;
 use std::fs;
 use std::path::PathBuf;
 
 use clap::Args;
 use nalgebra::Vector3;
 use rbd_core::{
-    Data, Model, aba, crba, forward_kinematics_velocity, frame_placement, gravity_torque,
-    nonlinear_effects, rnea,
+    Data, Force, Model, aba_with_forces, crba, forward_kinematics_velocity, frame_placement,
+    gravity_torque, nonlinear_effects_with_forces, rnea_with_forces,
 };
 use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use serde::{Deserialize, Serialize};
@@ -39,7 +40,8 @@ pub struct EvalArgs {
     /// Gravity gx,gy,gz in m/s² (default 0,0,-9.81).
     #[arg(long, value_name = "G", allow_hyphen_values = true)]
     pub gravity: Option<String>,
-    /// A JSON array of {"q", "v", "a", "tau"} objects to evaluate in a batch.
+    /// A JSON array of {"q", "v", "a", "tau", "fext"} objects to evaluate in a batch ("fext":
+    /// {"<joint>": [fx, fy, fz, nx, ny, nz], …}, external forces in each joint's frame).
     #[arg(long, value_name = "FILE", conflicts_with = "q")]
     pub states: Option<PathBuf>,
     /// Sibling joint order (`--joint-order`).
@@ -60,6 +62,42 @@ struct State {
     v: Option<Vec<f64>>,
     a: Option<Vec<f64>>,
     tau: Option<Vec<f64>>,
+    /// External forces by joint name: `[fx, fy, fz, nx, ny, nz]` (N, N·m) on the body the joint
+    /// moves, in the joint's URDF frame, the moment about its origin (Pinocchio's `fext`).
+    fext: Option<BTreeMap<String, Vec<f64>>>,
+}
+
+/// The external forces of a states entry, one per joint of the model (zero where the entry
+/// names none); `what` names the key in errors (`state 3: \`fext\``).
+fn external_forces(
+    model: &Model,
+    what: &str,
+    fext: &BTreeMap<String, Vec<f64>>,
+) -> Result<Vec<Force>, String> {
+    let mut forces = vec![Force::ZERO; model.joints().len()];
+    for (name, values) in fext {
+        let Some(j) = model.joint_index(name) else {
+            let joints: Vec<&str> = model.joint_names().collect();
+            return Err(format!(
+                "{what}: no joint named '{name}' (joints: {})",
+                joints.join(", ")
+            ));
+        };
+        if values.len() != 6 {
+            return Err(format!(
+                "{what}: '{name}': expected 6 numbers [fx, fy, fz, nx, ny, nz], found {}",
+                values.len()
+            ));
+        }
+        if let Some(x) = values.iter().find(|x| !x.is_finite()) {
+            return Err(format!("{what}: '{name}': {x} is not a finite number"));
+        }
+        forces[j] = Force::new(
+            Vector3::new(values[0], values[1], values[2]),
+            Vector3::new(values[3], values[4], values[5]),
+        );
+    }
+    Ok(forces)
 }
 
 /// Parses a comma-separated vector; `what` names the flag in errors.
@@ -85,15 +123,17 @@ pub struct Evaluation {
     /// six), for messages.
     #[serde(skip)]
     pub dof_names: Vec<String>,
-    /// Inverse dynamics τ = M a + C v + g (RNEA), N·m or N.
+    /// Inverse dynamics τ = M a + C v + g − Σ Jᵀ f_ext (RNEA; the last term with a states
+    /// entry's `fext` only), N·m or N.
     pub tau: Vec<f64>,
     /// Joint-space inertia M(q) (CRBA), rows.
     pub mass_matrix: Vec<Vec<f64>>,
-    /// Nonlinear effects N = C v + g.
+    /// Nonlinear effects N = C v + g − Σ Jᵀ f_ext (with `fext`, so that τ = M a + N still).
     pub nonlinear_effects: Vec<f64>,
     /// Gravity torque g(q).
     pub gravity_torque: Vec<f64>,
-    /// Forward dynamics (ABA) under the given τ, rad/s² or m/s²; absent without `--tau`.
+    /// Forward dynamics (ABA) under the given τ (and `fext`), rad/s² or m/s²; absent without
+    /// `--tau`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ddq: Option<Vec<f64>>,
     /// The frame of the quantities below.
@@ -176,7 +216,7 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
                 .map_err(|e| format!("{}: cannot read file: {e}", path.display()))?;
             serde_json::from_str(&text).map_err(|e| {
                 format!(
-                    "{}: expected a JSON array of {{\"q\", \"v\", \"a\", \"tau\"}} objects: {e}",
+                    "{}: expected a JSON array of {{\"q\", \"v\", \"a\", \"tau\", \"fext\"}} objects: {e}",
                     path.display()
                 )
             })?
@@ -198,6 +238,7 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
                 .as_deref()
                 .map(|t| parse_vector("--tau", t))
                 .transpose()?,
+            fext: None,
         }],
         (None, None) => return Err("eval needs --q (or --states FILE)".into()),
     };
@@ -230,9 +271,22 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
                     .map_err(|e| e.to_string())?;
             }
         }
+        let fext = match &s.fext {
+            Some(fext) => external_forces(&model, &at("fext"), fext)?,
+            None => vec![Force::ZERO; model.joints().len()],
+        };
         // an algorithm that refuses the state (ABA on a subtree without inertia) names it
-        let evaluation = evaluate(&model, &mut data, frame, &s.q, v, a, s.tau.as_deref())
-            .map_err(|e| format!("{}: {}: {e}", args.urdf.display(), at("tau")))?;
+        let evaluation = evaluate(
+            &model,
+            &mut data,
+            frame,
+            &s.q,
+            v,
+            a,
+            s.tau.as_deref(),
+            &fext,
+        )
+        .map_err(|e| format!("{}: {}: {e}", args.urdf.display(), at("tau")))?;
         if let Some((what, value)) = evaluation.first_non_finite() {
             let state = if batch {
                 format!("state {k}: ")
@@ -306,6 +360,9 @@ fn rows_of(m: faer::MatRef<'_, f64>) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Everything `eval` reports at one state; `fext` has one force per joint (all zero without a
+/// `fext` key, which gives exactly the values without forces).
+#[allow(clippy::too_many_arguments)]
 fn evaluate(
     model: &Model,
     data: &mut Data,
@@ -314,15 +371,16 @@ fn evaluate(
     v: &[f64],
     a: &[f64],
     tau: Option<&[f64]>,
+    fext: &[Force],
 ) -> Result<Evaluation, String> {
     let n = model.nv();
-    let inverse = rnea(model, data, q, v, a).to_vec();
+    let inverse = rnea_with_forces(model, data, q, v, a, fext).to_vec();
     let mass_matrix = rows_of(crba(model, data, q).as_ref());
-    let nle = nonlinear_effects(model, data, q, v).to_vec();
+    let nle = nonlinear_effects_with_forces(model, data, q, v, fext).to_vec();
     let gravity = gravity_torque(model, data, q).to_vec();
     let ddq = match tau {
         Some(tau) => Some(
-            aba(model, data, q, v, tau)
+            aba_with_forces(model, data, q, v, tau, fext)
                 .map_err(|e| e.to_string())?
                 .to_vec(),
         ),
