@@ -123,11 +123,14 @@ class Data:
     def __new__(cls, model: Model) -> Data: ...
 
 def rnea(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, a: _ArrayLike, *,
+         fext: _ArrayLike | None = None,
          threads: int | None = None, out: _Array | None = None) -> _Array:
-    """Inverse dynamics τ = M(q) a + C(q, v) v + g(q), N·m: (nv,) or (B, nv)."""
+    """Inverse dynamics τ = M(q) a + C(q, v) v + g(q) − Σ Jⱼᵀ fextⱼ, N·m: (nv,) or (B, nv).
+    fext: (nj, 6) or (B, nj, 6), [f; n] per joint in its joint frame (Pinocchio's fext)."""
 def nonlinear_effects(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, *,
+                      fext: _ArrayLike | None = None,
                       threads: int | None = None, out: _Array | None = None) -> _Array:
-    """N = C(q, v) v + g(q), N·m: (nv,) or (B, nv)."""
+    """N = C(q, v) v + g(q) (− Σ Jⱼᵀ fextⱼ with fext), N·m: (nv,) or (B, nv)."""
 def gravity_torque(model: Model, data: Data, q: _ArrayLike, *,
                    threads: int | None = None, out: _Array | None = None) -> _Array:
     """g(q), N·m: (nv,) or (B, nv)."""
@@ -135,8 +138,10 @@ def crba(model: Model, data: Data, q: _ArrayLike, *,
          threads: int | None = None, out: _Array | None = None) -> _Array:
     """Joint-space inertia M(q), full and symmetric, kg·m²: (nv, nv) or (B, nv, nv)."""
 def aba(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike, *,
+        fext: _ArrayLike | None = None,
         threads: int | None = None, out: _Array | None = None) -> _Array:
-    """Forward dynamics a = M⁻¹(τ − N), rad/s²: (nv,) or (B, nv). Raises DynamicsError."""
+    """Forward dynamics a = M⁻¹(τ − N + Σ Jⱼᵀ fextⱼ), rad/s²: (nv,) or (B, nv); fext as in
+    rnea. Raises DynamicsError."""
 def coriolis_matrix(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, *,
                     threads: int | None = None, out: _Array | None = None) -> _Array:
     """C(q, v) with C v + g = N, Ṁ − 2C skew: (nv, nv) or (B, nv, nv)."""

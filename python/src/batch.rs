@@ -10,8 +10,8 @@
 //! thread count gives the same bits.
 
 use numpy::{
-    IxDyn, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
-    PyUntypedArray, PyUntypedArrayMethods,
+    IxDyn, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
+    PyReadwriteArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -21,17 +21,52 @@ use rbd_batch::{BatchData, BatchError};
 use crate::errors::DynamicsError;
 use crate::model::{Data, Model};
 
-/// One joint-space input: its name for messages, the Python object and the entries per state.
+/// One joint-space input: its name for messages, the Python object and the entries per state
+/// (a vector of `width`, or a matrix of `rows` × `width`: external forces, one row per joint).
 pub(crate) struct Arg<'a, 'py> {
     pub(crate) name: &'static str,
     pub(crate) value: &'a Bound<'py, PyAny>,
     pub(crate) width: usize,
+    pub(crate) rows: Option<usize>,
 }
 
 impl<'a, 'py> Arg<'a, 'py> {
     /// Input `name` (for messages), `width` entries per state.
     pub(crate) fn new(name: &'static str, value: &'a Bound<'py, PyAny>, width: usize) -> Self {
-        Self { name, value, width }
+        Self {
+            name,
+            value,
+            width,
+            rows: None,
+        }
+    }
+
+    /// Input `name`, a `rows` × `width` matrix per state: (rows, width) for one state,
+    /// (B, rows, width) for a batch.
+    pub(crate) fn matrix(
+        name: &'static str,
+        value: &'a Bound<'py, PyAny>,
+        rows: usize,
+        width: usize,
+    ) -> Self {
+        Self {
+            name,
+            value,
+            width,
+            rows: Some(rows),
+        }
+    }
+
+    /// The shape a caller should pass, for messages: `(7,)` or `(B, 7)`, `(7, 6)` or
+    /// `(B, 7, 6)`.
+    fn expected_shape(&self) -> String {
+        match self.rows {
+            None => expected_shape(self.width),
+            Some(rows) => format!(
+                "({rows}, {w}) for one state or (B, {rows}, {w}) for a batch",
+                w = self.width
+            ),
+        }
     }
 }
 
@@ -87,7 +122,7 @@ fn as_array<'py>(arg: &Arg<'_, 'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         return Err(PyValueError::new_err(format!(
             "{}: expected a float64 array of shape {}, found dtype {} (convert with np.ascontiguousarray({}, dtype=np.float64))",
             arg.name,
-            expected_shape(arg.width),
+            arg.expected_shape(),
             array.dtype(),
             arg.name
         )));
@@ -100,10 +135,15 @@ fn as_array<'py>(arg: &Arg<'_, 'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
             .map(|a| a.to_dyn().clone())
             .map_err(|e| PyValueError::new_err(format!("{}: {e}", arg.name)));
     }
+    if let Ok(blocks) = arg.value.extract::<Vec<Vec<Vec<f64>>>>() {
+        return PyArray3::from_vec3(py, &blocks)
+            .map(|a| a.to_dyn().clone())
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", arg.name)));
+    }
     Err(PyValueError::new_err(format!(
         "{}: expected a float64 array of shape {}, found {}",
         arg.name,
-        expected_shape(arg.width),
+        arg.expected_shape(),
         arg.value.get_type().name()?
     )))
 }
@@ -126,14 +166,16 @@ impl<'py> Inputs<'py> {
         let mut batch: Option<Option<usize>> = None;
         for arg in args {
             let array = as_array(arg)?;
-            let rows = match array.shape() {
-                [w] if *w == arg.width => None,
-                [b, w] if *w == arg.width => Some(*b),
-                shape => {
+            let rows = match (arg.rows, array.shape()) {
+                (None, [w]) if *w == arg.width => None,
+                (None, [b, w]) if *w == arg.width => Some(*b),
+                (Some(r), [n, w]) if *n == r && *w == arg.width => None,
+                (Some(r), [b, n, w]) if *n == r && *w == arg.width => Some(*b),
+                (_, shape) => {
                     return Err(PyValueError::new_err(format!(
                         "{}: expected shape {}, found {}",
                         arg.name,
-                        expected_shape(arg.width),
+                        arg.expected_shape(),
                         shape_text(shape)
                     )));
                 }
@@ -148,16 +190,20 @@ impl<'py> Inputs<'py> {
                 None => batch = Some(rows),
                 Some(first) if first == rows => {}
                 Some(first) => {
-                    let describe = |r: Option<usize>| match r {
-                        None => "one state (1-D)".to_owned(),
-                        Some(b) => format!("a batch of {b} (2-D)"),
+                    // a matrix per state (fext) has one dimension more than a vector
+                    let describe = |a: &Arg<'_, '_>, r: Option<usize>| {
+                        let d = 1 + usize::from(a.rows.is_some());
+                        match r {
+                            None => format!("one state ({d}-D)"),
+                            Some(b) => format!("a batch of {b} ({}-D)", d + 1),
+                        }
                     };
                     return Err(PyValueError::new_err(format!(
                         "{}: is {}, but {} is {}; give every input as one state or all as batches of the same size",
                         arg.name,
-                        describe(rows),
+                        describe(arg, rows),
                         args[0].name,
-                        describe(first)
+                        describe(&args[0], first)
                     )));
                 }
             }

@@ -43,14 +43,17 @@ fn sizes(model: &Bound<'_, Model>) -> (usize, usize) {
     (m.nq(), m.nv())
 }
 
-/// Inverse dynamics (recursive Newton–Euler): joint torques τ = M(q) a + C(q, v) v + g(q),
-/// N·m or N.
+/// Inverse dynamics (recursive Newton–Euler): joint torques τ = M(q) a + C(q, v) v + g(q)
+/// − Σ_j J_jᵀ fext_j, N·m or N.
 ///
 /// q (nq,), v and a (nv,) in rad, rad/s, rad/s² (m, m/s, m/s² for prismatic joints), joint
 /// order `model.joint_names`; returns (nv,). Batches: (B, nq), (B, nv), (B, nv) → (B, nv).
-/// Pinocchio: `pin.rnea(model, data, q, v, a)`.
+/// `fext` (optional): external forces, (nj, 6) or (B, nj, 6), one row `[fx, fy, fz, nx, ny,
+/// nz]` (N, N·m) per joint of `model.joint_names` (no universe row) on the body it moves, in
+/// its joint frame with the moment about the joint origin (Pinocchio's convention).
+/// Pinocchio: `pin.rnea(model, data, q, v, a)`, `pin.rnea(model, data, q, v, a, fext)`.
 #[pyfunction]
-#[pyo3(signature = (model, data, q, v, a, *, threads=None, out=None))]
+#[pyo3(signature = (model, data, q, v, a, *, fext=None, threads=None, out=None))]
 #[allow(clippy::too_many_arguments)]
 fn rnea<'py>(
     model: &Bound<'py, Model>,
@@ -58,48 +61,76 @@ fn rnea<'py>(
     q: &Bound<'py, PyAny>,
     v: &Bound<'py, PyAny>,
     a: &Bound<'py, PyAny>,
+    fext: Option<&Bound<'py, PyAny>>,
     threads: Option<usize>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [
+    let (q, v, a) = (
         Arg::new("q", q, nq),
         Arg::new("v", v, nv),
         Arg::new("a", a, nv),
-    ];
-    let [tau] = batched(
-        model,
-        data,
-        threads,
-        args,
-        [(&[nv], out)],
-        |m, d, [q, v, a], [o]| rbd_batch::rnea(m, d, q, v, a, o),
-    )?;
+    );
+    let [tau] = match fext {
+        None => batched(
+            model,
+            data,
+            threads,
+            [q, v, a],
+            [(&[nv], out)],
+            |m, d, [q, v, a], [o]| rbd_batch::rnea(m, d, q, v, a, o),
+        )?,
+        Some(fext) => batched(
+            model,
+            data,
+            threads,
+            [q, v, a, forces(model, fext)],
+            [(&[nv], out)],
+            |m, d, [q, v, a, f], [o]| rbd_batch::rnea_with_forces(m, d, q, v, a, f, o),
+        )?,
+    };
     Ok(tau)
 }
 
-/// Nonlinear effects N = C(q, v) v + g(q) (RNEA at a = 0), N·m or N; (nv,) or (B, nv).
-/// Pinocchio: `pin.nonLinearEffects(model, data, q, v)`.
+/// The `fext=` argument: (nj, 6) for one state, (B, nj, 6) for a batch.
+fn forces<'a, 'py>(model: &Bound<'py, Model>, fext: &'a Bound<'py, PyAny>) -> Arg<'a, 'py> {
+    Arg::matrix("fext", fext, model.get().inner.joints().len(), 6)
+}
+
+/// Nonlinear effects N = C(q, v) v + g(q) (RNEA at a = 0), N·m or N; (nv,) or (B, nv); with
+/// `fext` (as in `rnea`) N − Σ_j J_jᵀ fext_j. Pinocchio: `pin.nonLinearEffects(model, data, q,
+/// v)`; with forces `pin.rnea(model, data, q, v, 0, fext)`.
 #[pyfunction]
-#[pyo3(signature = (model, data, q, v, *, threads=None, out=None))]
+#[pyo3(signature = (model, data, q, v, *, fext=None, threads=None, out=None))]
 fn nonlinear_effects<'py>(
     model: &Bound<'py, Model>,
     data: &Bound<'py, Data>,
     q: &Bound<'py, PyAny>,
     v: &Bound<'py, PyAny>,
+    fext: Option<&Bound<'py, PyAny>>,
     threads: Option<usize>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
-    let [n] = batched(
-        model,
-        data,
-        threads,
-        args,
-        [(&[nv], out)],
-        |m, d, [q, v], [o]| rbd_batch::nonlinear_effects(m, d, q, v, o),
-    )?;
+    let (q, v) = (Arg::new("q", q, nq), Arg::new("v", v, nv));
+    let [n] = match fext {
+        None => batched(
+            model,
+            data,
+            threads,
+            [q, v],
+            [(&[nv], out)],
+            |m, d, [q, v], [o]| rbd_batch::nonlinear_effects(m, d, q, v, o),
+        )?,
+        Some(fext) => batched(
+            model,
+            data,
+            threads,
+            [q, v, forces(model, fext)],
+            [(&[nv], out)],
+            |m, d, [q, v, f], [o]| rbd_batch::nonlinear_effects_with_forces(m, d, q, v, f, o),
+        )?,
+    };
     Ok(n)
 }
 
@@ -152,11 +183,13 @@ fn crba<'py>(
     Ok(mass)
 }
 
-/// Forward dynamics (articulated-body algorithm): joint accelerations a = M⁻¹(τ − N), rad/s²
-/// or m/s²; (nv,) or (B, nv). Raises `rbd.DynamicsError` naming the joint when the bodies it
-/// moves have no inertia along its motion. Pinocchio: `pin.aba(model, data, q, v, tau)`.
+/// Forward dynamics (articulated-body algorithm): joint accelerations a = M⁻¹(τ − N + Σ_j
+/// J_jᵀ fext_j), rad/s² or m/s²; (nv,) or (B, nv); `fext` (optional) as in `rnea`. Raises
+/// `rbd.DynamicsError` naming the joint when the bodies it moves have no inertia along its
+/// motion. Pinocchio: `pin.aba(model, data, q, v, tau)`, `pin.aba(model, data, q, v, tau,
+/// fext)`.
 #[pyfunction]
-#[pyo3(signature = (model, data, q, v, tau, *, threads=None, out=None))]
+#[pyo3(signature = (model, data, q, v, tau, *, fext=None, threads=None, out=None))]
 #[allow(clippy::too_many_arguments)]
 fn aba<'py>(
     model: &Bound<'py, Model>,
@@ -164,23 +197,34 @@ fn aba<'py>(
     q: &Bound<'py, PyAny>,
     v: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
+    fext: Option<&Bound<'py, PyAny>>,
     threads: Option<usize>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [
+    let (q, v, tau) = (
         Arg::new("q", q, nq),
         Arg::new("v", v, nv),
         Arg::new("tau", tau, nv),
-    ];
-    let [ddq] = batched(
-        model,
-        data,
-        threads,
-        args,
-        [(&[nv], out)],
-        |m, d, [q, v, tau], [o]| rbd_batch::aba(m, d, q, v, tau, o),
-    )?;
+    );
+    let [ddq] = match fext {
+        None => batched(
+            model,
+            data,
+            threads,
+            [q, v, tau],
+            [(&[nv], out)],
+            |m, d, [q, v, tau], [o]| rbd_batch::aba(m, d, q, v, tau, o),
+        )?,
+        Some(fext) => batched(
+            model,
+            data,
+            threads,
+            [q, v, tau, forces(model, fext)],
+            [(&[nv], out)],
+            |m, d, [q, v, tau, f], [o]| rbd_batch::aba_with_forces(m, d, q, v, tau, f, o),
+        )?,
+    };
     Ok(ddq)
 }
 
