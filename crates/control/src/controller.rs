@@ -7,7 +7,7 @@
 //! by `rbd_sim::Simulation` like these.
 
 use faer::MatRef;
-use rbd_core::{Data, Model};
+use rbd_core::{Data, Force, Model};
 use rbd_resolve::Diagnostics;
 
 use crate::joint_control::JointComputedTorque;
@@ -55,6 +55,15 @@ pub trait Controller {
     fn secondary_costs(&self) -> Option<SecondaryCosts> {
         None
     }
+
+    /// Tells the law the external forces on the robot (`Some`: one per joint of
+    /// `model.joints()`, `[f; n]` in the URDF joint frame as [`rbd_core::rnea_with_forces`];
+    /// `None`: none known) so that its next torques compensate them. Returns whether it does:
+    /// a law that cannot (the default) returns false and ignores them.
+    fn set_external_forces(&mut self, fext: Option<&[Force]>) -> bool {
+        let _ = fext;
+        false
+    }
 }
 
 impl Controller for ResolvedAcceleration {
@@ -89,6 +98,11 @@ impl Controller for ResolvedAcceleration {
     fn secondary_costs(&self) -> Option<SecondaryCosts> {
         ResolvedAcceleration::secondary_costs(self)
     }
+
+    fn set_external_forces(&mut self, fext: Option<&[Force]>) -> bool {
+        ResolvedAcceleration::set_external_forces(self, fext);
+        true
+    }
 }
 
 impl Controller for JointComputedTorque {
@@ -110,5 +124,10 @@ impl Controller for JointComputedTorque {
 
     fn acceleration(&self) -> &[f64] {
         JointComputedTorque::acceleration(self)
+    }
+
+    fn set_external_forces(&mut self, fext: Option<&[Force]>) -> bool {
+        JointComputedTorque::set_external_forces(self, fext);
+        true
     }
 }

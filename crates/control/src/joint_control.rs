@@ -14,7 +14,7 @@
 //! (σ ∈ [0, 1] is monotone), so the path stays inside the box the goals span. A floating
 //! base (q holds the base quaternion, nq ≠ nv) is refused: the path interpolates q linearly.
 
-use rbd_core::{Data, Model, rnea};
+use rbd_core::{Data, Force, Model, rnea, rnea_with_forces};
 
 use crate::trajectory::{Trajectory, Waypoints};
 
@@ -136,6 +136,9 @@ pub struct JointComputedTorque {
     acceleration: Vec<f64>,
     /// τ of the last evaluation, for [`crate::Controller`] (whose torque borrows the controller).
     tau: Vec<f64>,
+    /// The known external forces (one per joint, joint frames), used when `forces_known`.
+    fext: Vec<Force>,
+    forces_known: bool,
 }
 
 impl JointComputedTorque {
@@ -159,7 +162,17 @@ impl JointComputedTorque {
             error: vec![0.0; n],
             acceleration: vec![0.0; n],
             tau: vec![0.0; n],
+            fext: vec![Force::ZERO; model.joints().len()],
+            forces_known: false,
         })
+    }
+
+    /// The external forces the law compensates from now on: `Some(fext)`, one per joint of
+    /// `model.joints()` in its URDF joint frame (as [`rbd_core::rnea_with_forces`]), makes
+    /// `τ = M θ̈ + N − Σ Jᵀ f`, so that the forces do not disturb the tracking; `None` forgets
+    /// them. Allocates nothing. Panics if `fext` has not one force per joint.
+    pub fn set_external_forces(&mut self, fext: Option<&[Force]>) {
+        set_known_forces(&mut self.fext, &mut self.forces_known, fext);
     }
 
     /// Joint torques (N·m or N) at time `t` (s) and state (`q`, `v`) for the joint path
@@ -180,7 +193,10 @@ impl JointComputedTorque {
             self.error[j] = qd[j] - q[j];
             self.acceleration[j] = ad[j] + self.kv[j] * (vd[j] - v[j]) + self.kp[j] * self.error[j];
         }
-        // τ = M θ̈ + N in one pass
+        // τ = M θ̈ + N in one pass (less the generalised known external forces)
+        if self.forces_known {
+            return rnea_with_forces(model, data, q, v, &self.acceleration, &self.fext);
+        }
         rnea(model, data, q, v, &self.acceleration)
     }
 
@@ -213,6 +229,24 @@ impl JointComputedTorque {
     /// q_d, q̇_d, q̈_d of the last evaluation.
     pub fn desired(&self) -> &[Vec<f64>; 3] {
         &self.desired
+    }
+}
+
+/// Copies `fext` into a controller's buffer of known forces (or forgets them with `None`).
+pub(crate) fn set_known_forces(buffer: &mut [Force], known: &mut bool, fext: Option<&[Force]>) {
+    match fext {
+        Some(fext) => {
+            assert_eq!(
+                fext.len(),
+                buffer.len(),
+                "set_external_forces: expected one force per joint ({}), found {}",
+                buffer.len(),
+                fext.len()
+            );
+            buffer.copy_from_slice(fext);
+            *known = true;
+        }
+        None => *known = false,
     }
 }
 

@@ -21,8 +21,8 @@
 
 use faer::Mat;
 use rbd_core::{
-    ArticulatedSolver, Data, DynamicsError, Model, Pose, ShiftedSolver, crba,
-    forward_kinematics_velocity, nonlinear_effects,
+    ArticulatedSolver, Data, DynamicsError, Force, Model, Pose, ShiftedSolver, crba,
+    forward_kinematics_velocity, nonlinear_effects, nonlinear_effects_with_forces,
 };
 use rbd_jacobian::{JacobianError, Task};
 use rbd_resolve::{
@@ -120,6 +120,9 @@ pub struct ResolvedAcceleration {
     diagnostics: Option<Diagnostics>,
     /// Secondary objectives added through the null space of J after the strategy, if any.
     secondary: Option<SecondaryObjectives>,
+    /// The known external forces (one per joint, joint frames), in N when `forces_known`.
+    fext: Vec<Force>,
+    forces_known: bool,
 }
 
 impl ResolvedAcceleration {
@@ -174,8 +177,20 @@ impl ResolvedAcceleration {
             tau: vec![0.0; n],
             diagnostics: None,
             secondary: None,
+            fext: vec![Force::ZERO; model.joints().len()],
+            forces_known: false,
             task,
         }
+    }
+
+    /// The external forces the controller compensates from now on: `Some(fext)`, one per
+    /// joint of `model.joints()` in its URDF joint frame (as [`rbd_core::rnea_with_forces`];
+    /// [`rbd_core::add_world_wrench`] builds them from world forces), enters N as
+    /// `N − Σ Jᵀ f`, so that every strategy resolves with the torque the forces leave to the
+    /// motors and `τ = M θ̈ + N − Σ Jᵀ f` cancels them; `None` forgets them. Allocates
+    /// nothing. Panics if `fext` has not one force per joint.
+    pub fn set_external_forces(&mut self, fext: Option<&[Force]>) {
+        crate::joint_control::set_known_forces(&mut self.fext, &mut self.forces_known, fext);
     }
 
     /// Joint torques (N·m or N) at time `t` (s) and state (`q`, `v`) for `trajectory`.
@@ -225,8 +240,13 @@ impl ResolvedAcceleration {
             }
         }
 
-        // joint space: M (or its articulated-body factorisation), N, θ̈ and τ = Mθ̈ + N
-        nonlinear_effects(model, data, q, v);
+        // joint space: M (or its articulated-body factorisation), N (with the known external
+        // forces), θ̈ and τ = Mθ̈ + N
+        if self.forces_known {
+            nonlinear_effects_with_forces(model, data, q, v, &self.fext);
+        } else {
+            nonlinear_effects(model, data, q, v);
+        }
         self.recursive = self.path.is_recursive(self.strategy, model.nv());
         if self.recursive {
             self.solver.factor(model, data, q)?;

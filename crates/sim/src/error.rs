@@ -101,6 +101,19 @@ pub enum SetupError {
         /// The frame asked for.
         frame: String,
     },
+    /// An `external_force` names a frame the robot (or the plant) does not have.
+    #[error("`{key}`: the URDF has no link or frame '{frame}'")]
+    ExternalForceFrame {
+        /// The key (`external_force.frame`, `external_force[1].frame`).
+        key: String,
+        /// The frame asked for.
+        frame: String,
+    },
+    /// A known `external_force` given to a controller that cannot compensate forces.
+    #[error(
+        "`external_force.known`: this controller cannot take external forces (Controller::set_external_forces returned false)"
+    )]
+    ForcesNotTaken,
     /// A joint-space run's `tip_frame` is not a frame of the model.
     #[error("`tip_frame`: no frame '{frame}'")]
     NoFrame {

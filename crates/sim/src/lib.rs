@@ -32,7 +32,7 @@ pub mod workload;
 
 pub use error::{SetupError, SimError};
 pub use limits::JointLimitPolicy;
-pub use plant::{Friction, Plant};
+pub use plant::{ExternalWrench, Friction, Plant, external_forces_at};
 pub use prepared::Prepared;
 pub use recorder::{
     Columns, CsvSink, Layout, LimitCounts, Record, Sink, Status, StepValues, Stop, Summary,

@@ -12,11 +12,67 @@
 //!   RK4 chatter around q̇ = 0 at the step rate; below v_s the friction acts as a stiff viscous
 //!   term `f_c / v_s`, which the step must resolve (f_c/v_s ≪ M/h).
 //!
-//! Friction is a force of the plant's state, so it is evaluated in every RK4 stage; the
-//! commanded torque is what the controller holds. The plant owns its [`Data`]; nothing here
-//! allocates after [`Plant::new`].
+//! - **external forces** ([`Plant::set_external_forces`], the scenario key `external_force`):
+//!   wrenches in world axes on named frames, each over a time window, turned into the joint
+//!   frames at the stage's configuration and given to ABA (`rbd_core::aba_with_forces`).
+//!
+//! Friction and external forces are forces of the plant's state (and time), so they are
+//! evaluated in every RK4 stage; the commanded torque is what the controller holds. The plant
+//! owns its [`Data`]; nothing here allocates after [`Plant::new`] and
+//! [`Plant::set_external_forces`].
 
-use rbd_core::{Data, DynamicsError, Model, UrdfErrorKind};
+use rbd_core::nalgebra::Vector3;
+use rbd_core::{
+    ApplicationPoint, Data, DynamicsError, Force, Model, UrdfErrorKind, add_world_wrench,
+    forward_kinematics,
+};
+
+/// A wrench on a frame of the plant over a time window: a force (N) and a moment (N·m), both
+/// in world axes, applied at `point` of frame `frame`, while `start ≤ t < end` (s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExternalWrench {
+    /// The frame (an index into the model's frames) whose body takes the wrench.
+    pub frame: usize,
+    /// Force, world axes, N.
+    pub force: Vector3<f64>,
+    /// Moment, world axes, N·m (about the point of application).
+    pub torque: Vector3<f64>,
+    /// Where the force acts.
+    pub point: ApplicationPoint,
+    /// Start of the window, s (inclusive).
+    pub start: f64,
+    /// End of the window, s (exclusive; ∞ for a force that stays).
+    pub end: f64,
+}
+
+impl ExternalWrench {
+    /// Whether the wrench acts at time `t` (s).
+    pub fn is_active(&self, t: f64) -> bool {
+        self.start <= t && t < self.end
+    }
+}
+
+/// Adds the wrenches of `wrenches` active at `t` to `fext` (one force per joint, zeroed
+/// first), after forward kinematics at `q` into `data`; returns whether any was active (`fext`
+/// is all zero otherwise). Allocates nothing.
+pub fn external_forces_at(
+    model: &Model,
+    data: &mut Data,
+    wrenches: &[ExternalWrench],
+    t: f64,
+    q: &[f64],
+    fext: &mut [Force],
+) -> bool {
+    fext.fill(Force::ZERO);
+    if !wrenches.iter().any(|w| w.is_active(t)) {
+        return false;
+    }
+    forward_kinematics(model, data, q);
+    for w in wrenches.iter().filter(|w| w.is_active(t)) {
+        add_world_wrench(model, data, fext, w.frame, &w.force, &w.torque, w.point);
+    }
+    true
+}
 
 /// Why the plant's friction could not be read from its URDF.
 #[derive(Debug, thiserror::Error)]
@@ -70,6 +126,10 @@ pub struct Plant {
     friction: Friction,
     has_friction: bool,
     applied: Vec<f64>,
+    /// The external wrenches on the plant ([`Plant::set_external_forces`]).
+    wrenches: Vec<ExternalWrench>,
+    /// Their joint-frame forces at the current stage.
+    fext: Vec<Force>,
 }
 
 impl Plant {
@@ -83,8 +143,20 @@ impl Plant {
             has_friction: !friction.is_none(),
             friction,
             applied: vec![0.0; n],
+            wrenches: Vec::new(),
+            fext: vec![Force::ZERO; model.joints().len()],
             model,
         }
+    }
+
+    /// The external wrenches [`Plant::acceleration_at`] applies (frames of the plant's model).
+    pub fn set_external_forces(&mut self, wrenches: Vec<ExternalWrench>) {
+        self.wrenches = wrenches;
+    }
+
+    /// The external wrenches on the plant.
+    pub fn external_forces(&self) -> &[ExternalWrench] {
+        &self.wrenches
     }
 
     /// The plant's model.
@@ -110,9 +182,34 @@ impl Plant {
         first
     }
 
-    /// `q̈ = ABA(q, q̇, τ + τ_f(q̇))` into `out` (rad/s²) for the applied torque `tau` (N·m).
+    /// `q̈ = ABA(q, q̇, τ + τ_f(q̇))` into `out` (rad/s²) for the applied torque `tau` (N·m),
+    /// without the external wrenches (see [`Plant::acceleration_at`]).
     pub fn acceleration(
         &mut self,
+        q: &[f64],
+        v: &[f64],
+        tau: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        self.acceleration_with(None, q, v, tau, out)
+    }
+
+    /// [`Plant::acceleration`] at time `t` (s), with the external wrenches active then.
+    pub fn acceleration_at(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        tau: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        self.acceleration_with(Some(t), q, v, tau, out)
+    }
+
+    /// The plant's dynamics, with the external wrenches at `t` when given.
+    fn acceleration_with(
+        &mut self,
+        t: Option<f64>,
         q: &[f64],
         v: &[f64],
         tau: &[f64],
@@ -127,7 +224,16 @@ impl Plant {
         } else {
             tau
         };
-        let qdd = rbd_core::aba(&self.model, &mut self.data, q, v, torque)?;
+        let (model, data) = (&self.model, &mut self.data);
+        let forced = match t {
+            Some(t) => external_forces_at(model, data, &self.wrenches, t, q, &mut self.fext),
+            None => false,
+        };
+        let qdd = if forced {
+            rbd_core::aba_with_forces(model, data, q, v, torque, &self.fext)?
+        } else {
+            rbd_core::aba(model, data, q, v, torque)?
+        };
         out.copy_from_slice(qdd);
         Ok(())
     }

@@ -6,12 +6,14 @@ use nalgebra::Vector3;
 use rbd_control::{
     JointComputedTorque, JointGoalError, SecondaryObjectives, Trajectory, joint_path,
 };
-use rbd_core::{Data, Model, Pose, forward_kinematics, frame_placement};
+use rbd_core::{ApplicationPoint, Data, Model, Pose, forward_kinematics, frame_placement};
 use rbd_jacobian::{FullRowRankMinors, MinorOrdering};
 
 use crate::error::{SetupError, SimError};
-use crate::plant::{Friction, urdf_friction};
-use crate::scenario::{FrictionSpec, Gain, Scenario, TrajectorySpec};
+use crate::plant::{ExternalWrench, Friction, urdf_friction};
+use crate::scenario::{
+    ExternalForceSpec, FrictionSpec, Gain, PointFrame, Scenario, TrajectorySpec,
+};
 
 /// Sign changes of minors smaller than this (in the minors' units, m^m) are not counted.
 pub const ASPECT_TOLERANCE: f64 = 1e-9;
@@ -58,6 +60,10 @@ pub struct Prepared {
     pub plant_model: Model,
     /// The simulated arm's joint friction.
     pub friction: Friction,
+    /// The wrenches of `external_force` on the plant (frames of `plant_model`).
+    pub plant_wrenches: Vec<ExternalWrench>,
+    /// The wrenches of `external_force` the controller knows (`known`; frames of `model`).
+    pub known_wrenches: Vec<ExternalWrench>,
     /// Warnings met while preparing (q₀ outside limits, model warnings).
     pub warnings: Vec<String>,
     /// Why the minors and aspects are not tracked on this scenario, if they are not.
@@ -179,6 +185,18 @@ impl Prepared {
         } else {
             minor_workspace(m, n).err().map(|e| e.to_string())
         };
+        let wrenches = |model: &Model, known_only: bool| {
+            scenario
+                .external_forces
+                .iter()
+                .enumerate()
+                .filter(|(_, spec)| spec.known || !known_only)
+                .map(|(k, spec)| wrench(model, spec, k, scenario.external_forces.len()))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(setup)
+        };
+        let plant_wrenches = wrenches(&plant_model, false)?;
+        let known_wrenches = wrenches(&model, true)?;
         let prepared = Prepared {
             scenario,
             model,
@@ -190,6 +208,8 @@ impl Prepared {
             substeps,
             plant_model,
             friction,
+            plant_wrenches,
+            known_wrenches,
             warnings,
             minors_note,
         };
@@ -241,6 +261,39 @@ impl Prepared {
         }
         minor_workspace(self.scenario.task_dim(), self.model.nv()).ok()
     }
+}
+
+/// Entry `k` of `count` of `external_force` on `model`: its frame looked up (the error names
+/// the key), its point and window as the plant applies them.
+fn wrench(
+    model: &Model,
+    spec: &ExternalForceSpec,
+    k: usize,
+    count: usize,
+) -> Result<ExternalWrench, SetupError> {
+    let frame = model
+        .frame_index(&spec.frame)
+        .ok_or_else(|| SetupError::ExternalForceFrame {
+            key: if count == 1 {
+                "external_force.frame".to_owned()
+            } else {
+                format!("external_force[{k}].frame")
+            },
+            frame: spec.frame.clone(),
+        })?;
+    let point = match (spec.point, spec.point_in) {
+        (None, _) => ApplicationPoint::FrameOrigin,
+        (Some(p), PointFrame::Frame) => ApplicationPoint::InFrame(p.into()),
+        (Some(p), PointFrame::World) => ApplicationPoint::InWorld(p.into()),
+    };
+    Ok(ExternalWrench {
+        frame,
+        force: spec.force.into(),
+        torque: spec.torque.into(),
+        point,
+        start: spec.start,
+        end: spec.end,
+    })
 }
 
 /// The plant's model (the controller's, or `plant.urdf` with the same joints) and friction.

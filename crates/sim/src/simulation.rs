@@ -20,14 +20,14 @@
 
 use nalgebra::Vector3;
 use rbd_control::{Controller, ResolvedAcceleration, SecondaryObjectives, Trajectory};
-use rbd_core::{Data, Model, forward_kinematics, frame_placement};
+use rbd_core::{Data, Force, Model, forward_kinematics, frame_placement};
 use rbd_jacobian::{AspectTracker, FullRowRankMinors};
 use rbd_resolve::Strategy;
 
 use crate::error::{SetupError, SimError};
 use crate::limits::{JointLimitPolicy, LimitLog};
 use crate::noise::SensorNoise;
-use crate::plant::Plant;
+use crate::plant::{ExternalWrench, Plant, external_forces_at};
 use crate::prepared::{ASPECT_TOLERANCE, JOINT_COMPUTED_TORQUE, MAX_RECORDED_SAMPLES, Prepared};
 use crate::recorder::{
     AspectSwitchSummary, Record, RunEnd, RunStats, SecondaryStats, Sink, Status, StepValues, Stop,
@@ -105,6 +105,8 @@ pub struct Simulation<'p> {
     v: Vec<f64>,
     /// The torque applied over the last control period (as the plant applied it).
     held: Vec<f64>,
+    /// The known external forces at the state the controller reads (joint frames).
+    known_fext: Vec<Force>,
     /// The control step evaluated next.
     k: usize,
     stop: Option<Stop>,
@@ -204,13 +206,19 @@ impl<'p> Simulation<'p> {
 
     fn with_controller_in(
         prepared: PreparedRef<'p>,
-        controller: Box<dyn Controller + 'p>,
+        mut controller: Box<dyn Controller + 'p>,
         label: &str,
         file_stem: &str,
         tip_frame: usize,
     ) -> Result<Self, SimError> {
         let model = &prepared.model;
         let scenario = &prepared.scenario;
+        // a known external force needs a controller that compensates it
+        if !prepared.known_wrenches.is_empty() && !controller.set_external_forces(None) {
+            return Err(setup(&prepared, SetupError::ForcesNotTaken));
+        }
+        let mut plant = Plant::new(prepared.plant_model.clone(), prepared.friction.clone());
+        plant.set_external_forces(prepared.plant_wrenches.clone());
         let task_space = !scenario.is_joint_space();
         let (m, n) = (scenario.task_dim(), model.nv());
         let angular: Vec<bool> = (0..m).map(|k| scenario.row_is_orientation(k)).collect();
@@ -242,13 +250,14 @@ impl<'p> Simulation<'p> {
             secondary_stats: SecondaryStats::default(),
             limits: LimitLog::default(),
             rk4: Rk4::for_model(model),
-            plant: Plant::new(prepared.plant_model.clone(), prepared.friction.clone()),
+            plant,
             noise: scenario.plant.sensor_noise.map(SensorNoise::new),
             q_measured: vec![0.0; n],
             v_measured: vec![0.0; n],
             q: prepared.q0.clone(),
             v: prepared.v0.clone(),
             held: vec![0.0; n],
+            known_fext: vec![Force::ZERO; model.joints().len()],
             k: 0,
             stop: None,
             finished: false,
@@ -348,6 +357,15 @@ impl<'p> Simulation<'p> {
             }
             None => (&self.q[..], &self.v[..]),
         };
+        tell_known_forces(
+            model,
+            &mut self.data,
+            self.controller.as_mut(),
+            &prepared.known_wrenches,
+            t,
+            q_read,
+            &mut self.known_fext,
+        );
         match self
             .controller
             .torque(model, &mut self.data, trajectory, t, q_read, v_read)
@@ -495,12 +513,13 @@ impl<'p> Simulation<'p> {
         let policy = scenario.joint_limits;
         let (substeps, h) = (prepared.substeps, scenario.step);
         let (controller, data, held) = (&mut self.controller, &mut self.data, &mut self.held);
+        let known_fext = &mut self.known_fext;
         let plant = &mut self.plant;
         let mut stage_failure = None;
         let mut plant_error = None;
         let mut forward_dynamics =
-            |plant: &mut Plant, qs: &[f64], vs: &[f64], tau: &[f64], out: &mut [f64]| {
-                if let Err(e) = plant.acceleration(qs, vs, tau, out) {
+            |plant: &mut Plant, ts: f64, qs: &[f64], vs: &[f64], tau: &[f64], out: &mut [f64]| {
+                if let Err(e) = plant.acceleration_at(ts, qs, vs, tau, out) {
                     out.fill(f64::NAN);
                     plant_error.get_or_insert(e);
                 }
@@ -510,6 +529,9 @@ impl<'p> Simulation<'p> {
                 .step_on(model, t, dt, &mut self.q, &mut self.v, |ts, qs, vs, out| {
                     // the first stage is the step's own state, whose torque is already held
                     if ts != t {
+                        let wrenches = &prepared.known_wrenches;
+                        let law = controller.as_mut();
+                        tell_known_forces(model, data, law, wrenches, ts, qs, known_fext);
                         match controller.torque(model, data, trajectory, ts, qs, vs) {
                             Ok(tau) => held.copy_from_slice(tau),
                             Err(e) => {
@@ -522,15 +544,21 @@ impl<'p> Simulation<'p> {
                             plant.saturate(held);
                         }
                     }
-                    forward_dynamics(plant, qs, vs, held, out);
+                    forward_dynamics(plant, ts, qs, vs, held, out);
                 });
         } else {
             for sub in 0..substeps {
                 let ts = if sub == 0 { t } else { t + sub as f64 * h };
-                self.rk4
-                    .step_on(model, ts, h, &mut self.q, &mut self.v, |_, qs, vs, out| {
-                        forward_dynamics(plant, qs, vs, held, out);
-                    });
+                self.rk4.step_on(
+                    model,
+                    ts,
+                    h,
+                    &mut self.q,
+                    &mut self.v,
+                    |stage, qs, vs, out| {
+                        forward_dynamics(plant, stage, qs, vs, held, out);
+                    },
+                );
             }
         }
         let failure = match (stage_failure, plant_error) {
@@ -608,4 +636,24 @@ fn setup(prepared: &Prepared, source: SetupError) -> SimError {
         file: prepared.scenario.name.clone(),
         source,
     }
+}
+
+/// Tells `controller` the known external forces at time `t` and the state it reads (`q`):
+/// `wrenches` (the scenario's `known` ones) turned into joint-frame forces in `fext` (after
+/// forward kinematics into `data`), or none when none acts. Does nothing without known
+/// wrenches; allocates nothing.
+fn tell_known_forces(
+    model: &Model,
+    data: &mut Data,
+    controller: &mut dyn Controller,
+    wrenches: &[ExternalWrench],
+    t: f64,
+    q: &[f64],
+    fext: &mut [Force],
+) {
+    if wrenches.is_empty() {
+        return;
+    }
+    let active = external_forces_at(model, data, wrenches, t, q, fext);
+    controller.set_external_forces(active.then_some(&*fext));
 }

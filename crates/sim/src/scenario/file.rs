@@ -38,6 +38,7 @@ pub(super) struct File {
     pub(super) control_period: Option<f64>,
     pub(super) plant: Option<PlantFile>,
     pub(super) secondary: Option<Value>,
+    pub(super) external_force: Option<Value>,
 }
 
 /// `gains`: K_p and K_v.

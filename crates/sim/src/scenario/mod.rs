@@ -28,6 +28,11 @@
 //!     "friction": "urdf",                    // "none" | "urdf" | {"viscous", "coulomb", "smoothing"}
 //!     "sensor_noise": {"q": 1e-5, "v": 1e-4, "seed": 1}
 //!   },
+//!   "external_force": {                      // a wrench on a link (default: none; or an array)
+//!     "frame": "tip", "force": [0, 0, -20],  // N, world axes; "torque" N·m, "point", "point_in"
+//!     "start": 0.5, "end": 1.5,              // s, while start ≤ t < end (default: always)
+//!     "known": false                         // the controller compensates it (default false)
+//!   },
 //!   "secondary": {                           // null-space objectives (default: none)
 //!     "joint_limits": 50,                    // gain 1/s², or {"gain": 50, "margin": 0.1}
 //!     "posture": {"gain": 4, "rest": "q0"},  // or a gain; rest "q0" | "mid-range", or "q"/"q_deg": [...]
@@ -50,12 +55,14 @@
 //!
 //! Each key has its module: the raw file (`file`), `task` and `pointing` (`task`),
 //! `trajectory` (`trajectory`, and `motion` for the controller's trajectory), `orientation`,
-//! `gains` and per-DOF values (`gain`), `plant`, `secondary` and `methods` (`method`); none of
+//! `gains` and per-DOF values (`gain`), `plant`, `secondary`, `external_force` and `methods`
+//! (`method`); none of
 //! them uses this one. This module holds the validated [`Scenario`]: [`Scenario::from_json`],
 //! which checks the file's values across keys, how its time divides into steps and control
 //! periods, and its task rows.
 
 mod error;
+mod external_force;
 mod file;
 mod gain;
 mod method;
@@ -67,6 +74,7 @@ mod task;
 mod trajectory;
 
 pub use error::{DuplicateMethod, KeyError, MethodError, NameError, TaskError};
+pub use external_force::{ExternalForceSpec, PointFrame};
 pub use gain::{Gain, PerDof};
 pub use method::{check_distinct, parse_method};
 pub use motion::{from_spec, with_orientation};
@@ -84,6 +92,7 @@ use serde_json::Value;
 pub use crate::limits::JointLimitPolicy;
 use rbd_control::secondary::SecondarySpec;
 
+use external_force::parse_external_forces;
 use file::{File, json_kind};
 use orientation::parse_orientation;
 use plant::parse_friction;
@@ -154,6 +163,9 @@ pub struct Scenario {
     pub plant: PlantSpec,
     /// Secondary objectives in the null space of the task (`secondary`); `None`: none.
     pub secondary: Option<SecondarySpec>,
+    /// Wrenches the plant applies to named frames (`external_force`), known to the
+    /// controller or not; empty: none.
+    pub external_forces: Vec<ExternalForceSpec>,
 }
 
 /// Default RK4 step, s (the paper's 2 ms).
@@ -497,6 +509,12 @@ impl Scenario {
             control_period: f.control_period,
             plant,
             secondary: f.secondary.as_ref().map(parse_secondary).transpose()?,
+            external_forces: f
+                .external_force
+                .as_ref()
+                .map(parse_external_forces)
+                .transpose()?
+                .unwrap_or_default(),
         };
         scenario.step_count()?;
         scenario.control_steps()?;
