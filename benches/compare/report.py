@@ -20,6 +20,8 @@ ROWS = [
     ("crba", "crba", "crba", "crba"),
     ("aba", "aba", "aba", "aba"),
     ("nle", "nle", "nle", "nle"),
+    ("rnea_fext", "rnea_fext", "rnea_fext", None),
+    ("aba_fext", "aba_fext", "aba_fext", None),
     ("jacobian", "jacobian", "jac_frame", "jac"),
     ("jdot_qdot ↔ J̇q̇", "jdot_qdot", "dJv_frame", "dJv"),
     ("jdot_qdot ↔ J̇ (6×n)", "jdot_qdot", "dJ_frame", "dJ"),

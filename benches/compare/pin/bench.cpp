@@ -54,7 +54,8 @@ MatrixXd mat(const json::value &j) {
   return m;
 }
 
-struct State { VectorXd q, v, a, tau; };
+// one external force per joint (fext[0], the universe's, zero), in the joint frames
+struct State { VectorXd q, v, a, tau; pin::container::aligned_vector<pin::Force> fext; };
 
 // Moore-Penrose pseudo-inverse via JacobiSVD, no allocation once sizes are fixed.
 struct Pinv {
@@ -136,7 +137,8 @@ int main(int argc, char **argv) {
   }
   if (const char *e = std::getenv("BENCH_ITERS")) ITERS = std::atoi(e);
   const std::vector<std::string> algs = {"fk_pos", "rnea", "crba", "nle", "gravity", "aba",
-                                         "jac_frame", "dJ_frame", "dJv_frame", "pinv_svd", "ctrl_step"};
+                                         "rnea_fext", "aba_fext", "jac_frame", "dJ_frame",
+                                         "dJv_frame", "pinv_svd", "ctrl_step"};
   json::object out{{"label", argv[1]}, {"iters", ITERS}, {"reps", REPS}, {"nstates", NSTATES}};
   json::object robots;
   bool ok = true;
@@ -182,6 +184,12 @@ int main(int argc, char **argv) {
       for (int i = 0; i < nv; ++i) {
         s.v[i] = -2 + 4 * u(rng); s.a[i] = -2 + 4 * u(rng); s.tau[i] = -10 + 20 * u(rng);
       }
+      s.fext.assign(m.njoints, pin::Force::Zero());
+      for (int j = 1; j < m.njoints; ++j) {
+        Eigen::Matrix<double, 6, 1> f;
+        for (int i = 0; i < 6; ++i) f[i] = -20 + 40 * u(rng);
+        s.fext[j] = pin::Force(f);
+      }
     }
     pin::Data d(m);
     Matrix6x J = Matrix6x::Zero(6, nv);
@@ -208,6 +216,8 @@ int main(int argc, char **argv) {
     bench("nle", [&](const State &s) { escape(pin::nonLinearEffects(m, d, s.q, s.v)); });
     bench("gravity", [&](const State &s) { escape(pin::computeGeneralizedGravity(m, d, s.q)); });
     bench("aba", [&](const State &s) { escape(pin::aba(m, d, s.q, s.v, s.tau)); });
+    bench("rnea_fext", [&](const State &s) { escape(pin::rnea(m, d, s.q, s.v, s.a, s.fext)); });
+    bench("aba_fext", [&](const State &s) { escape(pin::aba(m, d, s.q, s.v, s.tau, s.fext)); });
     bench("jac_frame", [&](const State &s) {
       pin::computeJointJacobians(m, d, s.q);
       pin::getFrameJacobian(m, d, fid, LWA, J);

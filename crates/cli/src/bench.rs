@@ -10,8 +10,8 @@ use std::time::Instant;
 
 use faer::Mat;
 use rbd_core::{
-    Data, Model, aba, crba, forward_kinematics, forward_kinematics_velocity, nonlinear_effects,
-    rnea,
+    Data, Force, Model, aba, aba_with_forces, crba, forward_kinematics,
+    forward_kinematics_velocity, nonlinear_effects, rnea, rnea_with_forces,
 };
 use rbd_jacobian::{ReferenceFrame, Task, frame_bias_acceleration, frame_jacobian};
 use rbd_resolve::{Pinv, Strategy};
@@ -28,12 +28,14 @@ pub const BATCH: usize = 2000;
 pub const REPEATS: usize = 21;
 
 /// The algorithms timed, in report order (the keys of `results`).
-pub const KEYS: [&str; 9] = [
+pub const KEYS: [&str; 11] = [
     "fk",
     "rnea",
     "crba",
     "aba",
     "nle",
+    "rnea_fext",
+    "aba_fext",
     "jacobian",
     "jdot_qdot",
     "pinv",
@@ -160,6 +162,47 @@ pub fn bench(
                 &mut data,
                 black_box(q),
                 black_box(v),
+            ));
+        }),
+    );
+    // one external force per joint on every state (RNEA and ABA with forces against their
+    // cost without: the target is ≤ 1.15×)
+    let forces: Vec<Vec<Force>> = (0..STATES)
+        .map(|k| {
+            let s = &states[k][2];
+            (0..model.joints().len())
+                .map(|j| {
+                    let x = 10.0 * s[j % n];
+                    Force::new([x, -0.5 * x, 2.0].into(), [0.1 * x, 1.0, -0.2 * x].into())
+                })
+                .collect()
+        })
+        .collect();
+    record(
+        "rnea_fext",
+        time(allocations, |k| {
+            let [q, v, a] = &states[k];
+            black_box(rnea_with_forces(
+                model,
+                &mut data,
+                black_box(q),
+                black_box(v),
+                black_box(a),
+                black_box(&forces[k]),
+            ));
+        }),
+    );
+    record(
+        "aba_fext",
+        time(allocations, |k| {
+            let [q, v, a] = &states[k];
+            let _ = black_box(aba_with_forces(
+                model,
+                &mut data,
+                black_box(q),
+                black_box(v),
+                black_box(a),
+                black_box(&forces[k]),
             ));
         }),
     );

@@ -1,6 +1,6 @@
 //! `rbd-sim eval --states` with `"fext"`: external forces by joint name, against Pinocchio 4.1
 //! (tests/fixtures/panda_arm_fext.json), a free flyer's `root_joint` force against the identity
-//! τ_fext = τ − [f; 0], and the one-line errors naming the key.
+//! τ_fext = τ − [f; 0], the one-line errors naming the key, and `bench`'s rows with forces.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -166,4 +166,13 @@ fn bad_forces_are_refused_in_one_line_naming_the_key() {
             "error: {path}: expected a JSON array of {{\"q\", \"v\", \"a\", \"tau\", \"fext\"}} objects: number out of range at line 1 column 43"
         )
     );
+}
+
+#[test]
+fn bench_times_rnea_and_aba_with_forces_without_allocating() {
+    let report = eval_json(&["bench", "--urdf", "robots/planar3.urdf", "--json"]);
+    for key in ["rnea_fext", "aba_fext"] {
+        assert!(report["results"][key].as_f64().unwrap() > 0.0, "{key}");
+        assert_eq!(report["allocations"][key], 0, "{key}");
+    }
 }
