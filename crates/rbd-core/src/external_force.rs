@@ -7,7 +7,7 @@
 //! axes of the **URDF joint frame** (Pinocchio's convention for `fext`; [`Model::joint_frame`]).
 //! A force is held constant in that frame: it turns with the body. rbd's body frame is the
 //! joint frame turned so that the joint axis is local z; the algorithms turn each force into
-//! it ([`joint_force_in_body`]), which costs nothing where the URDF axis is already z.
+//! it, which costs nothing where the URDF axis is already z.
 //!
 //! Forces are seldom known in joint frames. [`world_wrench_on_joint`] takes a force and a
 //! moment in world axes applied at a point of a named frame (its origin, a point in the frame's

@@ -41,7 +41,7 @@ pub struct EvalArgs {
     #[arg(long, value_name = "G", allow_hyphen_values = true)]
     pub gravity: Option<String>,
     /// A JSON array of {"q", "v", "a", "tau", "fext"} objects to evaluate in a batch ("fext":
-    /// {"<joint>": [fx, fy, fz, nx, ny, nz], …}, external forces in each joint's frame).
+    /// {"JOINT": [fx, fy, fz, nx, ny, nz], …}, external forces in each joint's frame).
     #[arg(long, value_name = "FILE", conflicts_with = "q")]
     pub states: Option<PathBuf>,
     /// Sibling joint order (`--joint-order`).
