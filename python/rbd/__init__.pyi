@@ -171,8 +171,10 @@ class JointController:
     def __new__(cls, model: Model, q0: Sequence[float], goals: Sequence[Sequence[float]],
                 durations: Sequence[float], kp: float | Sequence[float],
                 kv: float | Sequence[float]) -> JointController: ...
-    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike) -> _Array:
-        """τ (nv,), N·m, at time t (s) and state (q, v)."""
+    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike, *,
+               fext: _ArrayLike | None = None) -> _Array:
+        """τ (nv,), N·m, at time t (s) and state (q, v); fext (nj, 6): known external forces
+        (joint frames, as rbd.rnea's) the torque compensates."""
     def desired(self, t: float) -> tuple[_Array, _Array, _Array]:
         """Desired joint position, velocity, acceleration at t."""
     @property
@@ -194,8 +196,10 @@ class Controller:
     @staticmethod
     def from_scenario(path: str | os.PathLike[str] | Mapping[str, Any],
                       method: str | Mapping[str, Any] | None = None) -> Controller: ...
-    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike) -> _Array:
-        """τ (nv,), N·m, at time t (s) and state (q, v)."""
+    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike, *,
+               fext: _ArrayLike | None = None) -> _Array:
+        """τ (nv,), N·m, at time t (s) and state (q, v); fext (nj, 6): known external forces
+        (joint frames, as rbd.rnea's) the torque compensates."""
     def diagnostics(self) -> dict[str, Any] | None:
         """stability_index, homogeneous_applied, acceleration_norm, rank, inner_rank, minors,
         manipulability, error, acceleration of the last torque() call."""

@@ -93,6 +93,29 @@ pub(crate) fn controller_state<'py>(
     Ok(inputs)
 }
 
+/// A controller's known external forces `fext=` (one state: (nj, 6), one row `[f; n]` per
+/// joint in its joint frame), as the engine's forces; `None` stays `None`.
+pub(crate) fn controller_forces(
+    model: &rbd_core::Model,
+    fext: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<Vec<rbd_core::Force>>> {
+    let Some(fext) = fext else {
+        return Ok(None);
+    };
+    let nj = model.joints().len();
+    let read = Inputs::read(&[Arg::matrix("fext", fext, nj, 6)])?;
+    if read.batch.is_some() {
+        return Err(PyValueError::new_err(format!(
+            "fext: expected shape ({nj}, 6): a controller takes one state"
+        )));
+    }
+    let forces = read.slices()[0]
+        .chunks_exact(6)
+        .map(|r| rbd_core::Force::new([r[0], r[1], r[2]].into(), [r[3], r[4], r[5]].into()))
+        .collect();
+    Ok(Some(forces))
+}
+
 /// The shape a caller should pass, for messages: `(7,)` or `(B, 7)`.
 fn expected_shape(width: usize) -> String {
     format!("({width},) for one state or (B, {width}) for a batch")

@@ -10,7 +10,7 @@ use rbd_resolve::Strategy;
 use rbd_sim::{ResolvedAcceleration, Scenario, SecondaryObjectives};
 use serde_json::json;
 
-use crate::batch::controller_state;
+use crate::batch::{controller_forces, controller_state};
 use crate::errors::{ControlError, ScenarioError};
 use crate::model::Model;
 use crate::scenario::{self, SharedTrajectory};
@@ -179,17 +179,24 @@ impl Controller {
     }
 
     /// Joint torques τ (nv,), N·m or N, at time `t` (s) and state q (nq,), v (nv,).
+    /// `fext` (optional, (nj, 6)): the external forces known to act at this state, one row
+    /// `[fx, fy, fz, nx, ny, nz]` per joint in its joint frame (as `rbd.rnea`'s), which the
+    /// torque compensates (`N − Σ Jᵀ f`); a call without it knows of none.
     /// Raises `rbd.ControlError` when the task or the strategy fails at that state.
+    #[pyo3(signature = (t, q, v, *, fext=None))]
     fn torque<'py>(
         &mut self,
         py: Python<'py>,
         t: f64,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
+        fext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let model = self.model.bind(py).get();
         let inputs = controller_state(&model.inner, t, q, v)?;
         let x = inputs.slices();
+        let forces = controller_forces(&model.inner, fext)?;
+        self.control.set_external_forces(forces.as_deref());
         let tau = self
             .control
             .torque(

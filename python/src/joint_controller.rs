@@ -5,7 +5,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::batch::controller_state;
+use crate::batch::{controller_forces, controller_state};
 use crate::model::Model;
 
 /// A 1-D numpy array.
@@ -67,17 +67,23 @@ impl JointController {
         })
     }
 
-    /// τ (nv,), N·m, at time t (s) and state (q, v).
+    /// τ (nv,), N·m, at time t (s) and state (q, v). `fext` (optional, (nj, 6)): the
+    /// external forces known to act at this state (joint frames, as `rbd.rnea`'s), which the
+    /// torque compensates; a call without it knows of none.
+    #[pyo3(signature = (t, q, v, *, fext=None))]
     fn torque<'py>(
         &mut self,
         py: Python<'py>,
         t: f64,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
+        fext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let model = self.model.bind(py).get();
         let inputs = controller_state(&model.inner, t, q, v)?;
         let x = inputs.slices();
+        let forces = controller_forces(&model.inner, fext)?;
+        self.control.set_external_forces(forces.as_deref());
         let tau = self
             .control
             .torque(&model.inner, &mut self.data, &self.path, t, x[0], x[1]);

@@ -79,3 +79,35 @@ def test_forces_of_the_wrong_shape_are_refused_by_name(panda):
         rbd.aba(panda, data, q, q, q, fext=np.zeros(7))
     with pytest.raises(ValueError, match=r"fext: is a batch of 2 \(3-D\), but q is one state \(1-D\)"):
         rbd.rnea(panda, data, q, q, q, fext=np.zeros((2, 7, 6)))
+
+
+def test_controllers_compensate_the_forces_they_are_given():
+    from conftest import SCENARIOS
+    controller = rbd.Controller.from_scenario(SCENARIOS / "iiwa-position.json", "minimum-norm")
+    model = controller.model
+    data = model.create_data()
+    q, v = controller.q0, np.full(model.nv, 0.1)
+    fext = np.random.default_rng(9).uniform(-20, 20, (len(model.joint_names), 6))
+    plain = controller.torque(0.2, q, v)
+    compensated = controller.torque(0.2, q, v, fext=fext)
+    # minimum norm: θ̈ does not depend on N, so the forces change τ by −Σ Jᵀ f exactly
+    a = np.zeros(model.nv)
+    shift = rbd.rnea(model, data, q, v, a, fext=fext) - rbd.rnea(model, data, q, v, a)
+    assert_close("Controller with fext", compensated, plain + shift, 1e-12)
+    # a call without fext knows of none again
+    assert np.array_equal(controller.torque(0.2, q, v), plain)
+    with pytest.raises(ValueError, match=r"fext: expected shape \(7, 6\): a controller takes one state"):
+        controller.torque(0.2, q, v, fext=np.zeros((2, 7, 6)))
+
+
+def test_the_joint_controller_compensates_them_too(panda):
+    q0 = np.array([0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0])
+    law = rbd.JointController(panda, q0, [q0 + 0.2], [1.0], 100.0, 20.0)
+    data = panda.create_data()
+    fext = np.random.default_rng(4).uniform(-10, 10, (7, 6))
+    q, v = q0 + 0.05, np.full(7, 0.1)
+    plain = law.torque(0.3, q, v)
+    compensated = law.torque(0.3, q, v, fext=fext)
+    a = np.zeros(7)
+    shift = rbd.rnea(panda, data, q, v, a, fext=fext) - rbd.rnea(panda, data, q, v, a)
+    assert_close("JointController with fext", compensated, plain + shift, 1e-12)
