@@ -127,11 +127,14 @@ class Data:
     def __new__(cls, model: Model) -> Data: ...
 
 def rnea(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, a: _ArrayLike, *,
+         fext: _ArrayLike | None = None,
          threads: int | None = None, out: _Array | None = None) -> _Array:
-    """Inverse dynamics τ = M(q) a + C(q, v) v + g(q), N·m: (nv,) or (B, nv)."""
+    """Inverse dynamics τ = M(q) a + C(q, v) v + g(q) − Σ Jⱼᵀ fextⱼ, N·m: (nv,) or (B, nv).
+    fext: (nj, 6) or (B, nj, 6), [f; n] per joint in its joint frame (Pinocchio's fext)."""
 def nonlinear_effects(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, *,
+                      fext: _ArrayLike | None = None,
                       threads: int | None = None, out: _Array | None = None) -> _Array:
-    """N = C(q, v) v + g(q), N·m: (nv,) or (B, nv)."""
+    """N = C(q, v) v + g(q) (− Σ Jⱼᵀ fextⱼ with fext), N·m: (nv,) or (B, nv)."""
 def gravity_torque(model: Model, data: Data, q: _ArrayLike, *,
                    threads: int | None = None, out: _Array | None = None) -> _Array:
     """g(q), N·m: (nv,) or (B, nv)."""
@@ -139,8 +142,10 @@ def crba(model: Model, data: Data, q: _ArrayLike, *,
          threads: int | None = None, out: _Array | None = None) -> _Array:
     """Joint-space inertia M(q), full and symmetric, kg·m²: (nv, nv) or (B, nv, nv)."""
 def aba(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike, *,
+        fext: _ArrayLike | None = None,
         threads: int | None = None, out: _Array | None = None) -> _Array:
-    """Forward dynamics a = M⁻¹(τ − N), rad/s²: (nv,) or (B, nv). Raises DynamicsError."""
+    """Forward dynamics a = M⁻¹(τ − N + Σ Jⱼᵀ fextⱼ), rad/s²: (nv,) or (B, nv); fext as in
+    rnea. Raises DynamicsError."""
 def minverse(model: Model, data: Data, q: _ArrayLike, *,
              threads: int | None = None, out: _Array | None = None) -> _Array:
     """M(q)⁻¹ by the O(n²) recursion, full and symmetric: (nv, nv) or (B, nv, nv). Raises DynamicsError."""
@@ -173,8 +178,10 @@ class JointController:
     def __new__(cls, model: Model, q0: Sequence[float], goals: Sequence[Sequence[float]],
                 durations: Sequence[float], kp: float | Sequence[float],
                 kv: float | Sequence[float]) -> JointController: ...
-    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike) -> _Array:
-        """τ (nv,), N·m, at time t (s) and state (q, v)."""
+    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike, *,
+               fext: _ArrayLike | None = None) -> _Array:
+        """τ (nv,), N·m, at time t (s) and state (q, v); fext (nj, 6): known external forces
+        (joint frames, as rbd.rnea's) the torque compensates."""
     def desired(self, t: float) -> tuple[_Array, _Array, _Array]:
         """Desired joint position, velocity, acceleration at t."""
     @property
@@ -196,8 +203,10 @@ class Controller:
     @staticmethod
     def from_scenario(path: str | os.PathLike[str] | Mapping[str, Any],
                       method: str | Mapping[str, Any] | None = None) -> Controller: ...
-    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike) -> _Array:
-        """τ (nv,), N·m, at time t (s) and state (q, v)."""
+    def torque(self, t: float, q: _ArrayLike, v: _ArrayLike, *,
+               fext: _ArrayLike | None = None) -> _Array:
+        """τ (nv,), N·m, at time t (s) and state (q, v); fext (nj, 6): known external forces
+        (joint frames, as rbd.rnea's) the torque compensates."""
     def diagnostics(self) -> dict[str, Any] | None:
         """stability_index, homogeneous_applied, acceleration_norm, rank, inner_rank, minors,
         manipulability, error, acceleration of the last torque() call."""

@@ -21,8 +21,8 @@
 
 use faer::Mat;
 use rbd_core::{
-    ArticulatedSolver, Data, DynamicsError, Model, Pose, ShiftedSolver, crba,
-    forward_kinematics_velocity, nonlinear_effects,
+    ArticulatedSolver, Data, DynamicsError, Force, Model, Pose, ShiftedSolver, crba,
+    forward_kinematics_velocity, nonlinear_effects, nonlinear_effects_with_forces,
 };
 use rbd_jacobian::{JacobianError, Task};
 use rbd_resolve::{
@@ -147,6 +147,9 @@ pub struct ResolvedAcceleration {
     posture_reference: Vec<f64>,
     /// `r = ẍ_cmd − J̇q̇` of the last torque-QP evaluation.
     task_target: Vec<f64>,
+    /// The known external forces (one per joint, joint frames), in N when `forces_known`.
+    fext: Vec<Force>,
+    forces_known: bool,
 }
 
 impl ResolvedAcceleration {
@@ -204,6 +207,8 @@ impl ResolvedAcceleration {
             torque_qp: None,
             posture_reference: vec![0.0; n],
             task_target: vec![0.0; m],
+            fext: vec![Force::ZERO; model.joints().len()],
+            forces_known: false,
             task,
         }
     }
@@ -240,6 +245,16 @@ impl ResolvedAcceleration {
         } else {
             None
         }
+    }
+
+    /// The external forces the controller compensates from now on: `Some(fext)`, one per
+    /// joint of `model.joints()` in its URDF joint frame (as [`rbd_core::rnea_with_forces`];
+    /// [`rbd_core::add_world_wrench`] builds them from world forces), enters N as
+    /// `N − Σ Jᵀ f`, so that every strategy resolves with the torque the forces leave to the
+    /// motors and `τ = M θ̈ + N − Σ Jᵀ f` cancels them; `None` forgets them. Allocates
+    /// nothing. Panics if `fext` has not one force per joint.
+    pub fn set_external_forces(&mut self, fext: Option<&[Force]>) {
+        crate::joint_control::set_known_forces(&mut self.fext, &mut self.forces_known, fext);
     }
 
     /// Joint torques (N·m or N) at time `t` (s) and state (`q`, `v`) for `trajectory`.
@@ -289,8 +304,13 @@ impl ResolvedAcceleration {
             }
         }
 
-        // joint space: M (or its articulated-body factorisation), N, θ̈ and τ = Mθ̈ + N
-        nonlinear_effects(model, data, q, v);
+        // joint space: M (or its articulated-body factorisation), N (with the known external
+        // forces), θ̈ and τ = Mθ̈ + N
+        if self.forces_known {
+            nonlinear_effects_with_forces(model, data, q, v, &self.fext);
+        } else {
+            nonlinear_effects(model, data, q, v);
+        }
         if self.strategy.is_torque_qp() {
             return self.torque_qp_step(model, data, q, v);
         }
