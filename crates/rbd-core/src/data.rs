@@ -1,7 +1,7 @@
 //! Every buffer the algorithms write, sized once from a [`Model`].
 
 use faer::Mat;
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix6, Vector3, Vector6};
 
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, Pose};
@@ -74,6 +74,44 @@ pub struct Data {
     pub world_velocities: Vec<Motion>,
     /// Per-DOF force scratch, length nv (of `coriolis_matrix`).
     pub scratch_forces: Vec<Force>,
+    // --- centre of mass, centroidal momentum, regressor ---
+    /// Centre of mass of the moving bodies, world frame, m (from [`crate::center_of_mass`] and
+    /// every algorithm of [`crate::center_of_mass`](mod@crate::center_of_mass) and
+    /// [`crate::centroidal`]).
+    pub com: Vector3<f64>,
+    /// Velocity of the centre of mass, world frame, m/s (from [`crate::center_of_mass_motion`]).
+    pub com_velocity: Vector3<f64>,
+    /// Acceleration of the centre of mass, world frame, gravity not included, m/s² (from
+    /// [`crate::center_of_mass_motion`]).
+    pub com_acceleration: Vector3<f64>,
+    /// CoM Jacobian `∂c/∂v`, 3 × nv, world axes, m (per rad or per m), from
+    /// [`crate::center_of_mass_jacobian`]: `com_velocity = com_jacobian · v`.
+    pub com_jacobian: Mat<f64>,
+    /// Mass of the subtree each body roots (the body and every body below it), kg; scratch of
+    /// the centre-of-mass algorithms.
+    pub subtree_masses: Vec<f64>,
+    /// First mass moment `Σ m c` of the subtree each body roots, world frame, kg·m; scratch of
+    /// the centre-of-mass algorithms.
+    pub subtree_first_moments: Vec<Vector3<f64>>,
+    /// Centroidal momentum h_g = `[linear (kg·m/s); angular about the CoM (kg·m²/s)]`, world
+    /// axes (from [`crate::centroidal_momentum`], [`crate::centroidal_momentum_matrix`]).
+    pub centroidal_momentum: Vector6<f64>,
+    /// Centroidal momentum matrix A_g, 6 × nv (linear rows first, about the CoM, world axes;
+    /// Pinocchio's `ccrba`): h_g = A_g v. From [`crate::centroidal_momentum_matrix`].
+    pub centroidal_matrix: Mat<f64>,
+    /// Its time derivative Ȧ_g, 6 × nv (Pinocchio's `dccrba`): ḣ_g = A_g a + Ȧ_g v. From
+    /// [`crate::centroidal_momentum_matrix_dot`].
+    pub centroidal_matrix_dot: Mat<f64>,
+    /// Composite inertia of the subtree each body roots, world frame (about the world origin);
+    /// scratch of the centroidal algorithms.
+    pub world_composite_inertias: Vec<Inertia>,
+    /// Time derivative of [`world_composite_inertias`](Self::world_composite_inertias) (a
+    /// massless inertia: mass rate 0); scratch of [`crate::centroidal_momentum_matrix_dot`].
+    pub world_composite_inertia_rates: Vec<Inertia>,
+    /// Joint-torque regressor Y(q, v, a), nv × 10·(nbodies − 1), from
+    /// [`crate::joint_torque_regressor`]: columns `10 (i − 1)..10 i` belong to body `i`
+    /// (see [`crate::regressor`](mod@crate::regressor) for the parameters and their frame).
+    pub regressor: Mat<f64>,
 }
 
 impl Data {
@@ -111,6 +149,21 @@ impl Data {
             world_subspaces: vec![Motion::ZERO; nv],
             world_velocities: vec![Motion::ZERO; nb],
             scratch_forces: vec![Force::ZERO; nv],
+            com: Vector3::zeros(),
+            com_velocity: Vector3::zeros(),
+            com_acceleration: Vector3::zeros(),
+            com_jacobian: Mat::zeros(3, nv),
+            subtree_masses: vec![0.0; nb],
+            subtree_first_moments: vec![Vector3::zeros(); nb],
+            centroidal_momentum: Vector6::zeros(),
+            centroidal_matrix: Mat::zeros(6, nv),
+            centroidal_matrix_dot: Mat::zeros(6, nv),
+            world_composite_inertias: vec![Inertia::ZERO; nb],
+            world_composite_inertia_rates: vec![Inertia::ZERO; nb],
+            regressor: Mat::zeros(
+                nv,
+                crate::regressor::PARAMETERS_PER_BODY * nb.saturating_sub(1),
+            ),
         }
     }
 

@@ -4,7 +4,8 @@
 //! from URDF: forward kinematics,
 //! inverse dynamics (RNEA), the joint-space inertia matrix (CRBA), forward dynamics (ABA, and
 //! CRBA + Cholesky as a cross-check), nonlinear effects, gravity torques, energies and the
-//! Coriolis matrix.
+//! Coriolis matrix, the centre of mass and its Jacobian, centroidal momentum (A_g, Ȧ_g) and
+//! the joint-torque regressor.
 //!
 //! A [`Model`] is immutable after loading; a [`Data`] holds every buffer the algorithms write.
 //! Algorithms are free functions `f(&model, &mut data, q, v, …)` that allocate nothing.
@@ -26,6 +27,8 @@
 
 pub mod aba;
 pub mod articulated_solve;
+pub mod center_of_mass;
+pub mod centroidal;
 pub mod configuration;
 pub mod coriolis;
 pub mod crba;
@@ -38,6 +41,7 @@ mod joint_poses;
 pub mod kinematics;
 pub mod mimic;
 pub mod model;
+pub mod regressor;
 pub mod rnea;
 mod se3;
 pub mod shifted_solve;
@@ -47,6 +51,12 @@ pub mod urdf;
 
 pub use aba::aba;
 pub use articulated_solve::ArticulatedSolver;
+pub use center_of_mass::{
+    center_of_mass, center_of_mass_jacobian, center_of_mass_motion, center_of_mass_velocity,
+};
+pub use centroidal::{
+    centroidal_momentum, centroidal_momentum_matrix, centroidal_momentum_matrix_dot,
+};
 pub use configuration::{difference, integrate, local_rate};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
@@ -61,6 +71,7 @@ pub use kinematics::{
 };
 pub use mimic::{MimicError, MimicReduction};
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
+pub use regressor::{dynamic_parameters, joint_torque_regressor};
 pub use rnea::{gravity_torque, nonlinear_effects, rnea};
 pub use shifted_solve::ShiftedSolver;
 pub use spatial::{Force, Inertia, Motion, Pose};

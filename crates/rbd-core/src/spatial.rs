@@ -384,6 +384,28 @@ impl Inertia {
         }
     }
 
+    /// The 10 inertial parameters of this inertia, in Pinocchio's `toDynamicParameters` order:
+    /// `[m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]` (kg, kg·m, kg·m²), the rotational
+    /// inertia about this frame's origin, everything in this frame's axes. Linear in the
+    /// inertia: the joint-torque regressor is linear in these ([`crate::regressor`]).
+    pub fn to_dynamic_parameters(&self) -> [f64; 10] {
+        let (h, i) = (&self.first_moment, &self.rotational);
+        [
+            self.mass, h.x, h.y, h.z, i.m11, i.m12, i.m22, i.m13, i.m23, i.m33,
+        ]
+    }
+
+    /// The inertia of 10 parameters in the order of
+    /// [`to_dynamic_parameters`](Self::to_dynamic_parameters) (Pinocchio's
+    /// `Inertia::FromDynamicParameters`); the rotational inertia is about this frame's origin.
+    pub fn from_dynamic_parameters(p: &[f64; 10]) -> Inertia {
+        Inertia {
+            mass: p[0],
+            first_moment: Vector3::new(p[1], p[2], p[3]),
+            rotational: Matrix3::new(p[4], p[5], p[7], p[5], p[6], p[8], p[7], p[8], p[9]),
+        }
+    }
+
     /// The 6×6 matrix of this inertia in `[linear; angular]` order: `f = I v`.
     pub fn to_matrix(&self) -> Matrix6<f64> {
         let mut m = Matrix6::zeros();
