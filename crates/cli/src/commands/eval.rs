@@ -1,5 +1,6 @@
 //! `rbd-sim eval`: the dynamics (RNEA, CRBA, N, g, ABA) and a frame's placement, Jacobian and
-//! J̇q̇ at one state or a batch of states.
+//! J̇q̇ at one state or a batch of states; with `--with`, the centre of mass, centroidal
+//! momentum and the regressor too ([`super::eval_with`]).
 
 use std::fs;
 use std::path::PathBuf;
@@ -13,6 +14,7 @@ use rbd_core::{
 use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use serde::{Deserialize, Serialize};
 
+use super::eval_with::{Extra, Extras, evaluate_extras, parse_with};
 use super::model_args::{FloatingBaseArg, JointOrderArg, load_model_with};
 
 /// Arguments of `rbd-sim eval`.
@@ -51,6 +53,11 @@ pub struct EvalArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+    /// Also report these, comma-separated: `com` (com, com_velocity, com_acceleration,
+    /// com_jacobian), `centroidal` (centroidal_momentum, centroidal_momentum_matrix,
+    /// centroidal_momentum_matrix_dot), `regressor`, `minv`.
+    #[arg(long, value_name = "LIST")]
+    pub with: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -106,6 +113,9 @@ pub struct Evaluation {
     pub jacobian: Vec<Vec<f64>>,
     /// J̇q̇ of the frame, LocalWorldAligned, `[linear; angular]`.
     pub jdot_qdot: [f64; 6],
+    /// What `--with` asked for (nothing without it).
+    #[serde(flatten)]
+    pub extras: Extras,
 }
 
 impl Evaluation {
@@ -143,6 +153,7 @@ impl Evaluation {
             .or_else(|| indexed("translation", &self.translation))
             .or_else(|| rows("jacobian", &self.jacobian))
             .or_else(|| indexed("jdot_qdot", &self.jdot_qdot))
+            .or_else(|| self.extras.first_non_finite())
     }
 }
 
@@ -160,6 +171,12 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
         }
         model.set_gravity(Vector3::new(g[0], g[1], g[2]));
     }
+    let with: Vec<Extra> = args
+        .with
+        .as_deref()
+        .map(parse_with)
+        .transpose()?
+        .unwrap_or_default();
     for w in model.warnings() {
         eprintln!("warning: {}: {w}", args.urdf.display());
     }
@@ -231,8 +248,9 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
             }
         }
         // an algorithm that refuses the state (ABA on a subtree without inertia) names it
-        let evaluation = evaluate(&model, &mut data, frame, &s.q, v, a, s.tau.as_deref())
+        let mut evaluation = evaluate(&model, &mut data, frame, &s.q, v, a, s.tau.as_deref())
             .map_err(|e| format!("{}: {}: {e}", args.urdf.display(), at("tau")))?;
+        evaluation.extras = evaluate_extras(&model, &mut data, &with, &s.q, v, a);
         if let Some((what, value)) = evaluation.first_non_finite() {
             let state = if batch {
                 format!("state {k}: ")
@@ -286,11 +304,20 @@ pub fn eval(args: &EvalArgs) -> Result<(), String> {
         }
         outln!("  {:<18} {}", "translation", list(&e.translation));
         outln!("  {:<18} {}", "jdot_qdot", list(&e.jdot_qdot));
+        for (what, x) in e.extras.vectors() {
+            outln!("  {what:<18} {}", list(x));
+        }
         for (what, rows) in [
             ("mass_matrix", &e.mass_matrix),
             ("rotation", &e.rotation.iter().map(|r| r.to_vec()).collect()),
             ("jacobian", &e.jacobian),
         ] {
+            outln!("  {what}:");
+            for r in rows {
+                outln!("    {}", list(r));
+            }
+        }
+        for (what, rows) in e.extras.matrices() {
             outln!("  {what}:");
             for r in rows {
                 outln!("    {}", list(r));
@@ -355,5 +382,6 @@ fn evaluate(
         translation: [pose.translation.x, pose.translation.y, pose.translation.z],
         jacobian: rows_of(j.as_ref()),
         jdot_qdot: bias.to_array(),
+        extras: Extras::default(),
     })
 }

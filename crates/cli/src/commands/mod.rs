@@ -12,6 +12,7 @@
 pub mod output;
 pub mod bench;
 pub mod eval;
+pub mod eval_with;
 pub mod info;
 pub mod model_args;
 pub mod paper;
@@ -21,6 +22,7 @@ pub mod table;
 
 pub use bench::{BenchArgs, bench};
 pub use eval::{EvalArgs, Evaluation, eval, evaluate_states, parse_vector};
+pub use eval_with::{Extra, Extras, parse_with};
 pub use info::{InfoArgs, info};
 pub use model_args::{
     FloatingBaseArg, JointOrderArg, JointOrderChoice, load_model, load_model_with,
