@@ -62,7 +62,7 @@ fn centroidal_algorithms_allocate_nothing() {
             std::hint::black_box(centroidal_momentum(&model, d, &q, &v));
         });
         check("centroidal_momentum_matrix", &mut |d| {
-            centroidal_momentum_matrix(&model, d, &q, &v);
+            centroidal_momentum_matrix(&model, d, &q);
         });
         check("centroidal_momentum_matrix_dot", &mut |d| {
             centroidal_momentum_matrix_dot(&model, d, &q, &v);

@@ -128,14 +128,8 @@ fn centre_of_mass_and_centroidal_momentum_match_pinocchio() {
             assert_close(&at("com of Jcom"), data.com.as_slice(), &s.com, REL);
             let hg = centroidal_momentum(&model, &mut data, &s.q, &s.v);
             assert_close(&at("hg"), hg.as_slice(), &s.hg, REL);
-            let ag = centroidal_momentum_matrix(&model, &mut data, &s.q, &s.v);
+            let ag = centroidal_momentum_matrix(&model, &mut data, &s.q);
             assert_close(&at("Ag"), &mat_rows(ag.as_ref()), &nested(&s.Ag), REL);
-            assert_close(
-                &at("hg of ccrba"),
-                data.centroidal_momentum.as_slice(),
-                &s.hg,
-                REL,
-            );
             let dag = centroidal_momentum_matrix_dot(&model, &mut data, &s.q, &s.v);
             assert_close(&at("dAg"), &mat_rows(dag.as_ref()), &nested(&s.dAg), REL);
             let ag = mat_rows(data.centroidal_matrix.as_ref());
@@ -147,6 +141,12 @@ fn centre_of_mass_and_centroidal_momentum_match_pinocchio() {
                 .map(|(x, y)| x + y)
                 .collect();
             assert_close(&at("dhg = Ag a + dAg v"), &dhg, &s.dhg, REL);
+            assert_close(
+                &at("hg of dccrba"),
+                data.centroidal_momentum.as_slice(),
+                &s.hg,
+                REL,
+            );
             assert_close(
                 &at("vcom of dccrba"),
                 data.com_velocity.as_slice(),
@@ -266,7 +266,7 @@ fn check_centroidal_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
 
     // A_g v = h_g (the momentum summed body by body); its linear part is M ċ
     let hg = centroidal_momentum(model, &mut data, q, v);
-    let ag = centroidal_momentum_matrix(model, &mut data, q, v).clone();
+    let ag = centroidal_momentum_matrix(model, &mut data, q).clone();
     assert_close("A_g v = h_g", &times(&ag, v), hg.as_slice(), 1e-12);
     let mvc: Vec<f64> = vc.iter().map(|x| x * mass).collect();
     assert_close("h_g linear = M ċ", &hg.as_slice()[..3], &mvc, 1e-12);
@@ -304,8 +304,8 @@ fn check_centroidal_identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) {
     let zero = vec![0.0; n];
     let (qp, _) = along(model, q, v, &zero, h);
     let (qm, _) = along(model, q, v, &zero, -h);
-    let ap = centroidal_momentum_matrix(model, &mut data, &qp, v).clone();
-    let am = centroidal_momentum_matrix(model, &mut data, &qm, v).clone();
+    let ap = centroidal_momentum_matrix(model, &mut data, &qp).clone();
+    let am = centroidal_momentum_matrix(model, &mut data, &qm).clone();
     let fd: Vec<f64> = mat_rows(ap.as_ref())
         .iter()
         .zip(mat_rows(am.as_ref()))

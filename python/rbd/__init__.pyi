@@ -21,13 +21,21 @@ __all__ = [
     "Simulation",
     "UrdfError",
     "aba",
+    "center_of_mass",
+    "center_of_mass_jacobian",
+    "center_of_mass_motion",
+    "centroidal_momentum",
+    "centroidal_momentum_matrix",
+    "centroidal_momentum_matrix_dot",
     "compare",
     "coriolis_matrix",
     "crba",
+    "dynamic_parameters",
     "frame_jacobian",
     "frame_jdot_qdot",
     "frame_placement",
     "gravity_torque",
+    "joint_torque_regressor",
     "kinetic_energy",
     "nonlinear_effects",
     "potential_energy",
@@ -157,6 +165,32 @@ def frame_jdot_qdot(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, fram
                     reference: _Reference = "local_world_aligned", *,
                     threads: int | None = None, out: _Array | None = None) -> _Array:
     """J̇ v of a frame, [linear m/s²; angular rad/s²], gravity excluded: (6,) or (B, 6)."""
+def center_of_mass(model: Model, data: Data, q: _ArrayLike, *,
+                   threads: int | None = None, out: _Array | None = None) -> _Array:
+    """Centre of mass of the moving bodies, world frame, m: (3,) or (B, 3)."""
+def center_of_mass_motion(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike,
+                          a: _ArrayLike, *,
+                          threads: int | None = None) -> tuple[_Array, _Array, _Array]:
+    """(com m, com_velocity m/s, com_acceleration m/s² without gravity), world: (3,) or (B, 3)."""
+def center_of_mass_jacobian(model: Model, data: Data, q: _ArrayLike, *,
+                            threads: int | None = None, out: _Array | None = None) -> _Array:
+    """CoM Jacobian, world axes, ċ = J_c v: (3, nv) or (B, 3, nv)."""
+def centroidal_momentum(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, *,
+                        threads: int | None = None, out: _Array | None = None) -> _Array:
+    """h_g [linear; angular about the CoM], world axes: (6,) or (B, 6)."""
+def centroidal_momentum_matrix(model: Model, data: Data, q: _ArrayLike, *,
+                               threads: int | None = None, out: _Array | None = None) -> _Array:
+    """A_g (h_g = A_g v), linear rows first: (6, nv) or (B, 6, nv)."""
+def centroidal_momentum_matrix_dot(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, *,
+                                   threads: int | None = None,
+                                   out: _Array | None = None) -> _Array:
+    """Ȧ_g (ḣ_g = A_g a + Ȧ_g v): (6, nv) or (B, 6, nv)."""
+def joint_torque_regressor(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike,
+                           a: _ArrayLike, *,
+                           threads: int | None = None, out: _Array | None = None) -> _Array:
+    """Y with Y @ dynamic_parameters(model) = rnea − armature·a: (nv, 10 n) or (B, nv, 10 n)."""
+def dynamic_parameters(model: Model) -> _Array:
+    """Inertial parameters, 10 per moving body in rbd's body frames: (10 n,)."""
 
 @final
 class JointController:

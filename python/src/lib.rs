@@ -14,6 +14,7 @@
 use pyo3::prelude::*;
 
 mod batch;
+mod centroidal;
 mod controller;
 mod dynamics;
 mod errors;
@@ -40,6 +41,7 @@ fn _rbd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulate::SimResult>()?;
     m.add_class::<simulation::Simulation>()?;
     dynamics::register(m)?;
+    centroidal::register(m)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::compare, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_plan, m)?)?;

@@ -17,6 +17,12 @@
 //! | [`frame_placement`] | q | translation (3), rotation (3 × 3, row-major) |
 //! | [`frame_jacobian`] | q | J (6 × nv, row-major) |
 //! | [`frame_jdot_qdot`] | q, v | J̇ v (6) |
+//! | [`center_of_mass`] | q | c (3), m, world frame |
+//! | [`center_of_mass_motion`] | q, v, a | c, ċ, c̈ (3 each) |
+//! | [`center_of_mass_jacobian`] | q | J_c (3 × nv, row-major) |
+//! | [`centroidal_momentum`] | q, v | h_g (6) |
+//! | [`centroidal_momentum_matrix`], [`centroidal_momentum_matrix_dot`] | q / q, v | A_g, Ȧ_g (6 × nv, row-major) |
+//! | [`joint_torque_regressor`] | q, v, a | Y (nv × 10·(nbodies − 1), row-major) |
 //!
 //! A [`BatchData`] holds one [`rbd_core::Data`] (and a 6 × nv scratch matrix) per worker,
 //! created once and reused by every call; a call splits its B states into at most
@@ -50,11 +56,16 @@
 
 #![warn(missing_docs)]
 
+pub mod centroidal;
 mod driver;
 pub mod dynamics;
 pub mod error;
 pub mod kinematics;
 
+pub use centroidal::{
+    center_of_mass, center_of_mass_jacobian, center_of_mass_motion, centroidal_momentum,
+    centroidal_momentum_matrix, centroidal_momentum_matrix_dot, joint_torque_regressor,
+};
 pub use dynamics::{
     aba, coriolis_matrix, crba, gravity_torque, kinetic_energy, nonlinear_effects,
     potential_energy, rnea,

@@ -50,22 +50,15 @@ pub fn centroidal_momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64])
 }
 
 /// The centroidal momentum matrix A_g (6 × nv, linear rows first, moment about the CoM,
-/// world axes; Pinocchio's `ccrba`) at `q`, and h_g = A_g v into `data.centroidal_momentum`
-/// (as `ccrba(model, data, q, v)`). Also writes `data.com` and `data.world_composite_inertias`.
-/// Runs forward kinematics. Panics if `data` or an input does not fit `model`.
+/// world axes; Pinocchio's `ccrba`) at `q`: h_g = A_g v for every v. Also writes `data.com`
+/// and `data.world_composite_inertias` (the subtrees' inertias, world frame). Runs forward
+/// kinematics. Panics if `data` or `q` does not fit `model`.
 pub fn centroidal_momentum_matrix<'d>(
     model: &Model,
     data: &'d mut Data,
     q: &[f64],
-    v: &[f64],
 ) -> &'d Mat<f64> {
-    check_inputs(
-        "centroidal_momentum_matrix",
-        model,
-        data,
-        Some(q),
-        &[("v", v)],
-    );
+    check_inputs("centroidal_momentum_matrix", model, data, Some(q), &[]);
     forward_kinematics(model, data, q);
     world_inertias(model, data);
     // backward pass: the subtree's momentum per unit speed of each coordinate (about the
@@ -87,7 +80,6 @@ pub fn centroidal_momentum_matrix<'d>(
         let f = read_column(&data.centroidal_matrix, dof);
         write_column(&mut data.centroidal_matrix, dof, &about(&f, &c));
     }
-    data.centroidal_momentum = times(&data.centroidal_matrix, v);
     &data.centroidal_matrix
 }
 
