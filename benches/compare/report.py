@@ -25,6 +25,9 @@ ROWS = [
     ("jdot_qdot ↔ J̇ (6×n)", "jdot_qdot", "dJ_frame", "dJ"),
     ("pinv", "pinv", "pinv_svd", None),
     ("resolve_step ↔ ctrl_step", "resolve_step", "ctrl_step", None),
+    ("com_jacobian", "com_jacobian", "com_jacobian", None),
+    ("ccrba", "ccrba", "ccrba", None),
+    ("regressor", "regressor", "regressor", None),
 ]
 
 

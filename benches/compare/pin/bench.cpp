@@ -6,9 +6,14 @@
 // JointModelFreeFlyer, its states drawn with a unit quaternion.
 // Adapted for rbd's benches/compare from the project's Pinocchio recipe: adds `dJv_frame`
 // (J̇q̇ as the classical frame acceleration at a = 0, the quantity rbd's `jdot_qdot` returns)
-// next to `dJ_frame` (the full 6 x n J̇ matrix). Everything else is unchanged.
+// next to `dJ_frame` (the full 6 x n J̇ matrix), and `com_jacobian` (jacobianCenterOfMass: the
+// subtree centres of mass and the CoM Jacobian), `ccrba` (A_g, and h_g = A_g v, which ccrba
+// always computes) and `regressor` (computeJointTorqueRegressor). Everything else is unchanged.
 #include <pinocchio/parsers/urdf.hpp>
 #include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/center-of-mass.hpp>
+#include <pinocchio/algorithm/centroidal.hpp>
+#include <pinocchio/algorithm/regressor.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/energy.hpp>
 #include <pinocchio/algorithm/frames.hpp>
@@ -136,7 +141,8 @@ int main(int argc, char **argv) {
   }
   if (const char *e = std::getenv("BENCH_ITERS")) ITERS = std::atoi(e);
   const std::vector<std::string> algs = {"fk_pos", "rnea", "crba", "nle", "gravity", "aba",
-                                         "jac_frame", "dJ_frame", "dJv_frame", "pinv_svd", "ctrl_step"};
+                                         "jac_frame", "dJ_frame", "dJv_frame", "pinv_svd", "ctrl_step",
+                                         "com_jacobian", "ccrba", "regressor"};
   json::object out{{"label", argv[1]}, {"iters", ITERS}, {"reps", REPS}, {"nstates", NSTATES}};
   json::object robots;
   bool ok = true;
@@ -238,6 +244,11 @@ int main(int argc, char **argv) {
       acc = pin::getFrameClassicalAcceleration(m, d, fid, LWA);  // = dJ v (a = 0)
       escape(pinv(J.topRows(rows)));
       escape(d.M); escape(d.nle); escape(acc);
+    });
+    bench("com_jacobian", [&](const State &s) { escape(pin::jacobianCenterOfMass(m, d, s.q)); });
+    bench("ccrba", [&](const State &s) { escape(pin::ccrba(m, d, s.q, s.v)); });
+    bench("regressor", [&](const State &s) {
+      escape(pin::computeJointTorqueRegressor(m, d, s.q, s.v, s.a));
     });
     std::printf("%-10s %-9s", argv[1], name.c_str());
     for (auto &a : algs) std::printf(" %9.1f", ns[a].as_double());

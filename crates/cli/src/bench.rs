@@ -10,7 +10,8 @@ use std::time::Instant;
 
 use faer::Mat;
 use rbd_core::{
-    Data, Model, aba, crba, forward_kinematics, forward_kinematics_velocity, nonlinear_effects,
+    Data, Model, aba, center_of_mass_jacobian, centroidal_momentum_matrix, crba,
+    forward_kinematics, forward_kinematics_velocity, joint_torque_regressor, nonlinear_effects,
     rnea,
 };
 use rbd_jacobian::{ReferenceFrame, Task, frame_bias_acceleration, frame_jacobian};
@@ -28,7 +29,7 @@ pub const BATCH: usize = 2000;
 pub const REPEATS: usize = 21;
 
 /// The algorithms timed, in report order (the keys of `results`).
-pub const KEYS: [&str; 9] = [
+pub const KEYS: [&str; 12] = [
     "fk",
     "rnea",
     "crba",
@@ -38,6 +39,9 @@ pub const KEYS: [&str; 9] = [
     "jdot_qdot",
     "pinv",
     "resolve_step",
+    "com_jacobian",
+    "ccrba",
+    "regressor",
 ];
 
 /// One robot's timings.
@@ -194,6 +198,43 @@ pub fn bench(
             let [q, v, _] = &states[k];
             forward_kinematics_velocity(model, &mut data, black_box(q), black_box(v));
             let _ = black_box(frame_bias_acceleration(model, &data, frame));
+        }),
+    );
+
+    // the centre of mass and its Jacobian (Pinocchio's jacobianCenterOfMass), A_g (ccrba),
+    // the joint-torque regressor (computeJointTorqueRegressor)
+    record(
+        "com_jacobian",
+        time(allocations, |k| {
+            black_box(center_of_mass_jacobian(
+                model,
+                &mut data,
+                black_box(&states[k][0]),
+            ));
+            black_box(&data.com);
+        }),
+    );
+    record(
+        "ccrba",
+        time(allocations, |k| {
+            black_box(centroidal_momentum_matrix(
+                model,
+                &mut data,
+                black_box(&states[k][0]),
+            ));
+        }),
+    );
+    record(
+        "regressor",
+        time(allocations, |k| {
+            let [q, v, a] = &states[k];
+            black_box(joint_torque_regressor(
+                model,
+                &mut data,
+                black_box(q),
+                black_box(v),
+                black_box(a),
+            ));
         }),
     );
 

@@ -18,12 +18,13 @@
 //! body 1.
 //!
 //! RBDA §9 (Atkeson, An & Hollerbach's formulation). Forward pass: body velocities and
-//! accelerations (gravity as the base accelerating at −g, as RNEA); each body's ten unit-
-//! parameter forces; backward walk: each force moved to every ancestor and projected on its
-//! joint's velocity coordinates.
+//! accelerations (gravity as the base accelerating at −g, as RNEA), placements and each
+//! joint's motion subspace in world coordinates; then per body its ten unit-parameter forces,
+//! moved once to world coordinates, projected on the subspace of every joint that carries the
+//! body (its ancestors).
 
 use faer::Mat;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::data::{Data, check_inputs};
 use crate::joint_poses::update_joint_poses;
@@ -55,9 +56,9 @@ pub fn dynamic_parameters(model: &Model, out: &mut [f64]) {
 
 /// The joint-torque regressor Y(q, v, a), nv × 10·(nbodies − 1) (N·m or N per unit of each
 /// parameter; parameters and frames in the [module documentation](self)): `Y π` is the RNEA
-/// torque without the rotors' `armature · a`. Runs the joint poses; writes `data.regressor`
-/// and the body velocities and accelerations (`data.velocities`,
-/// `data.accelerations_gravity`, body frames). Panics if `data` or an input does not fit
+/// torque without the rotors' `armature · a`. Runs forward kinematics; writes
+/// `data.regressor`, the placements, the body velocities and accelerations (`data.velocities`,
+/// `data.accelerations_gravity`, body frames) and `data.world_subspaces`. Panics if `data` or an input does not fit
 /// `model`.
 pub fn joint_torque_regressor<'d>(
     model: &Model,
@@ -81,7 +82,8 @@ pub fn joint_torque_regressor<'d>(
     // Pairs of bodies on different branches couple through nothing.
     data.regressor.fill(0.0);
 
-    // forward pass: body velocities and accelerations, as RNEA
+    // forward pass: placements, body velocities and accelerations (as RNEA), and each joint's
+    // motion subspace in world coordinates
     for i in 1..nb {
         let parent = model.parents[i];
         let kind = model.kinds[i];
@@ -90,34 +92,33 @@ pub fn joint_torque_regressor<'d>(
         let vi = pose.inv_act_motion(&data.velocities[parent]) + kind.motion(&v[dofs.clone()]);
         let ai = pose.inv_act_motion(&data.accelerations_gravity[parent])
             + kind.motion(&a[dofs.clone()])
-            + kind.velocity_product(&vi, &v[dofs]);
+            + kind.velocity_product(&vi, &v[dofs.clone()]);
         data.velocities[i] = vi;
         data.accelerations_gravity[i] = ai;
+        data.placements[i] = data.placements[parent].compose(pose);
+        for (k, dof) in dofs.enumerate() {
+            data.world_subspaces[dof] = kind.world_subspace_column(&data.placements[i], k);
+        }
     }
 
-    // backward walk: body i's ten unit-parameter forces, projected on each ancestor's joint
+    // backward walk: body i's ten unit-parameter forces in world coordinates, paired with the
+    // world motion subspace of each joint that carries it (Sⱼᵀ ʲX*ᵢ f = ⁰Sⱼ · ⁰X*ᵢ f): one
+    // transform per force instead of one per force and ancestor
     for i in 1..nb {
-        let mut forces = body_regressor(&data.velocities[i], &data.accelerations_gravity[i]);
+        let pose = &data.placements[i];
+        let forces = body_regressor(&data.velocities[i], &data.accelerations_gravity[i])
+            .map(|f| pose.act_force(&f));
         let first_column = PARAMETERS_PER_BODY * (i - 1);
         let mut j = i;
-        loop {
-            let kind = model.kinds[j];
-            for r in 0..kind.nv() {
-                let row = model.idx_v(j) + r;
+        while j != 0 {
+            let start = model.idx_v(j);
+            for dof in start..start + model.kinds[j].nv() {
+                let s = &data.world_subspaces[dof];
                 for (k, f) in forces.iter().enumerate() {
-                    data.regressor[(row, first_column + k)] = kind.project_row(f, r);
+                    data.regressor[(dof, first_column + k)] = s.dot(f);
                 }
             }
-            let parent = model.parents[j];
-            if parent == 0 {
-                break;
-            }
-            // the forces as the parent's joint sees them
-            let pose = &data.joint_poses[j];
-            for f in forces.iter_mut() {
-                *f = pose.act_force(f);
-            }
-            j = parent;
+            j = model.parents[j];
         }
     }
     &data.regressor
@@ -126,29 +127,64 @@ pub fn joint_torque_regressor<'d>(
 /// The Newton–Euler force `I a + v ×* (I v)` (body frame) of a body moving with velocity `v`
 /// and acceleration `a` (body frame, gravity included) for each unit parameter of
 /// [`Inertia::from_dynamic_parameters`]: the body's 6 × 10 regressor, column by column.
+/// Written out per parameter (the general product would multiply by the nine zeros of each
+/// unit inertia): with v = (u, ω) and a = (α_l, α),
+/// - mass: `(α_l + ω × u, 0)`;
+/// - first moment along e: `(α × e + ω × (ω × e), e × α_l + ω × (e × u) + u × (ω × e))`;
+/// - rotational entry E (symmetric unit matrix): `(0, E α + ω × (E ω))`.
 #[inline]
 fn body_regressor(v: &Motion, a: &Motion) -> [Force; PARAMETERS_PER_BODY] {
-    std::array::from_fn(|k| {
-        let inertia = unit_inertia(k);
-        inertia.mul_motion(a) + v.cross_force(&inertia.mul_motion(v))
-    })
+    let (u, w) = (&v.linear, &v.angular);
+    let (al, aw) = (&a.linear, &a.angular);
+    let zero = Vector3::zeros();
+    let first_moment = |e: Vector3<f64>| {
+        let we = w.cross(&e);
+        Force::new(
+            aw.cross(&e) + w.cross(&we),
+            e.cross(al) + w.cross(&e.cross(u)) + u.cross(&we),
+        )
+    };
+    // E x for E = e_r e_cᵀ + e_c e_rᵀ (r ≠ c) or e_r e_rᵀ
+    let rotational = |r: usize, c: usize| {
+        let apply = |x: &Vector3<f64>| {
+            let mut y = Vector3::zeros();
+            y[r] = x[c];
+            y[c] = x[r];
+            y
+        };
+        let ew = apply(w);
+        Force::new(zero, apply(aw) + w.cross(&ew))
+    };
+    [
+        Force::new(al + w.cross(u), zero),
+        first_moment(Vector3::x()),
+        first_moment(Vector3::y()),
+        first_moment(Vector3::z()),
+        rotational(0, 0),
+        rotational(0, 1),
+        rotational(1, 1),
+        rotational(0, 2),
+        rotational(1, 2),
+        rotational(2, 2),
+    ]
 }
 
-/// The inertia whose parameter `k` is 1 and the others 0.
-#[inline]
-fn unit_inertia(k: usize) -> Inertia {
-    const UNIT: [(usize, usize); 6] = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
-    let mut inertia = Inertia::ZERO;
-    match k {
-        0 => inertia.mass = 1.0,
-        1..=3 => inertia.first_moment[k - 1] = 1.0,
-        _ => {
-            let (r, c) = UNIT[k - 4];
-            let mut rotational = Matrix3::zeros();
-            rotational[(r, c)] = 1.0;
-            rotational[(c, r)] = 1.0;
-            inertia.rotational = rotational;
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The written-out unit-parameter forces equal `I a + v ×* (I v)` of the unit inertias.
+    #[test]
+    fn body_regressor_is_newton_euler_of_unit_inertias() {
+        let v = Motion::new(Vector3::new(0.3, -1.2, 0.7), Vector3::new(-0.4, 0.9, 1.6));
+        let a = Motion::new(Vector3::new(2.0, 0.5, -9.8), Vector3::new(0.1, -0.7, 0.3));
+        for (k, got) in body_regressor(&v, &a).iter().enumerate() {
+            let mut p = [0.0; PARAMETERS_PER_BODY];
+            p[k] = 1.0;
+            let inertia = Inertia::from_dynamic_parameters(&p);
+            let want = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+            let err = (got.to_vector6() - want.to_vector6()).norm();
+            assert!(err < 1e-14, "parameter {k}: {err:e}");
         }
     }
-    inertia
 }
