@@ -6,7 +6,7 @@
 //! allocates nothing.
 //!
 //! **Parameters.** Per moving body `i` (columns `10 (i − 1)..10 i`), in the order of
-//! Pinocchio's `Inertia::toDynamicParameters` ([`Inertia::to_dynamic_parameters`]):
+//! Pinocchio's `Inertia::toDynamicParameters` ([`Inertia::to_dynamic_parameters`](crate::Inertia::to_dynamic_parameters)):
 //! `[m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]` (kg, kg·m, kg·m²), with the rotational
 //! inertia about the body origin, **in rbd's body frame**: the URDF joint frame turned so that
 //! the joint axis is local z ([`Model::joint_placement`]). Where a URDF joint axis is z
@@ -29,7 +29,7 @@ use nalgebra::Vector3;
 use crate::data::{Data, check_inputs};
 use crate::joint_poses::update_joint_poses;
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::spatial::{Force, Motion};
 
 /// Number of inertial parameters per body (columns of the regressor per moving body).
 pub const PARAMETERS_PER_BODY: usize = 10;
@@ -126,7 +126,7 @@ pub fn joint_torque_regressor<'d>(
 
 /// The Newton–Euler force `I a + v ×* (I v)` (body frame) of a body moving with velocity `v`
 /// and acceleration `a` (body frame, gravity included) for each unit parameter of
-/// [`Inertia::from_dynamic_parameters`]: the body's 6 × 10 regressor, column by column.
+/// [`Inertia::from_dynamic_parameters`](crate::Inertia::from_dynamic_parameters): the body's 6 × 10 regressor, column by column.
 /// Written out per parameter (the general product would multiply by the nine zeros of each
 /// unit inertia): with v = (u, ω) and a = (α_l, α),
 /// - mass: `(α_l + ω × u, 0)`;
@@ -172,6 +172,7 @@ fn body_regressor(v: &Motion, a: &Motion) -> [Force; PARAMETERS_PER_BODY] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::spatial::Inertia;
 
     /// The written-out unit-parameter forces equal `I a + v ×* (I v)` of the unit inertias.
     #[test]
