@@ -209,7 +209,7 @@ fn main() {
     let noise = NOISE.map(|x| x * noise_scale);
     let mut data = Data::new(&model);
     let n = model.nv();
-    let mut rng = Rng::new(2026_12_24);
+    let mut rng = Rng::new(20261224);
     let mut truth = vec![0.0; 10 * (model.nbodies() - 1)];
     dynamic_parameters(&model, &mut truth);
     println!(

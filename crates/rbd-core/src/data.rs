@@ -75,9 +75,8 @@ pub struct Data {
     /// Per-DOF force scratch, length nv (of `coriolis_matrix`).
     pub scratch_forces: Vec<Force>,
     // --- centre of mass, centroidal momentum, regressor ---
-    /// Centre of mass of the moving bodies, world frame, m (from [`crate::center_of_mass`] and
-    /// every algorithm of [`crate::center_of_mass`](mod@crate::center_of_mass) and
-    /// [`crate::centroidal`]).
+    /// Centre of mass of the moving bodies, world frame, m (from every algorithm of
+    /// [`center_of_mass`](mod@crate::center_of_mass) and [`centroidal`](mod@crate::centroidal)).
     pub com: Vector3<f64>,
     /// Velocity of the centre of mass, world frame, m/s (from [`crate::center_of_mass_motion`]).
     pub com_velocity: Vector3<f64>,
