@@ -46,6 +46,9 @@ struct Call {
     a: Vec<f64>,
     out: Vec<f64>,
     rotation: Vec<f64>,
+    /// The regressor's (B, nv, 10 n) and the CoM's velocity and acceleration.
+    regressor: Vec<f64>,
+    com_rates: Vec<f64>,
 }
 
 impl Call {
@@ -58,6 +61,8 @@ impl Call {
             a,
             out: vec![0.0; b * (6 * nv + nv * nv + 12)],
             rotation: vec![0.0; 9 * b],
+            regressor: vec![0.0; b * nv * 10 * (model.nbodies() - 1)],
+            com_rates: vec![0.0; 6 * b],
         }
     }
 
@@ -89,6 +94,15 @@ impl Call {
             rbd_batch::frame_jdot_qdot(model, data, q, v, tip, reference, &mut out[..b * 6])
                 .unwrap();
         }
+        rbd_batch::center_of_mass(model, data, q, &mut out[..3 * b]).unwrap();
+        let (vc, ac) = self.com_rates.split_at_mut(3 * b);
+        rbd_batch::center_of_mass_motion(model, data, q, v, a, &mut out[..3 * b], vc, ac).unwrap();
+        rbd_batch::center_of_mass_jacobian(model, data, q, &mut out[..b * 3 * nv]).unwrap();
+        rbd_batch::centroidal_momentum(model, data, q, v, &mut out[..b * 6]).unwrap();
+        rbd_batch::centroidal_momentum_matrix(model, data, q, &mut out[..b * 6 * nv]).unwrap();
+        rbd_batch::centroidal_momentum_matrix_dot(model, data, q, v, &mut out[..b * 6 * nv])
+            .unwrap();
+        rbd_batch::joint_torque_regressor(model, data, q, v, a, &mut self.regressor).unwrap();
         ALLOCATIONS.load(Ordering::SeqCst) - before
     }
 }

@@ -124,6 +124,7 @@ fn functions(model: &Model) -> Vec<Function> {
             }),
         },
     ];
+    all.extend(centroidal_functions(model));
     for reference in REFERENCES {
         all.push(Function {
             name: format!("frame_jacobian {reference:?}"),
@@ -161,6 +162,87 @@ fn functions(model: &Model) -> Vec<Function> {
         });
     }
     all
+}
+
+/// The centre of mass, centroidal momentum and regressor functions.
+fn centroidal_functions(model: &Model) -> Vec<Function> {
+    let nv = model.nv();
+    let columns = 10 * (model.nbodies() - 1);
+    vec![
+        Function {
+            name: "center_of_mass".into(),
+            width: 3,
+            batch: Box::new(|m, d, q, _, _, o| rbd_batch::center_of_mass(m, d, q, o)),
+            one: Box::new(|m, d, q, _, _, o| {
+                o.copy_from_slice(rbd_core::center_of_mass(m, d, q).as_slice())
+            }),
+        },
+        Function {
+            // the three outputs of one call side by side: c, ċ, c̈
+            name: "center_of_mass_motion".into(),
+            width: 9,
+            batch: Box::new(|m, d, q, v, a, o| {
+                let b = o.len() / 9;
+                let (mut c, mut vc, mut ac) =
+                    (vec![0.0; 3 * b], vec![0.0; 3 * b], vec![0.0; 3 * b]);
+                rbd_batch::center_of_mass_motion(m, d, q, v, a, &mut c, &mut vc, &mut ac)?;
+                for (s, o) in o.chunks_exact_mut(9).enumerate() {
+                    o[..3].copy_from_slice(&c[3 * s..3 * s + 3]);
+                    o[3..6].copy_from_slice(&vc[3 * s..3 * s + 3]);
+                    o[6..].copy_from_slice(&ac[3 * s..3 * s + 3]);
+                }
+                Ok(())
+            }),
+            one: Box::new(|m, d, q, v, a, o| {
+                let (c, vc, ac) = rbd_core::center_of_mass_motion(m, d, q, v, a);
+                o[..3].copy_from_slice(c.as_slice());
+                o[3..6].copy_from_slice(vc.as_slice());
+                o[6..].copy_from_slice(ac.as_slice());
+            }),
+        },
+        Function {
+            name: "center_of_mass_jacobian".into(),
+            width: 3 * nv,
+            batch: Box::new(|m, d, q, _, _, o| rbd_batch::center_of_mass_jacobian(m, d, q, o)),
+            one: Box::new(|m, d, q, _, _, o| {
+                row_major(rbd_core::center_of_mass_jacobian(m, d, q), o)
+            }),
+        },
+        Function {
+            name: "centroidal_momentum".into(),
+            width: 6,
+            batch: Box::new(|m, d, q, v, _, o| rbd_batch::centroidal_momentum(m, d, q, v, o)),
+            one: Box::new(|m, d, q, v, _, o| {
+                o.copy_from_slice(rbd_core::centroidal_momentum(m, d, q, v).as_slice())
+            }),
+        },
+        Function {
+            name: "centroidal_momentum_matrix".into(),
+            width: 6 * nv,
+            batch: Box::new(|m, d, q, _, _, o| rbd_batch::centroidal_momentum_matrix(m, d, q, o)),
+            one: Box::new(|m, d, q, _, _, o| {
+                row_major(rbd_core::centroidal_momentum_matrix(m, d, q), o)
+            }),
+        },
+        Function {
+            name: "centroidal_momentum_matrix_dot".into(),
+            width: 6 * nv,
+            batch: Box::new(|m, d, q, v, _, o| {
+                rbd_batch::centroidal_momentum_matrix_dot(m, d, q, v, o)
+            }),
+            one: Box::new(|m, d, q, v, _, o| {
+                row_major(rbd_core::centroidal_momentum_matrix_dot(m, d, q, v), o)
+            }),
+        },
+        Function {
+            name: "joint_torque_regressor".into(),
+            width: nv * columns,
+            batch: Box::new(rbd_batch::joint_torque_regressor),
+            one: Box::new(|m, d, q, v, a, o| {
+                row_major(rbd_core::joint_torque_regressor(m, d, q, v, a), o)
+            }),
+        },
+    ]
 }
 
 fn bits(x: &[f64]) -> Vec<u64> {
