@@ -60,26 +60,26 @@ pub fn centroidal_momentum_matrix<'d>(
 ) -> &'d Mat<f64> {
     check_inputs("centroidal_momentum_matrix", model, data, Some(q), &[]);
     forward_kinematics(model, data, q);
-    world_inertias(model, data);
-    // backward pass: the subtree's momentum per unit speed of each coordinate (about the
-    // world origin), then the subtree joins its parent's
+    // forward pass: every body's world inertia, and the centre of mass from their first moments
+    let first_moment = world_inertias(model, data);
+    let c = first_moment * inverse_mass(model);
+    // backward pass: the subtree's momentum per unit speed of each coordinate, its moment
+    // about the centre of mass; then the subtree joins its parent's
     for i in model.bodies().rev() {
         let kind = model.kinds[i];
         for k in 0..kind.nv() {
             let s = kind.world_subspace_column(&data.placements[i], k);
             let f = data.world_composite_inertias[i].mul_motion(&s);
-            write_column(&mut data.centroidal_matrix, model.idx_v(i) + k, &f);
+            write_column(
+                &mut data.centroidal_matrix,
+                model.idx_v(i) + k,
+                &about(&f, &c),
+            );
         }
         let (parent, child) = (model.parents[i], data.world_composite_inertias[i]);
         data.world_composite_inertias[parent] += child;
     }
-    data.com = data.world_composite_inertias[0].first_moment * inverse_mass(model);
-    // the moments about the centre of mass instead of the world origin
-    let c = data.com;
-    for dof in 0..model.nv() {
-        let f = read_column(&data.centroidal_matrix, dof);
-        write_column(&mut data.centroidal_matrix, dof, &about(&f, &c));
-    }
+    data.com = c;
     &data.centroidal_matrix
 }
 
@@ -153,12 +153,17 @@ pub fn centroidal_momentum_matrix_dot<'d>(
 }
 
 /// Every body's inertia in world coordinates (about the world origin), into
-/// `data.world_composite_inertias` (entry 0, the base, zero), from the placements.
-fn world_inertias(model: &Model, data: &mut Data) {
+/// `data.world_composite_inertias` (entry 0, the base, zero), from the placements; returns the
+/// sum of their first moments (kg·m, world frame).
+fn world_inertias(model: &Model, data: &mut Data) -> Vector3<f64> {
     data.world_composite_inertias[0] = Inertia::ZERO;
+    let mut first_moment = Vector3::zeros();
     for i in model.bodies() {
-        data.world_composite_inertias[i] = model.inertias[i].transformed_by(&data.placements[i]);
+        let inertia = model.inertias[i].transformed_by(&data.placements[i]);
+        first_moment += inertia.first_moment;
+        data.world_composite_inertias[i] = inertia;
     }
+    first_moment
 }
 
 /// `dI/dt = v ×* I − I v×` of an inertia `inertia` moving with spatial velocity `v = (u, w)`
@@ -193,13 +198,12 @@ fn read_column(m: &Mat<f64>, dof: usize) -> Force {
     )
 }
 
-/// Writes force `f` as column `dof` of a 6 × nv matrix (`[linear; angular]` rows).
+/// Writes force `f` as column `dof` of a 6 × nv matrix (`[linear; angular]` rows): one
+/// contiguous column (faer is column-major).
 #[inline]
 fn write_column(m: &mut Mat<f64>, dof: usize, f: &Force) {
-    for r in 0..3 {
-        m[(r, dof)] = f.linear[r];
-        m[(r + 3, dof)] = f.angular[r];
-    }
+    let (l, a) = (&f.linear, &f.angular);
+    m.col_as_slice_mut(dof)[..6].copy_from_slice(&[l.x, l.y, l.z, a.x, a.y, a.z]);
 }
 
 /// `m v` for a 6 × nv matrix.

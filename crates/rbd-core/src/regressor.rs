@@ -74,8 +74,19 @@ pub fn joint_torque_regressor<'d>(
         Some(q),
         &[("v", v), ("a", a)],
     );
-    update_joint_poses(model, data, q);
     let nb = model.nbodies();
+    // the unchecked writes below rely on it (the field is public)
+    let shape = (model.nv(), PARAMETERS_PER_BODY * (nb - 1));
+    assert!(
+        (data.regressor.nrows(), data.regressor.ncols()) == shape,
+        "joint_torque_regressor: data.regressor is {} × {}, expected {} × {} for model '{}' (create Data with Data::new(&model))",
+        data.regressor.nrows(),
+        data.regressor.ncols(),
+        shape.0,
+        shape.1,
+        model.name()
+    );
+    update_joint_poses(model, data, q);
     // The base accelerates upwards at −g: gravity then acts on every body for free.
     data.velocities[0] = Motion::ZERO;
     data.accelerations_gravity[0] = Motion::new(-model.gravity, Vector3::zeros());
@@ -114,8 +125,14 @@ pub fn joint_torque_regressor<'d>(
             let start = model.idx_v(j);
             for dof in start..start + model.kinds[j].nv() {
                 let s = &data.world_subspaces[dof];
+                debug_assert!(dof < data.regressor.nrows());
+                debug_assert!(first_column + PARAMETERS_PER_BODY <= data.regressor.ncols());
                 for (k, f) in forces.iter().enumerate() {
-                    data.regressor[(dof, first_column + k)] = s.dot(f);
+                    // SAFETY: dof < nv (Model::idx_v) and the body's ten columns lie below
+                    // 10 (nbodies − 1) (i < nbodies): the regressor's shape, asserted above
+                    unsafe {
+                        *data.regressor.get_mut_unchecked(dof, first_column + k) = s.dot(f);
+                    }
                 }
             }
             j = model.parents[j];
