@@ -68,9 +68,10 @@ pub struct Data {
     /// Coriolis matrix C(q, q̇) from [`crate::coriolis_matrix`], with Ṁ − 2C skew-symmetric.
     pub coriolis: Mat<f64>,
     /// Column of the motion subspace of each DOF in world coordinates, length nv (scratch of
-    /// `coriolis_matrix`).
+    /// `coriolis_matrix` and `joint_torque_regressor`).
     pub world_subspaces: Vec<Motion>,
-    /// Spatial velocity of each body in world coordinates (scratch of `coriolis_matrix`).
+    /// Spatial velocity of each body in world coordinates (scratch of `coriolis_matrix` and
+    /// `centroidal_momentum_matrix_dot`).
     pub world_velocities: Vec<Motion>,
     /// Per-DOF force scratch, length nv (of `coriolis_matrix`).
     pub scratch_forces: Vec<Force>,
