@@ -28,6 +28,9 @@ ROWS = [
     ("pinv", "pinv", "pinv_svd", None),
     ("resolve_step ↔ ctrl_step", "resolve_step", "ctrl_step", None),
     ("minv", "minv", "minv", None),
+    ("com_jacobian", "com_jacobian", "com_jacobian", None),
+    ("ccrba", "ccrba", "ccrba", None),
+    ("regressor", "regressor", "regressor", None),
 ]
 
 

@@ -1,5 +1,6 @@
 //! `rbd-sim eval`: the dynamics (RNEA, CRBA, N, g, ABA) and a frame's placement, Jacobian and
-//! J̇q̇ at one state or a batch of states.
+//! J̇q̇ at one state or a batch of states; with `--with`, the centre of mass, centroidal
+//! momentum and the regressor too ([`super::eval_with`]).
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -14,6 +15,7 @@ use rbd_core::{
 use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use serde::{Deserialize, Serialize};
 
+use super::eval_with::{Extra, Extras, evaluate_extras, parse_with};
 use super::model_args::{FloatingBaseArg, JointOrderArg, load_model_with};
 
 /// Arguments of `rbd-sim eval`.
@@ -53,6 +55,11 @@ pub struct EvalArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+    /// Also report these, comma-separated: `com` (com, com_velocity, com_acceleration,
+    /// com_jacobian), `centroidal` (centroidal_momentum, centroidal_momentum_matrix,
+    /// centroidal_momentum_matrix_dot), `regressor`, `minv`.
+    #[arg(long, value_name = "LIST")]
+    pub with: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -146,6 +153,9 @@ pub struct Evaluation {
     pub jacobian: Vec<Vec<f64>>,
     /// J̇q̇ of the frame, LocalWorldAligned, `[linear; angular]`.
     pub jdot_qdot: [f64; 6],
+    /// What `--with` asked for (nothing without it).
+    #[serde(flatten)]
+    pub extras: Extras,
 }
 
 impl Evaluation {
@@ -183,6 +193,7 @@ impl Evaluation {
             .or_else(|| indexed("translation", &self.translation))
             .or_else(|| rows("jacobian", &self.jacobian))
             .or_else(|| indexed("jdot_qdot", &self.jdot_qdot))
+            .or_else(|| self.extras.first_non_finite())
     }
 }
 
@@ -200,6 +211,12 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
         }
         model.set_gravity(Vector3::new(g[0], g[1], g[2]));
     }
+    let with: Vec<Extra> = args
+        .with
+        .as_deref()
+        .map(parse_with)
+        .transpose()?
+        .unwrap_or_default();
     for w in model.warnings() {
         eprintln!("warning: {}: {w}", args.urdf.display());
     }
@@ -276,7 +293,7 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
             None => vec![Force::ZERO; model.joints().len()],
         };
         // an algorithm that refuses the state (ABA on a subtree without inertia) names it
-        let evaluation = evaluate(
+        let mut evaluation = evaluate(
             &model,
             &mut data,
             frame,
@@ -287,6 +304,14 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
             &fext,
         )
         .map_err(|e| format!("{}: {}: {e}", args.urdf.display(), at("tau")))?;
+        evaluation.extras = evaluate_extras(&model, &mut data, &with, &s.q, v, a).map_err(|e| {
+            let state = if batch {
+                format!("state {k}: ")
+            } else {
+                String::new()
+            };
+            format!("{}: {state}--with minv: {e}", args.urdf.display())
+        })?;
         if let Some((what, value)) = evaluation.first_non_finite() {
             let state = if batch {
                 format!("state {k}: ")
@@ -340,11 +365,20 @@ pub fn eval(args: &EvalArgs) -> Result<(), String> {
         }
         outln!("  {:<18} {}", "translation", list(&e.translation));
         outln!("  {:<18} {}", "jdot_qdot", list(&e.jdot_qdot));
+        for (what, x) in e.extras.vectors() {
+            outln!("  {what:<18} {}", list(x));
+        }
         for (what, rows) in [
             ("mass_matrix", &e.mass_matrix),
             ("rotation", &e.rotation.iter().map(|r| r.to_vec()).collect()),
             ("jacobian", &e.jacobian),
         ] {
+            outln!("  {what}:");
+            for r in rows {
+                outln!("    {}", list(r));
+            }
+        }
+        for (what, rows) in e.extras.matrices() {
             outln!("  {what}:");
             for r in rows {
                 outln!("    {}", list(r));
@@ -413,5 +447,6 @@ fn evaluate(
         translation: [pose.translation.x, pose.translation.y, pose.translation.z],
         jacobian: rows_of(j.as_ref()),
         jdot_qdot: bias.to_array(),
+        extras: Extras::default(),
     })
 }
