@@ -19,6 +19,7 @@ use rbd_resolve::{Pinv, Strategy};
 use serde::Serialize;
 
 use rbd_control::{QuinticLine, ResolvedAcceleration};
+use rbd_sim::qp_limits::torque_qp_limits;
 use rbd_sim::workload::random_states;
 
 /// States prepared in advance.
@@ -29,7 +30,7 @@ pub const BATCH: usize = 2000;
 pub const REPEATS: usize = 21;
 
 /// The algorithms timed, in report order (the keys of `results`).
-pub const KEYS: [&str; 15] = [
+pub const KEYS: [&str; 16] = [
     "fk",
     "rnea",
     "crba",
@@ -42,6 +43,7 @@ pub const KEYS: [&str; 15] = [
     "jdot_qdot",
     "pinv",
     "resolve_step",
+    "qp_step",
     "com_jacobian",
     "ccrba",
     "regressor",
@@ -338,6 +340,39 @@ pub fn bench(
             .map_err(|e| format!("resolve_step: {e}"))?;
         record(
             "resolve_step",
+            time(allocations, |k| {
+                let [q, v, _] = &states[k];
+                let t = 0.5 * k as f64 / STATES as f64;
+                let _ = black_box(controller.torque(
+                    model,
+                    &mut data,
+                    &trajectory,
+                    t,
+                    black_box(q),
+                    black_box(v),
+                ));
+            }),
+        );
+
+        // the same step as a torque QP (stability-qp) with the URDF's limits
+        let task = make_task().map_err(|e| format!("task: {e}"))?;
+        let zeros = vec![0.0; n];
+        let limits = torque_qp_limits(model, q, &zeros, Strategy::StabilityQp)
+            .map_err(|e| format!("qp_step: {e}"))?;
+        let mut controller = ResolvedAcceleration::new(
+            model,
+            task,
+            Strategy::StabilityQp,
+            vec![256.0; rows],
+            vec![32.0; rows],
+            start,
+        )
+        .with_torque_qp(limits, 0.002, q);
+        controller
+            .torque(model, &mut data, &trajectory, 0.0, q, v)
+            .map_err(|e| format!("qp_step: {e}"))?;
+        record(
+            "qp_step",
             time(allocations, |k| {
                 let [q, v, _] = &states[k];
                 let t = 0.5 * k as f64 / STATES as f64;
