@@ -69,8 +69,20 @@ impl Controller {
         // a torque QP: the limits and the control period, as `rbd-sim` runs it (without the
         // scenario's secondary objectives: the QP keeps the limits by constraints)
         if strategy.is_torque_qp() {
-            let limits = rbd_sim::qp_limits::torque_qp_limits(engine, &q0, &v0, strategy)
+            let max_deceleration = scenario
+                .max_deceleration
+                .as_ref()
+                .map(|d| d.values(n, "max_deceleration"))
+                .transpose()
                 .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            let limits = rbd_sim::qp_limits::torque_qp_limits(
+                engine,
+                &q0,
+                &v0,
+                max_deceleration.as_deref(),
+                strategy,
+            )
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
             control = control.with_torque_qp(limits, scenario.control_period(), &q0);
         }
         // the scenario's secondary objectives, as `rbd-sim` runs them

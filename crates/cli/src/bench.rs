@@ -357,7 +357,7 @@ pub fn bench(
         // the same step as a torque QP (stability-qp) with the URDF's limits
         let task = make_task().map_err(|e| format!("task: {e}"))?;
         let zeros = vec![0.0; n];
-        let limits = torque_qp_limits(model, q, &zeros, Strategy::StabilityQp)
+        let limits = torque_qp_limits(model, q, &zeros, None, Strategy::StabilityQp)
             .map_err(|e| format!("qp_step: {e}"))?;
         let mut controller = ResolvedAcceleration::new(
             model,

@@ -12,7 +12,8 @@ use crate::error::SetupError;
 /// gravity and the coupling of the other joints (a heuristic; see docs/methods.md).
 pub const DEFAULT_DECELERATION_EFFORT_SHARE: f64 = 0.5;
 
-/// The torque QPs' limits on the model, per DOF: its joint's URDF effort, position and velocity limits,
+/// The torque QPs' limits on the model, per DOF (`max_deceleration`: one per DOF, the
+/// scenario's key of that name, or `None` for the default below): its joint's URDF effort, position and velocity limits,
 /// and a maximum deceleration of [`DEFAULT_DECELERATION_EFFORT_SHARE`] × effort / M_jj(q₀) (the
 /// acceleration half the effort gives the joint alone at the start; ∞ without an effort limit).
 /// A start (`q0`, `v0`; a fixed-base model) outside the viable set is refused, naming the
@@ -21,6 +22,7 @@ pub fn torque_qp_limits(
     model: &Model,
     q0: &[f64],
     v0: &[f64],
+    max_deceleration: Option<&[f64]>,
     strategy: Strategy,
 ) -> Result<QpLimits, SetupError> {
     let mut data = Data::new(model);
@@ -35,7 +37,9 @@ pub fn torque_qp_limits(
         } else {
             JointLimits::NONE
         };
-        let max_deceleration = if limits.effort.is_finite() {
+        let max_deceleration = if let Some(given) = max_deceleration {
+            given[j]
+        } else if limits.effort.is_finite() {
             DEFAULT_DECELERATION_EFFORT_SHARE * limits.effort / mass[(j, j)]
         } else {
             f64::INFINITY

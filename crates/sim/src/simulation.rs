@@ -157,8 +157,20 @@ impl<'p> Simulation<'p> {
             ResolvedAcceleration::new(model, task, strategy, kp, kv, prepared.start_pose);
         controller.set_secondary(secondary);
         if strategy.is_torque_qp() {
-            let limits = torque_qp_limits(model, &prepared.q0, &prepared.v0, strategy)
-                .map_err(|source| setup(&prepared, source))?;
+            let max_deceleration = scenario
+                .max_deceleration
+                .as_ref()
+                .map(|d| d.values(model.nv(), "max_deceleration"))
+                .transpose()
+                .map_err(|source| setup(&prepared, SetupError::Scenario(source)))?;
+            let limits = torque_qp_limits(
+                model,
+                &prepared.q0,
+                &prepared.v0,
+                max_deceleration.as_deref(),
+                strategy,
+            )
+            .map_err(|source| setup(&prepared, source))?;
             let period = scenario.control_period();
             controller = controller.with_torque_qp(limits, period, &prepared.q0);
         }

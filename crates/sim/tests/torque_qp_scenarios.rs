@@ -118,3 +118,69 @@ fn a_start_outside_the_viable_set_is_refused_naming_the_joint() {
         "{text}"
     );
 }
+
+#[test]
+fn the_maximum_deceleration_comes_from_the_scenario() {
+    let path = format!(
+        "{}/../../scenarios/iiwa-position.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    let folder = std::path::Path::new(&path).parent().unwrap();
+    let upper = 2.96705972839;
+    let with = |extra: &str| {
+        let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let object = json.as_object_mut().unwrap();
+        object.remove("q0_deg");
+        object.insert(
+            "q0".into(),
+            serde_json::json!([upper - 0.05, 0.5, 0, -1.0, 0, 1.0, 0]),
+        );
+        object.insert("v0".into(), serde_json::json!([1.0, 0, 0, 0, 0, 0, 0]));
+        object.insert("duration".into(), serde_json::json!(0.2));
+        let extra: serde_json::Value = serde_json::from_str(extra).unwrap();
+        for (k, v) in extra.as_object().unwrap() {
+            object.insert(k.clone(), v.clone());
+        }
+        Scenario::from_json(&json.to_string(), folder, "decel")
+    };
+    // 1 rad/s stops in 0.1 rad at 5 rad/s², in 0.01 rad at 50: 0.05 rad from the limit
+    let slow = Prepared::new(with(r#"{"max_deceleration": 5}"#).unwrap(), &path).unwrap();
+    let Err(e) = run(&slow, Strategy::StabilityQp, None, None) else {
+        panic!("not viable at 5 rad/s²");
+    };
+    assert!(
+        e.to_string()
+            .contains("joint 'lbr_iiwa_joint_1' starts outside its viable set"),
+        "{e}"
+    );
+    let fast = Prepared::new(
+        with(r#"{"max_deceleration": [50, 50, 50, 50, 50, 50, 50]}"#).unwrap(),
+        &path,
+    )
+    .unwrap();
+    let summary = run(&fast, Strategy::StabilityQp, None, None)
+        .unwrap()
+        .summary;
+    assert_eq!(summary.status, Status::Completed);
+    assert_eq!(summary.limit_violations, 0);
+    // a list of another length and a non-positive value are refused by name
+    let short = Prepared::new(with(r#"{"max_deceleration": [50, 50]}"#).unwrap(), &path).unwrap();
+    let Err(e) = run(
+        &short,
+        Strategy::TsidQp {
+            task: 1.0,
+            posture: 0.01,
+            torque: 1e-4,
+            kp: 10.0,
+            kd: None,
+        },
+        None,
+        None,
+    ) else {
+        panic!("a list of 2 for 7 DOF");
+    };
+    assert!(e.to_string().contains("max_deceleration"), "{e}");
+    let e = with(r#"{"max_deceleration": 0}"#).unwrap_err();
+    assert!(e.to_string().contains("max_deceleration"), "{e}");
+}

@@ -29,6 +29,7 @@ pub(super) struct File {
     pub(super) methods: Option<Vec<Value>>,
     pub(super) gravity: Option<[f64; 3]>,
     pub(super) armature: Option<PerDof>,
+    pub(super) max_deceleration: Option<PerDof>,
     #[serde(default)]
     pub(super) controller_in_rk4_stages: bool,
     pub(super) divergence_torque: Option<f64>,

@@ -17,6 +17,7 @@
 //!   "methods": ["minimum-norm", "norm-switching:alpha=20", {"name": "damped-torque", "beta": 0.5}],
 //!   "gravity": [0, 0, -9.81],                // default the model's (0, 0, −9.81)
 //!   "armature": 0.1,                         // rotor inertia, kg·m² (or kg): one for all DOF or one per DOF; default 0
+//!   "max_deceleration": 20,                  // rad/s² (or m/s²), the torque QPs' viability bound: one or one per DOF; default ½ effort / M_jj(q₀)
 //!   "controller_in_rk4_stages": false,       // default: torque held over each step
 //!   "divergence_torque": 1e9,                // N·m; |τ| beyond it stops the run as diverged
 //!   "joint_limits": "report",                // "ignore" | "report" | "stop" | "saturate"
@@ -146,6 +147,10 @@ pub struct Scenario {
     pub gravity: Option<[f64; 3]>,
     /// Rotor inertia per DOF (kg·m² or kg; [`rbd_core::Model::armature`]); `None`: none.
     pub armature: Option<PerDof>,
+    /// The maximum deceleration of each DOF (rad/s² or m/s², > 0) in the torque QPs' viability
+    /// bounds (`stability-qp`, `tsid-qp`); `None`: ½ effort / M_jj(q₀)
+    /// ([`crate::qp_limits::torque_qp_limits`]).
+    pub max_deceleration: Option<PerDof>,
     /// Re-evaluate the controller in every RK4 stage instead of holding τ over the step.
     pub controller_in_rk4_stages: bool,
     /// |τ| (N·m or N) beyond which a run stops as diverged.
@@ -417,6 +422,20 @@ impl Scenario {
                 "every value must be finite and ≥ 0",
             ));
         }
+        let deceleration_values: &[f64] = match &f.max_deceleration {
+            Some(PerDof::Scalar(a)) => std::slice::from_ref(a),
+            Some(PerDof::PerDof(v)) => v,
+            None => &[],
+        };
+        if deceleration_values
+            .iter()
+            .any(|a| !(a.is_finite() && *a > 0.0))
+        {
+            return Err(KeyError::rule(
+                "max_deceleration",
+                "every value must be finite and > 0",
+            ));
+        }
         let divergence_torque = f.divergence_torque.unwrap_or(DEFAULT_DIVERGENCE_TORQUE);
         if divergence_torque.is_nan() || divergence_torque <= 0.0 {
             return Err(KeyError::invalid(
@@ -501,6 +520,7 @@ impl Scenario {
             methods,
             gravity: f.gravity,
             armature: f.armature,
+            max_deceleration: f.max_deceleration,
             controller_in_rk4_stages: f.controller_in_rk4_stages,
             divergence_torque,
             joint_limits: f.joint_limits.unwrap_or(JointLimitPolicy::Report),
