@@ -167,6 +167,17 @@ pub struct TorqueQp {
     torque: Vec<f64>,
     rank: usize,
     outcome: QpOutcome,
+    /// Which QP gave the last step's θ̈ (for its multipliers).
+    used: Used,
+}
+
+/// The QP whose solution a step used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Used {
+    Exact,
+    Weighted,
+    Relaxed,
+    Free,
 }
 
 /// Rows of the inequality block: the stability row, then `τ ≤ τ_max` and `−τ ≤ τ_max` (n
@@ -219,6 +230,7 @@ impl TorqueQp {
             acceleration: vec![0.0; n],
             torque: vec![0.0; n],
             rank: m,
+            used: Used::Exact,
             outcome: QpOutcome {
                 status: QpStatus::Solved,
                 task_relaxed: false,
@@ -251,6 +263,24 @@ impl TorqueQp {
     /// How the last step's QP ended.
     pub fn outcome(&self) -> QpOutcome {
         self.outcome
+    }
+
+    /// The Lagrange multipliers of the last step's QP when it kept the task and the limits:
+    /// (λ of the task rows, m; μ ≥ 0 of the inequality rows: the stability row, `Mθ̈ ≤ τ_max − N`
+    /// and `−Mθ̈ ≤ τ_max + N` (n each), `θ̈ ≤ upper` and `−θ̈ ≤ −lower` (n each)), in the
+    /// convention `Hθ̈ + g + Jᵀλ + Cᵀμ = 0` with `½θ̈ᵀHθ̈ + gᵀθ̈` the objective (stability-qp:
+    /// H = I, g = M⁻¹N; tsid-qp: no task rows, the objective of the module docs). `None` when
+    /// the step relaxed the task or dropped the limits.
+    pub fn multipliers(&self) -> Option<(&[f64], &[f64])> {
+        match self.used {
+            Used::Exact if self.outcome.status == QpStatus::Solved => {
+                Some((self.exact.eq_multipliers(), self.exact.ineq_multipliers()))
+            }
+            Used::Weighted if self.outcome.status == QpStatus::Solved => {
+                Some((&[], self.weighted.ineq_multipliers()))
+            }
+            _ => None,
+        }
     }
 
     /// Joints n.
@@ -341,9 +371,15 @@ impl TorqueQp {
             self.acceleration.copy_from_slice(solver.solution());
             count_active(&mut outcome, solver.active_inequalities(), n);
         }
+        self.used = if stability {
+            Used::Exact
+        } else {
+            Used::Weighted
+        };
         if !solved && stability {
             outcome.task_relaxed = true;
             let status = self.solve_relaxed(eq_rhs);
+            self.used = Used::Relaxed;
             outcome.status = status;
             outcome.iterations += self.relaxed.iterations();
             if status == QpStatus::Solved {
@@ -373,6 +409,7 @@ impl TorqueQp {
             });
             outcome.iterations += solver.iterations();
             self.acceleration.copy_from_slice(solver.solution());
+            self.used = Used::Free;
         }
         // τ = M θ̈ + N and the task residual
         for i in 0..n {

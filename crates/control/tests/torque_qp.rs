@@ -320,3 +320,135 @@ fn tsid_qp_without_active_limits_is_the_weighted_minimiser() {
         );
     }
 }
+
+/// The inequality rows of a step rebuilt from the state (the stability row with θ̇_h = P q̇ by
+/// the normal equations, ±M rows, ±identity rows with the viability bounds) and their bounds.
+fn inequalities(
+    state: &State,
+    limits: &QpLimits,
+    dt: f64,
+    stability: bool,
+) -> (Mat<f64>, Vec<f64>) {
+    let n = state.v.len();
+    let mut c = Mat::zeros(1 + 4 * n, n);
+    let mut d = vec![0.0; 1 + 4 * n];
+    if stability {
+        let j = &state.jacobian;
+        let jjt = j * j.transpose();
+        let jv = j * Mat::from_fn(n, 1, |i, _| state.v[i]);
+        let y = jjt.partial_piv_lu().solve(&jv);
+        let correction = j.transpose() * &y;
+        for k in 0..n {
+            c[(0, k)] = state.v[k] - correction[(k, 0)];
+        }
+    } else {
+        d[0] = f64::INFINITY;
+    }
+    for i in 0..n {
+        for k in 0..n {
+            c[(1 + i, k)] = state.mass[(i, k)];
+            c[(1 + n + i, k)] = -state.mass[(i, k)];
+        }
+        d[1 + i] = limits.effort[i] - state.nle[i];
+        d[1 + n + i] = limits.effort[i] + state.nle[i];
+        let b = acceleration_bounds(state.q[i], state.v[i], &limits.joints[i], dt);
+        c[(1 + 2 * n + i, i)] = 1.0;
+        c[(1 + 3 * n + i, i)] = -1.0;
+        d[1 + 2 * n + i] = b.upper;
+        d[1 + 3 * n + i] = -b.lower;
+    }
+    (c, d)
+}
+
+/// The KKT conditions of both QPs at the returned θ̈ and multipliers, on random states with
+/// active limits: stationarity `Hθ̈ + g + Jᵀλ + Cᵀμ = 0`, primal feasibility, `μ ≥ 0` and
+/// complementary slackness, with the problem rebuilt here from the state.
+#[test]
+fn the_kkt_conditions_hold_at_the_returned_solutions() {
+    let (n, m) = (7, 6);
+    let mut rng = Rng(2024);
+    let limits = limited(n, 40.0);
+    let dt = 0.002;
+    let mut qp = TorqueQp::new(n, m, limits.clone(), dt);
+    let w = TsidWeights::default();
+    let (mut checked, mut active) = (0, 0);
+    for case in 0..200 {
+        let state = random_state(&mut rng, n, m);
+        for method in [QpMethod::Stability, QpMethod::Tsid(w)] {
+            let stability = matches!(method, QpMethod::Stability);
+            let x = qp.solve(method, &state.inputs()).unwrap().to_vec();
+            let Some((lambda, mu)) = qp.multipliers() else {
+                assert!(
+                    qp.outcome().task_relaxed,
+                    "case {case}: multipliers of a kept step"
+                );
+                continue;
+            };
+            let (lambda, mu) = (lambda.to_vec(), mu.to_vec());
+            let (c, d) = inequalities(&state, &limits, dt, stability);
+            // the objective's gradient H x + g
+            let (j, mm) = (&state.jacobian, &state.mass);
+            let xm = Mat::from_fn(n, 1, |i, _| x[i]);
+            let mut gradient = if stability {
+                let minv_n = mm
+                    .partial_piv_lu()
+                    .solve(&Mat::from_fn(n, 1, |i, _| state.nle[i]));
+                &xm + &minv_n
+            } else {
+                let mut h = j.transpose() * j * w.task + mm.transpose() * mm * w.torque;
+                for i in 0..n {
+                    h[(i, i)] += w.posture;
+                }
+                let post = Mat::from_fn(n, 1, |i, _| {
+                    w.kp * (state.q_ref[i] - state.q[i]) - w.kd * state.v[i]
+                });
+                let r = Mat::from_fn(m, 1, |i, _| state.r[i]);
+                let nle = Mat::from_fn(n, 1, |i, _| state.nle[i]);
+                &h * &xm - j.transpose() * &r * w.task - &post * w.posture
+                    + mm.transpose() * &nle * w.torque
+            };
+            if stability {
+                gradient += j.transpose() * Mat::from_fn(m, 1, |i, _| lambda[i]);
+            }
+            gradient += c.transpose() * Mat::from_fn(c.nrows(), 1, |i, _| mu[i]);
+            let scale = 1.0
+                + x.iter()
+                    .chain(&lambda)
+                    .chain(&mu)
+                    .fold(0.0f64, |s, v| s.max(v.abs()))
+                + state.nle.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for i in 0..n {
+                assert!(
+                    gradient[(i, 0)].abs() <= 1e-8 * scale,
+                    "case {case} {method:?}: stationarity row {i}: {:e}",
+                    gradient[(i, 0)]
+                );
+            }
+            for row in 0..c.nrows() {
+                let cx: f64 = (0..n).map(|k| c[(row, k)] * x[k]).sum();
+                let slack = d[row] - cx;
+                assert!(
+                    slack >= -1e-8 * scale,
+                    "case {case} {method:?}: row {row} violated by {:e}",
+                    -slack
+                );
+                assert!(mu[row] >= 0.0, "case {case}: μ_{row} < 0");
+                if slack.is_finite() {
+                    assert!(
+                        (mu[row] * slack).abs() <= 1e-8 * scale * scale,
+                        "case {case} {method:?}: complementarity row {row}"
+                    );
+                } else {
+                    assert_eq!(mu[row], 0.0);
+                }
+                active += usize::from(mu[row] > 0.0);
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 300, "{checked} steps checked");
+    assert!(
+        active > 50,
+        "{active} active rows with positive multipliers"
+    );
+}
