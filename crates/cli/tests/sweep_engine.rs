@@ -464,3 +464,33 @@ fn a_summary_only_run_gives_the_full_runs_summary() {
     assert!(statuses.contains("completed") && statuses.contains("diverged"));
     assert!(statuses.contains("limit-reached"), "{statuses:?}");
 }
+
+/// The torque QPs run in a sweep as the other methods: every reachable sample completes, on
+/// the iiwa with its URDF limits, within every limit.
+#[test]
+fn the_torque_qps_sweep_as_the_other_methods() {
+    let (path, out) = spec_file(
+        "torque-qp",
+        json!({
+            "scenario": root().join("scenarios/iiwa-position.json").display().to_string(),
+            "samples": 3, "seed": 7,
+            "methods": ["stability-qp", "tsid-qp"],
+            "q0": {"around_deg": [0, 30, 0, -60, 0, 60, 0], "spread_deg": 20},
+            "path": {"length": [0.1, 0.2]}
+        }),
+    );
+    let spec = Spec::from_file(&path).unwrap();
+    sweep(&spec, &out, Shard::ALL, Some(1), false).unwrap();
+    let table = read_rows(&spec, &out).unwrap().0;
+    assert_eq!(table.rows(), 6);
+    let (methods, status) = (strings(&table, "method"), strings(&table, "status"));
+    assert!(methods.iter().any(|m| m.starts_with("tsid-qp")));
+    assert!(methods.contains(&"stability-qp"));
+    assert!(status.contains(&"completed"), "{status:?}");
+    assert!(
+        status
+            .iter()
+            .all(|s| *s == "completed" || *s == "unreachable"),
+        "{status:?}"
+    );
+}
