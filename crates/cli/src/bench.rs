@@ -362,3 +362,132 @@ pub fn bench(
         allocations: counts,
     })
 }
+
+/// The keys `bench --mimic` times, in report order: the reduced algorithms of
+/// [`rbd_core::MimicReduction`] (`aba` is its forward dynamics by Cholesky of the reduced M;
+/// `jacobian` is J_full G; `jdot_qdot` is the full model's at (q_full, G v)).
+pub const MIMIC_KEYS: [&str; 6] = ["rnea", "crba", "aba", "nle", "jacobian", "jdot_qdot"];
+
+/// [`bench`] in the reduced coordinates of `model`'s mimic tags (the keys [`MIMIC_KEYS`]);
+/// `reduce` turns a full configuration into the reduced one.
+pub fn bench_mimic(
+    model: &Model,
+    reduction: &mut rbd_core::MimicReduction,
+    reduce: &dyn Fn(&[f64]) -> Vec<f64>,
+    frame: usize,
+    allocations: &dyn Fn() -> usize,
+) -> Result<BenchReport, String> {
+    let nr = reduction.nv();
+    let pick = |x: &[f64]| -> Vec<f64> {
+        reduction
+            .independent_coordinates()
+            .iter()
+            .map(|&k| x[k])
+            .collect()
+    };
+    let states: Vec<[Vec<f64>; 3]> = random_states(model, STATES, 0x5EED)
+        .iter()
+        .map(|[q, v, a]| [reduce(q), pick(v), pick(a)])
+        .collect();
+    let mut data = Data::new(model);
+    let mut results = std::collections::BTreeMap::new();
+    let mut counts = std::collections::BTreeMap::new();
+    let mut record = |key: &str, (ns, allocs): (f64, usize)| {
+        results.insert(key.to_owned(), ns);
+        counts.insert(key.to_owned(), allocs);
+    };
+    // every timed call made once first: one that fails is an error, not a time
+    let taus: Vec<Vec<f64>> = states
+        .iter()
+        .map(|[q, v, a]| reduction.rnea(model, &mut data, q, v, a).to_vec())
+        .collect();
+    for ([q, v, _], tau) in states.iter().zip(&taus) {
+        reduction
+            .forward_dynamics(model, &mut data, q, v, tau)
+            .map_err(|e| e.to_string())?;
+    }
+    let mut full_jacobian = Mat::<f64>::zeros(6, model.nv());
+    let mut jacobian = Mat::<f64>::zeros(6, nr);
+    {
+        let (q, v) = reduction.load_state(&states[0][0], Some(&states[0][1]));
+        let (q, v) = (q.to_vec(), v.to_vec());
+        forward_kinematics_velocity(model, &mut data, &q, &v);
+        frame_jacobian(
+            model,
+            &mut data,
+            frame,
+            ReferenceFrame::LocalWorldAligned,
+            full_jacobian.as_mut(),
+        )
+        .map_err(|e| e.to_string())?;
+        frame_bias_acceleration(model, &mut data, frame).map_err(|e| e.to_string())?;
+    }
+    record(
+        "rnea",
+        time(allocations, |k| {
+            let [q, v, a] = &states[k];
+            black_box(reduction.rnea(model, &mut data, black_box(q), black_box(v), black_box(a)));
+        }),
+    );
+    record(
+        "crba",
+        time(allocations, |k| {
+            black_box(reduction.crba(model, &mut data, black_box(&states[k][0])));
+        }),
+    );
+    record(
+        "aba",
+        time(allocations, |k| {
+            let [q, v, _] = &states[k];
+            let _ = black_box(reduction.forward_dynamics(
+                model,
+                &mut data,
+                black_box(q),
+                black_box(v),
+                black_box(&taus[k]),
+            ));
+        }),
+    );
+    record(
+        "nle",
+        time(allocations, |k| {
+            let [q, v, _] = &states[k];
+            black_box(reduction.nonlinear_effects(model, &mut data, black_box(q), black_box(v)));
+        }),
+    );
+    record(
+        "jacobian",
+        time(allocations, |k| {
+            reduction.load_state(black_box(&states[k][0]), None);
+            let (q, _) = reduction.full_state();
+            rbd_core::forward_kinematics(model, &mut data, q);
+            let _ = frame_jacobian(
+                model,
+                &mut data,
+                frame,
+                ReferenceFrame::LocalWorldAligned,
+                full_jacobian.as_mut(),
+            );
+            reduction.reduce_columns(full_jacobian.as_ref(), jacobian.as_mut());
+            black_box(&jacobian);
+        }),
+    );
+    record(
+        "jdot_qdot",
+        time(allocations, |k| {
+            let [q, v, _] = &states[k];
+            reduction.load_state(black_box(q), Some(black_box(v)));
+            let (q, v) = reduction.full_state();
+            forward_kinematics_velocity(model, &mut data, q, v);
+            let _ = black_box(frame_bias_acceleration(model, &mut data, frame));
+        }),
+    );
+    Ok(BenchReport {
+        robot: model.name().to_owned(),
+        dof: nr,
+        frame: model.frames()[frame].name.clone(),
+        task_rows: 6,
+        results,
+        allocations: counts,
+    })
+}

@@ -5,7 +5,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::model_args::{FloatingBaseArg, JointOrderArg, load_model_with};
+use super::model_args::{
+    FloatingBaseArg, JointOrderArg, MimicArg, load_model_with, mimic_reduction,
+    reduced_configuration, reduces,
+};
 
 /// Arguments of `rbd-sim bench`.
 #[derive(Args, Debug)]
@@ -34,6 +37,10 @@ pub struct BenchArgs {
     /// A floating base (`--floating-base`).
     #[command(flatten)]
     pub floating_base: FloatingBaseArg,
+    /// Mimic joints as constraints (`--mimic`): times the reduced RNEA, CRBA, forward
+    /// dynamics (Cholesky of the reduced M), N, Jacobian and J̇q̇ (not with `--scaling`).
+    #[command(flatten)]
+    pub mimic: MimicArg,
     /// Print JSON: {"robot", "dof", "results": {key: ns}, "allocations": {key: count}}; with
     /// `--scaling`, one object per chain: {"dof", "rnea", "aba", "jacobian", "crba": {"ns",
     /// "allocations"}, "steps": [{"strategy", "dense", "recursive"}]}.
@@ -44,6 +51,9 @@ pub struct BenchArgs {
 /// `rbd-sim bench`: times every hot path on `urdf`; `allocations` reads the binary's counter.
 pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), String> {
     if args.scaling {
+        if args.mimic.enabled {
+            return Err("bench: --mimic applies to a URDF, not to --scaling".to_owned());
+        }
         if let Some(bad) = args.sizes.iter().find(|n| **n == 0) {
             return Err(format!(
                 "--sizes: a chain needs at least one joint, found {bad}"
@@ -70,8 +80,15 @@ pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), St
             .ok_or_else(|| format!("{}: --frame: no link named '{name}'", urdf.display()))?,
         None => model.frames().len() - 1,
     };
-    let report = crate::bench::bench(&model, frame, allocations)
-        .map_err(|e| format!("{}: {e}", urdf.display()))?;
+    let reduced = reduces(&model, args.mimic);
+    let report = if reduced {
+        let mut reduction = mimic_reduction(urdf, &model)?;
+        let reduce = |q: &[f64]| reduced_configuration(&model, q);
+        crate::bench::bench_mimic(&model, &mut reduction, &reduce, frame, allocations)
+    } else {
+        crate::bench::bench(&model, frame, allocations)
+    }
+    .map_err(|e| format!("{}: {e}", urdf.display()))?;
     if args.json {
         outln!(
             "{}",
@@ -89,7 +106,12 @@ pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), St
         crate::bench::BATCH,
         crate::bench::STATES
     );
-    for key in crate::bench::KEYS {
+    let keys: &[&str] = if reduced {
+        &crate::bench::MIMIC_KEYS
+    } else {
+        &crate::bench::KEYS
+    };
+    for &key in keys {
         if let (Some(ns), Some(allocs)) = (report.results.get(key), report.allocations.get(key)) {
             outln!("  {key:<13} {ns:>10.1} ns   {allocs} allocations");
         }

@@ -16,7 +16,10 @@ use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use serde::{Deserialize, Serialize};
 
 use super::eval_with::{Extra, Extras, evaluate_extras, parse_with};
-use super::model_args::{FloatingBaseArg, JointOrderArg, load_model_with};
+use super::model_args::{
+    FloatingBaseArg, JointOrderArg, MimicArg, independent_joints, load_model_with, mimic_reduction,
+    model_warnings, reduces,
+};
 
 /// Arguments of `rbd-sim eval`.
 #[derive(Args, Debug, Default)]
@@ -52,6 +55,10 @@ pub struct EvalArgs {
     /// A floating base (`--floating-base`).
     #[command(flatten)]
     pub floating_base: FloatingBaseArg,
+    /// Mimic joints as constraints (`--mimic`): q, v, a, τ and every output in the independent
+    /// joints' coordinates (`--with` and a states entry's `fext` are refused).
+    #[command(flatten)]
+    pub mimic: MimicArg,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -217,7 +224,7 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
         .map(parse_with)
         .transpose()?
         .unwrap_or_default();
-    for w in model.warnings() {
+    for w in model_warnings(&model, args.mimic) {
         eprintln!("warning: {}: {w}", args.urdf.display());
     }
     let frame = match &args.frame {
@@ -264,6 +271,10 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
             "{}: no states to evaluate (the array is empty)",
             path.display()
         ));
+    }
+    if reduces(&model, args.mimic) {
+        let out = evaluate_mimic(args, &model, frame, &states, !with.is_empty())?;
+        return Ok((model, out));
     }
     let mut data = Data::new(&model);
     let mut out = Vec::with_capacity(states.len());
@@ -340,12 +351,13 @@ pub fn eval(args: &EvalArgs) -> Result<(), String> {
         outln!("{}", text.map_err(|e| e.to_string())?);
         return Ok(());
     }
+    let names = out.first().map_or(Vec::new(), |e| e.joint_names.clone());
     outln!(
         "{} ({} DOF), frame {}; joints: {}",
         model.name(),
-        model.nv(),
+        out.first().map_or(model.nv(), |e| e.tau.len()),
         out.first().map_or("", |e| e.frame.as_str()),
-        model.joint_names().collect::<Vec<_>>().join(", ")
+        names.join(", ")
     );
     // numbers as --json writes them (shortest round-trip form); all are finite by now
     let list = |x: &[f64]| serde_json::to_string(x).unwrap_or_default();
@@ -449,4 +461,143 @@ fn evaluate(
         jdot_qdot: bias.to_array(),
         extras: Extras::default(),
     })
+}
+
+/// `eval --mimic`: every state in the reduced coordinates of the model's mimic tags
+/// ([`rbd_core::MimicReduction`]): τ = Gᵀ τ_full, M = Gᵀ M_full G, N, g reduced, ddq by
+/// Cholesky of the reduced M, the frame's J = J_full G and J̇q̇ at (q_full, G v).
+fn evaluate_mimic(
+    args: &EvalArgs,
+    model: &Model,
+    frame: usize,
+    states: &[State],
+    with: bool,
+) -> Result<Vec<Evaluation>, String> {
+    let urdf = args.urdf.display();
+    if with {
+        return Err(format!(
+            "{urdf}: --with is not available with --mimic (the reduced com, centroidal, regressor and minv are not implemented)"
+        ));
+    }
+    let mut reduction = mimic_reduction(&args.urdf, model)?;
+    let (nq, nr) = (reduction.nq(), reduction.nv());
+    let joints = independent_joints(model);
+    let joint_names: Vec<String> = joints
+        .iter()
+        .map(|&j| model.joints()[j].name.clone())
+        .collect();
+    let dof_names: Vec<String> = reduction
+        .independent_coordinates()
+        .iter()
+        .map(|&k| model.dof_name(k))
+        .collect();
+    let batch = args.states.is_some();
+    let mut data = Data::new(model);
+    let mut out = Vec::with_capacity(states.len());
+    for (k, s) in states.iter().enumerate() {
+        let at = |what: &str| {
+            if batch {
+                format!("state {k}: `{what}`")
+            } else {
+                format!("--{what}")
+            }
+        };
+        if s.fext.is_some() {
+            return Err(format!(
+                "{}: external forces are not available with --mimic",
+                at("fext")
+            ));
+        }
+        let zeros = vec![0.0; nr];
+        let v = s.v.as_deref().unwrap_or(&zeros);
+        let a = s.a.as_deref().unwrap_or(&zeros);
+        for (what, x, n) in [
+            ("q", Some(s.q.as_slice()), nq),
+            ("v", Some(v), nr),
+            ("a", Some(a), nr),
+            ("tau", s.tau.as_deref(), nr),
+        ] {
+            let Some(x) = x else { continue };
+            if x.len() != n {
+                return Err(format!(
+                    "{}: expected {n} values (--mimic: the independent joints {}), found {}",
+                    at(what),
+                    joint_names.join(", "),
+                    x.len()
+                ));
+            }
+            if let Some(i) = x.iter().position(|x| !x.is_finite()) {
+                return Err(format!(
+                    "{}: entry {i} is {}, not a finite number",
+                    at(what),
+                    x[i]
+                ));
+            }
+        }
+        let (q_full, _) = reduction.load_state(&s.q, None);
+        model
+            .check_configuration(&at("q"), &q_full.to_vec())
+            .map_err(|e| e.to_string())?;
+        let tau = reduction.rnea(model, &mut data, &s.q, v, a).to_vec();
+        let mass_matrix = rows_of(reduction.crba(model, &mut data, &s.q).as_ref());
+        let nle = reduction
+            .nonlinear_effects(model, &mut data, &s.q, v)
+            .to_vec();
+        let gravity = reduction.gravity_torque(model, &mut data, &s.q).to_vec();
+        let ddq = match s.tau.as_deref() {
+            Some(t) => Some(
+                reduction
+                    .forward_dynamics(model, &mut data, &s.q, v, t)
+                    .map_err(|e| format!("{urdf}: {}: {e}", at("tau")))?
+                    .to_vec(),
+            ),
+            None => None,
+        };
+        let (q_full, v_full) = reduction.load_state(&s.q, Some(v));
+        let (q_full, v_full) = (q_full.to_vec(), v_full.to_vec());
+        forward_kinematics_velocity(model, &mut data, &q_full, &v_full);
+        let pose = frame_placement(model, &data, frame);
+        let r = pose.rotation;
+        let mut j_full = faer::Mat::zeros(6, model.nv());
+        frame_jacobian(
+            model,
+            &mut data,
+            frame,
+            ReferenceFrame::LocalWorldAligned,
+            j_full.as_mut(),
+        )
+        .map_err(|e| format!("jacobian: {e}"))?;
+        let mut j = faer::Mat::zeros(6, nr);
+        reduction.reduce_columns(j_full.as_ref(), j.as_mut());
+        let bias = frame_bias_acceleration(model, &mut data, frame)
+            .map_err(|e| format!("jdot_qdot: {e}"))?;
+        let evaluation = Evaluation {
+            joint_names: joint_names.clone(),
+            dof_names: dof_names.clone(),
+            tau,
+            mass_matrix,
+            nonlinear_effects: nle,
+            gravity_torque: gravity,
+            ddq,
+            frame: model.frames()[frame].name.clone(),
+            rotation: [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]),
+            translation: [pose.translation.x, pose.translation.y, pose.translation.z],
+            jacobian: rows_of(j.as_ref()),
+            jdot_qdot: bias.to_array(),
+            extras: Extras::default(),
+        };
+        if let Some((what, value)) = evaluation.first_non_finite() {
+            let state = if batch {
+                format!("state {k}: ")
+            } else {
+                String::new()
+            };
+            return Err(format!(
+                "{state}{what} is {value}, not a finite number: the inputs overflow f64 \
+                 arithmetic, or the model cannot be evaluated there"
+            ));
+        }
+        out.push(evaluation);
+    }
+    Ok(out)
 }

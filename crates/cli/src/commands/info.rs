@@ -5,7 +5,10 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use super::model_args::{FloatingBaseArg, JointOrderArg, load_model_with};
+use super::model_args::{
+    FloatingBaseArg, JointOrderArg, MimicArg, independent_joints, load_model_with, mimic_reduction,
+    model_warnings,
+};
 
 /// Arguments of `rbd-sim info`.
 #[derive(Args, Debug)]
@@ -19,6 +22,10 @@ pub struct InfoArgs {
     /// A floating base (`--floating-base`).
     #[command(flatten)]
     pub floating_base: FloatingBaseArg,
+    /// Mimic joints as constraints (`--mimic`): `dof` and `nq` of the reduced model, and the
+    /// key `mimic` with the independent joints and which joint follows which.
+    #[command(flatten)]
+    pub mimic: MimicArg,
     /// Print JSON (limits the URDF does not give are `null`: no limit).
     #[arg(long)]
     pub json: bool,
@@ -29,6 +36,23 @@ struct InfoMimic<'a> {
     joint: &'a str,
     multiplier: f64,
     offset: f64,
+}
+
+/// A joint that follows an independent one under `--mimic`: `q = multiplier · q_source + offset`
+/// (a chain of tags resolved to the joint at its end).
+#[derive(Serialize)]
+struct InfoFollower<'a> {
+    joint: &'a str,
+    source: &'a str,
+    multiplier: f64,
+    offset: f64,
+}
+
+/// The reduced model of `--mimic`.
+#[derive(Serialize)]
+struct InfoReduction<'a> {
+    independent_joints: Vec<&'a str>,
+    followers: Vec<InfoFollower<'a>>,
 }
 
 #[derive(Serialize)]
@@ -63,6 +87,41 @@ struct Info<'a> {
     joints: Vec<InfoJoint<'a>>,
     frames: Vec<InfoFrame<'a>>,
     warnings: Vec<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mimic: Option<InfoReduction<'a>>,
+}
+
+/// The reduction `info --mimic` reports: the independent joints and, per mimicking joint, its
+/// source at the end of the chain with the composed multiplier and offset.
+fn reduction_of(model: &rbd_core::Model) -> InfoReduction<'_> {
+    let joints = model.joints();
+    let independent_joints = independent_joints(model)
+        .into_iter()
+        .map(|j| joints[j].name.as_str())
+        .collect();
+    let followers = joints
+        .iter()
+        .filter(|j| j.mimic.is_some())
+        .map(|j| {
+            // the tags were checked acyclic by MimicReduction::new
+            let (mut at, mut multiplier, mut offset) = (j, 1.0, 0.0);
+            while let Some(m) = &at.mimic {
+                offset += multiplier * m.offset;
+                multiplier *= m.multiplier;
+                at = &joints[model.joint_index(&m.joint).expect("checked source")];
+            }
+            InfoFollower {
+                joint: &j.name,
+                source: &at.name,
+                multiplier,
+                offset,
+            }
+        })
+        .collect();
+    InfoReduction {
+        independent_joints,
+        followers,
+    }
 }
 
 /// `rbd-sim info`.
@@ -104,16 +163,24 @@ pub fn info(args: &InfoArgs) -> Result<(), String> {
         })
         .collect();
     let g = model.gravity();
+    let reduced = if args.mimic.enabled {
+        Some(mimic_reduction(urdf, &model)?)
+    } else {
+        None
+    };
     let info = Info {
         robot: model.name(),
         file: urdf.display().to_string(),
-        dof: model.nv(),
-        nq: model.nq(),
+        dof: reduced.as_ref().map_or(model.nv(), |r| r.nv()),
+        nq: reduced.as_ref().map_or(model.nq(), |r| r.nq()),
         total_mass: model.total_mass(),
         gravity: [g.x, g.y, g.z],
         joints,
         frames,
-        warnings: model.warnings().iter().map(|w| w.to_string()).collect(),
+        warnings: model_warnings(&model, args.mimic)
+            .map(|w| w.to_string())
+            .collect(),
+        mimic: reduced.as_ref().map(|_| reduction_of(&model)),
     };
     // what info prints must be finite numbers (or `null`/`none` for an absent limit)
     let at_fault = |what: String| format!("{}: {what} is not finite", urdf.display());
@@ -185,6 +252,26 @@ pub fn info(args: &InfoArgs) -> Result<(), String> {
     }
     let frame_names: Vec<&str> = info.frames.iter().map(|f| f.name).collect();
     outln!("frames: {}", frame_names.join(", "));
+    if let Some(r) = &info.mimic {
+        outln!(
+            "mimic: {} DOF, independent joints: {}",
+            info.dof,
+            r.independent_joints.join(", ")
+        );
+        if r.followers.is_empty() {
+            outln!("mimic: no joint has a <mimic> tag (the model is unchanged)");
+        }
+        for f in &r.followers {
+            outln!(
+                "  {} follows {}: q = {} · q_{} + {}",
+                f.joint,
+                f.source,
+                f.multiplier,
+                f.source,
+                f.offset
+            );
+        }
+    }
     for w in &info.warnings {
         outln!("warning: {w}");
     }
