@@ -70,13 +70,15 @@ class Model:
 
     @staticmethod
     def from_urdf(path: str | os.PathLike[str], joint_order: _JointOrder = "file",
-                  floating_base: bool = False) -> Model:
+                  floating_base: bool = False, mimic: bool = False) -> Model:
         """Loads a URDF file; raises UrdfError naming the file and element at fault.
         joint_order: "file" (siblings in file order) or "pinocchio" (siblings by name).
-        floating_base: add a free-flyer root joint (q = [p, quat x y z w, joints], nq = nv + 1)."""
+        floating_base: add a free-flyer root joint (q = [p, quat x y z w, joints], nq = nv + 1).
+        mimic: make <mimic> tags constraints: nq, nv, joint_names and every vector in the
+        independent joints' coordinates; functions with no reduced form raise ValueError."""
     @staticmethod
     def from_urdf_string(text: str, joint_order: _JointOrder = "file",
-                         floating_base: bool = False) -> Model:
+                         floating_base: bool = False, mimic: bool = False) -> Model:
         """Loads a URDF from its text; raises UrdfError."""
     def with_gravity(self, g: Sequence[float]) -> Model:
         """A copy with gravity g (world coordinates, m/s²)."""
@@ -112,6 +114,9 @@ class Model:
     @property
     def gravity(self) -> _Array:
         """Gravity, world coordinates, m/s², shape (3,)."""
+    @property
+    def mimic(self) -> bool:
+        """Whether the model was loaded with mimic=True (reduced coordinates)."""
     @property
     def floating_base(self) -> bool:
         """Whether the root joint is a free flyer carrying every other body (a floating base); a

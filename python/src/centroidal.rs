@@ -38,6 +38,7 @@ fn center_of_mass<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, _) = sizes(model);
+    model.get().full_only("center_of_mass")?;
     let [c] = batched(
         model,
         data,
@@ -63,6 +64,7 @@ fn center_of_mass_motion<'py>(
     threads: Option<usize>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let (nq, nv) = sizes(model);
+    model.get().full_only("center_of_mass_motion")?;
     let args = [
         Arg::new("q", q, nq),
         Arg::new("v", v, nv),
@@ -92,6 +94,7 @@ fn center_of_mass_jacobian<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
+    model.get().full_only("center_of_mass_jacobian")?;
     let [j] = batched(
         model,
         data,
@@ -116,6 +119,7 @@ fn centroidal_momentum<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
+    model.get().full_only("centroidal_momentum")?;
     let [h] = batched(
         model,
         data,
@@ -139,6 +143,7 @@ fn centroidal_momentum_matrix<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
+    model.get().full_only("centroidal_momentum_matrix")?;
     let [ag] = batched(
         model,
         data,
@@ -163,6 +168,7 @@ fn centroidal_momentum_matrix_dot<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
+    model.get().full_only("centroidal_momentum_matrix_dot")?;
     let [dag] = batched(
         model,
         data,
@@ -193,6 +199,7 @@ fn joint_torque_regressor<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
+    model.get().full_only("joint_torque_regressor")?;
     let columns = rbd_core::regressor::PARAMETERS_PER_BODY * (model.get().inner.nbodies() - 1);
     let args = [
         Arg::new("q", q, nq),

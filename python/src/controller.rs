@@ -40,6 +40,7 @@ impl Controller {
         scenario: Scenario,
         strategy: Strategy,
     ) -> PyResult<Self> {
+        model.bind(py).get().full_only("Controller")?;
         let engine = &model.bind(py).get().inner;
         let n = engine.nv();
         let q0 = scenario.q0.clone().unwrap_or_else(|| engine.neutral());

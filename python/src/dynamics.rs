@@ -39,6 +39,13 @@ fn reference_frame(name: &str) -> PyResult<ReferenceFrame> {
     }
 }
 
+/// The error of a function (or argument) that has no reduced form on a `mimic=True` model.
+fn no_reduced_form(function: &str) -> PyErr {
+    PyValueError::new_err(format!(
+        "{function}: not available on a model loaded with mimic=True (no reduced form yet); load it without mimic"
+    ))
+}
+
 fn sizes(model: &Bound<'_, Model>) -> (usize, usize) {
     let m = model.get();
     (m.nq(), m.nv())
@@ -72,6 +79,20 @@ fn rnea<'py>(
         Arg::new("v", v, nv),
         Arg::new("a", a, nv),
     );
+    if let Some(r) = &model.get().mimic {
+        if fext.is_some() {
+            return Err(no_reduced_form("rnea(fext=)"));
+        }
+        let [tau] = batched(
+            model,
+            data,
+            threads,
+            [q, v, a],
+            [(&[nv], out)],
+            |m, d, [q, v, a], [o]| rbd_batch::mimic::rnea(m, r, d, q, v, a, o),
+        )?;
+        return Ok(tau);
+    }
     let [tau] = match fext {
         None => batched(
             model,
@@ -114,6 +135,20 @@ fn nonlinear_effects<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let (q, v) = (Arg::new("q", q, nq), Arg::new("v", v, nv));
+    if let Some(r) = &model.get().mimic {
+        if fext.is_some() {
+            return Err(no_reduced_form("nonlinear_effects(fext=)"));
+        }
+        let [n] = batched(
+            model,
+            data,
+            threads,
+            [q, v],
+            [(&[nv], out)],
+            |m, d, [q, v], [o]| rbd_batch::mimic::nonlinear_effects(m, r, d, q, v, o),
+        )?;
+        return Ok(n);
+    }
     let [n] = match fext {
         None => batched(
             model,
@@ -148,6 +183,17 @@ fn gravity_torque<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let args = [Arg::new("q", q, nq)];
+    if let Some(r) = &model.get().mimic {
+        let [g] = batched(
+            model,
+            data,
+            threads,
+            args,
+            [(&[nv], out)],
+            |m, d, [q], [o]| rbd_batch::mimic::gravity_torque(m, r, d, q, o),
+        )?;
+        return Ok(g);
+    }
     let [g] = batched(
         model,
         data,
@@ -173,6 +219,17 @@ fn crba<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let args = [Arg::new("q", q, nq)];
+    if let Some(r) = &model.get().mimic {
+        let [mass] = batched(
+            model,
+            data,
+            threads,
+            args,
+            [(&[nv, nv], out)],
+            |m, d, [q], [o]| rbd_batch::mimic::crba(m, r, d, q, o),
+        )?;
+        return Ok(mass);
+    }
     let [mass] = batched(
         model,
         data,
@@ -208,6 +265,20 @@ fn aba<'py>(
         Arg::new("v", v, nv),
         Arg::new("tau", tau, nv),
     );
+    if let Some(r) = &model.get().mimic {
+        if fext.is_some() {
+            return Err(no_reduced_form("aba(fext=)"));
+        }
+        let [ddq] = batched(
+            model,
+            data,
+            threads,
+            [q, v, tau],
+            [(&[nv], out)],
+            |m, d, [q, v, tau], [o]| rbd_batch::mimic::forward_dynamics(m, r, d, q, v, tau, o),
+        )?;
+        return Ok(ddq);
+    }
     let [ddq] = match fext {
         None => batched(
             model,
@@ -244,6 +315,7 @@ fn minverse<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let args = [Arg::new("q", q, nq)];
+    model.get().full_only("minverse")?;
     let [minv] = batched(
         model,
         data,
@@ -269,6 +341,7 @@ fn coriolis_matrix<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
+    model.get().full_only("coriolis_matrix")?;
     let [c] = batched(
         model,
         data,
@@ -294,6 +367,17 @@ fn kinetic_energy<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
+    if let Some(r) = &model.get().mimic {
+        let [e] = batched(
+            model,
+            data,
+            threads,
+            args,
+            [(&[], out)],
+            |m, d, [q, v], [o]| rbd_batch::mimic::kinetic_energy(m, r, d, q, v, o),
+        )?;
+        return Ok(e);
+    }
     let [e] = batched(
         model,
         data,
@@ -318,6 +402,17 @@ fn potential_energy<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, _) = sizes(model);
     let args = [Arg::new("q", q, nq)];
+    if let Some(r) = &model.get().mimic {
+        let [e] = batched(
+            model,
+            data,
+            threads,
+            args,
+            [(&[], out)],
+            |m, d, [q], [o]| rbd_batch::mimic::potential_energy(m, r, d, q, o),
+        )?;
+        return Ok(e);
+    }
     let [e] = batched(
         model,
         data,
@@ -346,6 +441,13 @@ fn frame_placement<'py>(
     let frame = model.get().frame_index(frame)?;
     let args = [Arg::new("q", q, nq)];
     let returns = [(&[3][..], None), (&[3, 3][..], None)];
+    if let Some(red) = &model.get().mimic {
+        let [translation, rotation] =
+            batched(model, data, threads, args, returns, |m, d, [q], [t, r]| {
+                rbd_batch::mimic::frame_placement(m, red, d, q, frame, t, r)
+            })?;
+        return Ok((translation, rotation));
+    }
     let [translation, rotation] =
         batched(model, data, threads, args, returns, |m, d, [q], [t, r]| {
             rbd_batch::frame_placement(m, d, q, frame, t, r)
@@ -373,6 +475,17 @@ fn frame_jacobian<'py>(
     let frame = model.get().frame_index(frame)?;
     let reference = reference_frame(reference)?;
     let args = [Arg::new("q", q, nq)];
+    if let Some(r) = &model.get().mimic {
+        let [j] = batched(
+            model,
+            data,
+            threads,
+            args,
+            [(&[6, nv], out)],
+            |m, d, [q], [o]| rbd_batch::mimic::frame_jacobian(m, r, d, q, frame, reference, o),
+        )?;
+        return Ok(j);
+    }
     let [j] = batched(
         model,
         data,
@@ -407,6 +520,19 @@ fn frame_jdot_qdot<'py>(
     let frame = model.get().frame_index(frame)?;
     let reference = reference_frame(reference)?;
     let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
+    if let Some(r) = &model.get().mimic {
+        let [a] = batched(
+            model,
+            data,
+            threads,
+            args,
+            [(&[6], out)],
+            |m, d, [q, v], [o]| {
+                rbd_batch::mimic::frame_jdot_qdot(m, r, d, q, v, frame, reference, o)
+            },
+        )?;
+        return Ok(a);
+    }
     let [a] = batched(
         model,
         data,

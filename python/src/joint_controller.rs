@@ -52,6 +52,7 @@ impl JointController {
         kp: &Bound<'_, PyAny>,
         kv: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
+        model.bind(py).get().full_only("JointController")?;
         let engine = &model.bind(py).get().inner;
         let n = engine.nv();
         let error = |e: rbd_sim::JointGoalError| PyValueError::new_err(e.to_string());

@@ -42,6 +42,9 @@ pub struct Model {
     source: String,
     /// The sibling joint order and floating base it was loaded with, kept for pickling.
     options: LoadOptions,
+    /// With `mimic=True`: the reduction to the independent joints' coordinates, which every
+    /// joint-space vector of this model is then in.
+    pub(crate) mimic: Option<rbd_core::MimicReduction>,
 }
 
 impl Model {
@@ -51,7 +54,40 @@ impl Model {
             urdf,
             source,
             options,
+            mimic: None,
         }
+    }
+
+    /// The same model with its `<mimic>` tags made constraints when `on` (reduced
+    /// coordinates); a cycle or a type mismatch raises ValueError naming the joints.
+    fn with_mimic(mut self, on: bool) -> PyResult<Self> {
+        if on {
+            let reduction = rbd_core::MimicReduction::new(&self.inner)
+                .map_err(|e| PyValueError::new_err(format!("{}: mimic=True: {e}", self.source)))?;
+            self.mimic = Some(reduction);
+        }
+        Ok(self)
+    }
+
+    /// Raises ValueError naming `function` when this model has reduced (mimic) coordinates:
+    /// for the functions that have no reduced form yet.
+    pub(crate) fn full_only(&self, function: &str) -> PyResult<()> {
+        match self.mimic {
+            None => Ok(()),
+            Some(_) => Err(PyValueError::new_err(format!(
+                "{function}: not available on a model loaded with mimic=True (no reduced form yet); load it without mimic"
+            ))),
+        }
+    }
+
+    /// The joints that are degrees of freedom: all of them, or with `mimic=True` the ones
+    /// without a `<mimic>` tag.
+    fn dof_joints(&self) -> impl Iterator<Item = &rbd_core::Joint> {
+        let reduced = self.mimic.is_some();
+        self.inner
+            .joints()
+            .iter()
+            .filter(move |j| !reduced || j.mimic.is_none())
     }
 
     /// Loads a URDF file with the sibling joint order `order`, keeping its text for pickling.
@@ -76,16 +112,14 @@ impl Model {
         // the copy keeps everything else, the armature included
         let mut inner = self.inner.clone();
         inner.set_gravity(g.into());
-        Ok(Model::new(
-            inner,
-            self.urdf.clone(),
-            self.source.clone(),
-            self.options,
-        ))
+        let mut copy = Model::new(inner, self.urdf.clone(), self.source.clone(), self.options);
+        copy.mimic = self.mimic.clone();
+        Ok(copy)
     }
 
     /// A copy with rotor inertia `armature` (nv values, kg·m² or kg).
     pub(crate) fn with_armature_of(&self, armature: &[f64]) -> PyResult<Self> {
+        self.full_only("with_armature")?;
         let mut inner = self.inner.clone();
         inner
             .set_armature(armature)
@@ -100,12 +134,12 @@ impl Model {
 
     /// Number of position coordinates (the length of q).
     pub(crate) fn nq(&self) -> usize {
-        self.inner.nq()
+        self.mimic.as_ref().map_or(self.inner.nq(), |r| r.nq())
     }
 
     /// Number of velocity coordinates (the length of v, a and tau).
     pub(crate) fn nv(&self) -> usize {
-        self.inner.nv()
+        self.mimic.as_ref().map_or(self.inner.nv(), |r| r.nv())
     }
 
     /// The index of `frame`, given by name or by index into `frame_names`.
@@ -129,8 +163,8 @@ impl Model {
 }
 
 /// What a pickled `Model` holds: URDF text, source label, gravity, joint order, armature,
-/// floating base.
-type PickleState = (String, String, [f64; 3], &'static str, Vec<f64>, bool);
+/// floating base, mimic.
+type PickleState = (String, String, [f64; 3], &'static str, Vec<f64>, bool, bool);
 
 fn urdf_error(e: rbd_core::UrdfError) -> PyErr {
     UrdfError::new_err(e.to_string())
@@ -148,34 +182,46 @@ impl Model {
     /// `buildModelFromUrdf(path, pin.JointModelFreeFlyer())`): q then has nq = nv + 1 entries,
     /// the base position (m) and quaternion x, y, z, w first; v the base's linear and angular
     /// velocity in the base frame first.
+    ///
+    /// `mimic=True` makes the `<mimic>` tags constraints (`q = multiplier · q_source + offset`):
+    /// `nq`, `nv` and `joint_names` are then the independent joints', and every function takes
+    /// and returns vectors in those reduced coordinates (those without a reduced form raise
+    /// ValueError naming themselves). A mimic cycle or type mismatch raises ValueError naming
+    /// the joints.
     #[staticmethod]
-    #[pyo3(signature = (path, joint_order="file", floating_base=false))]
-    fn from_urdf(path: PathBuf, joint_order: &str, floating_base: bool) -> PyResult<Self> {
+    #[pyo3(signature = (path, joint_order="file", floating_base=false, mimic=false))]
+    fn from_urdf(
+        path: PathBuf,
+        joint_order: &str,
+        floating_base: bool,
+        mimic: bool,
+    ) -> PyResult<Self> {
         let options = LoadOptions::default()
             .with_joint_order(self::joint_order(joint_order)?)
             .with_floating_base(floating_base);
-        Model::load_with(&path, options)
+        Model::load_with(&path, options)?.with_mimic(mimic)
     }
 
-    /// Loads a URDF from its text. Raises `rbd.UrdfError`. `joint_order` and `floating_base`
-    /// as in `from_urdf`.
+    /// Loads a URDF from its text. Raises `rbd.UrdfError`. `joint_order`, `floating_base` and
+    /// `mimic` as in `from_urdf`.
     #[staticmethod]
-    #[pyo3(signature = (text, joint_order="file", floating_base=false))]
-    fn from_urdf_string(text: &str, joint_order: &str, floating_base: bool) -> PyResult<Self> {
+    #[pyo3(signature = (text, joint_order="file", floating_base=false, mimic=false))]
+    fn from_urdf_string(
+        text: &str,
+        joint_order: &str,
+        floating_base: bool,
+        mimic: bool,
+    ) -> PyResult<Self> {
         let options = LoadOptions::default()
             .with_joint_order(self::joint_order(joint_order)?)
             .with_floating_base(floating_base);
         let inner = rbd_core::Model::from_urdf_str_with(text, options).map_err(urdf_error)?;
-        Ok(Model::new(
-            inner,
-            text.to_owned(),
-            "<string>".to_owned(),
-            options,
-        ))
+        Model::new(inner, text.to_owned(), "<string>".to_owned(), options).with_mimic(mimic)
     }
 
     /// Rebuilds a pickled model.
     #[staticmethod]
+    #[pyo3(signature = (urdf, source, gravity, joint_order, armature, floating_base, mimic=false))]
     fn _from_pickle(
         urdf: &str,
         source: String,
@@ -183,6 +229,7 @@ impl Model {
         joint_order: &str,
         armature: Vec<f64>,
         floating_base: bool,
+        mimic: bool,
     ) -> PyResult<Self> {
         let options = LoadOptions::default()
             .with_joint_order(self::joint_order(joint_order)?)
@@ -192,7 +239,7 @@ impl Model {
         inner
             .set_armature(&armature)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(Model::new(inner, urdf.to_owned(), source, options))
+        Model::new(inner, urdf.to_owned(), source, options).with_mimic(mimic)
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, PickleState)> {
@@ -208,6 +255,7 @@ impl Model {
                 joint_order_name(this.options.joint_order),
                 this.inner.armature().to_vec(),
                 this.options.floating_base,
+                this.mimic.is_some(),
             ),
         ))
     }
@@ -230,7 +278,8 @@ impl Model {
         self.with_armature_of(&values)
     }
 
-    /// Rotor inertia (armature) of each velocity coordinate, kg·m² or kg (nv,).
+    /// Rotor inertia (armature) of each velocity coordinate, kg·m² or kg (nv,); with
+    /// `mimic=True`, of every joint of the full model (the reduced M holds Gᵀ diag(armature) G).
     #[getter]
     fn armature<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, self.inner.armature())
@@ -262,7 +311,13 @@ impl Model {
     /// Joint names in the order of every joint-space vector.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.inner.joint_names().map(str::to_owned).collect()
+        self.dof_joints().map(|j| j.name.clone()).collect()
+    }
+
+    /// Whether the model was loaded with `mimic=True` (reduced coordinates).
+    #[getter]
+    fn mimic(&self) -> bool {
+        self.mimic.is_some()
     }
 
     /// Frame names (one per URDF link, fixed links included), in `frame` index order.
@@ -291,7 +346,7 @@ impl Model {
         py: Python<'py>,
     ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
         let (mut lower, mut upper) = (Vec::new(), Vec::new());
-        for j in self.inner.joints() {
+        for j in self.dof_joints() {
             lower.extend(std::iter::repeat_n(j.limits.lower, j.kind.nq()));
             upper.extend(std::iter::repeat_n(j.limits.upper, j.kind.nq()));
         }
@@ -309,7 +364,21 @@ impl Model {
     /// identity quaternion (0, 0, 0, 1), a planar joint at (0, 0, cos 0, sin 0) (Pinocchio's
     /// `pin.neutral`).
     fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_vec(py, self.inner.neutral())
+        let full = self.inner.neutral();
+        let q = if self.mimic.is_some() {
+            // the independent joints' coordinates of the full neutral configuration
+            let mut q = Vec::with_capacity(self.nq());
+            for (j, joint) in self.inner.joints().iter().enumerate() {
+                if joint.mimic.is_none() {
+                    let start = self.inner.idx_q(j + 1);
+                    q.extend_from_slice(&full[start..start + joint.kind.nq()]);
+                }
+            }
+            q
+        } else {
+            full
+        };
+        PyArray1::from_vec(py, q)
     }
 
     /// q ⊕ v dt: the configuration (nq,) reached from q (nq,) at the constant velocity v (nv,)
@@ -323,6 +392,7 @@ impl Model {
         v: Vec<f64>,
         dt: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.full_only("integrate")?;
         self.inner
             .check_configuration("q", &q)
             .and_then(|()| self.inner.check_vector("v", &v))
@@ -340,6 +410,7 @@ impl Model {
         q0: Vec<f64>,
         q1: Vec<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.full_only("difference")?;
         self.inner
             .check_configuration("q0", &q0)
             .and_then(|()| self.inner.check_configuration("q1", &q1))

@@ -63,6 +63,7 @@ mod driver;
 pub mod dynamics;
 pub mod error;
 pub mod kinematics;
+pub mod mimic;
 
 pub use centroidal::{
     center_of_mass, center_of_mass_jacobian, center_of_mass_motion, centroidal_momentum,
@@ -86,6 +87,8 @@ pub(crate) struct Workspace {
     pub(crate) data: Data,
     pub(crate) scratch: Mat<f64>,
     pub(crate) forces: Vec<rbd_core::Force>,
+    /// The mimic reduction of [`crate::mimic`]'s calls (its buffers), copied in by the first.
+    pub(crate) mimic: Option<rbd_core::MimicReduction>,
 }
 
 impl Workspace {
@@ -94,6 +97,7 @@ impl Workspace {
             data: Data::new(model),
             scratch: Mat::zeros(6, model.nv()),
             forces: vec![rbd_core::Force::ZERO; model.joints().len()],
+            mimic: None,
         }
     }
 
