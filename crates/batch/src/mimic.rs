@@ -278,6 +278,7 @@ pub fn frame_jacobian(
 
 /// J̇q̇ of `frame` in `reference`, the full model's at (q_full, G v) (exact: G is constant):
 /// q (B, nq_r), v (B, nr) in; (B, 6) out.
+#[allow(clippy::too_many_arguments)]
 pub fn frame_jdot_qdot(
     model: &Model,
     reduction: &MimicReduction,

@@ -368,7 +368,7 @@ pub fn bench(
 /// `jacobian` is J_full G; `jdot_qdot` is the full model's at (q_full, G v)).
 pub const MIMIC_KEYS: [&str; 6] = ["rnea", "crba", "aba", "nle", "jacobian", "jdot_qdot"];
 
-/// [`bench`] in the reduced coordinates of `model`'s mimic tags (the keys [`MIMIC_KEYS`]);
+/// [`bench()`] in the reduced coordinates of `model`'s mimic tags (the keys [`MIMIC_KEYS`]);
 /// `reduce` turns a full configuration into the reduced one.
 pub fn bench_mimic(
     model: &Model,
@@ -414,13 +414,13 @@ pub fn bench_mimic(
         forward_kinematics_velocity(model, &mut data, &q, &v);
         frame_jacobian(
             model,
-            &mut data,
+            &data,
             frame,
             ReferenceFrame::LocalWorldAligned,
             full_jacobian.as_mut(),
         )
         .map_err(|e| e.to_string())?;
-        frame_bias_acceleration(model, &mut data, frame).map_err(|e| e.to_string())?;
+        frame_bias_acceleration(model, &data, frame).map_err(|e| e.to_string())?;
     }
     record(
         "rnea",
@@ -463,7 +463,7 @@ pub fn bench_mimic(
             rbd_core::forward_kinematics(model, &mut data, q);
             let _ = frame_jacobian(
                 model,
-                &mut data,
+                &data,
                 frame,
                 ReferenceFrame::LocalWorldAligned,
                 full_jacobian.as_mut(),
@@ -479,7 +479,7 @@ pub fn bench_mimic(
             reduction.load_state(black_box(q), Some(black_box(v)));
             let (q, v) = reduction.full_state();
             forward_kinematics_velocity(model, &mut data, q, v);
-            let _ = black_box(frame_bias_acceleration(model, &mut data, frame));
+            let _ = black_box(frame_bias_acceleration(model, &data, frame));
         }),
     );
     Ok(BenchReport {

@@ -536,7 +536,7 @@ fn evaluate_mimic(
         }
         let (q_full, _) = reduction.load_state(&s.q, None);
         model
-            .check_configuration(&at("q"), &q_full.to_vec())
+            .check_configuration(&at("q"), q_full)
             .map_err(|e| e.to_string())?;
         let tau = reduction.rnea(model, &mut data, &s.q, v, a).to_vec();
         let mass_matrix = rows_of(reduction.crba(model, &mut data, &s.q).as_ref());
@@ -561,7 +561,7 @@ fn evaluate_mimic(
         let mut j_full = faer::Mat::zeros(6, model.nv());
         frame_jacobian(
             model,
-            &mut data,
+            &data,
             frame,
             ReferenceFrame::LocalWorldAligned,
             j_full.as_mut(),
@@ -569,8 +569,8 @@ fn evaluate_mimic(
         .map_err(|e| format!("jacobian: {e}"))?;
         let mut j = faer::Mat::zeros(6, nr);
         reduction.reduce_columns(j_full.as_ref(), j.as_mut());
-        let bias = frame_bias_acceleration(model, &mut data, frame)
-            .map_err(|e| format!("jdot_qdot: {e}"))?;
+        let bias =
+            frame_bias_acceleration(model, &data, frame).map_err(|e| format!("jdot_qdot: {e}"))?;
         let evaluation = Evaluation {
             joint_names: joint_names.clone(),
             dof_names: dof_names.clone(),
