@@ -83,7 +83,7 @@ pub enum QpMethod {
 /// interval ([`JointBounds`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct QpLimits {
-    /// |τᵢ| ≤ effort[i].
+    /// |τᵢ| ≤ effort\[i\].
     pub effort: Vec<f64>,
     /// Position, velocity and maximum deceleration of each joint.
     pub joints: Vec<JointBounds>,
