@@ -53,6 +53,16 @@ pub fn inverse(
         }
         d[(a, a)] += armature[a];
     }
+    invert(d, nv, singular)
+}
+
+/// The inverse of an nv×nv pivot `d` held in the leading block of a 6×6 whose other entries
+/// are the identity's (so that the 6×6 Cholesky factorisation is that of the block alone), in
+/// rows and columns `0..nv` of the result (the others zero); the errors of [`inverse`]. Also
+/// the pivot of M⁻¹'s recursion ([`crate::minverse()`]), whose D is formed in world
+/// coordinates.
+#[inline]
+pub fn invert(d: Matrix6<f64>, nv: usize, singular: f64) -> Result<Matrix6<f64>, f64> {
     let smallest = |d: &Matrix6<f64>| (0..nv).map(|k| d[(k, k)]).fold(f64::INFINITY, f64::min);
     let Some(cholesky) = d.cholesky() else {
         return Err(smallest(&d));

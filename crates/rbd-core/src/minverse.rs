@@ -28,6 +28,7 @@ use nalgebra::{Matrix6, Vector6};
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
+use crate::joint_block;
 use crate::joint_poses::update_joint_poses;
 use crate::model::{Model, no_inertia};
 
@@ -201,7 +202,8 @@ fn inverse_inertia<const MULTI: bool>(
 }
 
 /// `D⁻¹` of body `i`'s joint (its `dofs` × `dofs` top-left block; the rest of `d` is the
-/// identity and stays so), or the error ABA gives when the pivot is round-off.
+/// identity): a division for one coordinate, [`joint_block::invert`] for a block; the error
+/// ABA gives when the pivot is round-off.
 #[inline(always)]
 fn invert_pivot(
     model: &Model,
@@ -219,12 +221,6 @@ fn invert_pivot(
         inverse[(0, 0)] = 1.0 / pivot;
         return Ok(inverse);
     }
-    let Some(cholesky) = d.cholesky() else {
-        return Err(no_inertia(model, i, d.diagonal().min()));
-    };
-    let pivot = cholesky.l_dirty().diagonal().rows(0, dofs).min();
-    if pivot * pivot <= data.aba_singular_pivot {
-        return Err(no_inertia(model, i, pivot * pivot));
-    }
-    Ok(cholesky.inverse())
+    joint_block::invert(d, dofs, data.aba_singular_pivot)
+        .map_err(|pivot| no_inertia(model, i, pivot))
 }
