@@ -123,8 +123,7 @@ pub struct QpOutcome {
     pub viable: bool,
     /// `‖J θ̈ − r‖`, m/s² or rad/s².
     pub task_residual: f64,
-    /// Active inequality constraints at the solution: the stability row, torque rows and
-    /// acceleration rows.
+    /// Whether the stability row `θ̇_hᵀθ̈ ≤ 0` is active at the solution (stability-qp).
     pub active_stability: bool,
     /// Number of active torque-limit rows.
     pub active_torque: usize,
