@@ -1,17 +1,18 @@
 //! A counting global allocator proves that the dynamics algorithms allocate nothing once
 //! `Data::new` has sized the buffers, on fixed and floating bases and on trees with joint blocks
 //! (planar joints, floating joints below links; with armature), and so do `integrate`,
-//! `difference`, the O(n) articulated and shifted solvers and the RK4 step on the manifold.
+//! `difference`, their Jacobians, the O(n) articulated and shifted solvers and the RK4 step on
+//! the manifold.
 
 mod common;
 
 use rbd_core::{
     ApplicationPoint, ArticulatedSolver, Data, Force, JointKind, LoadOptions, Model, ShiftedSolver,
     aba, aba_with_forces, add_world_wrench, coriolis_matrix, crba, difference,
-    forward_dynamics_cholesky, forward_kinematics, forward_kinematics_acceleration,
-    forward_kinematics_velocity, frame_placement, gravity_torque, integrate, kinetic_energy,
-    minverse, nonlinear_effects, nonlinear_effects_with_forces, potential_energy, rnea,
-    rnea_with_forces,
+    difference_jacobians, forward_dynamics_cholesky, forward_kinematics,
+    forward_kinematics_acceleration, forward_kinematics_velocity, frame_placement, gravity_torque,
+    integrate, integrate_jacobians, kinetic_energy, minverse, nonlinear_effects,
+    nonlinear_effects_with_forces, potential_energy, rnea, rnea_with_forces,
 };
 use rbd_sim::Rk4;
 use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
@@ -127,6 +128,11 @@ fn dynamics_allocate_nothing() {
         check("integrate, difference", &mut |_| {
             integrate(&model, &q, &v, 0.01, &mut q_next);
             difference(&model, &q, &q_next, &mut dq);
+        });
+        let (mut jac_a, mut jac_b) = (faer::Mat::zeros(n, n), faer::Mat::zeros(n, n));
+        check("integrate_jacobians, difference_jacobians", &mut |_| {
+            integrate_jacobians(&model, &q, &v, 0.01, jac_a.as_mut(), jac_b.as_mut());
+            difference_jacobians(&model, &q, &q_next, jac_a.as_mut(), jac_b.as_mut());
         });
         let mut solver = ArticulatedSolver::new(&model);
         let mut shifted = ShiftedSolver::new(&model);

@@ -95,6 +95,16 @@ class Model:
         (pin.integrate)."""
     def difference(self, q0: _ArrayLike, q1: _ArrayLike) -> _Array:
         """q1 ⊖ q0 (nv,): the velocity that takes q0 to q1 in one second (pin.difference)."""
+    def integrate_jacobians(
+        self, q: _ArrayLike, v: _ArrayLike, dt: float = 1.0
+    ) -> tuple[_Array, _Array]:
+        """The Jacobians (nv, nv) of q ⊕ v dt with respect to q and v on the tangent spaces
+        (pin.dIntegrate(model, q, v * dt, ARG0) and dt * pin.dIntegrate(..., ARG1))."""
+    def difference_jacobians(
+        self, q0: _ArrayLike, q1: _ArrayLike
+    ) -> tuple[_Array, _Array]:
+        """The Jacobians (nv, nv) of q1 ⊖ q0 with respect to q0 and q1 on the tangent spaces
+        (pin.dDifference(model, q0, q1, ARG0 / ARG1))."""
     @property
     def name(self) -> str: ...
     @property

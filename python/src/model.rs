@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -420,6 +420,49 @@ impl Model {
         Ok(PyArray1::from_vec(py, out))
     }
 
+    /// The Jacobians of q ⊕ v dt with respect to q and to v on the tangent spaces, each
+    /// (nv, nv) (Pinocchio's `pin.dIntegrate(model, q, v * dt, ARG0)` and
+    /// `dt * pin.dIntegrate(model, q, v * dt, ARG1)`): block diagonal, identity and dt on the
+    /// one-coordinate joints.
+    #[pyo3(signature = (q, v, dt=1.0))]
+    fn integrate_jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        v: Vec<f64>,
+        dt: f64,
+    ) -> PyResult<MatrixPair<'py>> {
+        self.full_only("integrate_jacobians")?;
+        self.inner
+            .check_configuration("q", &q)
+            .and_then(|()| self.inner.check_vector("v", &v))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let n = self.nv();
+        let (mut d_q, mut d_v) = (faer::Mat::zeros(n, n), faer::Mat::zeros(n, n));
+        rbd_core::integrate_jacobians(&self.inner, &q, &v, dt, d_q.as_mut(), d_v.as_mut());
+        Ok((matrix_array(py, &d_q)?, matrix_array(py, &d_v)?))
+    }
+
+    /// The Jacobians of q1 ⊖ q0 with respect to q0 and to q1 on the tangent spaces, each
+    /// (nv, nv) (Pinocchio's `pin.dDifference(model, q0, q1, ARG0 / ARG1)`): −I and I on the
+    /// one-coordinate joints.
+    fn difference_jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        q0: Vec<f64>,
+        q1: Vec<f64>,
+    ) -> PyResult<MatrixPair<'py>> {
+        self.full_only("difference_jacobians")?;
+        self.inner
+            .check_configuration("q0", &q0)
+            .and_then(|()| self.inner.check_configuration("q1", &q1))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let n = self.nv();
+        let (mut d_0, mut d_1) = (faer::Mat::zeros(n, n), faer::Mat::zeros(n, n));
+        rbd_core::difference_jacobians(&self.inner, &q0, &q1, d_0.as_mut(), d_1.as_mut());
+        Ok((matrix_array(py, &d_0)?, matrix_array(py, &d_1)?))
+    }
+
     /// Problems found while loading that did not stop the load, one message each.
     #[getter]
     fn warnings(&self) -> Vec<String> {
@@ -489,4 +532,15 @@ impl Data {
     fn __repr__(&self) -> String {
         format!("rbd.Data(nv={})", self.batch.nv())
     }
+}
+
+/// Two joint-space matrices (a map's Jacobians with respect to its two arguments).
+type MatrixPair<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
+/// A joint-space matrix as a (rows, cols) numpy array.
+fn matrix_array<'py>(py: Python<'py>, m: &faer::Mat<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let rows: Vec<Vec<f64>> = (0..m.nrows())
+        .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect())
+        .collect();
+    PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
 }

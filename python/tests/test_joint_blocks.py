@@ -75,3 +75,24 @@ def test_a_zero_planar_rotation_is_refused_by_name():
     q[2] = 0.0
     with pytest.raises(ValueError, match=r"base_planar.*|.*\(cos θ, sin θ\).*base_planar"):
         model.integrate(q, np.zeros(model.nv))
+
+
+def test_configuration_jacobians_match_pinocchio():
+    """model.integrate_jacobians / difference_jacobians against pin.dIntegrate / dDifference
+    (tests/fixtures/gen_configuration_derivative_fixtures.py), on a planar base, a free body
+    below an arm and Solo-12 on a free-flyer root."""
+    ref = load_reference("configuration_derivatives.json")
+    dt = ref["dt"]
+    assert len(ref["models"]) == 3
+    for m in ref["models"]:
+        model = rbd.Model.from_urdf(
+            FIXTURES / "urdf" / m["urdf"], joint_order="pinocchio", floating_base=m["free_flyer"]
+        )
+        for k, s in enumerate(m["samples"]):
+            at = f"{m['name']}[{k}]"
+            d_q, d_v = model.integrate_jacobians(s["q"], s["v"], dt)
+            assert_close(f"{at} d_integrate_dq", d_q, s["d_integrate_dq"], rel=1e-12)
+            assert_close(f"{at} d_integrate_dv", d_v, s["d_integrate_dv"], rel=1e-12)
+            d_0, d_1 = model.difference_jacobians(s["q"], s["q1"])
+            assert_close(f"{at} d_difference_dq0", d_0, s["d_difference_dq0"], rel=1e-12)
+            assert_close(f"{at} d_difference_dq1", d_1, s["d_difference_dq1"], rel=1e-12)

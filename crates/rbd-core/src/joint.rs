@@ -38,7 +38,7 @@
 //! `integrate`, `difference`, `local_rate`, `neutral`), here and nowhere else
 //! (docs/architecture.md, "Adding a joint kind").
 
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector3};
 
 use crate::spatial::{Force, Inertia, Motion, Pose};
 
@@ -465,6 +465,45 @@ impl JointKind {
         }
     }
 
+    /// The Jacobians of `q ⊕ v dt` ([`integrate`](Self::integrate)) on the tangent spaces,
+    /// Pinocchio's `dIntegrate` (ARG0, ARG1) at the displacement `v dt`: `(J_q, J_v)` with, to
+    /// first order, `(q ⊕ δq) ⊕ v dt = (q ⊕ v dt) ⊕ J_q δq` and
+    /// `q ⊕ (v + δv) dt = (q ⊕ v dt) ⊕ J_v δv` (perturbations in the body frame, as v). Each is
+    /// nv × nv, in the top-left corner of the 6×6 (the rest zero): `1` and `dt` for every one-DOF
+    /// kind; `Ad(exp(−ξ))` and `dt J_r(ξ)` at `ξ = S v dt` for a free flyer (`J_r` the right
+    /// Jacobian of exp, Pinocchio's `Jexp6`), their rows and columns of S for a planar joint (SE(2)
+    /// is a subgroup of SE(3): both matrices map planar twists to planar twists). `q` is the
+    /// joint's configuration, on which no current kind's Jacobians depend.
+    pub fn integrate_jacobians(
+        self,
+        _q: &[f64],
+        v: &[f64],
+        dt: f64,
+    ) -> (Matrix6<f64>, Matrix6<f64>) {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => {
+                (unit_block(1.0), unit_block(dt))
+            }
+            JointKind::FreeFlyer | JointKind::Planar => block::integrate_jacobians(self, v, dt),
+        }
+    }
+
+    /// The Jacobians of `q1 ⊖ q0` ([`difference`](Self::difference)) with respect to `q0` and
+    /// `q1` on their tangent spaces, Pinocchio's `dDifference` (ARG0, ARG1): `(J_0, J_1)` with
+    /// `(q1 ⊖ (q0 ⊕ δ0)) = (q1 ⊖ q0) + J_0 δ0` and `((q1 ⊕ δ1) ⊖ q0) = (q1 ⊖ q0) + J_1 δ1` to
+    /// first order. Each nv × nv in the top-left corner of the 6×6: `−1` and `1` for every
+    /// one-DOF kind; with `d = q1 ⊖ q0` (rotation angle below π), `−J_r(d)⁻¹ Ad(exp(−d))` and
+    /// `J_r(d)⁻¹` for a free flyer (Pinocchio's `Jlog6`), their rows and columns of S for a
+    /// planar joint.
+    pub fn difference_jacobians(self, q0: &[f64], q1: &[f64]) -> (Matrix6<f64>, Matrix6<f64>) {
+        match self {
+            JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic => {
+                (unit_block(-1.0), unit_block(1.0))
+            }
+            JointKind::FreeFlyer | JointKind::Planar => block::difference_jacobians(self, q0, q1),
+        }
+    }
+
     /// The joint's zero configuration (its `nq` coordinates): 0 for every one-DOF kind, the
     /// origin and the identity quaternion `(0, 0, 0, 1)` for a free flyer (Pinocchio's
     /// `neutral`), `(0, 0, 1, 0)` for a planar joint (θ = 0).
@@ -483,7 +522,7 @@ impl JointKind {
 /// ([`JointKind::subspace_row`]); out of line, so that the one-DOF arms that most bodies take
 /// stay small in the hot loops.
 mod block {
-    use nalgebra::Vector6;
+    use nalgebra::{Matrix6, Vector6};
 
     use super::JointKind;
     use crate::spatial::{Force, Inertia, Motion, Pose};
@@ -535,6 +574,59 @@ mod block {
     pub(super) fn world_subspace_column(world_m_body: &Pose, row: usize) -> Motion {
         world_m_body.act_motion(&unit_motion(row))
     }
+
+    /// The rows and columns of S of a 6×6 matrix on body-frame twists, in the top-left corner.
+    fn select(kind: JointKind, m: &Matrix6<f64>) -> Matrix6<f64> {
+        let rows = kind.subspace_rows();
+        Matrix6::from_fn(|a, b| {
+            if a < rows.len() && b < rows.len() {
+                m[(rows[a], rows[b])]
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// `Ad(exp(ξ)⁻¹)`: body-frame twists of `exp(ξ)`'s origin frame into its end frame.
+    fn inverse_exp_action(xi: &Motion) -> Matrix6<f64> {
+        let (rotation, translation) = crate::se3::exp6(xi);
+        // the transpose of a pose's force matrix maps motions from its parent to its child
+        Pose::new(*rotation.to_rotation_matrix().matrix(), translation)
+            .force_matrix()
+            .transpose()
+    }
+
+    pub(super) fn integrate_jacobians(
+        kind: JointKind,
+        v: &[f64],
+        dt: f64,
+    ) -> (Matrix6<f64>, Matrix6<f64>) {
+        let xi = motion(kind, v).scale(dt);
+        let dv = crate::se3::right_jacobian(&xi) * dt;
+        (select(kind, &inverse_exp_action(&xi)), select(kind, &dv))
+    }
+
+    pub(super) fn difference_jacobians(
+        kind: JointKind,
+        q0: &[f64],
+        q1: &[f64],
+    ) -> (Matrix6<f64>, Matrix6<f64>) {
+        let mut d = [0.0; 6];
+        kind.difference(q0, q1, &mut d);
+        // exp(d) is M(q0)⁻¹ M(q1) to round-off
+        let xi = motion(kind, &d);
+        let log_jacobian = crate::se3::right_jacobian_inverse(&xi);
+        let d0 = -(log_jacobian * inverse_exp_action(&xi));
+        (select(kind, &d0), select(kind, &log_jacobian))
+    }
+}
+
+/// A 6×6 with `x` at (0, 0) and zeros elsewhere: the 1×1 Jacobian block of a one-DOF kind.
+#[inline]
+fn unit_block(x: f64) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    m[(0, 0)] = x;
+    m
 }
 
 /// `(cos θ, sin θ)` of a planar configuration `[x, y, cos θ, sin θ]`, normalised (a q whose

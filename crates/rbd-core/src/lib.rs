@@ -30,6 +30,7 @@ pub mod articulated_solve;
 pub mod center_of_mass;
 pub mod centroidal;
 pub mod configuration;
+pub mod configuration_derivatives;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
@@ -61,6 +62,7 @@ pub use centroidal::{
     centroidal_momentum, centroidal_momentum_matrix, centroidal_momentum_matrix_dot,
 };
 pub use configuration::{difference, integrate, local_rate};
+pub use configuration_derivatives::{difference_jacobians, integrate_jacobians};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use data::Data;

@@ -8,7 +8,7 @@
 //! cancellation (`(1 − cos θ)/θ² = ½ sinc²(θ/2)`) or, below [`SERIES_ANGLE`], taken from their
 //! Taylor series: the closed forms of the other two subtract nearly equal numbers there.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3};
 
 use crate::spatial::{Motion, skew};
 
@@ -73,6 +73,75 @@ pub(crate) fn dexp_inv(xi: &Motion, v: &Motion) -> Motion {
     *v + bracket.scale(0.5) + xi.cross_motion(&bracket).scale(1.0 / 12.0)
 }
 
+/// `(θ − sin θ)/θ³`, `(θ²/2 + cos θ − 1)/θ⁴` and `(2θ − 3 sin θ + θ cos θ)/(2θ⁵)`, the
+/// coefficients of [`left_jacobian_coupling`]: below [`SERIES_ANGLE`] from their Taylor series
+/// to θ⁶, where the closed forms subtract nearly equal numbers.
+fn coupling_coefficients(t: f64) -> (f64, f64, f64) {
+    if t < SERIES_ANGLE {
+        coupling_series(t)
+    } else {
+        let (sin, cos) = t.sin_cos();
+        let t2 = t * t;
+        (
+            (t - sin) / (t2 * t),
+            (0.5 * t2 + cos - 1.0) / (t2 * t2),
+            (2.0 * t - 3.0 * sin + t * cos) / (2.0 * t2 * t2 * t),
+        )
+    }
+}
+
+fn coupling_series(t: f64) -> (f64, f64, f64) {
+    let t2 = t * t;
+    let t4 = t2 * t2;
+    (
+        1.0 / 6.0 - t2 / 120.0 + t4 / 5040.0 - t4 * t2 / 362_880.0,
+        1.0 / 24.0 - t2 / 720.0 + t4 / 40_320.0 - t4 * t2 / 3_628_800.0,
+        1.0 / 120.0 - t2 / 2520.0 + t4 / 120_960.0 - t4 * t2 / 9_979_200.0,
+    )
+}
+
+/// The coupling block `Q(ρ, φ)` of the left Jacobian of SE(3), `J_l(ξ) = [[V(φ), Q], [0, V(φ)]]`
+/// for `ξ = [ρ; φ]` (Barfoot, *State Estimation for Robotics*, eq. 7.86): the derivative of
+/// exp's translation, `V(φ) ρ`, with respect to φ, folded with the rotation's.
+fn left_jacobian_coupling(xi: &Motion) -> Matrix3<f64> {
+    let (rho, phi) = (skew(&xi.linear), skew(&xi.angular));
+    let t = xi.angular.norm();
+    let (c1, c2, c3) = coupling_coefficients(t);
+    let phi_rho_phi = phi * rho * phi;
+    rho * 0.5
+        + (phi * rho + rho * phi + phi_rho_phi) * c1
+        + (phi * phi * rho + rho * phi * phi - phi_rho_phi * 3.0) * c2
+        + (phi_rho_phi * phi + phi * phi_rho_phi) * c3
+}
+
+/// The right Jacobian of exp at the twist `xi` (Pinocchio's `Jexp6`): the 6×6 matrix `J_r` with
+/// `exp(ξ + δ) = exp(ξ) exp(J_r δ + O(δ²))`, perturbations `[linear; angular]` in the body
+/// frame of `exp(ξ)`. `J_r(ξ) = J_l(−ξ)`.
+pub(crate) fn right_jacobian(xi: &Motion) -> Matrix6<f64> {
+    let minus = xi.scale(-1.0);
+    let v = left_jacobian(&minus.angular);
+    let mut j = Matrix6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0).copy_from(&v);
+    j.fixed_view_mut::<3, 3>(3, 3).copy_from(&v);
+    j.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&left_jacobian_coupling(&minus));
+    j
+}
+
+/// The inverse of [`right_jacobian`] (Pinocchio's `Jlog6` at `exp(ξ)`):
+/// `log(exp(ξ) exp(δ)) = ξ + J_r(ξ)⁻¹ δ + O(δ²)`, for a rotation angle below 2π. Block
+/// triangular: `[[V⁻¹, −V⁻¹ Q V⁻¹], [0, V⁻¹]]` with the blocks of `J_l(−ξ)`.
+pub(crate) fn right_jacobian_inverse(xi: &Motion) -> Matrix6<f64> {
+    let minus = xi.scale(-1.0);
+    let v_inv = left_jacobian_inverse(&minus.angular);
+    let mut j = Matrix6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0).copy_from(&v_inv);
+    j.fixed_view_mut::<3, 3>(3, 3).copy_from(&v_inv);
+    j.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&(-(v_inv * left_jacobian_coupling(&minus) * v_inv)));
+    j
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -115,6 +184,57 @@ mod tests {
             assert!((left_jacobian(&omega) * v - integral).norm() < 1e-7);
             let inverse = left_jacobian_inverse(&omega) * left_jacobian(&omega);
             assert!((inverse - Matrix3::identity()).norm() < 1e-14);
+        }
+    }
+
+    /// `J_r` against central differences of exp, `J_r⁻¹` its inverse, at angles on both sides
+    /// of the series' switch and near π.
+    #[test]
+    fn right_jacobian_is_the_derivative_of_exp() {
+        for scale in [0.0, 1e-6, 0.05, 0.0999, 0.1001, 0.7, 2.0, 3.1] {
+            let xi = Motion::new(
+                Vector3::new(0.4, -1.2, 0.7),
+                Vector3::new(-0.3, 0.5, 0.8).normalize() * scale,
+            );
+            let jr = right_jacobian(&xi);
+            let (r0, p0) = exp6(&xi);
+            let h = 1e-6;
+            for k in 0..6 {
+                let mut plus = xi.to_vector6();
+                let mut minus = plus;
+                plus[k] += h;
+                minus[k] -= h;
+                let (rp, pp) = exp6(&Motion::from_vector6(&plus));
+                let (rm, pm) = exp6(&Motion::from_vector6(&minus));
+                // exp(ξ ± h e_k) = exp(ξ) exp(δ±): δ± = log(exp(ξ)⁻¹ exp(ξ ± h e_k))
+                let dp = log6(&(r0.inverse() * rp), &(r0.inverse() * (pp - p0)));
+                let dm = log6(&(r0.inverse() * rm), &(r0.inverse() * (pm - p0)));
+                let column = (dp - dm).to_vector6() / (2.0 * h);
+                let error = (column - jr.column(k)).norm();
+                assert!(error < 1e-8, "{scale}, column {k}: {error:e}");
+            }
+            let product = right_jacobian_inverse(&xi) * jr;
+            let error = (product - Matrix6::identity()).norm();
+            assert!(error < 1e-13, "{scale}: {error:e}");
+        }
+    }
+
+    /// The Taylor series of the coupling coefficients against their closed forms at 0.3 rad,
+    /// where the series' first dropped terms are below 2e-12 (θ⁸/11! for the first) and the
+    /// closed forms' cancellation ~ε/θ⁴ = 3e-14; the θ⁶ terms are above 7e-11, so a wrong
+    /// series coefficient, down to the θ⁶ ones, shows.
+    #[test]
+    fn coupling_series_match_the_closed_forms() {
+        let t = 0.3;
+        let (sin, cos) = f64::sin_cos(t);
+        let closed = [
+            (t - sin) / t.powi(3),
+            (0.5 * t * t + cos - 1.0) / t.powi(4),
+            (2.0 * t - 3.0 * sin + t * cos) / (2.0 * t.powi(5)),
+        ];
+        let (a, b, c) = coupling_series(t);
+        for (series, closed) in [a, b, c].into_iter().zip(closed) {
+            assert!((series - closed).abs() < 5e-12, "{series} vs {closed}");
         }
     }
 }
