@@ -1,4 +1,5 @@
-//! No heap allocation after setup: J in three frames, J̇, J̇q̇, the task methods (with pointing
+//! No heap allocation after setup: J in three frames, J̇, J̇q̇, the frame velocity and
+//! acceleration derivatives, the task methods (with pointing
 //! rows too), the minors,
 //! the manipulability, the determinant and the aspect tracker (within its capacity), counted by
 //! a global allocator that counts only on the thread under test.
@@ -7,8 +8,8 @@ use faer::Mat;
 use rbd_core::spatial::Pose;
 use rbd_core::{Data, Model, forward_kinematics_velocity};
 use rbd_jacobian::{
-    AspectTracker, FullRowRankMinors, Pointing, ReferenceFrame, Task, TaskRow, determinant,
-    frame_bias_acceleration, frame_id, frame_jacobian, frame_jacobian_time_derivative,
+    AspectTracker, FrameDerivatives, FullRowRankMinors, Pointing, ReferenceFrame, Task, TaskRow,
+    determinant, frame_bias_acceleration, frame_id, frame_jacobian, frame_jacobian_time_derivative,
     manipulability, orientation_error, planar3_paper_minors,
 };
 use rbd_sim::alloc_count::{CountingAllocator, allocations_in};
@@ -102,4 +103,30 @@ fn hot_paths_allocate_nothing() {
     });
     assert!(sink.is_finite());
     assert_eq!(count, 0, "{count} allocations on the hot path");
+}
+
+#[test]
+fn frame_derivatives_allocate_nothing() {
+    let panda = Model::from_urdf_str(include_str!("fixtures/urdf/panda.urdf")).unwrap();
+    let mut data = Data::new(&panda);
+    let mut derivatives = FrameDerivatives::new(&panda);
+    let frame = frame_id(&panda, "panda_hand_tcp").unwrap();
+    let q = [0.3, -0.5, 0.8, -2.0, 0.4, 1.9, -0.7, 0.02, 0.03];
+    let v = [0.5, -1.0, 0.7, 1.2, -0.3, 0.9, 1.5, 0.1, -0.1];
+    let a = [0.2, 0.1, -0.4, 0.3, 0.9, -0.2, 0.1, 0.0, 0.5];
+    let mut sink = 0.0;
+    let (count, ()) = allocations_in(|| {
+        derivatives.compute(&panda, &mut data, &q, &v, &a);
+        for reference in [
+            ReferenceFrame::World,
+            ReferenceFrame::LocalWorldAligned,
+            ReferenceFrame::Local,
+        ] {
+            derivatives.frame(&panda, frame, reference).unwrap();
+            sink += derivatives.acceleration_dq()[(0, 0)]
+                + derivatives.classical_acceleration_dv()[(1, 1)];
+        }
+    });
+    assert!(sink.is_finite());
+    assert_eq!(count, 0, "{count} allocations in the frame derivatives");
 }
