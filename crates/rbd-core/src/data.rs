@@ -135,6 +135,53 @@ pub struct Data {
     /// [`crate::joint_torque_regressor`]: columns `10 (i − 1)..10 i` belong to body `i`
     /// (see [`crate::regressor`](mod@crate::regressor) for the parameters and their frame).
     pub regressor: Mat<f64>,
+    // --- analytical derivatives of the dynamics (crate::rnea_derivatives, crate::aba_derivatives) ---
+    /// ∂τ/∂q, nv × nv (row r = τ_r, column c = coordinate c of the tangent space), N·m per rad
+    /// or per m, from [`crate::rnea_derivatives()`] (∂g/∂q from [`crate::gravity_derivatives`],
+    /// the static torque's from [`crate::static_torque_derivatives`]).
+    pub dtau_dq: Mat<f64>,
+    /// ∂τ/∂v, nv × nv (row r = τ_r, column c = v_c), from [`crate::rnea_derivatives()`].
+    pub dtau_dv: Mat<f64>,
+    /// ∂q̈/∂q, nv × nv (row r = q̈_r, column c = coordinate c of the tangent space), from
+    /// [`crate::aba_derivatives()`]; ∂q̈/∂τ = M⁻¹ is `minv`.
+    pub ddq_dq: Mat<f64>,
+    /// ∂q̈/∂v, nv × nv (row r = q̈_r, column c = v_c), from [`crate::aba_derivatives()`].
+    pub ddq_dv: Mat<f64>,
+    /// Derivatives: each body's spatial velocity in world coordinates (about the world
+    /// origin), m/s and rad/s (Pinocchio's `ov`).
+    pub derivative_velocities: Vec<Motion>,
+    /// Derivatives: each body's spatial acceleration in world coordinates with the gravity
+    /// offset (the base accelerating at −g; Pinocchio's `oa_gf`), m/s² and rad/s².
+    pub derivative_accelerations: Vec<Motion>,
+    /// Derivatives: after the backward pass, the composite inertia of each body's subtree in
+    /// world coordinates (Pinocchio's `oYcrb`).
+    pub derivative_inertias: Vec<Inertia>,
+    /// Derivatives: after the backward pass, the subtree's `Ẏ` (6×6, `[linear; angular]`, world
+    /// coordinates; Pinocchio's `doYcrb`), kg/s and kg·m/s, kg·m²/s.
+    pub derivative_inertia_rates: Vec<Matrix6<f64>>,
+    /// Derivatives: after the backward pass, the net force the joint of each body transmits,
+    /// world coordinates (N, N·m about the world origin; Pinocchio's `of`).
+    pub derivative_forces: Vec<Force>,
+    /// Derivatives: column c of the spatial (World) Jacobian, length nv (Pinocchio's `J`).
+    pub derivative_j: Vec<Motion>,
+    /// Derivatives: its time derivative `v_i × J_c`, length nv (Pinocchio's `dJ`).
+    pub derivative_dj: Vec<Motion>,
+    /// Derivatives: `v_λ × J_c`, the world velocities' residual derivative w.r.t. q_c, length
+    /// nv (Pinocchio's `dVdq`).
+    pub derivative_dvdq: Vec<Motion>,
+    /// Derivatives: the world accelerations' residual derivative w.r.t. q_c, without gravity
+    /// after the call (Pinocchio's `dAdq`), length nv.
+    pub derivative_dadq: Vec<Motion>,
+    /// Derivatives: the world accelerations' derivative w.r.t. v_c (Pinocchio's `dAdv`).
+    pub derivative_dadv: Vec<Motion>,
+    /// Derivatives: ∂F/∂q_c of the subtree force of column c's joint (Pinocchio's `dFdq`).
+    pub derivative_dfdq: Vec<Force>,
+    /// Derivatives: ∂F/∂v_c (Pinocchio's `dFdv`).
+    pub derivative_dfdv: Vec<Force>,
+    /// Derivatives: ∂F/∂a_c = Y J_c (Pinocchio's `dFda`).
+    pub derivative_dfda: Vec<Force>,
+    /// Derivatives: `Ẏᵀ J_c` of column c's subtree (Pinocchio's `dYtJ`).
+    pub derivative_dytj: Vec<Force>,
 }
 
 impl Data {
@@ -195,6 +242,24 @@ impl Data {
                 nv,
                 crate::regressor::PARAMETERS_PER_BODY * nb.saturating_sub(1),
             ),
+            dtau_dq: Mat::zeros(nv, nv),
+            dtau_dv: Mat::zeros(nv, nv),
+            ddq_dq: Mat::zeros(nv, nv),
+            ddq_dv: Mat::zeros(nv, nv),
+            derivative_velocities: vec![Motion::ZERO; nb],
+            derivative_accelerations: vec![Motion::ZERO; nb],
+            derivative_inertias: vec![Inertia::ZERO; nb],
+            derivative_inertia_rates: vec![Matrix6::zeros(); nb],
+            derivative_forces: vec![Force::ZERO; nb],
+            derivative_j: vec![Motion::ZERO; nv],
+            derivative_dj: vec![Motion::ZERO; nv],
+            derivative_dvdq: vec![Motion::ZERO; nv],
+            derivative_dadq: vec![Motion::ZERO; nv],
+            derivative_dadv: vec![Motion::ZERO; nv],
+            derivative_dfdq: vec![Force::ZERO; nv],
+            derivative_dfdv: vec![Force::ZERO; nv],
+            derivative_dfda: vec![Force::ZERO; nv],
+            derivative_dytj: vec![Force::ZERO; nv],
         }
     }
 
@@ -270,13 +335,22 @@ fn length_mismatch(algorithm: &str, model: &Model, name: &str, found: usize, exp
 /// then every descendant's (leaves first, so each child has its final value when it is read).
 fn subtree_ends(model: &Model) -> Vec<usize> {
     let mut ends = vec![0; model.nbodies()];
+    refresh_subtree_ends(model, &mut ends);
+    ends
+}
+
+/// [`subtree_ends`] into `ends` (length nbodies), recomputed from `model` by the algorithms
+/// that read it: a `Data` passes [`Data::fits`] for any model of the same sizes, so a table
+/// of the tree's shape kept from the model it was built for would be stale for another. O(n),
+/// allocation-free.
+pub(crate) fn refresh_subtree_ends(model: &Model, ends: &mut [usize]) {
+    ends.fill(0);
     for i in model.bodies().rev() {
         let own = model.idx_v(i) + model.joint_kind(i).nv();
         ends[i] = ends[i].max(own);
         let parent = model.parent(i);
         ends[parent] = ends[parent].max(ends[i]);
     }
-    ends
 }
 
 /// A pivot `D = Sᵀ Iᴬ S` at or below this fraction of the largest diagonal entry of any body's

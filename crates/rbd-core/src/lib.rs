@@ -5,7 +5,7 @@
 //! inverse dynamics (RNEA, with or without external forces), the joint-space inertia matrix (CRBA), forward dynamics (ABA, and
 //! CRBA + Cholesky as a cross-check), nonlinear effects, gravity torques, energies and the
 //! Coriolis matrix, the centre of mass and its Jacobian, centroidal momentum (A_g, Ȧ_g) and
-//! the joint-torque regressor.
+//! the joint-torque regressor, and the analytical derivatives of RNEA and ABA.
 //!
 //! A [`Model`] is immutable after loading; a [`Data`] holds every buffer the algorithms write.
 //! Algorithms are free functions `f(&model, &mut data, q, v, …)` that allocate nothing.
@@ -26,6 +26,7 @@
 #![warn(missing_docs)]
 
 pub mod aba;
+pub mod aba_derivatives;
 pub mod articulated_solve;
 pub mod center_of_mass;
 pub mod centroidal;
@@ -46,6 +47,7 @@ pub mod minverse;
 pub mod model;
 pub mod regressor;
 pub mod rnea;
+pub mod rnea_derivatives;
 mod se3;
 pub mod shifted_solve;
 mod sincos;
@@ -53,6 +55,7 @@ pub mod spatial;
 pub mod urdf;
 
 pub use aba::{aba, aba_with_forces};
+pub use aba_derivatives::{aba_derivatives, aba_derivatives_with_forces};
 pub use articulated_solve::ArticulatedSolver;
 pub use center_of_mass::{
     center_of_mass, center_of_mass_jacobian, center_of_mass_motion, center_of_mass_velocity,
@@ -79,6 +82,9 @@ pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use regressor::{dynamic_parameters, joint_torque_regressor};
 pub use rnea::{
     gravity_torque, nonlinear_effects, nonlinear_effects_with_forces, rnea, rnea_with_forces,
+};
+pub use rnea_derivatives::{
+    gravity_derivatives, rnea_derivatives, rnea_derivatives_with_forces, static_torque_derivatives,
 };
 pub use shifted_solve::ShiftedSolver;
 pub use spatial::{Force, Inertia, Motion, Pose};

@@ -66,6 +66,8 @@ fn inverse_inertia<const MULTI: bool>(
     let nb = model.nbodies();
     let nv = model.nv_as::<MULTI>();
     update_joint_poses(model, data, q);
+    // the tree's shape from this model, not from the one `data` was built for
+    crate::data::refresh_subtree_ends(model, &mut data.minv_subtree_end);
 
     // forward pass: world placements, inertias and motion subspaces; the subtrees' force
     // columns start at zero
