@@ -17,9 +17,8 @@ use common::assert_close;
 use faer::Mat;
 use nalgebra::Vector3;
 use rbd_core::{
-    Data, Force, JointOrder, LoadOptions, Model, aba_derivatives_with_forces,
-    gravity_derivatives, rnea_derivatives, rnea_derivatives_with_forces,
-    static_torque_derivatives,
+    Data, Force, JointOrder, LoadOptions, Model, aba_derivatives_with_forces, gravity_derivatives,
+    rnea_derivatives, rnea_derivatives_with_forces, static_torque_derivatives,
 };
 use serde::Deserialize;
 
