@@ -26,8 +26,10 @@ trap 'rm -rf "$work"' EXIT
 python3 -m venv "$work/venv"
 # the build from the sdist compiles everything from the sdist's own crates, in a target
 # directory of its own (a shared one would take the checkout's artifacts for the sdist's crates,
-# whose paths relative to the workspace are the same), and no pip cache gives an older wheel
-CARGO_TARGET_DIR="$work/target" "$work/venv/bin/pip" install --quiet --disable-pip-version-check --no-cache-dir \
+# whose paths relative to the workspace are the same), and no pip cache gives an older wheel.
+# The dev profile: this checks that the sdist is complete and builds; the release build (fat
+# LTO, which would double this step) is the wheel's above.
+MATURIN_PEP517_ARGS="--profile dev" CARGO_TARGET_DIR="$work/target" "$work/venv/bin/pip" install --quiet --disable-pip-version-check --no-cache-dir \
     --no-binary rbd "$sdist"
 cp "$root/robots/planar3.urdf" "$work/planar3.urdf"
 cd "$work"
