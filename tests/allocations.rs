@@ -1,8 +1,8 @@
 //! A counting global allocator proves that the dynamics algorithms allocate nothing once
 //! `Data::new` has sized the buffers, on fixed and floating bases and on trees with joint blocks
 //! (planar joints, floating joints below links; with armature), and so do `integrate`,
-//! `difference`, their Jacobians, the O(n) articulated and shifted solvers and the RK4 step on
-//! the manifold.
+//! `difference`, their Jacobians, the Euler step's linearisation, the O(n) articulated and
+//! shifted solvers and the RK4 step on the manifold.
 
 mod common;
 
@@ -130,6 +130,11 @@ fn dynamics_allocate_nothing() {
             difference(&model, &q, &q_next, &mut dq);
         });
         let (mut jac_a, mut jac_b) = (faer::Mat::zeros(n, n), faer::Mat::zeros(n, n));
+        let mut euler = rbd_core::EulerStep::new(&model, 0.01);
+        check("EulerStep::linearize", &mut |d| {
+            euler.linearize(&model, d, &q, &v, &a, None).unwrap();
+            euler.linearize(&model, d, &q, &v, &a, Some(&fext)).unwrap();
+        });
         check("integrate_jacobians, difference_jacobians", &mut |_| {
             integrate_jacobians(&model, &q, &v, 0.01, jac_a.as_mut(), jac_b.as_mut());
             difference_jacobians(&model, &q, &q_next, jac_a.as_mut(), jac_b.as_mut());

@@ -53,6 +53,7 @@ mod se3;
 pub mod shifted_solve;
 mod sincos;
 pub mod spatial;
+pub mod step_derivatives;
 pub mod urdf;
 
 pub use aba::{aba, aba_with_forces};
@@ -90,6 +91,7 @@ pub use rnea_derivatives::{
 };
 pub use shifted_solve::ShiftedSolver;
 pub use spatial::{Force, Inertia, Motion, Pose};
+pub use step_derivatives::EulerStep;
 pub use urdf::{JointOrder, LoadOptions};
 
 pub use faer;
