@@ -170,6 +170,7 @@ fn the_mimic_reduction_allocates_nothing() {
     assert_eq!(n, 8);
     let q: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
     let v: Vec<f64> = (0..n).map(|i| 0.5 - 0.1 * i as f64).collect();
+    let mut derivatives = rbd_core::MimicDerivatives::new(&model, &reduction);
     let mut check = |name: &str, f: &mut dyn FnMut(&mut rbd_core::MimicReduction, &mut Data)| {
         let (count, ()) = allocations_in(|| f(&mut reduction, &mut data));
         assert_eq!(count, 0, "mimic {name} allocated {count} times");
@@ -186,5 +187,9 @@ fn the_mimic_reduction_allocates_nothing() {
     });
     check("forward_dynamics", &mut |r, d| {
         r.forward_dynamics(&model, d, &q, &v, &v).unwrap();
+    });
+    check("MimicDerivatives", &mut |r, d| {
+        derivatives.rnea_derivatives(&model, r, d, &q, &v, &v);
+        derivatives.aba_derivatives(&model, r, d, &q, &v, &v).unwrap();
     });
 }

@@ -9,8 +9,9 @@ mod common;
 use common::{assert_close, fixture_path, load_reference, mat_rows, nested};
 use faer::Mat;
 use rbd_core::{
-    Data, JointOrder, LoadOptions, MimicError, MimicReduction, Model, crba, forward_kinematics,
-    forward_kinematics_velocity, frame_placement, kinetic_energy, potential_energy,
+    Data, JointOrder, LoadOptions, MimicDerivatives, MimicError, MimicReduction, Model, crba,
+    forward_kinematics, forward_kinematics_velocity, frame_placement, kinetic_energy,
+    potential_energy,
 };
 use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_id, frame_jacobian};
 use serde_json::Value;
@@ -418,4 +419,124 @@ fn cycles_and_type_mismatches_are_refused_with_the_joints_named() {
     // without tags the reduction is the identity
     let plain = Model::from_urdf_file(common::robot_path("panda_arm.urdf")).unwrap();
     assert_eq!(MimicReduction::new(&plain).unwrap().nv(), plain.nv());
+}
+
+/// Central differences of the reduced algorithms, h = 1e-6 (every coordinate of these models is
+/// one-DOF, so q moves in ℝ^nr): truncation O(h²) and round-off O(ε/h) ≈ 1e-10 relative to q̈ of
+/// order 1–100 leave 1e-6 relative to the largest entry as margin, where the wrong formula
+/// `Gᵀ (∂q̈_full/∂q) G` is off by O(1) (checked below too).
+#[test]
+fn reduced_derivatives_match_finite_differences_of_the_reduced_dynamics() {
+    let below = load("mimic_below.urdf");
+    let chain = chain();
+    // with armature: M_r then holds Gᵀ diag(armature) G too
+    let mut geared = load("mimic_below.urdf");
+    geared
+        .set_armature(&(0..geared.nv()).map(|i| 0.05 + 0.02 * i as f64).collect::<Vec<_>>())
+        .unwrap();
+    let h = 1e-6;
+    for model in [&below, &chain, &geared] {
+        let mut r = MimicReduction::new(model).unwrap();
+        let mut d = MimicDerivatives::new(model, &r);
+        let mut data = Data::new(model);
+        let n = r.nv();
+        let q: Vec<f64> = (0..n)
+            .map(|i| 0.4 * ((i as f64 + 1.0) * 0.9).sin())
+            .collect();
+        let v: Vec<f64> = (0..n).map(|i| 1.2 * (i as f64 * 1.3).cos()).collect();
+        let a: Vec<f64> = (0..n).map(|i| 0.8 - 0.3 * i as f64).collect();
+        let tau: Vec<f64> = (0..n).map(|i| 2.0 - 1.5 * i as f64).collect();
+        let shifted = |x: &[f64], k: usize, s: f64| -> Vec<f64> {
+            let mut y = x.to_vec();
+            y[k] += s * h;
+            y
+        };
+        let fd_columns = |f: &mut dyn FnMut(&[f64]) -> Vec<f64>, x: &[f64]| -> Vec<Vec<f64>> {
+            (0..n)
+                .map(|k| {
+                    let (p, m) = (f(&shifted(x, k, 1.0)), f(&shifted(x, k, -1.0)));
+                    p.iter().zip(&m).map(|(p, m)| (p - m) / (2.0 * h)).collect()
+                })
+                .collect()
+        };
+        // columns → row-major entries
+        let rows_of = |cols: &[Vec<f64>]| -> Vec<f64> {
+            (0..n)
+                .flat_map(|r| cols.iter().map(move |c| c[r]))
+                .collect()
+        };
+        let name = model.name().to_owned();
+        // inverse dynamics
+        d.rnea_derivatives(model, &mut r, &mut data, &q, &v, &a);
+        let (dq, dv, m) = (
+            mat_rows(d.dtau_dq()),
+            mat_rows(d.dtau_dv()),
+            mat_rows(d.mass_matrix()),
+        );
+        let mut r2 = MimicReduction::new(model).unwrap();
+        let mut data2 = Data::new(model);
+        let fd_q = fd_columns(&mut |x| r2.rnea(model, &mut data2, x, &v, &a).to_vec(), &q);
+        let fd_v = fd_columns(&mut |x| r2.rnea(model, &mut data2, &q, x, &a).to_vec(), &v);
+        assert_close(&format!("{name}: ∂τ_r/∂q"), &dq, &rows_of(&fd_q), 1e-6);
+        assert_close(&format!("{name}: ∂τ_r/∂v"), &dv, &rows_of(&fd_v), 1e-6);
+        let m_r = mat_rows(r2.crba(model, &mut data2, &q).as_ref());
+        assert_close(&format!("{name}: M_r"), &m, &m_r, 1e-12);
+        // forward dynamics
+        d.aba_derivatives(model, &mut r, &mut data, &q, &v, &tau)
+            .unwrap();
+        let ddq = r2
+            .forward_dynamics(model, &mut data2, &q, &v, &tau)
+            .unwrap()
+            .to_vec();
+        assert_close(&format!("{name}: q̈"), d.ddq(), &ddq, 1e-12);
+        let mut fd = |x: &[f64], wrt: usize| -> Vec<f64> {
+            let (qq, vv, tt) = match wrt {
+                0 => (x, &v[..], &tau[..]),
+                1 => (&q[..], x, &tau[..]),
+                _ => (&q[..], &v[..], x),
+            };
+            r2.forward_dynamics(model, &mut data2, qq, vv, tt)
+                .unwrap()
+                .to_vec()
+        };
+        let fd_q = fd_columns(&mut |x| fd(x, 0), &q);
+        let fd_v = fd_columns(&mut |x| fd(x, 1), &v);
+        let fd_t = fd_columns(&mut |x| fd(x, 2), &tau);
+        assert_close(
+            &format!("{name}: ∂q̈/∂q"),
+            &mat_rows(d.ddq_dq()),
+            &rows_of(&fd_q),
+            1e-6,
+        );
+        assert_close(
+            &format!("{name}: ∂q̈/∂v"),
+            &mat_rows(d.ddq_dv()),
+            &rows_of(&fd_v),
+            1e-6,
+        );
+        assert_close(
+            &format!("{name}: ∂q̈/∂τ"),
+            &mat_rows(d.minv()),
+            &rows_of(&fd_t),
+            1e-6,
+        );
+        // the tempting Gᵀ (∂q̈_full/∂q) G is another matrix
+        let (q_full, v_full) = {
+            let (qf, vf) = r2.load_state(&q, Some(&v));
+            (qf.to_vec(), vf.to_vec())
+        };
+        // a full torque with Gᵀ τ_full = τ: τ on the independent coordinates
+        let mut tau_full = vec![0.0; model.nv()];
+        for (k, &dof) in r2.independent_coordinates().iter().enumerate() {
+            tau_full[dof] = tau[k];
+        }
+        rbd_core::aba_derivatives(model, &mut data2, &q_full, &v_full, &tau_full).unwrap();
+        let mut wrong = Mat::zeros(n, n);
+        r2.reduce_matrix(data2.ddq_dq.as_ref(), wrong.as_mut());
+        let gap = common::max_abs_diff(mat_rows(wrong.as_ref()), rows_of(&fd_q));
+        assert!(
+            gap > 1e-2,
+            "{name}: Gᵀ(∂q̈_full/∂q)G came within {gap:e} of ∂q̈_r/∂q"
+        );
+    }
 }

@@ -44,6 +44,7 @@ pub mod joint_block;
 mod joint_poses;
 pub mod kinematics;
 pub mod mimic;
+pub mod mimic_derivatives;
 pub mod minverse;
 pub mod model;
 pub mod regressor;
@@ -80,6 +81,7 @@ pub use kinematics::{
     frame_placement, world_motion_subspace,
 };
 pub use mimic::{MimicError, MimicReduction};
+pub use mimic_derivatives::MimicDerivatives;
 pub use minverse::minverse;
 pub use model::{DEFAULT_GRAVITY, Frame, Joint, JointLimits, Mimic, Model};
 pub use regressor::{dynamic_parameters, joint_torque_regressor};
