@@ -190,6 +190,8 @@ fn the_mimic_reduction_allocates_nothing() {
     });
     check("MimicDerivatives", &mut |r, d| {
         derivatives.rnea_derivatives(&model, r, d, &q, &v, &v);
-        derivatives.aba_derivatives(&model, r, d, &q, &v, &v).unwrap();
+        derivatives
+            .aba_derivatives(&model, r, d, &q, &v, &v)
+            .unwrap();
     });
 }

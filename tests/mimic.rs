@@ -432,7 +432,11 @@ fn reduced_derivatives_match_finite_differences_of_the_reduced_dynamics() {
     // with armature: M_r then holds Gᵀ diag(armature) G too
     let mut geared = load("mimic_below.urdf");
     geared
-        .set_armature(&(0..geared.nv()).map(|i| 0.05 + 0.02 * i as f64).collect::<Vec<_>>())
+        .set_armature(
+            &(0..geared.nv())
+                .map(|i| 0.05 + 0.02 * i as f64)
+                .collect::<Vec<_>>(),
+        )
         .unwrap();
     let h = 1e-6;
     for model in [&below, &chain, &geared] {
