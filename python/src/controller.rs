@@ -41,6 +41,12 @@ impl Controller {
         strategy: Strategy,
     ) -> PyResult<Self> {
         model.bind(py).get().full_only("Controller")?;
+        if scenario.mimic {
+            return Err(PyValueError::new_err(
+                "`mimic`: Controller.from_scenario drives every joint of the model; run a scenario \
+                 with \"mimic\": true through rbd.simulate or rbd.Simulation",
+            ));
+        }
         let engine = &model.bind(py).get().inner;
         let n = engine.nv();
         let q0 = scenario.q0.clone().unwrap_or_else(|| engine.neutral());

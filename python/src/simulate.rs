@@ -59,14 +59,17 @@ fn run_one(
     strategy: Strategy,
 ) -> Result<(Finished, Vec<String>), String> {
     let prepared = Prepared::new(scenario, file).map_err(|e| e.to_string())?;
-    let joint_names: Vec<String> = prepared.model.joint_names().map(str::to_owned).collect();
     let rows: Vec<String> = prepared
         .scenario
         .task
         .iter()
         .map(|r| scenario::row_name(*r).to_owned())
         .collect();
-    let mut columns = Columns::new(Layout::task(&joint_names, &rows, &prepared.minor_names()));
+    let mut columns = Columns::new(Layout::task_on(
+        &prepared.coordinates,
+        &rows,
+        &prepared.minor_names(),
+    ));
     let result = rbd_sim::run(&prepared, strategy, Some(&mut columns), None)
         .map_err(|e| format!("controller failed: {e}"))?;
     let finished = Finished {

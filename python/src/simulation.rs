@@ -50,12 +50,12 @@ impl Simulation {
         };
         let prepared =
             Prepared::new(scenario, &file).map_err(|e| ScenarioError::new_err(e.to_string()))?;
-        let joint_names: Vec<String> = prepared.model.joint_names().map(str::to_owned).collect();
+        // one column per coordinate of the run's state (a planar joint's, the reduced state's)
         let layout = if joint_space {
-            Layout::joint_space(&joint_names)
+            Layout::joint_space_on(&prepared.coordinates)
         } else {
-            Layout::task(
-                &joint_names,
+            Layout::task_on(
+                &prepared.coordinates,
                 &prepared.scenario.row_names(),
                 &prepared.minor_names(),
             )

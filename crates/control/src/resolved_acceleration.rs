@@ -18,11 +18,18 @@
 //! ([`ResolvePath::Auto`]) the recursive path runs from [`RECURSIVE_CROSSOVER`] joints on
 //! ([`DAMPED_TORQUE_CROSSOVER`] for damped torque); both give the same θ̈ to round-off (1e-10
 //! relative on random robots below 100 joints).
+//!
+//! With mimic joints ([`ResolvedAcceleration::with_mimic`]) the controller runs on the
+//! reduced model of [`rbd_core::MimicReduction`]: q, v, θ̈ and τ have one entry per
+//! independent joint; the kinematics, J, J̇q̇, N and M are the full model's at
+//! `(expand(q), G v)`, reduced to `J G`, `Gᵀ N` and `Gᵀ M G` (J̇q̇ needs no term of its own: G
+//! is constant). The recursive path's factorisation does not hold once two bodies share a
+//! coordinate, so a mimic controller always takes the dense path.
 
 use faer::Mat;
 use rbd_core::{
-    ArticulatedSolver, Data, DynamicsError, Force, Model, Pose, ShiftedSolver, crba,
-    forward_kinematics_velocity, nonlinear_effects, nonlinear_effects_with_forces,
+    ArticulatedSolver, Data, DynamicsError, Force, MimicReduction, Model, Pose, ShiftedSolver,
+    crba, forward_kinematics_velocity, nonlinear_effects, nonlinear_effects_with_forces,
 };
 use rbd_jacobian::{JacobianError, Task};
 use rbd_resolve::{
@@ -106,6 +113,21 @@ pub enum ControlError {
         /// The strategy's name.
         strategy: &'static str,
     },
+    /// Secondary objectives on a mimic controller (they are written on the full model's
+    /// joints).
+    #[error("secondary objectives are not supported with mimic joints")]
+    SecondaryWithMimic,
+}
+
+/// The reduction of a mimic controller and its buffers (see the module documentation).
+struct Mimic {
+    reduction: MimicReduction,
+    /// The full configuration and velocity of the evaluated state.
+    q_full: Vec<f64>,
+    v_full: Vec<f64>,
+    /// `Gᵀ M G` and `Gᵀ N`.
+    mass: Mat<f64>,
+    nle: Vec<f64>,
 }
 
 /// Resolved-acceleration control of one task with one strategy.
@@ -150,6 +172,16 @@ pub struct ResolvedAcceleration {
     /// The known external forces (one per joint, joint frames), in N when `forces_known`.
     fext: Vec<Force>,
     forces_known: bool,
+    /// The reduction of the mimic joints, if the controller runs on the reduced model.
+    mimic: Option<Mimic>,
+    /// Per velocity coordinate: its position coordinate when its joint has one coordinate
+    /// (`None` on a planar joint); for the torque QPs' per-DOF positions.
+    unit_position: Vec<Option<usize>>,
+    /// The torque QPs' per-DOF positions and posture reference on a model with planar joints,
+    /// and `difference(q_ref, q)`.
+    qp_position: Vec<f64>,
+    qp_reference: Vec<f64>,
+    qp_delta: Vec<f64>,
 }
 
 impl ResolvedAcceleration {
@@ -205,22 +237,67 @@ impl ResolvedAcceleration {
             diagnostics: None,
             secondary: None,
             torque_qp: None,
-            posture_reference: vec![0.0; n],
+            posture_reference: vec![0.0; model.nq()],
             task_target: vec![0.0; m],
             fext: vec![Force::ZERO; model.joints().len()],
             forces_known: false,
+            mimic: None,
+            unit_position: (0..n)
+                .map(|d| {
+                    let body = model.dof_body(d);
+                    model.joint_kind(body).is_unit().then(|| model.idx_q(body))
+                })
+                .collect(),
+            qp_position: vec![0.0; n],
+            qp_reference: vec![0.0; n],
+            qp_delta: vec![0.0; n],
             task,
         }
     }
 
+    /// The same controller on the reduced model of `reduction` (built from this controller's
+    /// model): q, v, θ̈ and τ have one entry per independent joint (see the module
+    /// documentation); the dense path is always taken. Call it before
+    /// [`with_torque_qp`](Self::with_torque_qp), whose limits and posture are then the
+    /// reduced coordinates'.
+    pub fn with_mimic(mut self, model: &Model, reduction: MimicReduction) -> Self {
+        let (m, n) = (self.task.dim(), reduction.nv());
+        self.resolver = Resolver::new(m, n);
+        self.operator_resolver = OperatorResolver::new(m, n);
+        self.jacobian = Mat::zeros(m, n);
+        self.tau = vec![0.0; n];
+        self.posture_reference = vec![0.0; n];
+        self.unit_position = (0..n).map(Some).collect();
+        self.qp_position = vec![0.0; n];
+        self.qp_reference = vec![0.0; n];
+        self.qp_delta = vec![0.0; n];
+        self.path = ResolvePath::Dense;
+        self.mimic = Some(Mimic {
+            reduction,
+            q_full: vec![0.0; model.nq()],
+            v_full: vec![0.0; model.nv()],
+            mass: Mat::zeros(n, n),
+            nle: vec![0.0; n],
+        });
+        self
+    }
+
+    /// The reduction of the mimic joints, when the controller runs on the reduced model.
+    pub fn mimic(&self) -> Option<&MimicReduction> {
+        self.mimic.as_ref().map(|m| &m.reduction)
+    }
+
     /// Gives the controller what the torque QPs (`stability-qp`, `tsid-qp`) need: the joint
     /// limits (one entry per DOF), the control period (s) and the posture reference `q_ref`
-    /// of tsid-qp (nq = nv: a fixed-base model). The other strategies ignore it.
+    /// of tsid-qp (a configuration: nq entries, a planar joint's 4; the reduced coordinates
+    /// with [`with_mimic`](Self::with_mimic)). A planar joint's coordinates have no position
+    /// limits; its posture error is `difference(q, q_ref)` in its tangent space. The other
+    /// strategies ignore it.
     ///
     /// # Panics
     ///
-    /// If `limits` or `posture_reference` does not have one entry per DOF, or `period` is not
-    /// positive.
+    /// If `limits` does not have one entry per DOF, `posture_reference` one per position
+    /// coordinate, or `period` is not positive.
     pub fn with_torque_qp(
         mut self,
         limits: QpLimits,
@@ -230,8 +307,8 @@ impl ResolvedAcceleration {
         let (m, n) = (self.task.dim(), self.tau.len());
         assert_eq!(
             posture_reference.len(),
-            n,
-            "posture reference: one entry per DOF"
+            self.posture_reference.len(),
+            "posture reference: one entry per position coordinate"
         );
         self.posture_reference.copy_from_slice(posture_reference);
         self.torque_qp = Some(TorqueQp::new(n, m, limits, period));
@@ -258,7 +335,8 @@ impl ResolvedAcceleration {
     }
 
     /// Joint torques (N·m or N) at time `t` (s) and state (`q`, `v`) for `trajectory`.
-    /// Leaves in `data` the kinematics and N of that state, and M on the dense path.
+    /// Leaves in `data` the kinematics and N of that state (the full state's with mimic
+    /// joints), and M on the dense path.
     pub fn torque(
         &mut self,
         model: &Model,
@@ -268,9 +346,49 @@ impl ResolvedAcceleration {
         q: &[f64],
         v: &[f64],
     ) -> Result<&[f64], ControlError> {
+        let Some(mimic) = self.mimic.as_mut() else {
+            return self.evaluate(model, data, trajectory, t, q, v, None);
+        };
+        // the full state, out of `self` for the evaluation (moving the buffers allocates
+        // nothing)
+        mimic.reduction.expand_configuration(q, &mut mimic.q_full);
+        mimic.reduction.expand_velocity(v, &mut mimic.v_full);
+        let (q_full, v_full) = (
+            std::mem::take(&mut mimic.q_full),
+            std::mem::take(&mut mimic.v_full),
+        );
+        let result = self
+            .evaluate(model, data, trajectory, t, q, v, Some((&q_full, &v_full)))
+            .map(|_| ());
+        if let Some(mimic) = self.mimic.as_mut() {
+            (mimic.q_full, mimic.v_full) = (q_full, v_full);
+        }
+        result.map(|()| &self.tau[..])
+    }
+
+    /// [`torque`](Self::torque) at the controller's state (`q`, `v`), whose full state is
+    /// `full` with mimic joints (`None`: the state is the model's).
+    #[allow(clippy::too_many_arguments)]
+    fn evaluate(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        trajectory: &dyn Trajectory,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        full: Option<(&[f64], &[f64])>,
+    ) -> Result<&[f64], ControlError> {
+        let (q_model, v_model) = full.unwrap_or((q, v));
         // task-space state: J, J̇q̇, ẋ and the error towards the desired pose
-        forward_kinematics_velocity(model, data, q, v);
-        self.jacobian.copy_from(self.task.jacobian(model, data)?);
+        forward_kinematics_velocity(model, data, q_model, v_model);
+        let jacobian = self.task.jacobian(model, data)?;
+        match &self.mimic {
+            Some(mimic) => mimic
+                .reduction
+                .reduce_columns(jacobian, self.jacobian.as_mut()),
+            None => self.jacobian.copy_from(jacobian),
+        }
         self.bias
             .copy_from_slice(self.task.bias_acceleration(model, data)?);
         let [xd, vd, ad] = &mut self.desired;
@@ -307,14 +425,21 @@ impl ResolvedAcceleration {
         // joint space: M (or its articulated-body factorisation), N (with the known external
         // forces), θ̈ and τ = Mθ̈ + N
         if self.forces_known {
-            nonlinear_effects_with_forces(model, data, q, v, &self.fext);
+            nonlinear_effects_with_forces(model, data, q_model, v_model, &self.fext);
         } else {
-            nonlinear_effects(model, data, q, v);
+            nonlinear_effects(model, data, q_model, v_model);
+        }
+        if let Some(mimic) = self.mimic.as_mut() {
+            mimic.reduction.reduce_torque(&data.nle, &mut mimic.nle);
+            if self.secondary.is_some() {
+                return Err(ControlError::SecondaryWithMimic);
+            }
         }
         if self.strategy.is_torque_qp() {
-            return self.torque_qp_step(model, data, q, v);
+            return self.torque_qp_step(model, data, q, v, q_model);
         }
-        self.recursive = self.path.is_recursive(self.strategy, model.nv());
+        // the recursive path holds on the model's own coordinates only
+        self.recursive = self.mimic.is_none() && self.path.is_recursive(self.strategy, model.nv());
         if self.recursive {
             self.solver.factor(model, data, q)?;
             let mut inertia =
@@ -338,10 +463,19 @@ impl ResolvedAcceleration {
             self.tau.copy_from_slice(tau);
             return Ok(&self.tau);
         }
-        crba(model, data, q);
+        crba(model, data, q_model);
+        let (inertia, nonlinear) = match self.mimic.as_mut() {
+            Some(mimic) => {
+                mimic
+                    .reduction
+                    .reduce_matrix(data.mass_matrix.as_ref(), mimic.mass.as_mut());
+                (mimic.mass.as_ref(), &mimic.nle[..])
+            }
+            None => (data.mass_matrix.as_ref(), &data.nle[..]),
+        };
         let inputs = Inputs {
-            inertia: data.mass_matrix.as_ref(),
-            nonlinear: &data.nle,
+            inertia,
+            nonlinear,
             jacobian: self.jacobian.as_ref(),
             bias: &self.bias,
             task_acceleration: &self.command,
@@ -353,18 +487,20 @@ impl ResolvedAcceleration {
             self.resolver.add_null_space_acceleration(phi)?;
         }
         let qdd = self.resolver.acceleration();
-        torque_into(data.mass_matrix.as_ref(), qdd, &data.nle, &mut self.tau);
+        torque_into(inertia, qdd, nonlinear, &mut self.tau);
         self.diagnostics = Some(diagnostics);
         Ok(&self.tau)
     }
 
     /// The torque-QP strategies' step, after the task-space state and N: M, r, the QP, τ.
+    /// `q`, `v` are the controller's state, `q_model` the model's configuration.
     fn torque_qp_step(
         &mut self,
         model: &Model,
         data: &mut Data,
         q: &[f64],
         v: &[f64],
+        q_model: &[f64],
     ) -> Result<&[f64], ControlError> {
         let strategy = self.strategy;
         let Some(qp) = self.torque_qp.as_mut() else {
@@ -379,7 +515,31 @@ impl ResolvedAcceleration {
         }
         strategy.validate().map_err(ResolveError::from)?;
         self.recursive = false;
-        crba(model, data, q);
+        let reduced = self.mimic.is_some();
+        crba(model, data, q_model);
+        let (inertia, nonlinear) = match self.mimic.as_mut() {
+            Some(mimic) => {
+                mimic
+                    .reduction
+                    .reduce_matrix(data.mass_matrix.as_ref(), mimic.mass.as_mut());
+                (mimic.mass.as_ref(), &mimic.nle[..])
+            }
+            None => (data.mass_matrix.as_ref(), &data.nle[..]),
+        };
+        // the QP's positions are per DOF: a planar joint's coordinates (no position limits)
+        // carry its posture error `difference(q_ref, q)` against a zero reference
+        let (position, posture_reference) = if !reduced && model.has_multi_dof_joints() {
+            rbd_core::difference(model, &self.posture_reference, q, &mut self.qp_delta);
+            for (d, unit) in self.unit_position.iter().enumerate() {
+                (self.qp_position[d], self.qp_reference[d]) = match unit {
+                    Some(i) => (q[*i], self.posture_reference[*i]),
+                    None => (self.qp_delta[d], 0.0),
+                };
+            }
+            (&self.qp_position[..], &self.qp_reference[..])
+        } else {
+            (q, &self.posture_reference[..])
+        };
         for ((r, c), b) in self
             .task_target
             .iter_mut()
@@ -405,13 +565,13 @@ impl ResolvedAcceleration {
             _ => QpMethod::Stability,
         };
         let inputs = QpInputs {
-            inertia: data.mass_matrix.as_ref(),
-            nonlinear: &data.nle,
+            inertia,
+            nonlinear,
             jacobian: self.jacobian.as_ref(),
             task_acceleration: &self.task_target,
-            position: q,
+            position,
             velocity: v,
-            posture_reference: &self.posture_reference,
+            posture_reference,
         };
         let qdd = qp.solve(method, &inputs)?;
         let acceleration_norm = qdd.iter().map(|x| x * x).sum::<f64>().sqrt();

@@ -70,13 +70,12 @@ pub enum SetupError {
         "cannot simulate: the URDF's root joint is floating; scenarios drive                           fixed-base robots (integrate a floating base with rbd_sim::Rk4::step_on)"
     )]
     FloatingBase,
-    /// A joint with several coordinates (a planar joint, a free flyer below a link): the
-    /// scenario machinery (limits, friction, noise, the recorder's columns) indexes q and v by
-    /// joint, so it drives robots whose joints all have one coordinate (the file is the URDF).
+    /// A free flyer below a link (a URDF `floating` joint in the tree): scenarios drive
+    /// fixed-base robots whose joints have one coordinate or are planar (the file is the URDF).
     #[error(
         "cannot simulate: joint '{joint}' is {kind} ({nq} position and {nv} velocity coordinates); \
-         scenarios drive robots whose joints all have one coordinate (the dynamics, rbd-sim eval \
-         and Python take it)"
+         scenarios drive fixed-base robots whose joints have one coordinate or are planar (the \
+         dynamics, rbd-sim eval and Python take it)"
     )]
     JointBlock {
         /// The first such joint.
@@ -87,6 +86,56 @@ pub enum SetupError {
         nq: usize,
         /// Its velocity coordinates.
         nv: usize,
+    },
+    /// `q0_deg` on a robot with a joint of several position coordinates (a planar joint's
+    /// `x, y, cos θ, sin θ` are not angles).
+    #[error(
+        "`q0_deg`: joint '{joint}' is planar (position coordinates x, y in m, cos θ, sin θ); give \
+         the start in `q0` (rad, m and the planar joints' 4 coordinates)"
+    )]
+    DegreesOnJointBlock {
+        /// The first such joint.
+        joint: String,
+    },
+    /// `"mimic": true` could not reduce the model's mimic joints.
+    #[error("`mimic`: {0}")]
+    Mimic(#[source] rbd_core::MimicError),
+    /// `"mimic": true` on a URDF without mimic joints.
+    #[error(
+        "`mimic`: the URDF has no mimic joints (drop the key, or give a URDF with <mimic> tags)"
+    )]
+    NoMimicJoints,
+    /// `"mimic": true` with a key or a joint the reduced model does not support.
+    #[error("`{key}`: not supported with `\"mimic\": true` ({why})")]
+    MimicUnsupported {
+        /// The key at fault.
+        key: &'static str,
+        /// Why.
+        why: String,
+    },
+    /// A key the robot's planar joints do not support.
+    #[error("`{key}`: not supported on joint '{joint}' (planar) ({why})")]
+    PlanarUnsupported {
+        /// The key at fault.
+        key: &'static str,
+        /// The planar joint.
+        joint: String,
+        /// Why.
+        why: &'static str,
+    },
+    /// A vector of the reduced state (`q0`, `v0` with `"mimic": true`) of the wrong length.
+    #[error(
+        "`{key}`: {found} values, expected {expected} (with `\"mimic\": true` one per independent joint: {joints})"
+    )]
+    ReducedLength {
+        /// The key.
+        key: &'static str,
+        /// The reduced coordinates.
+        expected: usize,
+        /// The values given.
+        found: usize,
+        /// The independent joints, comma-separated.
+        joints: String,
     },
     /// Forward dynamics is undefined on the robot (the file is the URDF).
     #[error("cannot simulate: {0}")]

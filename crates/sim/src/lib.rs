@@ -13,6 +13,7 @@
 #![warn(missing_docs)]
 
 pub mod alloc_count;
+pub mod coordinates;
 pub mod error;
 pub mod limits;
 pub mod noise;
@@ -32,6 +33,7 @@ pub mod sweep;
 pub mod time;
 pub mod workload;
 
+pub use coordinates::Coordinates;
 pub use error::{SetupError, SimError};
 pub use limits::JointLimitPolicy;
 pub use plant::{ExternalWrench, Friction, Plant, external_forces_at};

@@ -1,9 +1,9 @@
 //! Joint limits in a run: what a run does when the arm leaves its URDF position, velocity or
 //! effort limits.
 
-use rbd_core::Model;
 use serde::{Deserialize, Serialize};
 
+use crate::coordinates::Coordinates;
 use crate::plant::Plant;
 
 /// What a run does when it leaves the joint position, velocity or effort limits of the URDF.
@@ -60,13 +60,14 @@ pub struct LimitLog {
 
 impl LimitLog {
     /// Checks the state (`q`, `v`) and the commanded torque `tau` at time `t` against the
-    /// model's limits under `policy` (under `saturate`, `tau` is clamped to ±effort by the
-    /// plant and a clamp counts as an effort violation); counts what is outside and returns
-    /// the first joint outside and the kind (`position`, `velocity`, `effort`), if any.
+    /// limits of `coordinates` under `policy` (under `saturate`, `tau` is clamped to ±effort by
+    /// the plant and a clamp counts as an effort violation); counts what is outside and
+    /// returns the first velocity coordinate outside and the kind (`position`, `velocity`,
+    /// `effort`), if any. Only one-coordinate joints have position limits.
     #[allow(clippy::too_many_arguments)]
     pub fn check(
         &mut self,
-        model: &Model,
+        coordinates: &Coordinates,
         policy: JointLimitPolicy,
         plant: &mut Plant,
         t: f64,
@@ -77,14 +78,14 @@ impl LimitLog {
         if policy == JointLimitPolicy::Ignore {
             return None;
         }
-        let n = model.nv();
-        let joints = model.joints();
-        let position = (0..n).find(|&j| !joints[j].limits.contains(q[j]));
-        let velocity = (0..n).find(|&j| v[j].abs() > joints[j].limits.velocity);
+        let limits = coordinates.limits();
+        let n = limits.len();
+        let position = coordinates.outside_position(q);
+        let velocity = (0..n).find(|&j| v[j].abs() > limits[j].velocity);
         let effort = if policy == JointLimitPolicy::Saturate {
             plant.saturate(tau)
         } else {
-            (0..n).find(|&j| tau[j].abs() > joints[j].limits.effort)
+            (0..n).find(|&j| tau[j].abs() > limits[j].effort)
         };
         self.by_kind.position += usize::from(position.is_some());
         self.by_kind.velocity += usize::from(velocity.is_some());

@@ -16,6 +16,12 @@
 //!   wrenches in world axes on named frames, each over a time window, turned into the joint
 //!   frames at the stage's configuration and given to ABA (`rbd_core::aba_with_forces`).
 //!
+//! - **mimic joints** ([`Plant::with_mimic`], the scenario key `"mimic": true`): the state is
+//!   the reduced one (independent joints only) and `q̈ = M_r⁻¹ (τ + Gᵀ τ_f(G q̇) − N_r)` by
+//!   [`MimicReduction::forward_dynamics`]; the friction is the full model's, of every joint,
+//!   at the expanded velocity, and saturation clamps each independent joint at its own
+//!   effort limit (the motor that drives it and its mimics).
+//!
 //! Friction and external forces are forces of the plant's state (and time), so they are
 //! evaluated in every RK4 stage; the commanded torque is what the controller holds. The plant
 //! owns its [`Data`]; nothing here allocates after [`Plant::new`] and
@@ -23,9 +29,11 @@
 
 use rbd_core::nalgebra::Vector3;
 use rbd_core::{
-    ApplicationPoint, Data, DynamicsError, Force, Model, UrdfErrorKind, add_world_wrench,
-    forward_kinematics,
+    ApplicationPoint, Data, DynamicsError, Force, MimicReduction, Model, UrdfErrorKind,
+    add_world_wrench, forward_kinematics,
 };
+
+use crate::coordinates::Coordinates;
 
 /// A wrench on a frame of the plant over a time window: a force (N) and a moment (N·m), both
 /// in world axes, applied at `point` of frame `frame`, while `start ≤ t < end` (s).
@@ -85,7 +93,8 @@ pub enum PlantError {
 /// Default Coulomb smoothing speed v_s, rad/s (or m/s).
 pub const DEFAULT_COULOMB_SMOOTHING: f64 = 0.01;
 
-/// Joint friction of the plant, one entry per joint.
+/// Joint friction of the plant, one entry per velocity coordinate of the model (a planar
+/// joint's `<dynamics>` applies to each of its three).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Friction {
     /// Viscous coefficients b, N·m·s/rad (N·s/m).
@@ -130,14 +139,26 @@ pub struct Plant {
     wrenches: Vec<ExternalWrench>,
     /// Their joint-frame forces at the current stage.
     fext: Vec<Force>,
+    /// The effort limit of each coordinate of the state (N·m or N; ∞ for a planar joint's).
+    effort: Vec<f64>,
+    /// The reduction of the mimic joints, when the state is the reduced one.
+    mimic: Option<MimicReduction>,
+    /// The full velocity `G v` and the reduced friction torque (mimic only).
+    v_full: Vec<f64>,
+    applied_reduced: Vec<f64>,
 }
 
 impl Plant {
-    /// A plant on `model` with `friction` (one entry per joint of `model`).
+    /// A plant on `model` with `friction` (one entry per velocity coordinate of `model`).
     pub fn new(model: Model, friction: Friction) -> Self {
         let n = model.nv();
         debug_assert_eq!(friction.viscous.len(), n);
         debug_assert_eq!(friction.coulomb.len(), n);
+        let effort = Coordinates::new(&model, None)
+            .limits()
+            .iter()
+            .map(|l| l.effort)
+            .collect();
         Self {
             data: Data::new(&model),
             has_friction: !friction.is_none(),
@@ -145,8 +166,34 @@ impl Plant {
             applied: vec![0.0; n],
             wrenches: Vec::new(),
             fext: vec![Force::ZERO; model.joints().len()],
+            effort,
+            mimic: None,
+            v_full: Vec::new(),
+            applied_reduced: Vec::new(),
             model,
         }
+    }
+
+    /// The same plant on the reduced state of `mimic` (built from this plant's model): q, v
+    /// and τ have one entry per independent joint, forward dynamics is
+    /// [`MimicReduction::forward_dynamics`] (see the module documentation). The friction
+    /// stays one entry per velocity coordinate of the full model. External forces are not
+    /// applied to a mimic plant (the scenario refuses them).
+    pub fn with_mimic(mut self, mimic: MimicReduction) -> Self {
+        self.effort = Coordinates::new(&self.model, Some(&mimic))
+            .limits()
+            .iter()
+            .map(|l| l.effort)
+            .collect();
+        self.v_full = vec![0.0; self.model.nv()];
+        self.applied_reduced = vec![0.0; mimic.nv()];
+        self.mimic = Some(mimic);
+        self
+    }
+
+    /// The reduction of the mimic joints, when the plant runs on the reduced state.
+    pub fn mimic(&self) -> Option<&MimicReduction> {
+        self.mimic.as_ref()
     }
 
     /// The external wrenches [`Plant::acceleration_at`] applies (frames of the plant's model).
@@ -169,11 +216,10 @@ impl Plant {
         &self.friction
     }
 
-    /// Clamps `tau` to ±effort of the plant's joints; returns the first joint clamped.
+    /// Clamps `tau` to ±effort of the plant's coordinates; returns the first one clamped.
     pub fn saturate(&self, tau: &mut [f64]) -> Option<usize> {
         let mut first = None;
-        for (j, (t, joint)) in tau.iter_mut().zip(self.model.joints()).enumerate() {
-            let limit = joint.limits.effort;
+        for (j, (t, &limit)) in tau.iter_mut().zip(&self.effort).enumerate() {
             if t.abs() > limit {
                 *t = t.clamp(-limit, limit);
                 first.get_or_insert(j);
@@ -215,6 +261,24 @@ impl Plant {
         tau: &[f64],
         out: &mut [f64],
     ) -> Result<(), DynamicsError> {
+        if let Some(mimic) = self.mimic.as_mut() {
+            // τ + Gᵀ τ_f(G v): the friction of every joint, mimics included, on the reduced
+            // motion
+            let torque = if self.has_friction {
+                mimic.expand_velocity(v, &mut self.v_full);
+                self.friction.torque_into(&self.v_full, &mut self.applied);
+                mimic.reduce_torque(&self.applied, &mut self.applied_reduced);
+                for (a, t) in self.applied_reduced.iter_mut().zip(tau) {
+                    *a += t;
+                }
+                &self.applied_reduced[..]
+            } else {
+                tau
+            };
+            let qdd = mimic.forward_dynamics(&self.model, &mut self.data, q, v, torque)?;
+            out.copy_from_slice(qdd);
+            return Ok(());
+        }
         let torque = if self.has_friction {
             self.friction.torque_into(v, &mut self.applied);
             for (a, t) in self.applied.iter_mut().zip(tau) {
@@ -240,7 +304,8 @@ impl Plant {
 }
 
 /// Friction from the URDF's `<dynamics damping friction>` of each joint of `model` (0 where a
-/// joint has none); `text` is the URDF the model was built from.
+/// joint has none; a joint with several coordinates, a planar one, gives its values to each
+/// of them); `text` is the URDF the model was built from.
 pub fn urdf_friction(text: &str, model: &Model) -> Result<Friction, PlantError> {
     let robot = rbd_core::urdf::read_robot(text)?;
     let mut friction = Friction::none(model.nv());
@@ -251,8 +316,9 @@ pub fn urdf_friction(text: &str, model: &Model) -> Result<Friction, PlantError> 
             .find(|u| u.name == joint.name)
             .and_then(|u| u.dynamics.as_ref())
         {
-            friction.viscous[j] = dynamics.damping;
-            friction.coulomb[j] = dynamics.friction;
+            let dofs = model.idx_v(j + 1)..model.idx_v(j + 1) + joint.kind.nv();
+            friction.viscous[dofs.clone()].fill(dynamics.damping);
+            friction.coulomb[dofs].fill(dynamics.friction);
         }
     }
     Ok(friction)

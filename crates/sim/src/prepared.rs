@@ -6,9 +6,13 @@ use nalgebra::Vector3;
 use rbd_control::{
     JointComputedTorque, JointGoalError, SecondaryObjectives, Trajectory, joint_path,
 };
-use rbd_core::{ApplicationPoint, Data, Model, Pose, forward_kinematics, frame_placement};
+use rbd_core::{
+    ApplicationPoint, Data, JointKind, MimicReduction, Model, Pose, forward_kinematics,
+    frame_placement,
+};
 use rbd_jacobian::{FullRowRankMinors, MinorOrdering};
 
+use crate::coordinates::Coordinates;
 use crate::error::{SetupError, SimError};
 use crate::plant::{ExternalWrench, Friction, urdf_friction};
 use crate::scenario::{
@@ -43,10 +47,18 @@ pub struct Prepared {
     pub scenario: Scenario,
     /// The robot, with the scenario's gravity.
     pub model: Model,
-    /// Start joint positions.
+    /// Start positions, one per position coordinate of the run's state ([`Self::coordinates`]).
     pub q0: Vec<f64>,
-    /// Start joint velocities.
+    /// Start velocities, one per velocity coordinate of the run's state.
     pub v0: Vec<f64>,
+    /// What each entry of the run's q, v and τ is: the model's coordinates, or the reduced
+    /// ones with `"mimic": true`.
+    pub coordinates: Coordinates,
+    /// The reduction of the controller's model with `"mimic": true` (the run's state is then
+    /// the reduced one); `None`: every joint is a DOF.
+    pub mimic: Option<MimicReduction>,
+    /// The reduction of the plant's model with `"mimic": true`.
+    pub plant_mimic: Option<MimicReduction>,
     /// World pose of the tip frame at q₀.
     pub start_pose: Pose,
     /// Trajectory over the task's position rows, with the orientation path of `orientation`.
@@ -96,15 +108,19 @@ impl Prepared {
                 .set_armature(&values)
                 .map_err(|e| setup(SetupError::Armature(e)))?;
         }
-        // the controller and the limit checks index q by joint: a floating base (nq ≠ nv) is
-        // integrated by Rk4::step_on, but not driven by a scenario's task controller
+        // a floating base is integrated by Rk4::step_on, but not driven by a scenario's task
+        // controller (its base is not actuated); a free flyer below a link neither
         if model.has_floating_base() {
             return Err(SimError::Setup {
                 file: scenario.urdf.display().to_string(),
                 source: SetupError::FloatingBase,
             });
         }
-        if let Some(joint) = model.joints().iter().find(|j| !j.kind.is_unit()) {
+        if let Some(joint) = model
+            .joints()
+            .iter()
+            .find(|j| j.kind == JointKind::FreeFlyer)
+        {
             return Err(SimError::Setup {
                 file: scenario.urdf.display().to_string(),
                 source: SetupError::JointBlock {
@@ -115,7 +131,60 @@ impl Prepared {
                 },
             });
         }
+        let planar = model.joints().iter().find(|j| !j.kind.is_unit());
+        if let Some(joint) = planar {
+            let refuse = |key, why| {
+                setup(SetupError::PlanarUnsupported {
+                    key,
+                    joint: joint.name.clone(),
+                    why,
+                })
+            };
+            if scenario.q0_in_degrees {
+                return Err(setup(SetupError::DegreesOnJointBlock {
+                    joint: joint.name.clone(),
+                }));
+            }
+            if scenario.is_joint_space() {
+                return Err(refuse(
+                    "trajectory",
+                    "a joint path interpolates q linearly, off the unit circle of cos θ, sin θ; \
+                     give a task",
+                ));
+            }
+            if scenario.secondary.is_some() {
+                return Err(refuse(
+                    "secondary",
+                    "the objectives act on each joint's position, which a planar joint has not",
+                ));
+            }
+            if scenario.plant.sensor_noise.is_some() {
+                return Err(refuse(
+                    "plant.sensor_noise",
+                    "noise on cos θ and sin θ would leave the unit circle",
+                ));
+            }
+        }
+        let mimic = if scenario.mimic {
+            Some(mimic_of(&scenario, &model).map_err(setup)?)
+        } else {
+            None
+        };
         let (plant_model, friction) = plant_of(&scenario, &model, scenario_file)?;
+        let plant_mimic = match &mimic {
+            None => None,
+            Some(reduction) => {
+                let plant =
+                    MimicReduction::new(&plant_model).map_err(|e| setup(SetupError::Mimic(e)))?;
+                if plant.independent_coordinates() != reduction.independent_coordinates() {
+                    return Err(setup(SetupError::MimicUnsupported {
+                        key: "plant.urdf",
+                        why: "its mimic joints are not the controller's URDF's".to_owned(),
+                    }));
+                }
+                Some(plant)
+            }
+        };
         // the plant integrates ABA: a joint whose subtree has no inertia makes it undefined
         model
             .check_forward_dynamics()
@@ -123,27 +192,79 @@ impl Prepared {
                 file: scenario.urdf.display().to_string(),
                 source: SetupError::Dynamics(e),
             })?;
-        let n = model.nv();
+        let coordinates = Coordinates::new(&model, mimic.as_ref());
+        let n = coordinates.nv();
         let m = scenario.task_dim();
         if m > n {
             return Err(setup(SetupError::TaskTooLong { rows: m, dof: n }));
         }
-        let q0 = scenario.q0.clone().unwrap_or_else(|| vec![0.0; n]);
-        let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
-        model
-            .check_configuration("`q0`", &q0)
-            .and_then(|()| model.check_vector("`v0`", &v0))
-            .map_err(|e| setup(SetupError::State(e)))?;
-        let mut warnings: Vec<String> = model.warnings().iter().map(|w| w.to_string()).collect();
-        for (j, (joint, q)) in model.joints().iter().zip(&q0).enumerate() {
-            if !joint.limits.contains(*q) {
+        let (q0, v0) = match &mimic {
+            None => {
+                let q0 = scenario.q0.clone().unwrap_or_else(|| model.neutral());
+                let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
+                model
+                    .check_configuration("`q0`", &q0)
+                    .and_then(|()| model.check_vector("`v0`", &v0))
+                    .map_err(|e| setup(SetupError::State(e)))?;
+                (q0, v0)
+            }
+            // the reduced state: one coordinate per independent joint, all of one coordinate
+            Some(_) => {
+                let q0 = scenario.q0.clone().unwrap_or_else(|| vec![0.0; n]);
+                let v0 = scenario.v0.clone().unwrap_or_else(|| vec![0.0; n]);
+                for (key, x) in [("q0", &q0), ("v0", &v0)] {
+                    if x.len() != n {
+                        return Err(setup(SetupError::ReducedLength {
+                            key,
+                            expected: n,
+                            found: x.len(),
+                            joints: coordinates.v_names().join(", "),
+                        }));
+                    }
+                }
+                (q0, v0)
+            }
+        };
+        // with `"mimic": true` the mimic tags are constraints, not ignored as the loader says
+        let mut warnings: Vec<String> = model
+            .warnings()
+            .iter()
+            .filter(|w| !(mimic.is_some() && matches!(w, rbd_core::Warning::MimicIgnored { .. })))
+            .map(|w| w.to_string())
+            .collect();
+        // position limits apply to the one-coordinate joints (q0's index is the coordinate's)
+        for (d, (limits, name)) in coordinates
+            .limits()
+            .iter()
+            .zip(coordinates.v_names())
+            .enumerate()
+        {
+            if let Some(j) = coordinates.position_of(d)
+                && !limits.contains(q0[j])
+            {
                 warnings.push(format!(
-                    "`q0[{j}]` = {q} rad is outside the limits [{}, {}] of joint '{}'",
-                    joint.limits.lower, joint.limits.upper, joint.name
+                    "`q0[{j}]` = {} rad is outside the limits [{}, {}] of joint '{name}'",
+                    q0[j], limits.lower, limits.upper
                 ));
             }
         }
+        // the kinematics of the start: the full configuration of a reduced one
+        let q0_full = match &mimic {
+            Some(reduction) => {
+                let mut full = vec![0.0; model.nq()];
+                reduction.expand_configuration(&q0, &mut full);
+                full
+            }
+            None => q0.clone(),
+        };
         let (start_pose, trajectory) = if scenario.is_joint_space() {
+            if mimic.is_some() {
+                return Err(setup(SetupError::MimicUnsupported {
+                    key: "trajectory",
+                    why: "joint-space goals drive every joint of the full model; give a task"
+                        .to_owned(),
+                }));
+            }
             joint_space_start(&scenario, &model, &q0).map_err(setup)?
         } else {
             let task = scenario
@@ -152,6 +273,12 @@ impl Prepared {
             task.check_pose_error()
                 .map_err(|e| setup(SetupError::Task(e)))?;
             if let Some(spec) = &scenario.secondary {
+                if mimic.is_some() {
+                    return Err(setup(SetupError::MimicUnsupported {
+                        key: "secondary",
+                        why: "the objectives are written on the full model's joints".to_owned(),
+                    }));
+                }
                 SecondaryObjectives::new(&model, &task, spec, &q0).map_err(|source| {
                     SimError::Secondary {
                         file: scenario_file.to_owned(),
@@ -160,7 +287,7 @@ impl Prepared {
                 })?;
             }
             let mut data = Data::new(&model);
-            forward_kinematics(&model, &mut data, &q0);
+            forward_kinematics(&model, &mut data, &q0_full);
             let start_pose = frame_placement(&model, &data, task.frame());
             let start: Vec<f64> = scenario
                 .task
@@ -206,6 +333,12 @@ impl Prepared {
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(setup)
         };
+        if mimic.is_some() && !scenario.external_forces.is_empty() {
+            return Err(setup(SetupError::MimicUnsupported {
+                key: "external_force",
+                why: "the reduced forward dynamics takes no external forces".to_owned(),
+            }));
+        }
         let plant_wrenches = wrenches(&plant_model, false)?;
         let known_wrenches = wrenches(&model, true)?;
         let prepared = Prepared {
@@ -213,6 +346,9 @@ impl Prepared {
             model,
             q0,
             v0,
+            coordinates,
+            mimic,
+            plant_mimic,
             start_pose,
             trajectory,
             steps,
@@ -270,8 +406,29 @@ impl Prepared {
         if self.scenario.is_joint_space() {
             return None;
         }
-        minor_workspace(self.scenario.task_dim(), self.model.nv()).ok()
+        minor_workspace(self.scenario.task_dim(), self.coordinates.nv()).ok()
     }
+}
+
+/// The reduction of `model`'s mimic joints for `"mimic": true`: refused without mimic joints
+/// (the key would be a mistake) and when an independent joint has several coordinates (the
+/// reduced state is integrated on a vector space).
+fn mimic_of(scenario: &Scenario, model: &Model) -> Result<MimicReduction, SetupError> {
+    debug_assert!(scenario.mimic);
+    if model.joints().iter().all(|j| j.mimic.is_none()) {
+        return Err(SetupError::NoMimicJoints);
+    }
+    if let Some(joint) = model.joints().iter().find(|j| !j.kind.is_unit()) {
+        return Err(SetupError::MimicUnsupported {
+            key: "mimic",
+            why: format!(
+                "joint '{}' is {}; the reduced state takes one-coordinate joints",
+                joint.name,
+                joint.kind.urdf_name()
+            ),
+        });
+    }
+    MimicReduction::new(model).map_err(SetupError::Mimic)
 }
 
 /// Entry `k` of `count` of `external_force` on `model`: its frame looked up (the error names

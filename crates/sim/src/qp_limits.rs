@@ -3,9 +3,10 @@
 
 use rbd_control::torque_qp::QpLimits;
 use rbd_control::viability::{JointBounds, is_viable};
-use rbd_core::{Data, JointLimits, Model, crba};
+use rbd_core::{Data, MimicReduction, Model, crba};
 use rbd_resolve::Strategy;
 
+use crate::coordinates::Coordinates;
 use crate::error::SetupError;
 
 /// Fraction of a joint's effort limit its default maximum deceleration uses: the rest is left to
@@ -25,18 +26,36 @@ pub fn torque_qp_limits(
     max_deceleration: Option<&[f64]>,
     strategy: Strategy,
 ) -> Result<QpLimits, SetupError> {
+    torque_qp_limits_on(model, None, q0, v0, max_deceleration, strategy)
+}
+
+/// [`torque_qp_limits`] on the state of a run: the model's (a planar joint's three
+/// coordinates have no position, velocity or effort limit, and no q of their own), or, with
+/// `mimic`, the reduced one (`q0`, `v0` one entry per independent joint, its limits and the
+/// diagonal of the reduced inertia `Gᵀ M G`).
+pub fn torque_qp_limits_on(
+    model: &Model,
+    mimic: Option<&MimicReduction>,
+    q0: &[f64],
+    v0: &[f64],
+    max_deceleration: Option<&[f64]>,
+    strategy: Strategy,
+) -> Result<QpLimits, SetupError> {
     let mut data = Data::new(model);
-    let mass = crba(model, &mut data, q0);
-    let mut effort = Vec::with_capacity(model.nv());
-    let mut joints = Vec::with_capacity(model.nv());
-    for j in 0..model.nv() {
-        let joint = &model.joints()[model.dof_body(j) - 1];
-        // a joint of several coordinates (planar) has no scalar limits
-        let limits = if joint.kind.nv() == 1 {
-            joint.limits
-        } else {
-            JointLimits::NONE
-        };
+    let mass = match mimic {
+        Some(reduction) => reduction.clone().crba(model, &mut data, q0).clone(),
+        None => crba(model, &mut data, q0).clone(),
+    };
+    let coordinates = Coordinates::new(model, mimic);
+    let n = coordinates.nv();
+    let mut effort = Vec::with_capacity(n);
+    let mut joints = Vec::with_capacity(n);
+    for (j, (limits, name)) in coordinates
+        .limits()
+        .iter()
+        .zip(coordinates.v_names())
+        .enumerate()
+    {
         let max_deceleration = if let Some(given) = max_deceleration {
             given[j]
         } else if limits.effort.is_finite() {
@@ -50,11 +69,13 @@ pub fn torque_qp_limits(
             velocity: limits.velocity,
             max_deceleration,
         };
-        let (q, qd) = (q0[j], v0[j]);
+        // a coordinate without position limits is viable wherever it is
+        let q = coordinates.position_of(j).map_or(0.0, |i| q0[i]);
+        let qd = v0[j];
         if !is_viable(q, qd, &bounds) {
             return Err(SetupError::NotViable {
                 method: strategy.to_string(),
-                joint: joint.name.clone(),
+                joint: name.clone(),
                 q,
                 qd,
                 lower: limits.lower,

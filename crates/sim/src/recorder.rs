@@ -15,6 +15,7 @@ use rbd_control::SecondaryCosts;
 use rbd_resolve::Strategy;
 use serde::Serialize;
 
+use crate::coordinates::Coordinates;
 use crate::error::SimError;
 use crate::limits::JointLimitPolicy;
 pub use crate::limits::LimitCounts;
@@ -61,8 +62,10 @@ pub struct StepValues<'a> {
 /// The steps a run kept in memory, every `stride`-th one, for the figures.
 #[derive(Clone, Debug, Default)]
 pub struct Record {
-    /// Joints n.
+    /// Joints n: the velocity coordinates (the stride of `v` and `tau`).
     pub joints: usize,
+    /// Position coordinates (the stride of `q`: `joints` but for a planar joint's 4).
+    pub positions: usize,
     /// Task rows m: the stride of `error` (the joints n in a joint-space run, whose error is
     /// one value per joint).
     pub task_rows: usize,
@@ -72,7 +75,7 @@ pub struct Record {
     pub stride: usize,
     /// Time of each kept step, s.
     pub time: Vec<f64>,
-    /// q, stride `joints`.
+    /// q, stride `positions`.
     pub q: Vec<f64>,
     /// q̇, stride `joints`.
     pub v: Vec<f64>,
@@ -106,11 +109,19 @@ impl Record {
     pub fn new(joints: usize, task_rows: usize, minor_count: usize, stride: usize) -> Self {
         Self {
             joints,
+            positions: joints,
             task_rows,
             minor_count,
             stride: stride.max(1),
             ..Self::default()
         }
+    }
+
+    /// The same record with `positions` position coordinates per step (a robot with planar
+    /// joints has more than velocity coordinates).
+    pub fn with_positions(mut self, positions: usize) -> Self {
+        self.positions = positions;
+        self
     }
 
     /// Steps kept.
@@ -130,7 +141,7 @@ impl Record {
 
     /// q of kept step `k`.
     pub fn q_at(&self, k: usize) -> &[f64] {
-        &self.q[k * self.joints..(k + 1) * self.joints]
+        &self.q[k * self.positions..(k + 1) * self.positions]
     }
 
     /// Minors of kept step `k`.
@@ -229,6 +240,16 @@ impl<W: Write> CsvSink<W> {
         Self::with_layout(out, Layout::task(joint_names, task_rows, minor_names))
     }
 
+    /// [`CsvSink::new`] with the columns of the run's coordinates ([`Layout::task_on`]).
+    pub fn on(
+        out: W,
+        coordinates: &Coordinates,
+        task_rows: &[String],
+        minor_names: &[String],
+    ) -> csv::Result<Self> {
+        Self::with_layout(out, Layout::task_on(coordinates, task_rows, minor_names))
+    }
+
     /// The CSV of a joint-space run: writes the header now. Its errors are per joint
     /// (`e_<joint>`, rad or m) and their norm (`joint_error`); there is no task, so no task
     /// error, stability index, homogeneous flag, rank or minors.
@@ -325,6 +346,44 @@ impl Layout {
             minors,
             joint_space: false,
         }
+    }
+
+    /// [`Layout::task`] on the coordinates of a run's state: `q_<coordinate>…` per position
+    /// coordinate and `v_…`, `tau_…` per velocity coordinate (a planar joint `base` gives
+    /// `q_base_x, q_base_y, q_base_cos, q_base_sin` and `v_base_x, v_base_y, v_base_theta`;
+    /// a robot of one-coordinate joints the columns of [`Layout::task`] on its joint names).
+    pub fn task_on(
+        coordinates: &Coordinates,
+        task_rows: &[String],
+        minor_names: &[String],
+    ) -> Self {
+        let mut layout = Self::task(coordinates.v_names(), task_rows, minor_names);
+        layout.rename_state(coordinates);
+        layout
+    }
+
+    /// [`Layout::joint_space`] on the coordinates of a run's state (see [`Layout::task_on`]).
+    pub fn joint_space_on(coordinates: &Coordinates) -> Self {
+        let mut layout = Self::joint_space(coordinates.v_names());
+        layout.rename_state(coordinates);
+        layout
+    }
+
+    /// Replaces the state columns (`t`, q, v, τ, tip) by those of `coordinates`.
+    fn rename_state(&mut self, coordinates: &Coordinates) {
+        let nv = coordinates.nv();
+        let mut names = vec!["t".to_owned()];
+        names.extend(coordinates.q_names().iter().map(|c| format!("q_{c}")));
+        for prefix in ["v", "tau"] {
+            names.extend(
+                coordinates
+                    .v_names()
+                    .iter()
+                    .map(|c| format!("{prefix}_{c}")),
+            );
+        }
+        names.extend(self.names.drain(..).skip(1 + 3 * nv));
+        self.names = names;
     }
 
     /// The columns of a joint-space run.

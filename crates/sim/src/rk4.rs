@@ -92,6 +92,26 @@ impl Rk4 {
         rbd_core::integrate(model, &self.q_stage, &self.xi, 1.0, q);
     }
 
+    /// [`Rk4::step_on`] on `model`'s manifold, or [`Rk4::step`] on a vector space when
+    /// `model` is `None` (the reduced state of a model with mimic joints, whose independent
+    /// joints all have one coordinate).
+    pub fn step_in<F>(
+        &mut self,
+        model: Option<&Model>,
+        t: f64,
+        dt: f64,
+        q: &mut [f64],
+        v: &mut [f64],
+        accel: F,
+    ) where
+        F: FnMut(f64, &[f64], &[f64], &mut [f64]),
+    {
+        match model {
+            Some(model) => self.step_on(model, t, dt, q, v, accel),
+            None => self.step(t, dt, q, v, accel),
+        }
+    }
+
     /// Advances (q, v) from t by `dt`, with `accel(t, q, v, out)` writing q̈ into `out`.
     /// Stages at t, t + dt/2, t + dt/2, t + dt; weights 1/6, 1/3, 1/3, 1/6.
     pub fn step<F>(&mut self, t: f64, dt: f64, q: &mut [f64], v: &mut [f64], mut accel: F)

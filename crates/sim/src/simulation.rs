@@ -29,7 +29,7 @@ use crate::limits::{JointLimitPolicy, LimitLog};
 use crate::noise::SensorNoise;
 use crate::plant::{ExternalWrench, Plant, external_forces_at};
 use crate::prepared::{ASPECT_TOLERANCE, JOINT_COMPUTED_TORQUE, MAX_RECORDED_SAMPLES, Prepared};
-use crate::qp_limits::torque_qp_limits;
+use crate::qp_limits::torque_qp_limits_on;
 use crate::qp_stats::QpStats;
 use crate::recorder::{
     AspectSwitchSummary, Record, RunEnd, RunStats, SecondaryStats, Sink, Status, StepValues, Stop,
@@ -104,6 +104,9 @@ pub struct Simulation<'p> {
     secondary_ignored: bool,
     limits: LimitLog,
     rk4: Rk4,
+    /// The mimic reduction of a `"mimic": true` run (its full configuration for the tip's
+    /// kinematics); the state is then the reduced one, integrated on a vector space.
+    mimic: Option<rbd_core::MimicReduction>,
     plant: Plant,
     noise: Option<SensorNoise>,
     q_measured: Vec<f64>,
@@ -155,16 +158,20 @@ impl<'p> Simulation<'p> {
         let tip_frame = task.frame();
         let mut controller =
             ResolvedAcceleration::new(model, task, strategy, kp, kv, prepared.start_pose);
+        if let Some(reduction) = &prepared.mimic {
+            controller = controller.with_mimic(model, reduction.clone());
+        }
         controller.set_secondary(secondary);
         if strategy.is_torque_qp() {
             let max_deceleration = scenario
                 .max_deceleration
                 .as_ref()
-                .map(|d| d.values(model.nv(), "max_deceleration"))
+                .map(|d| d.values(prepared.coordinates.nv(), "max_deceleration"))
                 .transpose()
                 .map_err(|source| setup(&prepared, SetupError::Scenario(source)))?;
-            let limits = torque_qp_limits(
+            let limits = torque_qp_limits_on(
                 model,
+                prepared.mimic.as_ref(),
                 &prepared.q0,
                 &prepared.v0,
                 max_deceleration.as_deref(),
@@ -255,9 +262,13 @@ impl<'p> Simulation<'p> {
             return Err(setup(&prepared, SetupError::ForcesNotTaken));
         }
         let mut plant = Plant::new(prepared.plant_model.clone(), prepared.friction.clone());
+        if let Some(reduction) = &prepared.plant_mimic {
+            plant = plant.with_mimic(reduction.clone());
+        }
         plant.set_external_forces(prepared.plant_wrenches.clone());
         let task_space = !scenario.is_joint_space();
-        let (m, n) = (scenario.task_dim(), model.nv());
+        let coordinates = &prepared.coordinates;
+        let (m, n) = (scenario.task_dim(), coordinates.nv());
         let angular: Vec<bool> = (0..m).map(|k| scenario.row_is_orientation(k)).collect();
         let minors = prepared.minors();
         let minor_count = minors.as_ref().map_or(0, FullRowRankMinors::len);
@@ -282,17 +293,22 @@ impl<'p> Simulation<'p> {
             minors,
             aspects,
             keep_record: true,
-            record: Record::new(n, error_rows, minor_count, record_stride),
+            record: Record::new(n, error_rows, minor_count, record_stride)
+                .with_positions(coordinates.nq()),
             stats,
             secondary_stats: SecondaryStats::default(),
             qp_stats: QpStats::default(),
             notes: Vec::new(),
             secondary_ignored: false,
             limits: LimitLog::default(),
-            rk4: Rk4::for_model(model),
+            rk4: match &prepared.mimic {
+                Some(_) => Rk4::new(n),
+                None => Rk4::for_model(model),
+            },
+            mimic: prepared.mimic.clone(),
             plant,
             noise: scenario.plant.sensor_noise.map(SensorNoise::new),
-            q_measured: vec![0.0; n],
+            q_measured: vec![0.0; coordinates.nq()],
             v_measured: vec![0.0; n],
             q: prepared.q0.clone(),
             v: prepared.v0.clone(),
@@ -387,7 +403,8 @@ impl<'p> Simulation<'p> {
         let dt = scenario.control_period();
         let t = k as f64 * dt;
         let policy = scenario.joint_limits;
-        let joint_name = |j: usize| model.joints()[j].name.as_str();
+        let coordinates = &prepared.coordinates;
+        let joint_name = |j: usize| coordinates.v_names()[j].as_str();
 
         // controller: τ for this step, from the state as the sensors read it
         let (q_read, v_read) = match self.noise.as_mut() {
@@ -433,7 +450,7 @@ impl<'p> Simulation<'p> {
 
         // joint limits: positions, speeds and the commanded effort (clamped under `saturate`)
         let outside = self.limits.check(
-            model,
+            coordinates,
             policy,
             &mut self.plant,
             t,
@@ -493,8 +510,12 @@ impl<'p> Simulation<'p> {
             // joint controller's RNEA no frame placements
             if self.noise.is_some() || !self.task_space {
                 // the controller's kinematics are those of the measured state; record the
-                // true tip
-                forward_kinematics(model, &mut self.data, &self.q);
+                // true tip (of the full configuration of a reduced state)
+                let q = match self.mimic.as_mut() {
+                    Some(mimic) => mimic.load_state(&self.q, None).0,
+                    None => &self.q[..],
+                };
+                forward_kinematics(model, &mut self.data, q);
             }
             frame_placement(model, &self.data, self.tip_frame).translation
         } else {
@@ -530,10 +551,13 @@ impl<'p> Simulation<'p> {
         if policy == JointLimitPolicy::Stop
             && let Some((j, kind)) = outside
         {
+            // a planar joint's coordinate has no position of its own
+            let q = coordinates
+                .position_of(j)
+                .map_or_else(|| "–".to_owned(), |i| self.q[i].to_string());
             let reason = format!(
-                "joint '{}' left its {kind} limit (q = {}, q̇ = {}, τ = {})",
+                "joint '{}' left its {kind} limit (q = {q}, q̇ = {}, τ = {})",
                 joint_name(j),
-                self.q[j],
                 self.v[j],
                 self.held[j]
             );
@@ -558,6 +582,8 @@ impl<'p> Simulation<'p> {
         let (controller, data, held) = (&mut self.controller, &mut self.data, &mut self.held);
         let known_fext = &mut self.known_fext;
         let plant = &mut self.plant;
+        // the reduced state of mimic joints lives on a vector space
+        let space = self.mimic.is_none().then_some(model);
         let mut stage_failure = None;
         let mut plant_error = None;
         let mut forward_dynamics =
@@ -569,7 +595,7 @@ impl<'p> Simulation<'p> {
             };
         if scenario.controller_in_rk4_stages {
             self.rk4
-                .step_on(model, t, dt, &mut self.q, &mut self.v, |ts, qs, vs, out| {
+                .step_in(space, t, dt, &mut self.q, &mut self.v, |ts, qs, vs, out| {
                     // the first stage is the step's own state, whose torque is already held
                     if ts != t {
                         let wrenches = &prepared.known_wrenches;
@@ -592,8 +618,8 @@ impl<'p> Simulation<'p> {
         } else {
             for sub in 0..substeps {
                 let ts = if sub == 0 { t } else { t + sub as f64 * h };
-                self.rk4.step_on(
-                    model,
+                self.rk4.step_in(
+                    space,
                     ts,
                     h,
                     &mut self.q,
@@ -649,8 +675,7 @@ impl<'p> Simulation<'p> {
                 })
                 .collect()
         });
-        let model: &Model = &prepared.model;
-        let joint_names: Vec<String> = model.joint_names().map(str::to_owned).collect();
+        let joint_names = prepared.coordinates.v_names().to_vec();
         let end = RunEnd {
             method: self.label,
             file_stem: self.file_stem,

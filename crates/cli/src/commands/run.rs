@@ -272,12 +272,13 @@ fn run_one(
     let csv_path = folder.join(format!("{stem}.csv"));
     let in_csv = |e: &dyn fmt::Display| format!("{}: {e}", csv_path.display());
     let file = fs::File::create(&csv_path).map_err(|e| in_csv(&e))?;
-    let joint_names: Vec<String> = prepared.model.joint_names().map(str::to_owned).collect();
+    // one column per coordinate of the run's state (a planar joint's, the reduced state's)
+    let coordinates = &prepared.coordinates;
     let rows = prepared.scenario.row_names();
     let writer: Box<dyn Write> = Box::new(std::io::BufWriter::new(file));
     let sink = match strategy {
-        Some(_) => CsvSink::new(writer, &joint_names, &rows, &prepared.minor_names()),
-        None => CsvSink::joint_space(writer, &joint_names),
+        Some(_) => CsvSink::on(writer, coordinates, &rows, &prepared.minor_names()),
+        None => CsvSink::with_layout(writer, rbd_sim::Layout::joint_space_on(coordinates)),
     };
     let mut sink = sink.map_err(|e| in_csv(&e))?;
     go(Some(&mut sink)).map_err(|e| match e {

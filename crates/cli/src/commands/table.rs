@@ -35,7 +35,8 @@ pub(super) fn print_table(prepared: &Prepared, summaries: &[Summary]) -> Result<
         "{} — {} ({} DOF), frame {}, {}, {} s at {} ms{}, joint limits: {}",
         sc.name,
         prepared.model.name(),
-        prepared.model.nv(),
+        // the run's DOF: the reduced model's with mimic joints
+        prepared.coordinates.nv(),
         sc.tip_frame,
         if sc.is_joint_space() {
             "joint-space goals".to_owned()

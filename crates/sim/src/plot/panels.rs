@@ -111,26 +111,32 @@ impl RunPanels<'_> {
         let steps = &self.steps[..];
         let t_end = self.t_end;
         let events = &self.events;
-        let model = &self.prepared.model;
         let colors = &self.colors[..];
         let names = &self.names[..];
         let n = self.record().joints;
         let plot_key = split_legend(cell, legend::COLUMN);
-        let joints = model.joints();
+        // one line per coordinate with a position of its own (a planar joint's x, y, cos θ,
+        // sin θ are not drawn), at its index in q
+        let coordinates = &self.prepared.coordinates;
+        let joints = coordinates.limits();
+        let nq = record.positions;
+        let drawn: Vec<(usize, usize)> = (0..n)
+            .filter_map(|j| coordinates.position_of(j).map(|i| (j, i)))
+            .collect();
         let limits: Vec<f64> = joints
             .iter()
-            .flat_map(|j| [j.limits.lower, j.limits.upper])
+            .flat_map(|j| [j.lower, j.upper])
             .filter(|v| v.is_finite())
             .collect();
-        let y = signed_axis(record.q.iter().copied(), &limits);
+        let y = signed_axis(
+            (0..record.len()).flat_map(|k| drawn.iter().map(move |&(_, i)| record.q[k * nq + i])),
+            &limits,
+        );
         let mut chart = time_chart(&plot_key.0, "joint positions", "q [rad or m]", t_end, y)?;
         let mut entries = Vec::new();
         // one band and one pair of dashed lines per distinct limit pair (in the joint's
         // colour, grey when joints share it)
-        let pairs: Vec<(f64, f64)> = joints
-            .iter()
-            .map(|j| (j.limits.lower, j.limits.upper))
-            .collect();
+        let pairs: Vec<(f64, f64)> = joints.iter().map(|j| (j.lower, j.upper)).collect();
         let mut any_limit = false;
         let mut any_shared = false;
         for (j, &(lower, upper)) in pairs.iter().enumerate() {
@@ -162,19 +168,21 @@ impl RunPanels<'_> {
             }
         }
         let mut any_violation = false;
-        for j in 0..n {
+        for &(j, i) in &drawn {
             let c = colors[j];
-            let lim = joints[j].limits;
+            let lim = joints[j];
             chart
                 .draw_series(LineSeries::new(
                     within(
                         y,
-                        steps.iter().map(|&k| (record.time[k], record.q[k * n + j])),
+                        steps
+                            .iter()
+                            .map(|&k| (record.time[k], record.q[k * nq + i])),
                     ),
                     c.stroke_width(2),
                 ))
                 .map_err(err)?;
-            let out = violations(steps, |k| !lim.contains(record.q[k * n + j]));
+            let out = violations(steps, |k| !lim.contains(record.q[k * nq + i]));
             any_violation |= !out.is_empty();
             draw_crosses(
                 &mut chart,
@@ -182,7 +190,7 @@ impl RunPanels<'_> {
                 record,
                 steps,
                 &out,
-                |k| record.q[k * n + j],
+                |k| record.q[k * nq + i],
                 c,
             )?;
             entries.push(Entry::new(Key::Line(c), names[j].clone()));
@@ -207,12 +215,11 @@ impl RunPanels<'_> {
         let steps = &self.steps[..];
         let t_end = self.t_end;
         let events = &self.events;
-        let model = &self.prepared.model;
         let colors = &self.colors[..];
         let names = &self.names[..];
         let n = self.record().joints;
         let plot_key = split_legend(cell, legend::COLUMN);
-        let joints = model.joints();
+        let joints = self.prepared.coordinates.limits();
         let peak = record
             .tau
             .iter()
@@ -221,14 +228,14 @@ impl RunPanels<'_> {
         // limits far above the torques would flatten them: those stay off the axis
         let efforts: Vec<f64> = joints
             .iter()
-            .map(|j| j.limits.effort)
+            .map(|j| j.effort)
             .filter(|e| e.is_finite() && *e <= 10.0 * peak.max(1e-9))
             .flat_map(|e| [-e, e])
             .collect();
         let y = signed_axis(record.tau.iter().copied(), &efforts);
         let mut chart = time_chart(&plot_key.0, "joint torques", "τ [N·m or N]", t_end, y)?;
         let mut entries = Vec::new();
-        let all: Vec<f64> = joints.iter().map(|j| j.limits.effort).collect();
+        let all: Vec<f64> = joints.iter().map(|j| j.effort).collect();
         let (mut any_own, mut any_shared) = (false, false);
         for (j, &effort) in all.iter().enumerate() {
             if all[..j].contains(&effort) || !effort.is_finite() || effort > y.hi.max(-y.lo) {

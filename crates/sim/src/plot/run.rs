@@ -40,11 +40,17 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     let dt = scenario.control_period() * record.stride as f64;
     let sketch_every = ((0.1 / dt).round() as usize).max(1);
     let mut sticks: Vec<(f64, Vec<[f64; 3]>)> = Vec::new();
+    // a reduced state (mimic joints) is drawn at its full configuration
+    let mut mimic = prepared.mimic.clone();
     for k in (0..record.len()).step_by(sketch_every) {
         let q = record.q_at(k);
         if q.iter().any(|x| !x.is_finite()) {
             continue;
         }
+        let q = match mimic.as_mut() {
+            Some(reduction) => reduction.load_state(q, None).0,
+            None => q,
+        };
         forward_kinematics(model, &mut data, q);
         let mut points: Vec<[f64; 3]> = chain
             .iter()
@@ -111,7 +117,7 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     let t_end = record.time.last().copied().unwrap_or(1.0).max(1e-9);
     let events = Events::of(result);
     let colors = palette(n);
-    let names: Vec<String> = model.joint_names().map(str::to_owned).collect();
+    let names: Vec<String> = prepared.coordinates.v_names().to_vec();
 
     for (cell, &(a, b)) in cells.iter().zip(&views) {
         arm_view(cell, (a, b), &sticks, &tip_path, &desired, t_end)?;

@@ -40,6 +40,8 @@ pub(super) struct File {
     pub(super) plant: Option<PlantFile>,
     pub(super) secondary: Option<Value>,
     pub(super) external_force: Option<Value>,
+    #[serde(default)]
+    pub(super) mimic: bool,
 }
 
 /// `gains`: K_p and K_v.

@@ -125,8 +125,13 @@ pub struct Scenario {
     pub task: Vec<TaskRow>,
     /// Two pointing rows after `task`, if any.
     pub pointing: Option<PointingSpec>,
-    /// Start position, rad (or m), joint order; `None`: all zeros.
+    /// Start position, rad (or m), one entry per position coordinate of the run's state
+    /// (`crate::Coordinates`); `None`: the neutral configuration (all zeros, a planar joint at
+    /// `(0, 0, 1, 0)`).
     pub q0: Option<Vec<f64>>,
+    /// Whether `q0` was given in degrees (`q0_deg`), which a joint with several position
+    /// coordinates (a planar joint) refuses.
+    pub q0_in_degrees: bool,
     /// Start velocity; `None`: at rest.
     pub v0: Option<Vec<f64>>,
     /// The desired motion.
@@ -171,6 +176,10 @@ pub struct Scenario {
     /// Wrenches the plant applies to named frames (`external_force`), known to the
     /// controller or not; empty: none.
     pub external_forces: Vec<ExternalForceSpec>,
+    /// `"mimic": true`: the URDF's mimic joints are constraints, and the controller and the
+    /// plant run on the reduced model (only the independent joints in q, v, a, τ; see
+    /// `docs/urdf-support.md`). Default false: every joint is a DOF.
+    pub mimic: bool,
 }
 
 /// Default RK4 step, s (the paper's 2 ms).
@@ -276,6 +285,7 @@ impl Scenario {
             }
         };
         let rows = task.len() + if pointing.is_some() { 2 } else { 0 };
+        let q0_in_degrees = f.q0_deg.is_some();
         let q0 = match (f.q0, f.q0_deg) {
             (Some(_), Some(_)) => {
                 return Err(KeyError::Refused(
@@ -510,6 +520,7 @@ impl Scenario {
             task,
             pointing,
             q0,
+            q0_in_degrees,
             v0: f.v0,
             trajectory: f.trajectory,
             orientation,
@@ -535,6 +546,7 @@ impl Scenario {
                 .map(parse_external_forces)
                 .transpose()?
                 .unwrap_or_default(),
+            mimic: f.mimic,
         };
         scenario.step_count()?;
         scenario.control_steps()?;

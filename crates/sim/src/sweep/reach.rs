@@ -45,8 +45,12 @@ pub fn reach_bound(model: &Model, frame: usize, q: &[f64]) -> Option<(f64, Vecto
     loop {
         let parent = model.parent(body);
         let here = data.placements[body].translation;
+        // a planar joint (or a free flyer) travels without bound
+        if !model.joint_kind(body).is_unit() {
+            return None;
+        }
         if model.joint_kind(body) == JointKind::Prismatic {
-            let j = &model.joints()[model.idx_q(body)];
+            let j = &model.joints()[body - 1];
             let travel = j.limits.lower.abs().max(j.limits.upper.abs());
             if !travel.is_finite() {
                 return None;
@@ -116,7 +120,17 @@ pub fn check(prepared: &Prepared) -> Result<(), ReachError> {
         .filter(|r| !r.is_angular())
         .map(|r| r.index())
         .collect();
-    let Some((radius, centre)) = reach_bound(model, frame, &prepared.q0) else {
+    // the bound and the IK move every joint: a reduced start (mimic joints) is expanded, its
+    // mimics then moved by IK as free joints (a looser check, never a stricter one)
+    let q0 = match &prepared.mimic {
+        Some(reduction) => {
+            let mut full = vec![0.0; model.nq()];
+            reduction.expand_configuration(&prepared.q0, &mut full);
+            full
+        }
+        None => prepared.q0.clone(),
+    };
+    let Some((radius, centre)) = reach_bound(model, frame, &q0) else {
         return Ok(());
     };
     let trajectory = prepared.trajectory.as_ref();
@@ -149,7 +163,7 @@ pub fn check(prepared: &Prepared) -> Result<(), ReachError> {
         return Ok(());
     }
     // near the bound: follow the path with IK from q₀, each point from the last one's solution
-    let mut q = prepared.q0.clone();
+    let mut q = q0;
     let mut data = Data::new(model);
     let mut jacobian = Mat::<f64>::zeros(6, model.nv());
     for (t, target) in points {

@@ -372,6 +372,21 @@ impl Spec {
         if let Some(g) = scenario.gravity {
             model.set_gravity(nalgebra::Vector3::from(g));
         }
+        // the draws and the sweep's tables are per joint position
+        if scenario.mimic {
+            return Err(rule(
+                "scenario",
+                "a sweep draws and tabulates every joint of the model; a scenario with \
+                 `\"mimic\": true` runs through `rbd-sim run` or `compare`",
+            ));
+        }
+        if model.has_multi_dof_joints() {
+            return Err(rule(
+                "scenario",
+                "a sweep draws one position per joint; a robot with a planar joint runs through \
+                 `rbd-sim run` or `compare`",
+            ));
+        }
         let nq = model.nq();
         let q0 = match &f.q0 {
             None => Q0Draw::Fixed,
