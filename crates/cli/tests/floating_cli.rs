@@ -252,36 +252,55 @@ fn eval_with_joint_blocks_matches_pinocchio() {
     }
 }
 
-/// A scenario on a robot with a joint block (here a planar mobile base) is refused in one line
-/// naming the URDF and the joint, before anything indexes q by joint.
+/// A scenario on a robot with a planar joint runs (`rbd-sim run`, its CSV named per
+/// coordinate); one with a `floating` joint below a link is refused in one line naming the URDF
+/// and the joint, before anything indexes q by joint.
 #[test]
-fn a_scenario_with_a_planar_joint_is_refused_in_one_line() {
+fn a_planar_scenario_runs_and_a_floating_joint_below_a_link_is_refused_in_one_line() {
     let dir = std::env::temp_dir().join(format!("rbd-sim-planar-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let urdf = root().join("tests/fixtures/urdf/planar_base_arm.urdf");
-    let scenario = format!(
-        r#"{{"name": "planar", "urdf": "{}", "tip_frame": "tool", "task": "position",
-        "trajectory": {{"type": "bang-bang-line", "end": [0.9, 0.8, 0.9], "duration": 0.1}},
-        "gains": {{"kp": 100, "kv": 20}}, "methods": ["minimum-norm"]}}"#,
-        urdf.display()
+    let run = |urdf: &str, tip: &str, name: &str| {
+        let urdf = root().join("tests/fixtures/urdf").join(urdf);
+        let scenario = format!(
+            r#"{{"name": "{name}", "urdf": "{}", "tip_frame": "{tip}", "task": "position",
+            "trajectory": {{"type": "bang-bang-line", "end": [0.9, 0.2, 0.7], "duration": 0.1}},
+            "gains": {{"kp": 100, "kv": 20}}, "methods": ["minimum-norm"]}}"#,
+            urdf.display()
+        );
+        let path = dir.join(format!("{name}.json"));
+        std::fs::write(&path, scenario).unwrap();
+        rbd_sim(&[
+            "run",
+            "--scenario",
+            path.to_str().unwrap(),
+            "--method",
+            "minimum-norm",
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ])
+    };
+    let planar = run("planar_base_arm.urdf", "tool", "planar");
+    assert!(
+        planar.status.success(),
+        "{}",
+        String::from_utf8_lossy(&planar.stderr)
     );
-    let path = dir.join("planar.json");
-    std::fs::write(&path, scenario).unwrap();
-    let out = rbd_sim(&[
-        "run",
-        "--scenario",
-        path.to_str().unwrap(),
-        "--method",
-        "minimum-norm",
-        "--out",
-        dir.join("out").to_str().unwrap(),
-    ]);
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let csv = std::fs::read_to_string(dir.join("out/planar/minimum-norm.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with(
+            "t,q_base_planar_x,q_base_planar_y,q_base_planar_cos,q_base_planar_sin,q_arm_yaw,"
+        ) && header.contains(",v_base_planar_theta,")
+            && header.contains(",tau_base_planar_theta,"),
+        "{header}"
+    );
+    let floating = run("arm_floating_body.urdf", "hand", "floating");
+    assert!(!floating.status.success());
+    let err = String::from_utf8_lossy(&floating.stderr);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(
-        err.contains("planar_base_arm.urdf") && err.contains("'base_planar' is planar"),
+        err.contains("arm_floating_body.urdf") && err.contains("'object_free' is floating"),
         "{err}"
     );
 }

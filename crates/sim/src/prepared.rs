@@ -206,6 +206,16 @@ impl Prepared {
                     .check_configuration("`q0`", &q0)
                     .and_then(|()| model.check_vector("`v0`", &v0))
                     .map_err(|e| setup(SetupError::State(e)))?;
+                // a planar joint's (cos θ, sin θ) starts on the unit circle, which RK4 on SE(2)
+                // keeps (the kinematics normalise it where they read it, as Pinocchio)
+                let mut q0 = q0;
+                for body in model.bodies() {
+                    if model.joint_kind(body) == JointKind::Planar {
+                        let rotation = &mut q0[model.idx_q(body) + 2..][..2];
+                        let norm = rotation[0].hypot(rotation[1]);
+                        rotation.iter_mut().for_each(|x| *x /= norm);
+                    }
+                }
                 (q0, v0)
             }
             // the reduced state: one coordinate per independent joint, all of one coordinate
