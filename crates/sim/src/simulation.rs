@@ -343,12 +343,15 @@ impl<'p> Simulation<'p> {
         self.k as f64 * self.prepared.scenario.control_period()
     }
 
-    /// Joint positions of the simulated arm now (true, not as the sensors read them).
+    /// Joint positions of the simulated arm now (true, not as the sensors read them), one per
+    /// position coordinate of [`Prepared::coordinates`] (a planar joint's 4; the independent
+    /// joints' with `"mimic": true`).
     pub fn q(&self) -> &[f64] {
         &self.q
     }
 
-    /// Joint velocities of the simulated arm now.
+    /// Joint velocities of the simulated arm now, one per velocity coordinate of
+    /// [`Prepared::coordinates`].
     pub fn v(&self) -> &[f64] {
         &self.v
     }

@@ -70,7 +70,7 @@ fn every_method_runs_on_the_reduced_model_and_the_stable_ones_track() {
         let stable = matches!(
             strategy,
             Strategy::MinimumNorm
-                | Strategy::StabilitySwitching { .. }
+                | Strategy::StabilitySwitching
                 | Strategy::StabilityQp
                 | Strategy::TsidQp { .. }
         );
@@ -337,4 +337,47 @@ fn without_the_key_every_joint_is_a_dof_as_before() {
     let r = run(&prepared, Strategy::MinimumNorm);
     assert_eq!(r.record.q_at(0).len(), 9);
     assert_eq!(r.summary.status, Status::Completed);
+}
+
+/// Numbers of a JSON array.
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn the_plant_is_pinocchios_constrained_forward_dynamics() {
+    // tests/fixtures/scenario_joints.json (gen_scenario_joints.py): Pinocchio 4.1's KKT forward
+    // dynamics of the full Panda with the constraint finger 2 = finger 1, against the plant's
+    // reduced dynamics expanded (G q̈)
+    let text = std::fs::read_to_string(root().join("tests/fixtures/scenario_joints.json")).unwrap();
+    let fixture: Value = serde_json::from_str(&text).unwrap();
+    let prepared = prepare(&gripper()).unwrap();
+    let reduction = prepared.plant_mimic.clone().unwrap();
+    let mut plant = Plant::new(prepared.plant_model.clone(), prepared.friction.clone())
+        .with_mimic(reduction.clone());
+    let samples = fixture["mimic"]["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 8);
+    for (k, s) in samples.iter().enumerate() {
+        let (q, v, tau, want) = (
+            numbers(&s["q"]),
+            numbers(&s["v"]),
+            numbers(&s["tau"]),
+            numbers(&s["ddq_full"]),
+        );
+        let mut qdd = vec![0.0; 8];
+        plant.acceleration(&q, &v, &tau, &mut qdd).unwrap();
+        let mut full = vec![0.0; 9];
+        reduction.expand_velocity(&qdd, &mut full);
+        let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        for (a, b) in full.iter().zip(&want) {
+            assert!(
+                (a - b).abs() < 1e-10 * scale,
+                "sample {k}: {full:?} vs {want:?}"
+            );
+        }
+    }
 }

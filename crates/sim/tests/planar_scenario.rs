@@ -65,12 +65,16 @@ fn every_method_runs_on_the_unit_circle_and_the_stable_ones_track() {
         // the methods that do not destabilise follow the line to a fraction of a millimetre
         let stable = matches!(
             strategy,
-            Strategy::MinimumNorm | Strategy::StabilitySwitching { .. } | Strategy::TsidQp { .. }
+            Strategy::MinimumNorm
+                | Strategy::StabilitySwitching
+                | Strategy::StabilityQp
+                | Strategy::TsidQp { .. }
         );
         if stable {
             assert_eq!(r.summary.status, Status::Completed, "{strategy}");
             let e = r.summary.max_position_error.unwrap();
             assert!(e < 1e-3, "{strategy}: max position error {e} m");
+            assert_eq!(r.summary.limit_violations, 0, "{strategy}");
         }
     }
 }
@@ -298,4 +302,42 @@ fn what_a_planar_joint_does_not_support_is_refused_by_key() {
     );
     let e = with("q0", json!([0, 0.3, 0.6, -0.9, 0.05]));
     assert!(e.contains("`q0`"), "{e}");
+}
+
+/// Numbers of a JSON array.
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn the_plant_is_pinocchios_forward_dynamics() {
+    // tests/fixtures/scenario_joints.json (gen_scenario_joints.py): Pinocchio 4.1's aba on the
+    // planar base arm at seeded states, against the plant the scenario builds
+    let text = std::fs::read_to_string(root().join("tests/fixtures/scenario_joints.json")).unwrap();
+    let fixture: Value = serde_json::from_str(&text).unwrap();
+    let prepared = prepare(&planar()).unwrap();
+    let mut plant = rbd_sim::Plant::new(prepared.plant_model.clone(), prepared.friction.clone());
+    let samples = fixture["planar"]["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 8);
+    for (k, s) in samples.iter().enumerate() {
+        let (q, v, tau, want) = (
+            numbers(&s["q"]),
+            numbers(&s["v"]),
+            numbers(&s["tau"]),
+            numbers(&s["ddq"]),
+        );
+        let mut qdd = vec![0.0; 7];
+        plant.acceleration(&q, &v, &tau, &mut qdd).unwrap();
+        let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        for (a, b) in qdd.iter().zip(&want) {
+            assert!(
+                (a - b).abs() < 1e-12 * scale,
+                "sample {k}: {qdd:?} vs {want:?}"
+            );
+        }
+    }
 }
