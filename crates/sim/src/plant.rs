@@ -349,4 +349,32 @@ mod tests {
         f.torque_into(&[0.0, 0.0], &mut plus);
         assert_eq!(plus, [0.0, 0.0]);
     }
+
+    /// A planar joint's `<dynamics>` applies to each of its three velocity coordinates, and
+    /// it has no effort limit (its `<limit>` is not read): saturation clamps only the others.
+    #[test]
+    fn a_planar_joint_has_friction_per_coordinate_and_no_effort_limit() {
+        let urdf = r#"<robot name="p">
+          <link name="world"/>
+          <link name="base"><inertial><mass value="5"/>
+            <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+          <link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="1"/>
+            <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+          <joint name="base" type="planar"><parent link="world"/><child link="base"/>
+            <axis xyz="0 0 1"/><limit effort="1" velocity="1"/>
+            <dynamics damping="0.5" friction="0.25"/></joint>
+          <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+            <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="2" velocity="3"/>
+            <dynamics damping="0.1"/></joint>
+        </robot>"#;
+        let model = Model::from_urdf_str(urdf).unwrap();
+        assert_eq!((model.nq(), model.nv()), (5, 4));
+        let friction = urdf_friction(urdf, &model).unwrap();
+        assert_eq!(friction.viscous, [0.5, 0.5, 0.5, 0.1]);
+        assert_eq!(friction.coulomb, [0.25, 0.25, 0.25, 0.0]);
+        let plant = Plant::new(model, friction);
+        let mut tau = [10.0, -10.0, 10.0, -10.0];
+        assert_eq!(plant.saturate(&mut tau), Some(3));
+        assert_eq!(tau, [10.0, -10.0, 10.0, -2.0]);
+    }
 }

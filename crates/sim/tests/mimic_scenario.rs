@@ -381,3 +381,19 @@ fn the_plant_is_pinocchios_constrained_forward_dynamics() {
         }
     }
 }
+
+#[test]
+fn the_limits_are_the_independent_joints() {
+    // the finger starts faster than its 0.2 m/s: the run stops naming the reduced coordinate
+    let mut value = gripper();
+    value["v0"] = json!([0, 0, 0, 0, 0, 0, 0, 0.3]);
+    value["joint_limits"] = json!("stop");
+    let prepared = prepare(&value).unwrap();
+    let r = run(&prepared, Strategy::MinimumNorm);
+    assert_eq!(r.summary.status, Status::LimitReached);
+    let stop = r.summary.stop_reason.clone().unwrap();
+    assert!(
+        stop.starts_with("joint 'panda_finger_joint1' left its velocity limit (q = 0.02, q̇ = 0.3"),
+        "{stop}"
+    );
+}
