@@ -341,3 +341,23 @@ fn the_plant_is_pinocchios_forward_dynamics() {
         }
     }
 }
+
+#[test]
+fn sweeps_refuse_planar_and_mimic_scenarios_by_key() {
+    // a sweep draws one start position per joint: both are refused naming `scenario`
+    for (file, why) in [
+        ("planar-base-arm.json", "a robot with a planar joint"),
+        ("panda-gripper.json", "\"mimic\": true"),
+    ] {
+        let spec = json!({"name": "s", "scenario": file, "samples": 2, "seed": 1});
+        let e = rbd_sim::sweep::spec::Spec::from_json(
+            &spec.to_string(),
+            &root().join("scenarios"),
+            "s",
+        )
+        .err()
+        .unwrap()
+        .to_string();
+        assert!(e.contains("`scenario`") && e.contains(why), "{e}");
+    }
+}
