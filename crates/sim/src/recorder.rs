@@ -98,6 +98,40 @@ pub struct Record {
     pub minors: Vec<f64>,
     /// Manipulability per kept step.
     pub manipulability: Vec<f64>,
+    /// The torque QP of each kept step (`stability-qp`, `tsid-qp`; empty for every other
+    /// strategy, whose records, CSVs and figures it leaves as they were).
+    pub qp: Vec<QpSample>,
+}
+
+/// One control step's torque QP, as the figure's QP panel draws it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct QpSample {
+    /// Task residual ‖Jθ̈ − r‖, m/s² (rad/s² for orientation rows): zero to rounding when
+    /// the task is met exactly, the weighted or relaxed task's shortfall otherwise.
+    pub task_residual: f64,
+    /// Whether the stability row θ̇_hᵀθ̈ ≤ 0 was active (stability-qp).
+    pub stability_active: bool,
+    /// Active torque-limit rows (±τ_max).
+    pub torque_rows: usize,
+    /// Active acceleration-bound rows (position, velocity and viability bounds).
+    pub acceleration_rows: usize,
+    /// Whether the task was relaxed to a least-squares term (the limits could not allow it).
+    pub task_relaxed: bool,
+    /// Whether the limits were dropped (they could not hold even without the task).
+    pub limits_dropped: bool,
+}
+
+impl From<&rbd_control::torque_qp::QpOutcome> for QpSample {
+    fn from(outcome: &rbd_control::torque_qp::QpOutcome) -> Self {
+        Self {
+            task_residual: outcome.task_residual,
+            stability_active: outcome.active_stability,
+            torque_rows: outcome.active_torque,
+            acceleration_rows: outcome.active_acceleration,
+            task_relaxed: outcome.task_relaxed,
+            limits_dropped: outcome.limits_dropped,
+        }
+    }
 }
 
 impl Record {
@@ -142,6 +176,14 @@ impl Record {
     pub fn offer(&mut self, step: usize, s: &StepValues<'_>) {
         if step.is_multiple_of(self.stride) {
             self.push(s);
+        }
+    }
+
+    /// Keeps step number `step`'s torque QP if the step falls on the stride (call it beside
+    /// [`offer`](Self::offer), for the same steps).
+    pub fn offer_qp(&mut self, step: usize, qp: QpSample) {
+        if step.is_multiple_of(self.stride) {
+            self.qp.push(qp);
         }
     }
 

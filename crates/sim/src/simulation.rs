@@ -448,8 +448,9 @@ impl<'p> Simulation<'p> {
         if let Some(costs) = controller.secondary_costs() {
             self.secondary_stats.add(costs);
         }
-        if let Some(outcome) = controller.torque_qp_outcome() {
-            self.qp_stats.add(&outcome);
+        let qp_outcome = controller.torque_qp_outcome();
+        if let Some(outcome) = &qp_outcome {
+            self.qp_stats.add(outcome);
         }
         let (stability_index, homogeneous_applied, acceleration_norm, rank, joint_error) =
             match controller.diagnostics() {
@@ -520,6 +521,10 @@ impl<'p> Simulation<'p> {
         self.stats.add(&values);
         if self.keep_record {
             self.record.offer(k, &values);
+            // QP runs only: every other record stays as it was
+            if let Some(outcome) = &qp_outcome {
+                self.record.offer_qp(k, outcome.into());
+            }
         }
         let every = usize::try_from(scenario.record_every).unwrap_or(usize::MAX);
         if let Some(sink) = sink

@@ -2,8 +2,9 @@
 //! symlog axes for torques that span decades and log axes for the tracking error, tick labels
 //! in scientific notation, two arm views for a spatial arm and one for a planar arm, the
 //! shaded band beyond each distinct joint-limit pair, markers for limit violations and early
-//! stops, the minors reduced on a 7-DOF arm to those that switch aspect most; no NaN, infinite or off-canvas coordinate, on
-//! runs that complete, diverge or stop at a limit.
+//! stops, the minors reduced on a 7-DOF arm to those that switch aspect most, the torque QPs'
+//! panel (task residual, active constraints) on their runs only; no NaN, infinite or
+//! off-canvas coordinate, on runs that complete, diverge or stop at a limit.
 
 use std::path::{Path, PathBuf};
 
@@ -324,4 +325,71 @@ fn a_run_stopped_at_a_limit_and_the_comparison_draw_without_panicking() {
     assert!(svg.has_text("run stopped early"));
     assert!(svg.has_text_containing("10"));
     svg.assert_legends_beside_the_data(&["minimum-norm", "unweighted-null-space"]);
+}
+
+#[test]
+fn torque_qp_runs_have_a_residual_and_active_constraint_panel_and_other_runs_do_not() {
+    let iiwa = prepared("iiwa-limits.json", ("", ""));
+    let plain = run(&iiwa, Strategy::MinimumNorm, None, None).unwrap();
+    assert!(
+        plain.record.qp.is_empty(),
+        "a non-QP run records no QP samples"
+    );
+    let plain_svg = figure(&iiwa, &plain, "iiwa-limits-mn");
+    assert!(!plain_svg.has_text_containing("task residual"));
+    assert!(!plain_svg.has_text("active constraints"));
+
+    for name in ["stability-qp", "tsid-qp"] {
+        let result = run(&iiwa, method(name), None, None).unwrap();
+        let record = &result.record;
+        // one QP sample per kept step, and they are the steps the summary counts
+        assert_eq!(record.qp.len(), record.len(), "{name}");
+        let qp = result.summary.torque_qp.expect("a QP run's summary");
+        assert_eq!(record.stride, 1, "{name}: every step kept");
+        assert_eq!(qp.steps, record.len(), "{name}");
+        let stability = record.qp.iter().filter(|s| s.stability_active).count();
+        assert_eq!(stability, qp.stability_active, "{name}");
+        let torque = record.qp.iter().filter(|s| s.torque_rows > 0).count();
+        assert_eq!(torque, qp.torque_active, "{name}");
+        let bounds = record.qp.iter().filter(|s| s.acceleration_rows > 0).count();
+        assert_eq!(bounds, qp.acceleration_active, "{name}");
+        let largest = record.qp.iter().fold(0.0f64, |m, s| m.max(s.task_residual));
+        assert_eq!(largest, qp.max_task_residual, "{name}");
+
+        let svg = figure(&iiwa, &result, name);
+        svg.assert_coordinates_on_canvas();
+        assert!(
+            svg.has_text("torque QP: task residual ‖Jθ̈ − r‖ (log scale)"),
+            "{name}"
+        );
+        assert!(svg.has_text("active constraints"), "{name}");
+        svg.assert_legends_beside_the_data(&[
+            "‖Jθ̈ − r‖",
+            "torque limits",
+            "acceleration bounds",
+            "stability row",
+        ]);
+        // a spatial arm's figure had a free cell: the panel takes it, the size is unchanged
+        assert_eq!(
+            (svg.width, svg.height),
+            (plain_svg.width, plain_svg.height),
+            "{name}"
+        );
+    }
+    // stability-qp holds its stability row at every step but the first on this scenario
+    // (docs/methods.md): the panel's third count is not empty
+    let result = run(&iiwa, method("stability-qp"), None, None).unwrap();
+    assert!(result.record.qp.iter().skip(1).all(|s| s.stability_active));
+
+    // a planar arm's figure gains a row of panels
+    let paper = prepared("paper.json", ("", ""));
+    let qp = run(&paper, method("stability-qp"), None, None).unwrap();
+    let plain = run(&paper, Strategy::MinimumNorm, None, None).unwrap();
+    let (qp_svg, plain_svg) = (
+        figure(&paper, &qp, "paper-qp"),
+        figure(&paper, &plain, "paper-mn-qp-test"),
+    );
+    qp_svg.assert_coordinates_on_canvas();
+    assert!(qp_svg.has_text("active constraints"));
+    assert!(qp_svg.height > plain_svg.height);
 }

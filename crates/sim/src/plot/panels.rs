@@ -1,5 +1,6 @@
 //! The time panels of a run's figure: the tracking error, joint positions within their
-//! limits, torques against the effort limits, the stability index and the minors.
+//! limits, torques against the effort limits, the stability index, the minors and, in a
+//! torque-QP run, its task residual and active constraints.
 
 use plotters::prelude::*;
 
@@ -19,6 +20,9 @@ const ERROR_DECADES: i32 = 10;
 
 /// Colour of a limit that several joints share.
 const SHARED: RGBColor = RGBColor(90, 90, 90);
+
+/// Most decades the task-residual axis of the QP panel spans below its largest value.
+const RESIDUAL_DECADES: i32 = 12;
 
 /// Opacity of the shading beyond a joint's position limits.
 pub const BAND_OPACITY: f64 = 0.15;
@@ -381,6 +385,100 @@ impl RunPanels<'_> {
             entries.push(Entry::new(Key::Dot(dot), "homogeneous term on"));
         }
         events.draw(&mut chart, y, &mut entries)?;
+        legend::draw(&plot_key.1, &entries)?;
+        Ok(())
+    }
+
+    /// A torque-QP run's QPs: the task residual ‖Jθ̈ − r‖ (log scale, above; steps whose task
+    /// was relaxed or whose limits were dropped crossed) and the number of active rows per
+    /// step (below): torque limits, acceleration bounds, the stability row.
+    pub(super) fn qp(&self, cell: &Area) -> Result<()> {
+        let record = self.record();
+        // the QP samples are kept beside the record's, step for step
+        let steps: Vec<usize> = self
+            .steps
+            .iter()
+            .copied()
+            .filter(|&k| k < record.qp.len())
+            .collect();
+        let t_end = self.t_end;
+        let (top, bottom) = cell.split_vertically(cell.dim_in_pixel().1 / 2);
+
+        let plot_key = split_legend(&top, legend::COLUMN);
+        let y = log_axis(
+            steps.iter().map(|&k| record.qp[k].task_residual),
+            RESIDUAL_DECADES,
+        );
+        let mut chart = time_chart(
+            &plot_key.0,
+            "torque QP: task residual ‖Jθ̈ − r‖",
+            "[m/s², rad/s²]",
+            t_end,
+            y,
+        )?;
+        let (line, relaxed, dropped) = (
+            RGBColor(0, 90, 200),
+            RGBColor(255, 120, 0),
+            RGBColor(200, 0, 0),
+        );
+        chart
+            .draw_series(LineSeries::new(
+                within(
+                    y,
+                    steps
+                        .iter()
+                        .map(|&k| (record.time[k], record.qp[k].task_residual)),
+                ),
+                line.stroke_width(1),
+            ))
+            .map_err(err)?;
+        let mut entries = vec![Entry::new(Key::Line(line), "‖Jθ̈ − r‖")];
+        let residual = |k: usize| record.qp[k].task_residual;
+        let out = violations(&steps, |k| record.qp[k].task_relaxed);
+        if !out.is_empty() {
+            draw_crosses(&mut chart, y, record, &steps, &out, residual, relaxed)?;
+            entries.push(Entry::new(Key::Cross(relaxed), "task relaxed"));
+        }
+        let out = violations(&steps, |k| record.qp[k].limits_dropped);
+        if !out.is_empty() {
+            draw_crosses(&mut chart, y, record, &steps, &out, residual, dropped)?;
+            entries.push(Entry::new(Key::Cross(dropped), "limits dropped"));
+        }
+        self.events.draw(&mut chart, y, &mut entries)?;
+        legend::draw(&plot_key.1, &entries)?;
+
+        let plot_key = split_legend(&bottom, legend::COLUMN);
+        let most = steps
+            .iter()
+            .map(|&k| {
+                let q = &record.qp[k];
+                q.torque_rows.max(q.acceleration_rows).max(1)
+            })
+            .max()
+            .unwrap_or(1);
+        let y = super::scale::Axis::linear(0.0, most as f64 + 0.5);
+        let mut chart = time_chart(&plot_key.0, "active constraints", "rows", t_end, y)?;
+        let three = palette(3);
+        let counts: [(&str, fn(&crate::recorder::QpSample) -> f64); 3] = [
+            ("torque limits", |q| q.torque_rows as f64),
+            ("acceleration bounds", |q| q.acceleration_rows as f64),
+            ("stability row", |q| f64::from(u8::from(q.stability_active))),
+        ];
+        let mut entries = Vec::new();
+        for ((label, count), color) in counts.iter().zip(three) {
+            chart
+                .draw_series(LineSeries::new(
+                    within(
+                        y,
+                        steps
+                            .iter()
+                            .map(|&k| (record.time[k], count(&record.qp[k]))),
+                    ),
+                    color.stroke_width(2),
+                ))
+                .map_err(err)?;
+            entries.push(Entry::new(Key::Line(color), *label));
+        }
         legend::draw(&plot_key.1, &entries)?;
         Ok(())
     }

@@ -17,8 +17,9 @@ use crate::simulate::RunResult;
 /// The figure of one run. Panels: the arm's motion (one view for a planar motion, x–y and x–z
 /// for a spatial one) with the desired path; the tracking error (log scale); joint positions
 /// with their limits; joint torques with their effort limits; the stability index with the
-/// steps where the homogeneous term was applied; the minors. Aspect switches, the first limit
-/// violation and an early stop are vertical lines on every time panel.
+/// steps where the homogeneous term was applied; the minors; in a torque-QP run (its record
+/// has QP samples), the task residual and the active constraints. Aspect switches, the first
+/// limit violation and an early stop are vertical lines on every time panel.
 pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Result<()> {
     let record = &result.record;
     let summary = &result.summary;
@@ -79,7 +80,8 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
 
     // layout: two columns of panels
     let arm_panels = views.len();
-    let panels = arm_panels + 5;
+    let qp_panel = !record.qp.is_empty();
+    let panels = arm_panels + 5 + usize::from(qp_panel);
     let rows = panels.div_ceil(2);
     let (width, row_height, head) = (1700u32, 380u32, 64u32);
     let root = SVGBackend::new(path, (width, head + row_height * rows as u32)).into_drawing_area();
@@ -134,6 +136,9 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
         RunPanels::minors,
     ] {
         draw(&panels, cell.next().expect("laid out: five time panels"))?;
+    }
+    if qp_panel {
+        panels.qp(cell.next().expect("laid out: the QP panel"))?;
     }
     root.present().map_err(err)
 }
