@@ -49,7 +49,8 @@ pub struct AccelerationBounds {
 
 /// The bounds on q̈ at (q, q̇) (rad, rad/s or m, m/s) for a control period `dt` (s, > 0).
 /// When the intervals do not intersect (a non-viable state), braking at the maximum
-/// deceleration towards the inside is returned as both bounds.
+/// deceleration towards the inside, limited to what keeps |q̇ + dt q̈| within the velocity
+/// limit, is returned as both bounds.
 pub fn acceleration_bounds(q: f64, qd: f64, limits: &JointBounds, dt: f64) -> AccelerationBounds {
     let a_max = limits.max_deceleration;
     let (position_lower, position_upper) = from_position(q, qd, limits, dt);
@@ -84,6 +85,9 @@ pub fn acceleration_bounds(q: f64, qd: f64, limits: &JointBounds, dt: f64) -> Ac
         0.0
     };
     let brake = if brake.is_finite() { brake } else { -qd / dt };
+    // but never so hard that the joint leaves its velocity limits the other way: q̈_max of a
+    // light joint (½ effort / M_jj) can reverse a fast joint far beyond them in one period
+    let brake = brake.clamp(velocity_lower, velocity_upper);
     AccelerationBounds {
         lower: brake,
         upper: brake,
@@ -247,6 +251,31 @@ mod tests {
         // outside the limits
         assert!(!acceleration_bounds(1.5, 0.0, &limits, 0.002).viable);
         assert!(!acceleration_bounds(0.0, 11.0, &limits, 0.002).viable);
+    }
+
+    #[test]
+    fn braking_from_a_state_that_is_not_viable_keeps_the_velocity_limit() {
+        // a light joint: q̈_max 10⁵ rad/s² would reverse 3.66 rad/s to −196 rad/s in 2 ms
+        let limits = JointBounds {
+            lower: -1.0,
+            upper: 1.0,
+            velocity: 10.0,
+            max_deceleration: 1e5,
+        };
+        let dt = 0.002;
+        for (q, qd) in [(0.99999, 3.66), (-0.99999, -9.0), (1.001, 0.0), (0.0, 10.5)] {
+            let b = acceleration_bounds(q, qd, &limits, dt);
+            assert!(!b.viable, "({q}, {qd})");
+            assert_eq!(b.lower, b.upper);
+            let next = qd + dt * b.lower;
+            assert!(
+                next.abs() <= limits.velocity * (1.0 + 1e-12),
+                "({q}, {qd}): q̇ goes to {next}"
+            );
+            // and it still brakes towards the inside, as hard as that allows
+            let inward = if q > 0.5 || qd > 0.0 { -1.0 } else { 1.0 };
+            assert!(inward * b.lower > 0.0, "({q}, {qd}): {b:?}");
+        }
     }
 
     #[test]
