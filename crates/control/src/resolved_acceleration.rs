@@ -238,6 +238,14 @@ impl ResolvedAcceleration {
         self
     }
 
+    /// The torque QP of a `stability-qp` or `tsid-qp` controller (`None` for the other
+    /// strategies): its last solution, outcome and problem ([`TorqueQp::problem`]).
+    pub fn torque_qp(&self) -> Option<&TorqueQp> {
+        self.torque_qp
+            .as_ref()
+            .filter(|_| self.strategy.is_torque_qp())
+    }
+
     /// How the last torque-QP step ended (`None` for the other strategies or before one).
     pub fn torque_qp_outcome(&self) -> Option<QpOutcome> {
         if self.strategy.is_torque_qp() {

@@ -156,6 +156,10 @@ pub struct TorqueQp {
     eq_matrix: Mat<f64>,
     ineq_matrix: Mat<f64>,
     ineq_rhs: Vec<f64>,
+    /// The task's right-hand side r of the last solve (m).
+    task_rhs: Vec<f64>,
+    /// Whether the last solve was stability-qp's.
+    stability: bool,
     relaxed_hessian: Mat<f64>,
     relaxed_gradient: Vec<f64>,
     relaxed_eq: Mat<f64>,
@@ -220,6 +224,8 @@ impl TorqueQp {
             eq_matrix: Mat::zeros(m, n),
             ineq_matrix: Mat::zeros(mi, n),
             ineq_rhs: vec![0.0; mi],
+            task_rhs: vec![0.0; m],
+            stability: true,
             relaxed_hessian: Mat::zeros(n + m, n + m),
             relaxed_gradient: vec![0.0; n + m],
             relaxed_eq: Mat::zeros(m, n + m),
@@ -241,6 +247,24 @@ impl TorqueQp {
                 active_acceleration: 0,
                 iterations: 0,
             },
+        }
+    }
+
+    /// The QP the last [`solve`](Self::solve) posed first, before any relaxation: for
+    /// stability-qp `minimise ½‖θ̈‖² + (M⁻¹N)ᵀθ̈` with the task `Jθ̈ = r` as equalities, for
+    /// tsid-qp its weighted objective without equalities; the inequality rows of both (the
+    /// stability row — `0 ≤ ∞` for tsid-qp — then `±Mθ̈ ≤ τ_max ∓ N`, then the acceleration
+    /// bounds; a row without a limit has an infinite bound). Variables θ̈ in rad/s² (m/s²).
+    /// For handing the same problem to another solver (the comparison with Clarabel).
+    pub fn problem(&self) -> QpProblem<'_> {
+        let p = if self.stability { self.m } else { 0 };
+        QpProblem {
+            hessian: self.hessian.as_ref(),
+            gradient: &self.gradient,
+            eq_matrix: self.eq_matrix.as_ref().subrows(0, p),
+            eq_rhs: &self.task_rhs[..p],
+            ineq_matrix: self.ineq_matrix.as_ref(),
+            ineq_rhs: &self.ineq_rhs,
         }
     }
 
@@ -325,6 +349,7 @@ impl TorqueQp {
         self.minv_n.copy_from_slice(inputs.nonlinear);
         rbd_dense::cholesky::solve_in_place(&self.cholesky, &mut self.minv_n);
         self.eq_matrix.copy_from(inputs.jacobian);
+        self.task_rhs.copy_from_slice(inputs.task_acceleration);
         let viable = self.fill_inequalities(method, inputs)?;
         match method {
             QpMethod::Stability => {
@@ -338,6 +363,7 @@ impl TorqueQp {
         }
         let eq_rhs = inputs.task_acceleration;
         let stability = matches!(method, QpMethod::Stability);
+        self.stability = stability;
         let solver = if stability {
             &mut self.exact
         } else {
