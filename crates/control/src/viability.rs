@@ -266,15 +266,21 @@ mod tests {
         for (q, qd) in [(0.99999, 3.66), (-0.99999, -9.0), (1.001, 0.0), (0.0, 10.5)] {
             let b = acceleration_bounds(q, qd, &limits, dt);
             assert!(!b.viable, "({q}, {qd})");
-            assert_eq!(b.lower, b.upper);
-            let next = qd + dt * b.lower;
-            assert!(
-                next.abs() <= limits.velocity * (1.0 + 1e-12),
-                "({q}, {qd}): q̇ goes to {next}"
-            );
-            // and it still brakes towards the inside, as hard as that allows
-            let inward = if q > 0.5 || qd > 0.0 { -1.0 } else { 1.0 };
-            assert!(inward * b.lower > 0.0, "({q}, {qd}): {b:?}");
+            assert!(b.lower <= b.upper, "({q}, {qd}): {b:?}");
+            for qdd in [b.lower, b.upper] {
+                let next = qd + dt * qdd;
+                assert!(
+                    next.abs() <= limits.velocity * (1.0 + 1e-12),
+                    "({q}, {qd}): q̇ goes to {next}"
+                );
+            }
+            // and every admissible q̈ still brakes towards the inside
+            let outward = if q > 0.5 || qd > 0.0 {
+                b.upper
+            } else {
+                -b.lower
+            };
+            assert!(outward < 0.0, "({q}, {qd}): {b:?}");
         }
     }
 

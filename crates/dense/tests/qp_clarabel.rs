@@ -69,18 +69,6 @@ impl Problem {
             ineq_rhs: &self.d,
         }
     }
-
-    fn objective(&self, x: &[f64]) -> f64 {
-        let n = x.len();
-        let mut f = 0.0;
-        for i in 0..n {
-            f += self.g[i] * x[i];
-            for j in 0..n {
-                f += 0.5 * x[i] * self.h[(i, j)] * x[j];
-            }
-        }
-        f
-    }
 }
 
 /// The kinds of random problem.

@@ -9,7 +9,7 @@ use super::events::Events;
 use super::legend::{self, Entry, Key, palette};
 use super::scale::{log_axis, signed_axis};
 use crate::prepared::{ASPECT_TOLERANCE, Prepared};
-use crate::recorder::Record;
+use crate::recorder::{QpSample, Record};
 use crate::simulate::RunResult;
 
 /// Most minors drawn: beyond it, the ones that come nearest zero (where the aspect changes).
@@ -23,6 +23,9 @@ const SHARED: RGBColor = RGBColor(90, 90, 90);
 
 /// Most decades the task-residual axis of the QP panel spans below its largest value.
 const RESIDUAL_DECADES: i32 = 12;
+
+/// One count of the QP panel, read from a step's sample.
+type CountOf = fn(&QpSample) -> f64;
 
 /// Opacity of the shading beyond a joint's position limits.
 pub const BAND_OPACITY: f64 = 0.15;
@@ -459,7 +462,7 @@ impl RunPanels<'_> {
         let y = super::scale::Axis::linear(0.0, most as f64 + 0.5);
         let mut chart = time_chart(&plot_key.0, "active constraints", "rows", t_end, y)?;
         let three = palette(3);
-        let counts: [(&str, fn(&crate::recorder::QpSample) -> f64); 3] = [
+        let counts: [(&str, CountOf); 3] = [
             ("torque limits", |q| q.torque_rows as f64),
             ("acceleration bounds", |q| q.acceleration_rows as f64),
             ("stability row", |q| f64::from(u8::from(q.stability_active))),
