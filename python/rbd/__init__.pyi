@@ -162,6 +162,16 @@ def aba(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike,
 def minverse(model: Model, data: Data, q: _ArrayLike, *,
              threads: int | None = None, out: _Array | None = None) -> _Array:
     """M(q)⁻¹ by the O(n²) recursion, full and symmetric: (nv, nv) or (B, nv, nv). Raises DynamicsError."""
+def rnea_derivatives(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, a: _ArrayLike, *,
+                     fext: _ArrayLike | None = None,
+                     threads: int | None = None) -> tuple[_Array, _Array]:
+    """(∂τ/∂q, ∂τ/∂v), each (nv, nv) or (B, nv, nv), row i = τ_i; q in the tangent space
+    (columns: integrate(q, ε e_j)). ∂τ/∂a is crba. fext as in rnea (held in its joint frames)."""
+def aba_derivatives(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike, *,
+                    fext: _ArrayLike | None = None,
+                    threads: int | None = None) -> tuple[_Array, _Array, _Array]:
+    """(∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ = M⁻¹), each (nv, nv) or (B, nv, nv), row i = q̈_i, at q̈ = aba(q, v, τ).
+    Raises DynamicsError."""
 def coriolis_matrix(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, *,
                     threads: int | None = None, out: _Array | None = None) -> _Array:
     """C(q, v) with C v + g = N, Ṁ − 2C skew: (nv, nv) or (B, nv, nv)."""

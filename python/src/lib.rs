@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 mod batch;
 mod centroidal;
 mod controller;
+mod derivatives;
 mod dynamics;
 mod errors;
 mod joint_controller;
@@ -42,6 +43,7 @@ fn _rbd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::Simulation>()?;
     dynamics::register(m)?;
     centroidal::register(m)?;
+    derivatives::register(m)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::compare, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_plan, m)?)?;

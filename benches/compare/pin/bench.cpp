@@ -8,9 +8,13 @@
 // (J̇q̇ as the classical frame acceleration at a = 0, the quantity rbd's `jdot_qdot` returns)
 // next to `dJ_frame` (the full 6 x n J̇ matrix), and `com_jacobian` (jacobianCenterOfMass: the
 // subtree centres of mass and the CoM Jacobian), `ccrba` (A_g, and h_g = A_g v, which ccrba
-// always computes) and `regressor` (computeJointTorqueRegressor). Everything else is unchanged.
+// always computes), `regressor` (computeJointTorqueRegressor), `rnea_derivatives`
+// (computeRNEADerivatives) and `aba_derivatives` (computeABADerivatives). Everything else is
+// unchanged.
 #include <pinocchio/parsers/urdf.hpp>
 #include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/aba-derivatives.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/center-of-mass.hpp>
 #include <pinocchio/algorithm/centroidal.hpp>
 #include <pinocchio/algorithm/regressor.hpp>
@@ -144,7 +148,8 @@ int main(int argc, char **argv) {
   const std::vector<std::string> algs = {"fk_pos", "rnea", "crba", "nle", "gravity", "aba",
                                          "rnea_fext", "aba_fext", "jac_frame", "dJ_frame",
                                          "dJv_frame", "pinv_svd", "ctrl_step", "minv",
-                                         "com_jacobian", "ccrba", "regressor"};
+                                         "com_jacobian", "ccrba", "regressor",
+                                         "rnea_derivatives", "aba_derivatives"};
   json::object out{{"label", argv[1]}, {"iters", ITERS}, {"reps", REPS}, {"nstates", NSTATES}};
   json::object robots;
   bool ok = true;
@@ -264,6 +269,15 @@ int main(int argc, char **argv) {
     bench("ccrba", [&](const State &s) { escape(pin::ccrba(m, d, s.q, s.v)); });
     bench("regressor", [&](const State &s) {
       escape(pin::computeJointTorqueRegressor(m, d, s.q, s.v, s.a));
+    });
+    // ∂τ/∂q, ∂τ/∂v and M (upper triangle: Pinocchio's dtau_da); ∂q̈/∂q, ∂q̈/∂v, q̈ and M⁻¹
+    bench("rnea_derivatives", [&](const State &s) {
+      pin::computeRNEADerivatives(m, d, s.q, s.v, s.a);
+      escape(d.dtau_dq); escape(d.dtau_dv); escape(d.M);
+    });
+    bench("aba_derivatives", [&](const State &s) {
+      pin::computeABADerivatives(m, d, s.q, s.v, s.tau);
+      escape(d.ddq_dq); escape(d.ddq_dv); escape(d.Minv); escape(d.ddq);
     });
     std::printf("%-10s %-9s", argv[1], name.c_str());
     for (auto &a : algs) std::printf(" %9.1f", ns[a].as_double());

@@ -230,7 +230,7 @@ pub fn potential_energy(
 
 /// Reads one state's external forces, `nj` rows `[fx, fy, fz, nx, ny, nz]`, into the worker's
 /// `forces` (one per joint), without allocating.
-fn read_forces<'w>(forces: &'w mut [Force], rows: &[f64]) -> &'w [Force] {
+pub(crate) fn read_forces<'w>(forces: &'w mut [Force], rows: &[f64]) -> &'w [Force] {
     for (f, r) in forces.iter_mut().zip(rows.chunks_exact(6)) {
         *f = Force::new(
             Vector3::new(r[0], r[1], r[2]),

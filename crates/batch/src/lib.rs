@@ -25,6 +25,8 @@
 //! | [`centroidal_momentum`] | q, v | h_g (6) |
 //! | [`centroidal_momentum_matrix`], [`centroidal_momentum_matrix_dot`] | q / q, v | A_g, Ȧ_g (6 × nv, row-major) |
 //! | [`joint_torque_regressor`] | q, v, a | Y (nv × 10·(nbodies − 1), row-major) |
+//! | [`rnea_derivatives`] | q, v, a (and fext) | ∂τ/∂q, ∂τ/∂v (nv × nv each, row-major) |
+//! | [`aba_derivatives`] | q, v, τ (and fext) | ∂q̈/∂q, ∂q̈/∂v, M⁻¹ (nv × nv each, row-major) |
 //!
 //! A [`BatchData`] holds one [`rbd_core::Data`] (and a 6 × nv scratch matrix) per worker,
 //! created once and reused by every call; a call splits its B states into at most
@@ -59,6 +61,7 @@
 #![warn(missing_docs)]
 
 pub mod centroidal;
+pub mod derivatives;
 mod driver;
 pub mod dynamics;
 pub mod error;
@@ -69,6 +72,7 @@ pub use centroidal::{
     center_of_mass, center_of_mass_jacobian, center_of_mass_motion, centroidal_momentum,
     centroidal_momentum_matrix, centroidal_momentum_matrix_dot, joint_torque_regressor,
 };
+pub use derivatives::{aba_derivatives, rnea_derivatives};
 pub use dynamics::{
     aba, aba_with_forces, coriolis_matrix, crba, gravity_torque, kinetic_energy, minverse,
     nonlinear_effects, nonlinear_effects_with_forces, potential_energy, rnea, rnea_with_forces,

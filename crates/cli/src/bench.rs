@@ -10,9 +10,9 @@ use std::time::Instant;
 
 use faer::Mat;
 use rbd_core::{
-    Data, Force, Model, aba, aba_with_forces, center_of_mass_jacobian, centroidal_momentum_matrix,
-    crba, forward_kinematics, forward_kinematics_velocity, joint_torque_regressor, minverse,
-    nonlinear_effects, rnea, rnea_with_forces,
+    Data, Force, Model, aba, aba_derivatives, aba_with_forces, center_of_mass_jacobian,
+    centroidal_momentum_matrix, crba, forward_kinematics, forward_kinematics_velocity,
+    joint_torque_regressor, minverse, nonlinear_effects, rnea, rnea_derivatives, rnea_with_forces,
 };
 use rbd_jacobian::{ReferenceFrame, Task, frame_bias_acceleration, frame_jacobian};
 use rbd_resolve::{Pinv, Strategy};
@@ -30,7 +30,7 @@ pub const BATCH: usize = 2000;
 pub const REPEATS: usize = 21;
 
 /// The algorithms timed, in report order (the keys of `results`).
-pub const KEYS: [&str; 16] = [
+pub const KEYS: [&str; 18] = [
     "fk",
     "rnea",
     "crba",
@@ -47,6 +47,8 @@ pub const KEYS: [&str; 16] = [
     "com_jacobian",
     "ccrba",
     "regressor",
+    "rnea_derivatives",
+    "aba_derivatives",
 ];
 
 /// One robot's timings.
@@ -217,6 +219,38 @@ pub fn bench(
                 black_box(a),
                 black_box(&forces[k]),
             ));
+        }),
+    );
+    // what Pinocchio's computeRNEADerivatives / computeABADerivatives compute: ∂τ/∂q, ∂τ/∂v
+    // and M; ∂q̈/∂q, ∂q̈/∂v, q̈ and M⁻¹ (the states' third vector taken as τ)
+    record(
+        "rnea_derivatives",
+        time(allocations, |k| {
+            let [q, v, a] = &states[k];
+            rnea_derivatives(model, &mut data, black_box(q), black_box(v), black_box(a));
+            black_box(&data.dtau_dq);
+        }),
+    );
+    aba_derivatives(
+        model,
+        &mut data,
+        &states[0][0],
+        &states[0][1],
+        &states[0][2],
+    )
+    .map_err(|e| format!("aba_derivatives: {e}"))?;
+    record(
+        "aba_derivatives",
+        time(allocations, |k| {
+            let [q, v, tau] = &states[k];
+            let _ = black_box(aba_derivatives(
+                model,
+                &mut data,
+                black_box(q),
+                black_box(v),
+                black_box(tau),
+            ));
+            black_box(&data.ddq_dq);
         }),
     );
     let mut jacobian = Mat::<f64>::zeros(6, n);

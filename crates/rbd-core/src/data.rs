@@ -156,9 +156,9 @@ pub struct Data {
     /// Derivatives: after the backward pass, the composite inertia of each body's subtree in
     /// world coordinates (Pinocchio's `oYcrb`).
     pub derivative_inertias: Vec<Inertia>,
-    /// Derivatives: after the backward pass, the subtree's `Ẏ` (6×6, `[linear; angular]`, world
-    /// coordinates; Pinocchio's `doYcrb`), kg/s and kg·m/s, kg·m²/s.
-    pub derivative_inertia_rates: Vec<Matrix6<f64>>,
+    /// Derivatives: after the backward pass, the subtree's `Ẏ` (world coordinates; Pinocchio's
+    /// `doYcrb`, see [`crate::rnea_derivatives::InertiaRate`]).
+    pub derivative_inertia_rates: Vec<crate::rnea_derivatives::InertiaRate>,
     /// Derivatives: after the backward pass, the net force the joint of each body transmits,
     /// world coordinates (N, N·m about the world origin; Pinocchio's `of`).
     pub derivative_forces: Vec<Force>,
@@ -249,7 +249,7 @@ impl Data {
             derivative_velocities: vec![Motion::ZERO; nb],
             derivative_accelerations: vec![Motion::ZERO; nb],
             derivative_inertias: vec![Inertia::ZERO; nb],
-            derivative_inertia_rates: vec![Matrix6::zeros(); nb],
+            derivative_inertia_rates: vec![crate::rnea_derivatives::InertiaRate::ZERO; nb],
             derivative_forces: vec![Force::ZERO; nb],
             derivative_j: vec![Motion::ZERO; nv],
             derivative_dj: vec![Motion::ZERO; nv],

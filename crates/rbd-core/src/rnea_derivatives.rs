@@ -35,7 +35,7 @@
 //! `∂τ/∂a` is the CRBA's M (the same `J_cᵀ Yᵢ J_k`), armature on the diagonal; the rotors'
 //! torque `armature · a` depends on neither q nor v.
 
-use nalgebra::{Matrix3, Matrix6};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use crate::data::{Data, check_inputs};
 use crate::external_force::{check_forces, joint_force_in_body};
@@ -201,8 +201,7 @@ fn passes<const MULTI: bool>(
             }
         }
         let yi = model.inertias[i].transformed_by(world);
-        let hi = yi.mul_motion(&vi);
-        let mut fi = yi.mul_motion(&ai) + vi.cross_force(&hi);
+        let mut fi = yi.mul_motion(&ai) + vi.cross_force(&yi.mul_motion(&vi));
         if let Some(fext) = fext {
             // the external force, held in the joint frame, in world coordinates
             fi = fi - world.act_force(&joint_force_in_body(model, i, &fext[i - 1]));
@@ -216,7 +215,7 @@ fn passes<const MULTI: bool>(
             dadq[c] = a_parent.cross_motion(&j) + v_parent.cross_motion(&dvdq[c]);
             dadv[c] = dj[c] + dvdq[c];
         }
-        doy[i] = inertia_rate(&yi, &vi, &hi);
+        doy[i] = InertiaRate::new(&yi, &vi);
         ov[i] = vi;
         oa[i] = ai;
         oy[i] = yi;
@@ -242,9 +241,9 @@ fn passes<const MULTI: bool>(
             let j = jac[c];
             tau[c] = j.dot(&fi);
             dfda[c] = yi.mul_motion(&j);
-            dfdq[c] = mat_force(doyi, &dvdq[c]) + yi.mul_motion(&dadq[c]);
-            dfdv[c] = mat_force(doyi, &j) + yi.mul_motion(&dadv[c]);
-            dytj[c] = mat_transpose_force(doyi, &j);
+            dfdq[c] = doyi.mul_motion(&dvdq[c]) + yi.mul_motion(&dadq[c]);
+            dfdv[c] = doyi.mul_motion(&j) + yi.mul_motion(&dadv[c]);
+            dytj[c] = doyi.transpose_mul_motion(&j);
         }
         for c in start..own_end {
             let j = jac[c];
@@ -291,43 +290,125 @@ fn passes<const MULTI: bool>(
     }
 }
 
-/// `Ẏ`: the 6×6 matrix (`[linear; angular]`, world frame) of `m ↦ v ×* (Y m) − Y (v × m) +
-/// m ×* h` for a body of inertia `y` moving with velocity `v` and momentum `h = Y v`: the
-/// derivative of the force `Y a + v ×* Y v` along a change of the motion of the frames that
-/// carry it (Pinocchio's `Inertia::variation` plus the cross matrix of h).
-#[inline]
-fn inertia_rate(y: &Inertia, v: &Motion, h: &Force) -> Matrix6<f64> {
-    let ym = y.to_matrix();
-    let (w, lin) = (skew(&v.angular), skew(&v.linear));
-    // v× = [ω× v×; 0 ω×] on motions, v×* = −(v×)ᵀ = [ω× 0; v× ω×] on forces
-    let mut cross_motion = Matrix6::zeros();
-    cross_motion.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
-    cross_motion.fixed_view_mut::<3, 3>(0, 3).copy_from(&lin);
-    cross_motion.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
-    let cross_force = -cross_motion.transpose();
-    let mut rate = cross_force * ym - ym * cross_motion;
-    // m ×* h = [ω × f; ω × n + v × f] = [−f× ω; −n× ω − f× v]
-    let (f, n) = (skew(&h.linear), skew(&h.angular));
-    add_block(&mut rate, 0, 3, &(-f));
-    add_block(&mut rate, 3, 0, &(-f));
-    add_block(&mut rate, 3, 3, &(-n));
-    rate
+/// `Ẏ` of a body (or a subtree) in world coordinates: the 6×6 matrix (`[linear; angular]`) of
+/// `m ↦ v ×* (Y m) − Y (v × m) + m ×* (Y v)`, the derivative of the force `Y a + v ×* Y v`
+/// along a change of the motion of the frames that carry it (Pinocchio's `doYcrb`:
+/// `Inertia::variation` plus the cross matrix of the momentum). Written out from
+/// `Y = [m 1, −h×; h×, I]`, `v× = [ω× v×; 0 ω×]` and the momentum `(p, L) = Y v`, its blocks
+/// are `[0, −2 p×; 0, A]` with `A = ω× I − I ω× − v× h× − h× v× − L×` (the linear-linear and
+/// angular-linear blocks cancel by the Jacobi identity), so it is kept as `2p` and `A`: the
+/// world-frame `Ẏ` acts on a motion's angular part alone. Sums over a subtree field by field.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct InertiaRate {
+    /// `2 p`, twice the linear momentum `m v − h × ω` (kg·m/s).
+    pub twice_momentum: Vector3<f64>,
+    /// The angular-angular block `A` (kg·m²/s).
+    pub angular: Matrix3<f64>,
 }
 
-#[inline]
-fn add_block(m: &mut Matrix6<f64>, r: usize, c: usize, b: &Matrix3<f64>) {
-    let mut view = m.fixed_view_mut::<3, 3>(r, c);
-    view += b;
+impl InertiaRate {
+    /// No motion: zero.
+    pub const ZERO: InertiaRate = InertiaRate {
+        twice_momentum: Vector3::new(0.0, 0.0, 0.0),
+        angular: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// `Ẏ` of inertia `y` moving with velocity `v`, both in the same (world) frame.
+    #[inline]
+    pub fn new(y: &Inertia, v: &Motion) -> InertiaRate {
+        let momentum = y.mul_motion(v);
+        let (w, lin, h) = (&v.angular, &v.linear, &y.first_moment);
+        let wi = skew(w) * y.rotational;
+        // −v× h× − h× v× = −(h vᵀ + v hᵀ) + 2 (v·h) 1, and ω× I − I ω× = ω× I + (ω× I)ᵀ
+        let mut angular = wi + wi.transpose()
+            - (h * lin.transpose() + lin * h.transpose())
+            - skew(&momentum.angular);
+        let d = 2.0 * lin.dot(h);
+        angular.m11 += d;
+        angular.m22 += d;
+        angular.m33 += d;
+        InertiaRate {
+            twice_momentum: momentum.linear * 2.0,
+            angular,
+        }
+    }
+
+    /// `Ẏ m`, a force.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force::new(
+            m.angular.cross(&self.twice_momentum),
+            self.angular * m.angular,
+        )
+    }
+
+    /// `Ẏᵀ m` (what pairs with a motion n in `mᵀ Ẏ n`), as a force.
+    #[inline]
+    pub fn transpose_mul_motion(&self, m: &Motion) -> Force {
+        Force::new(
+            Vector3::zeros(),
+            self.twice_momentum.cross(&m.linear) + self.angular.tr_mul(&m.angular),
+        )
+    }
+
+    /// The 6×6 matrix (`[linear; angular]`).
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-skew(&self.twice_momentum)));
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.angular);
+        m
+    }
 }
 
-/// `A m` for a 6×6 matrix `A` mapping motions to forces.
-#[inline]
-fn mat_force(a: &Matrix6<f64>, m: &Motion) -> Force {
-    Force::from_vector6(&(a * m.to_vector6()))
+impl std::ops::AddAssign for InertiaRate {
+    #[inline]
+    fn add_assign(&mut self, o: InertiaRate) {
+        self.twice_momentum += o.twice_momentum;
+        self.angular += o.angular;
+    }
 }
 
-/// `Aᵀ m`, as a force (what pairs with a motion in `mᵀ A n = (Aᵀ m)ᵀ n`).
-#[inline]
-fn mat_transpose_force(a: &Matrix6<f64>, m: &Motion) -> Force {
-    Force::from_vector6(&(a.tr_mul(&m.to_vector6())))
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The written-out `Ẏ` equals `v×* Y − Y v× + (· ×* Y v)` built from 6×6 matrices.
+    #[test]
+    fn inertia_rate_matches_the_matrix_products() {
+        let y = Inertia::from_com(
+            2.5,
+            Vector3::new(0.1, 0.2, -0.3),
+            Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.4, 0.03, 0.02, 0.03, 0.5),
+        )
+        .transformed_by(&crate::Pose::from_xyz_rpy(
+            [0.3, -0.2, 0.5],
+            [0.4, -1.1, 2.0],
+        ));
+        let v = Motion::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.1, 0.7));
+        let ym = y.to_matrix();
+        let (w, l) = (skew(&v.angular), skew(&v.linear));
+        let mut cross = Matrix6::zeros();
+        cross.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
+        cross.fixed_view_mut::<3, 3>(0, 3).copy_from(&l);
+        cross.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
+        let h = y.mul_motion(&v);
+        let mut momentum_cross = Matrix6::zeros();
+        momentum_cross
+            .fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&-skew(&h.linear));
+        momentum_cross
+            .fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&-skew(&h.linear));
+        momentum_cross
+            .fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&-skew(&h.angular));
+        let want = -cross.transpose() * ym - ym * cross + momentum_cross;
+        let rate = InertiaRate::new(&y, &v);
+        assert!((rate.to_matrix() - want).abs().max() < 1e-12);
+        let m = Motion::new(Vector3::new(0.3, -0.2, 0.9), Vector3::new(1.5, -0.4, 0.2));
+        let direct = rate.mul_motion(&m).to_vector6() - want * m.to_vector6();
+        let transposed = rate.transpose_mul_motion(&m).to_vector6() - want.tr_mul(&m.to_vector6());
+        assert!(direct.abs().max() < 1e-12 && transposed.abs().max() < 1e-12);
+    }
 }

@@ -1,6 +1,7 @@
 //! `rbd-sim eval`: the dynamics (RNEA, CRBA, N, g, ABA) and a frame's placement, Jacobian and
 //! J̇q̇ at one state or a batch of states; with `--with`, the centre of mass, centroidal
-//! momentum and the regressor too ([`super::eval_with`]).
+//! momentum and the regressor too ([`super::eval_with`]); with `--derivatives`, the analytical
+//! derivatives of RNEA and ABA.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -9,8 +10,9 @@ use std::path::PathBuf;
 use clap::Args;
 use nalgebra::Vector3;
 use rbd_core::{
-    Data, Force, Model, aba_with_forces, crba, forward_kinematics_velocity, frame_placement,
-    gravity_torque, nonlinear_effects_with_forces, rnea_with_forces,
+    Data, Force, Model, aba_derivatives_with_forces, aba_with_forces, crba,
+    forward_kinematics_velocity, frame_placement, gravity_torque, nonlinear_effects_with_forces,
+    rnea_derivatives_with_forces, rnea_with_forces,
 };
 use rbd_jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 use serde::{Deserialize, Serialize};
@@ -67,6 +69,11 @@ pub struct EvalArgs {
     /// centroidal_momentum_matrix_dot), `regressor`, `minv`.
     #[arg(long, value_name = "LIST")]
     pub with: Option<String>,
+    /// Also report the analytical derivatives of the dynamics (nv × nv, row i = output i, q in
+    /// the tangent space): `dtau_dq`, `dtau_dv` of RNEA at (q, v, a), and with `tau`,
+    /// `dddq_dq`, `dddq_dv` of ABA at (q, v, τ); with the state's `fext`.
+    #[arg(long)]
+    pub derivatives: bool,
 }
 
 #[derive(Deserialize)]
@@ -163,6 +170,38 @@ pub struct Evaluation {
     /// What `--with` asked for (nothing without it).
     #[serde(flatten)]
     pub extras: Extras,
+    /// With `--derivatives`: the analytical derivatives (see [`Derivatives`]).
+    #[serde(flatten)]
+    pub derivatives: Option<Derivatives>,
+}
+
+/// What `--derivatives` adds, each nv × nv as rows (row i = output i, column j = input j, q in
+/// the tangent space: `q ⊕ δq` as `integrate`): ∂τ/∂q and ∂τ/∂v of RNEA at (q, v, a) and, with
+/// τ, ∂q̈/∂q and ∂q̈/∂v of ABA at (q, v, τ); external forces held in their joint frames.
+#[derive(Clone, Debug, Serialize)]
+pub struct Derivatives {
+    /// ∂τ/∂q, N·m per rad (or per m).
+    pub dtau_dq: Vec<Vec<f64>>,
+    /// ∂τ/∂v, N·m·s per rad.
+    pub dtau_dv: Vec<Vec<f64>>,
+    /// ∂q̈/∂q, 1/s²; absent without τ.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dddq_dq: Option<Vec<Vec<f64>>>,
+    /// ∂q̈/∂v, 1/s; absent without τ.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dddq_dv: Option<Vec<Vec<f64>>>,
+}
+
+impl Derivatives {
+    /// The matrices present, by key.
+    pub fn matrices(&self) -> Vec<(&'static str, &Vec<Vec<f64>>)> {
+        let mut out = vec![("dtau_dq", &self.dtau_dq), ("dtau_dv", &self.dtau_dv)];
+        if let (Some(dq), Some(dv)) = (&self.dddq_dq, &self.dddq_dv) {
+            out.push(("dddq_dq", dq));
+            out.push(("dddq_dv", dv));
+        }
+        out
+    }
 }
 
 impl Evaluation {
@@ -201,6 +240,10 @@ impl Evaluation {
             .or_else(|| rows("jacobian", &self.jacobian))
             .or_else(|| indexed("jdot_qdot", &self.jdot_qdot))
             .or_else(|| self.extras.first_non_finite())
+            .or_else(|| {
+                let d = self.derivatives.as_ref()?;
+                d.matrices().into_iter().find_map(|(what, r)| rows(what, r))
+            })
     }
 }
 
@@ -273,6 +316,12 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
         ));
     }
     if reduces(&model, args.mimic) {
+        if args.derivatives {
+            return Err(format!(
+                "{}: --derivatives is not available with --mimic (the reduced derivatives are not implemented)",
+                args.urdf.display()
+            ));
+        }
         let out = evaluate_mimic(args, &model, frame, &states, !with.is_empty())?;
         return Ok((model, out));
     }
@@ -323,6 +372,12 @@ pub fn evaluate_states(args: &EvalArgs) -> Result<(Model, Vec<Evaluation>), Stri
             };
             format!("{}: {state}--with minv: {e}", args.urdf.display())
         })?;
+        if args.derivatives {
+            evaluation.derivatives = Some(
+                derivatives(&model, &mut data, &s.q, v, a, s.tau.as_deref(), &fext)
+                    .map_err(|e| format!("{}: {}: {e}", args.urdf.display(), at("tau")))?,
+            );
+        }
         if let Some((what, value)) = evaluation.first_non_finite() {
             let state = if batch {
                 format!("state {k}: ")
@@ -396,8 +451,48 @@ pub fn eval(args: &EvalArgs) -> Result<(), String> {
                 outln!("    {}", list(r));
             }
         }
+        for (what, rows) in e.derivatives.iter().flat_map(Derivatives::matrices) {
+            outln!("  {what}:");
+            for r in rows {
+                outln!("    {}", list(r));
+            }
+        }
     }
     Ok(())
+}
+
+/// `--derivatives` at one state: RNEA's at (q, v, a) and, with τ, ABA's at (q, v, τ), with the
+/// forces `fext` (all zero without a `fext` key, which gives the values without forces).
+fn derivatives(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    tau: Option<&[f64]>,
+    fext: &[Force],
+) -> Result<Derivatives, String> {
+    rnea_derivatives_with_forces(model, data, q, v, a, fext);
+    let (dtau_dq, dtau_dv) = (
+        rows_of(data.dtau_dq.as_ref()),
+        rows_of(data.dtau_dv.as_ref()),
+    );
+    let (dddq_dq, dddq_dv) = match tau {
+        Some(tau) => {
+            aba_derivatives_with_forces(model, data, q, v, tau, fext).map_err(|e| e.to_string())?;
+            (
+                Some(rows_of(data.ddq_dq.as_ref())),
+                Some(rows_of(data.ddq_dv.as_ref())),
+            )
+        }
+        None => (None, None),
+    };
+    Ok(Derivatives {
+        dtau_dq,
+        dtau_dv,
+        dddq_dq,
+        dddq_dv,
+    })
 }
 
 fn rows_of(m: faer::MatRef<'_, f64>) -> Vec<Vec<f64>> {
@@ -460,6 +555,7 @@ fn evaluate(
         jacobian: rows_of(j.as_ref()),
         jdot_qdot: bias.to_array(),
         extras: Extras::default(),
+        derivatives: None,
     })
 }
 
@@ -585,6 +681,7 @@ fn evaluate_mimic(
             jacobian: rows_of(j.as_ref()),
             jdot_qdot: bias.to_array(),
             extras: Extras::default(),
+            derivatives: None,
         };
         if let Some((what, value)) = evaluation.first_non_finite() {
             let state = if batch {
