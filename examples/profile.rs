@@ -7,15 +7,15 @@
 use std::hint::black_box;
 
 use rbd::core::{
-    Data, Force, Model, aba, aba_with_forces, crba, forward_kinematics, nonlinear_effects, rnea,
-    rnea_with_forces,
+    Data, Force, Model, aba, aba_derivatives, aba_with_forces, crba, forward_kinematics,
+    nonlinear_effects, rnea, rnea_derivatives, rnea_with_forces,
 };
 use rbd::jacobian::{ReferenceFrame, frame_jacobian};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let (Some(algorithm), Some(urdf)) = (args.get(1), args.get(2)) else {
-        eprintln!("usage: profile fk|rnea|crba|aba|nle|jacobian|rnea_fext|aba_fext URDF [CALLS]");
+        eprintln!("usage: profile fk|rnea|crba|aba|nle|jacobian|rnea_fext|aba_fext|rnea_derivatives|aba_derivatives URDF [CALLS]");
         std::process::exit(2);
     };
     let calls: usize = args.get(3).and_then(|c| c.parse().ok()).unwrap_or(10_000);
@@ -80,6 +80,13 @@ fn main() {
             }
             "nle" => {
                 black_box(nonlinear_effects(&model, &mut data, x, x));
+            }
+            "rnea_derivatives" => {
+                rnea_derivatives(&model, &mut data, x, x, x);
+                black_box(&data.dtau_dq);
+            }
+            "aba_derivatives" => {
+                let _ = black_box(aba_derivatives(&model, &mut data, x, x, x));
             }
             "jacobian" => {
                 forward_kinematics(&model, &mut data, x);

@@ -38,6 +38,8 @@ __all__ = [
     "joint_torque_regressor",
     "kinetic_energy",
     "minverse",
+    "rnea_derivatives",
+    "aba_derivatives",
     "nonlinear_effects",
     "potential_energy",
     "rnea",
