@@ -15,7 +15,9 @@ use rbd::jacobian::{ReferenceFrame, frame_jacobian};
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let (Some(algorithm), Some(urdf)) = (args.get(1), args.get(2)) else {
-        eprintln!("usage: profile fk|rnea|crba|aba|nle|jacobian|rnea_fext|aba_fext|rnea_derivatives|aba_derivatives URDF [CALLS]");
+        eprintln!(
+            "usage: profile fk|rnea|crba|aba|nle|jacobian|rnea_fext|aba_fext|rnea_derivatives|aba_derivatives URDF [CALLS]"
+        );
         std::process::exit(2);
     };
     let calls: usize = args.get(3).and_then(|c| c.parse().ok()).unwrap_or(10_000);

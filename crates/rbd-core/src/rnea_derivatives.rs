@@ -171,6 +171,32 @@ fn passes<const MULTI: bool>(
     );
     let tau = &mut tau[..nv];
     let subtree_end = &subtree_end[..nb];
+    // the unchecked writes below rely on it (the matrices are public fields)
+    for (name, m) in [
+        ("dtau_dq", &*dtau_dq),
+        ("dtau_dv", &*dtau_dv),
+        ("mass_matrix", &*mass_matrix),
+    ] {
+        assert!(
+            m.nrows() == nv && m.ncols() == nv,
+            "rnea_derivatives: data.{name} is {}×{}, expected {nv}×{nv} (create Data with Data::new(&model))",
+            m.nrows(),
+            m.ncols()
+        );
+    }
+    let (jac, dj, dvdq, dadq, dadv) = (
+        &mut jac[..nv],
+        &mut dj[..nv],
+        &mut dvdq[..nv],
+        &mut dadq[..nv],
+        &mut dadv[..nv],
+    );
+    let (dfdq, dfdv, dfda, dytj) = (
+        &mut dfdq[..nv],
+        &mut dfdv[..nv],
+        &mut dfda[..nv],
+        &mut dytj[..nv],
+    );
 
     // The base accelerates upwards at −g: gravity then acts on every body for free.
     ov[0] = Motion::ZERO;
@@ -249,15 +275,26 @@ fn passes<const MULTI: bool>(
             let j = jac[c];
             // row c over the subtree's columns k (k ≥ c: the joint's own and the descendants')
             for k in start..end {
-                mass_matrix[(c, k)] = j.dot(&dfda[k]);
-                mass_matrix[(k, c)] = mass_matrix[(c, k)];
-                dtau_dq[(c, k)] = j.dot(&dfdq[k]);
-                dtau_dv[(c, k)] = j.dot(&dfdv[k]);
+                let m_ck = j.dot(&dfda[k]);
+                // SAFETY: c < own_end ≤ end ≤ nv and k < end (the model's index tables), and the
+                // three matrices are nv × nv (asserted above).
+                unsafe {
+                    *mass_matrix.get_mut_unchecked(c, k) = m_ck;
+                    *mass_matrix.get_mut_unchecked(k, c) = m_ck;
+                    *dtau_dq.get_mut_unchecked(c, k) = j.dot(&dfdq[k]);
+                    *dtau_dv.get_mut_unchecked(c, k) = j.dot(&dfdv[k]);
+                }
             }
-            // the descendants' rows r against column c
+            // the descendants' rows r against column c (Ẏᵀ J has no linear part)
+            let (dadq_c, dvdq_c, dadv_c) = (dadq[c], dvdq[c], dadv[c]);
             for r in own_end..end {
-                dtau_dq[(r, c)] = dadq[c].dot(&dfda[r]) + dvdq[c].dot(&dytj[r]);
-                dtau_dv[(r, c)] = dadv[c].dot(&dfda[r]) + j.dot(&dytj[r]);
+                let dq = dadq_c.dot(&dfda[r]) + dvdq_c.angular.dot(&dytj[r].angular);
+                let dv = dadv_c.dot(&dfda[r]) + j.angular.dot(&dytj[r].angular);
+                // SAFETY: as above, r < end ≤ nv
+                unsafe {
+                    *dtau_dq.get_mut_unchecked(r, c) = dq;
+                    *dtau_dv.get_mut_unchecked(r, c) = dv;
+                }
             }
         }
         // the subtree's force turns with joint c: what the ancestors' rows read
