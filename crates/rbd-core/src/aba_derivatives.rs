@@ -11,7 +11,7 @@
 //! - `M⁻¹` by its O(n²) recursion ([`crate::minverse()`]),
 //! - `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂v = −M⁻¹ ∂τ/∂v` (two nv × nv products), `∂q̈/∂τ = M⁻¹`.
 //!
-//! Conventions as [`crate::rnea_derivatives`]: row r = q̈_r, column c = input c, q in the
+//! Conventions as [`crate::rnea_derivatives`](mod@crate::rnea_derivatives): row r = q̈_r, column c = input c, q in the
 //! tangent space (`q ⊕ ε e_c` by [`crate::integrate`]), external forces held in their joint
 //! frames, the rotors' armature in M (so in M⁻¹) and nowhere else.
 
