@@ -6,9 +6,11 @@
 //! (q, v, τ). Differentiating that identity at fixed τ gives
 //! `∂τ/∂x + M ∂q̈/∂x = 0` for x = q or v, so
 //!
-//! - `q̈ = ABA(q, v, τ)` (O(n)),
+//! - `M⁻¹` by its O(n²) recursion ([`crate::minverse()`]), which ∂q̈/∂τ is anyway,
+//! - `q̈ = M⁻¹ (τ − N)` with N the nonlinear effects (and forces) by RNEA at q̈ = 0: the same
+//!   q̈ as ABA's up to round-off, for an RNEA (a third of ABA's instructions) and one nv × nv
+//!   product, since M⁻¹ is at hand,
 //! - `∂τ/∂q`, `∂τ/∂v` of RNEA at a = q̈ ([`crate::rnea_derivatives()`], O(n · depth)),
-//! - `M⁻¹` by its O(n²) recursion ([`crate::minverse()`]),
 //! - `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂v = −M⁻¹ ∂τ/∂v` (two nv × nv products), `∂q̈/∂τ = M⁻¹`.
 //!
 //! Conventions as [`crate::rnea_derivatives`](mod@crate::rnea_derivatives): row r = q̈_r, column c = input c, q in the
@@ -21,15 +23,15 @@ use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
 use crate::external_force::check_forces;
 use crate::model::Model;
-use crate::rnea_derivatives::derivatives;
+use crate::rnea_derivatives::{Options, derivatives};
 use crate::spatial::Force;
-use crate::{aba, aba_with_forces, minverse};
+use crate::{minverse, nonlinear_effects, nonlinear_effects_with_forces};
 
 /// The derivatives of [`crate::aba()`] at (`q`, `v`, `tau`) (lengths nq, nv, nv): writes
-/// `data.ddq` (q̈, rad/s² or m/s²), `data.ddq_dq` (∂q̈/∂q, 1/s² in the tangent space),
+/// `data.ddq` (q̈, rad/s² or m/s², equal to ABA's up to round-off), `data.nle`, `data.ddq_dq` (∂q̈/∂q, 1/s² in the tangent space),
 /// `data.ddq_dv` (∂q̈/∂v, 1/s), `data.minv` (∂q̈/∂τ = M⁻¹, full and symmetric), and, on the way,
-/// `data.dtau_dq`, `data.dtau_dv`, `data.mass_matrix` at a = q̈ (see
-/// [`crate::rnea_derivatives()`]). All nv × nv, row r = q̈_r.
+/// `data.dtau_dq`, `data.dtau_dv` at a = q̈ (see [`crate::rnea_derivatives()`]; not
+/// `data.mass_matrix`). All nv × nv, row r = q̈_r.
 ///
 /// # Errors
 ///
@@ -50,8 +52,7 @@ pub fn aba_derivatives(
         Some(q),
         &[("v", v), ("tau", tau)],
     );
-    aba(model, data, q, v, tau)?;
-    chain(model, data, q, v, None)
+    chain(model, data, q, v, tau, None)
 }
 
 /// [`aba_derivatives`] with external forces, as [`crate::aba_with_forces`] takes them (one
@@ -73,43 +74,67 @@ pub fn aba_derivatives_with_forces(
         &[("v", v), ("tau", tau)],
     );
     check_forces("aba_derivatives_with_forces", model, fext);
-    aba_with_forces(model, data, q, v, tau, fext)?;
-    chain(model, data, q, v, Some(fext))
+    chain(model, data, q, v, tau, Some(fext))
 }
 
-/// After ABA wrote `data.ddq`: RNEA's derivatives at a = q̈, M⁻¹, and the two products.
+/// M⁻¹, q̈ = M⁻¹ (τ − N), RNEA's derivatives at a = q̈, and the two products.
 fn chain(
     model: &Model,
     data: &mut Data,
     q: &[f64],
     v: &[f64],
+    tau: &[f64],
     fext: Option<&[Force]>,
 ) -> Result<(), DynamicsError> {
+    minverse(model, data, q)?;
+    match fext {
+        Some(fext) => nonlinear_effects_with_forces(model, data, q, v, fext),
+        None => nonlinear_effects(model, data, q, v),
+    };
+    // q̈ = M⁻¹ (τ − N), M⁻¹ symmetric: column by column
+    let nv = model.nv();
+    let (minv, nle, ddq) = (&data.minv, &data.nle[..nv], &mut data.ddq[..nv]);
+    ddq.fill(0.0);
+    for (k, (t, n)) in tau[..nv].iter().zip(nle).enumerate() {
+        let x = t - n;
+        for (d, m) in ddq.iter_mut().zip(minv.col_as_slice(k)) {
+            *d += m * x;
+        }
+    }
     // q̈ leaves `data` while the passes write the rest of it (moving a Vec allocates nothing)
     let ddq = std::mem::take(&mut data.ddq);
-    derivatives(model, data, q, Some((v, &ddq)), fext);
+    // the poses at q are minverse's (nonlinear_effects recomputed the same); M is not needed
+    let options = Options {
+        mass_matrix: false,
+        poses_current: true,
+    };
+    derivatives(model, data, q, Some((v, &ddq)), fext, options);
     data.ddq = ddq;
-    minverse(model, data, q)?;
     // ∂q̈/∂x = −M⁻¹ ∂τ/∂x
     negated_product(&data.minv, &data.dtau_dq, &mut data.ddq_dq);
     negated_product(&data.minv, &data.dtau_dv, &mut data.ddq_dv);
     Ok(())
 }
 
-/// `out = −a b` for square nv × nv matrices (column-major: each column of the result is a
-/// combination of a's columns).
+/// `out = −a b` for square nv × nv matrices with `a` symmetric (M⁻¹): entry (r, c) is then
+/// `−a[:, r] · b[:, c]`, two contiguous columns.
 fn negated_product(a: &Mat<f64>, b: &Mat<f64>, out: &mut Mat<f64>) {
     let n = a.nrows();
     for c in 0..n {
-        let column = out.col_as_slice_mut(c);
-        column.fill(0.0);
-        for k in 0..n {
-            let bkc = b[(k, c)];
-            if bkc != 0.0 {
-                for (o, akr) in column.iter_mut().zip(a.col_as_slice(k)) {
-                    *o -= akr * bkc;
+        let bc = b.col_as_slice(c);
+        for r in 0..n {
+            let ar = a.col_as_slice(r);
+            // four partial sums: independent chains the processor overlaps
+            let mut s = [0.0; 4];
+            let (ar4, br4) = (ar.chunks_exact(4), bc.chunks_exact(4));
+            let (ra, rb) = (ar4.remainder(), br4.remainder());
+            for (x, y) in ar4.zip(br4) {
+                for k in 0..4 {
+                    s[k] += x[k] * y[k];
                 }
             }
+            let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+            out[(r, c)] = -((s[0] + s[1]) + (s[2] + s[3]) + tail);
         }
     }
 }

@@ -58,7 +58,7 @@ pub fn rnea_derivatives(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a:
         Some(q),
         &[("v", v), ("a", a)],
     );
-    derivatives(model, data, q, Some((v, a)), None);
+    derivatives(model, data, q, Some((v, a)), None, ALL);
 }
 
 /// [`rnea_derivatives`] with external forces, as [`crate::rnea_with_forces`] takes them: one
@@ -82,7 +82,7 @@ pub fn rnea_derivatives_with_forces(
         &[("v", v), ("a", a)],
     );
     check_forces("rnea_derivatives_with_forces", model, fext);
-    derivatives(model, data, q, Some((v, a)), Some(fext));
+    derivatives(model, data, q, Some((v, a)), Some(fext), ALL);
 }
 
 /// ∂g/∂q, the derivative of the gravity torques [`crate::gravity_torque`] in the tangent space
@@ -91,7 +91,7 @@ pub fn rnea_derivatives_with_forces(
 /// as [`rnea_derivatives`] at v = a = 0 (`data.dtau_dv` is then zero, `data.mass_matrix` M).
 pub fn gravity_derivatives(model: &Model, data: &mut Data, q: &[f64]) {
     check_inputs("gravity_derivatives", model, data, Some(q), &[]);
-    derivatives(model, data, q, None, None);
+    derivatives(model, data, q, None, None, ALL);
     data.gravity_torque.copy_from_slice(&data.tau);
 }
 
@@ -104,8 +104,24 @@ pub fn gravity_derivatives(model: &Model, data: &mut Data, q: &[f64]) {
 pub fn static_torque_derivatives(model: &Model, data: &mut Data, q: &[f64], fext: &[Force]) {
     check_inputs("static_torque_derivatives", model, data, Some(q), &[]);
     check_forces("static_torque_derivatives", model, fext);
-    derivatives(model, data, q, None, Some(fext));
+    derivatives(model, data, q, None, Some(fext), ALL);
 }
+
+/// What a caller of [`derivatives`] asks beyond ∂τ/∂q and ∂τ/∂v.
+#[derive(Clone, Copy)]
+pub(crate) struct Options {
+    /// Fill `data.mass_matrix` (∂τ/∂a); ABA's derivatives do not need it.
+    pub(crate) mass_matrix: bool,
+    /// `data.joint_poses` already hold the poses at q (the caller just ran an algorithm at the
+    /// same q): skip recomputing them.
+    pub(crate) poses_current: bool,
+}
+
+/// What the public functions ask: everything, from q.
+const ALL: Options = Options {
+    mass_matrix: true,
+    poses_current: false,
+};
 
 /// Both passes for either model shape; `state` is `(v, a)` or `None` for v = a = 0. The callers
 /// checked the inputs.
@@ -115,11 +131,12 @@ pub(crate) fn derivatives(
     q: &[f64],
     state: Option<(&[f64], &[f64])>,
     fext: Option<&[Force]>,
+    options: Options,
 ) {
     if model.has_multi_dof_joints() {
-        passes::<true>(model, data, q, state, fext);
+        passes::<true>(model, data, q, state, fext, options);
     } else {
-        passes::<false>(model, data, q, state, fext);
+        passes::<false>(model, data, q, state, fext, options);
     }
 }
 
@@ -131,10 +148,13 @@ fn passes<const MULTI: bool>(
     q: &[f64],
     state: Option<(&[f64], &[f64])>,
     fext: Option<&[Force]>,
+    options: Options,
 ) {
     let nb = model.nbodies();
     let nv = model.nv_as::<MULTI>();
-    update_joint_poses(model, data, q);
+    if !options.poses_current {
+        update_joint_poses(model, data, q);
+    }
     // the tree's shape from this model, not from the one `data` was built for
     crate::data::refresh_subtree_ends(model, &mut data.minv_subtree_end);
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
@@ -251,7 +271,9 @@ fn passes<const MULTI: bool>(
     // Pairs of coordinates on different branches of a tree couple through nothing.
     dtau_dq.fill(0.0);
     dtau_dv.fill(0.0);
-    mass_matrix.fill(0.0);
+    if options.mass_matrix {
+        mass_matrix.fill(0.0);
+    }
 
     // backward pass: subtree inertias, their rates and forces; each joint's rows over its
     // subtree's columns and its subtree's rows over its columns
@@ -275,12 +297,16 @@ fn passes<const MULTI: bool>(
             let j = jac[c];
             // row c over the subtree's columns k (k ≥ c: the joint's own and the descendants')
             for k in start..end {
-                let m_ck = j.dot(&dfda[k]);
                 // SAFETY: c < own_end ≤ end ≤ nv and k < end (the model's index tables), and the
                 // three matrices are nv × nv (asserted above).
+                if options.mass_matrix {
+                    let m_ck = j.dot(&dfda[k]);
+                    unsafe {
+                        *mass_matrix.get_mut_unchecked(c, k) = m_ck;
+                        *mass_matrix.get_mut_unchecked(k, c) = m_ck;
+                    }
+                }
                 unsafe {
-                    *mass_matrix.get_mut_unchecked(c, k) = m_ck;
-                    *mass_matrix.get_mut_unchecked(k, c) = m_ck;
                     *dtau_dq.get_mut_unchecked(c, k) = j.dot(&dfdq[k]);
                     *dtau_dv.get_mut_unchecked(c, k) = j.dot(&dfdv[k]);
                 }
@@ -322,8 +348,10 @@ fn passes<const MULTI: bool>(
             *t += armature * a;
         }
     }
-    for (k, armature) in model.armature[..nv].iter().enumerate() {
-        mass_matrix[(k, k)] += armature;
+    if options.mass_matrix {
+        for (k, armature) in model.armature[..nv].iter().enumerate() {
+            mass_matrix[(k, k)] += armature;
+        }
     }
 }
 
