@@ -21,7 +21,10 @@ fn main() {
         std::process::exit(2);
     };
     let calls: usize = args.get(3).and_then(|c| c.parse().ok()).unwrap_or(10_000);
-    let model = match Model::from_urdf_file(urdf) {
+    // a fifth argument `floating` puts the model on a free flyer (LoadOptions::floating_base)
+    let floating = args.get(4).is_some_and(|a| a == "floating");
+    let options = rbd::core::LoadOptions::default().with_floating_base(floating);
+    let model = match Model::from_urdf_file_with(urdf, options) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");
@@ -31,7 +34,7 @@ fn main() {
     let n = model.nv();
     let states: Vec<Vec<f64>> = (0..64)
         .map(|k| {
-            (0..n)
+            (0..model.nq())
                 .map(|i| ((k * 7 + i * 13) % 17) as f64 / 17.0 - 0.5)
                 .collect()
         })
@@ -48,25 +51,27 @@ fn main() {
     let frame = model.frames().len() - 1;
     let mut jacobian = faer::Mat::<f64>::zeros(6, n);
     for c in 0..calls {
+        // q is the whole row (nq), v and a its first nv entries
         let x = black_box(&states[c % states.len()]);
+        let y = &x[..n];
         match algorithm.as_str() {
             "fk" => forward_kinematics(&model, &mut data, x),
             "rnea" => {
-                black_box(rnea(&model, &mut data, x, x, x));
+                black_box(rnea(&model, &mut data, x, y, y));
             }
             "crba" => {
                 black_box(crba(&model, &mut data, x));
             }
             "aba" => {
-                let _ = black_box(aba(&model, &mut data, x, x, x));
+                let _ = black_box(aba(&model, &mut data, x, y, y));
             }
             "rnea_fext" => {
                 black_box(rnea_with_forces(
                     &model,
                     &mut data,
                     x,
-                    x,
-                    x,
+                    y,
+                    y,
                     black_box(&fext),
                 ));
             }
@@ -75,20 +80,20 @@ fn main() {
                     &model,
                     &mut data,
                     x,
-                    x,
-                    x,
+                    y,
+                    y,
                     black_box(&fext),
                 ));
             }
             "nle" => {
-                black_box(nonlinear_effects(&model, &mut data, x, x));
+                black_box(nonlinear_effects(&model, &mut data, x, y));
             }
             "rnea_derivatives" => {
-                rnea_derivatives(&model, &mut data, x, x, x);
+                rnea_derivatives(&model, &mut data, x, y, y);
                 black_box(&data.dtau_dq);
             }
             "aba_derivatives" => {
-                let _ = black_box(aba_derivatives(&model, &mut data, x, x, x));
+                let _ = black_box(aba_derivatives(&model, &mut data, x, y, y));
             }
             "jacobian" => {
                 forward_kinematics(&model, &mut data, x);
