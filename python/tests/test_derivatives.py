@@ -1,7 +1,7 @@
 """The analytical derivatives through Python: rbd.rnea_derivatives and rbd.aba_derivatives
 against Pinocchio 4.1 (tests/fixtures/*_derivatives.json, with and without fext), one state and
 one batch; a batch equals the loop of one-state calls bit for bit at any thread count; against
-central differences of rbd.rnea on the manifold (rbd.integrate); bad shapes refused by name."""
+central differences of rbd.rnea on the manifold (Model.integrate); bad shapes refused by name."""
 
 import numpy as np
 import pytest
