@@ -35,7 +35,7 @@
 //! `∂τ/∂a` is the CRBA's M (the same `J_cᵀ Yᵢ J_k`), armature on the diagonal; the rotors'
 //! torque `armature · a` depends on neither q nor v.
 
-use nalgebra::{Matrix3, Matrix6};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use crate::data::{Data, check_inputs};
 use crate::external_force::{check_forces, joint_force_in_body};
@@ -58,7 +58,7 @@ pub fn rnea_derivatives(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a:
         Some(q),
         &[("v", v), ("a", a)],
     );
-    derivatives(model, data, q, Some((v, a)), None);
+    derivatives(model, data, q, Some((v, a)), None, ALL);
 }
 
 /// [`rnea_derivatives`] with external forces, as [`crate::rnea_with_forces`] takes them: one
@@ -82,7 +82,7 @@ pub fn rnea_derivatives_with_forces(
         &[("v", v), ("a", a)],
     );
     check_forces("rnea_derivatives_with_forces", model, fext);
-    derivatives(model, data, q, Some((v, a)), Some(fext));
+    derivatives(model, data, q, Some((v, a)), Some(fext), ALL);
 }
 
 /// ∂g/∂q, the derivative of the gravity torques [`crate::gravity_torque`] in the tangent space
@@ -91,7 +91,7 @@ pub fn rnea_derivatives_with_forces(
 /// as [`rnea_derivatives`] at v = a = 0 (`data.dtau_dv` is then zero, `data.mass_matrix` M).
 pub fn gravity_derivatives(model: &Model, data: &mut Data, q: &[f64]) {
     check_inputs("gravity_derivatives", model, data, Some(q), &[]);
-    derivatives(model, data, q, None, None);
+    derivatives(model, data, q, None, None, ALL);
     data.gravity_torque.copy_from_slice(&data.tau);
 }
 
@@ -104,8 +104,24 @@ pub fn gravity_derivatives(model: &Model, data: &mut Data, q: &[f64]) {
 pub fn static_torque_derivatives(model: &Model, data: &mut Data, q: &[f64], fext: &[Force]) {
     check_inputs("static_torque_derivatives", model, data, Some(q), &[]);
     check_forces("static_torque_derivatives", model, fext);
-    derivatives(model, data, q, None, Some(fext));
+    derivatives(model, data, q, None, Some(fext), ALL);
 }
+
+/// What a caller of [`derivatives`] asks beyond ∂τ/∂q and ∂τ/∂v.
+#[derive(Clone, Copy)]
+pub(crate) struct Options {
+    /// Fill `data.mass_matrix` (∂τ/∂a); ABA's derivatives do not need it.
+    pub(crate) mass_matrix: bool,
+    /// `data.joint_poses` already hold the poses at q (the caller just ran an algorithm at the
+    /// same q): skip recomputing them.
+    pub(crate) poses_current: bool,
+}
+
+/// What the public functions ask: everything, from q.
+const ALL: Options = Options {
+    mass_matrix: true,
+    poses_current: false,
+};
 
 /// Both passes for either model shape; `state` is `(v, a)` or `None` for v = a = 0. The callers
 /// checked the inputs.
@@ -115,11 +131,12 @@ pub(crate) fn derivatives(
     q: &[f64],
     state: Option<(&[f64], &[f64])>,
     fext: Option<&[Force]>,
+    options: Options,
 ) {
     if model.has_multi_dof_joints() {
-        passes::<true>(model, data, q, state, fext);
+        passes::<true>(model, data, q, state, fext, options);
     } else {
-        passes::<false>(model, data, q, state, fext);
+        passes::<false>(model, data, q, state, fext, options);
     }
 }
 
@@ -131,10 +148,13 @@ fn passes<const MULTI: bool>(
     q: &[f64],
     state: Option<(&[f64], &[f64])>,
     fext: Option<&[Force]>,
+    options: Options,
 ) {
     let nb = model.nbodies();
     let nv = model.nv_as::<MULTI>();
-    update_joint_poses(model, data, q);
+    if !options.poses_current {
+        update_joint_poses(model, data, q);
+    }
     // the tree's shape from this model, not from the one `data` was built for
     crate::data::refresh_subtree_ends(model, &mut data.minv_subtree_end);
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
@@ -171,6 +191,32 @@ fn passes<const MULTI: bool>(
     );
     let tau = &mut tau[..nv];
     let subtree_end = &subtree_end[..nb];
+    // the unchecked writes below rely on it (the matrices are public fields)
+    for (name, m) in [
+        ("dtau_dq", &*dtau_dq),
+        ("dtau_dv", &*dtau_dv),
+        ("mass_matrix", &*mass_matrix),
+    ] {
+        assert!(
+            m.nrows() == nv && m.ncols() == nv,
+            "rnea_derivatives: data.{name} is {}×{}, expected {nv}×{nv} (create Data with Data::new(&model))",
+            m.nrows(),
+            m.ncols()
+        );
+    }
+    let (jac, dj, dvdq, dadq, dadv) = (
+        &mut jac[..nv],
+        &mut dj[..nv],
+        &mut dvdq[..nv],
+        &mut dadq[..nv],
+        &mut dadv[..nv],
+    );
+    let (dfdq, dfdv, dfda, dytj) = (
+        &mut dfdq[..nv],
+        &mut dfdv[..nv],
+        &mut dfda[..nv],
+        &mut dytj[..nv],
+    );
 
     // The base accelerates upwards at −g: gravity then acts on every body for free.
     ov[0] = Motion::ZERO;
@@ -201,8 +247,7 @@ fn passes<const MULTI: bool>(
             }
         }
         let yi = model.inertias[i].transformed_by(world);
-        let hi = yi.mul_motion(&vi);
-        let mut fi = yi.mul_motion(&ai) + vi.cross_force(&hi);
+        let mut fi = yi.mul_motion(&ai) + vi.cross_force(&yi.mul_motion(&vi));
         if let Some(fext) = fext {
             // the external force, held in the joint frame, in world coordinates
             fi = fi - world.act_force(&joint_force_in_body(model, i, &fext[i - 1]));
@@ -216,7 +261,7 @@ fn passes<const MULTI: bool>(
             dadq[c] = a_parent.cross_motion(&j) + v_parent.cross_motion(&dvdq[c]);
             dadv[c] = dj[c] + dvdq[c];
         }
-        doy[i] = inertia_rate(&yi, &vi, &hi);
+        doy[i] = InertiaRate::new(&yi, &vi);
         ov[i] = vi;
         oa[i] = ai;
         oy[i] = yi;
@@ -226,7 +271,9 @@ fn passes<const MULTI: bool>(
     // Pairs of coordinates on different branches of a tree couple through nothing.
     dtau_dq.fill(0.0);
     dtau_dv.fill(0.0);
-    mass_matrix.fill(0.0);
+    if options.mass_matrix {
+        mass_matrix.fill(0.0);
+    }
 
     // backward pass: subtree inertias, their rates and forces; each joint's rows over its
     // subtree's columns and its subtree's rows over its columns
@@ -242,23 +289,38 @@ fn passes<const MULTI: bool>(
             let j = jac[c];
             tau[c] = j.dot(&fi);
             dfda[c] = yi.mul_motion(&j);
-            dfdq[c] = mat_force(doyi, &dvdq[c]) + yi.mul_motion(&dadq[c]);
-            dfdv[c] = mat_force(doyi, &j) + yi.mul_motion(&dadv[c]);
-            dytj[c] = mat_transpose_force(doyi, &j);
+            dfdq[c] = doyi.mul_motion(&dvdq[c]) + yi.mul_motion(&dadq[c]);
+            dfdv[c] = doyi.mul_motion(&j) + yi.mul_motion(&dadv[c]);
+            dytj[c] = doyi.transpose_mul_motion(&j);
         }
         for c in start..own_end {
             let j = jac[c];
             // row c over the subtree's columns k (k ≥ c: the joint's own and the descendants')
             for k in start..end {
-                mass_matrix[(c, k)] = j.dot(&dfda[k]);
-                mass_matrix[(k, c)] = mass_matrix[(c, k)];
-                dtau_dq[(c, k)] = j.dot(&dfdq[k]);
-                dtau_dv[(c, k)] = j.dot(&dfdv[k]);
+                // SAFETY: c < own_end ≤ end ≤ nv and k < end (the model's index tables), and the
+                // three matrices are nv × nv (asserted above).
+                if options.mass_matrix {
+                    let m_ck = j.dot(&dfda[k]);
+                    unsafe {
+                        *mass_matrix.get_mut_unchecked(c, k) = m_ck;
+                        *mass_matrix.get_mut_unchecked(k, c) = m_ck;
+                    }
+                }
+                unsafe {
+                    *dtau_dq.get_mut_unchecked(c, k) = j.dot(&dfdq[k]);
+                    *dtau_dv.get_mut_unchecked(c, k) = j.dot(&dfdv[k]);
+                }
             }
-            // the descendants' rows r against column c
+            // the descendants' rows r against column c (Ẏᵀ J has no linear part)
+            let (dadq_c, dvdq_c, dadv_c) = (dadq[c], dvdq[c], dadv[c]);
             for r in own_end..end {
-                dtau_dq[(r, c)] = dadq[c].dot(&dfda[r]) + dvdq[c].dot(&dytj[r]);
-                dtau_dv[(r, c)] = dadv[c].dot(&dfda[r]) + j.dot(&dytj[r]);
+                let dq = dadq_c.dot(&dfda[r]) + dvdq_c.angular.dot(&dytj[r].angular);
+                let dv = dadv_c.dot(&dfda[r]) + j.angular.dot(&dytj[r].angular);
+                // SAFETY: as above, r < end ≤ nv
+                unsafe {
+                    *dtau_dq.get_mut_unchecked(r, c) = dq;
+                    *dtau_dv.get_mut_unchecked(r, c) = dv;
+                }
             }
         }
         // the subtree's force turns with joint c: what the ancestors' rows read
@@ -286,48 +348,132 @@ fn passes<const MULTI: bool>(
             *t += armature * a;
         }
     }
-    for (k, armature) in model.armature[..nv].iter().enumerate() {
-        mass_matrix[(k, k)] += armature;
+    if options.mass_matrix {
+        for (k, armature) in model.armature[..nv].iter().enumerate() {
+            mass_matrix[(k, k)] += armature;
+        }
     }
 }
 
-/// `Ẏ`: the 6×6 matrix (`[linear; angular]`, world frame) of `m ↦ v ×* (Y m) − Y (v × m) +
-/// m ×* h` for a body of inertia `y` moving with velocity `v` and momentum `h = Y v`: the
-/// derivative of the force `Y a + v ×* Y v` along a change of the motion of the frames that
-/// carry it (Pinocchio's `Inertia::variation` plus the cross matrix of h).
-#[inline]
-fn inertia_rate(y: &Inertia, v: &Motion, h: &Force) -> Matrix6<f64> {
-    let ym = y.to_matrix();
-    let (w, lin) = (skew(&v.angular), skew(&v.linear));
-    // v× = [ω× v×; 0 ω×] on motions, v×* = −(v×)ᵀ = [ω× 0; v× ω×] on forces
-    let mut cross_motion = Matrix6::zeros();
-    cross_motion.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
-    cross_motion.fixed_view_mut::<3, 3>(0, 3).copy_from(&lin);
-    cross_motion.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
-    let cross_force = -cross_motion.transpose();
-    let mut rate = cross_force * ym - ym * cross_motion;
-    // m ×* h = [ω × f; ω × n + v × f] = [−f× ω; −n× ω − f× v]
-    let (f, n) = (skew(&h.linear), skew(&h.angular));
-    add_block(&mut rate, 0, 3, &(-f));
-    add_block(&mut rate, 3, 0, &(-f));
-    add_block(&mut rate, 3, 3, &(-n));
-    rate
+/// `Ẏ` of a body (or a subtree) in world coordinates: the 6×6 matrix (`[linear; angular]`) of
+/// `m ↦ v ×* (Y m) − Y (v × m) + m ×* (Y v)`, the derivative of the force `Y a + v ×* Y v`
+/// along a change of the motion of the frames that carry it (Pinocchio's `doYcrb`:
+/// `Inertia::variation` plus the cross matrix of the momentum). Written out from
+/// `Y = [m 1, −h×; h×, I]`, `v× = [ω× v×; 0 ω×]` and the momentum `(p, L) = Y v`, its blocks
+/// are `[0, −2 p×; 0, A]` with `A = ω× I − I ω× − v× h× − h× v× − L×` (the linear-linear and
+/// angular-linear blocks cancel by the Jacobi identity), so it is kept as `2p` and `A`: the
+/// world-frame `Ẏ` acts on a motion's angular part alone. Sums over a subtree field by field.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct InertiaRate {
+    /// `2 p`, twice the linear momentum `m v − h × ω` (kg·m/s).
+    pub twice_momentum: Vector3<f64>,
+    /// The angular-angular block `A` (kg·m²/s).
+    pub angular: Matrix3<f64>,
 }
 
-#[inline]
-fn add_block(m: &mut Matrix6<f64>, r: usize, c: usize, b: &Matrix3<f64>) {
-    let mut view = m.fixed_view_mut::<3, 3>(r, c);
-    view += b;
+impl InertiaRate {
+    /// No motion: zero.
+    pub const ZERO: InertiaRate = InertiaRate {
+        twice_momentum: Vector3::new(0.0, 0.0, 0.0),
+        angular: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// `Ẏ` of inertia `y` moving with velocity `v`, both in the same (world) frame.
+    #[inline]
+    pub fn new(y: &Inertia, v: &Motion) -> InertiaRate {
+        let momentum = y.mul_motion(v);
+        let (w, lin, h) = (&v.angular, &v.linear, &y.first_moment);
+        let wi = skew(w) * y.rotational;
+        // −v× h× − h× v× = −(h vᵀ + v hᵀ) + 2 (v·h) 1, and ω× I − I ω× = ω× I + (ω× I)ᵀ
+        let mut angular = wi + wi.transpose()
+            - (h * lin.transpose() + lin * h.transpose())
+            - skew(&momentum.angular);
+        let d = 2.0 * lin.dot(h);
+        angular.m11 += d;
+        angular.m22 += d;
+        angular.m33 += d;
+        InertiaRate {
+            twice_momentum: momentum.linear * 2.0,
+            angular,
+        }
+    }
+
+    /// `Ẏ m`, a force.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force::new(
+            m.angular.cross(&self.twice_momentum),
+            self.angular * m.angular,
+        )
+    }
+
+    /// `Ẏᵀ m` (what pairs with a motion n in `mᵀ Ẏ n`), as a force.
+    #[inline]
+    pub fn transpose_mul_motion(&self, m: &Motion) -> Force {
+        Force::new(
+            Vector3::zeros(),
+            self.twice_momentum.cross(&m.linear) + self.angular.tr_mul(&m.angular),
+        )
+    }
+
+    /// The 6×6 matrix (`[linear; angular]`).
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-skew(&self.twice_momentum)));
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.angular);
+        m
+    }
 }
 
-/// `A m` for a 6×6 matrix `A` mapping motions to forces.
-#[inline]
-fn mat_force(a: &Matrix6<f64>, m: &Motion) -> Force {
-    Force::from_vector6(&(a * m.to_vector6()))
+impl std::ops::AddAssign for InertiaRate {
+    #[inline]
+    fn add_assign(&mut self, o: InertiaRate) {
+        self.twice_momentum += o.twice_momentum;
+        self.angular += o.angular;
+    }
 }
 
-/// `Aᵀ m`, as a force (what pairs with a motion in `mᵀ A n = (Aᵀ m)ᵀ n`).
-#[inline]
-fn mat_transpose_force(a: &Matrix6<f64>, m: &Motion) -> Force {
-    Force::from_vector6(&(a.tr_mul(&m.to_vector6())))
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The written-out `Ẏ` equals `v×* Y − Y v× + (· ×* Y v)` built from 6×6 matrices.
+    #[test]
+    fn inertia_rate_matches_the_matrix_products() {
+        let y = Inertia::from_com(
+            2.5,
+            Vector3::new(0.1, 0.2, -0.3),
+            Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.4, 0.03, 0.02, 0.03, 0.5),
+        )
+        .transformed_by(&crate::Pose::from_xyz_rpy(
+            [0.3, -0.2, 0.5],
+            [0.4, -1.1, 2.0],
+        ));
+        let v = Motion::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 0.1, 0.7));
+        let ym = y.to_matrix();
+        let (w, l) = (skew(&v.angular), skew(&v.linear));
+        let mut cross = Matrix6::zeros();
+        cross.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
+        cross.fixed_view_mut::<3, 3>(0, 3).copy_from(&l);
+        cross.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
+        let h = y.mul_motion(&v);
+        let mut momentum_cross = Matrix6::zeros();
+        momentum_cross
+            .fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&-skew(&h.linear));
+        momentum_cross
+            .fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&-skew(&h.linear));
+        momentum_cross
+            .fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&-skew(&h.angular));
+        let want = -cross.transpose() * ym - ym * cross + momentum_cross;
+        let rate = InertiaRate::new(&y, &v);
+        assert!((rate.to_matrix() - want).abs().max() < 1e-12);
+        let m = Motion::new(Vector3::new(0.3, -0.2, 0.9), Vector3::new(1.5, -0.4, 0.2));
+        let direct = rate.mul_motion(&m).to_vector6() - want * m.to_vector6();
+        let transposed = rate.transpose_mul_motion(&m).to_vector6() - want.tr_mul(&m.to_vector6());
+        assert!(direct.abs().max() < 1e-12 && transposed.abs().max() < 1e-12);
+    }
 }
