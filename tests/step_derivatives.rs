@@ -49,8 +49,10 @@ fn check(model: &Model, q: &[f64], v: &[f64], tau: &[f64], fext: Option<&[Force]
     let mut euler = EulerStep::new(model, dt);
     euler.linearize(model, &mut data, q, v, tau, fext).unwrap();
     let (q_next, v_next) = step(model, &mut data, (q, v, tau), fext, dt);
-    assert_close("q_next", euler.q_next(), &q_next, 1e-15);
-    assert_close("v_next", euler.v_next(), &v_next, 1e-15);
+    // the step's q̈ is the ABA derivatives' M⁻¹(τ − N), equal to ABA's recursion to round-off
+    // (a few ulps of |q̈| dt per entry), not bit for bit
+    assert_close("q_next", euler.q_next(), &q_next, 1e-12);
+    assert_close("v_next", euler.v_next(), &v_next, 1e-12);
     // columns: δq_c, δv_c, δu_c; rows: (q_next ⊖ q_next(0), v_next − v_next(0)) / 2h
     let mut a_fd = Mat::<f64>::zeros(2 * n, 2 * n);
     let mut b_fd = Mat::<f64>::zeros(2 * n, n);
