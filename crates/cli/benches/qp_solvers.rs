@@ -8,8 +8,13 @@
 //! (both solvers must say so) and the controller goes on to its relaxed QP; those verdicts
 //! are timed as a second group.
 //!
-//! `cargo bench --workspace --bench qp_solvers` (options after `--`). Each result is the time
-//! of the whole set of problems; criterion's throughput line gives it per QP.
+//! With the `osqp` feature of `rbd-cli`, OSQP (ADMM, the C library) is measured on the same
+//! problems too (`osqp_solver.rs`): it is an optional dependency rather than a
+//! dev-dependency because its build needs CMake, which a plain build must not.
+//!
+//! `cargo bench --workspace --bench qp_solvers [--features rbd-cli/osqp]` (options after
+//! `--`). Each result is the time of the whole set of problems; criterion's throughput line
+//! gives it per QP.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -29,17 +34,21 @@ use rbd_resolve::Strategy;
 use rbd_sim::qp_limits::torque_qp_limits;
 use rbd_sim::workload::random_states;
 
+#[cfg(feature = "osqp")]
+#[path = "qp_solvers/osqp_solver.rs"]
+mod osqp_solver;
+
 /// QPs timed (the bench's first states).
 const PROBLEMS: usize = 200;
 
 /// One control step's QP, owned.
-struct Problem {
-    h: Mat<f64>,
-    g: Vec<f64>,
-    a: Mat<f64>,
-    b: Vec<f64>,
-    c: Mat<f64>,
-    d: Vec<f64>,
+pub(crate) struct Problem {
+    pub(crate) h: Mat<f64>,
+    pub(crate) g: Vec<f64>,
+    pub(crate) a: Mat<f64>,
+    pub(crate) b: Vec<f64>,
+    pub(crate) c: Mat<f64>,
+    pub(crate) d: Vec<f64>,
 }
 
 impl Problem {
@@ -54,7 +63,7 @@ impl Problem {
         }
     }
 
-    fn view(&self) -> QpProblem<'_> {
+    pub(crate) fn view(&self) -> QpProblem<'_> {
         QpProblem {
             hessian: self.h.as_ref(),
             gradient: &self.g,
@@ -260,6 +269,9 @@ fn qp_solvers(c: &mut Criterion) {
         })
     });
     group.finish();
+
+    #[cfg(feature = "osqp")]
+    osqp_solver::bench(c, &mut solver, &problems, &infeasible);
 }
 
 criterion_group! {
