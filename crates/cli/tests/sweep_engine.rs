@@ -499,3 +499,104 @@ fn the_torque_qps_sweep_as_the_other_methods() {
         "{status:?}"
     );
 }
+
+/// A torque-QP method's rows carry its run summary's QP counts (`torque_qp.*`), the other
+/// methods' rows nulls; `summary.json` totals them for the QP method only. The Panda's
+/// torque-limited paths at 0.25 s make the QP relax its task on some steps, so the counts
+/// are not all zero.
+#[test]
+fn the_rows_carry_the_torque_qp_outcome_counts() {
+    use rbd_sim::{Prepared, simulate::run_summary};
+    let (path, out) = spec_file(
+        "qp-counts",
+        json!({
+            "scenario": root().join("sweeps/scenarios/panda-position.json").display().to_string(),
+            "samples": 2, "seed": 2026,
+            "methods": ["minimum-norm", "stability-qp"],
+            "q0": {"around_deg": [0, -45, 0, -135, 0, 90, 45], "spread_deg": 20},
+            "path": {"length": [0.3, 0.5]},
+            "grid": {"joint_limits": ["saturate"], "trajectory.duration": [0.25]}
+        }),
+    );
+    let spec = Spec::from_file(&path).unwrap();
+    sweep(&spec, &out, Shard::ALL, Some(1), false).unwrap();
+    let summary = finish(&spec, &out).unwrap();
+    let table = read_rows(&spec, &out).unwrap().0;
+    let (methods, status) = (strings(&table, "method"), strings(&table, "status"));
+    let column = |name: &str| floats(&table, &format!("torque_qp.{name}"));
+    let names = [
+        "steps",
+        "task_relaxed",
+        "limits_dropped",
+        "not_viable",
+        "unsolved",
+        "max_task_residual",
+    ];
+    let columns: Vec<Vec<Option<f64>>> = names.iter().map(|n| column(n)).collect();
+    assert!(
+        names
+            .iter()
+            .all(|n| table.column(&format!("torque_qp.{n}")).is_some())
+    );
+    let mut simulated_qp_rows = 0;
+    for i in 0..table.rows() {
+        let values: Vec<Option<f64>> = columns.iter().map(|c| c[i]).collect();
+        if methods[i] != "stability-qp" || !rbd_sim::sweep::summary::simulated(status[i]) {
+            assert!(values.iter().all(Option::is_none), "row {i}: {values:?}");
+            continue;
+        }
+        simulated_qp_rows += 1;
+        // the row's counts are the run summary's: rerun the unit's scenario alone
+        let sample = floats(&table, "sample")[i].unwrap() as u64;
+        let grid_point = floats(&table, "grid_point")[i].unwrap() as u64;
+        let unit = spec.unit(grid_point * spec.samples + sample);
+        let prepared = Prepared::new(unit.scenario.unwrap(), "qp-counts").unwrap();
+        let strategy = prepared.scenario.methods[1];
+        let qp = run_summary(&prepared, strategy).unwrap().torque_qp.unwrap();
+        let expected = [
+            qp.steps as f64,
+            qp.task_relaxed as f64,
+            qp.limits_dropped as f64,
+            qp.not_viable as f64,
+            qp.unsolved as f64,
+            qp.max_task_residual,
+        ];
+        assert_eq!(values, expected.map(Some).to_vec(), "row {i}");
+    }
+    assert!(simulated_qp_rows > 0, "{status:?}");
+
+    // summary.json: the QP method's totals are the columns' sums, the other method has none
+    let by = |label: &str| {
+        &summary
+            .by_method
+            .iter()
+            .find(|(m, _)| m == label)
+            .unwrap()
+            .1
+    };
+    assert_eq!(by("minimum-norm").torque_qp, None);
+    let totals = by("stability-qp").torque_qp.unwrap();
+    let sum = |k: usize| columns[k].iter().flatten().sum::<f64>() as u64;
+    assert_eq!(totals.runs, simulated_qp_rows);
+    assert_eq!(
+        [
+            totals.steps,
+            totals.task_relaxed,
+            totals.limits_dropped,
+            totals.not_viable,
+            totals.unsolved
+        ],
+        [sum(0), sum(1), sum(2), sum(3), sum(4)]
+    );
+    let largest = columns[5].iter().flatten().fold(0.0f64, |a, &b| a.max(b));
+    assert_eq!(totals.max_task_residual, largest);
+    assert!(totals.task_relaxed > 0, "{totals:?}");
+    assert!(totals.runs_with_outcomes > 0 && totals.runs_with_outcomes <= totals.runs);
+    let text: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(text["by_method"]["minimum-norm"].get("torque_qp").is_none());
+    assert_eq!(
+        text["by_method"]["stability-qp"]["torque_qp"]["task_relaxed"],
+        json!(totals.task_relaxed)
+    );
+}

@@ -40,6 +40,25 @@ pub fn sweep(args: &SweepArgs) -> Result<(), String> {
         );
     }
     let summary = rbd_sim::sweep::finish(&spec, &args.out).map_err(|e| e.to_string())?;
+    // a torque-QP method's relaxed, dropped, non-viable and unsolved steps are told, not
+    // only written into the rows and summary.json
+    for (method, m) in &summary.by_method {
+        if let Some(qp) = &m.torque_qp {
+            eprintln!(
+                "{method}: of {} QP steps in {} runs, {} relaxed the task, {} dropped the limits, \
+                 {} started outside the viable set, {} unsolved ({} runs with any); largest task \
+                 residual {:.3e}",
+                qp.steps,
+                qp.runs,
+                qp.task_relaxed,
+                qp.limits_dropped,
+                qp.not_viable,
+                qp.unsolved,
+                qp.runs_with_outcomes,
+                qp.max_task_residual
+            );
+        }
+    }
     if args.json {
         outln!(
             "{}",

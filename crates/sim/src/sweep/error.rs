@@ -99,7 +99,7 @@ pub enum SweepError {
         found: String,
     },
     /// Two chunks have different columns.
-    #[error("chunks with different columns (written by different specs?)")]
+    #[error("chunks with different columns (other specs, or older rbd-sim versions?)")]
     Columns,
     /// Two chunks have the same columns with different types.
     #[error("chunks with different column types")]

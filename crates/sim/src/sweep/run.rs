@@ -15,6 +15,7 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::prepared::Prepared;
+use crate::qp_stats::QpSummary;
 use crate::recorder::Summary;
 use crate::simulate::run_summary;
 use crate::sweep::error::SweepError;
@@ -79,6 +80,9 @@ pub struct Row {
     pub effort_limit_steps: Option<i64>,
     /// Steps simulated.
     pub steps: Option<i64>,
+    /// What a torque-QP method's QPs did over the run (the run summary's `torque_qp`); `None`
+    /// for the other methods and for runs not simulated.
+    pub torque_qp: Option<QpSummary>,
     /// Wall-clock time of the run, s (the one value that differs between machines).
     pub wall_time: f64,
 }
@@ -119,6 +123,7 @@ impl Row {
             velocity_limit_steps: None,
             effort_limit_steps: None,
             steps: None,
+            torque_qp: None,
             wall_time: 0.0,
         }
     }
@@ -145,6 +150,7 @@ impl Row {
         row.velocity_limit_steps = count(s.limit_violations_by_kind.velocity);
         row.effort_limit_steps = count(s.limit_violations_by_kind.effort);
         row.steps = count(s.steps);
+        row.torque_qp = s.torque_qp;
         row.wall_time = wall_time;
         row
     }
@@ -197,7 +203,10 @@ pub fn run_unit(spec: &Spec, u: u64) -> Vec<Row> {
 /// path_end.<row>…, path_length, status, reason, stop_time, peak_torque, peak_torque_time,
 /// peak_torque_joint, rms_torque, max_position_error, max_orientation_error, branch_flips,
 /// aspect_switches, limit_violations, position_limit_steps, velocity_limit_steps,
-/// effort_limit_steps, steps, wall_time`. A grid key whose values are all numbers is a float
+/// effort_limit_steps, steps, torque_qp.steps, torque_qp.task_relaxed,
+/// torque_qp.limits_dropped, torque_qp.not_viable, torque_qp.unsolved,
+/// torque_qp.max_task_residual, wall_time` (the `torque_qp.*` columns null but for a
+/// torque-QP method's simulated runs). A grid key whose values are all numbers is a float
 /// column, any other a string column (a JSON string's text, or the JSON of another value).
 pub fn to_table(spec: &Spec, rows: &[Row]) -> Table {
     let mut t = Table::default();
@@ -251,6 +260,17 @@ pub fn to_table(spec: &Spec, rows: &[Row]) -> Table {
     push("velocity_limit_steps", i64s(&|r| r.velocity_limit_steps));
     push("effort_limit_steps", i64s(&|r| r.effort_limit_steps));
     push("steps", i64s(&|r| r.steps));
+    // a torque-QP run's outcome counts (docs/sweeps.md): never left to the run summary alone
+    let qp = |f: fn(&QpSummary) -> usize| i64s(&|r| r.torque_qp.as_ref().and_then(|q| count(f(q))));
+    push("torque_qp.steps", qp(|q| q.steps));
+    push("torque_qp.task_relaxed", qp(|q| q.task_relaxed));
+    push("torque_qp.limits_dropped", qp(|q| q.limits_dropped));
+    push("torque_qp.not_viable", qp(|q| q.not_viable));
+    push("torque_qp.unsolved", qp(|q| q.unsolved));
+    push(
+        "torque_qp.max_task_residual",
+        f64s(&|r| r.torque_qp.map(|q| q.max_task_residual)),
+    );
     push("wall_time", f64s(&|r| Some(r.wall_time)));
     t
 }

@@ -1,6 +1,7 @@
 //! `summary.json`, built from whatever chunk files the folder holds (one shard's, all of them,
 //! or the union copied together from a cluster): run counts by status per method and the
-//! median and 95th percentile of the peak torque.
+//! median and 95th percentile of the peak torque, and for a torque-QP method the totals of its
+//! runs' QP outcome counts.
 //!
 //! Peak-torque statistics are over the runs that were simulated (`completed`, `diverged`,
 //! `limit-reached`): an unreachable path is not a method's result, and a diverged run's peak is
@@ -36,6 +37,56 @@ pub struct MethodSummary {
     pub peak_torque_median: Option<f64>,
     /// 95th percentile of the peak |τ| over the simulated runs, N·m.
     pub peak_torque_p95: Option<f64>,
+    /// A torque-QP method's QP outcomes totalled over its runs (absent from `summary.json`
+    /// for the other methods, whose summaries are unchanged by it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_qp: Option<QpTotals>,
+}
+
+/// The `torque_qp.*` columns of one torque-QP method, totalled over its rows that have them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct QpTotals {
+    /// Runs with QP counts (the method's simulated runs).
+    pub runs: u64,
+    /// Control steps solved by a QP.
+    pub steps: u64,
+    /// Steps whose task could not be met within the limits (relaxed to a least-squares term).
+    pub task_relaxed: u64,
+    /// Steps whose limits could not hold even without the task (solved without them).
+    pub limits_dropped: u64,
+    /// Steps that started outside some joint's viable set.
+    pub not_viable: u64,
+    /// Steps whose QP ended otherwise than solved (iteration limit, dependent task rows).
+    pub unsolved: u64,
+    /// Runs with at least one step relaxed, dropped, not viable or unsolved.
+    pub runs_with_outcomes: u64,
+    /// Largest task residual ‖Jθ̈ − r‖ of any run, m/s² or rad/s².
+    pub max_task_residual: f64,
+}
+
+/// The QP totals over rows `rows` of `table` (`None` when none has a `torque_qp.steps`).
+fn qp_totals(table: &Table, rows: &[usize]) -> Option<QpTotals> {
+    let column = |name: &str| floats(table, &format!("torque_qp.{name}"));
+    let steps = column("steps");
+    let counts = ["task_relaxed", "limits_dropped", "not_viable", "unsolved"].map(column);
+    let residual = column("max_task_residual");
+    let mut totals: Option<QpTotals> = None;
+    for &i in rows {
+        let Some(run_steps) = steps[i] else { continue };
+        let t = totals.get_or_insert_with(QpTotals::default);
+        // the columns hold counts of steps, written from usize: exact in f64 below 2^53
+        let [relaxed, dropped, not_viable, unsolved] =
+            counts.each_ref().map(|c| c[i].unwrap_or(0.0) as u64);
+        t.runs += 1;
+        t.steps += run_steps as u64;
+        t.task_relaxed += relaxed;
+        t.limits_dropped += dropped;
+        t.not_viable += not_viable;
+        t.unsolved += unsolved;
+        t.runs_with_outcomes += u64::from(relaxed + dropped + not_viable + unsolved > 0);
+        t.max_task_residual = t.max_task_residual.max(residual[i].unwrap_or(0.0));
+    }
+    totals
 }
 
 /// The whole summary.
@@ -113,7 +164,8 @@ pub fn summarise(spec: &Spec, table: &Table, chunks_found: u64) -> SweepSummary 
     for label in &spec.methods {
         let mut m = MethodSummary::default();
         let mut peaks = Vec::new();
-        for i in (0..table.rows()).filter(|&i| methods[i] == label) {
+        let rows: Vec<usize> = (0..table.rows()).filter(|&i| methods[i] == label).collect();
+        for &i in &rows {
             m.runs += 1;
             match status[i] {
                 "completed" => m.completed += 1,
@@ -131,6 +183,7 @@ pub fn summarise(spec: &Spec, table: &Table, chunks_found: u64) -> SweepSummary 
         peaks.sort_by(f64::total_cmp);
         m.peak_torque_median = quantile(&peaks, 0.5);
         m.peak_torque_p95 = quantile(&peaks, 0.95);
+        m.torque_qp = qp_totals(table, &rows);
         by_method.push((label.clone(), m));
     }
     SweepSummary {
