@@ -600,3 +600,41 @@ fn the_rows_carry_the_torque_qp_outcome_counts() {
         json!(totals.task_relaxed)
     );
 }
+
+/// The velocity bound's margin (`rbd_control::viability::VELOCITY_MARGIN`): on the Panda's
+/// torque-limited paths at 0.25 and 0.35 s, stability-qp holds joints at their velocity
+/// limit and the task is relaxed, yet no step ends above a velocity limit and every QP step
+/// starts viable. Without the margin samples 0, 3 and 5 of this spec had 23 to 136 such
+/// steps each (the plant's acceleration drifts within the step; docs/study-stability.md).
+#[test]
+fn the_torque_qp_holds_a_joint_below_its_velocity_limit_on_the_plant() {
+    let (path, out) = spec_file(
+        "qp-velocity-margin",
+        json!({
+            "scenario": root().join("sweeps/scenarios/panda-position.json").display().to_string(),
+            "samples": 6, "seed": 2026,
+            "methods": ["stability-qp"],
+            "q0": {"around_deg": [0, -45, 0, -135, 0, 90, 45], "spread_deg": 20},
+            "path": {"length": [0.1, 0.5]},
+            "grid": {"joint_limits": ["saturate"], "trajectory.duration": [0.25, 0.35]}
+        }),
+    );
+    let spec = Spec::from_file(&path).unwrap();
+    sweep(&spec, &out, Shard::ALL, Some(1), false).unwrap();
+    let table = read_rows(&spec, &out).unwrap().0;
+    let status = strings(&table, "status");
+    let velocity = floats(&table, "velocity_limit_steps");
+    let not_viable = floats(&table, "torque_qp.not_viable");
+    let relaxed = floats(&table, "torque_qp.task_relaxed");
+    let mut simulated = 0;
+    for i in 0..table.rows() {
+        if !rbd_sim::sweep::summary::simulated(status[i]) {
+            continue;
+        }
+        simulated += 1;
+        assert_eq!(velocity[i], Some(0.0), "row {i}");
+        assert_eq!(not_viable[i], Some(0.0), "row {i}");
+    }
+    assert!(simulated >= 10, "{status:?}");
+    assert!(relaxed.iter().flatten().sum::<f64>() > 0.0, "{relaxed:?}");
+}

@@ -10,7 +10,7 @@
 //! 1. **position**: q⁺ within `[q_min, q_max]`, where the parabola's vertex matters (a joint
 //!    moving towards a limit and braking could cross it inside the step: then the bound keeps
 //!    the vertex `q − q̇²/(2q̈)` inside);
-//! 2. **velocity**: `|q̇⁺| ≤ q̇_max`;
+//! 2. **velocity**: `|q̇⁺| ≤ (1 − m) q̇_max`, m = [`VELOCITY_MARGIN`];
 //! 3. **acceleration**: `|q̈| ≤ q̈_max`, the joint's maximum deceleration;
 //! 4. **viability**: from q⁺ the joint can still stop before the limit decelerating at
 //!    q̈_max: `q̇⁺² ≤ 2 q̈_max (q_max − q⁺)` moving up (and the mirror moving down), a
@@ -20,6 +20,15 @@
 //! for q̇ > 0 (mirrored below) and q within its limits. A state outside is reported
 //! ([`AccelerationBounds::viable`] false): the bounds then still point back inside (braking
 //! at q̈_max) but cannot promise the limit holds.
+
+/// Relative margin the velocity bound keeps below the velocity limit (interval 2 is
+/// `|q̇ + dt q̈| ≤ (1 − VELOCITY_MARGIN) q̇_max`). The bounds hold in the QP's model, q̈
+/// constant over the step; the plant holds the torque instead, and the acceleration it gives
+/// drifts within the step as the state moves, so a joint held exactly at its velocity limit
+/// ended up to 0.075 % past it (the torque-limited Panda sweep, docs/study-stability.md) and
+/// its next state was not viable. 1e-3 covers that drift with some room, and costs a joint
+/// 0.1 % of its top speed.
+pub const VELOCITY_MARGIN: f64 = 1e-3;
 
 /// One joint's limits for [`acceleration_bounds`]: position (rad or m; ±∞ for none),
 /// velocity and maximum deceleration (absolute values, > 0; ∞ for none).
@@ -50,12 +59,12 @@ pub struct AccelerationBounds {
 /// The bounds on q̈ at (q, q̇) (rad, rad/s or m, m/s) for a control period `dt` (s, > 0).
 /// When the intervals do not intersect (a non-viable state), braking at the maximum
 /// deceleration towards the inside, limited to what keeps |q̇ + dt q̈| within the velocity
-/// limit, is returned as both bounds.
+/// limit (less its margin), is returned as both bounds.
 pub fn acceleration_bounds(q: f64, qd: f64, limits: &JointBounds, dt: f64) -> AccelerationBounds {
     let a_max = limits.max_deceleration;
     let (position_lower, position_upper) = from_position(q, qd, limits, dt);
-    let (velocity_lower, velocity_upper) =
-        ((-limits.velocity - qd) / dt, (limits.velocity - qd) / dt);
+    let held = limits.velocity * (1.0 - VELOCITY_MARGIN);
+    let (velocity_lower, velocity_upper) = ((-held - qd) / dt, (held - qd) / dt);
     let (viability_lower, viability_upper) = from_viability(q, qd, limits, dt);
     let lower = position_lower
         .max(velocity_lower)
@@ -219,6 +228,40 @@ mod tests {
         ] {
             drive(q, qd, true);
             drive(q, qd, false);
+        }
+    }
+
+    /// A joint accelerated at its bound every period levels off at the velocity limit less
+    /// its margin, not at the limit; a joint just inside the limit but above the margin is
+    /// brought back under it in one period, and stays viable.
+    #[test]
+    fn the_velocity_bound_keeps_its_margin_below_the_limit() {
+        let limits = JointBounds {
+            lower: -100.0,
+            upper: 100.0,
+            velocity: 2.0,
+            max_deceleration: 50.0,
+        };
+        let (dt, held) = (0.002, 2.0 * (1.0 - VELOCITY_MARGIN));
+        let (mut q, mut qd) = (0.0, 0.0);
+        for _ in 0..1000 {
+            let bounds = acceleration_bounds(q, qd, &limits, dt);
+            q += dt * qd + 0.5 * dt * dt * bounds.upper;
+            qd += dt * bounds.upper;
+        }
+        assert!(
+            (qd - held).abs() <= 1e-12 * held,
+            "q̇ = {qd}, held at {held}"
+        );
+        for qd in [1.9995, -1.9995, 2.0] {
+            let b = acceleration_bounds(0.0, qd, &limits, dt);
+            assert!(b.viable && b.lower <= b.upper, "q̇ = {qd}: {b:?}");
+            for qdd in [b.lower, b.upper] {
+                assert!(
+                    (qd + dt * qdd).abs() <= held * (1.0 + 1e-12),
+                    "q̇ = {qd}: {b:?}"
+                );
+            }
         }
     }
 
