@@ -1,6 +1,8 @@
 """rbd's Python package against Pinocchio's (`pin` 4.1) from the same Python process: the
-per-call time of rnea, crba, aba and frame_jacobian on the Panda arm, and batched RNEA on
-(4096, 7) states with 1 and 2 threads (pin.rneaInParallel with a ModelPool).
+per-call time of rnea, crba, aba, frame_jacobian and the RNEA / ABA derivatives on the Panda
+arm, batched RNEA on (4096, 7) states with 1 and 2 threads (pin.rneaInParallel with a
+ModelPool), and batched derivatives on (4096, 7) states on one thread against a Python loop of
+Pinocchio calls (Pinocchio has no batched derivatives).
 
     pip install ./python pin
     python benches/python/vs_pinocchio.py            # prints a Markdown table
@@ -53,6 +55,12 @@ def main():
     j_pin = pin.computeFrameJacobian(pmodel, pdata, q, pframe, pin.LOCAL_WORLD_ALIGNED)
     assert np.allclose(rbd.frame_jacobian(model, data, q, frame), j_pin, atol=1e-12)
 
+    dq_pin, dv_pin = pin.computeRNEADerivatives(pmodel, pdata, q, v, a)[:2]
+    dq_rbd, dv_rbd = rbd.rnea_derivatives(model, data, q, v, a)
+    assert np.allclose(dq_rbd, dq_pin, atol=1e-10) and np.allclose(dv_rbd, dv_pin, atol=1e-10)
+    ddq_dq_pin = pin.computeABADerivatives(pmodel, pdata, q, v, tau)[0]
+    assert np.allclose(rbd.aba_derivatives(model, data, q, v, tau)[0], ddq_dq_pin, atol=1e-8)
+
     rows = []
     calls = 20000
     single = [
@@ -63,6 +71,16 @@ def main():
             "frame_jacobian (local-world-aligned)",
             lambda: rbd.frame_jacobian(model, data, q, frame),
             lambda: pin.computeFrameJacobian(pmodel, pdata, q, pframe, pin.LOCAL_WORLD_ALIGNED),
+        ),
+        (
+            "rnea_derivatives",
+            lambda: rbd.rnea_derivatives(model, data, q, v, a),
+            lambda: pin.computeRNEADerivatives(pmodel, pdata, q, v, a),
+        ),
+        (
+            "aba_derivatives",
+            lambda: rbd.aba_derivatives(model, data, q, v, tau),
+            lambda: pin.computeABADerivatives(pmodel, pdata, q, v, tau),
         ),
     ]
     for name, ours, theirs in single:
@@ -84,6 +102,24 @@ def main():
         t_pin = best_per_call(lambda: pin.rneaInParallel(threads, pool, Qt, Vt, At, ref), 20) / BATCH
         rows.append((f"`rnea` on ({BATCH}, 7), threads={threads}, per state (`out=`)", t_rbd, t_pin))
         rows.append((f"`rnea` on ({BATCH}, 7), threads={threads}, per state (new array)", t_new, t_pin))
+
+    # the derivatives of a batch on one thread, against a Python loop over Pinocchio per state
+    T = rbd.rnea(model, data, Q, V, A)
+    for name, ours, theirs in [
+        (
+            "rnea_derivatives",
+            lambda: rbd.rnea_derivatives(model, data, Q, V, A, threads=1),
+            lambda: [pin.computeRNEADerivatives(pmodel, pdata, Q[k], V[k], A[k]) for k in range(BATCH)],
+        ),
+        (
+            "aba_derivatives",
+            lambda: rbd.aba_derivatives(model, data, Q, V, T, threads=1),
+            lambda: [pin.computeABADerivatives(pmodel, pdata, Q[k], V[k], T[k]) for k in range(BATCH)],
+        ),
+    ]:
+        t_rbd = best_per_call(ours, 3) / BATCH
+        t_pin = best_per_call(theirs, 3) / BATCH
+        rows.append((f"`{name}` on ({BATCH}, 7), threads=1, per state (pin: a Python loop)", t_rbd, t_pin))
 
     print(f"Panda arm (7 DOF), rbd {rbd.__version__} vs pin {pin.__version__}, best of {REPEATS}\n")
     print("| call | rbd µs | pin µs | rbd / pin |")

@@ -94,3 +94,51 @@ def test_bad_shapes_are_refused_by_name(panda):
                              fext=np.zeros((2, 6)))
     with pytest.raises(ValueError, match="tau"):
         rbd.aba_derivatives(panda, data, np.zeros(n), np.zeros(n), np.zeros(n + 1))
+
+
+def euler_step_jacobians(model, data, q, v, tau, dt):
+    """One semi-implicit Euler step on the manifold and its Jacobians from Python, as
+    docs/derivatives.md writes it: v⁺ = v + dt q̈, q⁺ = q ⊕ v⁺ dt; A = ∂x⁺/∂x, B = ∂x⁺/∂u."""
+    n = model.nv
+    ddq_dq, ddq_dv, minv = rbd.aba_derivatives(model, data, q, v, tau)
+    v_next = v + dt * rbd.aba(model, data, q, v, tau)
+    q_next = model.integrate(q, v_next, dt)
+    d_q, d_v = model.integrate_jacobians(q, v_next, dt)
+    dv = np.hstack([dt * ddq_dq, np.eye(n) + dt * ddq_dv])
+    a_jac = np.vstack([d_v @ dv + np.hstack([d_q, np.zeros((n, n))]), dv])
+    b_jac = np.vstack([d_v @ (dt * minv), dt * minv])
+    return q_next, v_next, a_jac, b_jac
+
+
+def test_the_euler_step_linearised_from_python_matches_central_differences():
+    """aba_derivatives chained with integrate_jacobians on a floating base (Solo-12)."""
+    _, model = load("solo12_floating_derivatives.json")
+    data = model.create_data()
+    rng = np.random.default_rng(3)
+    n, dt = model.nv, 0.01
+    q = model.integrate(model.neutral(), rng.uniform(-1, 1, n))
+    v, tau = rng.uniform(-1, 1, n), rng.uniform(-2, 2, n)
+    _, _, a_jac, b_jac = euler_step_jacobians(model, data, q, v, tau, dt)
+
+    def step(q, v, tau):
+        v_next = v + dt * rbd.aba(model, data, q, v, tau)
+        return model.integrate(q, v_next, dt), v_next
+
+    # h = 1e-6 on a step of 10 ms: truncation ~h² and round-off ~ε/h, both far below 1e-6
+    h = 1e-6
+    fd_a, fd_b = np.zeros((2 * n, 2 * n)), np.zeros((2 * n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = h
+        for col, (plus, minus) in [
+            (j, (step(model.integrate(q, e), v, tau), step(model.integrate(q, -e), v, tau))),
+            (n + j, (step(q, v + e, tau), step(q, v - e, tau))),
+            (2 * n + j, (step(q, v, tau + e), step(q, v, tau - e))),
+        ]:
+            column = np.concatenate([model.difference(minus[0], plus[0]), plus[1] - minus[1]]) / (2 * h)
+            if col < 2 * n:
+                fd_a[:, col] = column
+            else:
+                fd_b[:, col - 2 * n] = column
+    assert_close("A = ∂x⁺/∂x", a_jac, fd_a, 1e-6)
+    assert_close("B = ∂x⁺/∂u", b_jac, fd_b, 1e-6)
