@@ -8,8 +8,8 @@
 
 mod common;
 
-use common::assert_close;
 use common::random_robot::mixed_model_and_state;
+use common::{assert_close, json_rows as rows, json_vector as vector, mat_rows};
 use faer::Mat;
 use proptest::prelude::*;
 use rbd_core::{
@@ -21,28 +21,6 @@ use serde_json::Value;
 /// Agreement with Pinocchio, relative to the largest entry (see [`assert_close`]): both
 /// evaluate the same closed forms, which lose no digits below the series' switch.
 const REL: f64 = 1e-12;
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect()
-}
-
-fn rows(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("rows")
-        .iter()
-        .flat_map(vector)
-        .collect()
-}
-
-fn mat_rows(m: &Mat<f64>) -> Vec<f64> {
-    (0..m.nrows())
-        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
-        .collect()
-}
 
 #[test]
 fn jacobians_match_pinocchio() {
@@ -70,26 +48,26 @@ fn jacobians_match_pinocchio() {
             integrate_jacobians(&model, &q, &v, dt, a.as_mut(), b.as_mut());
             assert_close(
                 &at("∂integrate/∂q"),
-                &mat_rows(&a),
+                &mat_rows(a.as_ref()),
                 &rows(&s["d_integrate_dq"]),
                 REL,
             );
             assert_close(
                 &at("∂integrate/∂v"),
-                &mat_rows(&b),
+                &mat_rows(b.as_ref()),
                 &rows(&s["d_integrate_dv"]),
                 REL,
             );
             difference_jacobians(&model, &q, &q1, a.as_mut(), b.as_mut());
             assert_close(
                 &at("∂difference/∂q0"),
-                &mat_rows(&a),
+                &mat_rows(a.as_ref()),
                 &rows(&s["d_difference_dq0"]),
                 REL,
             );
             assert_close(
                 &at("∂difference/∂q1"),
-                &mat_rows(&b),
+                &mat_rows(b.as_ref()),
                 &rows(&s["d_difference_dq1"]),
                 REL,
             );
@@ -203,20 +181,25 @@ fn check_chain_rule(model: &Model, q: &[f64], v: &[f64], dt: f64) {
     difference_jacobians(model, q, &q1, d_0.as_mut(), d_1.as_mut());
     let product = &d_1 * &d_v;
     let identity = Mat::<f64>::identity(n, n);
-    let want: Vec<f64> = mat_rows(&identity).iter().map(|x| x * dt).collect();
+    let want: Vec<f64> = mat_rows(identity.as_ref()).iter().map(|x| x * dt).collect();
     assert_close(
         "∂difference/∂q1 ∂integrate/∂v",
-        &mat_rows(&product),
+        &mat_rows(product.as_ref()),
         &want,
         1e-12,
     );
     difference_jacobians(model, q, q, d_0.as_mut(), d_1.as_mut());
-    let minus: Vec<f64> = mat_rows(&identity).iter().map(|x| -x).collect();
-    assert_close("∂difference/∂q0 at q0 = q1", &mat_rows(&d_0), &minus, 1e-15);
+    let minus: Vec<f64> = mat_rows(identity.as_ref()).iter().map(|x| -x).collect();
+    assert_close(
+        "∂difference/∂q0 at q0 = q1",
+        &mat_rows(d_0.as_ref()),
+        &minus,
+        1e-15,
+    );
     assert_close(
         "∂difference/∂q1 at q0 = q1",
-        &mat_rows(&d_1),
-        &mat_rows(&identity),
+        &mat_rows(d_1.as_ref()),
+        &mat_rows(identity.as_ref()),
         1e-15,
     );
 }

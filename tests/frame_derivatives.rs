@@ -17,9 +17,9 @@
 
 mod common;
 
-use common::assert_close;
 use common::random_robot::mixed_model_and_state;
-use faer::{Mat, MatRef};
+use common::{assert_close, json_rows as rows, json_vector as vector, mat_rows};
+use faer::Mat;
 use proptest::prelude::*;
 use rbd_core::spatial::Motion;
 use rbd_core::{
@@ -38,28 +38,6 @@ const REFERENCES: [(&str, ReferenceFrame); 3] = [
     ("local", ReferenceFrame::Local),
     ("local_world_aligned", ReferenceFrame::LocalWorldAligned),
 ];
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect()
-}
-
-fn rows(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("rows")
-        .iter()
-        .flat_map(vector)
-        .collect()
-}
-
-fn mat_rows(m: MatRef<'_, f64>) -> Vec<f64> {
-    (0..m.nrows())
-        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
-        .collect()
-}
 
 /// The frame's velocity and spatial acceleration in `reference`, from rbd's forward
 /// kinematics (the quantities `FrameDerivatives` differentiates).

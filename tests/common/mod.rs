@@ -9,6 +9,7 @@ pub mod physics;
 
 pub use rbd_test_support::compare::{assert_close, mat_rows, max_abs_diff, nested};
 pub use rbd_test_support::fixtures::{
-    REFERENCES, Reference, Sample, fixture_path, load_reference, reference_model, robot_path,
+    REFERENCES, Reference, Sample, fixture_path, json_rows, json_vector, load_reference,
+    reference_model, robot_path,
 };
 pub use rbd_test_support::random_robot;

@@ -26,6 +26,24 @@ pub fn robot(name: &str) -> rbd_core::Model {
         .unwrap_or_else(|e| panic!("robots/{name} does not load: {e}"))
 }
 
+/// The numbers of a JSON array (a fixture's vector; panics on anything else).
+pub fn json_vector(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .expect("a JSON array")
+        .iter()
+        .map(|x| x.as_f64().expect("a JSON number"))
+        .collect()
+}
+
+/// Row-major entries of a JSON array of rows (a fixture's matrix).
+pub fn json_rows(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .expect("a JSON array of rows")
+        .iter()
+        .flat_map(json_vector)
+        .collect()
+}
+
 /// One Pinocchio 4.1 reference file.
 #[derive(Deserialize)]
 pub struct Reference {
