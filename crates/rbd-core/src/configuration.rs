@@ -6,7 +6,8 @@
 use crate::joint::JointKind;
 use crate::model::Model;
 
-fn check(what: &str, model: &Model, name: &str, found: usize, expected: usize) {
+/// Panics naming `what` and `name` unless a vector has its `expected` length for `model`.
+pub(crate) fn check(what: &str, model: &Model, name: &str, found: usize, expected: usize) {
     assert!(
         found == expected,
         "{what}: `{name}` has {found} entries, expected {expected}; model '{}' has {} DOF and {} position coordinates",

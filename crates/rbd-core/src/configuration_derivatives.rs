@@ -9,18 +9,10 @@
 //! [`JointKind::difference_jacobians`]: crate::JointKind::difference_jacobians
 
 use faer::MatMut;
+use nalgebra::Matrix6;
 
+use crate::configuration::check as check_vector;
 use crate::model::Model;
-
-fn check_vector(what: &str, model: &Model, name: &str, found: usize, expected: usize) {
-    assert!(
-        found == expected,
-        "{what}: `{name}` has {found} entries, expected {expected}; model '{}' has {} DOF and {} position coordinates",
-        model.name(),
-        model.nv(),
-        model.nq()
-    );
-}
 
 fn check_matrix(what: &str, model: &Model, name: &str, m: &MatMut<'_, f64>) {
     let n = model.nv();
@@ -31,6 +23,15 @@ fn check_matrix(what: &str, model: &Model, name: &str, m: &MatMut<'_, f64>) {
         m.ncols(),
         model.name()
     );
+}
+
+/// Writes the top-left nv × nv of a joint's 6×6 `block` at (`iv`, `iv`) of `out`.
+fn write_diagonal_block(out: &mut MatMut<'_, f64>, iv: usize, nv: usize, block: &Matrix6<f64>) {
+    for a in 0..nv {
+        for b in 0..nv {
+            out[(iv + a, iv + b)] = block[(a, b)];
+        }
+    }
 }
 
 /// The Jacobians of `q ⊕ v dt` ([`crate::integrate`]) with respect to q (`d_q`) and v (`d_v`),
@@ -58,12 +59,8 @@ pub fn integrate_jacobians(
         let (iq, iv, nv) = (model.idx_q(i), model.idx_v(i), kind.nv());
         let (block_q, block_v) =
             kind.integrate_jacobians(&q[iq..][..kind.nq()], &v[iv..][..nv], dt);
-        for a in 0..nv {
-            for b in 0..nv {
-                d_q[(iv + a, iv + b)] = block_q[(a, b)];
-                d_v[(iv + a, iv + b)] = block_v[(a, b)];
-            }
-        }
+        write_diagonal_block(&mut d_q, iv, nv, &block_q);
+        write_diagonal_block(&mut d_v, iv, nv, &block_v);
     }
 }
 
@@ -91,11 +88,7 @@ pub fn difference_jacobians(
         let kind = model.joint_kind(i);
         let (iq, iv, nq, nv) = (model.idx_q(i), model.idx_v(i), kind.nq(), kind.nv());
         let (block_0, block_1) = kind.difference_jacobians(&q0[iq..][..nq], &q1[iq..][..nq]);
-        for a in 0..nv {
-            for b in 0..nv {
-                d_q0[(iv + a, iv + b)] = block_0[(a, b)];
-                d_q1[(iv + a, iv + b)] = block_1[(a, b)];
-            }
-        }
+        write_diagonal_block(&mut d_q0, iv, nv, &block_0);
+        write_diagonal_block(&mut d_q1, iv, nv, &block_1);
     }
 }
