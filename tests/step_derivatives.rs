@@ -48,11 +48,30 @@ fn check(model: &Model, q: &[f64], v: &[f64], tau: &[f64], fext: Option<&[Force]
     let mut data = Data::new(model);
     let mut euler = EulerStep::new(model, dt);
     euler.linearize(model, &mut data, q, v, tau, fext).unwrap();
-    let (q_next, v_next) = step(model, &mut data, (q, v, tau), fext, dt);
-    // the step's q̈ is the ABA derivatives' M⁻¹(τ − N), equal to ABA's recursion to round-off
-    // (a few ulps of |q̈| dt per entry), not bit for bit
-    assert_close("q_next", euler.q_next(), &q_next, 1e-12);
-    assert_close("v_next", euler.v_next(), &v_next, 1e-12);
+    // the step is its definition on the q̈ that the ABA derivatives leave in `data`
+    let ddq = data.ddq.clone();
+    let v_def: Vec<f64> = v.iter().zip(&ddq).map(|(v, a)| v + dt * a).collect();
+    let mut q_def = vec![0.0; nq];
+    integrate(model, q, &v_def, dt, &mut q_def);
+    assert_close("v_next", euler.v_next(), &v_def, 1e-15);
+    assert_close("q_next", euler.q_next(), &q_def, 1e-15);
+    // and that q̈, M⁻¹(τ − N), is ABA's recursion's to round-off: two backward-stable solves
+    // of M q̈ = τ − N differ by about κ(M) ε ‖q̈‖ (κ in the max norm, from M and the M⁻¹ at
+    // hand), not bit for bit; random trees reach κ ~ 1e4, so a fixed 1e-12 would be flaky
+    let minv = data.minv.clone();
+    let mass = rbd_core::crba(model, &mut data, q).clone();
+    let row_norm = |m: &Mat<f64>| {
+        (0..n)
+            .map(|r| (0..n).map(|c| m[(r, c)].abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let kappa = row_norm(&mass) * row_norm(&minv);
+    let aba_ddq = match fext {
+        Some(f) => rbd_core::aba_with_forces(model, &mut data, q, v, tau, f).unwrap(),
+        None => aba(model, &mut data, q, v, tau).unwrap(),
+    }
+    .to_vec();
+    assert_close("q̈", &ddq, &aba_ddq, 64.0 * kappa * f64::EPSILON);
     // columns: δq_c, δv_c, δu_c; rows: (q_next ⊖ q_next(0), v_next − v_next(0)) / 2h
     let mut a_fd = Mat::<f64>::zeros(2 * n, 2 * n);
     let mut b_fd = Mat::<f64>::zeros(2 * n, n);

@@ -17,7 +17,8 @@
 //! tangent space (`q ⊕ ε e_c` by [`crate::integrate`]), external forces held in their joint
 //! frames, the rotors' armature in M (so in M⁻¹) and nowhere else.
 
-use faer::Mat;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, Par};
 
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
@@ -116,25 +117,32 @@ fn chain(
     Ok(())
 }
 
-/// `out = −a b` for square nv × nv matrices with `a` symmetric (M⁻¹): entry (r, c) is then
-/// `−a[:, r] · b[:, c]`, two contiguous columns.
+/// Blocks of at most this size: faer multiplies them with its small-product kernels
+/// (nano-gemm, m·n·k ≤ 16³), which allocate nothing; a larger product goes to its general
+/// kernel, which allocates a packing buffer on each thread's first call.
+const BLOCK: usize = 16;
+
+/// `out = −a b` for square nv × nv matrices, by faer's matrix product (runtime-selected SIMD
+/// kernels) on blocks of [`BLOCK`]: at nv = 7 one product, a fifth of the instructions of a
+/// dot product per entry; at nv = 38 (TALOS) 27 block products.
 fn negated_product(a: &Mat<f64>, b: &Mat<f64>, out: &mut Mat<f64>) {
     let n = a.nrows();
-    for c in 0..n {
-        let bc = b.col_as_slice(c);
-        for r in 0..n {
-            let ar = a.col_as_slice(r);
-            // four partial sums: independent chains the processor overlaps
-            let mut s = [0.0; 4];
-            let (ar4, br4) = (ar.chunks_exact(4), bc.chunks_exact(4));
-            let (ra, rb) = (ar4.remainder(), br4.remainder());
-            for (x, y) in ar4.zip(br4) {
-                for k in 0..4 {
-                    s[k] += x[k] * y[k];
-                }
+    for c in (0..n).step_by(BLOCK) {
+        let cols = BLOCK.min(n - c);
+        for r in (0..n).step_by(BLOCK) {
+            let rows = BLOCK.min(n - r);
+            for k in (0..n).step_by(BLOCK) {
+                let depth = BLOCK.min(n - k);
+                let accumulate = if k == 0 { Accum::Replace } else { Accum::Add };
+                matmul(
+                    out.as_mut().submatrix_mut(r, c, rows, cols),
+                    accumulate,
+                    a.as_ref().submatrix(r, k, rows, depth),
+                    b.as_ref().submatrix(k, c, depth, cols),
+                    -1.0,
+                    Par::Seq,
+                );
             }
-            let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
-            out[(r, c)] = -((s[0] + s[1]) + (s[2] + s[3]) + tail);
         }
     }
 }
