@@ -131,9 +131,9 @@ fn articulated_body<const MULTI: bool>(
             let c = data.aba_bias_accelerations[i].to_vector6();
             let ia = data.articulated_inertias[i] - u_vec * (u_vec.transpose() / d);
             let pa = data.bias_forces[i] + ia * c + u_vec * (u / d);
-            let x = data.joint_poses[i].force_matrix();
-            data.articulated_inertias[parent] += x * ia * x.transpose();
-            data.bias_forces[parent] += x * pa;
+            let pose = &data.joint_poses[i];
+            data.articulated_inertias[parent] += pose.act_inertia_matrix(&ia);
+            data.bias_forces[parent] += pose.act_force(&Force::from_vector6(&pa)).to_vector6();
         }
     }
 
@@ -195,9 +195,9 @@ fn block_backward(
         let u_d_inv = u_block * d_inv;
         let ia = inertia - u_d_inv * u_block.transpose();
         let pa = data.bias_forces[i] + ia * c + u_d_inv * u;
-        let x = data.joint_poses[i].force_matrix();
-        data.articulated_inertias[parent] += x * ia * x.transpose();
-        data.bias_forces[parent] += x * pa;
+        let pose = &data.joint_poses[i];
+        data.articulated_inertias[parent] += pose.act_inertia_matrix(&ia);
+        data.bias_forces[parent] += pose.act_force(&Force::from_vector6(&pa)).to_vector6();
     }
     Ok(())
 }

@@ -127,8 +127,7 @@ impl ArticulatedSolver {
                 if parent != 0 {
                     let u = self.block_u[i];
                     let ia = inertia - u * self.block_inverse[i] * u.transpose();
-                    let x = self.poses[i].force_matrix();
-                    self.articulated[parent] += x * ia * x.transpose();
+                    self.articulated[parent] += self.poses[i].act_inertia_matrix(&ia);
                 }
                 continue;
             }
@@ -144,8 +143,7 @@ impl ArticulatedSolver {
             if parent != 0 {
                 // the inertia the parent feels through the joint: Iᴬ − U Uᵀ / D
                 let ia = self.articulated[i] - u * (u.transpose() / d);
-                let x = self.poses[i].force_matrix();
-                self.articulated[parent] += x * ia * x.transpose();
+                self.articulated[parent] += self.poses[i].act_inertia_matrix(&ia);
             }
         }
         self.factored = true;

@@ -92,6 +92,46 @@ impl Pose {
         x
     }
 
+    /// `X I Xᵀ` with `X` = [`force_matrix`](Self::force_matrix): a spatial inertia
+    /// (motion → force, `[linear; angular]`, symmetric; an articulated-body inertia or a rigid
+    /// one) from *b* coordinates to *a* coordinates, by its 3×3 blocks instead of two dense
+    /// 6×6 products (≈ 280 flops against 864). With `I = [[A, B], [Bᵀ, C]]`,
+    /// `X = [[I₃, 0], [p̂, I₃]] diag(R, R)`: rotate each block (`A' = R A Rᵀ`, likewise B', C'),
+    /// then move the origin by p, `[[A', B' − A'p̂], [·ᵀ, C' + p̂B' − B'ᵀp̂ − p̂A'p̂]]`, every
+    /// product with p̂ a cross product per column or row.
+    pub fn act_inertia_matrix(&self, inertia: &Matrix6<f64>) -> Matrix6<f64> {
+        let r = &self.rotation;
+        let rotated = |row: usize, col: usize| {
+            let block: Matrix3<f64> = inertia.fixed_view::<3, 3>(row, col).into_owned();
+            r * (block * r.transpose())
+        };
+        let (a, b, c) = (rotated(0, 0), rotated(0, 3), rotated(3, 3));
+        let p = &self.translation;
+        // p̂ M: p × each column; M p̂: each row × p (row_i(M p̂) = −(p̂ row_iᵀ)ᵀ)
+        let skew_times = |m: &Matrix3<f64>| {
+            Matrix3::from_columns(&[
+                p.cross(&m.column(0)),
+                p.cross(&m.column(1)),
+                p.cross(&m.column(2)),
+            ])
+        };
+        let times_skew = |m: &Matrix3<f64>| {
+            let rows = [0, 1, 2].map(|i| m.row(i).transpose().cross(p).transpose());
+            Matrix3::from_rows(&rows)
+        };
+        let a_p = times_skew(&a);
+        let b_moved = b - a_p;
+        // C' + p̂B' − B'ᵀp̂ − p̂A'p̂ = C' + p̂(B' − A'p̂) + (p̂B')ᵀ
+        let c_moved = c + skew_times(&b_moved) + skew_times(&b).transpose();
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b_moved);
+        out.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&b_moved.transpose());
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c_moved);
+        out
+    }
+
     /// Maps a point from *b* coordinates to *a* coordinates.
     #[inline]
     pub fn act_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
@@ -446,6 +486,26 @@ mod tests {
 
     fn pose() -> Pose {
         Pose::from_xyz_rpy([0.3, -0.2, 0.5], [0.4, -1.1, 2.0])
+    }
+
+    #[test]
+    fn inertia_matrix_by_blocks_equals_the_dense_product() {
+        // a symmetric articulated-like inertia (not rigid: no structure beyond symmetry)
+        let m = Matrix6::from_fn(|r, c| ((r * 7 + c * 3) % 11) as f64 * 0.1 - 0.4);
+        let inertia = m * m.transpose() + Matrix6::identity();
+        for p in [
+            pose(),
+            Pose::from_xyz_rpy([-1.5, 0.7, 2.2], [-2.9, 0.3, -0.8]),
+        ] {
+            let x = p.force_matrix();
+            let dense = x * inertia * x.transpose();
+            let blocks = p.act_inertia_matrix(&inertia);
+            assert!(
+                (blocks - dense).amax() < 1e-13 * dense.amax(),
+                "{blocks} vs {dense}"
+            );
+            assert!((blocks - blocks.transpose()).amax() < 1e-13 * dense.amax());
+        }
     }
 
     #[test]
