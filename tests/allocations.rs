@@ -2,13 +2,14 @@
 //! `Data::new` has sized the buffers, on fixed and floating bases and on trees with joint blocks
 //! (planar joints, floating joints below links; with armature), and so do `integrate`,
 //! `difference`, their Jacobians, the Euler step's linearisation, the O(n) articulated and
-//! shifted solvers and the RK4 step on the manifold.
+//! shifted solvers, one kinematics pass shared by M, N and the factorisation
+//! (`StateKinematics`) and the RK4 step on the manifold.
 
 mod common;
 
 use rbd_core::{
     ApplicationPoint, ArticulatedSolver, Data, Force, JointKind, LoadOptions, Model, ShiftedSolver,
-    aba, aba_with_forces, add_world_wrench, coriolis_matrix, crba, difference,
+    StateKinematics, aba, aba_with_forces, add_world_wrench, coriolis_matrix, crba, difference,
     difference_jacobians, forward_dynamics_cholesky, forward_kinematics,
     forward_kinematics_acceleration, forward_kinematics_velocity, frame_placement, gravity_torque,
     integrate, integrate_jacobians, kinetic_energy, minverse, nonlinear_effects,
@@ -150,6 +151,16 @@ fn dynamics_allocate_nothing() {
             shifted.factor(&model, &solver, 0.5);
             shifted.solve_squared_in_place(&model, &mut x);
         });
+        check(
+            "StateKinematics: M, N, N with forces, the factorisation",
+            &mut |d| {
+                let mut kinematics = StateKinematics::new(&model, d, &q, &v);
+                kinematics.nonlinear_effects();
+                kinematics.nonlinear_effects_with_forces(&fext);
+                kinematics.crba();
+                kinematics.factor(&mut solver).unwrap();
+            },
+        );
         let mut rk4 = Rk4::for_model(&model);
         let (mut q1, mut v1) = (q.clone(), v.clone());
         let tau = vec![0.0; n];

@@ -29,7 +29,7 @@
 use faer::Mat;
 use rbd_core::{
     ArticulatedSolver, Data, DynamicsError, Force, MimicReduction, Model, Pose, ShiftedSolver,
-    crba, forward_kinematics_velocity, nonlinear_effects, nonlinear_effects_with_forces,
+    StateKinematics,
 };
 use rbd_jacobian::{JacobianError, Task};
 use rbd_resolve::{
@@ -388,9 +388,11 @@ impl ResolvedAcceleration {
         full: Option<(&[f64], &[f64])>,
     ) -> Result<&[f64], ControlError> {
         let (q_model, v_model) = full.unwrap_or((q, v));
+        // one kinematics pass for the whole step: J, J̇q̇, the error, N, M or its factorisation
+        // and the objectives all read these joint poses, which cannot go stale while it lives
+        let mut kinematics = StateKinematics::new(model, data, q_model, v_model);
         // task-space state: J, J̇q̇, ẋ and the error towards the desired pose
-        forward_kinematics_velocity(model, data, q_model, v_model);
-        let jacobian = self.task.jacobian(model, data)?;
+        let jacobian = self.task.jacobian(model, kinematics.data())?;
         match &self.mimic {
             Some(mimic) => mimic
                 .reduction
@@ -398,7 +400,7 @@ impl ResolvedAcceleration {
             None => self.jacobian.copy_from(jacobian),
         }
         self.bias
-            .copy_from_slice(self.task.bias_acceleration(model, data)?);
+            .copy_from_slice(self.task.bias_acceleration(model, kinematics.data())?);
         let [xd, vd, ad] = &mut self.desired;
         trajectory.sample(t, xd, vd, ad);
         for (p, &(_, axis)) in self.position_rows.iter().enumerate() {
@@ -408,9 +410,11 @@ impl ResolvedAcceleration {
         if oriented {
             self.target.rotation = self.orientation.rotation;
         }
-        self.error
-            .copy_from_slice(self.task.pose_error(model, data, &self.target)?);
-        let velocity = self.task.velocity(model, data)?;
+        self.error.copy_from_slice(
+            self.task
+                .pose_error(model, kinematics.data(), &self.target)?,
+        );
+        let velocity = self.task.velocity(model, kinematics.data())?;
 
         // ẍ_cmd = ẍ_d + K_v ė + K_p e (orientation rows: desired rate and acceleration zero)
         for (k, command) in self.command.iter_mut().enumerate() {
@@ -433,23 +437,26 @@ impl ResolvedAcceleration {
         // joint space: M (or its articulated-body factorisation), N (with the known external
         // forces), θ̈ and τ = Mθ̈ + N
         if self.forces_known {
-            nonlinear_effects_with_forces(model, data, q_model, v_model, &self.fext);
+            kinematics.nonlinear_effects_with_forces(&self.fext);
         } else {
-            nonlinear_effects(model, data, q_model, v_model);
+            kinematics.nonlinear_effects();
         }
         if let Some(mimic) = self.mimic.as_mut() {
-            mimic.reduction.reduce_torque(&data.nle, &mut mimic.nle);
+            mimic
+                .reduction
+                .reduce_torque(&kinematics.data().nle, &mut mimic.nle);
             if self.secondary.is_some() {
                 return Err(ControlError::SecondaryWithMimic);
             }
         }
         if self.strategy.is_torque_qp() {
-            return self.torque_qp_step(model, data, q, v, q_model);
+            return self.torque_qp_step(model, kinematics, q, v);
         }
         // the recursive path holds on the model's own coordinates only
         self.recursive = self.mimic.is_none() && self.path.is_recursive(self.strategy, model.nv());
         if self.recursive {
-            self.solver.factor(model, data, q)?;
+            kinematics.factor(&mut self.solver)?;
+            let data = kinematics.data();
             let mut inertia =
                 ArticulatedInertia::with_weight(model, &mut self.solver, &mut self.shifted);
             let inputs = OperatorInputs {
@@ -464,14 +471,15 @@ impl ResolvedAcceleration {
                     .resolve(self.strategy, &inputs, &mut inertia)?;
             self.diagnostics = Some(diagnostics);
             if let Some(secondary) = self.secondary.as_mut() {
-                let phi = secondary.acceleration(model, q, v)?;
+                let phi = secondary.acceleration_at(&kinematics)?;
                 self.operator_resolver.add_null_space_acceleration(phi)?;
             }
             let tau = self.operator_resolver.torque(&mut inertia, &data.nle)?;
             self.tau.copy_from_slice(tau);
             return Ok(&self.tau);
         }
-        crba(model, data, q_model);
+        kinematics.crba();
+        let data = kinematics.data();
         let (inertia, nonlinear) = match self.mimic.as_mut() {
             Some(mimic) => {
                 mimic
@@ -491,7 +499,7 @@ impl ResolvedAcceleration {
         };
         let (_, diagnostics) = self.resolver.resolve(self.strategy, &inputs)?;
         if let Some(secondary) = self.secondary.as_mut() {
-            let phi = secondary.acceleration(model, q, v)?;
+            let phi = secondary.acceleration_at(&kinematics)?;
             self.resolver.add_null_space_acceleration(phi)?;
         }
         let qdd = self.resolver.acceleration();
@@ -501,14 +509,14 @@ impl ResolvedAcceleration {
     }
 
     /// The torque-QP strategies' step, after the task-space state and N: M, r, the QP, τ.
-    /// `q`, `v` are the controller's state, `q_model` the model's configuration.
+    /// `q`, `v` are the controller's state, `kinematics` the model's (the full state's with
+    /// mimic joints).
     fn torque_qp_step(
         &mut self,
         model: &Model,
-        data: &mut Data,
+        mut kinematics: StateKinematics<'_>,
         q: &[f64],
         v: &[f64],
-        q_model: &[f64],
     ) -> Result<&[f64], ControlError> {
         let strategy = self.strategy;
         let Some(qp) = self.torque_qp.as_mut() else {
@@ -524,7 +532,8 @@ impl ResolvedAcceleration {
         strategy.validate().map_err(ResolveError::from)?;
         self.recursive = false;
         let reduced = self.mimic.is_some();
-        crba(model, data, q_model);
+        kinematics.crba();
+        let data = kinematics.data();
         let (inertia, nonlinear) = match self.mimic.as_mut() {
             Some(mimic) => {
                 mimic

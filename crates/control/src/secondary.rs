@@ -15,7 +15,7 @@
 //! Each objective's cost at every control step is kept ([`SecondaryObjectives::costs`]) so a
 //! run can report it; an objective with gain 0 is measured and exerts nothing.
 
-use rbd_core::Model;
+use rbd_core::{Model, StateKinematics};
 use rbd_jacobian::{JacobianError, ManipulabilityGradient, Task};
 use rbd_resolve::objectives::{joint_limit_barrier, mid_range, posture};
 
@@ -248,6 +248,29 @@ impl SecondaryObjectives {
         q: &[f64],
         v: &[f64],
     ) -> Result<&mut [f64], JacobianError> {
+        self.evaluate(model, q, v, None)
+    }
+
+    /// [`acceleration`](Self::acceleration) at the state of `kinematics`, whose body
+    /// placements the manipulability objective reads instead of a kinematics pass of its own
+    /// (the same φ and costs, bit for bit).
+    pub fn acceleration_at(
+        &mut self,
+        kinematics: &StateKinematics<'_>,
+    ) -> Result<&mut [f64], JacobianError> {
+        let (model, q, v) = (kinematics.model(), kinematics.q(), kinematics.v());
+        self.evaluate(model, q, v, Some(kinematics))
+    }
+
+    /// φ at (q, q̇); the manipulability objective reads the placements of `kinematics` (of this
+    /// state) or, with `None`, computes its own.
+    fn evaluate(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        v: &[f64],
+        kinematics: Option<&StateKinematics<'_>>,
+    ) -> Result<&mut [f64], JacobianError> {
         let kd = self.spec.damping;
         for (p, qd) in self.phi.iter_mut().zip(v) {
             *p = -kd * qd;
@@ -264,7 +287,10 @@ impl SecondaryObjectives {
             self.costs.posture = Some(h);
         }
         if let (Some(k), Some(m)) = (self.spec.manipulability, self.manipulability.as_mut()) {
-            let w = m.compute(model, q)?;
+            let w = match kinematics {
+                Some(kinematics) => m.compute_at(kinematics)?,
+                None => m.compute(model, q)?,
+            };
             add_scaled(&mut self.phi, k, m.gradient());
             self.costs.manipulability = Some(w);
         }

@@ -28,7 +28,7 @@
 use faer::Mat;
 use nalgebra::Vector3;
 use rbd_core::spatial::Motion;
-use rbd_core::{Data, Model, forward_kinematics, frame_placement};
+use rbd_core::{Data, Model, StateKinematics, forward_kinematics, frame_placement};
 use rbd_dense::cholesky;
 
 use crate::error::JacobianError;
@@ -39,9 +39,15 @@ use crate::task::{Task, TaskRow};
 /// Jacobian; owns a [`Data`] of its own, so the caller's kinematics are left untouched. Sized
 /// by [`ManipulabilityGradient::new`]; [`compute`](Self::compute) allocates nothing.
 pub struct ManipulabilityGradient {
+    /// The kinematics of [`compute`](Self::compute) (not of [`compute_at`](Self::compute_at)).
+    data: Data,
+    work: Workspace,
+}
+
+/// Everything but the kinematics.
+struct Workspace {
     frame: usize,
     rows: Vec<TaskRow>,
-    data: Data,
     /// `moves[i * n + k]`: whether joint i is an ancestor of (or is) joint k.
     moves: Vec<bool>,
     /// World columns `Sₖ` (at the world origin) of the frame's joints, zero for the others.
@@ -76,10 +82,9 @@ impl ManipulabilityGradient {
                 moves[i * n + k] = model.is_ancestor(model.dof_body(i), model.dof_body(k));
             }
         }
-        Ok(Self {
+        let work = Workspace {
             frame: frame_id(model, frame)?,
             rows: rows.to_vec(),
-            data: Data::new(model),
             moves,
             world: vec![Motion::ZERO; n],
             point: vec![Vector3::zeros(); n],
@@ -90,6 +95,10 @@ impl ManipulabilityGradient {
             chol: Mat::zeros(m, m),
             column: vec![0.0; m],
             gradient: vec![0.0; n],
+        };
+        Ok(Self {
+            data: Data::new(model),
+            work,
         })
     }
 
@@ -101,13 +110,20 @@ impl ManipulabilityGradient {
 
     /// Rows m of the Jacobian whose manipulability this is.
     pub fn dim(&self) -> usize {
-        self.rows.len()
+        self.work.rows.len()
     }
 
     /// `w(q)` (product of the rows' units, e.g. m³ per rad³ for a position task), and `∇w`
     /// (read with [`gradient`](Self::gradient); per rad). Allocates nothing.
     pub fn compute(&mut self, model: &Model, q: &[f64]) -> Result<f64, JacobianError> {
-        let (m, n) = (self.rows.len(), self.world.len());
+        self.check_configuration(q)?;
+        forward_kinematics(model, &mut self.data, q);
+        self.work.evaluate(model, &self.data)
+    }
+
+    /// q has one finite entry per joint.
+    fn check_configuration(&self, q: &[f64]) -> Result<(), JacobianError> {
+        let n = self.work.world.len();
         if q.len() != n {
             return Err(JacobianError::Length {
                 what: "manipulability gradient: q",
@@ -121,15 +137,36 @@ impl ManipulabilityGradient {
                 value,
             });
         }
-        forward_kinematics(model, &mut self.data, q);
+        Ok(())
+    }
+
+    /// [`compute`](Self::compute) at the state of `kinematics`, from its body placements
+    /// instead of a kinematics pass of its own (the same w and ∇w, bit for bit). Allocates
+    /// nothing.
+    pub fn compute_at(&mut self, kinematics: &StateKinematics<'_>) -> Result<f64, JacobianError> {
+        let (model, q) = (kinematics.model(), kinematics.q());
+        self.check_configuration(q)?;
+        self.work.evaluate(model, kinematics.data())
+    }
+
+    /// `∇w` (n, w's units per rad or m) of the last [`compute`](Self::compute).
+    pub fn gradient(&self) -> &[f64] {
+        &self.work.gradient
+    }
+}
+
+impl Workspace {
+    /// w and ∇w from the body placements in `data` (of the state to evaluate).
+    fn evaluate(&mut self, model: &Model, data: &Data) -> Result<f64, JacobianError> {
+        let (m, n) = (self.rows.len(), self.world.len());
         frame_jacobian(
             model,
-            &self.data,
+            data,
             self.frame,
             ReferenceFrame::World,
             self.full.as_mut(),
         )?;
-        let p = frame_placement(model, &self.data, self.frame).translation;
+        let p = frame_placement(model, data, self.frame).translation;
         for k in 0..n {
             let column = |r: usize| {
                 Vector3::new(
@@ -192,11 +229,6 @@ impl ManipulabilityGradient {
             self.gradient[i] = w * inner;
         }
         Ok(w)
-    }
-
-    /// `∇w` (n, w's units per rad or m) of the last [`compute`](Self::compute).
-    pub fn gradient(&self) -> &[f64] {
-        &self.gradient
     }
 }
 

@@ -103,9 +103,19 @@ impl ArticulatedSolver {
         q: &[f64],
     ) -> Result<(), DynamicsError> {
         check_inputs("ArticulatedSolver::factor", model, data, Some(q), &[]);
+        update_joint_poses(model, data, q);
+        self.factor_at_poses(model, data)
+    }
+
+    /// [`factor`](Self::factor) at the joint poses already in `data.joint_poses` (a
+    /// [`crate::StateKinematics`] of this state holds them); `data` was checked against `model`.
+    pub(crate) fn factor_at_poses(
+        &mut self,
+        model: &Model,
+        data: &Data,
+    ) -> Result<(), DynamicsError> {
         self.check_fits(model);
         self.factored = false;
-        update_joint_poses(model, data, q);
         let nb = model.nbodies();
         self.poses[..nb].copy_from_slice(&data.joint_poses[..nb]);
         for i in model.bodies() {

@@ -19,20 +19,34 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     // the unchecked writes below rely on it (a Data built for another model would break it)
     check_inputs("crba", model, data, Some(q), &[]);
     if model.has_multi_dof_joints() {
-        composite_rigid_body::<true>(model, data, q);
+        composite_rigid_body::<true>(model, data, Some(q));
     } else {
-        composite_rigid_body::<false>(model, data, q);
+        composite_rigid_body::<false>(model, data, Some(q));
     }
     &data.mass_matrix
 }
 
-/// [`crba`] for one model shape (see [`Model::idx_v_as`]); the inputs are checked.
+/// [`crba`] at the joint poses already in `data.joint_poses` (a [`crate::StateKinematics`] of
+/// this state holds them); the caller checked `data` against `model`.
+pub(crate) fn crba_at_poses<'d>(model: &Model, data: &'d mut Data) -> &'d Mat<f64> {
+    if model.has_multi_dof_joints() {
+        composite_rigid_body::<true>(model, data, None);
+    } else {
+        composite_rigid_body::<false>(model, data, None);
+    }
+    &data.mass_matrix
+}
+
+/// [`crba`] for one model shape (see [`Model::idx_v_as`]); the inputs are checked. `q = None`:
+/// the joint poses are already in `data`.
 #[inline(always)]
-fn composite_rigid_body<const MULTI: bool>(model: &Model, data: &mut Data, q: &[f64]) {
+fn composite_rigid_body<const MULTI: bool>(model: &Model, data: &mut Data, q: Option<&[f64]>) {
     let nb = model.nbodies();
     let nv = model.nv_as::<MULTI>();
     // forward pass: joint placements; each composite inertia starts as the body's own
-    update_joint_poses(model, data, q);
+    if let Some(q) = q {
+        update_joint_poses(model, data, q);
+    }
     // Every per-body array sliced to exactly nb entries: indexing by j < nb needs no check.
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
     let poses = &data.joint_poses[..nb];

@@ -54,6 +54,7 @@ mod se3;
 pub mod shifted_solve;
 mod sincos;
 pub mod spatial;
+pub mod state_kinematics;
 pub mod step_derivatives;
 pub mod urdf;
 
@@ -93,6 +94,7 @@ pub use rnea_derivatives::{
 };
 pub use shifted_solve::ShiftedSolver;
 pub use spatial::{Force, Inertia, Motion, Pose};
+pub use state_kinematics::StateKinematics;
 pub use step_derivatives::EulerStep;
 pub use urdf::{JointOrder, LoadOptions};
 

@@ -12,7 +12,7 @@ use crate::spatial::{Force, Motion};
 /// They include the rotors' `armature · a` ([`Model::armature`]).
 pub fn rnea<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64], a: &[f64]) -> &'d [f64] {
     check_inputs("rnea", model, data, Some(q), &[("v", v), ("a", a)]);
-    newton_euler(model, data, q, Some(v), Some(a), None);
+    newton_euler(model, data, Some(q), Some(v), Some(a), None);
     &data.tau
 }
 
@@ -39,14 +39,14 @@ pub fn rnea_with_forces<'d>(
         &[("v", v), ("a", a)],
     );
     check_forces("rnea_with_forces", model, fext);
-    newton_euler(model, data, q, Some(v), Some(a), Some(fext));
+    newton_euler(model, data, Some(q), Some(v), Some(a), Some(fext));
     &data.tau
 }
 
 /// Nonlinear effects `C(q, q̇) q̇ + g(q)` (the paper's N): RNEA at q̈ = 0. Writes `data.nle`.
 pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64]) -> &'d [f64] {
     check_inputs("nonlinear_effects", model, data, Some(q), &[("v", v)]);
-    newton_euler(model, data, q, Some(v), None, None);
+    newton_euler(model, data, Some(q), Some(v), None, None);
     data.nle.copy_from_slice(&data.tau);
     &data.nle
 }
@@ -70,7 +70,7 @@ pub fn nonlinear_effects_with_forces<'d>(
         &[("v", v)],
     );
     check_forces("nonlinear_effects_with_forces", model, fext);
-    newton_euler(model, data, q, Some(v), None, Some(fext));
+    newton_euler(model, data, Some(q), Some(v), None, Some(fext));
     data.nle.copy_from_slice(&data.tau);
     &data.nle
 }
@@ -78,17 +78,19 @@ pub fn nonlinear_effects_with_forces<'d>(
 /// Gravity torques `g(q)`: RNEA at q̇ = q̈ = 0. Writes `data.gravity_torque`.
 pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d [f64] {
     check_inputs("gravity_torque", model, data, Some(q), &[]);
-    newton_euler(model, data, q, None, None, None);
+    newton_euler(model, data, Some(q), None, None, None);
     data.gravity_torque.copy_from_slice(&data.tau);
     &data.gravity_torque
 }
 
 /// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector, or for no
-/// external force. The callers checked the inputs ([`check_inputs`], [`check_forces`]).
-fn newton_euler(
+/// external force, and `q = None` for joint poses already in `data.joint_poses` (a
+/// [`crate::StateKinematics`] of this state holds them). The callers checked the inputs
+/// ([`check_inputs`], [`check_forces`]).
+pub(crate) fn newton_euler(
     model: &Model,
     data: &mut Data,
-    q: &[f64],
+    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
     fext: Option<&[Force]>,
@@ -110,7 +112,7 @@ fn newton_euler(
 fn newton_euler_as<const MULTI: bool, const FORCES: bool>(
     model: &Model,
     data: &mut Data,
-    q: &[f64],
+    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
     fext: Option<&[Force]>,
@@ -119,7 +121,9 @@ fn newton_euler_as<const MULTI: bool, const FORCES: bool>(
     // Every per-body array sliced to exactly nb entries: indexing by i < nb needs no check.
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
     let inertias = &model.inertias[..nb];
-    update_joint_poses(model, data, q);
+    if let Some(q) = q {
+        update_joint_poses(model, data, q);
+    }
     let nv = model.nv_as::<MULTI>();
     let v = v.map(|v| &v[..nv]);
     let a = a.map(|a| &a[..nv]);
