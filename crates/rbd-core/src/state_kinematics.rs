@@ -17,7 +17,7 @@
 //! a new `StateKinematics` (a new pass). This is checked at compile time, not by comparing
 //! states at run time:
 //!
-//! ```compile_fail
+//! ```compile_fail,E0502
 //! # use rbd_core::{Data, Model, StateKinematics};
 //! # let model = Model::from_urdf_str(include_str!("../../../robots/planar3.urdf")).unwrap();
 //! # let mut data = Data::new(&model);
@@ -28,7 +28,7 @@
 //! kinematics.crba();
 //! ```
 //!
-//! ```compile_fail
+//! ```compile_fail,E0499
 //! # use rbd_core::{Data, Model, StateKinematics, crba};
 //! # let model = Model::from_urdf_str(include_str!("../../../robots/planar3.urdf")).unwrap();
 //! # let mut data = Data::new(&model);
@@ -110,7 +110,7 @@ impl<'a> StateKinematics<'a> {
         &self.data.nle
     }
 
-    /// N − Σ_j J_jᵀ fext[j] (see [`crate::nonlinear_effects_with_forces`], which it equals bit
+    /// N − Σ_j J_jᵀ `fext[j]` (see [`crate::nonlinear_effects_with_forces`], which it equals bit
     /// for bit; one force per joint, `[f; n]` in its URDF joint frame), from this state's joint
     /// poses. Writes `data.nle`. Panics if `fext` has not one entry per joint.
     pub fn nonlinear_effects_with_forces(&mut self, fext: &[Force]) -> &[f64] {
