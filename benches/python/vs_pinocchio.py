@@ -1,6 +1,6 @@
 """rbd's Python package against Pinocchio's (`pin` 4.1) from the same Python process: the
 per-call time of rnea, crba, aba, frame_jacobian and the RNEA / ABA derivatives on the Panda
-arm, batched RNEA on (4096, 7) states with 1 and 2 threads (pin.rneaInParallel with a
+arm (rnea, crba and aba also into a preallocated `out=`), batched RNEA on (4096, 7) states with 1 and 2 threads (pin.rneaInParallel with a
 ModelPool), and batched derivatives on (4096, 7) states on one thread against a Python loop of
 Pinocchio calls (Pinocchio has no batched derivatives).
 
@@ -86,6 +86,16 @@ def main():
     for name, ours, theirs in single:
         t_rbd, t_pin = best_per_call(ours, calls), best_per_call(theirs, calls)
         rows.append((f"`{name}`, one call", t_rbd, t_pin))
+    # the same calls into a preallocated `out=` (which must cost no more than a new array)
+    o7, o77 = np.empty(7), np.empty((7, 7))
+    with_out = [
+        ("rnea", lambda: rbd.rnea(model, data, q, v, a, out=o7), lambda: pin.rnea(pmodel, pdata, q, v, a)),
+        ("crba", lambda: rbd.crba(model, data, q, out=o77), lambda: pin.crba(pmodel, pdata, q)),
+        ("aba", lambda: rbd.aba(model, data, q, v, tau, out=o7), lambda: pin.aba(pmodel, pdata, q, v, tau)),
+    ]
+    for name, ours, theirs in with_out:
+        t_rbd, t_pin = best_per_call(ours, calls), best_per_call(theirs, calls)
+        rows.append((f"`{name}`, one call, `out=`", t_rbd, t_pin))
 
     Q, V, A = (rng.uniform(-1, 1, (BATCH, 7)) for _ in range(3))
     out = np.empty((BATCH, 7))

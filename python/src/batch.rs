@@ -17,6 +17,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
 use rbd_batch::{BatchData, BatchError};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::errors::DynamicsError;
 use crate::model::{Data, Model};
@@ -77,9 +78,9 @@ pub(crate) fn controller_state<'py>(
     t: f64,
     q: &Bound<'py, PyAny>,
     v: &Bound<'py, PyAny>,
-) -> PyResult<Inputs<'py>> {
+) -> PyResult<Inputs<'py, 2>> {
     let args = [Arg::new("q", q, model.nq()), Arg::new("v", v, model.nv())];
-    let inputs = Inputs::read(&args)?;
+    let inputs = Inputs::read(args)?;
     if inputs.batch.is_some() {
         return Err(PyValueError::new_err(
             "torque: takes one state (q and v 1-D); a controller keeps state between calls",
@@ -103,7 +104,7 @@ pub(crate) fn controller_forces(
         return Ok(None);
     };
     let nj = model.joints().len();
-    let read = Inputs::read(&[Arg::matrix("fext", fext, nj, 6)])?;
+    let read = Inputs::read([Arg::matrix("fext", fext, nj, 6)])?;
     if read.batch.is_some() {
         return Err(PyValueError::new_err(format!(
             "fext: expected shape ({nj}, 6): a controller takes one state"
@@ -141,6 +142,13 @@ fn as_array<'py>(arg: &Arg<'_, 'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     if let Ok(array) = arg.value.cast::<PyArrayDyn<f64>>() {
         return Ok(array.clone());
     }
+    not_an_array(py, arg)
+}
+
+/// [`as_array`] for what is not a float64 array: a list converted, or the error.
+#[cold]
+#[inline(never)]
+fn not_an_array<'py>(py: Python<'py>, arg: &Arg<'_, 'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     if let Ok(array) = arg.value.cast::<PyUntypedArray>() {
         return Err(PyValueError::new_err(format!(
             "{}: expected a float64 array of shape {}, found dtype {} (convert with np.ascontiguousarray({}, dtype=np.float64))",
@@ -171,9 +179,19 @@ fn as_array<'py>(arg: &Arg<'_, 'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     )))
 }
 
+/// `[f(0), …, f(K − 1)]`, or the first error: a fixed-size array filled without a `Vec` (a
+/// one-state call allocates nothing on the Rust side but its output array).
+fn try_array<T, const K: usize>(mut f: impl FnMut(usize) -> PyResult<T>) -> PyResult<[T; K]> {
+    let mut items: [Option<T>; K] = std::array::from_fn(|_| None);
+    for (k, item) in items.iter_mut().enumerate() {
+        *item = Some(f(k)?);
+    }
+    Ok(items.map(|item| item.expect("every item was set above")))
+}
+
 /// The inputs of one call, read in place.
-pub(crate) struct Inputs<'py> {
-    arrays: Vec<Bound<'py, PyArrayDyn<f64>>>,
+pub(crate) struct Inputs<'py, const K: usize> {
+    arrays: [Bound<'py, PyArrayDyn<f64>>; K],
     /// numpy's borrow-checked views, taken for a batch only: it runs with the GIL released,
     /// when another Python thread could write into an input.
     borrowed: Vec<PyReadonlyArrayDyn<'py, f64>>,
@@ -181,14 +199,13 @@ pub(crate) struct Inputs<'py> {
     pub(crate) batch: Option<usize>,
 }
 
-impl<'py> Inputs<'py> {
+impl<'py, const K: usize> Inputs<'py, K> {
     /// Checks every input's dtype, layout and shape against its width; all must agree on one
     /// state or on the same batch size.
-    pub(crate) fn read(args: &[Arg<'_, 'py>]) -> PyResult<Self> {
-        let mut arrays = Vec::with_capacity(args.len());
+    pub(crate) fn read(args: [Arg<'_, 'py>; K]) -> PyResult<Self> {
+        let arrays: [Bound<'py, PyArrayDyn<f64>>; K] = try_array(|k| as_array(&args[k]))?;
         let mut batch: Option<Option<usize>> = None;
-        for arg in args {
-            let array = as_array(arg)?;
+        for (arg, array) in args.iter().zip(&arrays) {
             let rows = match (arg.rows, array.shape()) {
                 (None, [w]) if *w == arg.width => None,
                 (None, [b, w]) if *w == arg.width => Some(*b),
@@ -230,11 +247,10 @@ impl<'py> Inputs<'py> {
                     )));
                 }
             }
-            arrays.push(array);
         }
         let batch = batch.flatten();
         let mut borrowed = Vec::new();
-        if batch.is_some() {
+        if borrows_needed(batch) {
             for (array, arg) in arrays.iter().zip(args) {
                 borrowed.push(array.try_readonly().map_err(|e| {
                     PyValueError::new_err(format!("{}: cannot read the array: {e}", arg.name))
@@ -249,21 +265,25 @@ impl<'py> Inputs<'py> {
     }
 
     /// The inputs as flat slices (row-major for a batch).
-    pub(crate) fn slices(&self) -> Vec<&[f64]> {
-        if self.batch.is_some() {
-            return self
-                .borrowed
-                .iter()
-                .map(|a| a.as_slice().unwrap_or(&[]))
-                .collect();
+    pub(crate) fn slices(&self) -> [&[f64]; K] {
+        if self.borrowed() {
+            return std::array::from_fn(|k| {
+                self.borrowed
+                    .get(k)
+                    .and_then(|a| a.as_slice().ok())
+                    .unwrap_or(&[])
+            });
         }
-        self.arrays
-            .iter()
-            // SAFETY: one state is evaluated with the GIL held, so no Python code runs and
-            // nothing writes into the array while the slice lives; `Output::new` refuses an
-            // `out=` that overlaps an input. Contiguity was checked in `read`.
-            .map(|a| unsafe { a.as_slice() }.unwrap_or(&[]))
-            .collect()
+        // SAFETY: one state is evaluated with the GIL held and, without borrows, while no
+        // batch holds an array with the GIL released (`borrows_needed`), so no Python code
+        // runs and nothing writes into the array while the slice lives; `Output::new`
+        // refuses an `out=` that overlaps an input. Contiguity was checked in `read`.
+        std::array::from_fn(|k| unsafe { self.arrays[k].as_slice() }.unwrap_or(&[]))
+    }
+
+    /// Whether numpy's borrows of the inputs were taken (see [`RELEASED_BATCHES`]).
+    fn borrowed(&self) -> bool {
+        !self.borrowed.is_empty()
     }
 }
 
@@ -273,22 +293,60 @@ fn overlap(a: &[f64], b: &[f64]) -> bool {
     a.start < b.end && b.start < a.end
 }
 
+/// Batches running right now with the GIL released, holding numpy's borrows of their arrays.
+/// While there is none, no Rust code can be reading or writing a numpy array without the GIL
+/// (this module is the only one that releases the GIL around arrays), so a one-state call,
+/// which holds the GIL from start to end, reads its inputs and writes its `out=` without
+/// numpy's borrow tracking (a hash-map entry per array, allocated and freed: ~0.1 µs per
+/// array). While a batch runs, one-state calls take the borrows too, and so refuse an array
+/// the batch writes or an `out=` it reads.
+static RELEASED_BATCHES: AtomicUsize = AtomicUsize::new(0);
+
+/// Counts one batch in [`RELEASED_BATCHES`] while it lives (made with the GIL held, dropped
+/// with the GIL held after the batch took it back).
+struct ReleasedBatch;
+
+impl ReleasedBatch {
+    fn new() -> Self {
+        RELEASED_BATCHES.fetch_add(1, Ordering::SeqCst);
+        ReleasedBatch
+    }
+}
+
+impl Drop for ReleasedBatch {
+    fn drop(&mut self) {
+        RELEASED_BATCHES.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// Whether a call must take numpy's borrows of its arrays: always for a batch (it releases
+/// the GIL), and for one state while a batch is running elsewhere.
+fn borrows_needed(batch: Option<usize>) -> bool {
+    batch.is_some() || RELEASED_BATCHES.load(Ordering::SeqCst) > 0
+}
+
 /// Where a call writes its result.
 pub(crate) enum Output<'py> {
     /// An array this call created, not yet visible to Python.
     Fresh(Bound<'py, PyArrayDyn<f64>>),
     /// The caller's `out=`, borrow-checked by numpy.
     Given(Bound<'py, PyArrayDyn<f64>>, PyReadwriteArrayDyn<'py, f64>),
+    /// The caller's `out=` in a one-state call while no batch runs: written with the GIL
+    /// held from the check to the last write, writeable and sharing no memory with an input
+    /// (checked).
+    Held(Bound<'py, PyArrayDyn<f64>>),
 }
 
 impl<'py> Output<'py> {
     /// A new zeroed array of shape `dims`, or `out` after checking it against `dims` and
-    /// against the inputs (it must not share memory with them).
+    /// against `inputs` (it must not share memory with them); `borrow`: take numpy's borrow
+    /// of `out` (see [`RELEASED_BATCHES`]).
     pub(crate) fn new(
         py: Python<'py>,
         out: Option<&Bound<'py, PyAny>>,
         dims: &[usize],
-        inputs: Option<&Inputs<'py>>,
+        inputs: &[&[f64]],
+        borrow: bool,
     ) -> PyResult<Self> {
         let Some(out) = out else {
             return Ok(Output::Fresh(PyArrayDyn::<f64>::zeros(
@@ -297,30 +355,57 @@ impl<'py> Output<'py> {
                 false,
             )));
         };
-        let wanted = shape_text(dims);
+        let wanted = || shape_text(dims);
         let array = out.cast::<PyArrayDyn<f64>>().map_err(|_| {
-            PyValueError::new_err(format!("out: expected a float64 array of shape {wanted}"))
+            let found = match out.cast::<PyUntypedArray>() {
+                Ok(a) => format!("dtype {}", a.dtype()),
+                Err(_) => out
+                    .get_type()
+                    .name()
+                    .map_or_else(|_| "another type".to_owned(), |n| n.to_string()),
+            };
+            PyValueError::new_err(format!(
+                "out: expected a float64 array of shape {}, found {found}",
+                wanted()
+            ))
         })?;
         if array.shape() != dims {
             return Err(PyValueError::new_err(format!(
-                "out: expected shape {wanted}, found {}",
+                "out: expected shape {}, found {}",
+                wanted(),
                 shape_text(array.shape())
             )));
         }
         if !array.is_c_contiguous() {
-            return Err(PyValueError::new_err("out: the array must be C-contiguous"));
+            return Err(PyValueError::new_err(
+                "out: the array must be C-contiguous (a slice with steps or a transpose cannot be written in place)",
+            ));
         }
-        let refused = |why: String| {
+        let refused = |why: &str| {
             PyValueError::new_err(format!(
                 "out: cannot write into the array ({why}); it must be writeable and share no memory with an input"
             ))
         };
-        let writable = array.try_readwrite().map_err(|e| refused(e.to_string()))?;
-        if let Some(inputs) = inputs
-            && let Ok(target) = writable.as_slice()
-            && inputs.slices().iter().any(|x| overlap(x, target))
+        let overlaps = |target: &[f64]| inputs.iter().any(|x| overlap(x, target));
+        if !borrow {
+            // SAFETY: reads the flags of a live array (the GIL is held).
+            let flags =
+                unsafe { (*numpy::npyffi::_PyArray_GET_ITEM_DATA(array.as_array_ptr())).flags };
+            if flags & numpy::npyffi::NPY_ARRAY_WRITEABLE == 0 {
+                return Err(refused("it is read-only"));
+            }
+            // SAFETY: only the address range is read (no element).
+            let target = unsafe { array.as_slice() }.unwrap_or(&[]);
+            if overlaps(target) {
+                return Err(refused("it overlaps an input"));
+            }
+            return Ok(Output::Held(array.clone()));
+        }
+        let writable = array.try_readwrite().map_err(|e| refused(&e.to_string()))?;
+        if let Ok(target) = writable.as_slice()
+            && overlaps(target)
         {
-            return Err(refused("it overlaps an input".to_owned()));
+            return Err(refused("it overlaps an input"));
         }
         Ok(Output::Given(array.clone(), writable))
     }
@@ -331,6 +416,10 @@ impl<'py> Output<'py> {
             // SAFETY: the array was created by this call and no one else holds it yet.
             Output::Fresh(array) => unsafe { array.as_slice_mut() },
             Output::Given(_, writable) => writable.as_slice_mut(),
+            // SAFETY: a one-state call holds the GIL until it returns, no batch holds a
+            // borrow of any array (RELEASED_BATCHES was zero with the GIL held), the array is
+            // writeable, contiguous and overlaps no input (`Output::new`).
+            Output::Held(array) => unsafe { array.as_slice_mut() },
         }
         .map_err(|e| PyValueError::new_err(format!("out: {e}")))
     }
@@ -338,7 +427,7 @@ impl<'py> Output<'py> {
     /// The array, for Python.
     pub(crate) fn into_array(self) -> Bound<'py, PyArrayDyn<f64>> {
         match self {
-            Output::Fresh(array) | Output::Given(array, _) => array,
+            Output::Fresh(array) | Output::Given(array, _) | Output::Held(array) => array,
         }
     }
 }
@@ -349,6 +438,8 @@ pub(crate) fn thread_count(threads: Option<usize>, batch: usize) -> PyResult<usi
     let wanted = match threads {
         Some(0) => return Err(PyValueError::new_err("threads: must be at least 1")),
         Some(t) => t,
+        // one state runs on the caller's thread: no need to ask rayon for its pool
+        None if batch <= 1 => 1,
         None => rayon::current_num_threads(),
     };
     Ok(wanted.min(batch).max(1))
@@ -358,11 +449,33 @@ pub(crate) fn thread_count(threads: Option<usize>, batch: usize) -> PyResult<usi
 /// the caller's `out=`, if any.
 pub(crate) type Returns<'a, 'py> = (&'a [usize], Option<&'a Bound<'py, PyAny>>);
 
+/// The shape of a result: `B` (for a batch) then the per-state `dims` (at most 3 here), in a
+/// fixed buffer.
+fn result_shape(states: Option<usize>, dims: &[usize], buffer: &mut [usize; 4]) -> PyResult<usize> {
+    let lead = usize::from(states.is_some());
+    let len = lead + dims.len();
+    if len > buffer.len() {
+        return Err(PyValueError::new_err(
+            "internal error: a result of more than 4 dimensions",
+        ));
+    }
+    if let Some(b) = states {
+        buffer[0] = b;
+    }
+    buffer[lead..len].copy_from_slice(dims);
+    Ok(len)
+}
+
 /// Calls the `rbd_batch` function `f` on `args` (one state or a batch) and returns its `M`
 /// results as numpy arrays (or `out=`): checks `data` against `model` and every input, makes
 /// (or checks) the outputs, and runs `f` with the GIL held for one state and released for a
 /// batch, with `threads` workers. A failing state raises `rbd.DynamicsError` (ABA) or
 /// ValueError, prefixed `state k of the batch:` in a batch.
+///
+/// One state allocates nothing on the Rust side but its result arrays: the arguments and
+/// results are fixed-size arrays, and numpy's borrow tracking is skipped while no batch runs
+/// (see [`RELEASED_BATCHES`]). The GIL stays held for one state: releasing and taking it back
+/// costs about 0.1 µs, a fifth of an RNEA, and a microsecond call gains nothing from it.
 pub(crate) fn batched<'py, const K: usize, const M: usize>(
     model: &Bound<'py, Model>,
     data: &Bound<'py, Data>,
@@ -383,49 +496,81 @@ pub(crate) fn batched<'py, const K: usize, const M: usize>(
         PyValueError::new_err("data: in use by another call (give each thread its own Data)")
     })?;
     data.check(model)?;
-    let inputs = Inputs::read(&args)?;
+    let inputs = Inputs::read(args)?;
     let states = inputs.batch;
     let batch = &mut data.batch;
     batch
         .set_threads(thread_count(threads, states.unwrap_or(1))?)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let engine = &model.inner;
-    let x: [&[f64]; K] = array(inputs.slices())?;
+    let x: [&[f64]; K] = inputs.slices();
     if states.is_none() && returns.iter().all(|(d, out)| d.is_empty() && out.is_none()) {
         // one state of a scalar function: Python floats
         let mut values = [[0.0]; M];
         f(engine, batch, x, values.each_mut().map(|v| &mut v[..])).map_err(|e| raise(e, false))?;
         return Ok(values.map(|[v]| PyFloat::new(py, v).into_any()));
     }
-    let mut outputs = Vec::with_capacity(M);
-    for (dims, out) in returns {
-        let shape: Vec<usize> = states.into_iter().chain(dims.iter().copied()).collect();
-        outputs.push(Output::new(py, out, &shape, Some(&inputs))?);
+    let borrow = inputs.borrowed() || borrows_needed(states);
+    let mut outputs: [Output<'py>; M] = try_array(|k| {
+        let (dims, out) = returns[k];
+        let mut shape = [0; 4];
+        let len = result_shape(states, dims, &mut shape)?;
+        Output::new(py, out, &shape[..len], &x, borrow)
+    })?;
+    let mut failed = None;
+    let y: [&mut [f64]; M] = outputs.each_mut().map(|o| match o.values() {
+        Ok(values) => values,
+        Err(e) => {
+            failed.get_or_insert(e);
+            &mut []
+        }
+    });
+    if let Some(error) = failed {
+        return Err(error);
     }
-    let y: [&mut [f64]; M] = array(
-        outputs
-            .iter_mut()
-            .map(Output::values)
-            .collect::<PyResult<Vec<_>>>()?,
-    )?;
     match states {
         None => f(engine, batch, x, y),
-        Some(_) => py.detach(|| f(engine, batch, x, y)),
+        Some(_) => {
+            let _released = ReleasedBatch::new();
+            py.detach(|| f(engine, batch, x, y))
+        }
     }
     .map_err(|e| raise(e, states.is_some()))?;
-    array(
-        outputs
-            .into_iter()
-            .map(|o| o.into_array().into_any())
-            .collect(),
-    )
+    Ok(outputs.map(|o| o.into_array().into_any()))
 }
 
-/// A list of the length the call fixed, as an array.
-fn array<T, const N: usize>(items: Vec<T>) -> PyResult<[T; N]> {
-    items
-        .try_into()
-        .map_err(|_| PyValueError::new_err("internal error: wrong number of arrays"))
+/// [`batched`] of `full` on a model without mimic joints, of `reduced` (given the reduction)
+/// on a model loaded with `mimic=True`: the one wrapper every function with a reduced form
+/// goes through.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn full_or_reduced<'py, const K: usize, const M: usize>(
+    model: &Bound<'py, Model>,
+    data: &Bound<'py, Data>,
+    threads: Option<usize>,
+    args: [Arg<'_, 'py>; K],
+    returns: [Returns<'_, 'py>; M],
+    full: impl FnOnce(
+        &rbd_core::Model,
+        &mut BatchData,
+        [&[f64]; K],
+        [&mut [f64]; M],
+    ) -> Result<(), BatchError>
+    + Send,
+    reduced: impl FnOnce(
+        &rbd_core::Model,
+        &rbd_core::MimicReduction,
+        &mut BatchData,
+        [&[f64]; K],
+        [&mut [f64]; M],
+    ) -> Result<(), BatchError>
+    + Send,
+) -> PyResult<[Bound<'py, PyAny>; M]> {
+    match &model.get().mimic {
+        Some(r) => batched(model, data, threads, args, returns, |m, d, x, y| {
+            reduced(m, r, d, x, y)
+        }),
+        None => batched(model, data, threads, args, returns, full),
+    }
 }
 
 /// The Python exception for a failed call; `batch` adds the state's row to the message.

@@ -7,7 +7,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rbd_batch::ReferenceFrame;
 
-use crate::batch::{Arg, batched};
+use crate::batch::{Arg, batched, full_or_reduced};
 use crate::model::{Data, Model};
 
 /// Registers the functions of this module.
@@ -79,34 +79,21 @@ fn rnea<'py>(
         Arg::new("v", v, nv),
         Arg::new("a", a, nv),
     );
-    if let Some(r) = &model.get().mimic {
-        if fext.is_some() {
-            return Err(no_reduced_form("rnea(fext=)"));
-        }
-        let [tau] = batched(
-            model,
-            data,
-            threads,
-            [q, v, a],
-            [(&[nv], out)],
-            |m, d, [q, v, a], [o]| rbd_batch::mimic::rnea(m, r, d, q, v, a, o),
-        )?;
-        return Ok(tau);
-    }
     let [tau] = match fext {
-        None => batched(
+        None => full_or_reduced(
             model,
             data,
             threads,
             [q, v, a],
             [(&[nv], out)],
             |m, d, [q, v, a], [o]| rbd_batch::rnea(m, d, q, v, a, o),
+            |m, r, d, [q, v, a], [o]| rbd_batch::mimic::rnea(m, r, d, q, v, a, o),
         )?,
         Some(fext) => batched(
             model,
             data,
             threads,
-            [q, v, a, forces(model, fext)],
+            [q, v, a, forces(model, fext, "rnea(fext=)")?],
             [(&[nv], out)],
             |m, d, [q, v, a, f], [o]| rbd_batch::rnea_with_forces(m, d, q, v, a, f, o),
         )?,
@@ -114,9 +101,22 @@ fn rnea<'py>(
     Ok(tau)
 }
 
-/// The `fext=` argument: (nj, 6) for one state, (B, nj, 6) for a batch.
-fn forces<'a, 'py>(model: &Bound<'py, Model>, fext: &'a Bound<'py, PyAny>) -> Arg<'a, 'py> {
-    Arg::matrix("fext", fext, model.get().inner.joints().len(), 6)
+/// The `fext=` argument of `function`: (nj, 6) for one state, (B, nj, 6) for a batch; an
+/// error on a `mimic=True` model (no reduced form).
+fn forces<'a, 'py>(
+    model: &Bound<'py, Model>,
+    fext: &'a Bound<'py, PyAny>,
+    function: &str,
+) -> PyResult<Arg<'a, 'py>> {
+    if model.get().mimic.is_some() {
+        return Err(no_reduced_form(function));
+    }
+    Ok(Arg::matrix(
+        "fext",
+        fext,
+        model.get().inner.joints().len(),
+        6,
+    ))
 }
 
 /// Nonlinear effects N = C(q, v) v + g(q) (RNEA at a = 0), N·m or N; (nv,) or (B, nv); with
@@ -135,34 +135,21 @@ fn nonlinear_effects<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let (q, v) = (Arg::new("q", q, nq), Arg::new("v", v, nv));
-    if let Some(r) = &model.get().mimic {
-        if fext.is_some() {
-            return Err(no_reduced_form("nonlinear_effects(fext=)"));
-        }
-        let [n] = batched(
-            model,
-            data,
-            threads,
-            [q, v],
-            [(&[nv], out)],
-            |m, d, [q, v], [o]| rbd_batch::mimic::nonlinear_effects(m, r, d, q, v, o),
-        )?;
-        return Ok(n);
-    }
     let [n] = match fext {
-        None => batched(
+        None => full_or_reduced(
             model,
             data,
             threads,
             [q, v],
             [(&[nv], out)],
             |m, d, [q, v], [o]| rbd_batch::nonlinear_effects(m, d, q, v, o),
+            |m, r, d, [q, v], [o]| rbd_batch::mimic::nonlinear_effects(m, r, d, q, v, o),
         )?,
         Some(fext) => batched(
             model,
             data,
             threads,
-            [q, v, forces(model, fext)],
+            [q, v, forces(model, fext, "nonlinear_effects(fext=)")?],
             [(&[nv], out)],
             |m, d, [q, v, f], [o]| rbd_batch::nonlinear_effects_with_forces(m, d, q, v, f, o),
         )?,
@@ -182,25 +169,14 @@ fn gravity_torque<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [Arg::new("q", q, nq)];
-    if let Some(r) = &model.get().mimic {
-        let [g] = batched(
-            model,
-            data,
-            threads,
-            args,
-            [(&[nv], out)],
-            |m, d, [q], [o]| rbd_batch::mimic::gravity_torque(m, r, d, q, o),
-        )?;
-        return Ok(g);
-    }
-    let [g] = batched(
+    let [g] = full_or_reduced(
         model,
         data,
         threads,
-        args,
+        [Arg::new("q", q, nq)],
         [(&[nv], out)],
         |m, d, [q], [o]| rbd_batch::gravity_torque(m, d, q, o),
+        |m, r, d, [q], [o]| rbd_batch::mimic::gravity_torque(m, r, d, q, o),
     )?;
     Ok(g)
 }
@@ -218,25 +194,14 @@ fn crba<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [Arg::new("q", q, nq)];
-    if let Some(r) = &model.get().mimic {
-        let [mass] = batched(
-            model,
-            data,
-            threads,
-            args,
-            [(&[nv, nv], out)],
-            |m, d, [q], [o]| rbd_batch::mimic::crba(m, r, d, q, o),
-        )?;
-        return Ok(mass);
-    }
-    let [mass] = batched(
+    let [mass] = full_or_reduced(
         model,
         data,
         threads,
-        args,
+        [Arg::new("q", q, nq)],
         [(&[nv, nv], out)],
         |m, d, [q], [o]| rbd_batch::crba(m, d, q, o),
+        |m, r, d, [q], [o]| rbd_batch::mimic::crba(m, r, d, q, o),
     )?;
     Ok(mass)
 }
@@ -265,34 +230,21 @@ fn aba<'py>(
         Arg::new("v", v, nv),
         Arg::new("tau", tau, nv),
     );
-    if let Some(r) = &model.get().mimic {
-        if fext.is_some() {
-            return Err(no_reduced_form("aba(fext=)"));
-        }
-        let [ddq] = batched(
-            model,
-            data,
-            threads,
-            [q, v, tau],
-            [(&[nv], out)],
-            |m, d, [q, v, tau], [o]| rbd_batch::mimic::forward_dynamics(m, r, d, q, v, tau, o),
-        )?;
-        return Ok(ddq);
-    }
     let [ddq] = match fext {
-        None => batched(
+        None => full_or_reduced(
             model,
             data,
             threads,
             [q, v, tau],
             [(&[nv], out)],
             |m, d, [q, v, tau], [o]| rbd_batch::aba(m, d, q, v, tau, o),
+            |m, r, d, [q, v, tau], [o]| rbd_batch::mimic::forward_dynamics(m, r, d, q, v, tau, o),
         )?,
         Some(fext) => batched(
             model,
             data,
             threads,
-            [q, v, tau, forces(model, fext)],
+            [q, v, tau, forces(model, fext, "aba(fext=)")?],
             [(&[nv], out)],
             |m, d, [q, v, tau, f], [o]| rbd_batch::aba_with_forces(m, d, q, v, tau, f, o),
         )?,
@@ -366,25 +318,14 @@ fn kinetic_energy<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
-    let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
-    if let Some(r) = &model.get().mimic {
-        let [e] = batched(
-            model,
-            data,
-            threads,
-            args,
-            [(&[], out)],
-            |m, d, [q, v], [o]| rbd_batch::mimic::kinetic_energy(m, r, d, q, v, o),
-        )?;
-        return Ok(e);
-    }
-    let [e] = batched(
+    let [e] = full_or_reduced(
         model,
         data,
         threads,
-        args,
+        [Arg::new("q", q, nq), Arg::new("v", v, nv)],
         [(&[], out)],
         |m, d, [q, v], [o]| rbd_batch::kinetic_energy(m, d, q, v, o),
+        |m, r, d, [q, v], [o]| rbd_batch::mimic::kinetic_energy(m, r, d, q, v, o),
     )?;
     Ok(e)
 }
@@ -401,25 +342,14 @@ fn potential_energy<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, _) = sizes(model);
-    let args = [Arg::new("q", q, nq)];
-    if let Some(r) = &model.get().mimic {
-        let [e] = batched(
-            model,
-            data,
-            threads,
-            args,
-            [(&[], out)],
-            |m, d, [q], [o]| rbd_batch::mimic::potential_energy(m, r, d, q, o),
-        )?;
-        return Ok(e);
-    }
-    let [e] = batched(
+    let [e] = full_or_reduced(
         model,
         data,
         threads,
-        args,
+        [Arg::new("q", q, nq)],
         [(&[], out)],
         |m, d, [q], [o]| rbd_batch::potential_energy(m, d, q, o),
+        |m, r, d, [q], [o]| rbd_batch::mimic::potential_energy(m, r, d, q, o),
     )?;
     Ok(e)
 }
@@ -439,19 +369,15 @@ fn frame_placement<'py>(
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let (nq, _) = sizes(model);
     let frame = model.get().frame_index(frame)?;
-    let args = [Arg::new("q", q, nq)];
-    let returns = [(&[3][..], None), (&[3, 3][..], None)];
-    if let Some(red) = &model.get().mimic {
-        let [translation, rotation] =
-            batched(model, data, threads, args, returns, |m, d, [q], [t, r]| {
-                rbd_batch::mimic::frame_placement(m, red, d, q, frame, t, r)
-            })?;
-        return Ok((translation, rotation));
-    }
-    let [translation, rotation] =
-        batched(model, data, threads, args, returns, |m, d, [q], [t, r]| {
-            rbd_batch::frame_placement(m, d, q, frame, t, r)
-        })?;
+    let [translation, rotation] = full_or_reduced(
+        model,
+        data,
+        threads,
+        [Arg::new("q", q, nq)],
+        [(&[3][..], None), (&[3, 3][..], None)],
+        |m, d, [q], [t, r]| rbd_batch::frame_placement(m, d, q, frame, t, r),
+        |m, red, d, [q], [t, r]| rbd_batch::mimic::frame_placement(m, red, d, q, frame, t, r),
+    )?;
     Ok((translation, rotation))
 }
 
@@ -474,25 +400,14 @@ fn frame_jacobian<'py>(
     let (nq, nv) = sizes(model);
     let frame = model.get().frame_index(frame)?;
     let reference = reference_frame(reference)?;
-    let args = [Arg::new("q", q, nq)];
-    if let Some(r) = &model.get().mimic {
-        let [j] = batched(
-            model,
-            data,
-            threads,
-            args,
-            [(&[6, nv], out)],
-            |m, d, [q], [o]| rbd_batch::mimic::frame_jacobian(m, r, d, q, frame, reference, o),
-        )?;
-        return Ok(j);
-    }
-    let [j] = batched(
+    let [j] = full_or_reduced(
         model,
         data,
         threads,
-        args,
+        [Arg::new("q", q, nq)],
         [(&[6, nv], out)],
         |m, d, [q], [o]| rbd_batch::frame_jacobian(m, d, q, frame, reference, o),
+        |m, r, d, [q], [o]| rbd_batch::mimic::frame_jacobian(m, r, d, q, frame, reference, o),
     )?;
     Ok(j)
 }
@@ -519,27 +434,16 @@ fn frame_jdot_qdot<'py>(
     let (nq, nv) = sizes(model);
     let frame = model.get().frame_index(frame)?;
     let reference = reference_frame(reference)?;
-    let args = [Arg::new("q", q, nq), Arg::new("v", v, nv)];
-    if let Some(r) = &model.get().mimic {
-        let [a] = batched(
-            model,
-            data,
-            threads,
-            args,
-            [(&[6], out)],
-            |m, d, [q, v], [o]| {
-                rbd_batch::mimic::frame_jdot_qdot(m, r, d, q, v, frame, reference, o)
-            },
-        )?;
-        return Ok(a);
-    }
-    let [a] = batched(
+    let [a] = full_or_reduced(
         model,
         data,
         threads,
-        args,
+        [Arg::new("q", q, nq), Arg::new("v", v, nv)],
         [(&[6], out)],
         |m, d, [q, v], [o]| rbd_batch::frame_jdot_qdot(m, d, q, v, frame, reference, o),
+        |m, r, d, [q, v], [o]| {
+            rbd_batch::mimic::frame_jdot_qdot(m, r, d, q, v, frame, reference, o)
+        },
     )?;
     Ok(a)
 }
