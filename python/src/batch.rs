@@ -303,11 +303,14 @@ fn overlap(a: &[f64], b: &[f64]) -> bool {
 static RELEASED_BATCHES: AtomicUsize = AtomicUsize::new(0);
 
 /// Counts one batch in [`RELEASED_BATCHES`] while it lives (made with the GIL held, dropped
-/// with the GIL held after the batch took it back).
-struct ReleasedBatch;
+/// with the GIL held after the batch took it back). Any call that releases the GIL while it
+/// holds numpy arrays (a rollout, say) must hold one for as long, so that one-state calls
+/// take numpy's borrows meanwhile.
+pub(crate) struct ReleasedBatch;
 
 impl ReleasedBatch {
-    fn new() -> Self {
+    /// Counts a call that is about to release the GIL around numpy arrays.
+    pub(crate) fn new() -> Self {
         RELEASED_BATCHES.fetch_add(1, Ordering::SeqCst);
         ReleasedBatch
     }
