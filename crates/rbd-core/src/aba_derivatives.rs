@@ -23,10 +23,11 @@ use faer::{Accum, Mat, Par};
 use crate::data::{Data, check_inputs};
 use crate::error::DynamicsError;
 use crate::external_force::check_forces;
+use crate::minverse;
 use crate::model::Model;
+use crate::rnea::newton_euler;
 use crate::rnea_derivatives::{Options, derivatives};
 use crate::spatial::Force;
-use crate::{minverse, nonlinear_effects, nonlinear_effects_with_forces};
 
 /// The derivatives of [`crate::aba()`] at (`q`, `v`, `tau`) (lengths nq, nv, nv): writes
 /// `data.ddq` (q̈, rad/s² or m/s², equal to ABA's up to round-off), `data.nle`, `data.ddq_dq` (∂q̈/∂q, 1/s² in the tangent space),
@@ -88,10 +89,9 @@ fn chain(
     fext: Option<&[Force]>,
 ) -> Result<(), DynamicsError> {
     minverse(model, data, q)?;
-    match fext {
-        Some(fext) => nonlinear_effects_with_forces(model, data, q, v, fext),
-        None => nonlinear_effects(model, data, q, v),
-    };
+    // N = RNEA at q̈ = 0 on the joint poses minverse just computed at q
+    newton_euler(model, data, None, Some(v), None, fext);
+    data.nle.copy_from_slice(&data.tau);
     // q̈ = M⁻¹ (τ − N), M⁻¹ symmetric: column by column
     let nv = model.nv();
     let (minv, nle, ddq) = (&data.minv, &data.nle[..nv], &mut data.ddq[..nv]);
@@ -104,7 +104,7 @@ fn chain(
     }
     // q̈ leaves `data` while the passes write the rest of it (moving a Vec allocates nothing)
     let ddq = std::mem::take(&mut data.ddq);
-    // the poses at q are minverse's (nonlinear_effects recomputed the same); M is not needed
+    // the poses at q are minverse's; M is not needed
     let options = Options {
         mass_matrix: false,
         poses_current: true,
