@@ -94,7 +94,7 @@ pub use rnea_derivatives::{
 pub use shifted_solve::ShiftedSolver;
 pub use spatial::{Force, Inertia, Motion, Pose};
 pub use step_derivatives::EulerStep;
-pub use urdf::{JointOrder, LoadOptions};
+pub use urdf::{JointOrder, LoadOptions, Visual, VisualGeometry};
 
 pub use faer;
 pub use nalgebra;

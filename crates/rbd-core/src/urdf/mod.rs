@@ -14,6 +14,9 @@
 //! is walked depth-first without recursion, so a 10,000-link chain loads as easily as a 7-link
 //! arm; siblings come in file order, or in Pinocchio's order ([`JointOrder`]).
 //!
+//! The `<visual>` shapes are not part of a [`Model`]: [`visuals_from_file`] reads them, apart
+//! from the dynamics, into [`Visual`]s placed in the bodies of the model (the `visual` pass).
+//!
 //! [`Frame`]: crate::Frame
 
 mod build;
@@ -21,6 +24,7 @@ mod errors;
 mod options;
 mod parse;
 mod validate;
+mod visual;
 
 use std::path::Path;
 
@@ -34,6 +38,7 @@ pub use options::{
     MIN_LINK_SIZE,
 };
 pub use validate::inertia_tolerance;
+pub use visual::{Visual, VisualGeometry, visuals_from_file, visuals_from_str};
 
 impl Model {
     /// Loads a URDF file. Errors name the file and the element at fault.

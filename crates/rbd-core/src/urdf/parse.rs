@@ -168,7 +168,7 @@ fn parse_inertial(link: &Element<'_, '_, '_>) -> Result<Inertial, UrdfErrorKind>
 
 /// `<origin xyz rpy>`; from URDF 1.1 on the orientation may be `quat_xyzw` instead of `rpy`
 /// (not both), read into the roll-pitch-yaw angles that give the same rotation.
-fn parse_pose(origin: &Element<'_, '_, '_>) -> Result<Pose, UrdfErrorKind> {
+pub(super) fn parse_pose(origin: &Element<'_, '_, '_>) -> Result<Pose, UrdfErrorKind> {
     let rpy = origin.vec3("rpy")?;
     let quat = match is_urdf_1_1(origin.node) {
         true => origin.quaternion("quat_xyzw")?,
@@ -303,7 +303,7 @@ fn parse_safety(safety: &Element<'_, '_, '_>) -> Result<SafetyController, UrdfEr
 
 /// Whether `node` is the URDF element `name`: an element of that name without a namespace
 /// prefix (its namespace is the default one, which no URDF declares).
-fn is_urdf(node: &Node<'_, '_>, name: &str) -> bool {
+pub(super) fn is_urdf(node: &Node<'_, '_>, name: &str) -> bool {
     node.is_element() && node.tag_name().name() == name && {
         let namespace = node.tag_name().namespace();
         namespace.is_none() || namespace == node.default_namespace()
@@ -311,16 +311,16 @@ fn is_urdf(node: &Node<'_, '_>, name: &str) -> bool {
 }
 
 /// An element being read, and how errors name it: `joint 'elbow' <limit>`.
-struct Element<'a, 'input, 'o> {
-    node: Node<'a, 'input>,
+pub(super) struct Element<'a, 'input, 'o> {
+    pub(super) node: Node<'a, 'input>,
     /// The link or joint it belongs to: `joint 'elbow'`.
-    owner: &'o str,
+    pub(super) owner: &'o str,
     /// Its place inside that link or joint (`inertial origin`), empty for the link or joint.
-    path: &'static str,
+    pub(super) path: &'static str,
 }
 
 impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
-    fn top(node: Node<'a, 'input>, owner: &'o str) -> Self {
+    pub(super) fn top(node: Node<'a, 'input>, owner: &'o str) -> Self {
         Element {
             node,
             owner,
@@ -329,7 +329,7 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
     }
 
     /// `joint 'elbow' <limit>`.
-    fn name(&self) -> String {
+    pub(super) fn name(&self) -> String {
         if self.path.is_empty() {
             self.owner.to_owned()
         } else {
@@ -346,14 +346,14 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
         }
     }
 
-    fn missing(&self, what: &str) -> UrdfErrorKind {
+    pub(super) fn missing(&self, what: &str) -> UrdfErrorKind {
         UrdfErrorKind::Missing {
             element: self.name(),
             missing: what.to_owned(),
         }
     }
 
-    fn invalid(&self, attr: &str, expected: &'static str, found: &str) -> UrdfErrorKind {
+    pub(super) fn invalid(&self, attr: &str, expected: &'static str, found: &str) -> UrdfErrorKind {
         UrdfErrorKind::InvalidValue {
             element: self.attribute_name(attr),
             expected,
@@ -363,7 +363,7 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
 
     /// The child element `name`, if any; `path` names it in errors. URDF gives each field once:
     /// a second one is refused, as no reader can know which one is meant.
-    fn child(&self, name: &str, path: &'static str) -> Result<Option<Self>, UrdfErrorKind> {
+    pub(super) fn child(&self, name: &str, path: &'static str) -> Result<Option<Self>, UrdfErrorKind> {
         let mut found = None;
         for node in self.node.children().filter(|n| is_urdf(n, name)) {
             if found.is_some() {
@@ -390,19 +390,19 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
         self.child(name, name)?.as_ref().map(read).transpose()
     }
 
-    fn required_child(&self, name: &str, path: &'static str) -> Result<Self, UrdfErrorKind> {
+    pub(super) fn required_child(&self, name: &str, path: &'static str) -> Result<Self, UrdfErrorKind> {
         self.child(name, path)?
             .ok_or_else(|| self.missing(&format!("<{name}>")))
     }
 
-    fn required_text(&self, attr: &str) -> Result<&'a str, UrdfErrorKind> {
+    pub(super) fn required_text(&self, attr: &str) -> Result<&'a str, UrdfErrorKind> {
         self.node
             .attribute(attr)
             .ok_or_else(|| self.missing(&format!("attribute '{attr}'")))
     }
 
     /// Attribute `attr` as a number (surrounding white space allowed, as `urdf-rs` reads it).
-    fn number(&self, attr: &str) -> Result<Option<f64>, UrdfErrorKind> {
+    pub(super) fn number(&self, attr: &str) -> Result<Option<f64>, UrdfErrorKind> {
         self.node
             .attribute(attr)
             .map(|v| {
@@ -423,7 +423,7 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
     }
 
     /// Attribute `attr` as three numbers separated by white space.
-    fn vec3(&self, attr: &str) -> Result<Option<Vec3>, UrdfErrorKind> {
+    pub(super) fn vec3(&self, attr: &str) -> Result<Option<Vec3>, UrdfErrorKind> {
         let Some(v) = self.node.attribute(attr) else {
             return Ok(None);
         };
