@@ -51,7 +51,11 @@ fn shapes_placements_and_colours_match_pinocchio() {
         let rgba = json_vector(&g["rgba"]);
         let ours = v.rgba.unwrap_or([0.9, 0.9, 0.9, 1.0]);
         for (a, b) in ours.iter().zip(&rgba) {
-            assert!((a - b).abs() < 1e-7, "{}: rgba {ours:?} vs {rgba:?}", v.link);
+            assert!(
+                (a - b).abs() < 1e-7,
+                "{}: rgba {ours:?} vs {rgba:?}",
+                v.link
+            );
         }
     }
     let mut data = Data::new(&model);
@@ -64,7 +68,11 @@ fn shapes_placements_and_colours_match_pinocchio() {
             let r = json_rows(&p["rotation"]);
             let t = json_vector(&p["translation"]);
             for i in 0..3 {
-                assert!((ours.translation[i] - t[i]).abs() < 1e-13, "{} translation", v.link);
+                assert!(
+                    (ours.translation[i] - t[i]).abs() < 1e-13,
+                    "{} translation",
+                    v.link
+                );
                 for j in 0..3 {
                     let d = (ours.rotation[(i, j)] - r[3 * i + j]).abs();
                     assert!(d < 1e-13, "{} rotation ({i}, {j}) off by {d:e}", v.link);
@@ -113,7 +121,11 @@ fn placements_are_link_frames_composed_with_origins_on_random_trees() {
             let ours = world(&data, v.body, &v.placement);
             let dt = (ours.translation - expected.translation).norm();
             let dr = (ours.rotation - expected.rotation).norm();
-            assert!(dt < 1e-12 && dr < 1e-12, "seed {seed} {}: {dt:e} {dr:e}", v.link);
+            assert!(
+                dt < 1e-12 && dr < 1e-12,
+                "seed {seed} {}: {dt:e} {dr:e}",
+                v.link
+            );
             assert_eq!(v.body, model.frames()[frame].body);
         }
     }
@@ -153,7 +165,11 @@ fn the_iiwa_has_grey_meshes_on_its_eight_links() {
         VisualGeometry::Mesh { filename, .. } if filename.ends_with(".obj")
     )));
     // the iiwa's links sit at their joint frames (axes along z): identity placements
-    assert!(visuals.iter().all(|v| v.placement.translation == Vector3::zeros()));
+    assert!(
+        visuals
+            .iter()
+            .all(|v| v.placement.translation == Vector3::zeros())
+    );
 }
 
 fn error_of(visual: &str) -> String {

@@ -291,6 +291,20 @@ class Controller:
         """The scenario's simulated time, s."""
 
 @final
+class Report:
+    """A self-contained HTML report of runs of one scenario (rbd-sim compare --report): summary,
+    figures and a 3-D replay of every run, three.js inlined; _repr_html_ shows it in Jupyter."""
+
+    def __new__(cls, runs: SimResult | Mapping[str, SimResult] | Sequence[SimResult], *,
+                package_paths: Mapping[str, str | os.PathLike[str]] | None = None) -> Report: ...
+    @property
+    def html(self) -> str: ...
+    @property
+    def warnings(self) -> list[str]: ...
+    def write(self, path: str | os.PathLike[str]) -> None: ...
+    def _repr_html_(self) -> str: ...
+
+@final
 class SimResult:
     """A finished run: summary (rbd-sim run --json keys) and columns (the CSV's columns)."""
 

@@ -21,6 +21,7 @@ mod dynamics;
 mod errors;
 mod joint_controller;
 mod model;
+mod report;
 mod scenario;
 mod simulate;
 mod simulation;
@@ -41,6 +42,7 @@ fn _rbd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<joint_controller::JointController>()?;
     m.add_class::<simulate::SimResult>()?;
     m.add_class::<simulation::Simulation>()?;
+    m.add_class::<report::Report>()?;
     dynamics::register(m)?;
     centroidal::register(m)?;
     derivatives::register(m)?;

@@ -2,6 +2,8 @@
 //! compare` (same engine, same summary keys, the CSV's columns as numpy arrays), with the GIL
 //! released while they run.
 
+use std::sync::Arc;
+
 use numpy::PyArray1;
 use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
@@ -25,6 +27,15 @@ pub struct SimResult {
     summary: Py<PyAny>,
     columns: Py<PyDict>,
     method: String,
+    /// What `rbd.Report` replays (`None` for a run finished by `rbd.Simulation`).
+    pub(crate) replay: Option<Arc<Replay>>,
+}
+
+/// A run as `rbd.Report` needs it: its scenario (prepared again for the page) and its record.
+pub(crate) struct Replay {
+    pub(crate) scenario: Scenario,
+    pub(crate) file: String,
+    pub(crate) result: rbd_sim::RunResult,
 }
 
 #[pymethods]
@@ -50,6 +61,7 @@ impl SimResult {
 pub(crate) struct Finished {
     pub(crate) summary: Summary,
     pub(crate) columns: Columns,
+    pub(crate) replay: Option<Replay>,
 }
 
 /// Prepares and runs one method (no Python involved: runs with the GIL released).
@@ -58,7 +70,7 @@ fn run_one(
     file: &str,
     strategy: Strategy,
 ) -> Result<(Finished, Vec<String>), String> {
-    let prepared = Prepared::new(scenario, file).map_err(|e| e.to_string())?;
+    let prepared = Prepared::new(scenario.clone(), file).map_err(|e| e.to_string())?;
     let rows: Vec<String> = prepared
         .scenario
         .task
@@ -73,8 +85,13 @@ fn run_one(
     let result = rbd_sim::run(&prepared, strategy, Some(&mut columns), None)
         .map_err(|e| format!("controller failed: {e}"))?;
     let finished = Finished {
-        summary: result.summary,
+        summary: result.summary.clone(),
         columns,
+        replay: Some(Replay {
+            scenario,
+            file: file.to_owned(),
+            result,
+        }),
     };
     Ok((finished, prepared.warnings))
 }
@@ -119,6 +136,7 @@ pub(crate) fn result_of(
         summary: summary.unbind(),
         columns: columns(py, finished.columns)?.unbind(),
         method,
+        replay: finished.replay.map(Arc::new),
     })
 }
 

@@ -110,6 +110,7 @@ impl Simulation {
         let finished = Finished {
             summary: run.finish().summary,
             columns,
+            replay: None,
         };
         result_of(py, finished, &std::mem::take(&mut self.warnings))
     }

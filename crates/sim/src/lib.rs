@@ -24,6 +24,8 @@ pub mod prepared;
 pub mod qp_limits;
 pub mod qp_stats;
 pub mod recorder;
+#[cfg(feature = "report")]
+pub mod report;
 pub mod rk4;
 pub mod scenario;
 pub mod simulate;

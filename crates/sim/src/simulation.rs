@@ -39,6 +39,7 @@ use crate::rk4::Rk4;
 use crate::time::tidy_time;
 
 /// A finished run: its summary and the steps kept for the figures.
+#[derive(Clone, Debug)]
 pub struct RunResult {
     /// The comparison numbers, over every step.
     pub summary: Summary,

@@ -5,7 +5,8 @@
 //! One module per subcommand ([`paper`](mod@paper), [`run`](mod@run) with `compare`,
 //! [`eval`](mod@eval), [`info`](mod@info), [`bench`](mod@bench), [`sweep`](mod@sweep)), the
 //! flags that load a URDF ([`model_args`]), and the output they share ([`output`]: stdout,
-//! files, the output folder; [`table`]: the comparison table). Every public item is
+//! files, the output folder; [`table`]: the comparison table; [`report`](mod@report): the HTML
+//! report). Every public item is
 //! re-exported here, at the path the binary and the tests use.
 
 #[macro_use]
@@ -16,6 +17,7 @@ pub mod eval_with;
 pub mod info;
 pub mod model_args;
 pub mod paper;
+pub mod report;
 pub mod run;
 pub mod sweep;
 pub mod table;
@@ -29,6 +31,7 @@ pub use model_args::{
 };
 pub use output::{OutputArgs, scenario_folder, write_stdout};
 pub use paper::{PAPER_SCENARIO, PaperArgs, paper};
+pub use report::{ReportArgs, write_report};
 pub use run::{CompareArgs, MethodParams, RunArgs, compare, run, write_comparison};
 pub use sweep::{SweepArgs, sweep};
 pub use table::{JOINT_TABLE_LEGEND, TABLE_LEGEND, display_width};

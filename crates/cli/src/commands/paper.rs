@@ -10,6 +10,7 @@ use rbd_resolve::Strategy;
 use rbd_sim::scenario::{Scenario, check_distinct};
 
 use super::output::OutputArgs;
+use super::report::ReportArgs;
 use super::run::compare_scenario;
 
 /// The paper's scenario, shipped in `scenarios/paper.json`.
@@ -53,7 +54,13 @@ pub fn paper(args: &PaperArgs) -> Result<(), String> {
         scenario.methods = args.methods.clone();
     }
     args.output.apply(&mut scenario);
-    compare_scenario(scenario, &urdf.display().to_string(), &args.output, false)
+    compare_scenario(
+        scenario,
+        &urdf.display().to_string(),
+        &args.output,
+        false,
+        &ReportArgs::default(),
+    )
 }
 
 /// The bare command runs the paper's scenario, whose start posture (180°, −90°, 0°) and path

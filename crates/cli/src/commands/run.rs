@@ -16,6 +16,7 @@ use rbd_sim::simulate::{RunResult, run as simulate};
 use rbd_sim::{Prepared, SimError};
 
 use super::output::{OutputArgs, scenario_folder, write_json, write_summary_csv};
+use super::report::{ReportArgs, write_report};
 use super::table::print_table;
 
 /// Arguments of `rbd-sim run`.
@@ -33,6 +34,9 @@ pub struct RunArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub report: ReportArgs,
     /// Print the summary as one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -51,6 +55,9 @@ pub struct CompareArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub report: ReportArgs,
     /// Print the summaries as a JSON array on stdout.
     #[arg(long)]
     pub json: bool,
@@ -110,6 +117,10 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
     let figure = folder.join(format!("{}.svg", result.summary.file_stem));
     rbd_sim::plot::run_figure(&prepared, &result, &figure)
         .map_err(|e| format!("{}: {e}", figure.display()))?;
+    if let Some(path) = &args.report.report {
+        let page = rbd_sim::report::run_report(&prepared, &result, &args.report.options());
+        write_report(page, path)?;
+    }
     if args.json {
         outln!(
             "{}",
@@ -154,16 +165,19 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         &args.scenario.display().to_string(),
         &args.output,
         args.json,
+        &args.report,
     )
 }
 
-/// Prepares `scenario` (read from `file`), runs and writes its methods under `output`, and
-/// prints their table (or, with `json`, their summaries as a JSON array).
+/// Prepares `scenario` (read from `file`), runs and writes its methods under `output` (and
+/// the HTML page of `report`, if asked), and prints their table (or, with `json`, their
+/// summaries as a JSON array).
 pub(super) fn compare_scenario(
     scenario: Scenario,
     file: &str,
     output: &OutputArgs,
     json: bool,
+    report: &ReportArgs,
 ) -> Result<(), String> {
     let prepared = Prepared::new(scenario, file).map_err(|e| e.to_string())?;
     for w in &prepared.warnings {
@@ -171,7 +185,12 @@ pub(super) fn compare_scenario(
     }
     warn_unreachable(&prepared);
     let folder = scenario_folder(&output.out, &prepared.scenario);
-    let summaries = write_comparison(&prepared, &folder, !output.no_csv)?;
+    let results = write_runs(&prepared, &folder, !output.no_csv)?;
+    if let Some(path) = &report.report {
+        let page = rbd_sim::report::comparison_report(&prepared, &results, &report.options());
+        write_report(page, path)?;
+    }
+    let summaries: Vec<Summary> = results.into_iter().map(|r| r.summary).collect();
     if json {
         outln!(
             "{}",
@@ -193,6 +212,12 @@ pub fn write_comparison(
     folder: &Path,
     csv: bool,
 ) -> Result<Vec<Summary>, String> {
+    let results = write_runs(prepared, folder, csv)?;
+    Ok(results.into_iter().map(|r| r.summary).collect())
+}
+
+/// [`write_comparison`], returning the runs with their records (for the report).
+fn write_runs(prepared: &Prepared, folder: &Path, csv: bool) -> Result<Vec<RunResult>, String> {
     check_distinct(&prepared.scenario.methods, "methods").map_err(|e| e.to_string())?;
     let runs: Vec<Option<Strategy>> = if prepared.scenario.is_joint_space() {
         vec![None]
@@ -219,7 +244,7 @@ pub fn write_comparison(
     let figure = folder.join("torques.svg");
     rbd_sim::plot::comparison_figure(prepared, &results, &figure)
         .map_err(|e| format!("{}: {e}", figure.display()))?;
-    Ok(summaries)
+    Ok(results)
 }
 
 /// A progress bar of `steps` control periods labelled `label` on stderr, when stderr is a

@@ -3,6 +3,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use rbd_resolve::Strategy;
+
+use super::output::OutputArgs;
+use super::report::{ReportArgs, write_report};
+use super::run::compare_scenario;
 
 /// Arguments of `rbd-sim sweep`.
 #[derive(Args, Debug)]
@@ -22,11 +27,25 @@ pub struct SweepArgs {
     /// Print summary.json on stdout.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub report: ReportArgs,
+    /// Rows of each method in the report's table of worst runs.
+    #[arg(long, value_name = "N", default_value_t = 5)]
+    pub worst: usize,
+    /// Rerun the one run whose `run_id` (a row's) is RUN_ID alone, as `rbd-sim compare` runs
+    /// a scenario: its CSV, figure and summary under `--out`, and with `--report` its page
+    /// with the 3-D replay. Nothing else of the sweep is run.
+    #[arg(long, value_name = "RUN_ID")]
+    pub rerun: Option<String>,
 }
 
 /// `rbd-sim sweep --spec FILE --out DIR`.
 pub fn sweep(args: &SweepArgs) -> Result<(), String> {
     let spec = rbd_sim::sweep::Spec::from_file(&args.spec).map_err(|e| e.to_string())?;
+    if let Some(run_id) = &args.rerun {
+        return rerun(&spec, args, run_id);
+    }
     let shard = args.shard.unwrap_or(rbd_sim::sweep::Shard::ALL);
     let threads = args
         .threads
@@ -59,6 +78,11 @@ pub fn sweep(args: &SweepArgs) -> Result<(), String> {
             );
         }
     }
+    if let Some(path) = &args.report.report {
+        let spec_file = args.spec.display().to_string();
+        let page = rbd_sim::report::sweep_report(&spec, &spec_file, &args.out, args.worst);
+        write_report(page, path)?;
+    }
     if args.json {
         outln!(
             "{}",
@@ -79,4 +103,30 @@ pub fn sweep(args: &SweepArgs) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// `rbd-sim sweep --spec FILE --rerun RUN_ID --out DIR`: the one run of the sweep, alone.
+fn rerun(spec: &rbd_sim::sweep::Spec, args: &SweepArgs, run_id: &str) -> Result<(), String> {
+    let (unit, method) = spec.find_run(run_id).ok_or_else(|| {
+        format!(
+            "--rerun {run_id}: no run of {} has that id (ids are the rows' run_id column)",
+            args.spec.display()
+        )
+    })?;
+    let mut scenario = spec
+        .unit(unit)
+        .scenario
+        .map_err(|e| format!("--rerun {run_id}: {e}"))?;
+    let strategy: Strategy = method
+        .parse()
+        .map_err(|e| format!("--rerun {run_id}: method {method}: {e}"))?;
+    scenario.methods = vec![strategy];
+    let output = OutputArgs {
+        out: args.out.clone(),
+        record_every: None,
+        no_csv: false,
+        max_steps: None,
+    };
+    let file = spec.scenario_file.display().to_string();
+    compare_scenario(scenario, &file, &output, args.json, &args.report)
 }

@@ -363,7 +363,11 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
 
     /// The child element `name`, if any; `path` names it in errors. URDF gives each field once:
     /// a second one is refused, as no reader can know which one is meant.
-    pub(super) fn child(&self, name: &str, path: &'static str) -> Result<Option<Self>, UrdfErrorKind> {
+    pub(super) fn child(
+        &self,
+        name: &str,
+        path: &'static str,
+    ) -> Result<Option<Self>, UrdfErrorKind> {
         let mut found = None;
         for node in self.node.children().filter(|n| is_urdf(n, name)) {
             if found.is_some() {
@@ -390,7 +394,11 @@ impl<'a, 'input, 'o> Element<'a, 'input, 'o> {
         self.child(name, name)?.as_ref().map(read).transpose()
     }
 
-    pub(super) fn required_child(&self, name: &str, path: &'static str) -> Result<Self, UrdfErrorKind> {
+    pub(super) fn required_child(
+        &self,
+        name: &str,
+        path: &'static str,
+    ) -> Result<Self, UrdfErrorKind> {
         self.child(name, path)?
             .ok_or_else(|| self.missing(&format!("<{name}>")))
     }

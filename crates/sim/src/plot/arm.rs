@@ -38,7 +38,7 @@ pub(super) fn views(points: &[[f64; 3]]) -> Vec<(usize, usize)> {
 
 /// The desired tip path at the recorded times, world axes; NaN on the axes the task leaves
 /// free.
-pub(super) fn desired_path(prepared: &Prepared, axes_of_rows: &[usize]) -> Vec<(f64, [f64; 3])> {
+pub(crate) fn desired_path(prepared: &Prepared, axes_of_rows: &[usize]) -> Vec<(f64, [f64; 3])> {
     let trajectory = prepared.trajectory.as_ref();
     if prepared.scenario.is_joint_space() {
         return desired_tip_of_joint_path(prepared);

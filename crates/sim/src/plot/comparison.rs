@@ -4,7 +4,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::draw::{Result, err, split_legend, stride, within};
+use super::draw::{Area, Result, err, record_time_axis, split_legend, stride, within};
 use super::legend::{self, Entry, Key, palette};
 use super::scale::{Axis, log_axis, tick_label};
 use crate::prepared::Prepared;
@@ -17,7 +17,25 @@ const COMPARISON_DECADES: i32 = 9;
 /// max |τⱼ| over the joints against time for every method, on a log scale; a cross marks the
 /// end of a run that stopped early.
 pub fn comparison_figure(prepared: &Prepared, results: &[RunResult], path: &Path) -> Result<()> {
-    let root = SVGBackend::new(path, (1400, 700)).into_drawing_area();
+    draw_comparison(
+        prepared,
+        results,
+        SVGBackend::new(path, SIZE).into_drawing_area(),
+    )
+}
+
+/// [`comparison_figure`] as SVG text, for a page that inlines it.
+pub fn comparison_figure_svg(prepared: &Prepared, results: &[RunResult]) -> Result<String> {
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+    draw_comparison(prepared, results, root)?;
+    Ok(svg)
+}
+
+/// The comparison figure's size, pixels.
+const SIZE: (u32, u32) = (1400, 700);
+
+fn draw_comparison(prepared: &Prepared, results: &[RunResult], root: Area<'_>) -> Result<()> {
     root.fill(&WHITE).map_err(err)?;
     let t_end = prepared.scenario.duration;
     let peak = |r: &RunResult, k: usize| {
@@ -46,6 +64,7 @@ pub fn comparison_figure(prepared: &Prepared, results: &[RunResult], path: &Path
         .y_label_area_size(80)
         .build_cartesian_2d(Axis::linear(0.0, t_end), y)
         .map_err(err)?;
+    record_time_axis(&chart, t_end);
     chart
         .configure_mesh()
         .x_desc("t [s]")

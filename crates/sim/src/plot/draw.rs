@@ -44,6 +44,7 @@ pub(super) fn time_chart<'a, 'b>(
         .y_label_area_size(70)
         .build_cartesian_2d(Axis::linear(0.0, t_end), y)
         .map_err(err)?;
+    record_time_axis(&chart, t_end);
     chart
         .configure_mesh()
         .x_desc("t [s]")
@@ -53,6 +54,58 @@ pub(super) fn time_chart<'a, 'b>(
         .draw()
         .map_err(err)?;
     Ok(chart)
+}
+
+/// Where a time panel's axis lies in its figure, pixels from the figure's top left: t = 0 at
+/// `x0`, t = `t_end` at `x1`, the plot area from `y0` (top) to `y1`. A page that inlines the
+/// figure draws its time cursor there.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct TimeAxis {
+    /// Pixel column of t = 0.
+    pub x0: i32,
+    /// Pixel column of t = `t_end`.
+    pub x1: i32,
+    /// Top pixel row of the plot area.
+    pub y0: i32,
+    /// Bottom pixel row of the plot area.
+    pub y1: i32,
+    /// Time at `x1`, s.
+    pub t_end: f64,
+}
+
+thread_local! {
+    /// The time axes drawn while [`time_axes_of`] runs (`None` otherwise). A thread-local
+    /// rather than a parameter: a dozen panel functions build time charts, and only the
+    /// report wants to know where they went.
+    static TIME_AXES: std::cell::RefCell<Option<Vec<TimeAxis>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Notes where `chart`'s time axis lies, when [`time_axes_of`] asks.
+pub(super) fn record_time_axis<DB: DrawingBackend>(
+    chart: &ChartContext<'_, DB, Cartesian2d<Axis, Axis>>,
+    t_end: f64,
+) {
+    TIME_AXES.with(|axes| {
+        if let Some(axes) = axes.borrow_mut().as_mut() {
+            let (x, y) = chart.plotting_area().get_pixel_range();
+            axes.push(TimeAxis {
+                x0: x.start,
+                x1: x.end,
+                y0: y.start,
+                y1: y.end,
+                t_end,
+            });
+        }
+    });
+}
+
+/// Runs `draw` (which draws figures on this thread) and returns its value with the time axes
+/// of every time panel it drew, in drawing order.
+pub fn time_axes_of<T>(draw: impl FnOnce() -> T) -> (T, Vec<TimeAxis>) {
+    TIME_AXES.with(|axes| *axes.borrow_mut() = Some(Vec::new()));
+    let value = draw();
+    let axes = TIME_AXES.with(|axes| axes.borrow_mut().take().unwrap_or_default());
+    (value, axes)
 }
 
 /// The points of a curve brought within the axis (non-finite values dropped).

@@ -22,9 +22,11 @@ mod panels;
 mod run;
 pub mod scale;
 
-pub use comparison::comparison_figure;
+pub(crate) use arm::desired_path;
+pub use comparison::{comparison_figure, comparison_figure_svg};
+pub use draw::{TimeAxis, time_axes_of};
 pub use error::FigureError;
 pub use events::MAX_ASPECT_LINES;
 pub use legend::palette;
 pub use panels::{BAND_OPACITY, MAX_MINORS_DRAWN};
-pub use run::run_figure;
+pub use run::{run_figure, run_figure_svg};

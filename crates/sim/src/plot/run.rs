@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use rbd_core::{Data, forward_kinematics, frame_placement};
 
 use super::arm::{arm_view, desired_path, views};
-use super::draw::{Result, err, stride};
+use super::draw::{Area, Result, err, stride};
 use super::events::Events;
 use super::legend::palette;
 use super::panels::RunPanels;
@@ -21,6 +21,26 @@ use crate::simulate::RunResult;
 /// has QP samples), the task residual and the active constraints. Aspect switches, the first
 /// limit violation and an early stop are vertical lines on every time panel.
 pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Result<()> {
+    draw_run(prepared, result, |size| {
+        SVGBackend::new(path, size).into_drawing_area()
+    })
+}
+
+/// [`run_figure`] as SVG text, for a page that inlines it.
+pub fn run_figure_svg(prepared: &Prepared, result: &RunResult) -> Result<String> {
+    let mut svg = String::new();
+    draw_run(prepared, result, |size| {
+        SVGBackend::with_string(&mut svg, size).into_drawing_area()
+    })?;
+    Ok(svg)
+}
+
+/// Draws the figure of one run on the SVG area `canvas` makes for its size in pixels.
+fn draw_run<'b>(
+    prepared: &Prepared,
+    result: &RunResult,
+    canvas: impl FnOnce((u32, u32)) -> Area<'b>,
+) -> Result<()> {
     let record = &result.record;
     let summary = &result.summary;
     let model = &prepared.model;
@@ -90,7 +110,7 @@ pub fn run_figure(prepared: &Prepared, result: &RunResult, path: &Path) -> Resul
     let panels = arm_panels + 5 + usize::from(qp_panel);
     let rows = panels.div_ceil(2);
     let (width, row_height, head) = (1700u32, 380u32, 64u32);
-    let root = SVGBackend::new(path, (width, head + row_height * rows as u32)).into_drawing_area();
+    let root = canvas((width, head + row_height * rows as u32));
     root.fill(&WHITE).map_err(err)?;
     let (title, body) = root.split_vertically(head);
     title

@@ -572,6 +572,18 @@ impl Spec {
         format!("{h:016x}")
     }
 
+    /// The unit and the method label of the run whose id is `run_id` (as in the rows'
+    /// `run_id` column), if this spec has it: what reruns that one run alone.
+    pub fn find_run(&self, run_id: &str) -> Option<(u64, String)> {
+        (0..self.units()).find_map(|u| {
+            let (grid_point, sample) = (u / self.samples, u % self.samples);
+            self.methods
+                .iter()
+                .find(|m| self.run_id(sample, m, grid_point) == run_id)
+                .map(|m| (u, m.clone()))
+        })
+    }
+
     /// Unit `u`: grid point `u / samples`, sample `u % samples`, with its draws applied.
     pub fn unit(&self, u: u64) -> Unit {
         let (grid_point, sample) = (u / self.samples, u % self.samples);
