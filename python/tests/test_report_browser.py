@@ -35,9 +35,13 @@ BACKGROUND = np.array([243, 244, 246])
 
 
 def chromium():
+    """The browser: `RBD_CHROMIUM`, else chromium on PATH. Where `RBD_CHROMIUM` or `CI` is set
+    a missing browser fails the test; elsewhere it skips."""
     path = os.environ.get("RBD_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
     if pathlib.Path(path).is_file():
         return path
+    if "RBD_CHROMIUM" in os.environ:
+        pytest.fail(f"RBD_CHROMIUM={path} names no file")
     if os.environ.get("CI"):
         pytest.fail("no chromium: CI installs Debian's chromium (.ci/run); this does not skip")
     pytest.skip("no chromium (apt-get install chromium, or set RBD_CHROMIUM)")

@@ -46,10 +46,10 @@ pub fn comparison_report(
     )?;
     let scenario = &prepared.scenario;
     let mut body = String::new();
-    let _ = write!(
+    let _ = writeln!(
         body,
         "<header><h1>{}</h1><p>{} · robot <b>{}</b> ({} DOF) · {} s · tip frame <code>{}</code></p>\
-         <p class=\"note\">{}</p></header>\n",
+         <p class=\"note\">{}</p></header>",
         escape(&scenario.name),
         if results.len() == 1 {
             "one run".to_owned()
@@ -89,10 +89,10 @@ pub fn comparison_report(
     }
     body.push_str("</section>\n");
     let json = serde_json::to_string(&scene).unwrap_or_else(|_| "null".to_owned());
-    let _ = write!(
+    let _ = writeln!(
         body,
         "<script type=\"application/json\" id=\"scene\">{}</script>\n\
-         <script type=\"module\">\n{REPORT_JS}</script>\n",
+         <script type=\"module\">\n{REPORT_JS}</script>",
         script_safe(&json)
     );
     let title = format!("{} — rbd report", scenario.name);

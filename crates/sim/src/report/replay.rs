@@ -230,7 +230,7 @@ fn shapes(
 fn segments(model: &Model, shapes: &[Shape], tip_frame: &str) -> Vec<Segment> {
     let tip = model.frame(tip_frame);
     let mut segments = Vec::new();
-    for body in model.bodies() {
+    for body in 0..model.nbodies() {
         if shapes.iter().any(|s| s.body == body) {
             continue;
         }
@@ -272,11 +272,14 @@ fn run(prepared: &Prepared, result: &RunResult, color: String, options: ReplayOp
         .max_fps
         .min(options.frame_budget.max(2) as f64 / duration);
     let (mut times, mut poses, mut tips) = (Vec::new(), Vec::new(), Vec::new());
-    let mut next = f64::NEG_INFINITY;
+    // a frame at the first kept step at or after each tick of 1/fps (ticks on a fixed grid, so
+    // a record coarser than the ticks still gives the full rate on average)
+    let start = record.time.first().copied().unwrap_or(0.0);
+    let mut tick = 0u64;
     for k in 0..record.len() {
         let t = record.time[k];
         let last = k + 1 == record.len();
-        if t < next && !last {
+        if t < start + tick as f64 / fps - 1e-9 && !last {
             continue;
         }
         let q = record.q_at(k);
@@ -284,14 +287,16 @@ fn run(prepared: &Prepared, result: &RunResult, color: String, options: ReplayOp
         if q.iter().any(|x| !x.is_finite()) {
             break;
         }
-        next = t + 1.0 / fps - 1e-9;
+        while start + tick as f64 / fps <= t + 1e-9 {
+            tick += 1;
+        }
         let q = match mimic.as_mut() {
             Some(reduction) => reduction.load_state(q, None).0,
             None => q,
         };
         forward_kinematics(model, &mut data, q);
         times.push(t as f32);
-        for body in model.bodies() {
+        for body in 0..model.nbodies() {
             let (p, r) = position_and_quaternion(&data.placements[body]);
             poses.extend(p.iter().chain(&r).map(|&x| x as f32));
         }

@@ -99,13 +99,13 @@ pub fn sweep_report(
     let (table, files) = read_rows(spec, out)?;
     let summary = summarise(spec, &table, files);
     let mut body = String::new();
-    let _ = write!(
+    let _ = writeln!(
         body,
         "<header><h1>{} — sweep</h1><p>{} of {} runs ({} of {} chunks) · {} samples · {} \
          unreachable</p><p class=\"note\">{}</p></header>\n<section><h2>Summary</h2>\n\
          <table class=\"summary\"><thead><tr><th>method</th><th>runs</th><th>completed</th>\
          <th>diverged</th><th>limit reached</th><th>unreachable</th><th>failed</th>\
-         <th>median peak |τ| [N·m]</th><th>95th percentile [N·m]</th></tr></thead><tbody>\n",
+         <th>median peak |τ| [N·m]</th><th>95th percentile [N·m]</th></tr></thead><tbody>",
         escape(&summary.name),
         summary.runs,
         summary.expected_runs,
@@ -144,14 +144,14 @@ pub fn sweep_report(
         })?;
         body.push_str(&super::page::figure(&svg, &[], None, caption));
     }
-    let _ = write!(
+    let _ = writeln!(
         body,
         "</section>\n<section><h2>Worst runs</h2>\n<p class=\"note\">Per method, the {worst} \
          runs that stopped early or failed first, then the largest peak torques. Each command \
          reruns that one run alone (its CSV, figure and a report with its 3-D replay).</p>\n\
          <table class=\"worst\"><thead><tr><th>method</th><th>run id</th><th>sample</th>\
          <th>grid point</th><th>status</th><th>peak |τ| [N·m]</th><th>max position error [m]\
-         </th><th>reason</th><th>rerun alone</th></tr></thead><tbody>\n"
+         </th><th>reason</th><th>rerun alone</th></tr></thead><tbody>"
     );
     for w in worst_runs(spec, &table, worst) {
         let _ = writeln!(
