@@ -16,6 +16,7 @@ __all__ = [
     "DynamicsError",
     "JointController",
     "Model",
+    "Report",
     "ScenarioError",
     "SimResult",
     "Simulation",
