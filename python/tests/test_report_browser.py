@@ -80,12 +80,13 @@ def png_pixels(path):
     return np.round(image[:, :, :3] * 255).astype(np.int32)
 
 
-def canvas(pixels):
-    """The 3-D view's pixels: the bounding box of the replay's background colour."""
-    mask = np.all(pixels == BACKGROUND, axis=2)
+def canvas(*screenshots):
+    """The 3-D view's pixels in each screenshot of one page: the bounding box of the replay's
+    background colour in any of them (the page's layout is the same at every instant)."""
+    mask = np.any([np.all(p == BACKGROUND, axis=2) for p in screenshots], axis=0)
     ys, xs = np.nonzero(mask)
     assert len(ys) > 10_000, "no 3-D view in the screenshot"
-    return pixels[ys.min():ys.max() + 1, xs.min():xs.max() + 1]
+    return [p[ys.min():ys.max() + 1, xs.min():xs.max() + 1] for p in screenshots]
 
 
 def robot_pixels(view):
@@ -96,8 +97,8 @@ def robot_pixels(view):
 @pytest.fixture(scope="module")
 def reports(tmp_path_factory):
     """Every page under test, written once: the paper's comparison (a run that completes and
-    one that diverges), the 6 s iiwa-limits run, a small sweep, the rerun of the sweep's worst
-    run, and rbd.Report of a comparison."""
+    one that diverges), the 6 s iiwa-limits run, a robot of every visual shape kind, a small
+    sweep, the rerun of the sweep's worst run, and rbd.Report of a comparison."""
     out = tmp_path_factory.mktemp("reports")
     binary = str(rbd_sim_binary())
     pages = {}
@@ -132,6 +133,28 @@ def reports(tmp_path_factory):
     words = html.unescape(command.group(1)).split()
     cli(*words[1:])
     pages["rerun"] = pathlib.Path(words[words.index("--report") + 1])
+    # a robot of every shape kind with STL (ASCII and binary) and OBJ meshes, one of them
+    # behind a package:// name
+    fixture = ROOT / "tests" / "fixtures" / "urdf"
+    urdf = (fixture / "visuals.urdf").read_text().replace(
+        "meshes/tetra.obj", "package://fixture_meshes/tetra.obj")
+    (out / "meshes").mkdir()
+    for mesh in ("tetra_ascii.stl", "tetra_binary.stl"):
+        shutil.copy(fixture / "meshes" / mesh, out / "meshes" / mesh)
+    (out / "visuals.urdf").write_text(urdf)
+    model = rbd.Model.from_urdf(out / "visuals.urdf")
+    q0 = [0.3, 0.8, 0.5]
+    start, _ = rbd.frame_placement(model, model.create_data(), np.array(q0), "tool")
+    (out / "visuals.json").write_text(json.dumps({
+        "name": "visuals", "urdf": "visuals.urdf", "tip_frame": "tool", "task": "position",
+        "methods": ["minimum-norm"], "step": 0.002, "gains": {"kp": 256, "kv": 32}, "q0": q0,
+        "trajectory": {"type": "bang-bang-line", "end": (start + [0.2, 0, -0.1]).tolist(),
+                       "duration": 2.0},
+    }))
+    pages["visuals"] = out / "visuals.html"
+    cli("compare", "--scenario", str(out / "visuals.json"), "--out", str(out), "--no-csv",
+        "--report", str(pages["visuals"]),
+        "--package-path", f"fixture_meshes={fixture / 'meshes'}")
     runs = rbd.compare(SCENARIOS / "paper.json", methods=["minimum-norm", "stability-switching"])
     pages["python"] = out / "python.html"
     rbd.Report(runs).write(pages["python"])
@@ -141,12 +164,12 @@ def reports(tmp_path_factory):
 @pytest.fixture(scope="module")
 def browsed(reports):
     """Chromium's answers, three browsers at a time: every page's status at 0.2 s paused
-    (the Python page's without a fragment: playing), and screenshots of the comparison and
-    the iiwa run at 0.2 s and 1.5 s."""
+    (the Python page's without a fragment: playing), and screenshots of the comparison, the
+    iiwa run and the visuals robot at 0.2 s and 1.5 s."""
     shots = reports["paper"].parent
     jobs = {name: (reports[name], "t=0.2&paused", None) for name in ("sweep", "rerun")}
     jobs["python"] = (reports["python"], "", None)
-    for name in ("paper", "iiwa"):
+    for name in ("paper", "iiwa", "visuals"):
         for t in ("0.2", "1.5"):
             jobs[(name, t)] = (reports[name], f"t={t}&paused", shots / f"{name}-{t}.png")
     chromium()
@@ -156,7 +179,8 @@ def browsed(reports):
 
 
 @pytest.mark.parametrize("key", [("paper", "0.2"), ("paper", "1.5"), ("iiwa", "0.2"),
-                                 ("iiwa", "1.5"), "sweep", "rerun"])
+                                 ("iiwa", "1.5"), ("visuals", "0.2"), ("visuals", "1.5"),
+                                 "sweep", "rerun"])
 def test_pages_load_without_errors(browsed, key):
     text = browsed[key][0]
     assert text.startswith("ok"), f"{key}: {text}"
@@ -166,15 +190,19 @@ def test_pages_load_without_errors(browsed, key):
         assert f"t={float(t):.3f} paused" in text, text
 
 
+def test_meshes_and_shapes_are_drawn(browsed):
+    # the fixture's seven shapes, three of them meshes parsed by three.js's loaders
+    assert "7 shapes, 0 capsules" in browsed[("visuals", "0.2")][0]
+
+
 def test_the_python_page_plays_when_opened(browsed):
     text = browsed["python"][0]
     assert text.startswith("ok: 2 runs") and "paused" not in text, text
 
 
-@pytest.mark.parametrize("name", ["paper", "iiwa"])
+@pytest.mark.parametrize("name", ["paper", "iiwa", "visuals"])
 def test_screenshots_show_the_robot_moving(browsed, name):
-    early, late = (canvas(browsed[(name, t)][1]) for t in ("0.2", "1.5"))
-    assert early.shape == late.shape
+    early, late = canvas(*(browsed[(name, t)][1] for t in ("0.2", "1.5")))
     a, b = robot_pixels(early), robot_pixels(late)
     # the robot is drawn (a few thousand coloured pixels of ~640k), and it moved between 0.2 s
     # and 1.5 s: its pixels are not the same

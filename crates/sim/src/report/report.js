@@ -72,13 +72,18 @@ controls.target.copy(center);
 controls.update();
 
 // --- the robot: shapes and capsules on one group per body -----------------------------------
+// a mesh file without normals is shaded from its faces
+function withNormals(geometry) {
+  if (!geometry.getAttribute('normal')) geometry.computeVertexNormals();
+  return geometry;
+}
 const meshes = data.meshes.map((mesh) => {
   const raw = bytes(mesh.data);
-  if (mesh.format === 'stl') return new STLLoader().parse(raw.buffer);
-  // an OBJ's groups merged into one geometry list; its materials are the URDF's
+  if (mesh.format === 'stl') return withNormals(new STLLoader().parse(raw.buffer));
+  // an OBJ's groups as a list of geometries; its materials are the URDF's
   const geometries = [];
   new OBJLoader().parse(new TextDecoder().decode(raw)).traverse((o) => {
-    if (o.isMesh) geometries.push(o.geometry);
+    if (o.isMesh) geometries.push(withNormals(o.geometry));
   });
   return geometries;
 });
