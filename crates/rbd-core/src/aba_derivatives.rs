@@ -104,10 +104,10 @@ fn chain(
     }
     // q̈ leaves `data` while the passes write the rest of it (moving a Vec allocates nothing)
     let ddq = std::mem::take(&mut data.ddq);
-    // the poses at q are minverse's; M is not needed
+    // the poses, subtree table and world inertias at q are minverse's; M is not needed
     let options = Options {
         mass_matrix: false,
-        poses_current: true,
+        after_minverse: true,
     };
     derivatives(model, data, q, Some((v, &ddq)), fext, options);
     data.ddq = ddq;

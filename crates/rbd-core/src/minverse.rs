@@ -20,8 +20,9 @@
 //!   `M⁻¹[i, ·] −= Dᵢ⁻¹ Uᵢᵀ A_λ`, `Aᵢ = A_λ + Sᵢ M⁻¹[i, ·]` (the bodies' accelerations, kept in
 //!   `Fᵢ`'s storage); then the lower triangle is copied from the upper.
 //!
-//! Writes `data.minv` (full and symmetric, as [`crate::crba()`]'s M) and `data.placements`;
-//! allocates nothing.
+//! Writes `data.minv` (full and symmetric, as [`crate::crba()`]'s M), `data.placements` and
+//! the bodies' inertias in world coordinates `data.derivative_inertias` (which
+//! [`crate::aba_derivatives()`] reuses); allocates nothing.
 
 use faer::Mat;
 use nalgebra::{Matrix6, Vector6};
@@ -34,7 +35,8 @@ use crate::model::{Model, no_inertia};
 
 /// M(q)⁻¹, nv × nv, full and symmetric, the inverse of [`crate::crba()`]'s M (armature
 /// included): 1/(kg·m²) for revolute pairs, 1/kg for prismatic ones, mixed between. Also
-/// updates `data.placements` (the forward kinematics at q).
+/// updates `data.placements` (the forward kinematics at q) and `data.derivative_inertias` (each
+/// body's inertia in world coordinates).
 ///
 /// # Errors
 ///
@@ -75,7 +77,10 @@ fn inverse_inertia<const MULTI: bool>(
         let parent = model.parents[i];
         let kind = model.kinds[i].as_shape::<MULTI>();
         let placement = data.placements[parent].compose(&data.joint_poses[i]);
-        data.minv_inertias[i] = model.inertias[i].transformed_by(&placement).to_matrix();
+        let world_inertia = model.inertias[i].transformed_by(&placement);
+        // kept for the RNEA derivatives that ABA's derivatives run next at this q
+        data.derivative_inertias[i] = world_inertia;
+        data.minv_inertias[i] = world_inertia.to_matrix();
         let start = model.idx_v_as::<MULTI>(i);
         for k in 0..kind.nv_as::<MULTI>() {
             let s = kind.world_subspace_column(&placement, k).to_vector6();

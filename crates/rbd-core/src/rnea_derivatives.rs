@@ -112,15 +112,15 @@ pub fn static_torque_derivatives(model: &Model, data: &mut Data, q: &[f64], fext
 pub(crate) struct Options {
     /// Fill `data.mass_matrix` (∂τ/∂a); ABA's derivatives do not need it.
     pub(crate) mass_matrix: bool,
-    /// `data.joint_poses` already hold the poses at q (the caller just ran an algorithm at the
-    /// same q): skip recomputing them.
-    pub(crate) poses_current: bool,
+    /// [`crate::minverse()`] just ran at the same q: `data.joint_poses`, the subtree table
+    /// and the bodies' world inertias (`data.derivative_inertias`) are current; skip them.
+    pub(crate) after_minverse: bool,
 }
 
 /// What the public functions ask: everything, from q.
 const ALL: Options = Options {
     mass_matrix: true,
-    poses_current: false,
+    after_minverse: false,
 };
 
 /// Both passes for either model shape; `state` is `(v, a)` or `None` for v = a = 0. The callers
@@ -152,11 +152,11 @@ fn passes<const MULTI: bool>(
 ) {
     let nb = model.nbodies();
     let nv = model.nv_as::<MULTI>();
-    if !options.poses_current {
+    if !options.after_minverse {
         update_joint_poses(model, data, q);
+        // the tree's shape from this model, not from the one `data` was built for
+        crate::data::refresh_subtree_ends(model, &mut data.minv_subtree_end);
     }
-    // the tree's shape from this model, not from the one `data` was built for
-    crate::data::refresh_subtree_ends(model, &mut data.minv_subtree_end);
     let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
     let Data {
         joint_poses,
@@ -246,7 +246,11 @@ fn passes<const MULTI: bool>(
                 ai += jac[c].scale(a[c]) + vi.cross_motion(&jac[c]).scale(v[c]);
             }
         }
-        let yi = model.inertias[i].transformed_by(world);
+        let yi = if options.after_minverse {
+            oy[i]
+        } else {
+            model.inertias[i].transformed_by(world)
+        };
         let mut fi = yi.mul_motion(&ai) + vi.cross_force(&yi.mul_motion(&vi));
         if let Some(fext) = fext {
             // the external force, held in the joint frame, in world coordinates
