@@ -55,6 +55,80 @@ pub(crate) fn run<const K: usize, const M: usize, F>(
 where
     F: Fn(&mut Workspace, [&[f64]; K], [&mut [f64]; M]) -> Result<(), StateFailure> + Sync,
 {
+    let in_widths: [usize; K] = std::array::from_fn(|k| inputs[k].width);
+    let out_widths: [usize; M] = std::array::from_fn(|k| outputs[k].width);
+    run_chunks(
+        model,
+        data,
+        inputs,
+        outputs,
+        1,
+        |worker, first, count, x, mut y| {
+            for s in 0..count {
+                let xs = std::array::from_fn(|k| &x[k][s * in_widths[k]..(s + 1) * in_widths[k]]);
+                let ys = std::array::from_fn(|k| {
+                    let (row, rest) = std::mem::take(&mut y[k]).split_at_mut(out_widths[k]);
+                    y[k] = rest;
+                    row
+                });
+                kernel(worker, xs, ys).map_err(|e| (first + s, e))?;
+            }
+            Ok(())
+        },
+    )
+}
+
+/// [`run`] for an algorithm with a lane form ([`crate::lanes::Kernel`]): each worker's chunk
+/// (a multiple of the lane count but for the last) runs in groups of lanes at the SIMD level
+/// of `data` ([`BatchData::simd`]) when the lanes cover `model`, otherwise state by state.
+pub(crate) fn run_lanes<const K: usize, const M: usize, R>(
+    model: &Model,
+    data: &mut BatchData,
+    inputs: [Rows<'_>; K],
+    outputs: [RowsMut<'_>; M],
+    kernel: &R,
+) -> Result<(), BatchError>
+where
+    R: crate::lanes::Kernel<K, M>,
+{
+    let level = if crate::lanes::covers(model) {
+        data.simd
+    } else {
+        crate::lanes::SimdLevel::Scalar
+    };
+    run_chunks(
+        model,
+        data,
+        inputs,
+        outputs,
+        level.lanes(),
+        |worker, first, count, x, y| {
+            crate::lanes::rows(level, model, kernel, worker, first, count, x, y)
+        },
+    )
+}
+
+/// Checks `data` and every length, splits the states into contiguous chunks of a multiple of
+/// `align` states (one worker each) and runs `chunk(worker, first, count, x, y)` on each: the
+/// rows of states `first..first + count` of every input and output.
+fn run_chunks<const K: usize, const M: usize, F>(
+    model: &Model,
+    data: &mut BatchData,
+    inputs: [Rows<'_>; K],
+    outputs: [RowsMut<'_>; M],
+    align: usize,
+    chunk: F,
+) -> Result<(), BatchError>
+where
+    F: Fn(
+            &mut Workspace,
+            usize,
+            usize,
+            [&[f64]; K],
+            [&mut [f64]; M],
+        ) -> Result<(), (usize, StateFailure)>
+        + Sync,
+{
     if !data.fits(model) {
         return Err(BatchError::DataMismatch {
             model: model.name().to_owned(),
@@ -70,14 +144,15 @@ where
     if states == 0 {
         return Ok(());
     }
-    let chunk = states.div_ceil(data.threads);
-    let workers = data.workers(model, states.div_ceil(chunk));
+    // chunks of whole lane groups, so that the split never changes which states share a group
+    let chunk_size = states.div_ceil(data.threads).div_ceil(align) * align;
+    let workers = data.workers(model, states.div_ceil(chunk_size));
     let plan = Plan {
         in_widths: std::array::from_fn(|k| inputs[k].width),
         out_widths: std::array::from_fn(|k| outputs[k].width),
         inputs: inputs.map(|r| r.values),
-        chunk,
-        kernel,
+        chunk: chunk_size,
+        kernel: chunk,
     };
     plan.chunks(workers, outputs.map(|r| r.values), 0, states)
         .map_err(|(state, failure)| failure.at(state))
@@ -130,7 +205,14 @@ struct Plan<'a, const K: usize, const M: usize, F> {
 
 impl<const K: usize, const M: usize, F> Plan<'_, K, M, F>
 where
-    F: Fn(&mut Workspace, [&[f64]; K], [&mut [f64]; M]) -> Result<(), StateFailure> + Sync,
+    F: Fn(
+            &mut Workspace,
+            usize,
+            usize,
+            [&[f64]; K],
+            [&mut [f64]; M],
+        ) -> Result<(), (usize, StateFailure)>
+        + Sync,
 {
     /// States `first..first + count` with `workers` (each but the last takes `chunk` states),
     /// writing `outs` (those states' rows); halves the range until one worker is left.
@@ -154,27 +236,19 @@ where
         a.and(b)
     }
 
-    /// States `first..first + count`, one after the other, with one worker's buffers.
+    /// States `first..first + count` with one worker's buffers: the kernel gets their rows.
     fn chunk_of(
         &self,
         worker: &mut Workspace,
-        mut outs: [&mut [f64]; M],
+        outs: [&mut [f64]; M],
         first: usize,
         count: usize,
     ) -> Result<(), (usize, StateFailure)> {
-        for s in first..first + count {
-            let x = std::array::from_fn(|k| {
-                let w = self.in_widths[k];
-                &self.inputs[k][s * w..(s + 1) * w]
-            });
-            let y = std::array::from_fn(|k| {
-                let (row, rest) = std::mem::take(&mut outs[k]).split_at_mut(self.out_widths[k]);
-                outs[k] = rest;
-                row
-            });
-            (self.kernel)(worker, x, y).map_err(|e| (s, e))?;
-        }
-        Ok(())
+        let x = std::array::from_fn(|k| {
+            let w = self.in_widths[k];
+            &self.inputs[k][first * w..(first + count) * w]
+        });
+        (self.kernel)(worker, first, count, x, outs)
     }
 }
 

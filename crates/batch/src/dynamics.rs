@@ -11,8 +11,9 @@ use rbd_core::nalgebra::Vector3;
 use rbd_core::{Force, Model};
 
 use crate::BatchData;
-use crate::driver::{rows, rows_mut, run};
+use crate::driver::{rows, rows_mut, run, run_lanes};
 use crate::error::BatchError;
+use crate::lanes::kernels::{ArticulatedBody, NewtonEuler};
 
 /// Inverse dynamics τ = M(q) a + C(q, v) v + g(q) (RNEA) of every state: q (B, nq), v and a
 /// (B, nv) in; τ (B, nv) out, N·m or N.
@@ -25,15 +26,12 @@ pub fn rnea(
     tau: &mut [f64],
 ) -> Result<(), BatchError> {
     let (nq, nv) = (model.nq(), model.nv());
-    run(
+    run_lanes(
         model,
         data,
         [rows("q", q, nq), rows("v", v, nv), rows("a", a, nv)],
         [rows_mut("tau", tau, nv)],
-        |w, [q, v, a], [tau]| {
-            tau.copy_from_slice(rbd_core::rnea(model, &mut w.data, q, v, a));
-            Ok(())
-        },
+        &NewtonEuler::<true, true> { model },
     )
 }
 
@@ -47,15 +45,12 @@ pub fn nonlinear_effects(
     out: &mut [f64],
 ) -> Result<(), BatchError> {
     let (nq, nv) = (model.nq(), model.nv());
-    run(
+    run_lanes(
         model,
         data,
         [rows("q", q, nq), rows("v", v, nv)],
         [rows_mut("out", out, nv)],
-        |w, [q, v], [out]| {
-            out.copy_from_slice(rbd_core::nonlinear_effects(model, &mut w.data, q, v));
-            Ok(())
-        },
+        &NewtonEuler::<true, false> { model },
     )
 }
 
@@ -68,15 +63,12 @@ pub fn gravity_torque(
     out: &mut [f64],
 ) -> Result<(), BatchError> {
     let (nq, nv) = (model.nq(), model.nv());
-    run(
+    run_lanes(
         model,
         data,
         [rows("q", q, nq)],
         [rows_mut("out", out, nv)],
-        |w, [q], [out]| {
-            out.copy_from_slice(rbd_core::gravity_torque(model, &mut w.data, q));
-            Ok(())
-        },
+        &NewtonEuler::<false, false> { model },
     )
 }
 
@@ -148,15 +140,13 @@ pub fn aba(
     ddq: &mut [f64],
 ) -> Result<(), BatchError> {
     let (nq, nv) = (model.nq(), model.nv());
-    run(
+    let singular = data.singular_pivot();
+    run_lanes(
         model,
         data,
         [rows("q", q, nq), rows("v", v, nv), rows("tau", tau, nv)],
         [rows_mut("ddq", ddq, nv)],
-        |w, [q, v, tau], [ddq]| {
-            ddq.copy_from_slice(rbd_core::aba(model, &mut w.data, q, v, tau)?);
-            Ok(())
-        },
+        &ArticulatedBody { model, singular },
     )
 }
 

@@ -50,6 +50,15 @@ pub enum BatchError {
     /// A thread count of 0.
     #[error("threads: must be at least 1")]
     Threads,
+    /// A SIMD level this CPU does not run ([`crate::BatchData::set_simd`]).
+    #[error(
+        "simd: this CPU does not run level '{level}' (available: {})",
+        crate::SimdLevel::ALL.iter().filter(|l| l.is_available()).map(|l| l.name()).collect::<Vec<_>>().join(", ")
+    )]
+    Simd {
+        /// The level asked for.
+        level: &'static str,
+    },
     /// A frame the model does not have (checked before any state is evaluated).
     #[error("frame: {0}")]
     Frame(#[source] JacobianError),

@@ -66,6 +66,7 @@ mod driver;
 pub mod dynamics;
 pub mod error;
 pub mod kinematics;
+mod lanes;
 pub mod mimic;
 
 pub use centroidal::{
@@ -79,6 +80,7 @@ pub use dynamics::{
 };
 pub use error::BatchError;
 pub use kinematics::{frame_jacobian, frame_jdot_qdot, frame_placement};
+pub use lanes::SimdLevel;
 pub use rbd_jacobian::ReferenceFrame;
 
 use faer::Mat;
@@ -93,6 +95,8 @@ pub(crate) struct Workspace {
     pub(crate) forces: Vec<rbd_core::Force>,
     /// The mimic reduction of [`crate::mimic`]'s calls (its buffers), copied in by the first.
     pub(crate) mimic: Option<rbd_core::MimicReduction>,
+    /// The lane buffers ([`crate::lanes`]), per lane count, created by the first lane call.
+    pub(crate) lanes: lanes::LaneSlots,
 }
 
 impl Workspace {
@@ -102,6 +106,7 @@ impl Workspace {
             scratch: Mat::zeros(6, model.nv()),
             forces: vec![rbd_core::Force::ZERO; model.joints().len()],
             mimic: None,
+            lanes: lanes::LaneSlots::default(),
         }
     }
 
@@ -120,6 +125,7 @@ impl Workspace {
 pub struct BatchData {
     workers: Vec<Workspace>,
     threads: usize,
+    simd: SimdLevel,
 }
 
 impl BatchData {
@@ -128,6 +134,7 @@ impl BatchData {
         BatchData {
             workers: vec![Workspace::new(model)],
             threads: 1,
+            simd: SimdLevel::detect(),
         }
     }
 
@@ -150,6 +157,33 @@ impl BatchData {
         Ok(())
     }
 
+    /// The SIMD level later batches run at: the lane functions ([`rnea`], [`nonlinear_effects`],
+    /// [`gravity_torque`], [`aba`], [`rollout`](crate::rollout())) evaluate groups of
+    /// [`SimdLevel::lanes`] states at once on models whose joints all have one coordinate;
+    /// every other call, and other models, run state by state. Results do not depend on it
+    /// (the lanes equal the one-state calls bit for bit). The default is
+    /// [`SimdLevel::detect`]; [`BatchError::Simd`] for a level this CPU does not run.
+    pub fn set_simd(&mut self, level: SimdLevel) -> Result<(), BatchError> {
+        if !level.is_available() {
+            return Err(BatchError::Simd {
+                level: level.name(),
+            });
+        }
+        self.simd = level;
+        Ok(())
+    }
+
+    /// The same, by value; see [`BatchData::set_simd`].
+    pub fn with_simd(mut self, level: SimdLevel) -> Result<Self, BatchError> {
+        self.set_simd(level)?;
+        Ok(self)
+    }
+
+    /// The SIMD level batches run at (see [`BatchData::set_simd`]).
+    pub fn simd(&self) -> SimdLevel {
+        self.simd
+    }
+
     /// The thread count batches are split over (at least 1).
     pub fn threads(&self) -> usize {
         self.threads
@@ -164,6 +198,12 @@ impl BatchData {
     /// [`rbd_core::Data::fits`].
     pub fn fits(&self, model: &Model) -> bool {
         self.workers.iter().all(|w| w.fits(model))
+    }
+
+    /// ABA's singular-pivot threshold of the model these buffers are for
+    /// ([`rbd_core::Data::aba_singular_pivot`]).
+    pub(crate) fn singular_pivot(&self) -> f64 {
+        self.workers[0].data.aba_singular_pivot
     }
 
     /// The buffers of `count` workers, creating the missing ones for `model`.

@@ -1,0 +1,540 @@
+//! Spatial algebra on lanes: N states' values side by side in each number, mirroring
+//! `rbd_core::spatial` (and the nalgebra products it calls) operation for operation.
+//!
+//! Every function here performs, in every lane, exactly the IEEE operations of its scalar
+//! counterpart in the same order: a nalgebra product `A x` is `y = A[.,0] x₀`, then
+//! `y += A[.,j] x_j` for j = 1, 2, … (nalgebra's `gemv`, no leading zero); a 6-vector `dot`
+//! starts from `+0` and adds the products in order (nalgebra's `dotx` for vectors longer
+//! than 4); structural zeros of a matrix (the zero blocks of a force transform, the diagonal
+//! of a skew matrix) are multiplied and added as the scalar code does, because a sum of zeros
+//! keeps the sign the scalar code gives it. Nothing is fused: the lanes use separate
+//! multiplies and adds as the scalar build (no FMA) does. That is what makes a lane result
+//! equal the one-state call bit for bit.
+
+use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
+
+use rbd_core::nalgebra::{Matrix3, Matrix6, Vector3};
+use rbd_core::{Inertia, Pose};
+
+/// N values, one per state (lane), operated on element by element; inside a function compiled
+/// for AVX2 (AVX-512) a group of 4 (8) is one register and each operator one instruction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(transparent)]
+pub struct L<const N: usize>(pub [f64; N]);
+
+impl<const N: usize> L<N> {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub fn splat(x: f64) -> Self {
+        L([x; N])
+    }
+
+    /// Every lane zero (`+0`).
+    #[inline(always)]
+    pub fn zero() -> Self {
+        L([0.0; N])
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<const N: usize> $trait for L<N> {
+            type Output = L<N>;
+            #[inline(always)]
+            fn $method(self, o: L<N>) -> L<N> {
+                let mut out = [0.0; N];
+                for k in 0..N {
+                    out[k] = self.0[k] $op o.0[k];
+                }
+                L(out)
+            }
+        }
+    };
+}
+
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl<const N: usize> Neg for L<N> {
+    type Output = L<N>;
+    #[inline(always)]
+    fn neg(self) -> L<N> {
+        let mut out = [0.0; N];
+        for k in 0..N {
+            out[k] = -self.0[k];
+        }
+        L(out)
+    }
+}
+
+impl<const N: usize> AddAssign for L<N> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: L<N>) {
+        *self = *self + o;
+    }
+}
+
+/// A 3-vector of lanes (nalgebra's `Vector3<f64>` in every lane).
+#[derive(Clone, Copy, Debug)]
+pub struct V3<const N: usize> {
+    pub x: L<N>,
+    pub y: L<N>,
+    pub z: L<N>,
+}
+
+impl<const N: usize> V3<N> {
+    #[inline(always)]
+    pub fn new(x: L<N>, y: L<N>, z: L<N>) -> Self {
+        V3 { x, y, z }
+    }
+
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self::splat(&Vector3::zeros())
+    }
+
+    /// The same vector in every lane.
+    #[inline(always)]
+    pub fn splat(v: &Vector3<f64>) -> Self {
+        V3::new(L::splat(v.x), L::splat(v.y), L::splat(v.z))
+    }
+
+    /// `self × b` as nalgebra's `cross`: `(a_y b_z − a_z b_y, a_z b_x − a_x b_z, a_x b_y − a_y b_x)`.
+    #[inline(always)]
+    pub fn cross(&self, b: &V3<N>) -> V3<N> {
+        V3::new(
+            self.y * b.z - self.z * b.y,
+            self.z * b.x - self.x * b.z,
+            self.x * b.y - self.y * b.x,
+        )
+    }
+
+    /// `self * s` (nalgebra: each component times `s`).
+    #[inline(always)]
+    pub fn scale(&self, s: L<N>) -> V3<N> {
+        V3::new(self.x * s, self.y * s, self.z * s)
+    }
+
+    /// `(a₀b₀ + a₁b₁) + a₂b₂` (nalgebra's `dot` of 3-vectors).
+    #[inline(always)]
+    pub fn dot(&self, b: &V3<N>) -> L<N> {
+        self.x * b.x + self.y * b.y + self.z * b.z
+    }
+
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> L<N> {
+        match k {
+            0 => self.x,
+            1 => self.y,
+            _ => self.z,
+        }
+    }
+}
+
+impl<const N: usize> Add for V3<N> {
+    type Output = V3<N>;
+    #[inline(always)]
+    fn add(self, o: V3<N>) -> V3<N> {
+        V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+}
+
+impl<const N: usize> Sub for V3<N> {
+    type Output = V3<N>;
+    #[inline(always)]
+    fn sub(self, o: V3<N>) -> V3<N> {
+        V3::new(self.x - o.x, self.y - o.y, self.z - o.z)
+    }
+}
+
+impl<const N: usize> Neg for V3<N> {
+    type Output = V3<N>;
+    #[inline(always)]
+    fn neg(self) -> V3<N> {
+        V3::new(-self.x, -self.y, -self.z)
+    }
+}
+
+impl<const N: usize> AddAssign for V3<N> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: V3<N>) {
+        *self = *self + o;
+    }
+}
+
+/// A 3×3 matrix of lanes, `m[row][column]`.
+#[derive(Clone, Copy, Debug)]
+pub struct M3<const N: usize> {
+    pub m: [[L<N>; 3]; 3],
+}
+
+impl<const N: usize> M3<N> {
+    /// The same matrix in every lane.
+    #[inline(always)]
+    pub fn splat(a: &Matrix3<f64>) -> Self {
+        M3 {
+            m: std::array::from_fn(|r| std::array::from_fn(|c| L::splat(a[(r, c)]))),
+        }
+    }
+
+    /// `A x` as nalgebra's `gemv`: `y_r = (A_r0 x₀ + A_r1 x₁) + A_r2 x₂`.
+    #[inline(always)]
+    pub fn mul_vec(&self, x: &V3<N>) -> V3<N> {
+        let row = |r: usize| self.m[r][0] * x.x + self.m[r][1] * x.y + self.m[r][2] * x.z;
+        V3::new(row(0), row(1), row(2))
+    }
+
+    /// `Aᵀ x` (nalgebra's `a.transpose() * x`): `y_r = (A_0r x₀ + A_1r x₁) + A_2r x₂`.
+    #[inline(always)]
+    pub fn tr_mul_vec(&self, x: &V3<N>) -> V3<N> {
+        let col = |c: usize| self.m[0][c] * x.x + self.m[1][c] * x.y + self.m[2][c] * x.z;
+        V3::new(col(0), col(1), col(2))
+    }
+
+    /// `A B` as nalgebra's `gemm`: `C_rc = (A_r0 B_0c + A_r1 B_1c) + A_r2 B_2c`.
+    #[inline(always)]
+    pub fn mul(&self, b: &M3<N>) -> M3<N> {
+        M3 {
+            m: std::array::from_fn(|r| {
+                std::array::from_fn(|c| {
+                    self.m[r][0] * b.m[0][c] + self.m[r][1] * b.m[1][c] + self.m[r][2] * b.m[2][c]
+                })
+            }),
+        }
+    }
+
+    /// Column `c`.
+    #[inline(always)]
+    pub fn column(&self, c: usize) -> V3<N> {
+        V3::new(self.m[0][c], self.m[1][c], self.m[2][c])
+    }
+}
+
+/// `skew(a)` of `rbd_core::spatial::skew`: `[[0, −a_z, a_y], [a_z, 0, −a_x], [−a_y, a_x, 0]]`.
+#[inline(always)]
+pub fn skew<const N: usize>(a: &V3<N>) -> M3<N> {
+    let z = L::zero();
+    M3 {
+        m: [[z, -a.z, a.y], [a.z, z, -a.x], [-a.y, a.x, z]],
+    }
+}
+
+/// A spatial motion of lanes (`rbd_core::Motion` in every lane).
+#[derive(Clone, Copy, Debug)]
+pub struct LMotion<const N: usize> {
+    pub linear: V3<N>,
+    pub angular: V3<N>,
+}
+
+/// A spatial force of lanes (`rbd_core::Force` in every lane).
+#[derive(Clone, Copy, Debug)]
+pub struct LForce<const N: usize> {
+    pub linear: V3<N>,
+    pub angular: V3<N>,
+}
+
+macro_rules! lane_spatial_vector {
+    ($name:ident) => {
+        impl<const N: usize> $name<N> {
+            #[inline(always)]
+            pub fn new(linear: V3<N>, angular: V3<N>) -> Self {
+                $name { linear, angular }
+            }
+
+            #[inline(always)]
+            pub fn zero() -> Self {
+                $name::new(V3::zero(), V3::zero())
+            }
+
+            /// `[linear; angular]` as a 6-vector.
+            #[inline(always)]
+            pub fn to_v6(&self) -> V6<N> {
+                V6([
+                    self.linear.x,
+                    self.linear.y,
+                    self.linear.z,
+                    self.angular.x,
+                    self.angular.y,
+                    self.angular.z,
+                ])
+            }
+
+            /// From a `[linear; angular]` 6-vector.
+            #[inline(always)]
+            pub fn from_v6(v: &V6<N>) -> Self {
+                let v = &v.0;
+                $name::new(V3::new(v[0], v[1], v[2]), V3::new(v[3], v[4], v[5]))
+            }
+        }
+
+        impl<const N: usize> Add for $name<N> {
+            type Output = $name<N>;
+            #[inline(always)]
+            fn add(self, o: $name<N>) -> $name<N> {
+                $name::new(self.linear + o.linear, self.angular + o.angular)
+            }
+        }
+
+        impl<const N: usize> Sub for $name<N> {
+            type Output = $name<N>;
+            #[inline(always)]
+            fn sub(self, o: $name<N>) -> $name<N> {
+                $name::new(self.linear - o.linear, self.angular - o.angular)
+            }
+        }
+
+        impl<const N: usize> AddAssign for $name<N> {
+            #[inline(always)]
+            fn add_assign(&mut self, o: $name<N>) {
+                self.linear += o.linear;
+                self.angular += o.angular;
+            }
+        }
+    };
+}
+
+lane_spatial_vector!(LMotion);
+lane_spatial_vector!(LForce);
+
+impl<const N: usize> LMotion<N> {
+    /// `self ×* f` (`Motion::cross_force`).
+    #[inline(always)]
+    pub fn cross_force(&self, f: &LForce<N>) -> LForce<N> {
+        LForce::new(
+            self.angular.cross(&f.linear),
+            self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
+        )
+    }
+
+    /// `self ×ₘ m` (`Motion::cross_motion`).
+    #[inline(always)]
+    pub fn cross_motion(&self, m: &LMotion<N>) -> LMotion<N> {
+        LMotion::new(
+            self.angular.cross(&m.linear) + self.linear.cross(&m.angular),
+            self.angular.cross(&m.angular),
+        )
+    }
+}
+
+/// A rigid transform of lanes (`rbd_core::Pose` in every lane).
+#[derive(Clone, Copy, Debug)]
+pub struct LPose<const N: usize> {
+    pub rotation: M3<N>,
+    pub translation: V3<N>,
+}
+
+impl<const N: usize> LPose<N> {
+    /// The same pose in every lane.
+    #[inline(always)]
+    pub fn splat(p: &Pose) -> Self {
+        LPose {
+            rotation: M3::splat(&p.rotation),
+            translation: V3::splat(&p.translation),
+        }
+    }
+
+    /// `Pose::compose`.
+    #[inline(always)]
+    pub fn compose(&self, b: &LPose<N>) -> LPose<N> {
+        LPose {
+            rotation: self.rotation.mul(&b.rotation),
+            translation: self.translation + self.rotation.mul_vec(&b.translation),
+        }
+    }
+
+    /// `Pose::act_motion`.
+    #[inline(always)]
+    pub fn act_motion(&self, m: &LMotion<N>) -> LMotion<N> {
+        let angular = self.rotation.mul_vec(&m.angular);
+        let linear = self.rotation.mul_vec(&m.linear) + self.translation.cross(&angular);
+        LMotion::new(linear, angular)
+    }
+
+    /// `Pose::inv_act_motion`.
+    #[inline(always)]
+    pub fn inv_act_motion(&self, m: &LMotion<N>) -> LMotion<N> {
+        LMotion::new(
+            self.rotation
+                .tr_mul_vec(&(m.linear - self.translation.cross(&m.angular))),
+            self.rotation.tr_mul_vec(&m.angular),
+        )
+    }
+
+    /// `Pose::act_force`.
+    #[inline(always)]
+    pub fn act_force(&self, f: &LForce<N>) -> LForce<N> {
+        let linear = self.rotation.mul_vec(&f.linear);
+        let angular = self.rotation.mul_vec(&f.angular) + self.translation.cross(&linear);
+        LForce::new(linear, angular)
+    }
+
+    /// `Pose::force_matrix`: `[[R, 0], [skew(p) R, R]]` (the zero block `+0`).
+    #[inline(always)]
+    pub fn force_matrix(&self) -> M6<N> {
+        let mut x = M6::zero();
+        let coupling = skew(&self.translation).mul(&self.rotation);
+        for r in 0..3 {
+            for c in 0..3 {
+                x.0[r][c] = self.rotation.m[r][c];
+                x.0[r + 3][c + 3] = self.rotation.m[r][c];
+                x.0[r + 3][c] = coupling.m[r][c];
+            }
+        }
+        x
+    }
+}
+
+/// A body's spatial inertia, the same in every lane (the model's constants): `mul_motion` of a
+/// lane motion, as `Inertia::mul_motion`.
+#[derive(Clone, Copy, Debug)]
+pub struct LInertia<const N: usize> {
+    pub mass: L<N>,
+    pub first_moment: V3<N>,
+    pub rotational: M3<N>,
+}
+
+impl<const N: usize> LInertia<N> {
+    #[inline(always)]
+    pub fn splat(i: &Inertia) -> Self {
+        LInertia {
+            mass: L::splat(i.mass),
+            first_moment: V3::splat(&i.first_moment),
+            rotational: M3::splat(&i.rotational),
+        }
+    }
+
+    /// `Inertia::mul_motion`: `[m v − h × ω; I ω + h × v]`.
+    #[inline(always)]
+    pub fn mul_motion(&self, v: &LMotion<N>) -> LForce<N> {
+        LForce::new(
+            v.linear.scale(self.mass) - self.first_moment.cross(&v.angular),
+            self.rotational.mul_vec(&v.angular) + self.first_moment.cross(&v.linear),
+        )
+    }
+}
+
+/// A 6-vector of lanes.
+#[derive(Clone, Copy, Debug)]
+pub struct V6<const N: usize>(pub [L<N>; 6]);
+
+impl<const N: usize> V6<N> {
+    #[inline(always)]
+    pub fn zero() -> Self {
+        V6([L::zero(); 6])
+    }
+
+    /// nalgebra's `dot` of 6-vectors: from `+0`, the six products added in order.
+    #[inline(always)]
+    pub fn dot(&self, b: &V6<N>) -> L<N> {
+        let mut res = L::zero();
+        for k in 0..6 {
+            res += self.0[k] * b.0[k];
+        }
+        res
+    }
+
+    /// `self * s`, each entry.
+    #[inline(always)]
+    pub fn scale(&self, s: L<N>) -> V6<N> {
+        V6(std::array::from_fn(|k| self.0[k] * s))
+    }
+}
+
+impl<const N: usize> Add for V6<N> {
+    type Output = V6<N>;
+    #[inline(always)]
+    fn add(self, o: V6<N>) -> V6<N> {
+        V6(std::array::from_fn(|k| self.0[k] + o.0[k]))
+    }
+}
+
+impl<const N: usize> AddAssign for V6<N> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: V6<N>) {
+        for k in 0..6 {
+            self.0[k] += o.0[k];
+        }
+    }
+}
+
+/// A 6×6 matrix of lanes, `m[row][column]` (ABA's articulated inertias).
+#[derive(Clone, Copy, Debug)]
+pub struct M6<const N: usize>(pub [[L<N>; 6]; 6]);
+
+impl<const N: usize> M6<N> {
+    #[inline(always)]
+    pub fn zero() -> Self {
+        M6([[L::zero(); 6]; 6])
+    }
+
+    /// The same matrix in every lane.
+    #[inline(always)]
+    pub fn splat(a: &Matrix6<f64>) -> Self {
+        M6(std::array::from_fn(|r| {
+            std::array::from_fn(|c| L::splat(a[(r, c)]))
+        }))
+    }
+
+    /// Column `c`.
+    #[inline(always)]
+    pub fn column(&self, c: usize) -> V6<N> {
+        V6(std::array::from_fn(|r| self.0[r][c]))
+    }
+
+    /// `A x` as nalgebra's `gemv`: `y_r = A_r0 x₀`, then `+ A_rj x_j` for j = 1..6.
+    #[inline(always)]
+    pub fn mul_vec(&self, x: &V6<N>) -> V6<N> {
+        V6(std::array::from_fn(|r| {
+            let mut y = self.0[r][0] * x.0[0];
+            for j in 1..6 {
+                y = self.0[r][j] * x.0[j] + y;
+            }
+            y
+        }))
+    }
+
+    /// `A B` as nalgebra's `gemm` (a `gemv` per column of B).
+    #[inline(always)]
+    pub fn mul(&self, b: &M6<N>) -> M6<N> {
+        let mut out = M6::zero();
+        for c in 0..6 {
+            for r in 0..6 {
+                let mut y = self.0[r][0] * b.0[0][c];
+                for j in 1..6 {
+                    y = self.0[r][j] * b.0[j][c] + y;
+                }
+                out.0[r][c] = y;
+            }
+        }
+        out
+    }
+
+    /// `A Bᵀ` as nalgebra's `a * b.transpose()` (the transpose materialised, then `gemm`).
+    #[inline(always)]
+    pub fn mul_tr(&self, b: &M6<N>) -> M6<N> {
+        let mut out = M6::zero();
+        for c in 0..6 {
+            for r in 0..6 {
+                let mut y = self.0[r][0] * b.0[c][0];
+                for j in 1..6 {
+                    y = self.0[r][j] * b.0[c][j] + y;
+                }
+                out.0[r][c] = y;
+            }
+        }
+        out
+    }
+}
+
+impl<const N: usize> AddAssign for M6<N> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: M6<N>) {
+        for r in 0..6 {
+            for c in 0..6 {
+                self.0[r][c] += o.0[r][c];
+            }
+        }
+    }
+}

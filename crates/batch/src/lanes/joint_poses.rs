@@ -1,0 +1,114 @@
+//! Every joint's pose at N configurations at once: the lane form of `rbd_core`'s joint-pose
+//! pass (`sincos.rs`, then `JointKind::pose` per joint), for the one-coordinate kinds.
+
+use rbd_core::{JointKind, Model};
+
+use super::LaneData;
+use super::algebra::{L, LPose, M3, V3};
+
+/// |x| above which the scalar reduction hands over to `f64::sin_cos` (`rbd_core::sincos`).
+const REDUCTION_LIMIT: f64 = 1e5;
+
+// The constants of `rbd_core::sincos`, digit for digit (Cephes `sin.c`).
+#[allow(clippy::excessive_precision)]
+const P1: f64 = 1.570_796_251_296_997_070_31;
+#[allow(clippy::excessive_precision)]
+const P2: f64 = 7.549_789_415_861_596_353_35e-8;
+#[allow(clippy::excessive_precision)]
+const P3: f64 = 5.390_302_858_158_119_052_90e-15;
+const ROUNDER: f64 = 6_755_399_441_055_744.0;
+
+/// sin and cos of every lane of `x`, as `rbd_core::sincos::sin_cos_into` computes them for
+/// each state: the branch-free Cephes reduction and polynomials, then `f64::sin_cos` for a
+/// lane that is NaN or beyond ±1e5 rad (per lane, as the scalar pass does per angle).
+#[inline(always)]
+#[allow(clippy::excessive_precision)]
+pub fn sin_cos<const N: usize>(x: L<N>) -> (L<N>, L<N>) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    for k in 0..N {
+        let x = x.0[k];
+        let shifted = x * std::f64::consts::FRAC_2_PI + ROUNDER;
+        let quadrant = shifted.to_bits();
+        let j = shifted - ROUNDER;
+        let r = ((x - j * P1) - j * P2) - j * P3;
+        let z = r * r;
+        let sin_poly = 1.589_623_015_765_465_680_60e-10;
+        let sin_poly = sin_poly * z - 2.505_074_776_285_780_728_66e-8;
+        let sin_poly = sin_poly * z + 2.755_731_362_138_572_452_13e-6;
+        let sin_poly = sin_poly * z - 1.984_126_982_958_953_859_96e-4;
+        let sin_poly = sin_poly * z + 8.333_333_333_322_118_588_78e-3;
+        let sin_poly = sin_poly * z - 1.666_666_666_666_663_072_95e-1;
+        let sin_r = r + r * z * sin_poly;
+        let cos_poly = -1.135_853_652_138_768_173_00e-11;
+        let cos_poly = cos_poly * z + 2.087_570_084_197_473_167_78e-9;
+        let cos_poly = cos_poly * z - 2.755_731_417_929_673_881_12e-7;
+        let cos_poly = cos_poly * z + 2.480_158_728_885_170_453_48e-5;
+        let cos_poly = cos_poly * z - 1.388_888_888_887_305_641_16e-3;
+        let cos_poly = cos_poly * z + 4.166_666_666_666_659_292_18e-2;
+        let cos_r = 1.0 - 0.5 * z + z * z * cos_poly;
+        let odd = quadrant & 1 == 1;
+        let (s, c) = if odd { (cos_r, sin_r) } else { (sin_r, cos_r) };
+        let sin_sign = (quadrant & 2) << 62;
+        let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
+        sin[k] = f64::from_bits(s.to_bits() ^ sin_sign);
+        cos[k] = f64::from_bits(c.to_bits() ^ cos_sign);
+    }
+    // rare: large or non-finite angles, lane by lane
+    for k in 0..N {
+        if x.0[k].is_nan() || x.0[k].abs() > REDUCTION_LIMIT {
+            (sin[k], cos[k]) = x.0[k].sin_cos();
+        }
+    }
+    (L(sin), L(cos))
+}
+
+/// `parent_M_body` of every body at the lane configurations `lanes.q`, into `lanes.poses`
+/// (`JointKind::pose` of the one-coordinate kinds, lane by lane).
+#[inline(always)]
+pub fn update<const N: usize>(model: &Model, lanes: &mut LaneData<N>) {
+    for i in model.bodies() {
+        let kind = model.joint_kind(i);
+        let q = lanes.q[model.idx_q(i)];
+        let tree = model.joint_placement(i);
+        lanes.poses[i] = match kind {
+            JointKind::Prismatic => {
+                // X_T Tz(q): the rotation stays, the origin moves along the third column
+                let r = M3::<N>::splat(&tree.rotation);
+                LPose {
+                    rotation: r,
+                    translation: V3::splat(&tree.translation) + r.column(2).scale(q),
+                }
+            }
+            _ => {
+                // R Rz(q): the first two columns turn, the third (the axis) stays
+                let (s, c) = sin_cos(q);
+                let r = &tree.rotation;
+                let e = |x: f64| L::<N>::splat(x);
+                let rotation = M3 {
+                    m: [
+                        [
+                            e(r.m11) * c + e(r.m12) * s,
+                            e(r.m12) * c - e(r.m11) * s,
+                            e(r.m13),
+                        ],
+                        [
+                            e(r.m21) * c + e(r.m22) * s,
+                            e(r.m22) * c - e(r.m21) * s,
+                            e(r.m23),
+                        ],
+                        [
+                            e(r.m31) * c + e(r.m32) * s,
+                            e(r.m32) * c - e(r.m31) * s,
+                            e(r.m33),
+                        ],
+                    ],
+                };
+                LPose {
+                    rotation,
+                    translation: V3::splat(&tree.translation),
+                }
+            }
+        };
+    }
+}

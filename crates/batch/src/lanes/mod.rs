@@ -1,0 +1,404 @@
+//! Batch evaluation in SIMD lanes: N states side by side, every number of the recursion an
+//! `[f64; N]` ([`algebra::L`]), every operation one vector instruction (4 lanes with AVX2, 8
+//! with AVX-512, chosen at run time; 2 portable lanes otherwise).
+//!
+//! The lane recursions ([`rnea`], [`aba`]) mirror `rbd_core`'s scalar ones operation for
+//! operation — same products, same association of sums, nalgebra's product order, no fused
+//! multiply-add — so **a lane result equals the one-state call bit for bit** and a batch
+//! keeps the contract of the crate (identical to the loop of one-state calls at any thread
+//! count and any SIMD level). They cover the models whose joints all have one coordinate
+//! (revolute, continuous, prismatic; fixed joints are merged by the model build); a model with
+//! a planar or floating joint runs state by state on the scalar path, as do external forces.
+//!
+//! A worker's chunk of B states runs in groups of N: the group's rows are transposed into the
+//! lane buffers ([`LaneData`]), the lane recursion runs, the results are transposed back; the
+//! last `B mod N` states run on the scalar path (equal bit for bit). A group in which some
+//! state fails (an ABA pivot at or below the singular threshold) is evaluated again state by
+//! state, so that the error names the state and the joint as the scalar call does.
+//!
+//! Why lanes of plain arrays inside `pulp`'s target-feature context, and not `pulp`'s (or
+//! `wide`'s) vector types: the code is generic over the lane count with one set of operator
+//! impls, LLVM turns each `[f64; N]` element loop into one vector instruction once the
+//! function is compiled for AVX2 ([`pulp::x86::V3::vectorize`]) or AVX-512 (a
+//! `#[target_feature]` function), and the same source compiled without target features is the
+//! portable level that tests run anywhere. `docs/performance.md` has the measurements.
+
+pub(crate) mod aba;
+pub(crate) mod algebra;
+pub(crate) mod joint_poses;
+pub(crate) mod kernels;
+pub(crate) mod rnea;
+
+use rbd_core::Model;
+
+use crate::Workspace;
+use crate::error::StateFailure;
+use algebra::{L, LForce, LMotion, LPose, M6, V6};
+
+/// The SIMD level batch calls evaluate states at (see [`crate::BatchData::set_simd`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SimdLevel {
+    /// One state at a time on the scalar path (the one-state functions of `rbd-core`).
+    Scalar,
+    /// Two states per lane group, compiled for the baseline target (SSE2 on x86-64, NEON on
+    /// AArch64): available everywhere.
+    Portable,
+    /// Four states per lane group in AVX2 registers (x86-64 with AVX2 and FMA, pulp's `V3`;
+    /// the lanes use no FMA).
+    Avx2,
+    /// Eight states per lane group in AVX-512 registers (x86-64 with AVX-512F).
+    Avx512,
+}
+
+impl SimdLevel {
+    /// Every level, lowest first.
+    pub const ALL: [SimdLevel; 4] = [
+        SimdLevel::Scalar,
+        SimdLevel::Portable,
+        SimdLevel::Avx2,
+        SimdLevel::Avx512,
+    ];
+
+    /// The highest level this CPU runs: AVX-512, else AVX2, else portable lanes.
+    pub fn detect() -> SimdLevel {
+        if SimdLevel::Avx512.is_available() {
+            SimdLevel::Avx512
+        } else if SimdLevel::Avx2.is_available() {
+            SimdLevel::Avx2
+        } else {
+            SimdLevel::Portable
+        }
+    }
+
+    /// Whether this CPU runs the level (checked at run time).
+    pub fn is_available(self) -> bool {
+        match self {
+            SimdLevel::Scalar | SimdLevel::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            SimdLevel::Avx2 => pulp::x86::V3::is_available(),
+            #[cfg(target_arch = "x86_64")]
+            SimdLevel::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(not(target_arch = "x86_64"))]
+            SimdLevel::Avx2 | SimdLevel::Avx512 => false,
+        }
+    }
+
+    /// States per lane group: 1, 2, 4 or 8.
+    pub fn lanes(self) -> usize {
+        match self {
+            SimdLevel::Scalar => 1,
+            SimdLevel::Portable => 2,
+            SimdLevel::Avx2 => 4,
+            SimdLevel::Avx512 => 8,
+        }
+    }
+
+    /// The level's name: `scalar`, `portable`, `avx2`, `avx512`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SimdLevel::Scalar => "scalar",
+            SimdLevel::Portable => "portable",
+            SimdLevel::Avx2 => "avx2",
+            SimdLevel::Avx512 => "avx512",
+        }
+    }
+
+    /// The level named `name` (see [`SimdLevel::name`]).
+    pub fn from_name(name: &str) -> Option<SimdLevel> {
+        SimdLevel::ALL.into_iter().find(|l| l.name() == name)
+    }
+}
+
+/// Whether the lane recursions cover `model`: every joint has one coordinate.
+pub(crate) fn covers(model: &Model) -> bool {
+    !model.has_multi_dof_joints()
+}
+
+/// The lane buffers of one worker for N states: the group's inputs and outputs (joint space,
+/// one `L<N>` per coordinate) and the recursions' per-body quantities (body frames).
+#[derive(Clone, Debug)]
+pub(crate) struct LaneData<const N: usize> {
+    pub(crate) q: Vec<L<N>>,
+    pub(crate) v: Vec<L<N>>,
+    pub(crate) a: Vec<L<N>>,
+    pub(crate) tau: Vec<L<N>>,
+    pub(crate) ddq: Vec<L<N>>,
+    pub(crate) poses: Vec<LPose<N>>,
+    pub(crate) velocities: Vec<LMotion<N>>,
+    pub(crate) accelerations: Vec<LMotion<N>>,
+    pub(crate) forces: Vec<LForce<N>>,
+    pub(crate) bias_accelerations: Vec<LMotion<N>>,
+    pub(crate) articulated: Vec<M6<N>>,
+    pub(crate) bias_forces: Vec<V6<N>>,
+    pub(crate) aba_u: Vec<V6<N>>,
+    pub(crate) aba_d: Vec<L<N>>,
+    pub(crate) aba_torque: Vec<L<N>>,
+}
+
+impl<const N: usize> LaneData<N> {
+    fn new(model: &Model) -> Self {
+        let (nb, nq, nv) = (model.nbodies(), model.nq(), model.nv());
+        let pose = LPose::splat(&rbd_core::Pose::IDENTITY);
+        LaneData {
+            q: vec![L::zero(); nq],
+            v: vec![L::zero(); nv],
+            a: vec![L::zero(); nv],
+            tau: vec![L::zero(); nv],
+            ddq: vec![L::zero(); nv],
+            poses: vec![pose; nb],
+            velocities: vec![LMotion::zero(); nb],
+            accelerations: vec![LMotion::zero(); nb],
+            forces: vec![LForce::zero(); nb],
+            bias_accelerations: vec![LMotion::zero(); nb],
+            articulated: vec![M6::zero(); nb],
+            bias_forces: vec![V6::zero(); nb],
+            aba_u: vec![V6::zero(); nb],
+            aba_d: vec![L::zero(); nb],
+            aba_torque: vec![L::zero(); nb],
+        }
+    }
+
+    fn fits(&self, model: &Model) -> bool {
+        self.q.len() == model.nq()
+            && self.v.len() == model.nv()
+            && self.poses.len() == model.nbodies()
+    }
+}
+
+/// One worker's lane buffers for each lane count, created by the first call at that count.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct LaneSlots {
+    one: Option<Box<LaneData<1>>>,
+    two: Option<Box<LaneData<2>>>,
+    four: Option<Box<LaneData<4>>>,
+    eight: Option<Box<LaneData<8>>>,
+}
+
+/// The slot of [`LaneSlots`] for N lanes.
+pub(crate) trait Slot<const N: usize> {
+    fn slot(&mut self) -> &mut Option<Box<LaneData<N>>>;
+}
+
+impl Slot<1> for LaneSlots {
+    fn slot(&mut self) -> &mut Option<Box<LaneData<1>>> {
+        &mut self.one
+    }
+}
+impl Slot<2> for LaneSlots {
+    fn slot(&mut self) -> &mut Option<Box<LaneData<2>>> {
+        &mut self.two
+    }
+}
+impl Slot<4> for LaneSlots {
+    fn slot(&mut self) -> &mut Option<Box<LaneData<4>>> {
+        &mut self.four
+    }
+}
+impl Slot<8> for LaneSlots {
+    fn slot(&mut self) -> &mut Option<Box<LaneData<8>>> {
+        &mut self.eight
+    }
+}
+
+impl LaneSlots {
+    /// The buffers for N lanes, created for `model` when missing or made for another model.
+    pub(crate) fn get<const N: usize>(&mut self, model: &Model) -> &mut LaneData<N>
+    where
+        LaneSlots: Slot<N>,
+    {
+        let slot = self.slot();
+        if !slot.as_ref().is_some_and(|l| l.fits(model)) {
+            *slot = Some(Box::new(LaneData::new(model)));
+        }
+        slot.as_mut().expect("just created")
+    }
+}
+
+/// Rows `l·width..(l + 1)·width` of `rows` (N states) into lane `l` of `dst[0..width]`.
+#[inline(always)]
+pub(crate) fn gather<const N: usize>(rows: &[f64], width: usize, dst: &mut [L<N>]) {
+    let (rows, dst) = (&rows[..N * width], &mut dst[..width]);
+    for (l, row) in rows.chunks_exact(width).enumerate() {
+        for (d, x) in dst.iter_mut().zip(row) {
+            d.0[l] = *x;
+        }
+    }
+}
+
+/// Lane `l` of `src[0..width]` into row `l` of `rows` (N states, row-major).
+#[inline(always)]
+pub(crate) fn scatter<const N: usize>(src: &[L<N>], width: usize, rows: &mut [f64]) {
+    let (rows, src) = (&mut rows[..N * width], &src[..width]);
+    for (l, row) in rows.chunks_exact_mut(width).enumerate() {
+        for (y, s) in row.iter_mut().zip(src) {
+            *y = s.0[l];
+        }
+    }
+}
+
+/// An algorithm evaluated on K input and M output rows per state, on the scalar path (one
+/// state) or in lanes (N states).
+pub(crate) trait Kernel<const K: usize, const M: usize>: Sync {
+    /// The row widths of the inputs and the outputs.
+    fn widths(&self) -> ([usize; K], [usize; M]);
+
+    /// One state on the scalar path, with a worker's buffers.
+    fn state(
+        &self,
+        worker: &mut Workspace,
+        x: [&[f64]; K],
+        y: [&mut [f64]; M],
+    ) -> Result<(), StateFailure>;
+
+    /// N states (`x`, `y`: N rows each) in lanes; `Err(())` when some state fails (then they
+    /// are evaluated again by [`Kernel::state`], which names the failure).
+    fn lanes<const N: usize>(
+        &self,
+        lanes: &mut LaneData<N>,
+        x: [&[f64]; K],
+        y: [&mut [f64]; M],
+    ) -> Result<(), ()>;
+}
+
+/// States `first..first + states` of the batch (`x`, `y`: their rows) with `worker`'s buffers,
+/// at SIMD level `level`: groups of `level.lanes()` states in lanes, the rest state by state.
+pub(crate) fn rows<const K: usize, const M: usize, R: Kernel<K, M>>(
+    level: SimdLevel,
+    model: &Model,
+    kernel: &R,
+    worker: &mut Workspace,
+    first: usize,
+    states: usize,
+    x: [&[f64]; K],
+    y: [&mut [f64]; M],
+) -> Result<(), (usize, StateFailure)> {
+    let job = Rows {
+        model,
+        kernel,
+        worker,
+        first,
+        states,
+        x,
+        y,
+    };
+    match level {
+        SimdLevel::Scalar => job.run::<1>(),
+        SimdLevel::Portable => job.run::<2>(),
+        #[cfg(target_arch = "x86_64")]
+        SimdLevel::Avx2 => match pulp::x86::V3::try_new() {
+            Some(simd) => simd.vectorize(job),
+            None => job.run::<1>(),
+        },
+        #[cfg(target_arch = "x86_64")]
+        SimdLevel::Avx512 => {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F (checked on the line above).
+                unsafe { job.avx512() }
+            } else {
+                job.run::<1>()
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        SimdLevel::Avx2 | SimdLevel::Avx512 => job.run::<1>(),
+    }
+}
+
+/// The arguments of [`rows`], run by [`Rows::run`] at one lane count.
+struct Rows<'a, 'w, const K: usize, const M: usize, R> {
+    model: &'a Model,
+    kernel: &'a R,
+    worker: &'w mut Workspace,
+    first: usize,
+    states: usize,
+    x: [&'a [f64]; K],
+    y: [&'a mut [f64]; M],
+}
+
+impl<const K: usize, const M: usize, R: Kernel<K, M>> Rows<'_, '_, K, M, R> {
+    /// Groups of N states in lanes, then the remainder state by state (N = 1: every state).
+    #[inline(always)]
+    fn run<const N: usize>(self) -> Result<(), (usize, StateFailure)>
+    where
+        LaneSlots: Slot<N>,
+    {
+        let Rows {
+            model,
+            kernel,
+            worker,
+            first,
+            states,
+            x,
+            mut y,
+        } = self;
+        let (in_w, out_w) = kernel.widths();
+        let mut s = 0;
+        if N > 1 {
+            while s + N <= states {
+                let xs = std::array::from_fn(|k| &x[k][s * in_w[k]..(s + N) * in_w[k]]);
+                let ys = sub_rows(&mut y, &out_w, s, N);
+                let lanes = worker.lanes.get::<N>(model);
+                if kernel.lanes::<N>(lanes, xs, ys).is_err() {
+                    // a state of the group fails: the scalar call names it
+                    for t in s..s + N {
+                        one(kernel, worker, &x, &mut y, &in_w, &out_w, t)
+                            .map_err(|e| (first + t, e))?;
+                    }
+                }
+                s += N;
+            }
+        }
+        for t in s..states {
+            one(kernel, worker, &x, &mut y, &in_w, &out_w, t).map_err(|e| (first + t, e))?;
+        }
+        Ok(())
+    }
+
+    /// [`Rows::run`] with 8 lanes, compiled for AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn avx512(self) -> Result<(), (usize, StateFailure)> {
+        self.run::<8>()
+    }
+}
+
+impl<const K: usize, const M: usize, R: Kernel<K, M>> pulp::NullaryFnOnce
+    for Rows<'_, '_, K, M, R>
+{
+    type Output = Result<(), (usize, StateFailure)>;
+
+    /// Four lanes, inside pulp's AVX2 context.
+    #[inline(always)]
+    fn call(self) -> Self::Output {
+        self.run::<4>()
+    }
+}
+
+/// State `t` (of the chunk) on the scalar path.
+#[inline(always)]
+fn one<const K: usize, const M: usize, R: Kernel<K, M>>(
+    kernel: &R,
+    worker: &mut Workspace,
+    x: &[&[f64]; K],
+    y: &mut [&mut [f64]; M],
+    in_w: &[usize; K],
+    out_w: &[usize; M],
+    t: usize,
+) -> Result<(), StateFailure> {
+    let xs = std::array::from_fn(|k| &x[k][t * in_w[k]..(t + 1) * in_w[k]]);
+    kernel.state(worker, xs, sub_rows(y, out_w, t, 1))
+}
+
+/// Rows `first..first + count` of every output.
+#[inline(always)]
+fn sub_rows<'y, const M: usize>(
+    y: &'y mut [&mut [f64]; M],
+    widths: &[usize; M],
+    first: usize,
+    count: usize,
+) -> [&'y mut [f64]; M] {
+    let mut it = y.iter_mut().zip(widths);
+    std::array::from_fn(|_| {
+        let (row, w) = it.next().expect("M outputs");
+        &mut row[first * w..(first + count) * w]
+    })
+}

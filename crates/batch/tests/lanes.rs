@@ -1,0 +1,210 @@
+//! The lane path (`rbd_batch`'s SIMD lanes) equals the one-state scalar calls bit for bit
+//! (`to_bits()` equality), at every SIMD level this machine runs (forced one by one), on random
+//! chains and trees of every joint kind, for batch sizes that are not multiples of the lane
+//! count and for 1 and 2 threads; angles beyond the Cephes reduction's range and signed zeros
+//! included.
+
+mod common;
+
+use proptest::prelude::*;
+use rbd_batch::{BatchData, SimdLevel};
+use rbd_core::{Data, Model};
+use rbd_test_support::Rng;
+use rbd_test_support::random_robot::{mixed_model_and_state, seeded_robot, urdf};
+
+const SIZES: [usize; 7] = [1, 3, 4, 5, 8, 9, 17];
+
+fn bits(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|x| x.to_bits()).collect()
+}
+
+/// The levels this machine runs; printed once so that the test log says which ran.
+fn levels() -> Vec<SimdLevel> {
+    let levels: Vec<SimdLevel> = SimdLevel::ALL
+        .into_iter()
+        .filter(|l| l.is_available())
+        .collect();
+    eprintln!(
+        "SIMD levels run: {:?}",
+        levels.iter().map(|l| l.name()).collect::<Vec<_>>()
+    );
+    levels
+}
+
+/// B states of a one-coordinate model with awkward rows mixed in: all zeros, all negative
+/// zeros, and angles past ±1e5 rad (the scalar sin/cos falls back to libm there, per angle).
+fn awkward_states(model: &Model, b: usize, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (mut q, mut v, mut a) = common::states(model, b, seed);
+    let (nq, nv) = (model.nq(), model.nv());
+    let mut rng = Rng::new(seed ^ 0x5eed);
+    for s in 0..b {
+        match (s + seed as usize) % 7 {
+            0 => {
+                q[s * nq..(s + 1) * nq].fill(0.0);
+                v[s * nv..(s + 1) * nv].fill(0.0);
+                a[s * nv..(s + 1) * nv].fill(0.0);
+            }
+            1 => {
+                q[s * nq..(s + 1) * nq].fill(-0.0);
+                v[s * nv..(s + 1) * nv].fill(-0.0);
+                a[s * nv..(s + 1) * nv].fill(-0.0);
+            }
+            2 => {
+                let k = rng.below(nq);
+                q[s * nq + k] = rng.uniform(1e5, 3e7) * if rng.unit() < 0.5 { -1.0 } else { 1.0 };
+            }
+            _ => {}
+        }
+    }
+    (q, v, a)
+}
+
+/// RNEA, N, g and ABA (with τ = RNEA's output scaled, so that q̈ is of order one) of the batch
+/// at `level` and `threads` against the loop of one-state calls, bit for bit.
+fn check(model: &Model, level: SimdLevel, threads: usize, q: &[f64], v: &[f64], a: &[f64]) {
+    let (nq, nv) = (model.nq(), model.nv());
+    let b = q.len() / nq;
+    let mut data = BatchData::new(model)
+        .with_threads(threads)
+        .unwrap()
+        .with_simd(level)
+        .unwrap();
+    let mut one = Data::new(model);
+    let what = |f: &str| {
+        format!(
+            "{f} on '{}', {} at {threads} threads, B = {b}",
+            model.name(),
+            level.name()
+        )
+    };
+    let row = |s: usize| (s * nq..(s + 1) * nq, s * nv..(s + 1) * nv);
+
+    let mut out = vec![0.0; b * nv];
+    rbd_batch::rnea(model, &mut data, q, v, a, &mut out).unwrap();
+    for s in 0..b {
+        let (rq, rv) = row(s);
+        let want = rbd_core::rnea(model, &mut one, &q[rq], &v[rv.clone()], &a[rv.clone()]);
+        assert_eq!(bits(&out[rv]), bits(want), "{}, row {s}", what("rnea"));
+    }
+    let tau: Vec<f64> = out.iter().map(|t| 0.5 * t + 0.25).collect();
+
+    rbd_batch::nonlinear_effects(model, &mut data, q, v, &mut out).unwrap();
+    for s in 0..b {
+        let (rq, rv) = row(s);
+        let want = rbd_core::nonlinear_effects(model, &mut one, &q[rq], &v[rv.clone()]);
+        assert_eq!(bits(&out[rv]), bits(want), "{}, row {s}", what("nle"));
+    }
+
+    rbd_batch::gravity_torque(model, &mut data, q, &mut out).unwrap();
+    for s in 0..b {
+        let (rq, rv) = row(s);
+        let want = rbd_core::gravity_torque(model, &mut one, &q[rq]);
+        assert_eq!(bits(&out[rv]), bits(want), "{}, row {s}", what("gravity"));
+    }
+
+    rbd_batch::aba(model, &mut data, q, v, &tau, &mut out).unwrap();
+    for s in 0..b {
+        let (rq, rv) = row(s);
+        let want = rbd_core::aba(model, &mut one, &q[rq], &v[rv.clone()], &tau[rv.clone()]);
+        assert_eq!(
+            bits(&out[rv]),
+            bits(want.unwrap()),
+            "{}, row {s}",
+            what("aba")
+        );
+    }
+}
+
+/// Seeded chains and trees of revolute, continuous, prismatic and fixed joints (the lane path),
+/// with and without rotor inertia, and the fixtures' arm and floating quadruped.
+#[test]
+fn lanes_equal_the_one_state_calls_bit_for_bit() {
+    let levels = levels();
+    let mut models = common::models();
+    for seed in 0..12u64 {
+        let movable = 1 + (seed as usize * 5) % 11;
+        let links = seeded_robot(100 + seed, movable, seed % 2 == 0);
+        let mut model = Model::from_urdf_str(&urdf(&links)).expect("generated URDF loads");
+        if seed % 3 == 0 {
+            let armature: Vec<f64> = (0..model.nv()).map(|k| 0.01 * (k + 1) as f64).collect();
+            model.set_armature(&armature).unwrap();
+        }
+        models.push(model);
+    }
+    for (m, model) in models.iter().enumerate() {
+        for (k, &b) in SIZES.iter().enumerate() {
+            let (q, v, a) = awkward_states(model, b, (m * 31 + k) as u64);
+            for &level in &levels {
+                for threads in [1, 2] {
+                    check(model, level, threads, &q, &v, &a);
+                }
+            }
+        }
+    }
+}
+
+/// The default level is the highest one available, and an unavailable one is refused by name.
+#[test]
+fn the_default_level_is_detected_and_unavailable_ones_refused() {
+    let model = common::models().remove(0);
+    let mut data = BatchData::new(&model);
+    assert_eq!(data.simd(), SimdLevel::detect());
+    assert!(data.simd().is_available());
+    for level in SimdLevel::ALL {
+        assert_eq!(SimdLevel::from_name(level.name()), Some(level));
+        let result = data.set_simd(level);
+        if level.is_available() {
+            assert_eq!(result, Ok(()));
+            assert_eq!(data.simd(), level);
+        } else {
+            let e = result.unwrap_err();
+            assert!(e.to_string().contains(level.name()), "{e}");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Random trees mixing every joint kind (planar and floating joints run state by state,
+    /// one-coordinate models in lanes), random batches of 1..=13 states.
+    #[test]
+    fn random_trees_of_every_kind_match(
+        (model, q0, v0, a0) in mixed_model_and_state(1..7, true),
+        b in 1usize..14,
+        seed in 0u64..1000,
+    ) {
+        // B states around the drawn one: a shifted copy per row (q stays valid: each
+        // one-coordinate q shifts, the unit pairs are kept)
+        let (nq, nv) = (model.nq(), model.nv());
+        let mut rng = Rng::new(seed);
+        let mut q = Vec::with_capacity(b * nq);
+        let (mut v, mut a) = (Vec::with_capacity(b * nv), Vec::with_capacity(b * nv));
+        for _ in 0..b {
+            let mut step = vec![0.0; nv];
+            step.iter_mut().for_each(|x| *x = rng.uniform(-0.5, 0.5));
+            let mut qi = vec![0.0; nq];
+            rbd_core::integrate(&model, &q0, &step, 1.0, &mut qi);
+            q.extend(qi);
+            v.extend(v0.iter().map(|x| x + rng.uniform(-0.5, 0.5)));
+            a.extend(a0.iter().map(|x| x + rng.uniform(-0.5, 0.5)));
+        }
+        for level in SimdLevel::ALL.into_iter().filter(|l| l.is_available()) {
+            check(&model, level, 1 + (seed as usize % 2), &q, &v, &a);
+        }
+    }
+
+    /// Random chains and trees of one-coordinate joints only: every state in lanes.
+    #[test]
+    fn random_one_coordinate_trees_match(
+        links in rbd_test_support::random_robot::random_links(1..12, true),
+        b in 1usize..14,
+        seed in 0u64..1000,
+    ) {
+        let model = Model::from_urdf_str(&urdf(&links)).expect("generated URDF loads");
+        let (q, v, a) = awkward_states(&model, b, seed);
+        for level in SimdLevel::ALL.into_iter().filter(|l| l.is_available()) {
+            check(&model, level, 1 + (seed as usize % 2), &q, &v, &a);
+        }
+    }
+}
