@@ -27,6 +27,7 @@
 //! | [`joint_torque_regressor`] | q, v, a | Y (nv × 10·(nbodies − 1), row-major) |
 //! | [`rnea_derivatives`] | q, v, a (and fext) | ∂τ/∂q, ∂τ/∂v (nv × nv each, row-major) |
 //! | [`aba_derivatives`] | q, v, τ (and fext) | ∂q̈/∂q, ∂q̈/∂v, M⁻¹ (nv × nv each, row-major) |
+//! | [`rollout`], [`rollout_feedback`] | q0 (nq), v0 (nv), τ (T × nv) (and references, gains) | q (T + 1 × nq), v (T + 1 × nv) (and the applied τ) |
 //!
 //! A [`BatchData`] holds one [`rbd_core::Data`] (and a 6 × nv scratch matrix) per worker,
 //! created once and reused by every call; a call splits its B states into at most
@@ -34,7 +35,10 @@
 //! With the `parallel` feature the chunks run on the current rayon pool (choose one with
 //! `ThreadPool::install`); without it, or with one thread, they run on the calling thread.
 //! Each state's result depends on its inputs alone, so **a batch equals the loop of one-state
-//! calls bit for bit, for every thread count**.
+//! calls bit for bit, for every thread count**. RNEA, the nonlinear effects, gravity, ABA and
+//! the rollouts evaluate groups of 4 states (AVX2) or 8 (AVX-512) at once in SIMD lanes on
+//! models whose joints all have one coordinate; the lanes repeat the scalar operations in the
+//! same order, so the contract holds at every SIMD level ([`BatchData::set_simd`]).
 //!
 //! Every argument's length is checked before any state is evaluated: a [`BatchError`] names
 //! the argument, the size it expected and the size it found; a state that fails (ABA at a
@@ -68,6 +72,7 @@ pub mod error;
 pub mod kinematics;
 mod lanes;
 pub mod mimic;
+pub mod rollout;
 
 pub use centroidal::{
     center_of_mass, center_of_mass_jacobian, center_of_mass_motion, centroidal_momentum,
@@ -82,6 +87,7 @@ pub use error::BatchError;
 pub use kinematics::{frame_jacobian, frame_jdot_qdot, frame_placement};
 pub use lanes::SimdLevel;
 pub use rbd_jacobian::ReferenceFrame;
+pub use rollout::{Feedback, rollout, rollout_feedback};
 
 use faer::Mat;
 use rbd_core::{Data, Model};
@@ -97,6 +103,8 @@ pub(crate) struct Workspace {
     pub(crate) mimic: Option<rbd_core::MimicReduction>,
     /// The lane buffers ([`crate::lanes`]), per lane count, created by the first lane call.
     pub(crate) lanes: lanes::LaneSlots,
+    /// The RK4 buffers of a rollout on the scalar path, created by the first.
+    pub(crate) rk4: Option<Box<rollout::Rk4Buffers>>,
 }
 
 impl Workspace {
@@ -107,6 +115,7 @@ impl Workspace {
             forces: vec![rbd_core::Force::ZERO; model.joints().len()],
             mimic: None,
             lanes: lanes::LaneSlots::default(),
+            rk4: None,
         }
     }
 

@@ -50,6 +50,11 @@ struct Call {
     /// The regressor's (B, nv, 10 n) and the CoM's velocity and acceleration.
     regressor: Vec<f64>,
     com_rates: Vec<f64>,
+    /// The rollouts' torques (B, 2, nv), references (B, 2, nq), gains and trajectories.
+    rollout: Vec<f64>,
+    q_ref: Vec<f64>,
+    gains: Vec<f64>,
+    trajectories: Vec<f64>,
 }
 
 impl Call {
@@ -58,6 +63,11 @@ impl Call {
         let nv = model.nv();
         let fext = (0..b * 6 * model.joints().len())
             .map(|k| (k % 11) as f64 - 5.0)
+            .collect();
+        // each state's reference at both steps: its own start
+        let nq = model.nq();
+        let q_ref = (0..2 * b)
+            .flat_map(|s| q[(s / 2) * nq..][..nq].to_vec())
             .collect();
         Call {
             q,
@@ -68,6 +78,12 @@ impl Call {
             rotation: vec![0.0; 9 * b],
             regressor: vec![0.0; b * nv * 10 * (model.nbodies() - 1)],
             com_rates: vec![0.0; 6 * b],
+            rollout: (0..2 * b * nv).map(|k| 0.1 * (k % 5) as f64).collect(),
+            q_ref,
+            gains: (0..nv * nv)
+                .map(|k| if k % (nv + 1) == 0 { 0.1 } else { 0.0 })
+                .collect(),
+            trajectories: vec![0.0; b * 3 * (model.nq() + 2 * nv)],
         }
     }
 
@@ -114,6 +130,21 @@ impl Call {
         rbd_batch::centroidal_momentum_matrix_dot(model, data, q, v, &mut out[..b * 6 * nv])
             .unwrap();
         rbd_batch::joint_torque_regressor(model, data, q, v, a, &mut self.regressor).unwrap();
+        // rollouts of 2 steps: torques a (B, 1, nv) twice over, references q and v
+        let (nq, steps) = (model.nq(), 2);
+        let tau: &[f64] = &self.rollout[..b * steps * nv];
+        let (traj, rest) = self.trajectories.split_at_mut(b * (steps + 1) * nq);
+        let (vel, applied) = rest.split_at_mut(b * (steps + 1) * nv);
+        rbd_batch::rollout(model, data, q, v, tau, 1e-3, traj, vel).unwrap();
+        let law = rbd_batch::Feedback {
+            q_ref: &self.q_ref,
+            v_ref: tau,
+            kp: &self.gains,
+            kd: &self.gains,
+        };
+        let applied = &mut applied[..b * steps * nv];
+        rbd_batch::rollout_feedback(model, data, q, v, tau, &law, 1e-3, traj, vel, applied)
+            .unwrap();
         ALLOCATIONS.load(Ordering::SeqCst) - before
     }
 }

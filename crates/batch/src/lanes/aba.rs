@@ -6,7 +6,7 @@
 use rbd_core::Model;
 
 use super::LaneData;
-use super::algebra::{L, LInertia, LMotion, M6, V3};
+use super::algebra::{L, LInertia, LMotion, V3};
 use super::joint_poses;
 use super::rnea::{joint_motion, velocity_product};
 
@@ -30,7 +30,7 @@ pub(crate) fn aba<const N: usize>(
         let vi = lanes.poses[i].inv_act_motion(&lanes.velocities[parent]) + joint_motion(kind, vj);
         let inertia = model.inertia(i);
         lanes.bias_accelerations[i] = velocity_product(kind, &vi, vj);
-        lanes.articulated[i] = M6::splat(&inertia.to_matrix());
+        lanes.articulated[i] = lanes.rigid[i];
         let bias = vi.cross_force(&LInertia::splat(inertia).mul_motion(&vi));
         lanes.bias_forces[i] = bias.to_v6();
         lanes.velocities[i] = vi;
@@ -57,17 +57,21 @@ pub(crate) fn aba<const N: usize>(
         let parent = model.parent(i);
         if parent != 0 {
             let c = lanes.bias_accelerations[i].to_v6();
-            // Iᵃ = Iᴬ − U (Uᵀ / D), entry by entry as nalgebra's outer product
-            let mut ia = lanes.articulated[i];
+            // Iᵃ = Iᴬ − U (Uᵀ / D), entry by entry as nalgebra's outer product, in place (Iᴬ
+            // is not read again)
+            let (left, right) = lanes.articulated.split_at_mut(i);
+            let ia = &mut right[0];
             for r in 0..6 {
                 for col in 0..6 {
                     ia.0[r][col] = ia.0[r][col] - u_vec.0[r] * (u_vec.0[col] / d);
                 }
             }
             let pa = lanes.bias_forces[i] + ia.mul_vec(&c) + u_vec.scale(u / d);
+            // Iᴬ_parent += X Iᵃ Xᵀ, with the product's order of nalgebra's (X Iᵃ) Xᵀ
             let x = lanes.poses[i].force_matrix();
-            let moved = x.mul(&ia).mul_tr(&x);
-            lanes.articulated[parent] += moved;
+            let x_ia = &mut lanes.scratch;
+            x.mul_into(ia, x_ia);
+            x_ia.add_mul_tr(&x, &mut left[parent]);
             let moved = x.mul_vec(&pa);
             lanes.bias_forces[parent] += moved;
         }

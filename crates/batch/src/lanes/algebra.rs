@@ -16,6 +16,59 @@ use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 use rbd_core::nalgebra::{Matrix3, Matrix6, Vector3};
 use rbd_core::{Inertia, Pose};
 
+/// `[e(0), e(1), e(2)]` for an expression `e` of the index, written out (no `array::from_fn`, whose loop the compiler may keep
+/// out of line, compiled without the caller's target features).
+macro_rules! three {
+    ($k:ident => $e:expr) => {
+        [
+            {
+                let $k = 0;
+                $e
+            },
+            {
+                let $k = 1;
+                $e
+            },
+            {
+                let $k = 2;
+                $e
+            },
+        ]
+    };
+}
+
+/// `[e(0), …, e(5)]`, written out (see [`three!`]).
+macro_rules! six {
+    ($k:ident => $e:expr) => {
+        [
+            {
+                let $k = 0;
+                $e
+            },
+            {
+                let $k = 1;
+                $e
+            },
+            {
+                let $k = 2;
+                $e
+            },
+            {
+                let $k = 3;
+                $e
+            },
+            {
+                let $k = 4;
+                $e
+            },
+            {
+                let $k = 5;
+                $e
+            },
+        ]
+    };
+}
+
 /// N values, one per state (lane), operated on element by element; inside a function compiled
 /// for AVX2 (AVX-512) a group of 4 (8) is one register and each operator one instruction.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -116,21 +169,6 @@ impl<const N: usize> V3<N> {
     pub fn scale(&self, s: L<N>) -> V3<N> {
         V3::new(self.x * s, self.y * s, self.z * s)
     }
-
-    /// `(a₀b₀ + a₁b₁) + a₂b₂` (nalgebra's `dot` of 3-vectors).
-    #[inline(always)]
-    pub fn dot(&self, b: &V3<N>) -> L<N> {
-        self.x * b.x + self.y * b.y + self.z * b.z
-    }
-
-    #[inline(always)]
-    pub fn get(&self, k: usize) -> L<N> {
-        match k {
-            0 => self.x,
-            1 => self.y,
-            _ => self.z,
-        }
-    }
 }
 
 impl<const N: usize> Add for V3<N> {
@@ -175,7 +213,7 @@ impl<const N: usize> M3<N> {
     #[inline(always)]
     pub fn splat(a: &Matrix3<f64>) -> Self {
         M3 {
-            m: std::array::from_fn(|r| std::array::from_fn(|c| L::splat(a[(r, c)]))),
+            m: three!(r => three!(c => L::splat(a[(r, c)]))),
         }
     }
 
@@ -197,11 +235,9 @@ impl<const N: usize> M3<N> {
     #[inline(always)]
     pub fn mul(&self, b: &M3<N>) -> M3<N> {
         M3 {
-            m: std::array::from_fn(|r| {
-                std::array::from_fn(|c| {
-                    self.m[r][0] * b.m[0][c] + self.m[r][1] * b.m[1][c] + self.m[r][2] * b.m[2][c]
-                })
-            }),
+            m: three!(r => three!(c => self.m[r][0] * b.m[0][c]
+                + self.m[r][1] * b.m[1][c]
+                + self.m[r][2] * b.m[2][c])),
         }
     }
 
@@ -260,13 +296,6 @@ macro_rules! lane_spatial_vector {
                     self.angular.z,
                 ])
             }
-
-            /// From a `[linear; angular]` 6-vector.
-            #[inline(always)]
-            pub fn from_v6(v: &V6<N>) -> Self {
-                let v = &v.0;
-                $name::new(V3::new(v[0], v[1], v[2]), V3::new(v[3], v[4], v[5]))
-            }
         }
 
         impl<const N: usize> Add for $name<N> {
@@ -307,15 +336,6 @@ impl<const N: usize> LMotion<N> {
             self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
         )
     }
-
-    /// `self ×ₘ m` (`Motion::cross_motion`).
-    #[inline(always)]
-    pub fn cross_motion(&self, m: &LMotion<N>) -> LMotion<N> {
-        LMotion::new(
-            self.angular.cross(&m.linear) + self.linear.cross(&m.angular),
-            self.angular.cross(&m.angular),
-        )
-    }
 }
 
 /// A rigid transform of lanes (`rbd_core::Pose` in every lane).
@@ -333,23 +353,6 @@ impl<const N: usize> LPose<N> {
             rotation: M3::splat(&p.rotation),
             translation: V3::splat(&p.translation),
         }
-    }
-
-    /// `Pose::compose`.
-    #[inline(always)]
-    pub fn compose(&self, b: &LPose<N>) -> LPose<N> {
-        LPose {
-            rotation: self.rotation.mul(&b.rotation),
-            translation: self.translation + self.rotation.mul_vec(&b.translation),
-        }
-    }
-
-    /// `Pose::act_motion`.
-    #[inline(always)]
-    pub fn act_motion(&self, m: &LMotion<N>) -> LMotion<N> {
-        let angular = self.rotation.mul_vec(&m.angular);
-        let linear = self.rotation.mul_vec(&m.linear) + self.translation.cross(&angular);
-        LMotion::new(linear, angular)
     }
 
     /// `Pose::inv_act_motion`.
@@ -438,7 +441,7 @@ impl<const N: usize> V6<N> {
     /// `self * s`, each entry.
     #[inline(always)]
     pub fn scale(&self, s: L<N>) -> V6<N> {
-        V6(std::array::from_fn(|k| self.0[k] * s))
+        V6(six!(k => self.0[k] * s))
     }
 }
 
@@ -446,7 +449,7 @@ impl<const N: usize> Add for V6<N> {
     type Output = V6<N>;
     #[inline(always)]
     fn add(self, o: V6<N>) -> V6<N> {
-        V6(std::array::from_fn(|k| self.0[k] + o.0[k]))
+        V6(six!(k => self.0[k] + o.0[k]))
     }
 }
 
@@ -472,60 +475,52 @@ impl<const N: usize> M6<N> {
     /// The same matrix in every lane.
     #[inline(always)]
     pub fn splat(a: &Matrix6<f64>) -> Self {
-        M6(std::array::from_fn(|r| {
-            std::array::from_fn(|c| L::splat(a[(r, c)]))
-        }))
+        M6(six!(r => six!(c => L::splat(a[(r, c)]))))
     }
 
     /// Column `c`.
     #[inline(always)]
     pub fn column(&self, c: usize) -> V6<N> {
-        V6(std::array::from_fn(|r| self.0[r][c]))
+        V6(six!(r => self.0[r][c]))
     }
 
     /// `A x` as nalgebra's `gemv`: `y_r = A_r0 x₀`, then `+ A_rj x_j` for j = 1..6.
     #[inline(always)]
     pub fn mul_vec(&self, x: &V6<N>) -> V6<N> {
-        V6(std::array::from_fn(|r| {
-            let mut y = self.0[r][0] * x.0[0];
-            for j in 1..6 {
-                y = self.0[r][j] * x.0[j] + y;
-            }
-            y
-        }))
+        V6(six!(r => row_dot(&self.0[r], &x.0)))
     }
 
-    /// `A B` as nalgebra's `gemm` (a `gemv` per column of B).
+    /// `A B` as nalgebra's `gemm` (a `gemv` per column of B), into `out`.
     #[inline(always)]
-    pub fn mul(&self, b: &M6<N>) -> M6<N> {
-        let mut out = M6::zero();
+    pub fn mul_into(&self, b: &M6<N>, out: &mut M6<N>) {
         for c in 0..6 {
+            let column = six!(j => b.0[j][c]);
             for r in 0..6 {
-                let mut y = self.0[r][0] * b.0[0][c];
-                for j in 1..6 {
-                    y = self.0[r][j] * b.0[j][c] + y;
-                }
-                out.0[r][c] = y;
+                out.0[r][c] = row_dot(&self.0[r], &column);
             }
         }
-        out
     }
 
-    /// `A Bᵀ` as nalgebra's `a * b.transpose()` (the transpose materialised, then `gemm`).
+    /// `A Bᵀ` as nalgebra's `a * b.transpose()` (the transpose materialised, then `gemm`),
+    /// added to `acc` entry by entry (`acc += A Bᵀ`).
     #[inline(always)]
-    pub fn mul_tr(&self, b: &M6<N>) -> M6<N> {
-        let mut out = M6::zero();
+    pub fn add_mul_tr(&self, b: &M6<N>, acc: &mut M6<N>) {
         for c in 0..6 {
             for r in 0..6 {
-                let mut y = self.0[r][0] * b.0[c][0];
-                for j in 1..6 {
-                    y = self.0[r][j] * b.0[c][j] + y;
-                }
-                out.0[r][c] = y;
+                acc.0[r][c] += row_dot(&self.0[r], &b.0[c]);
             }
         }
-        out
     }
+}
+
+/// `a₀ b₀`, then `+ a_j b_j` for j = 1..6 (a row of nalgebra's `gemv`; no leading zero).
+#[inline(always)]
+fn row_dot<const N: usize>(a: &[L<N>; 6], b: &[L<N>; 6]) -> L<N> {
+    let mut y = a[0] * b[0];
+    for j in 1..6 {
+        y = a[j] * b[j] + y;
+    }
+    y
 }
 
 impl<const N: usize> AddAssign for M6<N> {

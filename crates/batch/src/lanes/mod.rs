@@ -129,10 +129,16 @@ pub(crate) struct LaneData<const N: usize> {
     pub(crate) forces: Vec<LForce<N>>,
     pub(crate) bias_accelerations: Vec<LMotion<N>>,
     pub(crate) articulated: Vec<M6<N>>,
+    /// Each body's spatial inertia as a 6×6 (`Inertia::to_matrix`, the model's constants).
+    pub(crate) rigid: Vec<M6<N>>,
+    /// ABA's `X Iᵃ` of one body.
+    pub(crate) scratch: M6<N>,
     pub(crate) bias_forces: Vec<V6<N>>,
     pub(crate) aba_u: Vec<V6<N>>,
     pub(crate) aba_d: Vec<L<N>>,
     pub(crate) aba_torque: Vec<L<N>>,
+    /// The rollouts' RK4 stages ([`crate::rollout`]), created by the first rollout.
+    pub(crate) rk4: Option<Box<crate::rollout::LaneRk4<N>>>,
 }
 
 impl<const N: usize> LaneData<N> {
@@ -151,10 +157,15 @@ impl<const N: usize> LaneData<N> {
             forces: vec![LForce::zero(); nb],
             bias_accelerations: vec![LMotion::zero(); nb],
             articulated: vec![M6::zero(); nb],
+            rigid: (0..nb)
+                .map(|i| M6::splat(&model.inertia(i).to_matrix()))
+                .collect(),
+            scratch: M6::zero(),
             bias_forces: vec![V6::zero(); nb],
             aba_u: vec![V6::zero(); nb],
             aba_d: vec![L::zero(); nb],
             aba_torque: vec![L::zero(); nb],
+            rk4: None,
         }
     }
 
