@@ -40,6 +40,7 @@ __all__ = [
     "minverse",
     "rnea_derivatives",
     "aba_derivatives",
+    "rollout",
     "nonlinear_effects",
     "potential_energy",
     "rnea",
@@ -184,6 +185,15 @@ def aba_derivatives(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, tau:
                     threads: int | None = None) -> tuple[_Array, _Array, _Array]:
     """(∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ = M⁻¹), each (nv, nv) or (B, nv, nv), row i = q̈_i, at q̈ = aba(q, v, τ).
     Raises DynamicsError."""
+def rollout(model: Model, q0: _Array, v0: _Array, tau: _Array, dt: float, *,
+            q_ref: _Array | None = None, v_ref: _Array | None = None,
+            kp: _Array | None = None, kd: _Array | None = None,
+            threads: int | None = None, simd: str | None = None) -> tuple[_Array, ...]:
+    """B copies integrated T steps of dt s (RK4 on the manifold, ABA, τ held over each step):
+    q0 (B, nq), v0 (B, nv), tau (B, T, nv) → q (B, T+1, nq), v (B, T+1, nv); with kp= and
+    q_ref= (B, T, nq) the law τ = tau + kp (q_ref ⊖ q) + kd (v_ref − v) (kp, kd (nv,) or
+    (nv, nv)) and the applied τ (B, T, nv) third. simd: 'scalar', 'portable', 'avx2', 'avx512'.
+    Raises DynamicsError naming the state."""
 def coriolis_matrix(model: Model, data: Data, q: _ArrayLike, v: _ArrayLike, *,
                     threads: int | None = None, out: _Array | None = None) -> _Array:
     """C(q, v) with C v + g = N, Ṁ − 2C skew: (nv, nv) or (B, nv, nv)."""

@@ -21,6 +21,7 @@ mod dynamics;
 mod errors;
 mod joint_controller;
 mod model;
+mod rollout;
 mod scenario;
 mod simulate;
 mod simulation;
@@ -44,6 +45,7 @@ fn _rbd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     dynamics::register(m)?;
     centroidal::register(m)?;
     derivatives::register(m)?;
+    rollout::register(m)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::compare, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_plan, m)?)?;

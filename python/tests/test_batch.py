@@ -164,3 +164,19 @@ def test_one_data_is_one_caller_at_a_time(panda):
             refused = str(e)
     worker.join()
     assert refused is not None and "data: in use by another call" in refused
+
+
+@pytest.mark.parametrize("name", ["rnea", "nonlinear_effects", "gravity_torque", "aba"])
+@pytest.mark.parametrize("b", [1, 3, 4, 5, 17])
+@pytest.mark.parametrize("threads", [1, 2])
+def test_lane_path_equals_loop_bit_for_bit(panda, name, b, threads):
+    """The SIMD lane path (groups of 4 states with AVX2, the rest one by one) gives the bits of
+    the one-state calls, for batch sizes that are not multiples of the lane count."""
+    call = CALLS[name]
+    data = panda.create_data()
+    q, v, a = random_states(panda, b, seed=100 + b)
+    q[0] = 0.0  # signed zeros and exact zeros in the first group
+    v[0] = -0.0
+    batch = call(panda, data, q, v, a, threads=threads)
+    loop = np.array([call(panda, data, q[k], v[k], a[k]) for k in range(b)])
+    assert batch.tobytes() == loop.tobytes(), (name, b, threads)
