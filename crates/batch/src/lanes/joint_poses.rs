@@ -24,43 +24,60 @@ const ROUNDER: f64 = 6_755_399_441_055_744.0;
 #[inline(always)]
 #[allow(clippy::excessive_precision)]
 pub fn sin_cos<const N: usize>(x: L<N>) -> (L<N>, L<N>) {
-    let mut sin = [0.0; N];
-    let mut cos = [0.0; N];
+    let e = L::<N>::splat;
+    let shifted = x * e(std::f64::consts::FRAC_2_PI) + e(ROUNDER);
+    let quadrant = bits(shifted);
+    let j = shifted - e(ROUNDER);
+    let r = ((x - j * e(P1)) - j * e(P2)) - j * e(P3);
+    let z = r * r;
+    let sin_poly = e(1.589_623_015_765_465_680_60e-10);
+    let sin_poly = sin_poly * z - e(2.505_074_776_285_780_728_66e-8);
+    let sin_poly = sin_poly * z + e(2.755_731_362_138_572_452_13e-6);
+    let sin_poly = sin_poly * z - e(1.984_126_982_958_953_859_96e-4);
+    let sin_poly = sin_poly * z + e(8.333_333_333_322_118_588_78e-3);
+    let sin_poly = sin_poly * z - e(1.666_666_666_666_663_072_95e-1);
+    let sin_r = r + r * z * sin_poly;
+    let cos_poly = e(-1.135_853_652_138_768_173_00e-11);
+    let cos_poly = cos_poly * z + e(2.087_570_084_197_473_167_78e-9);
+    let cos_poly = cos_poly * z - e(2.755_731_417_929_673_881_12e-7);
+    let cos_poly = cos_poly * z + e(2.480_158_728_885_170_453_48e-5);
+    let cos_poly = cos_poly * z - e(1.388_888_888_887_305_641_16e-3);
+    let cos_poly = cos_poly * z + e(4.166_666_666_666_659_292_18e-2);
+    let cos_r = e(1.0) - e(0.5) * z + z * z * cos_poly;
+    // quadrant j mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s), lane by lane on the
+    // bits (loops the compiler turns into vector integer instructions)
+    let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
     for k in 0..N {
-        let x = x.0[k];
-        let shifted = x * std::f64::consts::FRAC_2_PI + ROUNDER;
-        let quadrant = shifted.to_bits();
-        let j = shifted - ROUNDER;
-        let r = ((x - j * P1) - j * P2) - j * P3;
-        let z = r * r;
-        let sin_poly = 1.589_623_015_765_465_680_60e-10;
-        let sin_poly = sin_poly * z - 2.505_074_776_285_780_728_66e-8;
-        let sin_poly = sin_poly * z + 2.755_731_362_138_572_452_13e-6;
-        let sin_poly = sin_poly * z - 1.984_126_982_958_953_859_96e-4;
-        let sin_poly = sin_poly * z + 8.333_333_333_322_118_588_78e-3;
-        let sin_poly = sin_poly * z - 1.666_666_666_666_663_072_95e-1;
-        let sin_r = r + r * z * sin_poly;
-        let cos_poly = -1.135_853_652_138_768_173_00e-11;
-        let cos_poly = cos_poly * z + 2.087_570_084_197_473_167_78e-9;
-        let cos_poly = cos_poly * z - 2.755_731_417_929_673_881_12e-7;
-        let cos_poly = cos_poly * z + 2.480_158_728_885_170_453_48e-5;
-        let cos_poly = cos_poly * z - 1.388_888_888_887_305_641_16e-3;
-        let cos_poly = cos_poly * z + 4.166_666_666_666_659_292_18e-2;
-        let cos_r = 1.0 - 0.5 * z + z * z * cos_poly;
-        let odd = quadrant & 1 == 1;
-        let (s, c) = if odd { (cos_r, sin_r) } else { (sin_r, cos_r) };
-        let sin_sign = (quadrant & 2) << 62;
-        let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
+        let odd = quadrant[k] & 1 == 1;
+        let (s, c) = if odd {
+            (cos_r.0[k], sin_r.0[k])
+        } else {
+            (sin_r.0[k], cos_r.0[k])
+        };
+        let sin_sign = (quadrant[k] & 2) << 62;
+        let cos_sign = (quadrant[k].wrapping_add(1) & 2) << 62;
         sin[k] = f64::from_bits(s.to_bits() ^ sin_sign);
         cos[k] = f64::from_bits(c.to_bits() ^ cos_sign);
     }
     // rare: large or non-finite angles, lane by lane
-    for k in 0..N {
-        if x.0[k].is_nan() || x.0[k].abs() > REDUCTION_LIMIT {
-            (sin[k], cos[k]) = x.0[k].sin_cos();
+    if (0..N).any(|k| x.0[k].is_nan() || x.0[k].abs() > REDUCTION_LIMIT) {
+        for k in 0..N {
+            if x.0[k].is_nan() || x.0[k].abs() > REDUCTION_LIMIT {
+                (sin[k], cos[k]) = x.0[k].sin_cos();
+            }
         }
     }
     (L(sin), L(cos))
+}
+
+/// The bits of every lane.
+#[inline(always)]
+fn bits<const N: usize>(x: L<N>) -> [u64; N] {
+    let mut out = [0; N];
+    for k in 0..N {
+        out[k] = x.0[k].to_bits();
+    }
+    out
 }
 
 /// `parent_M_body` of every body at the lane configurations `lanes.q`, into `lanes.poses`
