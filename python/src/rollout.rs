@@ -47,7 +47,10 @@ fn read(name: &str, value: &Bound<'_, PyAny>, shape: &[Option<usize>]) -> PyResu
     };
     let found = array.shape().to_vec();
     let fits = found.len() == shape.len()
-        && found.iter().zip(shape).all(|(f, s)| s.is_none_or(|s| s == *f));
+        && found
+            .iter()
+            .zip(shape)
+            .all(|(f, s)| s.is_none_or(|s| s == *f));
     if !fits {
         return Err(PyValueError::new_err(format!(
             "{name}: expected shape {}, found {:?}",
@@ -172,7 +175,16 @@ fn rollout<'py>(
                 kd,
             };
             rbd_batch::rollout_feedback(
-                engine, &mut data, &q0, &v0, &tau, &law, dt, &mut q, &mut v, &mut applied,
+                engine,
+                &mut data,
+                &q0,
+                &v0,
+                &tau,
+                &law,
+                dt,
+                &mut q,
+                &mut v,
+                &mut applied,
             )
         }
     })

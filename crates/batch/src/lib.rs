@@ -27,7 +27,7 @@
 //! | [`joint_torque_regressor`] | q, v, a | Y (nv × 10·(nbodies − 1), row-major) |
 //! | [`rnea_derivatives`] | q, v, a (and fext) | ∂τ/∂q, ∂τ/∂v (nv × nv each, row-major) |
 //! | [`aba_derivatives`] | q, v, τ (and fext) | ∂q̈/∂q, ∂q̈/∂v, M⁻¹ (nv × nv each, row-major) |
-//! | [`rollout`], [`rollout_feedback`] | q0 (nq), v0 (nv), τ (T × nv) (and references, gains) | q (T + 1 × nq), v (T + 1 × nv) (and the applied τ) |
+//! | [`rollout()`], [`rollout_feedback`] | q0 (nq), v0 (nv), τ (T × nv) (and references, gains) | q (T + 1 × nq), v (T + 1 × nv) (and the applied τ) |
 //!
 //! A [`BatchData`] holds one [`rbd_core::Data`] (and a 6 × nv scratch matrix) per worker,
 //! created once and reused by every call; a call splits its B states into at most

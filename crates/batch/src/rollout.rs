@@ -10,6 +10,9 @@
 //! ([`crate::BatchData::set_simd`]) and equal the state-by-state rollout bit for bit; each step
 //! allocates nothing.
 
+// one index over the stage vectors reads like the textbook's formulas (as `rbd_sim::Rk4`)
+#![allow(clippy::needless_range_loop)]
+
 use rbd_core::Model;
 
 use crate::driver::{rows, rows_mut, run_lanes};
@@ -108,12 +111,8 @@ fn run(
 ) -> Result<(), BatchError> {
     let (nq, nv) = (model.nq(), model.nv());
     // T from τ's length: B from q0 (checked again, with every other length, by the driver)
-    let states = if nq > 0 { q0.len() / nq } else { 0 };
-    let steps = if states * nv > 0 {
-        tau.len() / (states * nv)
-    } else {
-        0
-    };
+    let states = q0.len().checked_div(nq).unwrap_or(0);
+    let steps = tau.len().checked_div(states * nv).unwrap_or(0);
     let singular = data.singular_pivot();
     let kernel = Rollout {
         model,
@@ -385,7 +384,7 @@ impl Kernel<5, 3> for Rollout<'_> {
                 let xi = w * (k[0][i] + two * (k[1][i] + k[2][i]) + k[3][i]);
                 let k = &rk.k_v;
                 rk.v[i] += w * (k[0][i] + two * (k[1][i] + k[2][i]) + k[3][i]);
-                rk.q[i] = rk.q[i] + xi * one;
+                rk.q[i] += xi * one;
             }
             write(&rk.q, nq, t + 1, q_out);
             write(&rk.v, nv, t + 1, v_out);

@@ -15,6 +15,9 @@ fn bits(x: &[f64]) -> Vec<u64> {
     x.iter().map(|x| x.to_bits()).collect()
 }
 
+/// A feedback law: q_ref (T, nq), v_ref (T, nv), K_p and K_d (nv, nv).
+type Law<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64]);
+
 /// The reference: each state integrated by `Rk4::step_on`, τ (given, or from the law at the
 /// start of the step) held over the step. Returns q (T + 1, nq), v (T + 1, nv), τ (T, nv).
 #[allow(clippy::too_many_arguments)]
@@ -23,7 +26,7 @@ fn reference(
     q0: &[f64],
     v0: &[f64],
     tau: &[f64],
-    law: Option<(&[f64], &[f64], &[f64], &[f64])>,
+    law: Option<Law<'_>>,
     dt: f64,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let (nq, nv) = (model.nq(), model.nv());

@@ -286,7 +286,7 @@ macro_rules! lane_spatial_vector {
 
             /// `[linear; angular]` as a 6-vector.
             #[inline(always)]
-            pub fn to_v6(&self) -> V6<N> {
+            pub fn to_v6(self) -> V6<N> {
                 V6([
                     self.linear.x,
                     self.linear.y,

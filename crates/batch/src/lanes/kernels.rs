@@ -43,7 +43,7 @@ macro_rules! newton_euler_kernel {
                 let (nq, nv) = (self.model.nq(), self.model.nv());
                 gather(x[0], nq, &mut lanes.q);
                 if $vel {
-                    gather(x[1], nv, &mut lanes.v);
+                    gather(x[$k.min(2) - 1], nv, &mut lanes.v);
                 }
                 if $acc {
                     gather(x[$k - 1], nv, &mut lanes.a);

@@ -23,6 +23,9 @@
 //! `#[target_feature]` function), and the same source compiled without target features is the
 //! portable level that tests run anywhere. `docs/performance.md` has the measurements.
 
+// one index over several lane arrays reads like the scalar code it mirrors
+#![allow(clippy::needless_range_loop)]
+
 pub(crate) mod aba;
 pub(crate) mod algebra;
 pub(crate) mod joint_poses;
@@ -271,6 +274,7 @@ pub(crate) trait Kernel<const K: usize, const M: usize>: Sync {
     ) -> Result<(), ()>;
 }
 
+#[allow(clippy::too_many_arguments)]
 /// States `first..first + states` of the batch (`x`, `y`: their rows) with `worker`'s buffers,
 /// at SIMD level `level`: groups of `level.lanes()` states in lanes, the rest state by state.
 pub(crate) fn rows<const K: usize, const M: usize, R: Kernel<K, M>>(
