@@ -185,6 +185,37 @@ fn rollouts_equal_the_loop_of_rk4_steps_bit_for_bit() {
     }
 }
 
+/// Pinocchio 4.1's `aba` in the same RK4 (`tests/fixtures/gen_rollout_fixtures.py`): the
+/// trajectories agree to round-off (found 3e-17 rad and 4e-16 rad/s after 10 steps of 1 ms;
+/// checked to 1e-14 and 1e-13).
+#[test]
+fn rollouts_match_pinocchio() {
+    use rbd_test_support::fixtures::{fixture_path, json_rows, robot};
+    let text = std::fs::read_to_string(fixture_path("rollout_panda.json")).unwrap();
+    let fixture: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let model = robot("panda_arm.urdf");
+    let (q0, v0, tau) = (
+        json_rows(&fixture["q0"]),
+        json_rows(&fixture["v0"]),
+        json_rows(&fixture["tau"]),
+    );
+    let (want_q, want_v) = (json_rows(&fixture["q"]), json_rows(&fixture["v"]));
+    let dt = fixture["dt"].as_f64().unwrap();
+    let mut data = BatchData::new(&model);
+    let (mut q, mut v) = (vec![0.0; want_q.len()], vec![0.0; want_v.len()]);
+    rbd_batch::rollout(&model, &mut data, &q0, &v0, &tau, dt, &mut q, &mut v).unwrap();
+    let gap = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(gap(&q, &want_q) < 1e-14, "q: {:e}", gap(&q, &want_q));
+    assert!(gap(&v, &want_v) < 1e-13, "v: {:e}", gap(&v, &want_v));
+    // and the trajectories move: the comparison is not of two constants
+    assert!(gap(&q[..7], &q[q.len() - 7..]) > 1e-3);
+}
+
 /// Lengths are checked by name, and a state whose dynamics fail is named by its row.
 #[test]
 fn wrong_lengths_and_failing_states_are_named() {
