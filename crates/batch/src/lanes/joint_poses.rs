@@ -44,20 +44,19 @@ pub fn sin_cos<const N: usize>(x: L<N>) -> (L<N>, L<N>) {
     let cos_poly = cos_poly * z - e(1.388_888_888_887_305_641_16e-3);
     let cos_poly = cos_poly * z + e(4.166_666_666_666_659_292_18e-2);
     let cos_r = e(1.0) - e(0.5) * z + z * z * cos_poly;
-    // quadrant j mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s), lane by lane on the
-    // bits (loops the compiler turns into vector integer instructions)
+    // quadrant j mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s): on the bits, with
+    // masks instead of branches so that the compiler keeps every lane in one vector register
+    // (a per-lane `if` made it spill the vectors and read them back lane by lane)
+    let (sin_bits, cos_bits) = (bits(sin_r), bits(cos_r));
     let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
     for k in 0..N {
-        let odd = quadrant[k] & 1 == 1;
-        let (s, c) = if odd {
-            (cos_r.0[k], sin_r.0[k])
-        } else {
-            (sin_r.0[k], cos_r.0[k])
-        };
+        let odd = 0u64.wrapping_sub(quadrant[k] & 1);
+        let s = (cos_bits[k] & odd) | (sin_bits[k] & !odd);
+        let c = (sin_bits[k] & odd) | (cos_bits[k] & !odd);
         let sin_sign = (quadrant[k] & 2) << 62;
         let cos_sign = (quadrant[k].wrapping_add(1) & 2) << 62;
-        sin[k] = f64::from_bits(s.to_bits() ^ sin_sign);
-        cos[k] = f64::from_bits(c.to_bits() ^ cos_sign);
+        sin[k] = f64::from_bits(s ^ sin_sign);
+        cos[k] = f64::from_bits(c ^ cos_sign);
     }
     // rare: large or non-finite angles, lane by lane
     if (0..N).any(|k| x.0[k].is_nan() || x.0[k].abs() > REDUCTION_LIMIT) {
