@@ -27,6 +27,7 @@
 //! | [`joint_torque_regressor`] | q, v, a | Y (nv × 10·(nbodies − 1), row-major) |
 //! | [`rnea_derivatives`] | q, v, a (and fext) | ∂τ/∂q, ∂τ/∂v (nv × nv each, row-major) |
 //! | [`aba_derivatives`] | q, v, τ (and fext) | ∂q̈/∂q, ∂q̈/∂v, M⁻¹ (nv × nv each, row-major) |
+//! | [`rollout()`], [`rollout_feedback`] | q0 (nq), v0 (nv), τ (T × nv) (and references, gains) | q (T + 1 × nq), v (T + 1 × nv) (and the applied τ) |
 //!
 //! A [`BatchData`] holds one [`rbd_core::Data`] (and a 6 × nv scratch matrix) per worker,
 //! created once and reused by every call; a call splits its B states into at most
@@ -34,7 +35,10 @@
 //! With the `parallel` feature the chunks run on the current rayon pool (choose one with
 //! `ThreadPool::install`); without it, or with one thread, they run on the calling thread.
 //! Each state's result depends on its inputs alone, so **a batch equals the loop of one-state
-//! calls bit for bit, for every thread count**.
+//! calls bit for bit, for every thread count**. RNEA, the nonlinear effects, gravity, ABA and
+//! the rollouts evaluate groups of 4 states (AVX2) or 8 (AVX-512) at once in SIMD lanes on
+//! models whose joints all have one coordinate; the lanes repeat the scalar operations in the
+//! same order, so the contract holds at every SIMD level ([`BatchData::set_simd`]).
 //!
 //! Every argument's length is checked before any state is evaluated: a [`BatchError`] names
 //! the argument, the size it expected and the size it found; a state that fails (ABA at a
@@ -66,7 +70,9 @@ mod driver;
 pub mod dynamics;
 pub mod error;
 pub mod kinematics;
+mod lanes;
 pub mod mimic;
+pub mod rollout;
 
 pub use centroidal::{
     center_of_mass, center_of_mass_jacobian, center_of_mass_motion, centroidal_momentum,
@@ -79,7 +85,9 @@ pub use dynamics::{
 };
 pub use error::BatchError;
 pub use kinematics::{frame_jacobian, frame_jdot_qdot, frame_placement};
+pub use lanes::SimdLevel;
 pub use rbd_jacobian::ReferenceFrame;
+pub use rollout::{Feedback, rollout, rollout_feedback};
 
 use faer::Mat;
 use rbd_core::{Data, Model};
@@ -93,6 +101,10 @@ pub(crate) struct Workspace {
     pub(crate) forces: Vec<rbd_core::Force>,
     /// The mimic reduction of [`crate::mimic`]'s calls (its buffers), copied in by the first.
     pub(crate) mimic: Option<rbd_core::MimicReduction>,
+    /// The lane buffers ([`crate::lanes`]), per lane count, created by the first lane call.
+    pub(crate) lanes: lanes::LaneSlots,
+    /// The RK4 buffers of a rollout on the scalar path, created by the first.
+    pub(crate) rk4: Option<Box<rollout::Rk4Buffers>>,
 }
 
 impl Workspace {
@@ -102,6 +114,8 @@ impl Workspace {
             scratch: Mat::zeros(6, model.nv()),
             forces: vec![rbd_core::Force::ZERO; model.joints().len()],
             mimic: None,
+            lanes: lanes::LaneSlots::default(),
+            rk4: None,
         }
     }
 
@@ -120,6 +134,7 @@ impl Workspace {
 pub struct BatchData {
     workers: Vec<Workspace>,
     threads: usize,
+    simd: SimdLevel,
 }
 
 impl BatchData {
@@ -128,6 +143,7 @@ impl BatchData {
         BatchData {
             workers: vec![Workspace::new(model)],
             threads: 1,
+            simd: SimdLevel::detect(),
         }
     }
 
@@ -150,6 +166,33 @@ impl BatchData {
         Ok(())
     }
 
+    /// The SIMD level later batches run at: the lane functions ([`rnea`], [`nonlinear_effects`],
+    /// [`gravity_torque`], [`aba`], [`rollout`](crate::rollout())) evaluate groups of
+    /// [`SimdLevel::lanes`] states at once on models whose joints all have one coordinate;
+    /// every other call, and other models, run state by state. Results do not depend on it
+    /// (the lanes equal the one-state calls bit for bit). The default is
+    /// [`SimdLevel::detect`]; [`BatchError::Simd`] for a level this CPU does not run.
+    pub fn set_simd(&mut self, level: SimdLevel) -> Result<(), BatchError> {
+        if !level.is_available() {
+            return Err(BatchError::Simd {
+                level: level.name(),
+            });
+        }
+        self.simd = level;
+        Ok(())
+    }
+
+    /// The same, by value; see [`BatchData::set_simd`].
+    pub fn with_simd(mut self, level: SimdLevel) -> Result<Self, BatchError> {
+        self.set_simd(level)?;
+        Ok(self)
+    }
+
+    /// The SIMD level batches run at (see [`BatchData::set_simd`]).
+    pub fn simd(&self) -> SimdLevel {
+        self.simd
+    }
+
     /// The thread count batches are split over (at least 1).
     pub fn threads(&self) -> usize {
         self.threads
@@ -164,6 +207,12 @@ impl BatchData {
     /// [`rbd_core::Data::fits`].
     pub fn fits(&self, model: &Model) -> bool {
         self.workers.iter().all(|w| w.fits(model))
+    }
+
+    /// ABA's singular-pivot threshold of the model these buffers are for
+    /// ([`rbd_core::Data::aba_singular_pivot`]).
+    pub(crate) fn singular_pivot(&self) -> f64 {
+        self.workers[0].data.aba_singular_pivot
     }
 
     /// The buffers of `count` workers, creating the missing ones for `model`.
