@@ -11,7 +11,11 @@ tools="$(cd "$1" && pwd)"
 dist="$(cd "$root" && ci_target_dir)/dist"
 rm -rf "$dist"
 
-(cd "$root/python" && "$tools/bin/maturin" build --release --quiet --out "$dist")
+# The wheel in the dev profile (numeric crates optimised, Cargo.toml): it reuses the artifacts of
+# `pip install ./python` above in seconds, where the release profile's fat LTO took ≈ 4 minutes
+# of CI's 30; what this step checks is the packaging (an abi3 wheel, a complete sdist), and the
+# release profile differs only in optimisation settings.
+(cd "$root/python" && "$tools/bin/maturin" build --profile dev --quiet --out "$dist")
 (cd "$root/python" && "$tools/bin/maturin" sdist --out "$dist")
 wheel="$(ls "$dist"/rbd-*.whl)"
 sdist="$(ls "$dist"/rbd-*.tar.gz)"
@@ -27,8 +31,8 @@ python3 -m venv "$work/venv"
 # the build from the sdist compiles everything from the sdist's own crates, in a target
 # directory of its own (a shared one would take the checkout's artifacts for the sdist's crates,
 # whose paths relative to the workspace are the same), and no pip cache gives an older wheel.
-# The dev profile: this checks that the sdist is complete and builds; the release build (fat
-# LTO, which would double this step) is the wheel's above.
+# The dev profile: this checks that the sdist is complete and builds (fat LTO would double
+# this step).
 MATURIN_PEP517_ARGS="--profile dev" CARGO_TARGET_DIR="$work/target" "$work/venv/bin/pip" install --quiet --disable-pip-version-check --no-cache-dir \
     --no-binary rbd "$sdist"
 cp "$root/robots/planar3.urdf" "$work/planar3.urdf"
