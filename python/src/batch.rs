@@ -10,11 +10,12 @@
 //! thread count gives the same bits.
 
 use numpy::{
-    IxDyn, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
-    PyReadwriteArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
+    Element, IxDyn, PyArray1, PyArray2, PyArray3, PyArrayDescr, PyArrayDyn, PyArrayMethods,
+    PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArray, PyUntypedArrayMethods, npyffi,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::PyFloat;
 use rbd_batch::{BatchData, BatchError};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -136,10 +137,32 @@ fn shape_text(shape: &[usize]) -> String {
     }
 }
 
+/// numpy's float64 descriptor for the native byte order: one object for the whole process
+/// (the dtype of `np.zeros(3)`), fetched once.
+static NATIVE_F64: PyOnceLock<Py<PyArrayDescr>> = PyOnceLock::new();
+
 /// The numpy array behind an input: the array itself, or a list converted.
+///
+/// An array of numpy's own float64 descriptor is recognised by comparing the descriptor's
+/// address: rust-numpy's `cast` fetches the float64 descriptor from numpy and compares the
+/// two as dtypes on every call (≈ 130 instructions an input, a tenth of a one-state call's
+/// fixed cost); any other float64 array (a descriptor of its own) takes that route.
 fn as_array<'py>(arg: &Arg<'_, 'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let py = arg.value.py();
-    if let Ok(array) = arg.value.cast::<PyArrayDyn<f64>>() {
+    let value = arg.value;
+    let py = value.py();
+    let native = NATIVE_F64.get_or_init(py, || f64::get_dtype(py).unbind());
+    let ptr = value.as_ptr();
+    // SAFETY: the GIL is held; the fields of an object that passed `PyArray_Check` are
+    // those of a numpy array.
+    let fast = unsafe {
+        npyffi::PyArray_Check(py, ptr) != 0
+            && (*npyffi::_PyArray_GET_ITEM_DATA(ptr.cast())).descr.cast() == native.as_ptr()
+    };
+    if fast {
+        // SAFETY: a numpy array whose dtype is the native float64 one (checked above).
+        return Ok(unsafe { value.cast_unchecked::<PyArrayDyn<f64>>() }.clone());
+    }
+    if let Ok(array) = value.cast::<PyArrayDyn<f64>>() {
         return Ok(array.clone());
     }
     not_an_array(py, arg)
@@ -454,7 +477,7 @@ pub(crate) type Returns<'a, 'py> = (&'a [usize], Option<&'a Bound<'py, PyAny>>);
 
 /// The shape of a result: `B` (for a batch) then the per-state `dims` (at most 3 here), in a
 /// fixed buffer.
-fn result_shape(states: Option<usize>, dims: &[usize], buffer: &mut [usize; 4]) -> PyResult<usize> {
+fn result_shape(states: Option<usize>, dims: &[usize], buffer: &mut [usize]) -> PyResult<usize> {
     let lead = usize::from(states.is_some());
     let len = lead + dims.len();
     if len > buffer.len() {
@@ -513,6 +536,14 @@ pub(crate) fn batched<'py, const K: usize, const M: usize>(
         f(engine, batch, x, values.each_mut().map(|v| &mut v[..])).map_err(|e| raise(e, false))?;
         return Ok(values.map(|[v]| PyFloat::new(py, v).into_any()));
     }
+    if let Some(b) = states
+        && M > 1
+        && returns
+            .iter()
+            .all(|(dims, out)| out.is_none() && *dims == returns[0].0)
+    {
+        return batched_into_one_array(py, engine, batch, b, x, returns[0].0, f);
+    }
     let borrow = inputs.borrowed() || borrows_needed(states);
     let mut outputs: [Output<'py>; M] = try_array(|k| {
         let (dims, out) = returns[k];
@@ -540,6 +571,54 @@ pub(crate) fn batched<'py, const K: usize, const M: usize>(
     }
     .map_err(|e| raise(e, states.is_some()))?;
     Ok(outputs.map(|o| o.into_array().into_any()))
+}
+
+/// The batch case of [`batched`] whose `M` results are all new arrays of per-state shape
+/// `dims`: one zeroed array of shape (M, B, dims…) whose M views are the results.
+///
+/// Why one allocation: the results of a derivative batch are megabytes each (4096 states of
+/// a 7-DOF arm: 1.6 MB per 7 × 7 result). glibc serves an allocation that large from the heap
+/// once a free has raised its mmap threshold to that size, but returns the top of the heap
+/// to the system when more than twice the threshold is free there — which three freed
+/// results of that size are — so every call page-faulted its results in afresh (≈ 480 minor
+/// faults per `aba_derivatives` call, 4 % of its time in the kernel). One array of all three
+/// raises the threshold to their total: the freed memory stays in the heap and the next
+/// call reuses it (0 faults per call after the first).
+fn batched_into_one_array<'py, const K: usize, const M: usize>(
+    py: Python<'py>,
+    engine: &rbd_core::Model,
+    batch: &mut BatchData,
+    states: usize,
+    x: [&[f64]; K],
+    dims: &[usize],
+    f: impl FnOnce(
+        &rbd_core::Model,
+        &mut BatchData,
+        [&[f64]; K],
+        [&mut [f64]; M],
+    ) -> Result<(), BatchError>
+    + Send,
+) -> PyResult<[Bound<'py, PyAny>; M]> {
+    let mut shape = [0; 5];
+    shape[0] = M;
+    let len = 1 + result_shape(Some(states), dims, &mut shape[1..])?;
+    let all = PyArrayDyn::<f64>::zeros(py, IxDyn(&shape[..len]), false);
+    {
+        // SAFETY: the array was created by this call and no one else holds it yet.
+        let values = unsafe { all.as_slice_mut() }
+            .map_err(|e| PyValueError::new_err(format!("internal error: {e}")))?;
+        let part = values.len() / M;
+        let mut rest = values;
+        let y: [&mut [f64]; M] = std::array::from_fn(|_| {
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(part);
+            rest = tail;
+            head
+        });
+        let _released = ReleasedBatch::new();
+        py.detach(|| f(engine, batch, x, y))
+            .map_err(|e| raise(e, true))?;
+    }
+    try_array(|k| all.as_any().get_item(k))
 }
 
 /// [`batched`] of `full` on a model without mimic joints, of `reduced` (given the reduction)

@@ -96,6 +96,31 @@ def test_empty_batch(panda):
     assert rbd.kinetic_energy(panda, data, empty, empty).shape == (0,)
 
 
+def test_empty_batch_of_several_results(panda):
+    # the results of a batch with several of one shape share one allocation
+    data = panda.create_data()
+    empty = np.zeros((0, 7))
+    results = rbd.aba_derivatives(panda, data, empty, empty, empty)
+    assert [r.shape for r in results] == [(0, 7, 7)] * 3
+
+
+def test_float64_arrays_of_another_descriptor_are_read(panda):
+    # numpy's own float64 descriptor is recognised by its address (python/src/batch.rs,
+    # `as_array`); an equivalent descriptor object of its own must take the general route
+    data = panda.create_data()
+    q, v, a = np.random.default_rng(3).uniform(-1, 1, (3, 2, 7))
+    other = np.dtype(np.float64, metadata={"unit": "rad"})
+    assert other is not np.dtype(np.float64)
+    for x in (q, q[0]):
+        y = x.astype(other)
+        assert y.dtype is not np.dtype(np.float64)
+        expected = rbd.rnea(panda, data, x, x, x)
+        assert np.array_equal(rbd.rnea(panda, data, y, y, y), expected)
+    swapped = q[0].astype(">f8")
+    with pytest.raises(ValueError, match="q: expected a float64 array .* found dtype >f8"):
+        rbd.rnea(panda, data, swapped, v[0], a[0])
+
+
 def test_lists_are_accepted_for_one_state(panda):
     data = panda.create_data()
     q = [0.1, -0.2, 0.3, -1.4, 0.5, 1.6, 0.7]

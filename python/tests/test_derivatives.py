@@ -69,6 +69,25 @@ def test_a_batch_equals_the_loop_at_every_thread_count(panda):
                     assert np.array_equal(x, np.array([l[i] for l in loop])), (f.__name__, threads)
 
 
+def test_the_results_of_a_batch_are_separate_arrays(panda):
+    # a batch's results are views of one allocation (python/src/batch.rs,
+    # `batched_into_one_array`): each must still be its own (B, nv, nv) array, writeable,
+    # C-contiguous, and a write into one must leave the others as they were
+    data = panda.create_data()
+    q, v, a = random_states(panda, 5)
+    results = rbd.aba_derivatives(panda, data, q, v, a)
+    copies = [r.copy() for r in results]
+    for r in results:
+        assert r.shape == (5, 7, 7) and r.flags.c_contiguous and r.flags.writeable
+    results[0][...] = np.nan
+    for r, c in zip(results[1:], copies[1:]):
+        assert np.array_equal(r, c)
+    del results
+    again = rbd.aba_derivatives(panda, data, q, v, a)
+    for r, c in zip(again, copies):
+        assert np.array_equal(r, c)
+
+
 def test_rnea_derivatives_match_central_differences_on_a_floating_base():
     _, model = load("solo12_floating_derivatives.json")
     data = model.create_data()

@@ -293,6 +293,11 @@ pub(crate) fn rows<const K: usize, const M: usize, R: Kernel<K, M>>(
         x,
         y,
     };
+    if states < level.lanes() {
+        // no whole group: every state on the scalar path, without entering a SIMD context
+        // (a one-state call from Python pays for nothing it does not use)
+        return job.run::<1>();
+    }
     match level {
         SimdLevel::Scalar => job.run::<1>(),
         SimdLevel::Portable => job.run::<2>(),
