@@ -31,6 +31,8 @@ ROWS = [
     ("com_jacobian", "com_jacobian", "com_jacobian", None),
     ("ccrba", "ccrba", "ccrba", None),
     ("regressor", "regressor", "regressor", None),
+    ("rnea_derivatives", "rnea_derivatives", "rnea_derivatives", None),
+    ("aba_derivatives", "aba_derivatives", "aba_derivatives", None),
 ]
 
 
@@ -66,8 +68,17 @@ def rbd_ns(d, key):
     return d["results"].get(key)
 
 
+def pin_robot(d, robot):
+    """Pinocchio's entry for `robot`: keyed by the robot's name, or for a floating base
+    (`<robot>-floating`, one fixture per file) the file's only entry."""
+    if robot.endswith("-floating"):
+        (entry,) = d["robots"].values()
+        return entry
+    return d["robots"][robot]
+
+
 def pin_ns(d, robot, key):
-    return d["robots"][robot]["median_ns"].get(key)
+    return pin_robot(d, robot)["median_ns"].get(key)
 
 
 def dyn_robot(d, robot):
@@ -119,7 +130,8 @@ def main():
     p(f"- rbd: commit {m['rbd_git']}, built from {src}: `cargo build --release -p rbd-cli` "
       f"(fat LTO, codegen-units = 1, generic x86-64), {m['rustc']}")
     p(f"- Pinocchio {m['pinocchio']} (PyPI `pin` wheel headers + libraries), `bench.cpp` built with "
-      f"`{m['pin_flags']}`; median of 5 × {int(m['pin_iters']):,} calls")
+      f"`{m['pin_flags']}`; median of 5 × {int(m['pin_iters']):,} calls "
+      f"({int(m.get('fl_pin_iters', m['pin_iters'])):,} on the floating bases)")
     p(f"- dynibo {m['dynibo']} (crates.io), harness with fat LTO, codegen-units = 1, generic x86-64; "
       f"median of {m['dyn_reps']} × {int(m['dyn_calls']):,} calls")
     p(f"- rbd: `rbd-sim bench` (median of 21 × 2000 calls) run {m.get('rbd_repeat', '1')} times back to "
@@ -131,12 +143,14 @@ def main():
 
     checks, allocs, floor = [], [], {}
     for robot in ROBOTS:
+        floating = robot.endswith("-floating")
         R, P, D = rounds("rbd", robot), rounds("pin", robot), rounds("dyn", robot)
-        if not R or not P or not D:
+        if not R or not P or (not D and not floating):
             p(f"## {robot}: missing raw files (rbd {len(R)}, Pinocchio {len(P)}, dynibo {len(D)})")
             continue
         r0 = R[0]
-        p(f"## {robot} ({r0['dof']} DOF, frame `{r0['frame']}`, {r0['task_rows']}-row task)")
+        base = ", floating base (free flyer), Pinocchio only: dynibo's harness has no floating base" if floating else ""
+        p(f"## {robot} ({r0['dof']} DOF, frame `{r0['frame']}`, {r0['task_rows']}-row task{base})")
         p("")
         p("| algorithm | rbd ns | Pinocchio ns | dynibo ns | rbd/Pinocchio | rbd/dynibo | rbd/min(peers) |")
         p("|---|---:|---:|---:|---:|---:|---:|")
@@ -144,7 +158,7 @@ def main():
         for label, rk, pk, dk in ROWS:
             rs = [rbd_ns(d, rk) for d in R]
             ps = [pin_ns(d, robot, pk) for d in P]
-            ds = [dyn_ns(d, robot, dk) for d in D] if dk else [None]
+            ds = [dyn_ns(d, robot, dk) for d in D] if dk and D else [None]
             rv, pv, dv = med(rs), med(ps), med(ds)
             peers = [x for x in (pv, dv) if x is not None]
             best = min(peers) if peers else None
@@ -162,7 +176,12 @@ def main():
         if noisy:
             p("Spread > 25 % between rounds (per-round values, ns): " + "; ".join(noisy) + ".")
             p("")
-        perr = max(d["robots"][robot]["check_max_abs_err"] for d in P)
+        perr = max(pin_robot(d, robot)["check_max_abs_err"] for d in P)
+        ra = sum(sum(d["allocations"].values()) for d in R)
+        if floating:
+            checks.append(f"| {robot} | {perr:.1e} | — | — |")
+            allocs.append(f"{robot}: rbd {ra}")
+            continue
         dr = dyn_robot(D[0], robot)
         derr = {}
         for c in dr.get("pinocchio_checks", []):
@@ -172,7 +191,6 @@ def main():
         worst = max(derr.items(), key=lambda kv: kv[1]) if derr else ("-", float("nan"))
         checks.append(f"| {robot} | {perr:.1e} | {worst[1]:.1e} ({worst[0]}) | "
                       f"{derr.get('dJv_lwa', float('nan')):.1e} |")
-        ra = sum(sum(d["allocations"].values()) for d in R)
         da = sum(t["allocs_in_timed_loop"] for d in D for t in dyn_robot(d, robot)["timings"].values())
         allocs.append(f"{robot}: rbd {ra}, dynibo {da}")
 

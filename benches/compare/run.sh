@@ -27,7 +27,11 @@ case $RBD_SRC in
 esac
 ROUNDS=${ROUNDS:-5}
 ROBOTS=${ROBOTS:-"panda_arm iiwa ur5 planar3"}
+# floating-base robots (free flyer, Pinocchio's joint order): rbd and Pinocchio only (dynibo's
+# harness has no floating base); "" to skip
+FLOATING=${FLOATING-"solo12 talos"}
 PIN_ITERS=${PIN_ITERS:-50000}      # Pinocchio: median of 5 x PIN_ITERS calls per algorithm
+FL_PIN_ITERS=${FL_PIN_ITERS:-5000} # the same on the floating bases (TALOS: ~0.1 ms a derivative call)
 DYN_CALLS=${DYN_CALLS:-50000}      # dynibo: median of DYN_REPS x DYN_CALLS calls per algorithm
 DYN_REPS=${DYN_REPS:-5}
 RBD_REPEAT=${RBD_REPEAT:-3}        # rbd-sim bench runs per round (each 21 x 2000 calls; median taken)
@@ -41,6 +45,11 @@ declare -A FRAME=([panda_arm]=panda_hand_tcp [iiwa]=lbr_iiwa_link_7 [ur5]=tool0 
 # (cos, sin) pair (nq = 2 per joint) that the benchmark harness does not sample; dynamics identical.
 declare -A URDF=([panda_arm]=robots/panda_arm.urdf [iiwa]=robots/iiwa.urdf [ur5]=robots/ur5.urdf
                  [planar3]=tests/fixtures/urdf/planar3.urdf)
+# floating-base robots: URDF, frame and Pinocchio fixture (tests/fixtures/<fixture>.json, which
+# pin/bench.cpp --floating-base cross-checks against; it reads the URDF from urdf/ beside it)
+declare -A FL_URDF=([solo12]=solo12.urdf [talos]=talos_reduced.urdf)
+declare -A FL_FRAME=([solo12]=FL_FOOT [talos]=left_sole_link)
+declare -A FL_FIXTURE=([solo12]=solo12_floating [talos]=talos_floating)
 
 T0=$(date +%s)
 log() { printf '[%4ds] %s\n' $(( $(date +%s) - T0 )) "$*"; }
@@ -66,6 +75,12 @@ step venv $(( $(date +%s) - t ))
 for r in $ROBOTS; do
   [ -n "${FRAME[$r]:-}" ] || { echo "unknown robot $r (known: ${!FRAME[*]})" >&2; exit 2; }
   cp "$REPO/${URDF[$r]}" "$WORK/urdf/$r.urdf"
+done
+mkdir -p "$WORK/floating/urdf"
+for r in $FLOATING; do
+  [ -n "${FL_FRAME[$r]:-}" ] || { echo "unknown floating robot $r (known: ${!FL_FRAME[*]})" >&2; exit 2; }
+  cp "$REPO/tests/fixtures/urdf/${FL_URDF[$r]}" "$WORK/floating/urdf/"
+  cp "$REPO/tests/fixtures/${FL_FIXTURE[$r]}.json" "$WORK/floating/"
 done
 log "fixtures: $WORK/fixtures (Pinocchio ground truth, checked against closed forms / finite differences)"
 "$WORK/.venv/bin/python" "$HERE/pin/gen_fixtures.py" "$WORK" > "$WORK/raw/gen_fixtures.log"
@@ -160,6 +175,21 @@ run_dyn() {
   "${PIN[@]}" "$DYN_BIN" bench --urdf-dir "$WORK/urdf" --fixtures-dir "$WORK/fixtures" --robots "$2" \
     --calls "$DYN_CALLS" --reps "$DYN_REPS" --warmup 5000 --out "$RAW/dyn_$2_$1.json" >> "$RAW/dyn.log.txt"
 }
+# floating bases: `rbd-sim bench --floating-base --joint-order pinocchio` (Pinocchio's order, so
+# that the free flyer's and the joints' coordinates mean the same) against bench.cpp
+# --floating-base (JointModelFreeFlyer); raw files rbd_<robot>-floating_<round>.*.json
+run_rbd_floating() {
+  quiet "$1" "$2-floating" rbd
+  for i in $(seq 1 "$RBD_REPEAT"); do
+    "${PIN[@]}" "$RBD_BIN" bench --urdf "$WORK/floating/urdf/${FL_URDF[$2]}" --frame "${FL_FRAME[$2]}" \
+      --floating-base --joint-order pinocchio --json > "$RAW/rbd_$2-floating_$1.$i.json"
+  done
+}
+run_pin_floating() {
+  quiet "$1" "$2-floating" pinocchio
+  BENCH_ITERS=$FL_PIN_ITERS "${PIN[@]}" "$PIN_BIN" --floating-base floating "$RAW/pin_$2-floating_$1.json" \
+    "$WORK/floating/${FL_FIXTURE[$2]}.json" >> "$RAW/pin.log.txt"
+}
 t=$(date +%s)
 LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
 for round in $(seq 1 "$ROUNDS"); do
@@ -170,6 +200,11 @@ for round in $(seq 1 "$ROUNDS"); do
     esac
     log "round $round/$ROUNDS $robot: $order (load $(cut -d' ' -f1-3 /proc/loadavg))"
     for p in $order; do "run_$p" "$round" "$robot"; done
+  done
+  for robot in $FLOATING; do
+    case $(( round % 2 )) in 1) order="rbd pin" ;; 0) order="pin rbd" ;; esac
+    log "round $round/$ROUNDS $robot (floating base): $order (load $(cut -d' ' -f1-3 /proc/loadavg))"
+    for p in $order; do "run_${p}_floating" "$round" "$robot"; done
   done
 done
 LOAD_END=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -190,12 +225,13 @@ step timing $(( $(date +%s) - t ))
   cat "$WORK/bin/rbd-sim.info"   # rbd_src, rbd_git, rbd_dirty_files: recorded when rbd-sim was built
   echo "rounds=$ROUNDS"
   echo "pin_iters=$PIN_ITERS"
+  echo "fl_pin_iters=$FL_PIN_ITERS"
   echo "dyn_calls=$DYN_CALLS"
   echo "dyn_reps=$DYN_REPS"
   echo "rbd_repeat=$RBD_REPEAT"
   echo "taskset=${PIN[*]:-none}"
   echo "wall_s=$(( $(date +%s) - T0 ))"
 } > "$RAW/meta.env"
-python3 "$HERE/report.py" "$RAW" $ROBOTS > "$OUT"
+python3 "$HERE/report.py" "$RAW" $ROBOTS $(for r in $FLOATING; do echo "$r-floating"; done) > "$OUT"
 log "wrote $OUT"
 cat "$OUT"
