@@ -542,7 +542,12 @@ pub(crate) fn batched<'py, const K: usize, const M: usize>(
             .iter()
             .all(|(dims, out)| out.is_none() && *dims == returns[0].0)
     {
-        return batched_into_one_array(py, engine, batch, b, x, returns[0].0, f);
+        let all = results_in_one_array::<M>(py, b, returns[0].0)?;
+        // SAFETY: the array was created by this call and no one else holds it yet.
+        let values = unsafe { all.as_slice_mut() }
+            .map_err(|e| PyValueError::new_err(format!("internal error: {e}")))?;
+        run_call(py, states, || f(engine, batch, x, equal_parts(values)))?;
+        return try_array(|k| all.as_any().get_item(k));
     }
     let borrow = inputs.borrowed() || borrows_needed(states);
     let mut outputs: [Output<'py>; M] = try_array(|k| {
@@ -562,19 +567,12 @@ pub(crate) fn batched<'py, const K: usize, const M: usize>(
     if let Some(error) = failed {
         return Err(error);
     }
-    match states {
-        None => f(engine, batch, x, y),
-        Some(_) => {
-            let _released = ReleasedBatch::new();
-            py.detach(|| f(engine, batch, x, y))
-        }
-    }
-    .map_err(|e| raise(e, states.is_some()))?;
+    run_call(py, states, || f(engine, batch, x, y))?;
     Ok(outputs.map(|o| o.into_array().into_any()))
 }
 
-/// The batch case of [`batched`] whose `M` results are all new arrays of per-state shape
-/// `dims`: one zeroed array of shape (M, B, dims…) whose M views are the results.
+/// One zeroed array of shape (M, B, dims…) for the `M` results of a batch of B states that
+/// all have per-state shape `dims`: [`batched`] returns its M views.
 ///
 /// Why one allocation: the results of a derivative batch are megabytes each (4096 states of
 /// a 7-DOF arm: 1.6 MB per 7 × 7 result). glibc serves an allocation that large from the heap
@@ -584,41 +582,43 @@ pub(crate) fn batched<'py, const K: usize, const M: usize>(
 /// faults per `aba_derivatives` call, 4 % of its time in the kernel). One array of all three
 /// raises the threshold to their total: the freed memory stays in the heap and the next
 /// call reuses it (0 faults per call after the first).
-fn batched_into_one_array<'py, const K: usize, const M: usize>(
+fn results_in_one_array<'py, const M: usize>(
     py: Python<'py>,
-    engine: &rbd_core::Model,
-    batch: &mut BatchData,
     states: usize,
-    x: [&[f64]; K],
     dims: &[usize],
-    f: impl FnOnce(
-        &rbd_core::Model,
-        &mut BatchData,
-        [&[f64]; K],
-        [&mut [f64]; M],
-    ) -> Result<(), BatchError>
-    + Send,
-) -> PyResult<[Bound<'py, PyAny>; M]> {
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let mut shape = [0; 5];
     shape[0] = M;
     let len = 1 + result_shape(Some(states), dims, &mut shape[1..])?;
-    let all = PyArrayDyn::<f64>::zeros(py, IxDyn(&shape[..len]), false);
-    {
-        // SAFETY: the array was created by this call and no one else holds it yet.
-        let values = unsafe { all.as_slice_mut() }
-            .map_err(|e| PyValueError::new_err(format!("internal error: {e}")))?;
-        let part = values.len() / M;
-        let mut rest = values;
-        let y: [&mut [f64]; M] = std::array::from_fn(|_| {
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut(part);
-            rest = tail;
-            head
-        });
-        let _released = ReleasedBatch::new();
-        py.detach(|| f(engine, batch, x, y))
-            .map_err(|e| raise(e, true))?;
+    Ok(PyArrayDyn::<f64>::zeros(py, IxDyn(&shape[..len]), false))
+}
+
+/// `values` cut into `M` consecutive parts of equal length.
+fn equal_parts<const M: usize>(values: &mut [f64]) -> [&mut [f64]; M] {
+    let part = values.len() / M;
+    let mut rest = values;
+    std::array::from_fn(|_| {
+        let (head, tail) = std::mem::take(&mut rest).split_at_mut(part);
+        rest = tail;
+        head
+    })
+}
+
+/// Runs `call`: with the GIL held for one state (`states` is `None`), released for a batch
+/// (counted in [`RELEASED_BATCHES`]); a failure becomes the Python exception.
+fn run_call(
+    py: Python<'_>,
+    states: Option<usize>,
+    call: impl FnOnce() -> Result<(), BatchError> + Send,
+) -> PyResult<()> {
+    match states {
+        None => call(),
+        Some(_) => {
+            let _released = ReleasedBatch::new();
+            py.detach(call)
+        }
     }
-    try_array(|k| all.as_any().get_item(k))
+    .map_err(|e| raise(e, states.is_some()))
 }
 
 /// [`batched`] of `full` on a model without mimic joints, of `reduced` (given the reduction)
