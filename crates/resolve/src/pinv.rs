@@ -97,7 +97,6 @@ pub struct Pinv {
     matrix: Mat<f64>,
     rank: usize,
     mem: MemBuffer,
-    jacobi_work: Vec<f64>,
 }
 
 impl Pinv {
@@ -126,7 +125,6 @@ impl Pinv {
             matrix: Mat::zeros(ncols, nrows),
             rank: 0,
             mem: MemBuffer::new(req),
-            jacobi_work: vec![0.0; nrows.max(ncols) * k + k * k + k],
         }
     }
 
@@ -184,13 +182,7 @@ impl Pinv {
         }
         if self.nrows.max(self.ncols) <= jacobi::MAX_JACOBI_DIM {
             // small: one-sided Jacobi, several times faster than the general SVD here
-            let converged = jacobi::svd(
-                a,
-                &mut self.sigma,
-                self.u.as_mut(),
-                self.v.as_mut(),
-                &mut self.jacobi_work,
-            );
+            let converged = jacobi::svd(a, &mut self.sigma, self.u.as_mut(), self.v.as_mut());
             if !converged {
                 return Err(ResolveError::SvdNoConvergence { matrix: name });
             }
@@ -280,19 +272,9 @@ impl Pinv {
         debug_assert_eq!(x.len(), self.ncols);
         // coefficients in the left singular basis, scaled by the inverted singular values
         for j in 0..self.rank {
-            let mut acc = 0.0;
-            for (i, bi) in b.iter().enumerate() {
-                acc += self.u[(i, j)] * bi;
-            }
-            self.coeff[j] = acc * self.inv_sigma[j];
+            self.coeff[j] = dot(column(&self.u, j), b) * self.inv_sigma[j];
         }
-        for (l, xl) in x.iter_mut().enumerate() {
-            let mut acc = 0.0;
-            for j in 0..self.rank {
-                acc += self.v[(l, j)] * self.coeff[j];
-            }
-            *xl = acc;
-        }
+        combine(&self.v, &self.coeff[..self.rank], x, false);
     }
 
     /// Whether the null space of A is empty at the rank found (rank = c, so `I − A⁺A = 0`).
@@ -311,19 +293,9 @@ impl Pinv {
             return;
         }
         for j in 0..self.rank {
-            let mut acc = 0.0;
-            for (l, xl) in x.iter().enumerate() {
-                acc += self.v[(l, j)] * xl;
-            }
-            self.coeff[j] = acc;
+            self.coeff[j] = dot(column(&self.v, j), x);
         }
-        for (l, xl) in x.iter_mut().enumerate() {
-            let mut acc = 0.0;
-            for j in 0..self.rank {
-                acc += self.v[(l, j)] * self.coeff[j];
-            }
-            *xl -= acc;
-        }
+        combine(&self.v, &self.coeff[..self.rank], x, true);
     }
 
     /// Writes the c×c null-space projector `P = I − V_ρV_ρᵀ` (= I − A⁺A, exactly symmetric)
@@ -344,6 +316,46 @@ impl Pinv {
                 p[(l, c)] = delta - acc;
                 p[(c, l)] = delta - acc;
             }
+        }
+    }
+}
+
+/// Column j of a faer matrix as a slice (faer stores columns contiguously).
+#[inline]
+fn column(m: &Mat<f64>, j: usize) -> &[f64] {
+    m.col(j)
+        .try_as_col_major()
+        .expect("faer columns are contiguous")
+        .as_slice()
+}
+
+#[inline]
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    x.iter().zip(y).fold(0.0, |acc, (a, b)| acc + a * b)
+}
+
+/// `x = Σⱼ coeff[j]·m[:, j]`, or `x −= …` when `subtract`; each entry summed over j in order.
+#[inline]
+fn combine(m: &Mat<f64>, coeff: &[f64], x: &mut [f64], subtract: bool) {
+    let rows = x.len();
+    let mut acc = [0.0f64; jacobi::MAX_JACOBI_DIM];
+    if rows <= acc.len() {
+        let acc = &mut acc[..rows];
+        for (j, cj) in coeff.iter().enumerate() {
+            for (a, mj) in acc.iter_mut().zip(column(m, j)) {
+                *a += mj * cj;
+            }
+        }
+        for (xl, a) in x.iter_mut().zip(acc.iter()) {
+            *xl = if subtract { *xl - a } else { *a };
+        }
+    } else {
+        for (l, xl) in x.iter_mut().enumerate() {
+            let mut a = 0.0;
+            for (j, cj) in coeff.iter().enumerate() {
+                a += m[(l, j)] * cj;
+            }
+            *xl = if subtract { *xl - a } else { a };
         }
     }
 }
