@@ -399,4 +399,95 @@ mod tests {
         check(&deficient);
         check(&Mat::zeros(3, 4));
     }
+
+    /// Deterministic entries in [−1, 1) (a 64-bit LCG).
+    fn random(r: usize, c: usize, seed: u64) -> Mat<f64> {
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        Mat::from_fn(r, c, |_, _| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        })
+    }
+
+    #[test]
+    fn every_shape_up_to_the_jacobi_limit() {
+        // every kernel (column lengths 4, 8 with 6 or 8, 12) and odd and even k in the
+        // round-robin order
+        for r in 1..=MAX_JACOBI_DIM {
+            for c in 1..=MAX_JACOBI_DIM {
+                check(&random(r, c, (r * 31 + c) as u64));
+            }
+        }
+    }
+
+    #[test]
+    fn power_of_two_scaling_is_exact() {
+        // the matrix is scaled to its largest entry by a power of two first, so A·2ᵏ gives
+        // σ·2ᵏ and the same singular vectors, bit for bit, down to 2⁻⁹⁰⁰ and up to 2⁹⁰⁰ (where
+        // the squared norms of the unscaled entries would underflow or overflow)
+        for (r, c) in [(6, 7), (7, 6), (7, 7), (3, 12)] {
+            let a = random(r, c, 7);
+            let k = r.min(c);
+            let run = |m: &Mat<f64>| {
+                let mut sigma = vec![0.0; k];
+                let (mut u, mut v) = (Mat::zeros(r, k), Mat::zeros(c, k));
+                assert!(svd(m.as_ref(), &mut sigma, u.as_mut(), v.as_mut()));
+                (sigma, u, v)
+            };
+            let (sigma, u, v) = run(&a);
+            for e in [-900, -40, -1, 1, 40, 900] {
+                let factor = power_of_two(e.clamp(-1000, 1000) / 2) * power_of_two(e - e / 2);
+                let scaled = Mat::from_fn(r, c, |i, j| a[(i, j)] * factor);
+                let (sigma_s, u_s, v_s) = run(&scaled);
+                for (x, y) in sigma.iter().zip(&sigma_s) {
+                    assert_eq!((x * factor).to_bits(), y.to_bits(), "2^{e}");
+                }
+                assert!(u == u_s && v == v_s, "2^{e}");
+            }
+        }
+    }
+
+    #[test]
+    fn graded_rows_keep_relative_accuracy() {
+        // rows of an 8×8 Sylvester–Hadamard matrix (orthogonal, norm √8) scaled by 1 … 1e-15
+        // and turned by the same rotations: each row is perturbed by rounding relative to its
+        // own norm only, so one-sided Jacobi owes every σᵢ = sᵢ√8 to a few ε *relative*, the
+        // smallest included (a method with normwise accuracy only would get 1e-15 · √8 wrong
+        // in its first digit)
+        let hadamard = |i: usize, j: usize| {
+            if (i & j).count_ones() % 2 == 0 {
+                1.0
+            } else {
+                -1.0
+            }
+        };
+        let scales = [1.0, 1e-3, 1e-6, 1e-9, 1e-12, 1e-15];
+        let mut a = Mat::from_fn(6, 8, |i, j| scales[i] * hadamard(i + 1, j));
+        for (p, q, angle) in [
+            (0, 1, 0.3),
+            (2, 5, 1.1),
+            (1, 7, -0.7),
+            (3, 4, 2.0),
+            (0, 6, 0.5),
+        ] {
+            let (sn, cs) = f64::sin_cos(angle);
+            for i in 0..6 {
+                let (x, y) = (a[(i, p)], a[(i, q)]);
+                a[(i, p)] = cs * x - sn * y;
+                a[(i, q)] = sn * x + cs * y;
+            }
+        }
+        let mut sigma = vec![0.0; 6];
+        let (mut u, mut v) = (Mat::zeros(6, 6), Mat::zeros(8, 6));
+        assert!(svd(a.as_ref(), &mut sigma, u.as_mut(), v.as_mut()));
+        for (s, scale) in sigma.iter().zip(scales) {
+            let exact = scale * 8f64.sqrt();
+            assert!(
+                ((s - exact) / exact).abs() < 64.0 * f64::EPSILON,
+                "σ = {s:e}, exact {exact:e}"
+            );
+        }
+    }
 }
