@@ -18,9 +18,9 @@
 //! - **Round-robin order.** A sweep visits the pairs in k − 1 rounds of disjoint pairs (the
 //!   "circle" tournament; k rounded up to even, the extra column a dummy) instead of row by
 //!   row. In the row order every rotation waits for the one before (they share column p), a
-//!   chain of two square roots and two divisions per pair; the rotations of one round are
+//!   chain of two square roots and three divisions per pair; the rotations of one round are
 //!   independent, so the processor overlaps them. The order converges as the cyclic one does
-//!   (the same sweeps, ±10 %).
+//!   (on random Jacobians of the 7-DOF arms 5.4 sweeps against 5.9, as many rotations).
 //! - **Norm bookkeeping** (Hestenes, de Rijk): only the dot product `γ = w_p·w_q` is formed per
 //!   pair; the squared norms are updated exactly as the rotation changes them,
 //!   `α' = α − tγ`, `β' = β + tγ`, recomputed at the start of every sweep (so every convergence
@@ -37,7 +37,7 @@
 //!   by an exact power of two so that its largest entry lies in [1, 2): `d²` and `γ²` can
 //!   neither overflow nor underflow, and σ is scaled back exactly.
 //!
-//! Allocates nothing: the scratch (at most 2.3 kB) is on the stack.
+//! Allocates nothing: the scratch (under 3 kB) is on the stack.
 
 use faer::{MatMut, MatRef};
 
@@ -67,8 +67,8 @@ pub fn svd(a: MatRef<'_, f64>, sigma: &mut [f64], u: MatMut<'_, f64>, v: MatMut<
     assert!(
         sigma.len() == k && (u.nrows(), u.ncols()) == (r, k) && (v.nrows(), v.ncols()) == (c, k)
     );
-    // the column lengths fixed at compile time: the hot 6×7 / 7×6 shape has its own, with
-    // V (or U) columns of exactly 6
+    // the column lengths fixed at compile time: the hot 6×7 / 7×6 shape has its own, whose
+    // accumulated rotations (U of the wide matrix, V of the tall one) have columns of exactly 6
     match (len, k) {
         (0..=4, _) => svd_fixed::<4, 4>(a, sigma, u, v),
         (5..=8, 6) => svd_fixed::<8, 6>(a, sigma, u, v),
@@ -412,6 +412,29 @@ mod tests {
     }
 
     #[test]
+    fn round_robin_visits_every_pair_once_in_disjoint_rounds() {
+        for k in 0..=MAX_JACOBI_DIM {
+            let schedule = RoundRobin::new(k);
+            let mut seen = vec![0; k * k];
+            for r in 0..schedule.rounds {
+                let mut used = vec![false; k];
+                for &(p, s) in schedule.round(r) {
+                    let (p, s) = (usize::from(p), usize::from(s));
+                    assert!(p != s && !used[p] && !used[s], "k = {k}, round {r}");
+                    used[p] = true;
+                    used[s] = true;
+                    seen[p.min(s) * k + p.max(s)] += 1;
+                }
+            }
+            for p in 0..k {
+                for s in p + 1..k {
+                    assert_eq!(seen[p * k + s], 1, "k = {k}, pair ({p}, {s})");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn every_shape_up_to_the_jacobi_limit() {
         // every kernel (column lengths 4, 8 with 6 or 8, 12) and odd and even k in the
         // round-robin order
@@ -457,7 +480,7 @@ mod tests {
         // smallest included (a method with normwise accuracy only would get 1e-15 · √8 wrong
         // in its first digit)
         let hadamard = |i: usize, j: usize| {
-            if (i & j).count_ones() % 2 == 0 {
+            if (i & j).count_ones().is_multiple_of(2) {
                 1.0
             } else {
                 -1.0
