@@ -13,7 +13,7 @@ use rbd_core::{Force, Model};
 use crate::BatchData;
 use crate::driver::{rows, rows_mut, run, run_lanes};
 use crate::error::BatchError;
-use crate::lanes::kernels::{ArticulatedBody, NewtonEuler};
+use crate::lanes::kernels::{ArticulatedBody, CompositeRigidBody, NewtonEuler};
 
 /// Inverse dynamics τ = M(q) a + C(q, v) v + g(q) (RNEA) of every state: q (B, nq), v and a
 /// (B, nv) in; τ (B, nv) out, N·m or N.
@@ -81,20 +81,12 @@ pub fn crba(
     out: &mut [f64],
 ) -> Result<(), BatchError> {
     let (nq, nv) = (model.nq(), model.nv());
-    run(
+    run_lanes(
         model,
         data,
         [rows("q", q, nq)],
         [rows_mut("out", out, nv * nv)],
-        |w, [q], [out]| {
-            // M is exactly symmetric (CRBA writes each entry and its mirror), so its columns
-            // are its rows: copy them whole
-            let mass = rbd_core::crba(model, &mut w.data, q);
-            for (c, row) in out.chunks_exact_mut(nv).enumerate() {
-                row.copy_from_slice(mass.col_as_slice(c));
-            }
-            Ok(())
-        },
+        &CompositeRigidBody { model },
     )
 }
 

@@ -4,13 +4,13 @@
 //! [`rbd_jacobian::frame_id`]); it is checked once, before any state. 6D rows are
 //! `[linear; angular]`. Shapes are row-major: q is (B, nq), v (B, nv).
 
-use faer::MatMut;
 use rbd_core::Model;
 use rbd_jacobian::{JacobianError, ReferenceFrame};
 
 use crate::BatchData;
-use crate::driver::{rows, rows_mut, run};
+use crate::driver::{rows, rows_mut, run, run_lanes};
 use crate::error::BatchError;
+use crate::lanes::kernels::{FrameJacobian, FramePlacement};
 
 /// `frame` if the model has it.
 fn checked(model: &Model, frame: usize) -> Result<usize, BatchError> {
@@ -37,7 +37,7 @@ pub fn frame_placement(
     rotation: &mut [f64],
 ) -> Result<(), BatchError> {
     let frame = checked(model, frame)?;
-    run(
+    run_lanes(
         model,
         data,
         [rows("q", q, model.nq())],
@@ -45,17 +45,7 @@ pub fn frame_placement(
             rows_mut("translation", translation, 3),
             rows_mut("rotation", rotation, 9),
         ],
-        |w, [q], [translation, rotation]| {
-            rbd_core::forward_kinematics(model, &mut w.data, q);
-            let pose = rbd_core::frame_placement(model, &w.data, frame);
-            translation.copy_from_slice(pose.translation.as_slice());
-            for (r, row) in rotation.chunks_exact_mut(3).enumerate() {
-                for (c, x) in row.iter_mut().enumerate() {
-                    *x = pose.rotation[(r, c)];
-                }
-            }
-            Ok(())
-        },
+        &FramePlacement { model, frame },
     )
 }
 
@@ -71,18 +61,15 @@ pub fn frame_jacobian(
     out: &mut [f64],
 ) -> Result<(), BatchError> {
     let frame = checked(model, frame)?;
-    let nv = model.nv();
-    run(
+    run_lanes(
         model,
         data,
         [rows("q", q, model.nq())],
-        [rows_mut("out", out, 6 * nv)],
-        |w, [q], [out]| {
-            rbd_core::forward_kinematics(model, &mut w.data, q);
-            let j = MatMut::from_row_major_slice_mut(out, 6, nv);
-            Ok(rbd_jacobian::frame_jacobian(
-                model, &w.data, frame, reference, j,
-            )?)
+        [rows_mut("out", out, 6 * model.nv())],
+        &FrameJacobian {
+            model,
+            frame,
+            reference,
         },
     )
 }

@@ -1,4 +1,5 @@
-//! The lane path (`rbd_batch`'s SIMD lanes) equals the one-state scalar calls bit for bit
+//! The lane path (`rbd_batch`'s SIMD lanes: RNEA, N, g, ABA, CRBA, frame placements and frame
+//! Jacobians in every reference frame) equals the one-state scalar calls bit for bit
 //! (`to_bits()` equality), at every SIMD level this machine runs (forced one by one), on random
 //! chains and trees of every joint kind, for batch sizes that are not multiples of the lane
 //! count and for 1 and 2 threads; angles beyond the Cephes reduction's range and signed zeros
@@ -6,8 +7,9 @@
 
 mod common;
 
+use faer::Mat;
 use proptest::prelude::*;
-use rbd_batch::{BatchData, SimdLevel};
+use rbd_batch::{BatchData, ReferenceFrame, SimdLevel};
 use rbd_core::{Data, Model};
 use rbd_test_support::Rng;
 use rbd_test_support::random_robot::{mixed_model_and_state, seeded_robot, urdf};
@@ -59,16 +61,23 @@ fn awkward_states(model: &Model, b: usize, seed: u64) -> (Vec<f64>, Vec<f64>, Ve
     (q, v, a)
 }
 
-/// RNEA, N, g and ABA (with τ = RNEA's output scaled, so that q̈ is of order one) of the batch
-/// at `level` and `threads` against the loop of one-state calls, bit for bit.
+/// RNEA, N, g, ABA (with τ = RNEA's output scaled, so that q̈ is of order one), CRBA, and
+/// every frame's placement and Jacobian of the batch at `level` and `threads` against the loop
+/// of one-state calls, bit for bit.
 fn check(model: &Model, level: SimdLevel, threads: usize, q: &[f64], v: &[f64], a: &[f64]) {
-    let (nq, nv) = (model.nq(), model.nv());
-    let b = q.len() / nq;
     let mut data = BatchData::new(model)
         .with_threads(threads)
         .unwrap()
         .with_simd(level)
         .unwrap();
+    check_with(model, &mut data, q, v, a);
+}
+
+/// [`check`] with the given buffers (their level and threads).
+fn check_with(model: &Model, data: &mut BatchData, q: &[f64], v: &[f64], a: &[f64]) {
+    let (nq, nv) = (model.nq(), model.nv());
+    let b = q.len() / nq;
+    let (level, threads) = (data.simd(), data.threads());
     let mut one = Data::new(model);
     let what = |f: &str| {
         format!(
@@ -80,7 +89,7 @@ fn check(model: &Model, level: SimdLevel, threads: usize, q: &[f64], v: &[f64], 
     let row = |s: usize| (s * nq..(s + 1) * nq, s * nv..(s + 1) * nv);
 
     let mut out = vec![0.0; b * nv];
-    rbd_batch::rnea(model, &mut data, q, v, a, &mut out).unwrap();
+    rbd_batch::rnea(model, data, q, v, a, &mut out).unwrap();
     for s in 0..b {
         let (rq, rv) = row(s);
         let want = rbd_core::rnea(model, &mut one, &q[rq], &v[rv.clone()], &a[rv.clone()]);
@@ -88,21 +97,21 @@ fn check(model: &Model, level: SimdLevel, threads: usize, q: &[f64], v: &[f64], 
     }
     let tau: Vec<f64> = out.iter().map(|t| 0.5 * t + 0.25).collect();
 
-    rbd_batch::nonlinear_effects(model, &mut data, q, v, &mut out).unwrap();
+    rbd_batch::nonlinear_effects(model, data, q, v, &mut out).unwrap();
     for s in 0..b {
         let (rq, rv) = row(s);
         let want = rbd_core::nonlinear_effects(model, &mut one, &q[rq], &v[rv.clone()]);
         assert_eq!(bits(&out[rv]), bits(want), "{}, row {s}", what("nle"));
     }
 
-    rbd_batch::gravity_torque(model, &mut data, q, &mut out).unwrap();
+    rbd_batch::gravity_torque(model, data, q, &mut out).unwrap();
     for s in 0..b {
         let (rq, rv) = row(s);
         let want = rbd_core::gravity_torque(model, &mut one, &q[rq]);
         assert_eq!(bits(&out[rv]), bits(want), "{}, row {s}", what("gravity"));
     }
 
-    rbd_batch::aba(model, &mut data, q, v, &tau, &mut out).unwrap();
+    rbd_batch::aba(model, data, q, v, &tau, &mut out).unwrap();
     for s in 0..b {
         let (rq, rv) = row(s);
         let want = rbd_core::aba(model, &mut one, &q[rq], &v[rv.clone()], &tau[rv.clone()]);
@@ -112,6 +121,62 @@ fn check(model: &Model, level: SimdLevel, threads: usize, q: &[f64], v: &[f64], 
             "{}, row {s}",
             what("aba")
         );
+    }
+
+    let mut mass = vec![0.0; b * nv * nv];
+    rbd_batch::crba(model, data, q, &mut mass).unwrap();
+    for s in 0..b {
+        let (rq, _) = row(s);
+        let want = rbd_core::crba(model, &mut one, &q[rq]);
+        let want: Vec<f64> = (0..nv * nv).map(|k| want[(k / nv, k % nv)]).collect();
+        let got = &mass[s * nv * nv..(s + 1) * nv * nv];
+        assert_eq!(bits(got), bits(&want), "{}, row {s}", what("crba"));
+    }
+
+    // every frame: the base's, the bodies' and those fixed to them
+    let (mut t, mut r) = (vec![0.0; b * 3], vec![0.0; b * 9]);
+    let mut jac = vec![0.0; b * 6 * nv];
+    let mut want_j = Mat::<f64>::zeros(6, nv);
+    for frame in 0..model.frames().len() {
+        rbd_batch::frame_placement(model, data, q, frame, &mut t, &mut r).unwrap();
+        for s in 0..b {
+            let (rq, _) = row(s);
+            rbd_core::forward_kinematics(model, &mut one, &q[rq]);
+            let pose = rbd_core::frame_placement(model, &one, frame);
+            let want_r: Vec<f64> = (0..9).map(|k| pose.rotation[(k / 3, k % 3)]).collect();
+            let place = what(&format!("frame_placement of frame {frame}"));
+            let got = &t[s * 3..(s + 1) * 3];
+            assert_eq!(
+                bits(got),
+                bits(pose.translation.as_slice()),
+                "{place}, row {s}"
+            );
+            assert_eq!(
+                bits(&r[s * 9..(s + 1) * 9]),
+                bits(&want_r),
+                "{place}, row {s}"
+            );
+        }
+        for reference in [
+            ReferenceFrame::World,
+            ReferenceFrame::LocalWorldAligned,
+            ReferenceFrame::Local,
+        ] {
+            rbd_batch::frame_jacobian(model, data, q, frame, reference, &mut jac).unwrap();
+            for s in 0..b {
+                let (rq, _) = row(s);
+                rbd_core::forward_kinematics(model, &mut one, &q[rq]);
+                rbd_jacobian::frame_jacobian(model, &one, frame, reference, want_j.as_mut())
+                    .unwrap();
+                let want: Vec<f64> = (0..6 * nv).map(|k| want_j[(k / nv, k % nv)]).collect();
+                assert_eq!(
+                    bits(&jac[s * 6 * nv..(s + 1) * 6 * nv]),
+                    bits(&want),
+                    "{}, row {s}",
+                    what(&format!("frame_jacobian of frame {frame} {reference:?}"))
+                );
+            }
+        }
     }
 }
 
@@ -139,6 +204,29 @@ fn lanes_equal_the_one_state_calls_bit_for_bit() {
                     check(model, level, threads, &q, &v, &a);
                 }
             }
+        }
+    }
+}
+
+/// One `BatchData` used with two models of the same sizes but other inertias, joint
+/// placements, frames, rotor inertias and gravity, one call after the other: the lanes hold
+/// the constants of the call's model, never the previous one's.
+#[test]
+fn the_lanes_read_the_constants_of_the_calls_model() {
+    let first = Model::from_urdf_str(&urdf(&seeded_robot(7, 6, true))).unwrap();
+    let mut second = Model::from_urdf_str(&urdf(&seeded_robot(8, 6, true))).unwrap();
+    assert_eq!(
+        (first.nq(), first.nv(), first.nbodies()),
+        (second.nq(), second.nv(), second.nbodies())
+    );
+    second.set_armature(&vec![0.05; second.nv()]).unwrap();
+    second.set_gravity(rbd_core::nalgebra::Vector3::new(0.5, -1.0, -3.7));
+    let (q, v, a) = awkward_states(&first, 9, 3);
+    for level in levels() {
+        let mut data = BatchData::new(&first).with_simd(level).unwrap();
+        for model in [&first, &second, &first] {
+            assert!(data.fits(model));
+            check_with(model, &mut data, &q, &v, &a);
         }
     }
 }

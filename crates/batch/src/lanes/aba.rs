@@ -6,7 +6,7 @@
 use rbd_core::Model;
 
 use super::LaneData;
-use super::algebra::{L, LForce, LInertia, LMotion, V3};
+use super::algebra::{L, LForce, LMotion, V3};
 use super::joint_poses;
 use super::rnea::{joint_motion, velocity_product};
 
@@ -28,10 +28,9 @@ pub(crate) fn aba<const N: usize>(
         let kind = model.joint_kind(i);
         let vj = lanes.v[model.idx_v(i)];
         let vi = lanes.poses[i].inv_act_motion(&lanes.velocities[parent]) + joint_motion(kind, vj);
-        let inertia = model.inertia(i);
         lanes.bias_accelerations[i] = velocity_product(kind, &vi, vj);
         lanes.articulated[i] = lanes.rigid[i];
-        let bias = vi.cross_force(&LInertia::splat(inertia).mul_motion(&vi));
+        let bias = vi.cross_force(&lanes.inertias[i].mul_motion(&vi));
         lanes.bias_forces[i] = bias.to_v6();
         lanes.velocities[i] = vi;
     }
@@ -45,7 +44,7 @@ pub(crate) fn aba<const N: usize>(
         let k = kind.subspace_row(0);
         let u_vec = lanes.articulated[i].column(k);
         // the rotor's inertia adds to the pivot D and not to U = Iᴬ S
-        let d = u_vec.0[k] + L::splat(model.armature()[dof]);
+        let d = u_vec.0[k] + lanes.armature[dof];
         // (a NaN pivot passes, as in the scalar call)
         if (0..N).any(|l| d.0[l] <= singular.0[l]) {
             return Err(());
@@ -77,7 +76,7 @@ pub(crate) fn aba<const N: usize>(
     }
 
     // forward pass: accelerations, the base accelerating at −g
-    lanes.accelerations[0] = LMotion::new(-V3::splat(&model.gravity()), V3::zero());
+    lanes.accelerations[0] = LMotion::new(lanes.minus_gravity, V3::zero());
     for i in model.bodies() {
         let parent = model.parent(i);
         let a_in = lanes.poses[i].inv_act_motion(&lanes.accelerations[parent])

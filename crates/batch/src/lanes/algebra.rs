@@ -367,6 +367,16 @@ impl<const N: usize> LPose<N> {
         }
     }
 
+    /// `Pose::compose`: `a_M_c = a_M_b b_M_c`, the rotation `R_ab R_bc` (nalgebra's `gemm`) and
+    /// the origin `t_ab + R_ab t_bc`.
+    #[inline(always)]
+    pub fn compose(&self, b_m_c: &LPose<N>) -> LPose<N> {
+        LPose {
+            rotation: self.rotation.mul(&b_m_c.rotation),
+            translation: self.translation + self.rotation.mul_vec(&b_m_c.translation),
+        }
+    }
+
     /// `Pose::inv_act_motion`.
     #[inline(always)]
     pub fn inv_act_motion(&self, m: &LMotion<N>) -> LMotion<N> {
@@ -449,6 +459,60 @@ impl<const N: usize> LInertia<N> {
             mass: L::splat(i.mass),
             first_moment: V3::splat(&i.first_moment),
             rotational: M3::splat(&i.rotational),
+        }
+    }
+
+    /// `Inertia::transformed_by`: this inertia (frame b) in frame a, given `a_M_b`, with the
+    /// scalar code's grouping: `A = R I` on the six entries of the symmetric I, the upper
+    /// triangle of `A Rᵀ`, and the shift of origin through `g = h' + m p` and `p·(g + h')`.
+    #[inline(always)]
+    pub fn transformed_by(&self, a_m_b: &LPose<N>) -> LInertia<N> {
+        let r = &a_m_b.rotation.m;
+        let p = &a_m_b.translation;
+        let m = self.mass;
+        let h = a_m_b.rotation.mul_vec(&self.first_moment);
+        let i = &self.rotational.m;
+        let (i11, i12, i13, i22, i23, i33) = (i[0][0], i[0][1], i[0][2], i[1][1], i[1][2], i[2][2]);
+        let a = |k: usize| {
+            let (r1, r2, r3) = (r[k][0], r[k][1], r[k][2]);
+            [
+                r1 * i11 + r2 * i12 + r3 * i13,
+                r1 * i12 + r2 * i22 + r3 * i23,
+                r1 * i13 + r2 * i23 + r3 * i33,
+            ]
+        };
+        let (a1, a2, a3) = (a(0), a(1), a(2));
+        let g = h + p.scale(m);
+        let gh = g + h;
+        // nalgebra's dot of 3-vectors: (x + y) + z
+        let diagonal = p.x * gh.x + p.y * gh.y + p.z * gh.z;
+        let shift = |pi: L<N>, pj: L<N>, gi: L<N>, hj: L<N>| gi * pj + pi * hj;
+        // row k of A times row l of R: entry (k, l) of A Rᵀ
+        let ar = |a: &[L<N>; 3], l: usize| a[0] * r[l][0] + a[1] * r[l][1] + a[2] * r[l][2];
+        let xx = ar(&a1, 0) - shift(p.x, p.x, g.x, h.x) + diagonal;
+        let yy = ar(&a2, 1) - shift(p.y, p.y, g.y, h.y) + diagonal;
+        let zz = ar(&a3, 2) - shift(p.z, p.z, g.z, h.z) + diagonal;
+        let xy = ar(&a1, 1) - shift(p.x, p.y, g.x, h.y);
+        let xz = ar(&a1, 2) - shift(p.x, p.z, g.x, h.z);
+        let yz = ar(&a2, 2) - shift(p.y, p.z, g.y, h.z);
+        LInertia {
+            mass: m,
+            first_moment: g,
+            rotational: M3 {
+                m: [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]],
+            },
+        }
+    }
+
+    /// `Inertia += Inertia`: mass, first moment and rotational inertia entry by entry.
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &LInertia<N>) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        for r in 0..3 {
+            for c in 0..3 {
+                self.rotational.m[r][c] += o.rotational.m[r][c];
+            }
         }
     }
 

@@ -4,7 +4,7 @@
 use rbd_core::{JointKind, Model};
 
 use super::LaneData;
-use super::algebra::{L, LPose, M3, V3};
+use super::algebra::{L, LPose, M3};
 
 /// |x| above which the scalar reduction hands over to `f64::sin_cos` (`rbd_core::sincos`).
 const REDUCTION_LIMIT: f64 = 1e5;
@@ -58,8 +58,13 @@ pub fn sin_cos<const N: usize>(x: L<N>) -> (L<N>, L<N>) {
         sin[k] = f64::from_bits(s ^ sin_sign);
         cos[k] = f64::from_bits(c ^ cos_sign);
     }
-    // rare: large or non-finite angles, lane by lane
-    if (0..N).any(|k| x.0[k].is_nan() || x.0[k].abs() > REDUCTION_LIMIT) {
+    // rare: large or non-finite angles, lane by lane (`!(|x| ≤ limit)` is true for NaN; one
+    // vector compare for the group, where a test per lane cost a branch each)
+    let mut rare = false;
+    for k in 0..N {
+        rare |= !(x.0[k].abs() <= REDUCTION_LIMIT);
+    }
+    if rare {
         for k in 0..N {
             if x.0[k].is_nan() || x.0[k].abs() > REDUCTION_LIMIT {
                 (sin[k], cos[k]) = x.0[k].sin_cos();
@@ -84,47 +89,40 @@ fn bits<const N: usize>(x: L<N>) -> [u64; N] {
 #[inline(always)]
 pub fn update<const N: usize>(model: &Model, lanes: &mut LaneData<N>) {
     for i in model.bodies() {
-        let kind = model.joint_kind(i);
-        let q = lanes.q[model.idx_q(i)];
-        let tree = model.joint_placement(i);
-        lanes.poses[i] = match kind {
-            JointKind::Prismatic => {
-                // X_T Tz(q): the rotation stays, the origin moves along the third column
-                let r = M3::<N>::splat(&tree.rotation);
-                LPose {
-                    rotation: r,
-                    translation: V3::splat(&tree.translation) + r.column(2).scale(q),
-                }
+        lanes.poses[i] = pose(model.joint_kind(i), lanes.q[model.idx_q(i)], &lanes.tree[i]);
+    }
+}
+
+/// `parent_M_body` of a one-coordinate joint of kind `kind` at `q`, placed at `tree` in its
+/// parent at q = 0 (the joint placement, broadcast once per call by `LaneData::load_model`).
+#[inline(always)]
+pub fn pose<const N: usize>(kind: JointKind, q: L<N>, tree: &LPose<N>) -> LPose<N> {
+    match kind {
+        JointKind::Prismatic => {
+            // X_T Tz(q): the rotation stays, the origin moves along the third column
+            let r = tree.rotation;
+            LPose {
+                rotation: r,
+                translation: tree.translation + r.column(2).scale(q),
             }
-            _ => {
-                // R Rz(q): the first two columns turn, the third (the axis) stays
-                let (s, c) = sin_cos(q);
-                let r = &tree.rotation;
-                let e = |x: f64| L::<N>::splat(x);
-                let rotation = M3 {
-                    m: [
-                        [
-                            e(r.m11) * c + e(r.m12) * s,
-                            e(r.m12) * c - e(r.m11) * s,
-                            e(r.m13),
-                        ],
-                        [
-                            e(r.m21) * c + e(r.m22) * s,
-                            e(r.m22) * c - e(r.m21) * s,
-                            e(r.m23),
-                        ],
-                        [
-                            e(r.m31) * c + e(r.m32) * s,
-                            e(r.m32) * c - e(r.m31) * s,
-                            e(r.m33),
-                        ],
-                    ],
-                };
-                LPose {
-                    rotation,
-                    translation: V3::splat(&tree.translation),
-                }
+        }
+        _ => {
+            // R Rz(q): the first two columns turn, the third (the axis) stays
+            let (s, c) = sin_cos(q);
+            let r = &tree.rotation.m;
+            let row = |k: usize| {
+                [
+                    r[k][0] * c + r[k][1] * s,
+                    r[k][1] * c - r[k][0] * s,
+                    r[k][2],
+                ]
+            };
+            LPose {
+                rotation: M3 {
+                    m: [row(0), row(1), row(2)],
+                },
+                translation: tree.translation,
             }
-        };
+        }
     }
 }

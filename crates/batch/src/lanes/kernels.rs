@@ -105,3 +105,137 @@ impl Kernel<3, 1> for ArticulatedBody<'_> {
         Ok(())
     }
 }
+
+/// CRBA M(q), full and row-major (the scalar M is exactly symmetric: its columns are its rows).
+pub(crate) struct CompositeRigidBody<'m> {
+    pub(crate) model: &'m Model,
+}
+
+impl Kernel<1, 1> for CompositeRigidBody<'_> {
+    fn widths(&self) -> ([usize; 1], [usize; 1]) {
+        let nv = self.model.nv();
+        ([self.model.nq()], [nv * nv])
+    }
+
+    fn state(
+        &self,
+        worker: &mut Workspace,
+        [q]: [&[f64]; 1],
+        [out]: [&mut [f64]; 1],
+    ) -> Result<(), StateFailure> {
+        let nv = self.model.nv();
+        let mass = rbd_core::crba(self.model, &mut worker.data, q);
+        for (c, row) in out.chunks_exact_mut(nv).enumerate() {
+            row.copy_from_slice(mass.col_as_slice(c));
+        }
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn lanes<const N: usize>(
+        &self,
+        lanes: &mut LaneData<N>,
+        [q]: [&[f64]; 1],
+        [out]: [&mut [f64]; 1],
+    ) -> Result<(), ()> {
+        let (nq, nv) = (self.model.nq(), self.model.nv());
+        gather(q, nq, &mut lanes.q);
+        super::crba::crba(self.model, lanes);
+        scatter(&lanes.mass, nv * nv, out);
+        Ok(())
+    }
+}
+
+/// The world placement of a frame (index into `Model::frames`, checked by the caller): its
+/// origin (3) and its rotation (3 × 3, row-major).
+pub(crate) struct FramePlacement<'m> {
+    pub(crate) model: &'m Model,
+    pub(crate) frame: usize,
+}
+
+impl Kernel<1, 2> for FramePlacement<'_> {
+    fn widths(&self) -> ([usize; 1], [usize; 2]) {
+        ([self.model.nq()], [3, 9])
+    }
+
+    fn state(
+        &self,
+        worker: &mut Workspace,
+        [q]: [&[f64]; 1],
+        [translation, rotation]: [&mut [f64]; 2],
+    ) -> Result<(), StateFailure> {
+        rbd_core::forward_kinematics(self.model, &mut worker.data, q);
+        let pose = rbd_core::frame_placement(self.model, &worker.data, self.frame);
+        translation.copy_from_slice(pose.translation.as_slice());
+        for (r, row) in rotation.chunks_exact_mut(3).enumerate() {
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = pose.rotation[(r, c)];
+            }
+        }
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn lanes<const N: usize>(
+        &self,
+        lanes: &mut LaneData<N>,
+        [q]: [&[f64]; 1],
+        [translation, rotation]: [&mut [f64]; 2],
+    ) -> Result<(), ()> {
+        gather(q, self.model.nq(), &mut lanes.q);
+        super::kinematics::forward_kinematics(self.model, lanes);
+        let pose = super::kinematics::frame_placement(self.model, lanes, self.frame);
+        let t = &pose.translation;
+        scatter(&[t.x, t.y, t.z], 3, translation);
+        let r = &pose.rotation.m;
+        let rows = [
+            r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+        ];
+        scatter(&rows, 9, rotation);
+        Ok(())
+    }
+}
+
+/// The Jacobian of a frame (checked by the caller) in a reference frame: 6 × nv, row-major.
+pub(crate) struct FrameJacobian<'m> {
+    pub(crate) model: &'m Model,
+    pub(crate) frame: usize,
+    pub(crate) reference: rbd_jacobian::ReferenceFrame,
+}
+
+impl Kernel<1, 1> for FrameJacobian<'_> {
+    fn widths(&self) -> ([usize; 1], [usize; 1]) {
+        ([self.model.nq()], [6 * self.model.nv()])
+    }
+
+    fn state(
+        &self,
+        worker: &mut Workspace,
+        [q]: [&[f64]; 1],
+        [out]: [&mut [f64]; 1],
+    ) -> Result<(), StateFailure> {
+        rbd_core::forward_kinematics(self.model, &mut worker.data, q);
+        let j = faer::MatMut::from_row_major_slice_mut(out, 6, self.model.nv());
+        Ok(rbd_jacobian::frame_jacobian(
+            self.model,
+            &worker.data,
+            self.frame,
+            self.reference,
+            j,
+        )?)
+    }
+
+    #[inline(always)]
+    fn lanes<const N: usize>(
+        &self,
+        lanes: &mut LaneData<N>,
+        [q]: [&[f64]; 1],
+        [out]: [&mut [f64]; 1],
+    ) -> Result<(), ()> {
+        gather(q, self.model.nq(), &mut lanes.q);
+        super::kinematics::forward_kinematics(self.model, lanes);
+        super::kinematics::frame_jacobian(self.model, lanes, self.frame, self.reference);
+        scatter(&lanes.jacobian, 6 * self.model.nv(), out);
+        Ok(())
+    }
+}

@@ -28,15 +28,17 @@
 
 pub(crate) mod aba;
 pub(crate) mod algebra;
+pub(crate) mod crba;
 pub(crate) mod joint_poses;
 pub(crate) mod kernels;
+pub(crate) mod kinematics;
 pub(crate) mod rnea;
 
 use rbd_core::Model;
 
 use crate::Workspace;
 use crate::error::StateFailure;
-use algebra::{L, LForce, LMotion, LPose, M6, V6};
+use algebra::{L, LForce, LInertia, LMotion, LPose, M6, V3, V6};
 
 /// The SIMD level batch calls evaluate states at (see [`crate::BatchData::set_simd`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -132,12 +134,31 @@ pub(crate) struct LaneData<const N: usize> {
     pub(crate) forces: Vec<LForce<N>>,
     pub(crate) bias_accelerations: Vec<LMotion<N>>,
     pub(crate) articulated: Vec<M6<N>>,
-    /// Each body's spatial inertia as a 6×6 (`Inertia::to_matrix`, the model's constants).
+    /// The model's constants in every lane ([`LaneData::load_model`]): each body's spatial
+    /// inertia (body frame),
+    pub(crate) inertias: Vec<LInertia<N>>,
+    /// the same as a 6×6 (`Inertia::to_matrix`, ABA's starting articulated inertia),
     pub(crate) rigid: Vec<M6<N>>,
+    /// each joint's placement in its parent body at q = 0 (`Model::joint_placement`),
+    pub(crate) tree: Vec<LPose<N>>,
+    /// each frame's placement in its body (`Frame::placement`),
+    pub(crate) frames: Vec<LPose<N>>,
+    /// each coordinate's rotor inertia (`Model::armature`), kg·m² or kg,
+    pub(crate) armature: Vec<L<N>>,
+    /// and the base's acceleration −g (world frame, m/s²), which makes gravity act on every
+    /// body.
+    pub(crate) minus_gravity: V3<N>,
     pub(crate) bias_forces: Vec<V6<N>>,
     pub(crate) aba_u: Vec<V6<N>>,
     pub(crate) aba_d: Vec<L<N>>,
     pub(crate) aba_torque: Vec<L<N>>,
+    /// CRBA's composite inertias (body frames) and M (nv × nv, row-major).
+    pub(crate) composite: Vec<LInertia<N>>,
+    pub(crate) mass: Vec<L<N>>,
+    /// Every body's world placement (FK; the base's stays the identity) and a frame's
+    /// Jacobian (6 × nv, row-major).
+    pub(crate) placements: Vec<LPose<N>>,
+    pub(crate) jacobian: Vec<L<N>>,
     /// The rollouts' RK4 stages ([`crate::rollout`]), created by the first rollout.
     pub(crate) rk4: Option<Box<crate::rollout::LaneRk4<N>>>,
 }
@@ -158,13 +179,20 @@ impl<const N: usize> LaneData<N> {
             forces: vec![LForce::zero(); nb],
             bias_accelerations: vec![LMotion::zero(); nb],
             articulated: vec![M6::zero(); nb],
-            rigid: (0..nb)
-                .map(|i| M6::splat(&model.inertia(i).to_matrix()))
-                .collect(),
+            inertias: vec![LInertia::splat(&rbd_core::Inertia::ZERO); nb],
+            rigid: vec![M6::zero(); nb],
+            tree: vec![pose; nb],
+            frames: vec![pose; model.frames().len()],
+            armature: vec![L::zero(); nv],
+            minus_gravity: V3::zero(),
             bias_forces: vec![V6::zero(); nb],
             aba_u: vec![V6::zero(); nb],
             aba_d: vec![L::zero(); nb],
             aba_torque: vec![L::zero(); nb],
+            composite: vec![LInertia::splat(&rbd_core::Inertia::ZERO); nb],
+            mass: vec![L::zero(); nv * nv],
+            placements: vec![pose; nb],
+            jacobian: vec![L::zero(); 6 * nv],
             rk4: None,
         }
     }
@@ -173,6 +201,28 @@ impl<const N: usize> LaneData<N> {
         self.q.len() == model.nq()
             && self.v.len() == model.nv()
             && self.poses.len() == model.nbodies()
+            && self.frames.len() == model.frames().len()
+    }
+
+    /// Broadcasts `model`'s constants (inertias, joint and frame placements, rotor inertias,
+    /// gravity) into every lane, in place. Run once per batch call and worker, before its
+    /// first group: the lane recursions then read each constant as a vector, where a
+    /// broadcast per group and use costs an instruction each; and the buffers, which only know
+    /// the model's sizes, never hold another model's (or an earlier gravity's) constants.
+    fn load_model(&mut self, model: &Model) {
+        for i in 0..model.nbodies() {
+            let inertia = model.inertia(i);
+            self.inertias[i] = LInertia::splat(inertia);
+            self.rigid[i] = M6::splat(&inertia.to_matrix());
+            self.tree[i] = LPose::splat(model.joint_placement(i));
+        }
+        for (lane, frame) in self.frames.iter_mut().zip(model.frames()) {
+            *lane = LPose::splat(&frame.placement);
+        }
+        for (lane, armature) in self.armature.iter_mut().zip(model.armature()) {
+            *lane = L::splat(*armature);
+        }
+        self.minus_gravity = -V3::splat(&model.gravity());
     }
 }
 
@@ -212,8 +262,9 @@ impl Slot<8> for LaneSlots {
 }
 
 impl LaneSlots {
-    /// The buffers for N lanes, created for `model` when missing or made for another model.
-    pub(crate) fn get<const N: usize>(&mut self, model: &Model) -> &mut LaneData<N>
+    /// The buffers for N lanes, created for `model` when missing or made for another model's
+    /// sizes, with `model`'s constants loaded ([`LaneData::load_model`]).
+    pub(crate) fn load<const N: usize>(&mut self, model: &Model) -> &mut LaneData<N>
     where
         LaneSlots: Slot<N>,
     {
@@ -221,28 +272,71 @@ impl LaneSlots {
         if !slot.as_ref().is_some_and(|l| l.fits(model)) {
             *slot = Some(Box::new(LaneData::new(model)));
         }
-        slot.as_mut().expect("just created")
+        let lanes = slot.as_mut().expect("just created");
+        lanes.load_model(model);
+        lanes
+    }
+
+    /// The buffers [`LaneSlots::load`] prepared for N lanes in this call.
+    #[inline(always)]
+    pub(crate) fn get<const N: usize>(&mut self) -> &mut LaneData<N>
+    where
+        LaneSlots: Slot<N>,
+    {
+        self.slot().as_mut().expect("loaded by LaneSlots::load")
     }
 }
 
 /// Rows `l·width..(l + 1)·width` of `rows` (N states) into lane `l` of `dst[0..width]`.
+///
+/// By blocks of N coordinates: N contiguous loads (one vector each), then an N × N transpose
+/// the compiler keeps in registers (unpacks and permutes); the last `width mod N`
+/// coordinates one by one. Element by element throughout, the compiler had vectorised the
+/// strided copy behind run-time overlap checks: 20 % of RNEA's instructions on a 7-DOF arm.
 #[inline(always)]
 pub(crate) fn gather<const N: usize>(rows: &[f64], width: usize, dst: &mut [L<N>]) {
     let (rows, dst) = (&rows[..N * width], &mut dst[..width]);
-    for (l, row) in rows.chunks_exact(width).enumerate() {
-        for (d, x) in dst.iter_mut().zip(row) {
-            d.0[l] = *x;
+    let mut k = 0;
+    while k + N <= width {
+        let mut block = [[0.0; N]; N];
+        for (l, b) in block.iter_mut().enumerate() {
+            b.copy_from_slice(&rows[l * width + k..][..N]);
+        }
+        for (c, d) in dst[k..k + N].iter_mut().enumerate() {
+            for l in 0..N {
+                d.0[l] = block[l][c];
+            }
+        }
+        k += N;
+    }
+    for (c, d) in dst[k..].iter_mut().enumerate() {
+        for l in 0..N {
+            d.0[l] = rows[l * width + k + c];
         }
     }
 }
 
-/// Lane `l` of `src[0..width]` into row `l` of `rows` (N states, row-major).
+/// Lane `l` of `src[0..width]` into row `l` of `rows` (N states, row-major): [`gather`]'s
+/// transpose the other way.
 #[inline(always)]
 pub(crate) fn scatter<const N: usize>(src: &[L<N>], width: usize, rows: &mut [f64]) {
     let (rows, src) = (&mut rows[..N * width], &src[..width]);
-    for (l, row) in rows.chunks_exact_mut(width).enumerate() {
-        for (y, s) in row.iter_mut().zip(src) {
-            *y = s.0[l];
+    let mut k = 0;
+    while k + N <= width {
+        let mut block = [[0.0; N]; N];
+        for (l, b) in block.iter_mut().enumerate() {
+            for c in 0..N {
+                b[c] = src[k + c].0[l];
+            }
+        }
+        for (l, b) in block.iter().enumerate() {
+            rows[l * width + k..][..N].copy_from_slice(b);
+        }
+        k += N;
+    }
+    for (c, s) in src[k..].iter().enumerate() {
+        for l in 0..N {
+            rows[l * width + k + c] = s.0[l];
         }
     }
 }
@@ -344,11 +438,13 @@ impl<const K: usize, const M: usize, R: Kernel<K, M>> Rows<'_, '_, K, M, R> {
         } = self;
         let (in_w, out_w) = kernel.widths();
         let mut s = 0;
-        if N > 1 {
+        if N > 1 && states >= N {
+            // once per call: this call's model's constants into the lanes
+            worker.lanes.load::<N>(model);
             while s + N <= states {
                 let xs = std::array::from_fn(|k| &x[k][s * in_w[k]..(s + N) * in_w[k]]);
                 let ys = sub_rows(&mut y, &out_w, s, N);
-                let lanes = worker.lanes.get::<N>(model);
+                let lanes = worker.lanes.get::<N>();
                 if kernel.lanes::<N>(lanes, xs, ys).is_err() {
                     // a state of the group fails: the scalar call names it
                     for t in s..s + N {

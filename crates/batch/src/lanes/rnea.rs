@@ -6,7 +6,7 @@
 use rbd_core::{JointKind, Model};
 
 use super::LaneData;
-use super::algebra::{L, LInertia, LMotion, V3};
+use super::algebra::{L, LMotion, V3};
 use super::joint_poses;
 
 /// `S q̇` of a one-coordinate joint: `(0, 0, q̇)` in the angular (revolute) or linear
@@ -42,50 +42,73 @@ pub(crate) fn rnea<const N: usize, const VEL: bool, const ACC: bool>(
     model: &Model,
     lanes: &mut LaneData<N>,
 ) {
+    // Every per-body buffer cut to nb entries and every joint-space one to nv = nb − 1 (one
+    // coordinate per joint: joint i's is i − 1, `Model::idx_v_as`), so that indexing by a
+    // body i < nb needs no bounds check.
+    let (nb, nv) = (model.nbodies(), model.nv());
+    // the joint poses first, in a loop of their own: inside the forward pass the compiler
+    // split the lane sin/cos into scalar operations (60 instructions per state more)
     joint_poses::update(model, lanes);
+    let LaneData {
+        v,
+        a,
+        tau,
+        poses,
+        velocities,
+        accelerations,
+        forces,
+        inertias,
+        armature,
+        minus_gravity,
+        ..
+    } = lanes;
+    let (v, a, tau, armature) = (&v[..nv], &a[..nv], &mut tau[..nv], &armature[..nv]);
+    let (poses, inertias) = (&poses[..nb], &inertias[..nb]);
+    let (velocities, accelerations) = (&mut velocities[..nb], &mut accelerations[..nb]);
+    let forces = &mut forces[..nb];
     // The base accelerates upwards at −g: gravity then acts on every body for free.
-    lanes.velocities[0] = LMotion::zero();
-    lanes.accelerations[0] = LMotion::new(-V3::splat(&model.gravity()), V3::zero());
+    velocities[0] = LMotion::zero();
+    accelerations[0] = LMotion::new(*minus_gravity, V3::zero());
 
     // forward pass: body velocities, accelerations and the net force each body needs
-    for i in model.bodies() {
+    for i in 1..nb {
         let parent = model.parent(i);
         let kind = model.joint_kind(i);
-        let dof = model.idx_v(i);
-        let pose = lanes.poses[i];
-        let mut vi = pose.inv_act_motion(&lanes.velocities[parent]);
-        let mut ai = pose.inv_act_motion(&lanes.accelerations[parent]);
+        let dof = model.idx_v_as::<false>(i);
+        let pose = &poses[i];
+        let mut vi = pose.inv_act_motion(&velocities[parent]);
+        let mut ai = pose.inv_act_motion(&accelerations[parent]);
         if VEL {
-            let vj = lanes.v[dof];
+            let vj = v[dof];
             vi += joint_motion(kind, vj);
             ai += velocity_product(kind, &vi, vj);
         }
         if ACC {
-            ai += joint_motion(kind, lanes.a[dof]);
+            ai += joint_motion(kind, a[dof]);
         }
-        let inertia = LInertia::splat(model.inertia(i));
-        lanes.forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
-        lanes.velocities[i] = vi;
-        lanes.accelerations[i] = ai;
+        let inertia = &inertias[i];
+        forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        velocities[i] = vi;
+        accelerations[i] = ai;
     }
 
     // backward pass: project forces onto joint axes, pass the rest to the parent
-    for i in model.bodies().rev() {
+    for i in (1..nb).rev() {
         let parent = model.parent(i);
-        let f = &lanes.forces[i];
-        lanes.tau[model.idx_v(i)] = match model.joint_kind(i) {
+        let f = forces[i];
+        tau[model.idx_v_as::<false>(i)] = match model.joint_kind(i) {
             JointKind::Prismatic => f.linear.z,
             _ => f.angular.z,
         };
         if parent != 0 {
-            let moved = lanes.poses[i].act_force(&lanes.forces[i]);
-            lanes.forces[parent] += moved;
+            let moved = poses[i].act_force(&f);
+            forces[parent] += moved;
         }
     }
     // the rotors' torque armature · q̈, when there are rotors
     if ACC && model.has_armature() {
-        for (k, armature) in model.armature().iter().enumerate() {
-            lanes.tau[k] += L::splat(*armature) * lanes.a[k];
+        for k in 0..nv {
+            tau[k] += armature[k] * a[k];
         }
     }
 }
