@@ -8,7 +8,7 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use rbd_batch::{BatchData, ReferenceFrame};
+use rbd_batch::{BatchData, ReferenceFrame, SimdLevel};
 use rbd_core::Model;
 
 /// The system allocator, counting every allocation and reallocation of every thread (the
@@ -153,21 +153,34 @@ impl Call {
 fn a_batch_allocates_nothing_per_state() {
     for model in common::models() {
         let (mut small, mut big) = (Call::new(&model, 4), Call::new(&model, 1000));
-        for threads in [1, 2, 3] {
-            let mut data = BatchData::new(&model).with_threads(threads).unwrap();
+        // every SIMD level this machine runs: the lane kernels (RNEA, N, g, ABA, CRBA, frame
+        // placement and Jacobian, rollouts) and the scalar path
+        let levels = SimdLevel::ALL.into_iter().filter(|l| l.is_available());
+        for (level, threads) in levels.flat_map(|l| [1, 2, 3].map(|t| (l, t))) {
+            let mut data = BatchData::new(&model)
+                .with_threads(threads)
+                .and_then(|d| d.with_simd(level))
+                .unwrap();
             // the first calls create the workers' buffers (and, with rayon, its pool)
             small.run(&model, &mut data);
             big.run(&model, &mut data);
             let (few, many) = (small.run(&model, &mut data), big.run(&model, &mut data));
             if threads == 1 || cfg!(not(feature = "parallel")) {
-                assert_eq!((few, many), (0, 0), "'{}', {threads} threads", model.name());
+                assert_eq!(
+                    (few, many),
+                    (0, 0),
+                    "'{}', {threads} threads, {}",
+                    model.name(),
+                    level.name()
+                );
             } else {
                 // rayon may allocate per call (a block of its injector queue now and then),
                 // never per state
                 assert!(
                     many <= few + 1,
-                    "'{}', {threads} threads: {few} then {many} allocations",
-                    model.name()
+                    "'{}', {threads} threads, {}: {few} then {many} allocations",
+                    model.name(),
+                    level.name()
                 );
             }
         }
