@@ -400,32 +400,21 @@ impl<const N: usize> LPose<N> {
     /// row), added to `acc` entry by entry as nalgebra's `+=`.
     #[inline(always)]
     pub fn add_act_inertia_matrix(&self, inertia: &M6<N>, acc: &mut M6<N>) {
+        // Helpers are `#[inline(always)]` functions, not closures, and arrays are written out,
+        // not `[0, 1, 2].map`: a closure or `map` the compiler keeps out of line runs without
+        // the caller's AVX2 features (it did: 48 % of lane ABA's instructions, in SSE2).
         let r = &self.rotation;
         let r_t = M3 {
             m: three!(i => three!(j => r.m[j][i])),
         };
-        let rotated = |row: usize, col: usize| {
-            let block = M3 {
-                m: three!(i => three!(j => inertia.0[row + i][col + j])),
-            };
-            r.mul(&block.mul(&r_t))
-        };
-        let (a, b, c) = (rotated(0, 0), rotated(0, 3), rotated(3, 3));
+        let (a, b, c) = (
+            rotated_block(r, &r_t, inertia, 0, 0),
+            rotated_block(r, &r_t, inertia, 0, 3),
+            rotated_block(r, &r_t, inertia, 3, 3),
+        );
         let p = &self.translation;
-        // p̂ M: p × each column, as columns
-        let skew_times = |m: &M3<N>| {
-            let cols = [0, 1, 2].map(|j| p.cross(&m.column(j)));
-            M3 {
-                m: three!(i => three!(j => cols[j].component(i))),
-            }
-        };
-        // M p̂: each row × p, as rows
-        let times_skew = |m: &M3<N>| {
-            let rows = [0, 1, 2].map(|i| V3::new(m.m[i][0], m.m[i][1], m.m[i][2]).cross(p));
-            M3 {
-                m: three!(i => three!(j => rows[i].component(j))),
-            }
-        };
+        let skew_times = |m: &M3<N>| skew_times(p, m);
+        let times_skew = |m: &M3<N>| times_skew(m, p);
         let a_p = times_skew(&a);
         let b_moved = M3 {
             m: three!(i => three!(j => b.m[i][j] - a_p.m[i][j])),
@@ -440,6 +429,39 @@ impl<const N: usize> LPose<N> {
                 acc.0[i + 3][j + 3] += c_moved;
             }
         }
+    }
+}
+
+/// `R B Rᵀ` of the 3×3 block of `inertia` at (`row`, `col`), as `r * (block * r.transpose())`.
+#[inline(always)]
+fn rotated_block<const N: usize>(
+    r: &M3<N>,
+    r_t: &M3<N>,
+    inertia: &M6<N>,
+    row: usize,
+    col: usize,
+) -> M3<N> {
+    let block = M3 {
+        m: three!(i => three!(j => inertia.0[row + i][col + j])),
+    };
+    r.mul(&block.mul(r_t))
+}
+
+/// `p̂ M`: p × each column of M, as columns.
+#[inline(always)]
+fn skew_times<const N: usize>(p: &V3<N>, m: &M3<N>) -> M3<N> {
+    let cols = three!(j => p.cross(&m.column(j)));
+    M3 {
+        m: three!(i => three!(j => cols[j].component(i))),
+    }
+}
+
+/// `M p̂`: each row of M × p, as rows.
+#[inline(always)]
+fn times_skew<const N: usize>(m: &M3<N>, p: &V3<N>) -> M3<N> {
+    let rows = three!(i => V3::new(m.m[i][0], m.m[i][1], m.m[i][2]).cross(p));
+    M3 {
+        m: three!(i => three!(j => rows[i].component(j))),
     }
 }
 
