@@ -35,10 +35,11 @@
 //! With the `parallel` feature the chunks run on the current rayon pool (choose one with
 //! `ThreadPool::install`); without it, or with one thread, they run on the calling thread.
 //! Each state's result depends on its inputs alone, so **a batch equals the loop of one-state
-//! calls bit for bit, for every thread count**. RNEA, the nonlinear effects, gravity, ABA and
-//! the rollouts evaluate groups of 4 states (AVX2) or 8 (AVX-512) at once in SIMD lanes on
-//! models whose joints all have one coordinate; the lanes repeat the scalar operations in the
-//! same order, so the contract holds at every SIMD level ([`BatchData::set_simd`]).
+//! calls bit for bit, for every thread count**. RNEA, the nonlinear effects, gravity, ABA,
+//! CRBA, frame placements, frame Jacobians and the rollouts evaluate groups of 4 states (AVX2)
+//! or 8 (AVX-512) at once in SIMD lanes on models whose joints all have one coordinate; the
+//! lanes repeat the scalar operations in the same order, so the contract holds at every SIMD
+//! level ([`BatchData::set_simd`]).
 //!
 //! Every argument's length is checked before any state is evaluated: a [`BatchError`] names
 //! the argument, the size it expected and the size it found; a state that fails (ABA at a
@@ -167,7 +168,8 @@ impl BatchData {
     }
 
     /// The SIMD level later batches run at: the lane functions ([`rnea`], [`nonlinear_effects`],
-    /// [`gravity_torque`], [`aba`], [`rollout`](crate::rollout())) evaluate groups of
+    /// [`gravity_torque`], [`aba`], [`crba`], [`frame_placement`], [`frame_jacobian`],
+    /// [`rollout`](crate::rollout())) evaluate groups of
     /// [`SimdLevel::lanes`] states at once on models whose joints all have one coordinate;
     /// every other call, and other models, run state by state. Results do not depend on it
     /// (the lanes equal the one-state calls bit for bit). The default is

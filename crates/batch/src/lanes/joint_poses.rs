@@ -61,6 +61,7 @@ pub fn sin_cos<const N: usize>(x: L<N>) -> (L<N>, L<N>) {
     // rare: large or non-finite angles, lane by lane (`!(|x| ≤ limit)` is true for NaN; one
     // vector compare for the group, where a test per lane cost a branch each)
     let mut rare = false;
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // the negation is what makes NaN count
     for k in 0..N {
         rare |= !(x.0[k].abs() <= REDUCTION_LIMIT);
     }

@@ -2,7 +2,8 @@
 //! `[f64; N]` ([`algebra::L`]), every operation one vector instruction (4 lanes with AVX2, 8
 //! with AVX-512, chosen at run time; 2 portable lanes otherwise).
 //!
-//! The lane recursions ([`rnea`], [`aba`]) mirror `rbd_core`'s scalar ones operation for
+//! The lane recursions ([`rnea`], [`aba`], [`crba`], [`kinematics`]: FK, a frame's placement
+//! and its Jacobian) mirror `rbd_core`'s and `rbd_jacobian`'s scalar ones operation for
 //! operation — same products, same association of sums, nalgebra's product order, no fused
 //! multiply-add — so **a lane result equals the one-state call bit for bit** and a batch
 //! keeps the contract of the crate (identical to the loop of one-state calls at any thread
@@ -10,8 +11,9 @@
 //! (revolute, continuous, prismatic; fixed joints are merged by the model build); a model with
 //! a planar or floating joint runs state by state on the scalar path, as do external forces.
 //!
-//! A worker's chunk of B states runs in groups of N: the group's rows are transposed into the
-//! lane buffers ([`LaneData`]), the lane recursion runs, the results are transposed back; the
+//! A worker's chunk of B states runs in groups of N: the model's constants are broadcast into
+//! the lane buffers ([`LaneData`]) once per call, then for each group the rows are transposed
+//! into lanes, the lane recursion runs, the results are transposed back; the
 //! last `B mod N` states run on the scalar path (equal bit for bit). A group in which some
 //! state fails (an ABA pivot at or below the singular threshold) is evaluated again state by
 //! state, so that the error names the state and the joint as the scalar call does.
