@@ -12,6 +12,8 @@ use proptest::prelude::*;
 use rbd_batch::{BatchData, ReferenceFrame, SimdLevel};
 use rbd_core::{Data, Model};
 use rbd_test_support::Rng;
+use rbd_test_support::compare::assert_close;
+use rbd_test_support::fixtures::{REFERENCES, Sample, load_reference, reference_model};
 use rbd_test_support::random_robot::{mixed_model_and_state, seeded_robot, urdf};
 
 const SIZES: [usize; 7] = [1, 3, 4, 5, 8, 9, 17];
@@ -227,6 +229,86 @@ fn the_lanes_read_the_constants_of_the_calls_model() {
         for model in [&first, &second, &first] {
             assert!(data.fits(model));
             check_with(model, &mut data, &q, &v, &a);
+        }
+    }
+}
+
+/// The lane path against Pinocchio 4.1 itself: every reference file's 20 states as one batch
+/// (five groups of four in AVX2) at every level, RNEA, N, g, ABA, CRBA, the end-effector
+/// frame's placement and its Jacobian in the three reference frames, at the tolerance of
+/// `tests/reference.rs` (Pinocchio's own consistency checks on these files reach ~1e-12).
+#[test]
+fn lanes_match_pinocchio() {
+    const REL: f64 = 1e-9;
+    for name in REFERENCES {
+        let reference = load_reference(name);
+        let model = reference_model(&reference);
+        let nv = model.nv();
+        let samples = &reference.samples;
+        let b = samples.len();
+        let cat = |f: &dyn Fn(&Sample) -> Vec<f64>| samples.iter().flat_map(f).collect::<Vec<_>>();
+        let (q, v, a) = (
+            cat(&|s| s.q.clone()),
+            cat(&|s| s.v.clone()),
+            cat(&|s| s.a.clone()),
+        );
+        let tau_test = cat(&|s| s.tau_test.clone());
+        let frame = rbd_jacobian::frame_id(&model, &reference.ee_frame).unwrap();
+        for level in levels() {
+            let mut data = BatchData::new(&model).with_simd(level).unwrap();
+            let at = |what: &str, s: usize| format!("{name} {} row {s}: {what}", level.name());
+            let mut out = vec![0.0; b * 6 * nv.max(nv * nv)];
+            let rows = |out: &[f64], s: usize, w: usize| out[s * w..(s + 1) * w].to_vec();
+            let checks: [(&str, &dyn Fn(&Sample) -> Vec<f64>); 4] = [
+                ("rnea", &|s| s.tau.clone()),
+                ("nle", &|s| s.nle.clone()),
+                ("gravity", &|s| s.g.clone()),
+                ("aba", &|s| s.ddq_aba.clone()),
+            ];
+            for (what, want) in checks {
+                let out = &mut out[..b * nv];
+                match what {
+                    "rnea" => rbd_batch::rnea(&model, &mut data, &q, &v, &a, out),
+                    "nle" => rbd_batch::nonlinear_effects(&model, &mut data, &q, &v, out),
+                    "gravity" => rbd_batch::gravity_torque(&model, &mut data, &q, out),
+                    _ => rbd_batch::aba(&model, &mut data, &q, &v, &tau_test, out),
+                }
+                .unwrap();
+                for (k, sample) in samples.iter().enumerate() {
+                    assert_close(&at(what, k), &rows(out, k, nv), &want(sample), REL);
+                }
+            }
+            rbd_batch::crba(&model, &mut data, &q, &mut out[..b * nv * nv]).unwrap();
+            for (k, sample) in samples.iter().enumerate() {
+                let want: Vec<f64> = sample.m.concat();
+                assert_close(&at("crba", k), &rows(&out, k, nv * nv), &want, REL);
+            }
+            let (mut t, mut r) = (vec![0.0; b * 3], vec![0.0; b * 9]);
+            rbd_batch::frame_placement(&model, &mut data, &q, frame, &mut t, &mut r).unwrap();
+            for (k, sample) in samples.iter().enumerate() {
+                let (got_t, got_r) = (rows(&t, k, 3), rows(&r, k, 9));
+                assert_close(&at("translation", k), &got_t, &sample.ee_translation, REL);
+                assert_close(
+                    &at("rotation", k),
+                    &got_r,
+                    &sample.ee_rotation.concat(),
+                    REL,
+                );
+            }
+            let jacobians: [(ReferenceFrame, &dyn Fn(&Sample) -> Vec<f64>); 3] = [
+                (ReferenceFrame::World, &|s| s.j_world.concat()),
+                (ReferenceFrame::LocalWorldAligned, &|s| s.j_lwa.concat()),
+                (ReferenceFrame::Local, &|s| s.j_local.concat()),
+            ];
+            for (reference_frame, want) in jacobians {
+                let out = &mut out[..b * 6 * nv];
+                rbd_batch::frame_jacobian(&model, &mut data, &q, frame, reference_frame, out)
+                    .unwrap();
+                for (k, sample) in samples.iter().enumerate() {
+                    let what = at(&format!("jacobian {reference_frame:?}"), k);
+                    assert_close(&what, &rows(out, k, 6 * nv), &want(sample), REL);
+                }
+            }
         }
     }
 }
