@@ -233,6 +233,9 @@ fn the_lanes_read_the_constants_of_the_calls_model() {
     }
 }
 
+/// One quantity of a reference state, as a row-major vector.
+type Field = dyn Fn(&Sample) -> Vec<f64>;
+
 /// The lane path against Pinocchio 4.1 itself: every reference file's 20 states as one batch
 /// (five groups of four in AVX2) at every level, RNEA, N, g, ABA, CRBA, the end-effector
 /// frame's placement and its Jacobian in the three reference frames, at the tolerance of
@@ -246,7 +249,7 @@ fn lanes_match_pinocchio() {
         let nv = model.nv();
         let samples = &reference.samples;
         let b = samples.len();
-        let cat = |f: &dyn Fn(&Sample) -> Vec<f64>| samples.iter().flat_map(f).collect::<Vec<_>>();
+        let cat = |f: &Field| samples.iter().flat_map(f).collect::<Vec<_>>();
         let (q, v, a) = (
             cat(&|s| s.q.clone()),
             cat(&|s| s.v.clone()),
@@ -259,7 +262,7 @@ fn lanes_match_pinocchio() {
             let at = |what: &str, s: usize| format!("{name} {} row {s}: {what}", level.name());
             let mut out = vec![0.0; b * 6 * nv.max(nv * nv)];
             let rows = |out: &[f64], s: usize, w: usize| out[s * w..(s + 1) * w].to_vec();
-            let checks: [(&str, &dyn Fn(&Sample) -> Vec<f64>); 4] = [
+            let checks: [(&str, &Field); 4] = [
                 ("rnea", &|s| s.tau.clone()),
                 ("nle", &|s| s.nle.clone()),
                 ("gravity", &|s| s.g.clone()),
@@ -295,7 +298,7 @@ fn lanes_match_pinocchio() {
                     REL,
                 );
             }
-            let jacobians: [(ReferenceFrame, &dyn Fn(&Sample) -> Vec<f64>); 3] = [
+            let jacobians: [(ReferenceFrame, &Field); 3] = [
                 (ReferenceFrame::World, &|s| s.j_world.concat()),
                 (ReferenceFrame::LocalWorldAligned, &|s| s.j_lwa.concat()),
                 (ReferenceFrame::Local, &|s| s.j_local.concat()),
