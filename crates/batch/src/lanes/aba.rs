@@ -6,7 +6,7 @@
 use rbd_core::Model;
 
 use super::LaneData;
-use super::algebra::{L, LForce, LMotion, V3};
+use super::algebra::{L, LForce, LMotion, M6, V3};
 use super::joint_poses;
 use super::rnea::{joint_motion, velocity_product};
 
@@ -29,7 +29,7 @@ pub(crate) fn aba<const N: usize>(
         let vj = lanes.v[model.idx_v(i)];
         let vi = lanes.poses[i].inv_act_motion(&lanes.velocities[parent]) + joint_motion(kind, vj);
         lanes.bias_accelerations[i] = velocity_product(kind, &vi, vj);
-        lanes.articulated[i] = lanes.rigid[i];
+        lanes.articulated[i] = M6::from_inertia(&lanes.inertias[i]);
         let bias = vi.cross_force(&lanes.inertias[i].mul_motion(&vi));
         lanes.bias_forces[i] = bias.to_v6();
         lanes.velocities[i] = vi;

@@ -13,7 +13,7 @@
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
-use rbd_core::nalgebra::{Matrix3, Matrix6, Vector3};
+use rbd_core::nalgebra::{Matrix3, Vector3};
 use rbd_core::{Inertia, Pose};
 
 /// `[e(0), e(1), e(2)]` for an expression `e` of the index, written out (no `array::from_fn`, whose loop the compiler may keep
@@ -602,10 +602,24 @@ impl<const N: usize> M6<N> {
         M6([[L::zero(); 6]; 6])
     }
 
-    /// The same matrix in every lane.
+    /// `Inertia::to_matrix` in every lane, with its operations: `I₃ · m` (the zeros of I₃
+    /// times m), `−ĥ` (the negated zeros of ĥ are −0), `ĥ`, the rotational inertia, zeros
+    /// elsewhere.
     #[inline(always)]
-    pub fn splat(a: &Matrix6<f64>) -> Self {
-        M6(six!(r => six!(c => L::splat(a[(r, c)]))))
+    pub fn from_inertia(inertia: &LInertia<N>) -> Self {
+        let (m, h) = (inertia.mass, &inertia.first_moment);
+        let (zero, one) = (L::zero(), L::splat(1.0));
+        let skew = [[zero, -h.z, h.y], [h.z, zero, -h.x], [-h.y, h.x, zero]];
+        let mut out = M6::zero();
+        for r in 0..3 {
+            for c in 0..3 {
+                out.0[r][c] = if r == c { one } else { zero } * m;
+                out.0[r][c + 3] = -skew[r][c];
+                out.0[r + 3][c] = skew[r][c];
+                out.0[r + 3][c + 3] = inertia.rotational.m[r][c];
+            }
+        }
+        out
     }
 
     /// Column `c`.

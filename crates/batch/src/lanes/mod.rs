@@ -139,8 +139,6 @@ pub(crate) struct LaneData<const N: usize> {
     /// The model's constants in every lane ([`LaneData::load_model`]): each body's spatial
     /// inertia (body frame),
     pub(crate) inertias: Vec<LInertia<N>>,
-    /// the same as a 6×6 (`Inertia::to_matrix`, ABA's starting articulated inertia),
-    pub(crate) rigid: Vec<M6<N>>,
     /// each joint's placement in its parent body at q = 0 (`Model::joint_placement`),
     pub(crate) tree: Vec<LPose<N>>,
     /// each frame's placement in its body (`Frame::placement`),
@@ -182,7 +180,6 @@ impl<const N: usize> LaneData<N> {
             bias_accelerations: vec![LMotion::zero(); nb],
             articulated: vec![M6::zero(); nb],
             inertias: vec![LInertia::splat(&rbd_core::Inertia::ZERO); nb],
-            rigid: vec![M6::zero(); nb],
             tree: vec![pose; nb],
             frames: vec![pose; model.frames().len()],
             armature: vec![L::zero(); nv],
@@ -213,9 +210,7 @@ impl<const N: usize> LaneData<N> {
     /// the model's sizes, never hold another model's (or an earlier gravity's) constants.
     fn load_model(&mut self, model: &Model) {
         for i in 0..model.nbodies() {
-            let inertia = model.inertia(i);
-            self.inertias[i] = LInertia::splat(inertia);
-            self.rigid[i] = M6::splat(&inertia.to_matrix());
+            self.inertias[i] = LInertia::splat(model.inertia(i));
             self.tree[i] = LPose::splat(model.joint_placement(i));
         }
         for (lane, frame) in self.frames.iter_mut().zip(model.frames()) {
