@@ -145,6 +145,8 @@ pub(crate) struct LaneData<const N: usize> {
     pub(crate) frames: Vec<LPose<N>>,
     /// each coordinate's rotor inertia (`Model::armature`), kg·m² or kg,
     pub(crate) armature: Vec<L<N>>,
+    /// the lane sin/cos's constants (`joint_poses::SIN_COS`),
+    pub(crate) sin_cos: [L<N>; 19],
     /// and the base's acceleration −g (world frame, m/s²), which makes gravity act on every
     /// body.
     pub(crate) minus_gravity: V3<N>,
@@ -184,6 +186,7 @@ impl<const N: usize> LaneData<N> {
             frames: vec![pose; model.frames().len()],
             armature: vec![L::zero(); nv],
             minus_gravity: V3::zero(),
+            sin_cos: joint_poses::SIN_COS.map(L::splat),
             bias_forces: vec![V6::zero(); nb],
             aba_u: vec![V6::zero(); nb],
             aba_d: vec![L::zero(); nb],
