@@ -13,7 +13,7 @@
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
-use rbd_core::nalgebra::{Matrix3, Matrix6, Vector3};
+use rbd_core::nalgebra::{Matrix3, Vector3};
 use rbd_core::{Inertia, Pose};
 
 /// `[e(0), e(1), e(2)]` for an expression `e` of the index, written out (no `array::from_fn`, whose loop the compiler may keep
@@ -367,6 +367,16 @@ impl<const N: usize> LPose<N> {
         }
     }
 
+    /// `Pose::compose`: `a_M_c = a_M_b b_M_c`, the rotation `R_ab R_bc` (nalgebra's `gemm`) and
+    /// the origin `t_ab + R_ab t_bc`.
+    #[inline(always)]
+    pub fn compose(&self, b_m_c: &LPose<N>) -> LPose<N> {
+        LPose {
+            rotation: self.rotation.mul(&b_m_c.rotation),
+            translation: self.translation + self.rotation.mul_vec(&b_m_c.translation),
+        }
+    }
+
     /// `Pose::inv_act_motion`.
     #[inline(always)]
     pub fn inv_act_motion(&self, m: &LMotion<N>) -> LMotion<N> {
@@ -390,32 +400,21 @@ impl<const N: usize> LPose<N> {
     /// row), added to `acc` entry by entry as nalgebra's `+=`.
     #[inline(always)]
     pub fn add_act_inertia_matrix(&self, inertia: &M6<N>, acc: &mut M6<N>) {
+        // Helpers are `#[inline(always)]` functions, not closures, and arrays are written out,
+        // not `[0, 1, 2].map`: a closure or `map` the compiler keeps out of line runs without
+        // the caller's AVX2 features (it did: 48 % of lane ABA's instructions, in SSE2).
         let r = &self.rotation;
         let r_t = M3 {
             m: three!(i => three!(j => r.m[j][i])),
         };
-        let rotated = |row: usize, col: usize| {
-            let block = M3 {
-                m: three!(i => three!(j => inertia.0[row + i][col + j])),
-            };
-            r.mul(&block.mul(&r_t))
-        };
-        let (a, b, c) = (rotated(0, 0), rotated(0, 3), rotated(3, 3));
+        let (a, b, c) = (
+            rotated_block(r, &r_t, inertia, 0, 0),
+            rotated_block(r, &r_t, inertia, 0, 3),
+            rotated_block(r, &r_t, inertia, 3, 3),
+        );
         let p = &self.translation;
-        // p̂ M: p × each column, as columns
-        let skew_times = |m: &M3<N>| {
-            let cols = [0, 1, 2].map(|j| p.cross(&m.column(j)));
-            M3 {
-                m: three!(i => three!(j => cols[j].component(i))),
-            }
-        };
-        // M p̂: each row × p, as rows
-        let times_skew = |m: &M3<N>| {
-            let rows = [0, 1, 2].map(|i| V3::new(m.m[i][0], m.m[i][1], m.m[i][2]).cross(p));
-            M3 {
-                m: three!(i => three!(j => rows[i].component(j))),
-            }
-        };
+        let skew_times = |m: &M3<N>| skew_times(p, m);
+        let times_skew = |m: &M3<N>| times_skew(m, p);
         let a_p = times_skew(&a);
         let b_moved = M3 {
             m: three!(i => three!(j => b.m[i][j] - a_p.m[i][j])),
@@ -430,6 +429,39 @@ impl<const N: usize> LPose<N> {
                 acc.0[i + 3][j + 3] += c_moved;
             }
         }
+    }
+}
+
+/// `R B Rᵀ` of the 3×3 block of `inertia` at (`row`, `col`), as `r * (block * r.transpose())`.
+#[inline(always)]
+fn rotated_block<const N: usize>(
+    r: &M3<N>,
+    r_t: &M3<N>,
+    inertia: &M6<N>,
+    row: usize,
+    col: usize,
+) -> M3<N> {
+    let block = M3 {
+        m: three!(i => three!(j => inertia.0[row + i][col + j])),
+    };
+    r.mul(&block.mul(r_t))
+}
+
+/// `p̂ M`: p × each column of M, as columns.
+#[inline(always)]
+fn skew_times<const N: usize>(p: &V3<N>, m: &M3<N>) -> M3<N> {
+    let cols = three!(j => p.cross(&m.column(j)));
+    M3 {
+        m: three!(i => three!(j => cols[j].component(i))),
+    }
+}
+
+/// `M p̂`: each row of M × p, as rows.
+#[inline(always)]
+fn times_skew<const N: usize>(m: &M3<N>, p: &V3<N>) -> M3<N> {
+    let rows = three!(i => V3::new(m.m[i][0], m.m[i][1], m.m[i][2]).cross(p));
+    M3 {
+        m: three!(i => three!(j => rows[i].component(j))),
     }
 }
 
@@ -449,6 +481,60 @@ impl<const N: usize> LInertia<N> {
             mass: L::splat(i.mass),
             first_moment: V3::splat(&i.first_moment),
             rotational: M3::splat(&i.rotational),
+        }
+    }
+
+    /// `Inertia::transformed_by`: this inertia (frame b) in frame a, given `a_M_b`, with the
+    /// scalar code's grouping: `A = R I` on the six entries of the symmetric I, the upper
+    /// triangle of `A Rᵀ`, and the shift of origin through `g = h' + m p` and `p·(g + h')`.
+    #[inline(always)]
+    pub fn transformed_by(&self, a_m_b: &LPose<N>) -> LInertia<N> {
+        let r = &a_m_b.rotation.m;
+        let p = &a_m_b.translation;
+        let m = self.mass;
+        let h = a_m_b.rotation.mul_vec(&self.first_moment);
+        let i = &self.rotational.m;
+        let (i11, i12, i13, i22, i23, i33) = (i[0][0], i[0][1], i[0][2], i[1][1], i[1][2], i[2][2]);
+        let a = |k: usize| {
+            let (r1, r2, r3) = (r[k][0], r[k][1], r[k][2]);
+            [
+                r1 * i11 + r2 * i12 + r3 * i13,
+                r1 * i12 + r2 * i22 + r3 * i23,
+                r1 * i13 + r2 * i23 + r3 * i33,
+            ]
+        };
+        let (a1, a2, a3) = (a(0), a(1), a(2));
+        let g = h + p.scale(m);
+        let gh = g + h;
+        // nalgebra's dot of 3-vectors: (x + y) + z
+        let diagonal = p.x * gh.x + p.y * gh.y + p.z * gh.z;
+        let shift = |pi: L<N>, pj: L<N>, gi: L<N>, hj: L<N>| gi * pj + pi * hj;
+        // row k of A times row l of R: entry (k, l) of A Rᵀ
+        let ar = |a: &[L<N>; 3], l: usize| a[0] * r[l][0] + a[1] * r[l][1] + a[2] * r[l][2];
+        let xx = ar(&a1, 0) - shift(p.x, p.x, g.x, h.x) + diagonal;
+        let yy = ar(&a2, 1) - shift(p.y, p.y, g.y, h.y) + diagonal;
+        let zz = ar(&a3, 2) - shift(p.z, p.z, g.z, h.z) + diagonal;
+        let xy = ar(&a1, 1) - shift(p.x, p.y, g.x, h.y);
+        let xz = ar(&a1, 2) - shift(p.x, p.z, g.x, h.z);
+        let yz = ar(&a2, 2) - shift(p.y, p.z, g.y, h.z);
+        LInertia {
+            mass: m,
+            first_moment: g,
+            rotational: M3 {
+                m: [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]],
+            },
+        }
+    }
+
+    /// `Inertia += Inertia`: mass, first moment and rotational inertia entry by entry.
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &LInertia<N>) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        for r in 0..3 {
+            for c in 0..3 {
+                self.rotational.m[r][c] += o.rotational.m[r][c];
+            }
         }
     }
 
@@ -516,10 +602,24 @@ impl<const N: usize> M6<N> {
         M6([[L::zero(); 6]; 6])
     }
 
-    /// The same matrix in every lane.
+    /// `Inertia::to_matrix` in every lane, with its operations: `I₃ · m` (the zeros of I₃
+    /// times m), `−ĥ` (the negated zeros of ĥ are −0), `ĥ`, the rotational inertia, zeros
+    /// elsewhere.
     #[inline(always)]
-    pub fn splat(a: &Matrix6<f64>) -> Self {
-        M6(six!(r => six!(c => L::splat(a[(r, c)]))))
+    pub fn from_inertia(inertia: &LInertia<N>) -> Self {
+        let (m, h) = (inertia.mass, &inertia.first_moment);
+        let (zero, one) = (L::zero(), L::splat(1.0));
+        let skew = [[zero, -h.z, h.y], [h.z, zero, -h.x], [-h.y, h.x, zero]];
+        let mut out = M6::zero();
+        for r in 0..3 {
+            for c in 0..3 {
+                out.0[r][c] = if r == c { one } else { zero } * m;
+                out.0[r][c + 3] = -skew[r][c];
+                out.0[r + 3][c] = skew[r][c];
+                out.0[r + 3][c + 3] = inertia.rotational.m[r][c];
+            }
+        }
+        out
     }
 
     /// Column `c`.

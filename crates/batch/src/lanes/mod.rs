@@ -2,7 +2,8 @@
 //! `[f64; N]` ([`algebra::L`]), every operation one vector instruction (4 lanes with AVX2, 8
 //! with AVX-512, chosen at run time; 2 portable lanes otherwise).
 //!
-//! The lane recursions ([`rnea`], [`aba`]) mirror `rbd_core`'s scalar ones operation for
+//! The lane recursions ([`rnea`], [`aba`], [`crba`], [`kinematics`]: FK, a frame's placement
+//! and its Jacobian) mirror `rbd_core`'s and `rbd_jacobian`'s scalar ones operation for
 //! operation — same products, same association of sums, nalgebra's product order, no fused
 //! multiply-add — so **a lane result equals the one-state call bit for bit** and a batch
 //! keeps the contract of the crate (identical to the loop of one-state calls at any thread
@@ -10,8 +11,9 @@
 //! (revolute, continuous, prismatic; fixed joints are merged by the model build); a model with
 //! a planar or floating joint runs state by state on the scalar path, as do external forces.
 //!
-//! A worker's chunk of B states runs in groups of N: the group's rows are transposed into the
-//! lane buffers ([`LaneData`]), the lane recursion runs, the results are transposed back; the
+//! A worker's chunk of B states runs in groups of N: the model's constants are broadcast into
+//! the lane buffers ([`LaneData`]) once per call, then for each group the rows are transposed
+//! into lanes, the lane recursion runs, the results are transposed back; the
 //! last `B mod N` states run on the scalar path (equal bit for bit). A group in which some
 //! state fails (an ABA pivot at or below the singular threshold) is evaluated again state by
 //! state, so that the error names the state and the joint as the scalar call does.
@@ -28,15 +30,17 @@
 
 pub(crate) mod aba;
 pub(crate) mod algebra;
+pub(crate) mod crba;
 pub(crate) mod joint_poses;
 pub(crate) mod kernels;
+pub(crate) mod kinematics;
 pub(crate) mod rnea;
 
 use rbd_core::Model;
 
 use crate::Workspace;
 use crate::error::StateFailure;
-use algebra::{L, LForce, LMotion, LPose, M6, V6};
+use algebra::{L, LForce, LInertia, LMotion, LPose, M6, V3, V6};
 
 /// The SIMD level batch calls evaluate states at (see [`crate::BatchData::set_simd`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -132,12 +136,31 @@ pub(crate) struct LaneData<const N: usize> {
     pub(crate) forces: Vec<LForce<N>>,
     pub(crate) bias_accelerations: Vec<LMotion<N>>,
     pub(crate) articulated: Vec<M6<N>>,
-    /// Each body's spatial inertia as a 6×6 (`Inertia::to_matrix`, the model's constants).
-    pub(crate) rigid: Vec<M6<N>>,
+    /// The model's constants in every lane ([`LaneData::load_model`]): each body's spatial
+    /// inertia (body frame),
+    pub(crate) inertias: Vec<LInertia<N>>,
+    /// each joint's placement in its parent body at q = 0 (`Model::joint_placement`),
+    pub(crate) tree: Vec<LPose<N>>,
+    /// each frame's placement in its body (`Frame::placement`),
+    pub(crate) frames: Vec<LPose<N>>,
+    /// each coordinate's rotor inertia (`Model::armature`), kg·m² or kg,
+    pub(crate) armature: Vec<L<N>>,
+    /// the lane sin/cos's constants (`joint_poses::SIN_COS`),
+    pub(crate) sin_cos: [L<N>; 19],
+    /// and the base's acceleration −g (world frame, m/s²), which makes gravity act on every
+    /// body.
+    pub(crate) minus_gravity: V3<N>,
     pub(crate) bias_forces: Vec<V6<N>>,
     pub(crate) aba_u: Vec<V6<N>>,
     pub(crate) aba_d: Vec<L<N>>,
     pub(crate) aba_torque: Vec<L<N>>,
+    /// CRBA's composite inertias (body frames) and M (nv × nv, row-major).
+    pub(crate) composite: Vec<LInertia<N>>,
+    pub(crate) mass: Vec<L<N>>,
+    /// Every body's world placement (FK; the base's stays the identity) and a frame's
+    /// Jacobian (6 × nv, row-major).
+    pub(crate) placements: Vec<LPose<N>>,
+    pub(crate) jacobian: Vec<L<N>>,
     /// The rollouts' RK4 stages ([`crate::rollout`]), created by the first rollout.
     pub(crate) rk4: Option<Box<crate::rollout::LaneRk4<N>>>,
 }
@@ -158,13 +181,20 @@ impl<const N: usize> LaneData<N> {
             forces: vec![LForce::zero(); nb],
             bias_accelerations: vec![LMotion::zero(); nb],
             articulated: vec![M6::zero(); nb],
-            rigid: (0..nb)
-                .map(|i| M6::splat(&model.inertia(i).to_matrix()))
-                .collect(),
+            inertias: vec![LInertia::splat(&rbd_core::Inertia::ZERO); nb],
+            tree: vec![pose; nb],
+            frames: vec![pose; model.frames().len()],
+            armature: vec![L::zero(); nv],
+            minus_gravity: V3::zero(),
+            sin_cos: joint_poses::SIN_COS.map(L::splat),
             bias_forces: vec![V6::zero(); nb],
             aba_u: vec![V6::zero(); nb],
             aba_d: vec![L::zero(); nb],
             aba_torque: vec![L::zero(); nb],
+            composite: vec![LInertia::splat(&rbd_core::Inertia::ZERO); nb],
+            mass: vec![L::zero(); nv * nv],
+            placements: vec![pose; nb],
+            jacobian: vec![L::zero(); 6 * nv],
             rk4: None,
         }
     }
@@ -173,6 +203,26 @@ impl<const N: usize> LaneData<N> {
         self.q.len() == model.nq()
             && self.v.len() == model.nv()
             && self.poses.len() == model.nbodies()
+            && self.frames.len() == model.frames().len()
+    }
+
+    /// Broadcasts `model`'s constants (inertias, joint and frame placements, rotor inertias,
+    /// gravity) into every lane, in place. Run once per batch call and worker, before its
+    /// first group: the lane recursions then read each constant as a vector, where a
+    /// broadcast per group and use costs an instruction each; and the buffers, which only know
+    /// the model's sizes, never hold another model's (or an earlier gravity's) constants.
+    fn load_model(&mut self, model: &Model) {
+        for i in 0..model.nbodies() {
+            self.inertias[i] = LInertia::splat(model.inertia(i));
+            self.tree[i] = LPose::splat(model.joint_placement(i));
+        }
+        for (lane, frame) in self.frames.iter_mut().zip(model.frames()) {
+            *lane = LPose::splat(&frame.placement);
+        }
+        for (lane, armature) in self.armature.iter_mut().zip(model.armature()) {
+            *lane = L::splat(*armature);
+        }
+        self.minus_gravity = -V3::splat(&model.gravity());
     }
 }
 
@@ -212,8 +262,9 @@ impl Slot<8> for LaneSlots {
 }
 
 impl LaneSlots {
-    /// The buffers for N lanes, created for `model` when missing or made for another model.
-    pub(crate) fn get<const N: usize>(&mut self, model: &Model) -> &mut LaneData<N>
+    /// The buffers for N lanes, created for `model` when missing or made for another model's
+    /// sizes, with `model`'s constants loaded ([`LaneData::load_model`]).
+    pub(crate) fn load<const N: usize>(&mut self, model: &Model) -> &mut LaneData<N>
     where
         LaneSlots: Slot<N>,
     {
@@ -221,28 +272,71 @@ impl LaneSlots {
         if !slot.as_ref().is_some_and(|l| l.fits(model)) {
             *slot = Some(Box::new(LaneData::new(model)));
         }
-        slot.as_mut().expect("just created")
+        let lanes = slot.as_mut().expect("just created");
+        lanes.load_model(model);
+        lanes
+    }
+
+    /// The buffers [`LaneSlots::load`] prepared for N lanes in this call.
+    #[inline(always)]
+    pub(crate) fn get<const N: usize>(&mut self) -> &mut LaneData<N>
+    where
+        LaneSlots: Slot<N>,
+    {
+        self.slot().as_mut().expect("loaded by LaneSlots::load")
     }
 }
 
 /// Rows `l·width..(l + 1)·width` of `rows` (N states) into lane `l` of `dst[0..width]`.
+///
+/// By blocks of N coordinates: N contiguous loads (one vector each), then an N × N transpose
+/// the compiler keeps in registers (unpacks and permutes); the last `width mod N`
+/// coordinates one by one. Element by element throughout, the compiler had vectorised the
+/// strided copy behind run-time overlap checks: 20 % of RNEA's instructions on a 7-DOF arm.
 #[inline(always)]
 pub(crate) fn gather<const N: usize>(rows: &[f64], width: usize, dst: &mut [L<N>]) {
     let (rows, dst) = (&rows[..N * width], &mut dst[..width]);
-    for (l, row) in rows.chunks_exact(width).enumerate() {
-        for (d, x) in dst.iter_mut().zip(row) {
-            d.0[l] = *x;
+    let mut k = 0;
+    while k + N <= width {
+        let mut block = [[0.0; N]; N];
+        for (l, b) in block.iter_mut().enumerate() {
+            b.copy_from_slice(&rows[l * width + k..][..N]);
+        }
+        for (c, d) in dst[k..k + N].iter_mut().enumerate() {
+            for l in 0..N {
+                d.0[l] = block[l][c];
+            }
+        }
+        k += N;
+    }
+    for (c, d) in dst[k..].iter_mut().enumerate() {
+        for l in 0..N {
+            d.0[l] = rows[l * width + k + c];
         }
     }
 }
 
-/// Lane `l` of `src[0..width]` into row `l` of `rows` (N states, row-major).
+/// Lane `l` of `src[0..width]` into row `l` of `rows` (N states, row-major): [`gather`]'s
+/// transpose the other way.
 #[inline(always)]
 pub(crate) fn scatter<const N: usize>(src: &[L<N>], width: usize, rows: &mut [f64]) {
     let (rows, src) = (&mut rows[..N * width], &src[..width]);
-    for (l, row) in rows.chunks_exact_mut(width).enumerate() {
-        for (y, s) in row.iter_mut().zip(src) {
-            *y = s.0[l];
+    let mut k = 0;
+    while k + N <= width {
+        let mut block = [[0.0; N]; N];
+        for (l, b) in block.iter_mut().enumerate() {
+            for c in 0..N {
+                b[c] = src[k + c].0[l];
+            }
+        }
+        for (l, b) in block.iter().enumerate() {
+            rows[l * width + k..][..N].copy_from_slice(b);
+        }
+        k += N;
+    }
+    for (c, s) in src[k..].iter().enumerate() {
+        for l in 0..N {
+            rows[l * width + k + c] = s.0[l];
         }
     }
 }
@@ -349,11 +443,13 @@ impl<const K: usize, const M: usize, R: Kernel<K, M>> Rows<'_, '_, K, M, R> {
         } = self;
         let (in_w, out_w) = kernel.widths();
         let mut s = 0;
-        if N > 1 {
+        if N > 1 && states >= N {
+            // once per call: this call's model's constants into the lanes
+            worker.lanes.load::<N>(model);
             while s + N <= states {
                 let xs = std::array::from_fn(|k| &x[k][s * in_w[k]..(s + N) * in_w[k]]);
                 let ys = sub_rows(&mut y, &out_w, s, N);
-                let lanes = worker.lanes.get::<N>(model);
+                let lanes = worker.lanes.get::<N>();
                 if kernel.lanes::<N>(lanes, xs, ys).is_err() {
                     // a state of the group fails: the scalar call names it
                     for t in s..s + N {
