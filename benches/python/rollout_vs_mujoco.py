@@ -17,40 +17,25 @@ import argparse
 import os
 import pathlib
 import statistics
+import sys
 import time
-import xml.etree.ElementTree as ET
 
 import numpy as np
 
 import rbd
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-BOUND_INERTIA = 1e-9  # kg·m², the least principal moment MuJoCo is allowed to see
+sys.path.insert(0, str(ROOT / "examples" / "python"))
+from mujoco_plant import mujoco_model as plant_model  # noqa: E402 (the example's plant)
 
 
 def mujoco_model(urdf_path, model, dt):
-    """The URDF in MuJoCo as the same plant as rbd's `model` (as examples/python/mujoco_plant.py)."""
+    """The URDF in MuJoCo as the same plant as rbd's `model` (examples/python/mujoco_plant.py's),
+    contacts off too (the dropped collision geometry leaves none; this says so)."""
     import mujoco
 
-    root = ET.parse(urdf_path).getroot()
-    for link in root.iter("link"):
-        for tag in ("visual", "collision"):
-            for element in link.findall(tag):
-                link.remove(element)
-    extension = ET.SubElement(root, "mujoco")
-    ET.SubElement(extension, "compiler", {"boundinertia": repr(BOUND_INERTIA), "fusestatic": "false"})
-    mj = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
-    names = [mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(mj.njnt)]
-    if names != model.joint_names:
-        raise SystemExit(f"{urdf_path}: MuJoCo's joints {names} are not rbd's {model.joint_names}")
-    mj.opt.timestep = dt
-    mj.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
-    off = mujoco.mjtDisableBit
-    mj.opt.disableflags |= off.mjDSBL_CONSTRAINT | off.mjDSBL_SPRING | off.mjDSBL_DAMPER | off.mjDSBL_CONTACT
-    mj.opt.gravity[:] = model.gravity
-    mj.dof_damping[:] = 0.0
-    mj.dof_frictionloss[:] = 0.0
-    mj.dof_armature[:] = 0.0
+    mj = plant_model(urdf_path, model, dt)
+    mj.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
     return mj
 
 

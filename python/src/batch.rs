@@ -508,13 +508,7 @@ pub(crate) fn batched<'py, const K: usize, const M: usize>(
     threads: Option<usize>,
     args: [Arg<'_, 'py>; K],
     returns: [Returns<'_, 'py>; M],
-    f: impl FnOnce(
-        &rbd_core::Model,
-        &mut BatchData,
-        [&[f64]; K],
-        [&mut [f64]; M],
-    ) -> Result<(), BatchError>
-    + Send,
+    f: impl BatchCall<K, M>,
 ) -> PyResult<[Bound<'py, PyAny>; M]> {
     let py = model.py();
     let model = model.get();
@@ -621,6 +615,25 @@ fn run_call(
     .map_err(|e| raise(e, states.is_some()))
 }
 
+/// An `rbd_batch` function on flat row-major slices, as [`batched`] calls it: the model, the
+/// batch buffers, the K inputs and the M outputs.
+pub(crate) trait BatchCall<const K: usize, const M: usize>:
+    FnOnce(&rbd_core::Model, &mut BatchData, [&[f64]; K], [&mut [f64]; M]) -> Result<(), BatchError>
+    + Send
+{
+}
+
+impl<const K: usize, const M: usize, F> BatchCall<K, M> for F where
+    F: FnOnce(
+            &rbd_core::Model,
+            &mut BatchData,
+            [&[f64]; K],
+            [&mut [f64]; M],
+        ) -> Result<(), BatchError>
+        + Send
+{
+}
+
 /// [`batched`] of `full` on a model without mimic joints, of `reduced` (given the reduction)
 /// on a model loaded with `mimic=True`: the one wrapper every function with a reduced form
 /// goes through.
@@ -631,13 +644,7 @@ pub(crate) fn full_or_reduced<'py, const K: usize, const M: usize>(
     threads: Option<usize>,
     args: [Arg<'_, 'py>; K],
     returns: [Returns<'_, 'py>; M],
-    full: impl FnOnce(
-        &rbd_core::Model,
-        &mut BatchData,
-        [&[f64]; K],
-        [&mut [f64]; M],
-    ) -> Result<(), BatchError>
-    + Send,
+    full: impl BatchCall<K, M>,
     reduced: impl FnOnce(
         &rbd_core::Model,
         &rbd_core::MimicReduction,

@@ -108,6 +108,33 @@ where
     )
 }
 
+/// What runs on one worker's chunk: `chunk(worker, first, count, x, y)` evaluates states
+/// `first..first + count` of the batch, `x` and `y` their rows of every input and output; a
+/// failure names the state (its index in the batch).
+trait ChunkKernel<const K: usize, const M: usize>:
+    Fn(
+        &mut Workspace,
+        usize,
+        usize,
+        [&[f64]; K],
+        [&mut [f64]; M],
+    ) -> Result<(), (usize, StateFailure)>
+    + Sync
+{
+}
+
+impl<const K: usize, const M: usize, F> ChunkKernel<K, M> for F where
+    F: Fn(
+            &mut Workspace,
+            usize,
+            usize,
+            [&[f64]; K],
+            [&mut [f64]; M],
+        ) -> Result<(), (usize, StateFailure)>
+        + Sync
+{
+}
+
 /// Checks `data` and every length, splits the states into contiguous chunks of a multiple of
 /// `align` states (one worker each) and runs `chunk(worker, first, count, x, y)` on each: the
 /// rows of states `first..first + count` of every input and output.
@@ -120,14 +147,7 @@ fn run_chunks<const K: usize, const M: usize, F>(
     chunk: F,
 ) -> Result<(), BatchError>
 where
-    F: Fn(
-            &mut Workspace,
-            usize,
-            usize,
-            [&[f64]; K],
-            [&mut [f64]; M],
-        ) -> Result<(), (usize, StateFailure)>
-        + Sync,
+    F: ChunkKernel<K, M>,
 {
     if !data.fits(model) {
         return Err(BatchError::DataMismatch {
@@ -205,14 +225,7 @@ struct Plan<'a, const K: usize, const M: usize, F> {
 
 impl<const K: usize, const M: usize, F> Plan<'_, K, M, F>
 where
-    F: Fn(
-            &mut Workspace,
-            usize,
-            usize,
-            [&[f64]; K],
-            [&mut [f64]; M],
-        ) -> Result<(), (usize, StateFailure)>
-        + Sync,
+    F: ChunkKernel<K, M>,
 {
     /// States `first..first + count` with `workers` (each but the last takes `chunk` states),
     /// writing `outs` (those states' rows); halves the range until one worker is left.

@@ -17,6 +17,7 @@ use rbd_core::Model;
 
 use crate::driver::{rows, rows_mut, run_lanes};
 use crate::error::StateFailure;
+use crate::lanes::algebra::L;
 use crate::lanes::{Kernel, LaneData, gather};
 use crate::{BatchData, BatchError, Workspace};
 
@@ -181,18 +182,18 @@ impl Rk4Buffers {
 /// The lane RK4 buffers (N states).
 #[derive(Clone, Debug)]
 pub(crate) struct LaneRk4<const N: usize> {
-    q: Vec<crate::lanes::algebra::L<N>>,
-    v: Vec<crate::lanes::algebra::L<N>>,
-    k_q: [Vec<crate::lanes::algebra::L<N>>; 4],
-    k_v: [Vec<crate::lanes::algebra::L<N>>; 4],
+    q: Vec<L<N>>,
+    v: Vec<L<N>>,
+    k_q: [Vec<L<N>>; 4],
+    k_v: [Vec<L<N>>; 4],
 }
 
 impl<const N: usize> LaneRk4<N> {
     pub(crate) fn new(model: &Model) -> Self {
         let (nq, nv) = (model.nq(), model.nv());
-        let z = || vec![crate::lanes::algebra::L::zero(); nv];
+        let z = || vec![L::zero(); nv];
         LaneRk4 {
-            q: vec![crate::lanes::algebra::L::zero(); nq],
+            q: vec![L::zero(); nq],
             v: z(),
             k_q: [z(), z(), z(), z()],
             k_v: [z(), z(), z(), z()],
@@ -304,7 +305,6 @@ impl Kernel<5, 3> for Rollout<'_> {
         [q0, v0, tau, q_ref, v_ref]: [&[f64]; 5],
         [q_out, v_out, applied]: [&mut [f64]; 3],
     ) -> Result<(), ()> {
-        use crate::lanes::algebra::L;
         let model = self.model;
         let (nq, nv, steps) = (model.nq(), model.nv(), self.steps);
         let mut rk = lanes
