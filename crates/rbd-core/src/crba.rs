@@ -13,12 +13,16 @@ use crate::data::{Data, check_inputs};
 use crate::joint::JointKind;
 use crate::joint_poses::update_joint_poses;
 use crate::model::Model;
+use crate::spatial::Force;
 
 /// Joint-space inertia matrix M(q), nv × nv, kg·m² (kg for prismatic pairs, kg·m mixed).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     // the unchecked writes below rely on it (a Data built for another model would break it)
     check_inputs("crba", model, data, Some(q), &[]);
-    if model.has_multi_dof_joints() {
+    if model.is_free_flyer_over_unit_joints() {
+        update_joint_poses(model, data, q);
+        composite_rigid_body_on_free_flyer(model, data);
+    } else if model.has_multi_dof_joints() {
         composite_rigid_body::<true>(model, data, Some(q));
     } else {
         composite_rigid_body::<false>(model, data, Some(q));
@@ -29,7 +33,9 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
 /// [`crba`] at the joint poses already in `data.joint_poses` (a [`crate::StateKinematics`] of
 /// this state holds them); the caller checked `data` against `model`.
 pub(crate) fn crba_at_poses<'d>(model: &Model, data: &'d mut Data) -> &'d Mat<f64> {
-    if model.has_multi_dof_joints() {
+    if model.is_free_flyer_over_unit_joints() {
+        composite_rigid_body_on_free_flyer(model, data);
+    } else if model.has_multi_dof_joints() {
         composite_rigid_body::<true>(model, data, None);
     } else {
         composite_rigid_body::<false>(model, data, None);
@@ -121,5 +127,121 @@ fn composite_rigid_body<const MULTI: bool>(model: &Model, data: &mut Data, q: Op
     // the rotors' inertia seen through their gearboxes (Model::armature) sits on the diagonal
     for (k, armature) in model.armature[..nv].iter().enumerate() {
         mass[(k, k)] += armature;
+    }
+}
+
+/// [`composite_rigid_body`] for a free flyer carrying one-coordinate joints
+/// ([`Model::is_free_flyer_over_unit_joints`]), at the joint poses in `data`; the inputs are
+/// checked. The one-coordinate walk for bodies 2.. (column `j + 4` of body j, no table read,
+/// no dispatch on block kinds), ending at the free flyer, whose six rows are the moved force's
+/// components. The same operations in the same order as the general path: equal bit for bit.
+fn composite_rigid_body_on_free_flyer(model: &Model, data: &mut Data) {
+    let nb = model.nbodies();
+    // body 1's six coordinates, then one per body
+    let nv = nb + 4;
+    debug_assert_eq!(nv, model.nv());
+    let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
+    let poses = &data.joint_poses[..nb];
+    let composite = &mut data.composite_inertias[..nb];
+    composite.copy_from_slice(&model.inertias[..nb]);
+    let mass = &mut data.mass_matrix;
+    mass.fill(0.0);
+    let write = |mass: &mut Mat<f64>, row: usize, column: usize, m: f64| {
+        debug_assert!(row < nv && column < nv);
+        // SAFETY: rows and columns are below nb + 4 = nv (body 1 owns 0..6, body i ≥ 2 owns
+        // i + 4), and the matrix is nv × nv (check_inputs).
+        unsafe {
+            *mass.get_mut_unchecked(row, column) = m;
+            *mass.get_mut_unchecked(column, row) = m;
+        }
+    };
+    // the free flyer's rows: S = I₆, every component of the force in body 1's frame
+    let write_free_flyer_rows = |mass: &mut Mat<f64>, column: usize, f: &Force| {
+        let f = f.to_vector6();
+        for row in 0..6 {
+            write(mass, row, column, f[row]);
+        }
+    };
+
+    // backward pass over the one-coordinate bodies: F = Iᶜⱼ Sⱼ walks up to the free flyer
+    for j in (2..nb).rev() {
+        let column = j + 4;
+        let mut force = kinds[j]
+            .as_shape::<false>()
+            .inertia_column(&composite[j], 0);
+        let mut i = j;
+        loop {
+            write(
+                mass,
+                i + 4,
+                column,
+                kinds[i].as_shape::<false>().project_row(&force, 0),
+            );
+            force = poses[i].act_force(&force);
+            i = parents[i];
+            if i == 1 {
+                write_free_flyer_rows(mass, column, &force);
+                break;
+            }
+        }
+        let child = composite[j].transformed_by(&poses[j]);
+        composite[parents[j]] += child;
+    }
+    // the free flyer's own 6 × 6 block: its composite inertia
+    for k in 0..6 {
+        let force = JointKind::FreeFlyer.inertia_column(&composite[1], k);
+        write_free_flyer_rows(mass, k, &force);
+    }
+    for (k, armature) in model.armature[..nv].iter().enumerate() {
+        mass[(k, k)] += armature;
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::urdf::LoadOptions;
+
+    /// Solo-12 and TALOS on a free flyer, at a few configurations with unit quaternions.
+    pub(crate) fn floating_models() -> Vec<(Model, Vec<Vec<f64>>)> {
+        ["solo12.urdf", "talos_reduced.urdf"]
+            .iter()
+            .map(|file| {
+                let path = format!("{}/../../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+                let options = LoadOptions::default().with_floating_base(true);
+                let model = Model::from_urdf_file_with(&path, options).expect(file);
+                let states = (0..5)
+                    .map(|k| {
+                        let mut q: Vec<f64> = (0..model.nq())
+                            .map(|i| ((k * 7 + i * 13) % 17) as f64 / 5.0 - 1.6)
+                            .collect();
+                        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+                        q[3..7].iter_mut().for_each(|x| *x /= norm);
+                        q
+                    })
+                    .collect();
+                (model, states)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_free_flyer_path_equals_the_joint_block_path_bit_for_bit() {
+        for (model, states) in floating_models() {
+            assert!(model.is_free_flyer_over_unit_joints(), "{}", model.name());
+            let (mut fast, mut general) = (Data::new(&model), Data::new(&model));
+            for q in &states {
+                crba(&model, &mut fast, q);
+                // the same joint poses (their own fast path: crate::joint_poses' tests)
+                general.joint_poses.clone_from(&fast.joint_poses);
+                composite_rigid_body::<true>(&model, &mut general, None);
+                assert_eq!(fast.composite_inertias, general.composite_inertias);
+                let (n, m) = (model.nv(), &fast.mass_matrix);
+                for (r, c) in (0..n).flat_map(|r| (0..n).map(move |c| (r, c))) {
+                    let (a, b) = (m[(r, c)], general.mass_matrix[(r, c)]);
+                    assert_eq!(a.to_bits(), b.to_bits(), "{} M[{r}, {c}]", model.name());
+                }
+            }
+        }
     }
 }

@@ -12,7 +12,8 @@ use crate::spatial::{Force, Inertia, Motion, Pose};
 #[derive(Clone, Debug)]
 pub struct Data {
     /// sin of each position coordinate at the last joint-pose update, length nq (computed for
-    /// every coordinate in one vectorised pass; the joints that are not rotations ignore it).
+    /// every coordinate in one vectorised pass; the joints that are not rotations ignore it,
+    /// and a free flyer's seven coordinates may be skipped).
     pub joint_sin: Vec<f64>,
     /// cos of each position coordinate at the last joint-pose update, length nq.
     pub joint_cos: Vec<f64>,

@@ -119,11 +119,19 @@ pub struct Model {
     pub(crate) idx_vs: Vec<usize>,
     /// Per velocity coordinate, the body whose joint owns it.
     pub(crate) dof_bodies: Vec<usize>,
+    /// Per body, the number of velocity coordinates of the joints from the base to it (its
+    /// own included); entry 0: 0.
+    pub(crate) support_nvs: Vec<usize>,
     pub(crate) nq: usize,
     pub(crate) nv: usize,
     /// Whether some joint has several coordinates (a joint block: planar, free flyer), kept by
     /// [`Model::index_coordinates`]: the hot loops take the one-coordinate path otherwise.
     pub(crate) multi_dof: bool,
+    /// Whether the model is a free flyer (body 1, on the world) carrying only one-coordinate
+    /// joints, kept by [`Model::index_coordinates`]: a legged robot or humanoid loaded on a
+    /// floating base, which the hottest loops then run as the one-coordinate path below the
+    /// free flyer.
+    pub(crate) free_flyer_over_unit: bool,
     pub(crate) warnings: Vec<Warning>,
 }
 
@@ -177,6 +185,14 @@ impl Model {
         self.multi_dof
     }
 
+    /// Whether body 1 is a free flyer on the world and every other joint has one coordinate
+    /// (a floating-base robot with revolute and prismatic joints). Then body `i ≥ 2` has
+    /// `idx_q(i) = i + 5` and `idx_v(i) = i + 4`, and `nv = nbodies() + 4`.
+    #[inline]
+    pub(crate) fn is_free_flyer_over_unit_joints(&self) -> bool {
+        self.free_flyer_over_unit
+    }
+
     /// Index in q of the first position coordinate of body `body`'s joint (`body ≥ 1`). The
     /// joint owns `q[idx_q..idx_q + nq]`.
     #[inline(always)]
@@ -189,6 +205,14 @@ impl Model {
     #[inline(always)]
     pub fn idx_v(&self, body: usize) -> usize {
         self.idx_vs[body]
+    }
+
+    /// The number of velocity coordinates of the joints that support `body` (those between it
+    /// and the base, its own included): `nv` when every joint moves it, as at the end of a
+    /// serial arm, and then a Jacobian of one of its frames has no zero column.
+    #[inline]
+    pub fn support_nv(&self, body: usize) -> usize {
+        self.support_nvs[body]
     }
 
     /// [`idx_v`](Self::idx_v) with the model's shape fixed at compile time: with `MULTI`
@@ -281,7 +305,15 @@ impl Model {
         }
         self.nq = nq;
         self.nv = nv;
+        self.support_nvs = vec![0; nb];
+        for i in 1..nb {
+            self.support_nvs[i] = self.support_nvs[self.parents[i]] + self.kinds[i].nv();
+        }
         self.multi_dof = self.kinds[1..].iter().any(|k| !k.is_unit());
+        self.free_flyer_over_unit = nb > 1
+            && self.kinds[1] == JointKind::FreeFlyer
+            && self.kinds[2..].iter().all(|k| k.is_unit())
+            && self.parents[2..].iter().all(|&p| p != 0);
         self.armature = vec![0.0; nv];
         self.any_armature = false;
     }

@@ -294,9 +294,11 @@ fn walk(
         idx_qs: Vec::new(),
         idx_vs: Vec::new(),
         dof_bodies: Vec::new(),
+        support_nvs: Vec::new(),
         nq: 0,
         nv: 0,
         multi_dof: false,
+        free_flyer_over_unit: false,
         warnings: Vec::new(),
     };
     // Stack of joints still to walk: (joint, body of its parent link, parent link in that body).
