@@ -146,12 +146,31 @@ fn newton_euler_as<const MULTI: bool, const FORCES: bool>(
         let start = model.idx_v_as::<MULTI>(i);
         let dofs = start..start + kind.nv_as::<MULTI>();
         let pose = &joint_poses[i];
-        let mut vi = pose.inv_act_motion(&velocities[parent]);
-        let mut ai = pose.inv_act_motion(&accelerations[parent]);
+        // body 1 hangs from the resting base: v₁ = S q̇ and v₁ × S q̇ = 0, and of the base's
+        // acceleration (−g, 0) only the rotated −g remains (parent(1) = 0 always)
+        let (mut vi, mut ai) = if i == 1 {
+            let minus_g = accelerations[0].linear;
+            (
+                Motion::ZERO,
+                Motion::new(
+                    pose.rotation.transpose() * minus_g,
+                    nalgebra::Vector3::zeros(),
+                ),
+            )
+        } else {
+            (
+                pose.inv_act_motion(&velocities[parent]),
+                pose.inv_act_motion(&accelerations[parent]),
+            )
+        };
         if let Some(v) = v {
             let vj = &v[dofs.clone()];
-            vi += kind.motion(vj);
-            ai += kind.velocity_product(&vi, vj);
+            if i == 1 {
+                vi = kind.motion(vj);
+            } else {
+                vi += kind.motion(vj);
+                ai += kind.velocity_product(&vi, vj);
+            }
         }
         if let Some(a) = a {
             ai += kind.motion(&a[dofs]);

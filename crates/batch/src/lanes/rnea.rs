@@ -76,12 +76,27 @@ pub(crate) fn rnea<const N: usize, const VEL: bool, const ACC: bool>(
         let kind = model.joint_kind(i);
         let dof = model.idx_v_as::<false>(i);
         let pose = &poses[i];
-        let mut vi = pose.inv_act_motion(&velocities[parent]);
-        let mut ai = pose.inv_act_motion(&accelerations[parent]);
+        // body 1 hangs from the resting base (the scalar path's shortcut)
+        let (mut vi, mut ai) = if i == 1 {
+            let minus_g = accelerations[0].linear;
+            (
+                LMotion::zero(),
+                LMotion::new(pose.rotation.tr_mul_vec(&minus_g), V3::zero()),
+            )
+        } else {
+            (
+                pose.inv_act_motion(&velocities[parent]),
+                pose.inv_act_motion(&accelerations[parent]),
+            )
+        };
         if VEL {
             let vj = v[dof];
-            vi += joint_motion(kind, vj);
-            ai += velocity_product(kind, &vi, vj);
+            if i == 1 {
+                vi = joint_motion(kind, vj);
+            } else {
+                vi += joint_motion(kind, vj);
+                ai += velocity_product(kind, &vi, vj);
+            }
         }
         if ACC {
             ai += joint_motion(kind, a[dof]);
