@@ -12,7 +12,7 @@
 
 use faer::MatMut;
 use rbd_core::spatial::{Motion, Pose};
-use rbd_core::{Data, Frame, Model, frame_placement, world_motion_subspace};
+use rbd_core::{Data, Frame, Model, frame_placement};
 
 use crate::error::JacobianError;
 
@@ -124,27 +124,66 @@ pub fn frame_jacobian(
         6,
         model.nv(),
     )?;
-    jacobian.fill(0.0);
+    // the columns of joints that do not support the frame are zero; at the end of a serial
+    // arm there are none
+    if model.support_nv(f.body) < model.nv() {
+        jacobian.fill(0.0);
+    }
     let world_m_frame = frame_placement(model, data, frame);
-    // walk from the frame's body to the base: each supporting joint contributes ⁰X_i S_i
-    let multi = model.has_multi_dof_joints();
-    let mut i = f.body;
+    if model.has_multi_dof_joints() {
+        supporting_columns::<true>(
+            model,
+            data,
+            f.body,
+            reference,
+            &world_m_frame,
+            &mut jacobian,
+        );
+    } else {
+        supporting_columns::<false>(
+            model,
+            data,
+            f.body,
+            reference,
+            &world_m_frame,
+            &mut jacobian,
+        );
+    }
+    Ok(())
+}
+
+/// The columns of the joints that support `body` (each ⁰X_i S_i in `reference`), walking from
+/// it to the base, for one model shape (see [`Model::idx_v_as`]).
+#[inline(always)]
+fn supporting_columns<const MULTI: bool>(
+    model: &Model,
+    data: &Data,
+    body: usize,
+    reference: ReferenceFrame,
+    world_m_frame: &Pose,
+    jacobian: &mut MatMut<'_, f64>,
+) {
+    let mut i = body;
     while i > 0 {
-        // with one-coordinate joints joint i's DOF is i − 1: no index table read
-        let (dof, nv) = if multi {
-            (model.idx_v(i), model.joint_kind(i).nv())
-        } else {
-            (model.idx_v_as::<false>(i), 1)
-        };
-        for k in 0..nv {
-            let s_world = world_motion_subspace(model, data, i, k);
-            write_column(
-                &mut jacobian,
-                dof + k,
-                &express(&s_world, reference, &world_m_frame),
-            );
+        let kind = model.joint_kind(i).as_shape::<MULTI>();
+        let dof = model.idx_v_as::<MULTI>(i);
+        let world_m_body = &data.placements[i];
+        for k in 0..kind.nv_as::<MULTI>() {
+            let column = match reference {
+                // the motion axis at the frame origin: (z × (p_frame − p_body), z) for a
+                // revolute joint, read from the body's placement without the detour through
+                // the axis at the world origin (p × z + z × p_frame), which cancels
+                ReferenceFrame::LocalWorldAligned if kind.is_unit() => {
+                    kind.frame_subspace_column(world_m_body, &world_m_frame.translation)
+                }
+                _ => express(
+                    &kind.world_subspace_column(world_m_body, k),
+                    reference,
+                    world_m_frame,
+                ),
+            };
+            write_column(jacobian, dof + k, &column);
         }
         i = model.parent(i);
     }
-    Ok(())
 }

@@ -57,7 +57,9 @@ fn check_jacobian_against_fk(seed: u64, n: usize, tree: bool) {
     let model = load(seed, n, tree);
     let mut data = Data::new(&model);
     let (q, _) = random_state(&model, &mut Rng::new(seed ^ 1));
-    let mut jacobian = Mat::<f64>::zeros(6, n);
+    // NaN to start with and reused for every frame: a column the call does not write (a zero
+    // column of a joint that does not support the frame) would show
+    let mut jacobian = Mat::<f64>::from_fn(6, n, |_, _| f64::NAN);
     for frame in 0..model.frames().len() {
         forward_kinematics(&model, &mut data, &q);
         let pose = frame_placement(&model, &data, frame);

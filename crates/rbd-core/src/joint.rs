@@ -356,6 +356,21 @@ impl JointKind {
         }
     }
 
+    /// The motion axis of a one-coordinate joint as the velocity of a point `point` (world
+    /// coordinates) and the angular velocity, in world axes: the
+    /// [`ReferenceFrame::LocalWorldAligned`](https://docs.rs/rbd-jacobian) column of a frame
+    /// at `point`. `(z × (point − p), z)` for a revolute joint with `z` the body's third axis
+    /// and `p` its origin, `(z, 0)` for a prismatic one.
+    #[inline]
+    pub fn frame_subspace_column(self, world_m_body: &Pose, point: &Vector3<f64>) -> Motion {
+        debug_assert!(self.is_unit());
+        let z = world_m_body.rotation.column(2).into_owned();
+        match self {
+            JointKind::Prismatic => Motion::new(z, Vector3::zeros()),
+            _ => Motion::new(z.cross(&(point - world_m_body.translation)), z),
+        }
+    }
+
     /// `qdot = G(q) v`: the rate of the joint's position coordinates for velocity `v`
     /// (identity for every one-DOF kind; for a free flyer `ṗ = R v_lin` and the quaternion
     /// rate `½ q ⊗ (ω, 0)`; for a planar joint `(ẋ, ẏ) = R(θ) (v_x, v_y)` and

@@ -46,12 +46,24 @@ pub(crate) fn frame_jacobian<const N: usize>(
     let nv = model.nv();
     let world_m_frame = frame_placement(model, lanes, frame);
     let jacobian = &mut lanes.jacobian[..6 * nv];
-    jacobian.fill(L::zero());
+    let body = model.frames()[frame].body;
+    if model.support_nv(body) < nv {
+        jacobian.fill(L::zero());
+    }
     // walk from the frame's body to the base: each supporting joint contributes ⁰X_i S_i
-    let mut i = model.frames()[frame].body;
+    let mut i = body;
     while i > 0 {
-        let s_world = world_subspace_column(model.joint_kind(i), &lanes.placements[i]);
-        let column = express(&s_world, reference, &world_m_frame);
+        let kind = model.joint_kind(i);
+        let column = match reference {
+            ReferenceFrame::LocalWorldAligned => {
+                frame_subspace_column(kind, &lanes.placements[i], &world_m_frame.translation)
+            }
+            _ => express(
+                &world_subspace_column(kind, &lanes.placements[i]),
+                reference,
+                &world_m_frame,
+            ),
+        };
         let dof = model.idx_v(i);
         let (linear, angular) = (&column.linear, &column.angular);
         for (r, x) in [
@@ -74,6 +86,21 @@ fn world_subspace_column<const N: usize>(kind: JointKind, world_m_body: &LPose<N
     match kind {
         JointKind::Prismatic => LMotion::new(z, V3::zero()),
         _ => LMotion::new(world_m_body.translation.cross(&z), z),
+    }
+}
+
+/// `JointKind::frame_subspace_column`: `(z × (point − p), z)` for a revolute joint, `(z, 0)`
+/// for a prismatic one.
+#[inline(always)]
+fn frame_subspace_column<const N: usize>(
+    kind: JointKind,
+    world_m_body: &LPose<N>,
+    point: &V3<N>,
+) -> LMotion<N> {
+    let z = world_m_body.rotation.column(2);
+    match kind {
+        JointKind::Prismatic => LMotion::new(z, V3::zero()),
+        _ => LMotion::new(z.cross(&(*point - world_m_body.translation)), z),
     }
 }
 
