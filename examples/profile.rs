@@ -2,7 +2,9 @@
 //! `valgrind --tool=callgrind` (repeatable whatever else the machine is doing) or `perf`.
 //!
 //! `cargo build --release --example profile`
-//! `valgrind --tool=callgrind target/release/examples/profile crba robots/panda_arm.urdf 10000`
+//! `RBD_INSTRUCTION_SET=baseline valgrind --tool=callgrind target/release/examples/profile crba robots/panda_arm.urdf 10000`
+//! (valgrind 3.19 does not decode every AVX instruction of the recursions' AVX2 copies:
+//! `rbd_core::instruction_set`; the instruction counts in docs/performance.md are the baseline's)
 
 use std::hint::black_box;
 

@@ -1,7 +1,8 @@
 //! Physics identities on random chains and trees (not only the shipped URDFs):
 //! M symmetric positive definite, RNEA = M a + N, ABA ∘ RNEA = id, ABA = CRBA + Cholesky,
 //! Ṁ − 2C skew-symmetric, C q̇ + g = N, kinetic energy = ½ q̇ᵀ M q̇, g = ∂V/∂q, and FK
-//! accelerations = d/dt of FK velocities.
+//! accelerations = d/dt of FK velocities; and the AVX2 copies of the recursions equal the
+//! baseline bit for bit.
 
 mod common;
 
@@ -9,7 +10,9 @@ use common::assert_close;
 use common::random_robot::model_and_state;
 use proptest::prelude::*;
 use rbd_core::{
-    Data, Model, aba, crba, forward_kinematics_acceleration, forward_kinematics_velocity, rnea,
+    Data, Force, InstructionSet, LoadOptions, Model, aba, crba, forward_kinematics,
+    forward_kinematics_acceleration, forward_kinematics_velocity, gravity_torque,
+    nonlinear_effects, rnea, rnea_with_forces, set_instruction_set,
 };
 
 fn mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> faer::Mat<f64> {
@@ -208,4 +211,76 @@ fn bad_armature_is_refused_naming_the_joint() {
         .unwrap_err()
         .to_string();
     assert!(err.contains(&names[1]), "{err}");
+}
+
+/// Everything a call computes, as bits: placements, velocities, τ, N, g, τ with forces, M.
+fn results_as_bits(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Vec<u64> {
+    let mut data = Data::new(model);
+    let mut bits = Vec::new();
+    let mut push = |xs: &[f64]| bits.extend(xs.iter().map(|x| x.to_bits()));
+    forward_kinematics(model, &mut data, q);
+    for pose in &data.placements {
+        push(pose.rotation.as_slice());
+        push(pose.translation.as_slice());
+    }
+    forward_kinematics_velocity(model, &mut data, q, v);
+    for (pose, velocity) in data.placements.iter().zip(&data.velocities) {
+        push(pose.rotation.as_slice());
+        push(&velocity.to_array());
+    }
+    push(rnea(model, &mut data, q, v, a));
+    push(nonlinear_effects(model, &mut data, q, v));
+    push(gravity_torque(model, &mut data, q));
+    let forces: Vec<Force> = (0..model.joints().len())
+        .map(|j| Force::new([1.0, -0.5, 0.25 * j as f64].into(), [0.1, 0.2, -0.3].into()))
+        .collect();
+    push(rnea_with_forces(model, &mut data, q, v, a, &forces));
+    let m = crba(model, &mut data, q);
+    for c in 0..m.ncols() {
+        push(&(0..m.nrows()).map(|r| m[(r, c)]).collect::<Vec<_>>());
+    }
+    bits
+}
+
+/// The AVX2 copies of the recursions (`rbd_core::instruction_set`) give the baseline's results
+/// bit for bit, on fixed and floating bases and on random trees. Where the CPU has no AVX2
+/// both runs are the baseline (the test then says so and checks nothing new).
+#[test]
+fn the_avx2_copies_equal_the_baseline_bit_for_bit() {
+    let available = set_instruction_set(InstructionSet::Avx2);
+    eprintln!("instruction sets compared: baseline and {available:?}");
+    let floating = LoadOptions::default().with_floating_base(true);
+    let mut models: Vec<Model> = ["panda_arm.urdf", "iiwa.urdf", "ur5.urdf"]
+        .iter()
+        .map(|f| Model::from_urdf_file(common::robot_path(f)).expect("robot loads"))
+        .collect();
+    for file in ["solo12.urdf", "talos_reduced.urdf", "panda_arm.urdf"] {
+        let path = common::robot_path(file);
+        models.push(Model::from_urdf_file_with(path, floating).expect("robot loads"));
+    }
+    for seed in 0..6 {
+        let links = common::random_robot::seeded_robot(seed, 9, seed % 2 == 0);
+        let text = common::random_robot::urdf(&links);
+        models.push(Model::from_urdf_str(&text).expect("random robot loads"));
+    }
+    for model in &models {
+        let mut q = model.neutral();
+        for (i, x) in q.iter_mut().enumerate() {
+            *x += 0.3 + 0.17 * i as f64;
+        }
+        if model.nq() > model.nv() {
+            let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+            q[3..7].iter_mut().for_each(|x| *x /= norm);
+        }
+        let n = model.nv();
+        let v: Vec<f64> = (0..n).map(|i| 0.9 - 0.31 * i as f64).collect();
+        let a: Vec<f64> = (0..n).map(|i| -0.4 + 0.23 * i as f64).collect();
+        set_instruction_set(InstructionSet::Baseline);
+        let baseline = results_as_bits(model, &q, &v, &a);
+        set_instruction_set(InstructionSet::Avx2);
+        let fast = results_as_bits(model, &q, &v, &a);
+        assert_eq!(baseline.len(), fast.len());
+        let differing = baseline.iter().zip(&fast).filter(|(x, y)| x != y).count();
+        assert_eq!(differing, 0, "{}: {differing} values differ", model.name());
+    }
 }

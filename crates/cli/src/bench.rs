@@ -66,6 +66,9 @@ pub struct BenchReport {
     pub results: std::collections::BTreeMap<String, f64>,
     /// Heap allocations counted inside each timed loop (must be 0).
     pub allocations: std::collections::BTreeMap<String, usize>,
+    /// The instruction set of the recursions during the run (`Avx2` or `Baseline`, see
+    /// `rbd_core::instruction_set`; `RBD_INSTRUCTION_SET=baseline` forces the baseline).
+    pub instruction_set: String,
 }
 
 /// Times `f(state index)`; returns (median ns per call, allocations during the timed batches).
@@ -429,6 +432,7 @@ pub fn bench(
         task_rows: rows,
         results,
         allocations: counts,
+        instruction_set: format!("{:?}", rbd_core::instruction_set()),
     })
 }
 
@@ -558,5 +562,6 @@ pub fn bench_mimic(
         task_rows: 6,
         results,
         allocations: counts,
+        instruction_set: format!("{:?}", rbd_core::instruction_set()),
     })
 }

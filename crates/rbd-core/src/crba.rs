@@ -19,28 +19,36 @@ use crate::spatial::Force;
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d Mat<f64> {
     // the unchecked writes below rely on it (a Data built for another model would break it)
     check_inputs("crba", model, data, Some(q), &[]);
-    if model.is_free_flyer_over_unit_joints() {
-        update_joint_poses(model, data, q);
-        composite_rigid_body_on_free_flyer(model, data);
-    } else if model.has_multi_dof_joints() {
-        composite_rigid_body::<true>(model, data, Some(q));
-    } else {
-        composite_rigid_body::<false>(model, data, Some(q));
-    }
+    composite_rigid_body_any_shape(model, data, Some(q));
     &data.mass_matrix
 }
 
 /// [`crba`] at the joint poses already in `data.joint_poses` (a [`crate::StateKinematics`] of
 /// this state holds them); the caller checked `data` against `model`.
 pub(crate) fn crba_at_poses<'d>(model: &Model, data: &'d mut Data) -> &'d Mat<f64> {
+    composite_rigid_body_any_shape(model, data, None);
+    &data.mass_matrix
+}
+
+dispatched! {
+    /// [`crba`] for the model's shape, compiled for the instruction set in use
+    /// ([`crate::instruction_set`]); `q = None`: the joint poses are already in `data`.
+    fn composite_rigid_body_any_shape(model: &Model, data: &mut Data, q: Option<&[f64]>) =
+        composite_rigid_body_of_shape;
+}
+
+#[inline(always)]
+fn composite_rigid_body_of_shape(model: &Model, data: &mut Data, q: Option<&[f64]>) {
     if model.is_free_flyer_over_unit_joints() {
+        if let Some(q) = q {
+            update_joint_poses(model, data, q);
+        }
         composite_rigid_body_on_free_flyer(model, data);
     } else if model.has_multi_dof_joints() {
-        composite_rigid_body::<true>(model, data, None);
+        composite_rigid_body::<true>(model, data, q);
     } else {
-        composite_rigid_body::<false>(model, data, None);
+        composite_rigid_body::<false>(model, data, q);
     }
-    &data.mass_matrix
 }
 
 /// [`crba`] for one model shape (see [`Model::idx_v_as`]); the inputs are checked. `q = None`:
@@ -135,6 +143,7 @@ fn composite_rigid_body<const MULTI: bool>(model: &Model, data: &mut Data, q: Op
 /// checked. The one-coordinate walk for bodies 2.. (column `j + 4` of body j, no table read,
 /// no dispatch on block kinds), ending at the free flyer, whose six rows are the moved force's
 /// components. The same operations in the same order as the general path: equal bit for bit.
+#[inline(always)]
 fn composite_rigid_body_on_free_flyer(model: &Model, data: &mut Data) {
     let nb = model.nbodies();
     // body 1's six coordinates, then one per body

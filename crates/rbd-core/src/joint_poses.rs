@@ -10,6 +10,7 @@ use crate::sincos::sin_cos_into;
 /// into `data.joint_poses`: the sin and cos of all coordinates in one vectorised pass
 /// ([`crate::sincos`]), then each joint's [`JointKind::pose`]. The first step of every
 /// recursion (the `jcalc` of all joints at once); allocates nothing.
+#[inline(always)]
 pub(crate) fn update_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
     if model.is_free_flyer_over_unit_joints() {
         free_flyer_joint_poses(model, data, q);
@@ -52,6 +53,7 @@ fn joint_poses<const MULTI: bool>(model: &Model, data: &mut Data, q: &[f64]) {
 /// ([`Model::is_free_flyer_over_unit_joints`]): the free flyer's pose, then the one-coordinate
 /// loop over bodies 2.. with `idx_q(i) = i + 5` (no table read, no per-joint dispatch on block
 /// kinds). The sin and cos of the free flyer's seven coordinates are not computed.
+#[inline(always)]
 fn free_flyer_joint_poses(model: &Model, data: &mut Data, q: &[f64]) {
     const FREE_FLYER_NQ: usize = 7;
     let nb = model.nbodies();

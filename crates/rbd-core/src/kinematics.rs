@@ -22,6 +22,17 @@ pub fn world_motion_subspace(model: &Model, data: &Data, body: usize, k: usize) 
 /// Panics if `data` or `q` does not fit `model` (see [`Data::fits`]).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     check_inputs("forward_kinematics", model, data, Some(q), &[]);
+    placements(model, data, q);
+}
+
+dispatched! {
+    /// The joint poses and the body placements at `q` (checked), compiled for the instruction
+    /// set in use ([`crate::instruction_set`]).
+    fn placements(model: &Model, data: &mut Data, q: &[f64]) = placements_of_shape;
+}
+
+#[inline(always)]
+fn placements_of_shape(model: &Model, data: &mut Data, q: &[f64]) {
     update_joint_poses(model, data, q);
     // forward pass: compose each joint's motion onto its parent's placement
     for i in model.bodies() {
@@ -39,6 +50,18 @@ pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v:
         Some(q),
         &[("v", v)],
     );
+    placements_and_velocities(model, data, q, v);
+}
+
+dispatched! {
+    /// The joint poses, body placements and velocities at (q, v) (checked), compiled for the
+    /// instruction set in use ([`crate::instruction_set`]).
+    fn placements_and_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) =
+        placements_and_velocities_of_shape;
+}
+
+#[inline(always)]
+fn placements_and_velocities_of_shape(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
     update_joint_poses(model, data, q);
     if model.has_multi_dof_joints() {
         body_velocities::<true>(model, data, v);

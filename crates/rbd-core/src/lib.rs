@@ -25,6 +25,8 @@
 
 #![warn(missing_docs)]
 
+#[macro_use]
+pub mod instruction_set;
 pub mod aba;
 pub mod aba_derivatives;
 pub mod articulated_solve;
@@ -76,6 +78,7 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, StateError, UrdfError, UrdfErrorKind, Warning};
 pub use external_force::{ApplicationPoint, add_world_wrench, world_wrench_on_joint};
 pub use forward_dynamics::forward_dynamics_cholesky;
+pub use instruction_set::{InstructionSet, instruction_set, set_instruction_set};
 pub use joint::JointKind;
 pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,

@@ -83,11 +83,25 @@ pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d [
     &data.gravity_torque
 }
 
-/// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector, or for no
-/// external force, and `q = None` for joint poses already in `data.joint_poses` (a
-/// [`crate::StateKinematics`] of this state holds them). The callers checked the inputs
-/// ([`check_inputs`], [`check_forces`]).
-pub(crate) fn newton_euler(
+dispatched! {
+    /// RNEA into `data.tau`; `None` stands for a zero velocity or acceleration vector, or for
+    /// no external force, and `q = None` for joint poses already in `data.joint_poses` (a
+    /// [`crate::StateKinematics`] of this state holds them). The callers checked the inputs
+    /// ([`check_inputs`], [`check_forces`]). Compiled for the instruction set in use
+    /// ([`crate::instruction_set`]).
+    pub(crate) fn newton_euler(
+        model: &Model,
+        data: &mut Data,
+        q: Option<&[f64]>,
+        v: Option<&[f64]>,
+        a: Option<&[f64]>,
+        fext: Option<&[Force]>,
+    ) = newton_euler_of_shape;
+}
+
+/// [`newton_euler`] for the model's shape.
+#[inline(always)]
+fn newton_euler_of_shape(
     model: &Model,
     data: &mut Data,
     q: Option<&[f64]>,

@@ -383,7 +383,7 @@ impl Inertia {
     /// With `h' = R h` and `[a]×[b]× = b aᵀ − (a·b) I`, the rotational inertia about the new
     /// origin is `R I Rᵀ − m [p]×² − [p]×[h']× − [h']×[p]×`
     /// `= R I Rᵀ − m (p pᵀ − |p|² I) − (h' pᵀ + p h'ᵀ − 2 (p·h') I)`.
-    #[inline]
+    #[inline(always)]
     pub fn transformed_by(&self, a_m_b: &Pose) -> Inertia {
         let r = &*a_m_b.rotation;
         let p = &a_m_b.translation;

@@ -97,14 +97,15 @@ pub fn bench(args: &BenchArgs, allocations: &dyn Fn() -> usize) -> Result<(), St
         return Ok(());
     }
     outln!(
-        "{} ({} DOF), frame {}, {}-row task; median of {} batches of {} calls over {} states",
+        "{} ({} DOF), frame {}, {}-row task; median of {} batches of {} calls over {} states; instruction set {}",
         report.robot,
         report.dof,
         report.frame,
         report.task_rows,
         crate::bench::REPEATS,
         crate::bench::BATCH,
-        crate::bench::STATES
+        crate::bench::STATES,
+        report.instruction_set
     );
     let keys: &[&str] = if reduced {
         &crate::bench::MIMIC_KEYS
