@@ -141,6 +141,11 @@ fn shape_text(shape: &[usize]) -> String {
 /// (the dtype of `np.zeros(3)`), fetched once.
 static NATIVE_F64: PyOnceLock<Py<PyArrayDescr>> = PyOnceLock::new();
 
+/// [`NATIVE_F64`], fetched on first use.
+pub(crate) fn native_f64(py: Python<'_>) -> &Py<PyArrayDescr> {
+    NATIVE_F64.get_or_init(py, || f64::get_dtype(py).unbind())
+}
+
 /// The numpy array behind an input: the array itself, or a list converted.
 ///
 /// An array of numpy's own float64 descriptor is recognised by comparing the descriptor's
@@ -150,7 +155,7 @@ static NATIVE_F64: PyOnceLock<Py<PyArrayDescr>> = PyOnceLock::new();
 fn as_array<'py>(arg: &Arg<'_, 'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let value = arg.value;
     let py = value.py();
-    let native = NATIVE_F64.get_or_init(py, || f64::get_dtype(py).unbind());
+    let native = native_f64(py);
     let ptr = value.as_ptr();
     // SAFETY: the GIL is held; the fields of an object that passed `PyArray_Check` are
     // those of a numpy array.
@@ -202,6 +207,15 @@ fn not_an_array<'py>(py: Python<'py>, arg: &Arg<'_, 'py>) -> PyResult<Bound<'py,
     )))
 }
 
+/// The error of an array whose data is not aligned for float64 (a view at an odd byte
+/// offset of a byte buffer): it cannot be read in place as `f64`s.
+#[cold]
+fn not_aligned(name: &str) -> PyErr {
+    PyValueError::new_err(format!(
+        "{name}: the array's data is not aligned for float64 (a view at an odd byte offset); pass np.require({name}, requirements='CA') (rbd never copies an array silently)"
+    ))
+}
+
 /// `[f(0), …, f(K − 1)]`, or the first error: a fixed-size array filled without a `Vec` (a
 /// one-state call allocates nothing on the Rust side but its output array).
 fn try_array<T, const K: usize>(mut f: impl FnMut(usize) -> PyResult<T>) -> PyResult<[T; K]> {
@@ -248,6 +262,9 @@ impl<'py, const K: usize> Inputs<'py, K> {
                     "{}: the array is not C-contiguous (a slice with steps or a transpose); pass np.ascontiguousarray({}) (rbd never copies an array silently)",
                     arg.name, arg.name
                 )));
+            }
+            if !array.is_aligned() {
+                return Err(not_aligned(arg.name));
             }
             match batch {
                 None => batch = Some(rows),
@@ -348,7 +365,13 @@ impl Drop for ReleasedBatch {
 /// Whether a call must take numpy's borrows of its arrays: always for a batch (it releases
 /// the GIL), and for one state while a batch is running elsewhere.
 fn borrows_needed(batch: Option<usize>) -> bool {
-    batch.is_some() || RELEASED_BATCHES.load(Ordering::SeqCst) > 0
+    batch.is_some() || batch_running()
+}
+
+/// Whether a batch is running with the GIL released ([`RELEASED_BATCHES`]): then a one-state
+/// call must take numpy's borrows of its arrays.
+pub(crate) fn batch_running() -> bool {
+    RELEASED_BATCHES.load(Ordering::SeqCst) > 0
 }
 
 /// Where a call writes its result.
@@ -406,6 +429,9 @@ impl<'py> Output<'py> {
             return Err(PyValueError::new_err(
                 "out: the array must be C-contiguous (a slice with steps or a transpose cannot be written in place)",
             ));
+        }
+        if !array.is_aligned() {
+            return Err(not_aligned("out"));
         }
         let refused = |why: &str| {
             PyValueError::new_err(format!(

@@ -1,7 +1,9 @@
 //! The dynamics and kinematics functions, Pinocchio's names in snake case. Each takes one state
 //! (1-D inputs) or a batch (2-D inputs, one state per row) and returns numpy arrays; see
 //! [`crate::batch`] for the rules on inputs, `threads=` and `out=`. Each is the `rbd_batch`
-//! function of the same name through [`batched`].
+//! function of the same name through [`batched`]; the joint-space ones (RNEA, N, g, M, ABA,
+//! M⁻¹) take [`one_state`]'s fast path first, the `rbd-core` function itself, when the call
+//! is one plain state (same bits).
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -9,6 +11,7 @@ use rbd_batch::ReferenceFrame;
 
 use crate::batch::{Arg, batched, full_or_reduced};
 use crate::model::{Data, Model};
+use crate::one_state::{Values, one_state};
 
 /// Registers the functions of this module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -79,6 +82,19 @@ fn rnea<'py>(
         Arg::new("v", v, nv),
         Arg::new("a", a, nv),
     );
+    if fext.is_none()
+        && let Some(tau) = one_state(
+            model,
+            data,
+            threads,
+            [&q, &v, &a],
+            &[nv],
+            out,
+            |m, d, [q, v, a]| Ok(Values::Vector(rbd_core::rnea(m, d, q, v, a))),
+        )
+    {
+        return tau;
+    }
     let [tau] = match fext {
         None => full_or_reduced(
             model,
@@ -135,6 +151,19 @@ fn nonlinear_effects<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let (q, v) = (Arg::new("q", q, nq), Arg::new("v", v, nv));
+    if fext.is_none()
+        && let Some(n) = one_state(
+            model,
+            data,
+            threads,
+            [&q, &v],
+            &[nv],
+            out,
+            |m, d, [q, v]| Ok(Values::Vector(rbd_core::nonlinear_effects(m, d, q, v))),
+        )
+    {
+        return n;
+    }
     let [n] = match fext {
         None => full_or_reduced(
             model,
@@ -169,11 +198,17 @@ fn gravity_torque<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
+    let q = Arg::new("q", q, nq);
+    if let Some(g) = one_state(model, data, threads, [&q], &[nv], out, |m, d, [q]| {
+        Ok(Values::Vector(rbd_core::gravity_torque(m, d, q)))
+    }) {
+        return g;
+    }
     let [g] = full_or_reduced(
         model,
         data,
         threads,
-        [Arg::new("q", q, nq)],
+        [q],
         [(&[nv], out)],
         |m, d, [q], [o]| rbd_batch::gravity_torque(m, d, q, o),
         |m, r, d, [q], [o]| rbd_batch::mimic::gravity_torque(m, r, d, q, o),
@@ -194,11 +229,17 @@ fn crba<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
+    let q = Arg::new("q", q, nq);
+    if let Some(mass) = one_state(model, data, threads, [&q], &[nv, nv], out, |m, d, [q]| {
+        Ok(Values::Symmetric(rbd_core::crba(m, d, q)))
+    }) {
+        return mass;
+    }
     let [mass] = full_or_reduced(
         model,
         data,
         threads,
-        [Arg::new("q", q, nq)],
+        [q],
         [(&[nv, nv], out)],
         |m, d, [q], [o]| rbd_batch::crba(m, d, q, o),
         |m, r, d, [q], [o]| rbd_batch::mimic::crba(m, r, d, q, o),
@@ -230,6 +271,19 @@ fn aba<'py>(
         Arg::new("v", v, nv),
         Arg::new("tau", tau, nv),
     );
+    if fext.is_none()
+        && let Some(ddq) = one_state(
+            model,
+            data,
+            threads,
+            [&q, &v, &tau],
+            &[nv],
+            out,
+            |m, d, [q, v, tau]| Ok(Values::Vector(rbd_core::aba(m, d, q, v, tau)?)),
+        )
+    {
+        return ddq;
+    }
     let [ddq] = match fext {
         None => full_or_reduced(
             model,
@@ -267,6 +321,18 @@ fn minverse<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (nq, nv) = sizes(model);
     let args = [Arg::new("q", q, nq)];
+    // (a mimic=True model is not the plain case: the general path refuses it)
+    if let Some(minv) = one_state(
+        model,
+        data,
+        threads,
+        [&args[0]],
+        &[nv, nv],
+        out,
+        |m, d, [q]| Ok(Values::Symmetric(rbd_core::minverse(m, d, q)?)),
+    ) {
+        return minv;
+    }
     model.get().full_only("minverse")?;
     let [minv] = batched(
         model,

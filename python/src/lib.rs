@@ -21,6 +21,7 @@ mod dynamics;
 mod errors;
 mod joint_controller;
 mod model;
+mod one_state;
 mod report;
 mod rollout;
 mod scenario;

@@ -211,6 +211,15 @@ impl BatchData {
         self.workers.iter().all(|w| w.fits(model))
     }
 
+    /// The engine buffers of the first worker, the one a batch of one state runs on: for a
+    /// caller that evaluates one state with the `rbd-core` function itself (the Python
+    /// binding's one-state calls), which gives the bits of the batch of one (whose scalar path
+    /// calls that function on these buffers) without the batch's length checks and chunk
+    /// plan. The caller checks `q`, `v`… against the model first: `rbd-core` panics otherwise.
+    pub fn first_data_mut(&mut self) -> &mut Data {
+        &mut self.workers[0].data
+    }
+
     /// ABA's singular-pivot threshold of the model these buffers are for
     /// ([`rbd_core::Data::aba_singular_pivot`]).
     pub(crate) fn singular_pivot(&self) -> f64 {
