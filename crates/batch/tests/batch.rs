@@ -539,3 +539,44 @@ fn a_failing_state_is_named_by_its_row_at_every_thread_count() {
         }
     }
 }
+
+#[test]
+fn the_first_workers_buffers_give_the_bits_of_a_batch_of_one() {
+    // the Python binding's one-state calls run the rbd-core function on these buffers
+    // (`BatchData::first_data_mut`), after any batch calls left them in any state
+    for model in common::models() {
+        let (nq, nv) = (model.nq(), model.nv());
+        let (q, v, a) = common::states(&model, 5, 29);
+        for f in functions(&model) {
+            let mut data = BatchData::new(&model).with_threads(2).unwrap();
+            let mut batch = vec![f64::NAN; 5 * f.width];
+            (f.batch)(&model, &mut data, &q, &v, &a, &mut batch).unwrap();
+            for s in [4, 0, 2] {
+                let (qs, vs, as_) = (
+                    &q[s * nq..(s + 1) * nq],
+                    &v[s * nv..(s + 1) * nv],
+                    &a[s * nv..(s + 1) * nv],
+                );
+                let mut one_row = vec![f64::NAN; f.width];
+                (f.batch)(&model, &mut data, qs, vs, as_, &mut one_row).unwrap();
+                let mut direct = vec![f64::NAN; f.width];
+                (f.one)(&model, data.first_data_mut(), qs, vs, as_, &mut direct);
+                let row = &batch[s * f.width..(s + 1) * f.width];
+                assert_eq!(
+                    bits(&direct),
+                    bits(&one_row),
+                    "{} on '{}', state {s}",
+                    f.name,
+                    model.name()
+                );
+                assert_eq!(
+                    bits(&direct),
+                    bits(row),
+                    "{} on '{}', state {s}",
+                    f.name,
+                    model.name()
+                );
+            }
+        }
+    }
+}
