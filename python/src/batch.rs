@@ -2,12 +2,13 @@
 //! model, allocating (or checking) the outputs, and calling one `rbd_batch` function on the
 //! flat row-major slices ([`batched`]).
 //!
-//! Inputs: a float64 numpy array is used in place when it is C-contiguous and refused
-//! otherwise (no silent copy); a Python list (or a list of lists) is converted, which copies.
-//! One state (1-D inputs) is a batch of one row evaluated with the GIL held; a batch (2-D
-//! inputs, B rows) runs with the GIL released, split by `rbd-batch` into `threads` contiguous
-//! chunks, one worker's buffers each. A state's result depends on its inputs alone, so every
-//! thread count gives the same bits.
+//! Inputs: a float64 numpy array is used in place when it is C-contiguous and aligned and
+//! refused otherwise (no silent copy); a Python list (or a list of lists) is converted, which
+//! copies. One state (1-D inputs) is a batch of one row evaluated with the GIL held (the
+//! joint-space dynamics functions first try [`crate::one_state`], which skips the batch
+//! driver for plain float64 arrays); a batch (2-D inputs, B rows) runs with the GIL released,
+//! split by `rbd-batch` into `threads` contiguous chunks, one worker's buffers each. A state's
+//! result depends on its inputs alone, so every thread count gives the same bits.
 
 use numpy::{
     Element, IxDyn, PyArray1, PyArray2, PyArray3, PyArrayDescr, PyArrayDyn, PyArrayMethods,
