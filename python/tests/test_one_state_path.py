@@ -8,14 +8,12 @@ import pytest
 
 import rbd
 from conftest import ROBOTS, random_states
+from test_batch import CALLS
 
+# the functions with a one-state fast path, called as test_batch calls them
 FAST = {
-    "rnea": lambda m, d, q, v, a, **kw: rbd.rnea(m, d, q, v, a, **kw),
-    "nonlinear_effects": lambda m, d, q, v, a, **kw: rbd.nonlinear_effects(m, d, q, v, **kw),
-    "gravity_torque": lambda m, d, q, v, a, **kw: rbd.gravity_torque(m, d, q, **kw),
-    "crba": lambda m, d, q, v, a, **kw: rbd.crba(m, d, q, **kw),
-    "aba": lambda m, d, q, v, a, **kw: rbd.aba(m, d, q, v, a, **kw),
-    "minverse": lambda m, d, q, v, a, **kw: rbd.minverse(m, d, q, **kw),
+    name: CALLS[name]
+    for name in ("rnea", "nonlinear_effects", "gravity_torque", "crba", "aba", "minverse")
 }
 MATRICES = {"crba", "minverse"}
 

@@ -81,10 +81,7 @@ fn composite_rigid_body<const MULTI: bool>(model: &Model, data: &mut Data, q: Op
                 debug_assert!(row < nv && column < nv);
                 // SAFETY: a joint's velocity coordinates and the column lie below nv
                 // (Model::idx_v), and the matrix is nv × nv (check_inputs).
-                unsafe {
-                    *mass.get_mut_unchecked(row, column) = m_ij;
-                    *mass.get_mut_unchecked(column, row) = m_ij;
-                }
+                unsafe { write_symmetric(mass, row, column, m_ij) }
             };
             // a joint block's rows are the force's components at its rows of I₆
             let write_block =
@@ -159,10 +156,7 @@ fn composite_rigid_body_on_free_flyer(model: &Model, data: &mut Data) {
         debug_assert!(row < nv && column < nv);
         // SAFETY: rows and columns are below nb + 4 = nv (body 1 owns 0..6, body i ≥ 2 owns
         // i + 4), and the matrix is nv × nv (check_inputs).
-        unsafe {
-            *mass.get_mut_unchecked(row, column) = m;
-            *mass.get_mut_unchecked(column, row) = m;
-        }
+        unsafe { write_symmetric(mass, row, column, m) }
     };
     // the free flyer's rows: S = I₆, every component of the force in body 1's frame
     let write_free_flyer_rows = |mass: &mut Mat<f64>, column: usize, f: &Force| {
@@ -203,6 +197,19 @@ fn composite_rigid_body_on_free_flyer(model: &Model, data: &mut Data) {
     }
     for (k, armature) in model.armature[..nv].iter().enumerate() {
         mass[(k, k)] += armature;
+    }
+}
+
+/// `M[row, column] = M[column, row] = m` without bounds checks.
+///
+/// # Safety
+/// `row` and `column` must be below both dimensions of `mass`.
+#[inline(always)]
+unsafe fn write_symmetric(mass: &mut Mat<f64>, row: usize, column: usize, m: f64) {
+    // SAFETY: in bounds (the caller's contract).
+    unsafe {
+        *mass.get_mut_unchecked(row, column) = m;
+        *mass.get_mut_unchecked(column, row) = m;
     }
 }
 
