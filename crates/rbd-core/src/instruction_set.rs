@@ -11,7 +11,7 @@
 //!
 //! Both copies do the same IEEE-754 operations in the same order: AVX2 alone does not enable
 //! fused multiply-add, and Rust never contracts a product and a sum into one, so every result
-//! is equal bit for bit whichever copy runs (`tests/instruction_set.rs` forces the baseline
+//! is equal bit for bit whichever copy runs (`tests/identities.rs` forces the baseline
 //! with [`set_instruction_set`] and compares). One relaxed atomic load per call chooses;
 //! nothing is dispatched per body.
 //!
