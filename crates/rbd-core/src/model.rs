@@ -189,7 +189,7 @@ impl Model {
     /// (a floating-base robot with revolute and prismatic joints). Then body `i ≥ 2` has
     /// `idx_q(i) = i + 5` and `idx_v(i) = i + 4`, and `nv = nbodies() + 4`.
     #[inline]
-    pub(crate) fn is_free_flyer_over_unit_joints(&self) -> bool {
+    pub fn is_free_flyer_over_unit_joints(&self) -> bool {
         self.free_flyer_over_unit
     }
 
