@@ -10,15 +10,15 @@ use std::hint::black_box;
 
 use rbd::core::{
     Data, Force, Model, aba, aba_derivatives, aba_with_forces, crba, forward_kinematics,
-    nonlinear_effects, rnea, rnea_derivatives, rnea_with_forces,
+    forward_kinematics_velocity, nonlinear_effects, rnea, rnea_derivatives, rnea_with_forces,
 };
-use rbd::jacobian::{ReferenceFrame, frame_jacobian};
+use rbd::jacobian::{ReferenceFrame, frame_bias_acceleration, frame_jacobian};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let (Some(algorithm), Some(urdf)) = (args.get(1), args.get(2)) else {
         eprintln!(
-            "usage: profile fk|rnea|crba|aba|nle|jacobian|rnea_fext|aba_fext|rnea_derivatives|aba_derivatives URDF [CALLS]"
+            "usage: profile fk|rnea|crba|aba|nle|jacobian|jdot_qdot|rnea_fext|aba_fext|rnea_derivatives|aba_derivatives URDF [CALLS]"
         );
         std::process::exit(2);
     };
@@ -106,6 +106,10 @@ fn main() {
                     ReferenceFrame::LocalWorldAligned,
                     jacobian.as_mut(),
                 ));
+            }
+            "jdot_qdot" => {
+                forward_kinematics_velocity(&model, &mut data, x, y);
+                let _ = black_box(frame_bias_acceleration(&model, &data, frame));
             }
             other => {
                 eprintln!("unknown algorithm {other}");

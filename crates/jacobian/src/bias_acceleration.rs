@@ -34,12 +34,17 @@ pub fn frame_bias_acceleration(
     let twist = FrameTwist::new(&world_m_frame, &f.placement, &data.velocities[f.body]);
     // walk from the frame's body to the base: accumulate ˢv_i × ˢS_i q̇_i = ˢv_λ × ˢv_i
     // (ˢS_i q̇_i = ˢv_i − ˢv_λ, and the motion cross product is antisymmetric)
+    // the per-body arrays cut to nb entries (checked_frame: f.body < nb), so that the walk
+    // indexes without bounds checks
+    let nb = model.nbodies();
+    let (parents, placements) = (&model.parents()[..nb], &data.placements[..nb]);
+    let velocities = &data.velocities[..nb];
     let mut spatial = Motion::ZERO;
     let mut i = f.body;
-    let mut v = data.placements[i].act_motion(&data.velocities[i]);
+    let mut v = placements[i].act_motion(&velocities[i]);
     while i > 0 {
-        let parent = model.parent(i);
-        let v_parent = data.placements[parent].act_motion(&data.velocities[parent]);
+        let parent = parents[i];
+        let v_parent = placements[parent].act_motion(&velocities[parent]);
         spatial += v_parent.cross_motion(&v);
         v = v_parent;
         i = parent;

@@ -254,6 +254,18 @@ impl JointKind {
         }
     }
 
+    /// `m += S v` ([`motion`](Self::motion) added to `m`), touching only the entries S can make
+    /// non-zero: `x + 0.0` is not `x` when `x` is `-0.0`, so the compiler keeps every addition
+    /// of a zero (five of the six for a one-coordinate joint, in every body of every pass).
+    #[inline(always)]
+    pub fn add_motion(self, m: &mut Motion, v: &[f64]) {
+        match self {
+            JointKind::Revolute | JointKind::Continuous => m.angular.z += v[0],
+            JointKind::Prismatic => m.linear.z += v[0],
+            JointKind::FreeFlyer | JointKind::Planar => *m += block::motion(self, v),
+        }
+    }
+
     /// `out = Sᵀ f`: the joint torques (or forces) that wrench `f` (body frame) exerts on the
     /// joint's velocity coordinates.
     #[inline(always)]

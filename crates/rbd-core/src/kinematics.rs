@@ -75,14 +75,22 @@ fn placements_and_velocities_of_shape(model: &Model, data: &mut Data, q: &[f64],
 #[inline(always)]
 fn body_velocities<const MULTI: bool>(model: &Model, data: &mut Data, v: &[f64]) {
     let v = &v[..model.nv_as::<MULTI>()];
+    // every per-body array cut to nb entries: indexing by a body i < nb needs no bounds check
+    let nb = model.nbodies();
+    let (parents, kinds) = (&model.parents[..nb], &model.kinds[..nb]);
+    let joint_poses = &data.joint_poses[..nb];
+    let placements = &mut data.placements[..nb];
+    let velocities = &mut data.velocities[..nb];
     // forward pass: v_i = ⁱX_λ v_λ + S_i q̇_i
-    for i in model.bodies() {
-        let parent = model.parents[i];
-        let kind = model.kinds[i].as_shape::<MULTI>();
+    for i in 1..nb {
+        let parent = parents[i];
+        let kind = kinds[i].as_shape::<MULTI>();
         let vj = &v[model.idx_v_as::<MULTI>(i)..][..kind.nv_as::<MULTI>()];
-        let pose = &data.joint_poses[i];
-        data.placements[i] = data.placements[parent].compose(pose);
-        data.velocities[i] = pose.inv_act_motion(&data.velocities[parent]) + kind.motion(vj);
+        let pose = &joint_poses[i];
+        placements[i] = placements[parent].compose(pose);
+        let mut vi = pose.inv_act_motion(&velocities[parent]);
+        kind.add_motion(&mut vi, vj);
+        velocities[i] = vi;
     }
 }
 
@@ -111,9 +119,10 @@ pub fn forward_kinematics_acceleration(
         let parent = model.parents[i];
         let kind = model.kinds[i];
         let dofs = model.idx_v(i)..model.idx_v(i) + kind.nv();
-        data.accelerations[i] = data.joint_poses[i].inv_act_motion(&data.accelerations[parent])
-            + kind.motion(&a[dofs.clone()])
-            + kind.velocity_product(&data.velocities[i], &v[dofs]);
+        let mut ai = data.joint_poses[i].inv_act_motion(&data.accelerations[parent]);
+        kind.add_motion(&mut ai, &a[dofs.clone()]);
+        ai += kind.velocity_product(&data.velocities[i], &v[dofs]);
+        data.accelerations[i] = ai;
     }
 }
 

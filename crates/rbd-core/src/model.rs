@@ -368,6 +368,13 @@ impl Model {
         self.parents[body]
     }
 
+    /// The parent body of every body, indexed by body ([`parent`](Self::parent) for all of them
+    /// at once: a loop over a slice of `nbodies()` entries indexes it without bounds checks).
+    #[inline]
+    pub fn parents(&self) -> &[usize] {
+        &self.parents
+    }
+
     /// Placement of body `i`'s frame in its parent body's frame at zero joint position. The body
     /// frame is the URDF joint frame turned so that its z axis is the joint axis (the identity
     /// turn when the URDF axis is z); the child link's frame sits in it at a constant rotation.

@@ -182,12 +182,12 @@ fn newton_euler_as<const MULTI: bool, const FORCES: bool>(
             if i == 1 {
                 vi = kind.motion(vj);
             } else {
-                vi += kind.motion(vj);
+                kind.add_motion(&mut vi, vj);
                 ai += kind.velocity_product(&vi, vj);
             }
         }
         if let Some(a) = a {
-            ai += kind.motion(&a[dofs]);
+            kind.add_motion(&mut ai, &a[dofs]);
         }
         let inertia = &inertias[i];
         let mut fi = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));

@@ -20,6 +20,16 @@ pub(crate) fn joint_motion<const N: usize>(kind: JointKind, qd: L<N>) -> LMotion
     }
 }
 
+/// `m += S q̇` of a one-coordinate joint (`JointKind::add_motion`): the one entry S can make
+/// non-zero, no `+0` on the others (which is not `x` when `x` is `-0`).
+#[inline(always)]
+pub(crate) fn add_joint_motion<const N: usize>(kind: JointKind, m: &mut LMotion<N>, qd: L<N>) {
+    match kind {
+        JointKind::Prismatic => m.linear.z += qd,
+        _ => m.angular.z += qd,
+    }
+}
+
 /// `v × S q̇` of a one-coordinate joint (`JointKind::velocity_product`): with
 /// `a × (0, 0, w) = (a_y w, −a_x w, 0)`.
 #[inline(always)]
@@ -94,12 +104,12 @@ pub(crate) fn rnea<const N: usize, const VEL: bool, const ACC: bool>(
             if i == 1 {
                 vi = joint_motion(kind, vj);
             } else {
-                vi += joint_motion(kind, vj);
+                add_joint_motion(kind, &mut vi, vj);
                 ai += velocity_product(kind, &vi, vj);
             }
         }
         if ACC {
-            ai += joint_motion(kind, a[dof]);
+            add_joint_motion(kind, &mut ai, a[dof]);
         }
         let inertia = &inertias[i];
         forces[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
