@@ -152,7 +152,11 @@ fn newton_euler_as<const MULTI: bool, const FORCES: bool>(
     velocities[0] = Motion::ZERO;
     accelerations[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
 
-    // forward pass: body velocities, accelerations and the net force each body needs
+    // forward pass: body velocities, accelerations and the net force each body needs. The
+    // velocity and acceleration of body i − 1 stay in registers for body i, the parent of
+    // every body of a chain: read back from memory, each step of the chain waited for the
+    // previous step's stores.
+    let mut previous = (velocities[0], accelerations[0]);
     for i in 1..nb {
         let parent = parents[i];
         let kind = kinds[i].as_shape::<MULTI>();
@@ -172,9 +176,14 @@ fn newton_euler_as<const MULTI: bool, const FORCES: bool>(
                 ),
             )
         } else {
+            let (v_parent, a_parent) = if parent == i - 1 {
+                previous
+            } else {
+                (velocities[parent], accelerations[parent])
+            };
             (
-                pose.inv_act_motion(&velocities[parent]),
-                pose.inv_act_motion(&accelerations[parent]),
+                pose.inv_act_motion(&v_parent),
+                pose.inv_act_motion(&a_parent),
             )
         };
         if let Some(v) = v {
@@ -198,18 +207,32 @@ fn newton_euler_as<const MULTI: bool, const FORCES: bool>(
         forces[i] = fi;
         velocities[i] = vi;
         accelerations[i] = ai;
+        previous = (vi, ai);
     }
 
-    // backward pass: project forces onto joint axes, pass the rest to the parent
+    // backward pass: project forces onto joint axes, pass the rest to the parent. The force
+    // body i + 1 passes to its parent i (a chain's every step) is carried in registers and
+    // added when i's turn comes, the last of i's children as before: the same sums in the
+    // same order, without the chain waiting on each store to forces[parent].
+    let mut carried: Option<Force> = None;
     for i in (1..nb).rev() {
         let parent = parents[i];
         let kind = kinds[i].as_shape::<MULTI>();
+        let mut fi = forces[i];
+        if let Some(from_child) = carried.take() {
+            fi += from_child;
+            forces[i] = fi;
+        }
         for r in 0..kind.nv_as::<MULTI>() {
-            tau[model.idx_v_as::<MULTI>(i) + r] = kind.project_row(&forces[i], r);
+            tau[model.idx_v_as::<MULTI>(i) + r] = kind.project_row(&fi, r);
         }
         if parent != 0 {
-            let f = joint_poses[i].act_force(&forces[i]);
-            forces[parent] += f;
+            let moved = joint_poses[i].act_force(&fi);
+            if parent == i - 1 {
+                carried = Some(moved);
+            } else {
+                forces[parent] += moved;
+            }
         }
     }
     // the rotors' torque armature · q̈ (Model::armature: M's diagonal term), when there are rotors
