@@ -39,10 +39,12 @@ pub fn frame_bias_acceleration(
     let nb = model.nbodies();
     let (parents, placements) = (&model.parents()[..nb], &data.placements[..nb]);
     let velocities = &data.velocities[..nb];
+    // The walk stops below the base: the base (body 0) is at rest, and its term ˢv₀ × ˢv₁ is
+    // zero (one body in seven of an arm, a seventh of the walk).
     let mut spatial = Motion::ZERO;
     let mut i = f.body;
     let mut v = placements[i].act_motion(&velocities[i]);
-    while i > 0 {
+    while i > 0 && parents[i] > 0 {
         let parent = parents[i];
         let v_parent = placements[parent].act_motion(&velocities[parent]);
         spatial += v_parent.cross_motion(&v);
