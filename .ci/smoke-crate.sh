@@ -6,7 +6,7 @@
 # new project in it that depends on `rbd` loads a URDF and runs one RNEA, and the packaged
 # binary runs. A file a package leaves out, or a dependency it does not declare, fails the build.
 # The workspace root carries the repository's profiles (only a root manifest's profiles apply),
-# so that the third-party dependencies are those `cargo test` compiled.
+# so that the third-party dependencies mostly are those `cargo test` compiled.
 # Usage: .ci/smoke-crate.sh (after `cargo package --workspace --no-verify --locked`).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -86,7 +86,8 @@ fn main() {
 RUST
 cd "$work"
 # the versions the workspace was tested with, already in the local cargo cache; the workspace's
-# target directory, so that the third-party dependencies are not compiled again (the packaged
+# target directory, so that most third-party dependencies are not compiled again (a few are:
+# without dev-dependencies their features unify differently; 151 s warm, 231 s fresh; the packaged
 # `rbd-sim` lands in target/debug, where `cargo test` put the checkout's: CI copied that one)
 cp "$root/Cargo.lock" Cargo.lock
 export CARGO_TARGET_DIR="$target"

@@ -370,8 +370,9 @@ impl JointKind {
 
     /// The motion axis of a one-coordinate joint as the velocity of a point `point` (world
     /// coordinates) and the angular velocity, in world axes: the `LocalWorldAligned` column
-    /// (rbd-jacobian's `ReferenceFrame`) of a frame at `point`. `(z × (point − p), z)` for a revolute joint with `z` the body's third axis
-    /// and `p` its origin, `(z, 0)` for a prismatic one.
+    /// (rbd-jacobian's `ReferenceFrame`) of a frame at `point`. `(z × (point − p), z)` for a
+    /// revolute joint with `z` the body's third axis and `p` its origin, `(z, 0)` for a
+    /// prismatic one.
     #[inline]
     pub fn frame_subspace_column(self, world_m_body: &Pose, point: &Vector3<f64>) -> Motion {
         debug_assert!(self.is_unit());
